@@ -1,0 +1,2 @@
+//! The `ciberpath` command.
+fn main() {}

@@ -1,0 +1,1 @@
+//! Small helpers over quick-xml shared by the parsers: events with line numbers.

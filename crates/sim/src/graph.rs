@@ -1,0 +1,1 @@
+//! Shortest collision-free path distances for the competitive return score (`cbgraph.cpp`, `physics.md` §13).
