@@ -17,6 +17,7 @@ pub mod cfmt;
 mod error;
 pub mod grid;
 pub mod lab;
+pub mod log;
 pub mod messages;
 pub mod params;
 mod xml;

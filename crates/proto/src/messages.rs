@@ -194,3 +194,52 @@ pub enum ViewCommand {
     /// `<Robot Id="k" Removed="Yes"/>`.
     RemoveRobot(u32),
 }
+
+/// A robot's state as viewers and logs name it (`protocol.md` §1.8, `cbrobot.cpp:41-44`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RobotState {
+    /// "Stopped".
+    Stopped,
+    /// "Running".
+    Running,
+    /// "Waiting" (cooperative code only).
+    Waiting,
+    /// "Returning".
+    Returning,
+    /// "Finished".
+    Finished,
+    /// "Removed".
+    Removed,
+}
+
+/// The per-robot datagram a viewer receives every step (`protocol.md` §2.1): scores are printed
+/// with `%u`, so negative values appear as 2³²−k there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotView {
+    /// Robot name.
+    pub name: String,
+    /// Robot id (grid slot, 1-based).
+    pub id: u32,
+    /// Current cycle.
+    pub time: u32,
+    /// Score.
+    pub score: i64,
+    /// Arrival time.
+    pub arrival_time: i64,
+    /// Returning time.
+    pub returning_time: i64,
+    /// Collision count.
+    pub collisions: i64,
+    /// Colliding now.
+    pub collision: bool,
+    /// One '0' or '1' per target.
+    pub visited_mask: String,
+    /// State.
+    pub state: RobotState,
+    /// Position x.
+    pub x: f64,
+    /// Position y.
+    pub y: f64,
+    /// Heading in degrees.
+    pub dir_deg: f64,
+}
