@@ -1,2 +1,192 @@
-//! The `ciberpath` command.
-fn main() {}
+//! The `ciberpath` command: parses the command line, runs the subcommand, and maps the outcome to
+//! an exit code in one place (0 ok, 1 failure while running, 2 bad input).
+use std::io::Write;
+use std::net::IpAddr;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use ciberpath::scenario::ScenarioFiles;
+use ciberpath::serve::{ServeConfig, Server};
+use ciberpath::CliError;
+use ciberpath_sim::{ScoringMode, SimOptions};
+use clap::{Args, Parser, Subcommand};
+
+/// A faithful, fast, headless CiberRato simulator (and, soon, the Pathfinder agent).
+#[derive(Debug, Parser)]
+#[command(name = "ciberpath", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Serve the CiberRato UDP protocol, so any CiberRato agent or viewer can connect.
+    Serve(ServeArgs),
+    /// Run one robot on scripted motor inputs and print the golden-trace lines.
+    Trace(TraceArgs),
+}
+
+#[derive(Debug, Args)]
+struct FileArgs {
+    /// Lab file (default: the built-in default maze).
+    #[arg(long, value_name = "FILE")]
+    lab: Option<PathBuf>,
+    /// Grid file (default: the built-in grid).
+    #[arg(long, value_name = "FILE")]
+    grid: Option<PathBuf>,
+    /// Parameters file (default: the original's effective defaults).
+    #[arg(long, value_name = "FILE")]
+    param: Option<PathBuf>,
+}
+
+impl FileArgs {
+    fn files(&self) -> ScenarioFiles {
+        ScenarioFiles {
+            lab: self.lab.clone(),
+            grid: self.grid.clone(),
+            param: self.param.clone(),
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+struct ServeArgs {
+    #[command(flatten)]
+    files: FileArgs,
+    /// Receptionist UDP port (0 picks a free one; the address is printed on stdout).
+    #[arg(long, default_value_t = 6000)]
+    port: u16,
+    /// Address to bind.
+    #[arg(long, default_value = "127.0.0.1")]
+    bind: IpAddr,
+    /// Seed of the simulator's glibc-compatible generator.
+    #[arg(long, default_value_t = 1)]
+    seed: u32,
+    /// Lock-step: step as soon as every running robot answered (at the latest after CycleTime).
+    #[arg(long)]
+    sync: bool,
+    /// Start the run once N robots have registered.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    autostart: Option<u32>,
+    /// Exit when the run ends (SimTime reached or every robot finished).
+    #[arg(long)]
+    exit_on_finish: bool,
+    /// Write the original's log format to FILE.
+    #[arg(long, value_name = "FILE")]
+    log: Option<PathBuf>,
+    /// Write the per-robot outcome as JSON to FILE when the run ends.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+    /// Scoring: 0 competitive, 1 control, 2 mapping, 3 planning.
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u8).range(0..=3))]
+    scoring: u8,
+    /// Force the GPS on (as the original's --gps).
+    #[arg(long)]
+    gps: bool,
+    /// Force the beacon sensors on (as the original's --beacon).
+    #[arg(long)]
+    beacon: bool,
+    /// Force the compass on (as the original's --compass).
+    #[arg(long)]
+    compass: bool,
+    /// Lose this fraction of the robots' action datagrams (fault injection).
+    #[arg(long, default_value_t = 0.0, value_name = "P")]
+    drop_actions: f64,
+    /// Apply this fraction of the robots' action datagrams one cycle late (fault injection).
+    #[arg(long, default_value_t = 0.0, value_name = "P")]
+    late_actions: f64,
+    /// Seed of the fault-injection generator (separate from the physics generator).
+    #[arg(long, default_value_t = 1)]
+    fault_seed: u64,
+    /// Directory for mapping.out / planning.out (scoring 2 and 3).
+    #[arg(long, default_value = ".", value_name = "DIR")]
+    output_dir: PathBuf,
+}
+
+#[derive(Debug, Args)]
+struct TraceArgs {
+    #[command(flatten)]
+    files: FileArgs,
+    /// Motor inputs: one `left right` line per cycle.
+    #[arg(long, value_name = "FILE")]
+    inputs: PathBuf,
+    /// Seed given to the generator just before cycle 1.
+    #[arg(long, default_value_t = 1)]
+    seed: u32,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_env("CIBERPATH_LOG")
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
+        )
+        .init();
+    let result = match cli.command {
+        Command::Serve(args) => serve(args),
+        Command::Trace(args) => trace(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("ciberpath: {e}");
+            ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(1))
+        }
+    }
+}
+
+fn scoring_mode(n: u8) -> ScoringMode {
+    match n {
+        1 => ScoringMode::Control,
+        2 => ScoringMode::Mapping,
+        3 => ScoringMode::Planning,
+        _ => ScoringMode::Competitive,
+    }
+}
+
+fn serve(args: ServeArgs) -> Result<(), CliError> {
+    let mut scenario = args.files.files().load()?;
+    scenario.params.gps |= args.gps;
+    scenario.params.beacon_sensor |= args.beacon;
+    scenario.params.compass_sensor |= args.compass;
+    let options = SimOptions {
+        scoring: scoring_mode(args.scoring),
+        seed: args.seed,
+    };
+    let config = ServeConfig {
+        bind: args.bind,
+        port: args.port,
+        sync: args.sync,
+        autostart: args.autostart.map(|n| n as usize),
+        exit_on_finish: args.exit_on_finish,
+        log: args.log,
+        json: args.json,
+        drop_actions: args.drop_actions,
+        late_actions: args.late_actions,
+        fault_seed: args.fault_seed,
+        output_dir: args.output_dir,
+    };
+    let lab_source = scenario.lab_source.clone();
+    let server = Server::new(scenario, options, config)?;
+    if let Some(addr) = server.local_addr() {
+        println!("ciberpath serve: listening on {addr} ({lab_source})");
+        let _ = std::io::stdout().flush();
+    }
+    let outcome = server.run()?;
+    tracing::info!(time = outcome.time, robots = outcome.robots.len(), "run ended");
+    Ok(())
+}
+
+fn trace(args: TraceArgs) -> Result<(), CliError> {
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    ciberpath::trace::run(&args.files.files(), &args.inputs, args.seed, &mut out)?;
+    out.flush().map_err(|source| CliError::File {
+        action: ciberpath::error::WRITE,
+        path: PathBuf::from("<stdout>"),
+        source,
+    })
+}

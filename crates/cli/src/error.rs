@@ -1,0 +1,80 @@
+//! The binary's error type: library errors with the context of what was being done, and the
+//! mapping of outcomes to exit codes in one place.
+use std::path::PathBuf;
+
+/// Everything that can stop a `ciberpath` command.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// A file could not be read or written.
+    #[error("{action} {path}: {source}")]
+    File {
+        /// "cannot read" / "cannot write".
+        action: &'static str,
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// A lab, grid, parameter or message text is malformed.
+    #[error(transparent)]
+    Format(#[from] ciberpath_proto::Error),
+    /// The simulator refused the configuration.
+    #[error("simulator: {0}")]
+    Sim(#[from] ciberpath_sim::Error),
+    /// A socket could not be bound or used.
+    #[error("{action}: {source}")]
+    Net {
+        /// What was being done, e.g. "cannot bind UDP 127.0.0.1:6000".
+        action: String,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// A command-line value is out of range or inconsistent.
+    #[error("{0}")]
+    Usage(String),
+    /// An input file (e.g. the trace inputs) has a bad line.
+    #[error("{path}:{line}: {message}")]
+    Input {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl CliError {
+    /// The process exit code: 2 for bad input (files, flags), 1 for failures while running.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::Format(_) | CliError::Usage(_) | CliError::Input { .. } => 2,
+            CliError::File { action, .. } if *action == READ => 2,
+            CliError::Sim(_) => 2,
+            CliError::File { .. } | CliError::Net { .. } => 1,
+        }
+    }
+}
+
+/// The `action` of a [`CliError::File`] for reads.
+pub const READ: &str = "cannot read";
+/// The `action` of a [`CliError::File`] for writes.
+pub const WRITE: &str = "cannot write";
+
+/// Reads a whole file, with the path in the error.
+pub fn read_file(path: &std::path::Path) -> Result<Vec<u8>, CliError> {
+    std::fs::read(path).map_err(|source| CliError::File {
+        action: READ,
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Writes a whole file, with the path in the error.
+pub fn write_file(path: &std::path::Path, contents: &[u8]) -> Result<(), CliError> {
+    std::fs::write(path, contents).map_err(|source| CliError::File {
+        action: WRITE,
+        path: path.to_path_buf(),
+        source,
+    })
+}

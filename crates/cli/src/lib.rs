@@ -1,0 +1,16 @@
+//! The `ciberpath` command's library half: everything that touches files, sockets, clocks and
+//! threads lives here (and in `main.rs`), so the `proto` and `sim` crates stay pure.
+//!
+//! * [`scenario`] loads the lab, grid and parameter files (or the built-in defaults);
+//! * [`serve`] is the UDP simulator server (`protocol.md` §1–2) in real-time or lock-step mode;
+//! * [`trace`] runs the scripted single-robot trace of the golden files;
+//! * [`outcome`] is the JSON the server writes at the end of a run.
+#![deny(missing_docs)]
+
+pub mod error;
+pub mod outcome;
+pub mod scenario;
+pub mod serve;
+pub mod trace;
+
+pub use error::CliError;

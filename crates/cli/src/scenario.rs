@@ -1,0 +1,112 @@
+//! What a run simulates: the lab, the grid and the parameters, from files or the defaults
+//! (`physics.md` §15 "How defaults arise").
+//!
+//! The parameters start from the effective defaults; a `--param` file is parsed over them; then
+//! `--lab` / `--grid` override the file's `Lab=` / `Grid=` attributes. A lab or grid named by
+//! neither is the project's own built-in default maze (not an official file).
+use std::path::{Path, PathBuf};
+
+use ciberpath_proto::{Grid, Lab, Params};
+
+use crate::error::{read_file, CliError};
+
+/// The built-in default maze: a 14 × 7 lab with loops, token 12 cells from the start.
+pub const DEFAULT_LAB_XML: &str = include_str!("default_maze/lab.xml");
+/// The built-in default grid: five start positions, the first one the Pathfinder start.
+pub const DEFAULT_GRID_XML: &str = include_str!("default_maze/grid.xml");
+
+/// A loaded lab, grid and parameter set.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The maze.
+    pub lab: Lab,
+    /// Start positions.
+    pub grid: Grid,
+    /// Parameters, with `lab` / `grid` set to the files actually loaded.
+    pub params: Params,
+    /// Where the lab came from ("built-in default maze" or the path).
+    pub lab_source: String,
+}
+
+/// The files named on a command line.
+#[derive(Debug, Clone, Default)]
+pub struct ScenarioFiles {
+    /// `--lab`.
+    pub lab: Option<PathBuf>,
+    /// `--grid`.
+    pub grid: Option<PathBuf>,
+    /// `--param`.
+    pub param: Option<PathBuf>,
+}
+
+impl ScenarioFiles {
+    /// Loads the files, applying the original's precedence rules.
+    pub fn load(&self) -> Result<Scenario, CliError> {
+        let mut params = Params::default();
+        if let Some(path) = &self.param {
+            let text = text_of(path)?;
+            params = params.parse_over(&text, &path.display().to_string())?;
+        }
+        let lab_path = self.lab.clone().or_else(|| params.lab.clone().map(PathBuf::from));
+        let grid_path = self
+            .grid
+            .clone()
+            .or_else(|| params.grid.clone().map(PathBuf::from));
+        let (lab, lab_source) = match &lab_path {
+            Some(path) => {
+                let bytes = read_file(path)?;
+                let name = path.display().to_string();
+                (Lab::parse_bytes(&bytes, &name)?, name)
+            }
+            None => (
+                Lab::parse(DEFAULT_LAB_XML, "built-in default lab")?,
+                "built-in default maze".to_string(),
+            ),
+        };
+        let grid = match &grid_path {
+            Some(path) => Grid::parse(&text_of(path)?, &path.display().to_string())?,
+            None => Grid::parse(DEFAULT_GRID_XML, "built-in default grid")?,
+        };
+        params.lab = lab_path.map(|p| p.display().to_string());
+        params.grid = grid_path.map(|p| p.display().to_string());
+        Ok(Scenario {
+            lab,
+            grid,
+            params,
+            lab_source,
+        })
+    }
+}
+
+fn text_of(path: &Path) -> Result<String, CliError> {
+    let bytes = read_file(path)?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_maze_is_a_full_14_by_7_lab_with_one_target() {
+        let scenario = ScenarioFiles::default().load().expect("defaults load");
+        assert_eq!((scenario.lab.width, scenario.lab.height), (28.0, 14.0));
+        assert_eq!(scenario.lab.targets.len(), 1);
+        assert_eq!(scenario.lab.beacons.len(), 1);
+        assert_eq!(scenario.grid.positions.len(), 5);
+        assert!(scenario.lab.walls.len() > 40, "a maze has many walls");
+        assert_eq!(scenario.params.lab, None);
+        assert_eq!(scenario.params.sim_time, 1800);
+    }
+
+    #[test]
+    fn missing_file_names_the_path() {
+        let files = ScenarioFiles {
+            lab: Some(PathBuf::from("/nonexistent/lab.xml")),
+            ..Default::default()
+        };
+        let err = files.load().expect_err("must fail");
+        assert!(err.to_string().contains("/nonexistent/lab.xml"), "{err}");
+        assert_eq!(err.exit_code(), 2);
+    }
+}

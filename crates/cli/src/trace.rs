@@ -1,0 +1,98 @@
+//! `ciberpath trace`: one robot from grid position 1 driven by a file of motor inputs, one line
+//! per cycle in the format of the golden traces (`../shared/golden/README.md`).
+//!
+//! Without `--param` every noise is 0 (the other parameters keep their defaults).
+use std::io::Write;
+use std::path::Path;
+
+use ciberpath_proto::Params;
+
+use crate::error::{read_file, CliError};
+use crate::scenario::ScenarioFiles;
+
+/// Reads an inputs file: one `left right` pair per line. Blank lines and lines starting with
+/// `#` are skipped.
+pub fn read_inputs(path: &Path) -> Result<Vec<(f64, f64)>, CliError> {
+    let bytes = read_file(path)?;
+    let text = String::from_utf8_lossy(&bytes);
+    parse_inputs(&text).map_err(|(line, message)| CliError::Input {
+        path: path.to_path_buf(),
+        line,
+        message,
+    })
+}
+
+/// Parses the inputs text; errors give the 1-based line and what is wrong.
+pub fn parse_inputs(text: &str) -> Result<Vec<(f64, f64)>, (usize, String)> {
+    let mut inputs = Vec::new();
+    for (index, line) in text.lines().enumerate() {
+        let line_no = index + 1;
+        let trimmed = line.trim();
+        if trimmed.is_empty() || trimmed.starts_with('#') {
+            continue;
+        }
+        let fields: Vec<&str> = trimmed.split_whitespace().collect();
+        if fields.len() != 2 {
+            return Err((
+                line_no,
+                format!("expected two numbers `left right`, found {:?}", trimmed),
+            ));
+        }
+        let number = |s: &str| {
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| (line_no, format!("{s:?} is not a finite number")))
+        };
+        inputs.push((number(fields[0])?, number(fields[1])?));
+    }
+    Ok(inputs)
+}
+
+/// Params with every noise set to 0.
+pub fn noiseless(mut params: Params) -> Params {
+    params.compass_noise = 0.0;
+    params.beacon_noise = 0.0;
+    params.obstacle_noise = 0.0;
+    params.motors_noise = 0.0;
+    params.gps_lin_noise = 0.0;
+    params.gps_dir_noise = 0.0;
+    params
+}
+
+/// Runs the trace and writes its lines to `out`.
+pub fn run(
+    files: &ScenarioFiles,
+    inputs_path: &Path,
+    seed: u32,
+    out: &mut impl Write,
+) -> Result<(), CliError> {
+    let scenario = files.load()?;
+    let params = if files.param.is_some() {
+        scenario.params
+    } else {
+        noiseless(scenario.params)
+    };
+    let inputs = read_inputs(inputs_path)?;
+    ciberpath_sim::run_trace(scenario.lab, scenario.grid, params, &inputs, seed, out)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inputs_parse_and_bad_lines_are_located() {
+        assert_eq!(
+            parse_inputs("0.1 0.1\n\n# comment\n-0.05\t0.05\n"),
+            Ok(vec![(0.1, 0.1), (-0.05, 0.05)])
+        );
+        let err = parse_inputs("0.1 0.1\n0.1\n").expect_err("one number");
+        assert_eq!(err.0, 2);
+        let err = parse_inputs("0.1 x\n").expect_err("not a number");
+        assert_eq!(err.0, 1);
+        assert!(err.1.contains("\"x\""), "{}", err.1);
+        assert!(parse_inputs("nan 0\n").is_err());
+    }
+}
