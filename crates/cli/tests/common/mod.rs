@@ -1,0 +1,156 @@
+//! Test harness: runs the real `ciberpath` binary and talks to it over loopback UDP like a
+//! CiberRato client (pClient's framing: no NUL on what we send, one NUL on what we receive).
+#![allow(dead_code)]
+
+use std::io::{BufRead, BufReader};
+use std::net::{SocketAddr, UdpSocket};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// The workspace's `../shared` folder; panics loudly if it is missing.
+pub fn shared(relative: &str) -> PathBuf {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared")
+        .join(relative);
+    assert!(
+        path.exists(),
+        "missing {} (the official files must sit in ../shared beside the checkout)",
+        path.display()
+    );
+    path
+}
+
+/// A running `ciberpath serve`.
+pub struct ServeProcess {
+    pub child: Child,
+    pub addr: SocketAddr,
+}
+
+impl ServeProcess {
+    /// Starts `ciberpath serve --port 0 ARGS...` and waits for its "listening on" line.
+    pub fn start(args: &[&str]) -> ServeProcess {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+            .arg("serve")
+            .args(["--port", "0"])
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("ciberpath binary runs");
+        let stdout = child.stdout.take().expect("stdout piped");
+        let mut line = String::new();
+        BufReader::new(stdout)
+            .read_line(&mut line)
+            .expect("reads the first line");
+        let addr = line
+            .split_whitespace()
+            .find_map(|w| w.parse::<SocketAddr>().ok())
+            .unwrap_or_else(|| panic!("no address in {line:?}"));
+        ServeProcess { child, addr }
+    }
+
+    /// Waits for the process to exit by itself, at most `limit`.
+    pub fn wait_exit(&mut self, limit: Duration) -> Option<std::process::ExitStatus> {
+        let end = Instant::now() + limit;
+        while Instant::now() < end {
+            if let Ok(Some(status)) = self.child.try_wait() {
+                return Some(status);
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        None
+    }
+}
+
+impl Drop for ServeProcess {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// A client socket.
+pub struct Client {
+    pub socket: UdpSocket,
+    /// Where actions go: the source port of the Reply.
+    pub robot_addr: Option<SocketAddr>,
+}
+
+impl Client {
+    pub fn new() -> Client {
+        let socket = UdpSocket::bind("127.0.0.1:0").expect("bind client");
+        socket
+            .set_read_timeout(Some(Duration::from_secs(3)))
+            .expect("timeout");
+        Client {
+            socket,
+            robot_addr: None,
+        }
+    }
+
+    /// Sends raw bytes.
+    pub fn send_to(&self, bytes: &[u8], to: SocketAddr) {
+        self.socket.send_to(bytes, to).expect("send");
+    }
+
+    /// Receives one datagram (bytes, sender), or None on timeout.
+    pub fn recv_within(&self, limit: Duration) -> Option<(Vec<u8>, SocketAddr)> {
+        self.socket.set_read_timeout(Some(limit)).expect("timeout");
+        let mut buf = vec![0u8; 65536];
+        match self.socket.recv_from(&mut buf) {
+            Ok((n, from)) => Some((buf[..n].to_vec(), from)),
+            Err(_) => None,
+        }
+    }
+
+    /// Registers with `xml`; returns the Reply text (without its NUL) and remembers its port.
+    pub fn register(&mut self, server: SocketAddr, xml: &str) -> String {
+        self.send_to(xml.as_bytes(), server);
+        let (bytes, from) = self
+            .recv_within(Duration::from_secs(3))
+            .expect("a reply within 3 s");
+        assert_eq!(bytes.last(), Some(&0), "datagrams end with one NUL");
+        assert_ne!(from.port(), server.port(), "the reply comes from a new port");
+        self.robot_addr = Some(from);
+        String::from_utf8(bytes[..bytes.len() - 1].to_vec()).expect("ascii reply")
+    }
+
+    /// The next datagram from the robot's port as text (NUL stripped).
+    pub fn next_text(&self) -> String {
+        let (bytes, _) = self
+            .recv_within(Duration::from_secs(3))
+            .expect("a datagram within 3 s");
+        assert_eq!(bytes.last(), Some(&0), "datagrams end with one NUL");
+        String::from_utf8(bytes[..bytes.len() - 1].to_vec()).expect("ascii")
+    }
+
+    /// Sends an action text to the robot's port.
+    pub fn act(&self, xml: &str) {
+        let to = self.robot_addr.expect("registered");
+        self.send_to(xml.as_bytes(), to);
+    }
+}
+
+/// `Time="N"` of a Measures text.
+pub fn time_of(measures: &str) -> u32 {
+    attr(measures, "Time").parse().expect("Time is a number")
+}
+
+/// The value of the first `name="..."` in `text`.
+pub fn attr(text: &str, name: &str) -> String {
+    let key = format!(" {name}=\"");
+    let start = text
+        .find(&key)
+        .unwrap_or_else(|| panic!("no {name} in {text}"))
+        + key.len();
+    let end = text[start..].find('"').expect("closing quote") + start;
+    text[start..end].to_string()
+}
+
+/// Writes a parameters file with the given attributes over nothing else.
+pub fn param_file(dir: &Path, attributes: &str) -> PathBuf {
+    let path = dir.join("params.xml");
+    std::fs::write(&path, format!("<Parameters {attributes} />\n")).expect("write params");
+    path
+}
