@@ -384,3 +384,37 @@ fn exit_on_finish_writes_the_log_and_the_json_outcome() {
     assert!(robot["visiting_led_cycle"].as_u64().is_some(), "{robot}");
     assert_eq!(robot["final_pose"].as_array().map(|a| a.len()), Some(3));
 }
+
+#[test]
+fn a_client_with_the_stock_python_clients_expectations_runs_unchanged() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let params = quiet_params(dir.path(), r#"CycleTime="10""#);
+    let server = ServeProcess::start(&["--param", &params, "--autostart", "1"]);
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/peers/pclient_like.py");
+    let output = std::process::Command::new("python3")
+        .arg(script)
+        .arg("127.0.0.1")
+        .arg(server.addr.port().to_string())
+        .arg("30")
+        .output()
+        .expect("python3 runs (it is part of the machine image)");
+    assert!(
+        output.status.success(),
+        "client failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let result: serde_json::Value =
+        serde_json::from_slice(&output.stdout).expect("client prints JSON");
+    assert_eq!(result["nBeacons"], "1");
+    assert_eq!(result["simTime"], "1800");
+    assert_eq!(result["reply_port_differs"], true);
+    assert_eq!(result["endLed"], true, "EndLed echoed after finish()");
+    let times: Vec<u64> = result["times"]
+        .as_array()
+        .expect("times")
+        .iter()
+        .filter_map(|t| t.as_u64())
+        .collect();
+    assert_eq!(times.len(), 30);
+    assert!(times.windows(2).all(|w| w[1] > w[0]), "{times:?}");
+}
