@@ -1,0 +1,8 @@
+//! The Pathfinder agent: `Measures` in, `Actions` out, never seeing the simulator's world.
+//!
+//! The cycle is a pipeline: estimate → map → mission → plan → control.
+#![deny(missing_docs)]
+
+pub mod map;
+pub mod mission;
+pub mod plan;
