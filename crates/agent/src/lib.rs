@@ -6,3 +6,5 @@
 pub mod map;
 pub mod mission;
 pub mod plan;
+pub mod estimate;
+pub mod ir_model;

@@ -1,0 +1,353 @@
+//! Localization without GPS: an extended Kalman filter over x = (X, Y, Θ, o_r, o_l).
+//!
+//! **Predict** with the motor model of `physics.md` §3, driven by the power the agent sent:
+//!
+//! ```text
+//! o_r' = ½·u_r + ½·o_r          o_l' = ½·u_l + ½·o_l          (noisy gain on each, §3.2)
+//! lin  = (o_r' + o_l')/2         rot  = o_r' − o_l'
+//! X'   = X + lin·cos Θ           Y'   = Y + lin·sin Θ           Θ' = Θ + rot
+//! ```
+//!
+//! The process noise is the multiplicative motor gain (σ = MotorsNoise % of the output) plus a
+//! *command doubt*: over UDP the agent cannot know whether its last command arrived in time, so
+//! the applied input may still be the previous one; the variance added is proportional to the
+//! squared change of command.
+//!
+//! **Update** with the compass (z = Θ + noise, rounded to 1°) and with IR readings predicted by
+//! [`crate::ir_model`] from the believed walls (z = 1/d + noise, rounded to 0.1). The
+//! measurement vector therefore changes from cycle to cycle with what is seen. Each scalar update
+//! is gated by its Mahalanobis distance, so a wrong belief about a wall cannot drag the pose away.
+//!
+//! Frame: lab units, origin at the start cell's centre, X east, Y north, Θ counter-clockwise from
+//! east in radians.
+use nalgebra::{Matrix5, RowVector5, SMatrix, Vector5};
+
+use crate::ir_model::{IrPrediction, Pose};
+
+/// The filter's tunable constants, with the official noise as defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FilterParams {
+    /// σ of the motor gain in percent (`MotorsNoise`, 1.5).
+    pub motors_noise_pct: f64,
+    /// σ of the compass in degrees (`CompassNoise`, 2).
+    pub compass_sigma_deg: f64,
+    /// σ of the IR noise on the 1/d scale (`ObstacleNoise`, 0.1).
+    pub ir_sigma: f64,
+    /// How much a change of command is doubted (fraction of its size as σ).
+    pub command_doubt: f64,
+    /// Extra σ of the IR model (imperfect geometry), on the 1/d scale.
+    pub ir_model_sigma: f64,
+    /// Mahalanobis gate (squared) for every scalar update.
+    pub gate: f64,
+}
+
+impl Default for FilterParams {
+    fn default() -> Self {
+        FilterParams {
+            motors_noise_pct: 1.5,
+            compass_sigma_deg: 2.0,
+            ir_sigma: 0.1,
+            command_doubt: 0.35,
+            ir_model_sigma: 0.03,
+            gate: 9.0,
+        }
+    }
+}
+
+/// The filter.
+#[derive(Debug, Clone)]
+pub struct PoseFilter {
+    x: Vector5<f64>,
+    p: Matrix5<f64>,
+    last_command: (f64, f64),
+    params: FilterParams,
+}
+
+/// Indices into the state.
+const X: usize = 0;
+const Y: usize = 1;
+const THETA: usize = 2;
+const O_R: usize = 3;
+const O_L: usize = 4;
+
+/// Wraps an angle into (−π, π].
+pub fn wrap(a: f64) -> f64 {
+    let mut a = a.rem_euclid(std::f64::consts::TAU);
+    if a > std::f64::consts::PI {
+        a -= std::f64::consts::TAU;
+    }
+    a
+}
+
+/// The noise-free motion model f(x, u): the next state.
+pub fn motion_model(x: &Vector5<f64>, u_r: f64, u_l: f64) -> Vector5<f64> {
+    let o_r = 0.5 * u_r + 0.5 * x[O_R];
+    let o_l = 0.5 * u_l + 0.5 * x[O_L];
+    let lin = (o_r + o_l) / 2.0;
+    let rot = o_r - o_l;
+    let (s, c) = x[THETA].sin_cos();
+    Vector5::new(x[X] + lin * c, x[Y] + lin * s, x[THETA] + rot, o_r, o_l)
+}
+
+/// ∂f/∂x of [`motion_model`].
+pub fn motion_jacobian(x: &Vector5<f64>, u_r: f64, u_l: f64) -> Matrix5<f64> {
+    let o_r = 0.5 * u_r + 0.5 * x[O_R];
+    let o_l = 0.5 * u_l + 0.5 * x[O_L];
+    let lin = (o_r + o_l) / 2.0;
+    let (s, c) = x[THETA].sin_cos();
+    let mut f = Matrix5::identity();
+    f[(X, THETA)] = -lin * s;
+    f[(X, O_R)] = 0.25 * c;
+    f[(X, O_L)] = 0.25 * c;
+    f[(Y, THETA)] = lin * c;
+    f[(Y, O_R)] = 0.25 * s;
+    f[(Y, O_L)] = 0.25 * s;
+    f[(THETA, O_R)] = 0.5;
+    f[(THETA, O_L)] = -0.5;
+    f[(O_R, O_R)] = 0.5;
+    f[(O_L, O_L)] = 0.5;
+    f
+}
+
+/// ∂f/∂(o_r', o_l'): how noise on the new motor outputs enters the state.
+fn noise_jacobian(x: &Vector5<f64>) -> SMatrix<f64, 5, 2> {
+    let (s, c) = x[THETA].sin_cos();
+    SMatrix::<f64, 5, 2>::from_row_slice(&[
+        0.5 * c, 0.5 * c, //
+        0.5 * s, 0.5 * s, //
+        1.0, -1.0, //
+        1.0, 0.0, //
+        0.0, 1.0,
+    ])
+}
+
+impl PoseFilter {
+    /// A filter at `start`, motors at rest, with initial standard deviations for position and
+    /// heading.
+    pub fn new(start: Pose, sigma_xy: f64, sigma_theta: f64, params: FilterParams) -> PoseFilter {
+        let x = Vector5::new(start.x, start.y, start.theta, 0.0, 0.0);
+        let p = Matrix5::from_diagonal(&Vector5::new(
+            sigma_xy * sigma_xy,
+            sigma_xy * sigma_xy,
+            sigma_theta * sigma_theta,
+            1e-10,
+            1e-10,
+        ));
+        PoseFilter {
+            x,
+            p,
+            last_command: (0.0, 0.0),
+            params,
+        }
+    }
+
+    /// The estimated pose (Θ wrapped).
+    pub fn pose(&self) -> Pose {
+        Pose {
+            x: self.x[X],
+            y: self.x[Y],
+            theta: wrap(self.x[THETA]),
+        }
+    }
+
+    /// The estimated motor outputs (o_r, o_l).
+    pub fn motor_outputs(&self) -> (f64, f64) {
+        (self.x[O_R], self.x[O_L])
+    }
+
+    /// Standard deviations of (X, Y, Θ).
+    pub fn sigmas(&self) -> [f64; 3] {
+        [
+            self.p[(X, X)].sqrt(),
+            self.p[(Y, Y)].sqrt(),
+            self.p[(THETA, THETA)].sqrt(),
+        ]
+    }
+
+    /// One cycle of motion with the commands (already clamped to ±0.15) that were sent for it.
+    /// `collided`: the simulator cancelled the translation (physics.md §4), keep X, Y.
+    pub fn predict(&mut self, u_r: f64, u_l: f64, collided: bool) {
+        let f = motion_jacobian(&self.x, u_r, u_l);
+        let mut x_pred = motion_model(&self.x, u_r, u_l);
+        let g = noise_jacobian(&self.x);
+        let gain_sigma = self.params.motors_noise_pct / 100.0;
+        let doubt = self.params.command_doubt;
+        let (prev_r, prev_l) = self.last_command;
+        let var_r = (gain_sigma * x_pred[O_R]).powi(2) + (doubt * 0.5 * (u_r - prev_r)).powi(2);
+        let var_l = (gain_sigma * x_pred[O_L]).powi(2) + (doubt * 0.5 * (u_l - prev_l)).powi(2);
+        let q = g * nalgebra::Matrix2::new(var_r, 0.0, 0.0, var_l) * g.transpose();
+        let mut p_pred = f * self.p * f.transpose() + q;
+        if collided {
+            x_pred[X] = self.x[X];
+            x_pred[Y] = self.x[Y];
+            p_pred[(X, X)] += 0.01;
+            p_pred[(Y, Y)] += 0.01;
+        }
+        self.x = x_pred;
+        self.p = p_pred;
+        self.last_command = (u_r, u_l);
+    }
+
+    /// A scalar update z ≈ h(x) with row Jacobian `h_row` and variance `r`; `innovation` is
+    /// z − h(x) (already wrapped for angles). Returns whether it passed the gate.
+    fn update_scalar(&mut self, innovation: f64, h_row: RowVector5<f64>, r: f64) -> bool {
+        let s = (h_row * self.p * h_row.transpose())[(0, 0)] + r;
+        if innovation * innovation / s > self.params.gate {
+            return false;
+        }
+        let k = self.p * h_row.transpose() / s;
+        self.x += k * innovation;
+        let i_kh = Matrix5::identity() - k * h_row;
+        // Joseph form keeps P symmetric and positive.
+        self.p = i_kh * self.p * i_kh.transpose() + k * k.transpose() * r;
+        true
+    }
+
+    /// Compass update with a reading in whole degrees.
+    pub fn update_compass(&mut self, compass_deg: f64) -> bool {
+        let sigma = self.params.compass_sigma_deg.to_radians();
+        let rounding = 1f64.to_radians();
+        let r = sigma * sigma + rounding * rounding / 12.0;
+        let innovation = wrap(compass_deg.to_radians() - self.x[THETA]);
+        let h = RowVector5::new(0.0, 0.0, 1.0, 0.0, 0.0);
+        self.update_scalar(innovation, h, r)
+    }
+
+    /// IR update: `reading` as sent, `prediction` the expected distance at the current estimate.
+    pub fn update_ir(&mut self, reading: f64, prediction: &IrPrediction) -> bool {
+        let g = prediction.reading_grad();
+        let h = RowVector5::new(g[0], g[1], g[2], 0.0, 0.0);
+        let r = self.params.ir_sigma.powi(2)
+            + 0.01 / 12.0
+            + self.params.ir_model_sigma.powi(2);
+        self.update_scalar(reading - prediction.reading(), h, r)
+    }
+
+    /// Sets the heading (e.g. from the first compass reading) keeping the rest.
+    pub fn set_heading(&mut self, theta: f64, sigma_theta: f64) {
+        self.x[THETA] = theta;
+        for i in 0..5 {
+            self.p[(THETA, i)] = 0.0;
+            self.p[(i, THETA)] = 0.0;
+        }
+        self.p[(THETA, THETA)] = sigma_theta * sigma_theta;
+    }
+
+    /// Brings Θ back into (−π, π] (the filter state itself may wind up).
+    pub fn normalise(&mut self) {
+        self.x[THETA] = wrap(self.x[THETA]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn motion_jacobian_matches_finite_differences() {
+        let eps = 1e-7;
+        for &(theta, o_r, o_l, u_r, u_l) in &[
+            (0.3, 0.1, 0.05, 0.15, -0.02),
+            (-2.0, -0.04, 0.12, 0.0, 0.15),
+            (3.1, 0.15, 0.15, 0.15, 0.15),
+        ] {
+            let x = Vector5::new(1.0, -2.0, theta, o_r, o_l);
+            let f = motion_jacobian(&x, u_r, u_l);
+            for j in 0..5 {
+                let mut plus = x;
+                let mut minus = x;
+                plus[j] += eps;
+                minus[j] -= eps;
+                let column =
+                    (motion_model(&plus, u_r, u_l) - motion_model(&minus, u_r, u_l)) / (2.0 * eps);
+                for i in 0..5 {
+                    assert!(
+                        (column[i] - f[(i, j)]).abs() < 1e-7,
+                        "∂f{i}/∂x{j}: fd {} vs {}",
+                        column[i],
+                        f[(i, j)]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn prediction_follows_the_simulators_motor_filter_exactly_without_noise() {
+        // physics.md §3.2: a step input a gives outputs a(1 − 0.5^k).
+        let mut filter = PoseFilter::new(
+            Pose { x: 0.0, y: 0.0, theta: 0.0 },
+            0.0,
+            0.0,
+            FilterParams::default(),
+        );
+        let mut x_true = 0.0;
+        let mut out = 0.0;
+        for _ in 0..10 {
+            out = 0.5 * 0.1 + 0.5 * out;
+            x_true += out;
+            filter.predict(0.1, 0.1, false);
+        }
+        assert!((filter.pose().x - x_true).abs() < 1e-12);
+        assert!(filter.pose().y.abs() < 1e-12);
+        assert!((filter.motor_outputs().0 - out).abs() < 1e-15);
+    }
+
+    #[test]
+    fn compass_updates_pull_the_heading_and_shrink_its_variance() {
+        let mut filter = PoseFilter::new(
+            Pose { x: 0.0, y: 0.0, theta: 0.0 },
+            0.01,
+            0.2,
+            FilterParams::default(),
+        );
+        let before = filter.sigmas()[2];
+        for _ in 0..20 {
+            assert!(filter.update_compass(5.0));
+        }
+        assert!((filter.pose().theta - 5f64.to_radians()).abs() < 0.01);
+        assert!(filter.sigmas()[2] < before / 3.0);
+        // Wrap-around: a reading of −179° with the estimate at +179° is a 2° innovation.
+        let mut filter = PoseFilter::new(
+            Pose { x: 0.0, y: 0.0, theta: 179f64.to_radians() },
+            0.01,
+            0.05,
+            FilterParams::default(),
+        );
+        assert!(filter.update_compass(-179.0));
+        assert!(filter.pose().theta.abs() > 3.0, "stays near ±π");
+    }
+
+    #[test]
+    fn an_ir_reading_corrects_the_position_along_the_wall_normal() {
+        use crate::ir_model::{predict, Face, Scene};
+        let scene = Scene {
+            faces: vec![Face::Vertical { x: 0.9, y0: -1.0, y1: 1.0 }],
+            ..Scene::default()
+        };
+        // Truth: x = 0.1 → the front sensor is 0.3 from the wall: reading 3.33.
+        let mut filter = PoseFilter::new(
+            Pose { x: 0.0, y: 0.0, theta: 0.0 },
+            0.1,
+            0.01,
+            FilterParams::default(),
+        );
+        for _ in 0..10 {
+            let prediction = predict(&scene, filter.pose(), 0.0).expect("sees the wall");
+            filter.update_ir(3.3, &prediction);
+        }
+        assert!((filter.pose().x - (0.9 - 0.5 - 1.0 / 3.3)).abs() < 0.01, "{:?}", filter.pose());
+    }
+
+    #[test]
+    fn an_outlier_is_rejected_by_the_gate() {
+        let mut filter = PoseFilter::new(
+            Pose { x: 0.0, y: 0.0, theta: 0.0 },
+            0.01,
+            0.01,
+            FilterParams::default(),
+        );
+        assert!(!filter.update_compass(90.0));
+        assert!(filter.pose().theta.abs() < 1e-12);
+    }
+}

@@ -1,0 +1,289 @@
+//! The expected IR reading for a believed wall geometry: the agent's own copy of the sensor model
+//! of `physics.md` §5, with its derivatives, for the Kalman filter's wall-distance updates.
+//!
+//! A sensor at angle φ on the rim of the robot (x, y, θ) sits at p = (x, y) + 0.5·(cos(θ+φ),
+//! sin(θ+φ)) and looks along ψ = θ + φ. Its distance d is the minimum over three rays (ψ, ψ ± π/6)
+//! hitting wall faces, and over the wall corners whose bearing from p is within ±π/6 of ψ; the
+//! ideal reading is 1/d. Geometry here is in the agent's frame (lab units, origin at the start
+//! cell's centre, x east, y north) and made of axis-aligned faces, as every Row-pattern maze is.
+//!
+//! Invariant: [`predict`] only answers when the winning hit is on an *exact* face or corner and no
+//! *uncertain* element (an unknown wall, or a wall whose thickness is not known) could be as
+//! close; otherwise it returns `None` and the filter skips that sensor.
+
+use std::f64::consts::FRAC_PI_6;
+
+/// Distance margin by which a certain hit must beat every uncertain element.
+const UNCERTAIN_MARGIN: f64 = 0.05;
+
+/// Robot radius: sensors sit on the rim.
+pub const SENSOR_RADIUS: f64 = 0.5;
+
+/// An axis-aligned wall face (a segment).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Face {
+    /// x = `x`, for y in [`y0`, `y1`].
+    Vertical {
+        /// Abscissa.
+        x: f64,
+        /// Lower end.
+        y0: f64,
+        /// Upper end.
+        y1: f64,
+    },
+    /// y = `y`, for x in [`x0`, `x1`].
+    Horizontal {
+        /// Ordinate.
+        y: f64,
+        /// Left end.
+        x0: f64,
+        /// Right end.
+        x1: f64,
+    },
+}
+
+/// The believed geometry near the robot.
+#[derive(Debug, Clone, Default)]
+pub struct Scene {
+    /// Faces known exactly.
+    pub faces: Vec<Face>,
+    /// Corners known exactly.
+    pub corners: Vec<[f64; 2]>,
+    /// Faces that may or may not be there, or not exactly there.
+    pub uncertain_faces: Vec<Face>,
+    /// Corners that may or may not be there.
+    pub uncertain_corners: Vec<[f64; 2]>,
+}
+
+/// A pose in the agent's frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// East.
+    pub x: f64,
+    /// North.
+    pub y: f64,
+    /// Heading, radians counter-clockwise from east.
+    pub theta: f64,
+}
+
+/// A predicted sensor distance with its gradient.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IrPrediction {
+    /// Distance from the sensor to the nearest hit.
+    pub d: f64,
+    /// ∂d/∂(x, y, θ).
+    pub grad: [f64; 3],
+}
+
+impl IrPrediction {
+    /// The ideal reading 1/d.
+    pub fn reading(&self) -> f64 {
+        1.0 / self.d
+    }
+
+    /// ∂(1/d)/∂(x, y, θ) = −∇d / d².
+    pub fn reading_grad(&self) -> [f64; 3] {
+        let k = -1.0 / (self.d * self.d);
+        [k * self.grad[0], k * self.grad[1], k * self.grad[2]]
+    }
+}
+
+/// Distance along a ray from `p` with direction angle `alpha` to `face`, with its gradient with
+/// respect to the pose (through p and alpha). `dp` = ∂p/∂θ.
+fn ray_hit(p: [f64; 2], dp_dtheta: [f64; 2], alpha: f64, face: &Face) -> Option<IrPrediction> {
+    let (s, c) = alpha.sin_cos();
+    match *face {
+        Face::Vertical { x, y0, y1 } => {
+            if c.abs() < 1e-12 {
+                return None;
+            }
+            let t = (x - p[0]) / c;
+            if t <= 0.0 {
+                return None;
+            }
+            let y = p[1] + t * s;
+            if y < y0 || y > y1 {
+                return None;
+            }
+            // t = (x − p_x)/cos α: ∂t/∂X = −1/c; ∂t/∂θ = −p_x'/c + (x − p_x)·sin α/c².
+            let dt_dtheta = -dp_dtheta[0] / c + (x - p[0]) * s / (c * c);
+            Some(IrPrediction {
+                d: t,
+                grad: [-1.0 / c, 0.0, dt_dtheta],
+            })
+        }
+        Face::Horizontal { y, x0, x1 } => {
+            if s.abs() < 1e-12 {
+                return None;
+            }
+            let t = (y - p[1]) / s;
+            if t <= 0.0 {
+                return None;
+            }
+            let x = p[0] + t * c;
+            if x < x0 || x > x1 {
+                return None;
+            }
+            let dt_dtheta = -dp_dtheta[1] / s - (y - p[1]) * c / (s * s);
+            Some(IrPrediction {
+                d: t,
+                grad: [0.0, -1.0 / s, dt_dtheta],
+            })
+        }
+    }
+}
+
+/// Distance to a corner inside the cone, with its gradient.
+fn corner_hit(p: [f64; 2], dp_dtheta: [f64; 2], psi: f64, q: [f64; 2]) -> Option<IrPrediction> {
+    let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+    let d = dx.hypot(dy);
+    if d <= 0.0 {
+        return None;
+    }
+    let mut diff = (dy.atan2(dx) - psi).rem_euclid(std::f64::consts::TAU);
+    if diff > std::f64::consts::PI {
+        diff = std::f64::consts::TAU - diff;
+    }
+    if diff > FRAC_PI_6 {
+        return None;
+    }
+    Some(IrPrediction {
+        d,
+        grad: [
+            -dx / d,
+            -dy / d,
+            -(dx * dp_dtheta[0] + dy * dp_dtheta[1]) / d,
+        ],
+    })
+}
+
+/// The sensor's position and ∂p/∂θ.
+fn sensor_origin(pose: Pose, phi: f64) -> ([f64; 2], [f64; 2]) {
+    let (s, c) = (pose.theta + phi).sin_cos();
+    (
+        [pose.x + SENSOR_RADIUS * c, pose.y + SENSOR_RADIUS * s],
+        [-SENSOR_RADIUS * s, SENSOR_RADIUS * c],
+    )
+}
+
+/// Nearest hit among `faces` and `corners`.
+fn nearest(pose: Pose, phi: f64, faces: &[Face], corners: &[[f64; 2]]) -> Option<IrPrediction> {
+    let (p, dp) = sensor_origin(pose, phi);
+    let psi = pose.theta + phi;
+    let mut best: Option<IrPrediction> = None;
+    let mut consider = |hit: Option<IrPrediction>| {
+        if let Some(h) = hit {
+            if best.is_none_or(|b| h.d < b.d) {
+                best = Some(h);
+            }
+        }
+    };
+    for alpha in [psi, psi + FRAC_PI_6, psi - FRAC_PI_6] {
+        for face in faces {
+            consider(ray_hit(p, dp, alpha, face));
+        }
+    }
+    for q in corners {
+        consider(corner_hit(p, dp, psi, *q));
+    }
+    best
+}
+
+/// The predicted distance of the sensor at rim angle `phi` (radians), if the scene determines it.
+pub fn predict(scene: &Scene, pose: Pose, phi: f64) -> Option<IrPrediction> {
+    let certain = nearest(pose, phi, &scene.faces, &scene.corners)?;
+    if let Some(doubt) = nearest(pose, phi, &scene.uncertain_faces, &scene.uncertain_corners) {
+        if doubt.d < certain.d + UNCERTAIN_MARGIN {
+            return None;
+        }
+    }
+    Some(certain)
+}
+
+/// The ideal reading (1/d, 100 when d ≤ 0.01) the simulator would produce for this scene, or
+/// `None` if the scene cannot say. Used to classify walls.
+pub fn ideal_reading(scene: &Scene, pose: Pose, phi: f64) -> Option<f64> {
+    predict(scene, pose, phi).map(|h| if h.d > 0.01 { 1.0 / h.d } else { 100.0 })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    /// The start cell of a corridor running east–west: walls north and south, 0.9 from the centre.
+    fn corridor() -> Scene {
+        Scene {
+            faces: vec![
+                Face::Horizontal { y: 0.9, x0: -11.0, x1: 11.0 },
+                Face::Horizontal { y: -0.9, x0: -11.0, x1: 11.0 },
+                Face::Vertical { x: 9.9, y0: -1.0, y1: 1.0 },
+            ],
+            ..Scene::default()
+        }
+    }
+
+    #[test]
+    fn matches_the_simulators_sample_values_at_a_cell_centre() {
+        // physics.md §18: at a cell centre in a corridor, front 0.6 (the ±30° rays hit the side
+        // walls at 1.8), sides 2.1 (1/0.467).
+        let scene = corridor();
+        let pose = Pose { x: 0.0, y: 0.0, theta: 0.0 };
+        let front = ideal_reading(&scene, pose, 0.0).expect("determined");
+        assert!((front - 1.0 / 1.8).abs() < 1e-12, "{front}");
+        let left = ideal_reading(&scene, pose, 60f64.to_radians()).expect("determined");
+        assert!((left - 1.0 / (0.9 - 0.5 * 60f64.to_radians().sin())).abs() < 1e-12);
+        // Facing the end wall 0.4 from the sensor: 2.5.
+        let near = Pose { x: 9.0, y: 0.0, theta: 0.0 };
+        assert!((ideal_reading(&scene, near, 0.0).expect("d") - 2.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn gradients_match_finite_differences() {
+        let scene = Scene {
+            corners: vec![[1.1, 1.0], [0.9, -1.0]],
+            ..corridor()
+        };
+        let eps = 1e-6;
+        let mut checked = 0;
+        for &(x, y, th) in &[
+            (0.1, 0.05, 0.1),
+            (0.3, -0.2, -0.4),
+            (8.7, 0.1, 0.05),
+            (0.0, 0.0, FRAC_PI_2 + 0.2),
+            (-0.2, 0.1, 2.0),
+        ] {
+            for phi in [0.0, 60f64.to_radians(), -60f64.to_radians(), std::f64::consts::PI] {
+                let pose = Pose { x, y, theta: th };
+                let Some(h) = predict(&scene, pose, phi) else { continue };
+                for k in 0..3 {
+                    let mut plus = pose;
+                    let mut minus = pose;
+                    match k {
+                        0 => { plus.x += eps; minus.x -= eps; }
+                        1 => { plus.y += eps; minus.y -= eps; }
+                        _ => { plus.theta += eps; minus.theta -= eps; }
+                    }
+                    let (Some(a), Some(b)) = (predict(&scene, plus, phi), predict(&scene, minus, phi)) else { continue };
+                    let fd = (a.d - b.d) / (2.0 * eps);
+                    assert!((fd - h.grad[k]).abs() < 1e-5, "pose {pose:?} phi {phi} k {k}: fd {fd} vs {}", h.grad[k]);
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 30, "only {checked} derivatives checked");
+    }
+
+    #[test]
+    fn an_uncertain_element_as_close_as_the_hit_makes_the_sensor_unusable() {
+        let mut scene = corridor();
+        let pose = Pose { x: 9.0, y: 0.0, theta: 0.0 };
+        assert!(predict(&scene, pose, 0.0).is_some());
+        scene.uncertain_faces.push(Face::Vertical { x: 9.7, y0: -1.0, y1: 1.0 });
+        assert!(predict(&scene, pose, 0.0).is_none());
+        // Far behind the robot it does not matter.
+        let mut scene = corridor();
+        scene.uncertain_faces.push(Face::Vertical { x: -9.9, y0: -1.0, y1: 1.0 });
+        assert!(predict(&scene, pose, 0.0).is_some());
+    }
+}
