@@ -8,3 +8,4 @@ pub mod mission;
 pub mod plan;
 pub mod estimate;
 pub mod ir_model;
+pub mod control;
