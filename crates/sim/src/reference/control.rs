@@ -1,0 +1,196 @@
+//! The control challenge's reference loop (scoring mode 1, `protocol.md` §4.2;
+//! `cbrobot.cpp:730-798`).
+//!
+//! From the start cell the walk steps one cell to +x (without looking), heading 0°. At every cell
+//! it tries a turn of −90° (right), then 0°, then +90° (left) and takes the first direction whose
+//! neighbour centre is [`reachable`](super::reachable) from the cell centre. It stops when it steps
+//! back onto the start cell. The loop is the list of cells visited, start first, start not
+//! repeated at the end.
+//!
+//! Cells are `(col, row) = ((int)(x/2), (int)(y/2))` with C truncation towards zero
+//! (`physics.md` §1.6).
+
+use super::geometry::Walls;
+use ciberpath_proto::{Lab, Point};
+use std::collections::BTreeSet;
+
+/// Capacity of the original's cell array (`controlCellPath[1024]`, `cbrobot.h`).
+pub const MAX_LOOP_CELLS: usize = 1024;
+
+/// Why a lab has no control loop from the given start.
+///
+/// The original prints "Lab has no Loop! Does not fit for this challenge!" and exits the
+/// simulator for a dead end; for the other two cases its behaviour is undefined (an endless walk
+/// or a write past its 1024-cell array).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum NoLoop {
+    /// At cell (col, row) none of right, straight and left is reachable.
+    #[error("Lab has no Loop! Does not fit for this challenge! (dead end at cell ({col}, {row}))")]
+    DeadEnd {
+        /// Column of the dead-end cell.
+        col: i32,
+        /// Row of the dead-end cell.
+        row: i32,
+    },
+    /// The walk enters a cycle that does not contain the start cell.
+    #[error("the right-hand walk from cell ({col}, {row}) never returns to it")]
+    NeverReturns {
+        /// Column of the start cell.
+        col: i32,
+        /// Row of the start cell.
+        row: i32,
+    },
+    /// The loop would exceed the original's [`MAX_LOOP_CELLS`] cells.
+    #[error("the control loop has more than {MAX_LOOP_CELLS} cells")]
+    TooLong,
+}
+
+/// The cell containing `p`: `((int)(x/2), (int)(y/2))` (`cbrobot.cpp` `getRobotCell`).
+pub fn cell_of(p: Point) -> (i32, i32) {
+    ((p.x / 2.0) as i32, (p.y / 2.0) as i32)
+}
+
+/// The reference loop of `protocol.md` §4.2 for a robot starting at `start`, as cells
+/// `(col, row)`, start cell first.
+///
+/// # Errors
+/// [`NoLoop`] when the walk hits a dead end, cycles without returning to the start, or grows
+/// past [`MAX_LOOP_CELLS`] cells.
+pub fn control_loop(lab: &Lab, start: Point) -> Result<Vec<(i32, i32)>, NoLoop> {
+    let walls = Walls::new(lab);
+    let start_cell = cell_of(start);
+    let mut path = vec![start_cell];
+    let mut cell = (start_cell.0 + 1, start_cell.1);
+    let mut dir_deg: i32 = 0;
+    let mut seen = BTreeSet::new();
+    while cell != start_cell {
+        if path.len() >= MAX_LOOP_CELLS {
+            return Err(NoLoop::TooLong);
+        }
+        if !seen.insert((cell, dir_deg)) {
+            return Err(NoLoop::NeverReturns {
+                col: start_cell.0,
+                row: start_cell.1,
+            });
+        }
+        path.push(cell);
+        let centre = Point {
+            x: f64::from(cell.0) * 2.0 + 1.0,
+            y: f64::from(cell.1) * 2.0 + 1.0,
+        };
+        let turn = [-90, 0, 90].into_iter().find_map(|d| {
+            let heading = f64::from(d + dir_deg) * std::f64::consts::PI / 180.0;
+            let probe = Point {
+                x: f64::from(cell.0 * 2 + 1) + heading.cos() * 2.0,
+                y: f64::from(cell.1 * 2 + 1) + heading.sin() * 2.0,
+            };
+            walls.reachable(centre, probe).then_some((d, heading))
+        });
+        let Some((d, heading)) = turn else {
+            return Err(NoLoop::DeadEnd {
+                col: cell.0,
+                row: cell.1,
+            });
+        };
+        cell = (
+            (f64::from(cell.0) + heading.cos()).round() as i32,
+            (f64::from(cell.1) + heading.sin()).round() as i32,
+        );
+        dir_deg = (dir_deg + d + 360) % 360;
+    }
+    Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ciberpath_proto::Wall;
+
+    fn p(x: f64, y: f64) -> Point {
+        Point { x, y }
+    }
+
+    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Wall {
+        Wall {
+            height: 4.0,
+            corners: vec![p(x0, y0), p(x1, y0), p(x1, y1), p(x0, y1)],
+        }
+    }
+
+    fn lab(width: f64, height: f64, walls: Vec<Wall>) -> Lab {
+        Lab {
+            name: "t".into(),
+            width,
+            height,
+            beacons: vec![],
+            targets: vec![],
+            walls,
+        }
+    }
+
+    #[test]
+    fn cells_truncate_towards_zero() {
+        assert_eq!(cell_of(p(3.0, 11.0)), (1, 5));
+        assert_eq!(cell_of(p(3.99, 1.99)), (1, 0));
+        assert_eq!(cell_of(p(-1.5, 0.5)), (0, 0));
+    }
+
+    #[test]
+    fn ring_around_a_central_block_is_walked_clockwise() {
+        // 3 × 3 cells with the centre cell walled in: the loop is the 8 outer cells.
+        let l = lab(6.0, 6.0, vec![rect(1.9, 1.9, 4.1, 4.1)]);
+        let path = control_loop(&l, p(1.0, 1.0)).expect("ring has a loop");
+        // Right-hand rule from (0,0) heading +x: (1,0), right is the border, so straight to
+        // (2,0), then left (up) around the block, back along the top and down the left side.
+        assert_eq!(
+            path,
+            vec![
+                (0, 0),
+                (1, 0),
+                (2, 0),
+                (2, 1),
+                (2, 2),
+                (1, 2),
+                (0, 2),
+                (0, 1)
+            ]
+        );
+    }
+
+    #[test]
+    fn open_field_prefers_right_turns() {
+        // 2 × 2 open cells: from (0,0) step to (1,0); right is the border, straight is the
+        // border, so left to (1,1); then right is the border... the walk is the 4-cell square.
+        let l = lab(4.0, 4.0, vec![]);
+        let path = control_loop(&l, p(1.0, 1.0)).expect("square loop");
+        assert_eq!(path, vec![(0, 0), (1, 0), (1, 1), (0, 1)]);
+    }
+
+    #[test]
+    fn corridor_without_loop_is_a_dead_end() {
+        // A single row of 3 cells: the walk reaches the far end and cannot turn.
+        let l = lab(6.0, 2.0, vec![]);
+        // From (0,0): (1,0) → right/straight/left: straight to (2,0); at (2,0) all blocked.
+        assert_eq!(
+            control_loop(&l, p(1.0, 1.0)),
+            Err(NoLoop::DeadEnd { col: 2, row: 0 })
+        );
+    }
+
+    #[test]
+    fn walk_that_cycles_away_from_the_start_is_reported() {
+        // 4 × 2 cells. The start cell (0,1) is walled off from everything; the blind first step
+        // to (1,1) enters the ring (1,0)-(3,0)-(3,1)-(1,1), which the walk circles forever
+        // ((0,0) is walled off too).
+        let walls = vec![
+            rect(0.0, 1.9, 2.0, 2.1), // between (0,0) and (0,1)
+            rect(1.9, 0.0, 2.1, 2.0), // between (0,0) and (1,0)
+            rect(1.9, 2.0, 2.1, 4.0), // between (0,1) and (1,1)
+        ];
+        let l = lab(8.0, 4.0, walls);
+        assert_eq!(
+            control_loop(&l, p(1.0, 3.0)),
+            Err(NoLoop::NeverReturns { col: 0, row: 1 })
+        );
+    }
+}

@@ -1,0 +1,41 @@
+//! Reference outputs computed from the lab when a run starts: the control loop (scoring 1),
+//! `mapping.out` (scoring 2) and `planning.out` (scoring 3), `protocol.md` §4.2–4.4.
+//!
+//! All of them rest on one primitive, [`reachable`]: the line of sight between two points as
+//! `cblab.cpp:214-231` computes it — a ray from `a` towards `b` against every wall edge (the
+//! zero-thickness border is wall 0, `physics.md` §1.3), blocked iff the nearest hit is strictly
+//! closer than `b`. The functions here are pure: they return the file contents, and the caller
+//! decides where to write them.
+//!
+//! ```
+//! use ciberpath_proto::{Lab, Point};
+//! use ciberpath_sim::reference;
+//!
+//! // One open 2 × 1-cell room: the loop is impossible, the map shows both cells.
+//! let lab = Lab { name: "room".into(), width: 4.0, height: 2.0,
+//!                 beacons: vec![], targets: vec![], walls: vec![] };
+//! let start = Point { x: 1.0, y: 1.0 };
+//! assert!(reference::reachable(&lab, start, Point { x: 3.0, y: 1.0 }));
+//! assert!(!reference::reachable(&lab, start, Point { x: 1.0, y: 3.0 }));
+//! assert!(reference::control_loop(&lab, start).is_err());
+//! assert_eq!(reference::mapping_out(&lab, start), "   - - \n  |IXX|\n   - - \n");
+//! ```
+
+mod cells;
+mod control;
+pub(crate) mod geometry;
+mod lab_map;
+
+pub use cells::{shortest_cell_path, CellGraph, UNREACHABLE};
+pub use control::{cell_of, control_loop, NoLoop, MAX_LOOP_CELLS};
+pub use lab_map::{mapping_out, planning_out, PlanningError, MAX_TOUR_BEACONS};
+
+use ciberpath_proto::{Lab, Point};
+
+/// Whether the straight line from `a` to `b` is free of walls (`cblab.cpp:214-231`,
+/// `protocol.md` §4.2): false iff a wall edge (border included) crosses the ray from `a` towards
+/// `b` strictly before `b`. Touching `b` exactly still counts as reachable; a wall behind `b` does
+/// not matter. Not symmetric in degenerate cases (the ray starts at `a`).
+pub fn reachable(lab: &Lab, a: Point, b: Point) -> bool {
+    geometry::Walls::new(lab).reachable(a, b)
+}
