@@ -1,1 +1,2 @@
+//! Criterion benchmark of `Simulator::step` (written with the simulator).
 fn main() {}

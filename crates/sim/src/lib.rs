@@ -4,5 +4,9 @@
 //! explicitly seeded glibc-compatible generator drives all noise.
 #![deny(missing_docs)]
 
+pub mod geometry;
 pub mod graph;
 pub mod reference;
+pub mod rng;
+pub mod spatial;
+pub mod walls;
