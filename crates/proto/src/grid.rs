@@ -1,4 +1,19 @@
-//! Grid files: the robots' start poses (`physics.md` §1.8, `protocol.md` §3.2).
+//! Grid files: the robots' start poses (`physics.md` §1.8, `protocol.md` §3.2;
+//! `cbgridhandler.cpp:42-81`, `cbgrid.cpp:38-56`).
+//!
+//! * `<Grid>` must be the first element; each `<Position X Y Dir>` inside it (at any depth, as the
+//!   original's SAX handler sees them) is one robot slot, in file order. Missing values are 0;
+//!   `Dir` is in degrees and not normalised.
+//! * Text is ignored: every shipped grid has a stray `\n"` after `<Grid>`.
+//! * Other elements are ignored. Numbers are read strictly (a value that does not parse is an
+//!   error, where the original reads 0), and a `<Position>` inside a `<Position>` is an error.
+//!
+//! [`Grid::to_xml`] writes `<Grid>\n\t<Position X="%g" Y="%g" Dir="%g"/>\n…</Grid>\n`.
+use std::fmt::Write as _;
+
+use crate::cfmt::g;
+use crate::xml::{self, Node};
+use crate::Error;
 
 /// One start pose. The robot with Id k starts at position k−1.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,4 +31,111 @@ pub struct GridPosition {
 pub struct Grid {
     /// Positions in file order.
     pub positions: Vec<GridPosition>,
+}
+
+impl Grid {
+    /// Parses a grid file.
+    pub fn parse(text: &str, source_name: &str) -> Result<Grid, Error> {
+        let doc = xml::parse(text, source_name)?;
+        let mut positions = Vec::new();
+        // For each open element: is it a <Position>?
+        let mut open: Vec<bool> = Vec::new();
+        for node in &doc.nodes {
+            match node {
+                Node::Start(element) => {
+                    if open.is_empty() && element.name != "Grid" {
+                        return Err(doc.unexpected(element, "a grid file starts with <Grid>"));
+                    }
+                    let is_position = element.name == "Position";
+                    if is_position {
+                        if open.iter().any(|&p| p) {
+                            return Err(doc.unexpected(element, "<Position> inside <Position>"));
+                        }
+                        positions.push(GridPosition {
+                            x: doc.f64_attr(element, "X")?.unwrap_or(0.0),
+                            y: doc.f64_attr(element, "Y")?.unwrap_or(0.0),
+                            dir_deg: doc.f64_attr(element, "Dir")?.unwrap_or(0.0),
+                        });
+                    }
+                    open.push(is_position);
+                }
+                Node::End => {
+                    open.pop();
+                }
+                Node::Text(_) => {}
+            }
+        }
+        Ok(Grid { positions })
+    }
+
+    /// The Grid XML of GridReq replies and logs, without the trailing NUL.
+    pub fn to_xml(&self) -> String {
+        let mut out = String::from("<Grid>\n");
+        for p in &self.positions {
+            // Writing to a String cannot fail.
+            let _ = writeln!(
+                out,
+                "\t<Position X=\"{}\" Y=\"{}\" Dir=\"{}\"/>",
+                g(p.x),
+                g(p.y),
+                g(p.dir_deg)
+            );
+        }
+        out.push_str("</Grid>\n");
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_layout_with_stray_text_and_missing_values() {
+        let text = "<Grid>\\n\"\n   <Position X=\"3.0\" Y=\"11.0\"  Dir=\"0.0\"/>\n\
+                    <Position Y='2'/>\n</Grid>\n";
+        let grid = Grid::parse(text, "g.xml").expect("valid");
+        assert_eq!(
+            grid.positions,
+            vec![
+                GridPosition {
+                    x: 3.0,
+                    y: 11.0,
+                    dir_deg: 0.0
+                },
+                GridPosition {
+                    x: 0.0,
+                    y: 2.0,
+                    dir_deg: 0.0
+                },
+            ]
+        );
+        assert_eq!(
+            grid.to_xml(),
+            "<Grid>\n\t<Position X=\"3\" Y=\"11\" Dir=\"0\"/>\n\t<Position X=\"0\" Y=\"2\" Dir=\"0\"/>\n</Grid>\n"
+        );
+    }
+
+    #[test]
+    fn errors_name_the_place() {
+        let err =
+            Grid::parse("<Grid>\n<Position X='1' Dir='north'/></Grid>", "g").expect_err("bad");
+        assert!(
+            matches!(&err, Error::InvalidValue { line: 2, attribute, value, .. }
+                if attribute == "Dir" && value == "north"),
+            "{err}"
+        );
+        let err = Grid::parse("<Lab/>", "g").expect_err("bad");
+        assert!(matches!(err, Error::UnexpectedElement { .. }));
+        let err = Grid::parse("<Grid><Position><Position/></Position></Grid>", "g").expect_err("x");
+        assert!(matches!(err, Error::UnexpectedElement { .. }));
+    }
+
+    #[test]
+    fn empty_grid_has_no_slots() {
+        assert!(Grid::parse("<Grid/>", "g")
+            .expect("ok")
+            .positions
+            .is_empty());
+    }
 }
