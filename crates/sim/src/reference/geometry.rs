@@ -130,23 +130,166 @@ pub(crate) fn polygon_distance(corners: &[Point], p: Point) -> f64 {
     min
 }
 
+/// A ray from `p` along bearing `theta`, normalised into [−π, π] as the original does, with the
+/// unit direction the miss test uses.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Ray {
+    p: Point,
+    theta: f64,
+    ux: f64,
+    uy: f64,
+    /// Whether the miss test may be used (finite input).
+    prunable: bool,
+}
+
+impl Ray {
+    pub(crate) fn new(p: Point, theta: f64) -> Self {
+        let mut theta = theta;
+        while theta > PI {
+            theta -= 2.0 * PI;
+        }
+        while theta < -PI {
+            theta += 2.0 * PI;
+        }
+        let (uy, ux) = theta.sin_cos();
+        let prunable = p.x.is_finite() && p.y.is_finite() && theta.is_finite();
+        Ray {
+            p,
+            theta,
+            ux,
+            uy,
+            prunable,
+        }
+    }
+
+    /// Where corner `q` lies with respect to the ray: clearly left of its line, clearly right,
+    /// or near it; and whether clearly behind `p`. "Clearly" means by more than 10⁻⁹ relative to
+    /// |q − p|, far above the rounding of the bearings the original compares.
+    fn side(&self, q: Point) -> (i8, bool) {
+        if !self.prunable {
+            return (0, false);
+        }
+        let (dx, dy) = (q.x - self.p.x, q.y - self.p.y);
+        let margin = 1e-9 * (1.0 + dx.abs() + dy.abs());
+        let cross = self.ux * dy - self.uy * dx;
+        let along = self.ux * dx + self.uy * dy;
+        let side = if cross > margin {
+            1
+        } else if cross < -margin {
+            -1
+        } else {
+            0
+        };
+        (side, along < -margin)
+    }
+}
+
+/// The ray misses segment a–b for sure: both ends clearly on the same side of its line, or both
+/// clearly behind its origin. Then the segment's subtended angle (< π) excludes the bearing by a
+/// wide margin, so the original's angular test skips the edge too.
+fn clearly_missed(a: (i8, bool), b: (i8, bool)) -> bool {
+    (a.0 == b.0 && a.0 != 0) || (a.1 && b.1)
+}
+
+/// The original's treatment of one edge a→b, given the bearings α, β and distances of its ends
+/// from the ray origin: `None` when the edge is skipped, else the distance to the intersection.
+#[allow(clippy::too_many_arguments)]
+fn edge_hit(
+    ray: &Ray,
+    a: Point,
+    alpha: f64,
+    dist_a: f64,
+    b: Point,
+    beta: f64,
+    dist_b: f64,
+) -> Option<f64> {
+    let (p, theta) = (ray.p, ray.theta);
+    let delta = beta - alpha;
+    // The four skip conditions of the original, kept in its form.
+    #[allow(clippy::manual_range_contains)]
+    let misses = (delta > PI && theta > alpha && theta < beta)
+        || (delta < -PI && theta > beta && theta < alpha)
+        || (delta <= PI && delta > 0.0 && (theta < alpha || theta > beta))
+        || (delta >= -PI && delta < 0.0 && (theta < beta || theta > alpha));
+    if misses {
+        return None;
+    }
+    if alpha == beta {
+        // p lies on the edge's line with both ends on the same side.
+        return (theta == alpha).then_some(if dist_a < dist_b { dist_a } else { dist_b });
+    }
+    let (x, y) = if theta == FRAC_PI_2 {
+        let x = p.x;
+        (x, ((b.y - a.y) / (b.x - a.x)) * (x - a.x) + a.y)
+    } else if a.x == b.x {
+        let x = a.x;
+        (x, theta.tan() * (x - p.x) + p.y)
+    } else {
+        let m1 = theta.tan();
+        let b1 = p.y - m1 * p.x;
+        let m2 = (b.y - a.y) / (b.x - a.x);
+        let b2 = a.y - m2 * a.x;
+        ((b1 - b2) / (m2 - m1), (m2 * b1 - m1 * b2) / (m2 - m1))
+    };
+    Some(p.distance_to(Point { x, y }))
+}
+
 /// Distance from `p` along bearing `theta` to the first edge of one polygon, or −1 if the ray
 /// meets none (`cbwall.cpp` `distance(p, theta)`, `physics.md` §5).
 ///
 /// Edges are visited from (last → first) on. An edge counts when the bearing lies within the
 /// angle the edge subtends from `p` (end points included); the distance is then to the
 /// intersection of the two infinite lines, computed with `tan` exactly as the original does.
-pub(crate) fn polygon_ray_distance(corners: &[Point], p: Point, theta: f64) -> f64 {
+///
+/// Speed-up with the same result: edges (and whole polygons) that [`clearly_missed`] the ray are
+/// skipped before their bearings (`atan2`) are computed; the test
+/// `ray_miss_test_changes_nothing` compares this with the unpruned loop.
+pub(crate) fn polygon_ray_distance(corners: &[Point], ray: &Ray) -> f64 {
     let Some(&last) = corners.last() else {
         return -1.0;
     };
-    let mut theta = theta;
-    while theta > PI {
-        theta -= 2.0 * PI;
+    let p = ray.p;
+    let first_side = ray.side(corners[0]);
+    if first_side.0 != 0 && corners.iter().all(|&q| ray.side(q).0 == first_side.0) {
+        return -1.0;
     }
-    while theta < -PI {
-        theta += 2.0 * PI;
+    if corners.iter().all(|&q| ray.side(q).1) {
+        return -1.0;
     }
+    let mut a = last;
+    let mut side_a = ray.side(a);
+    // Bearing and distance of `a`, computed when first needed (pure, so recomputing is exact).
+    let mut polar_a: Option<(f64, f64)> = None;
+    let mut min = -1.0;
+    for &b in corners {
+        let side_b = ray.side(b);
+        if clearly_missed(side_a, side_b) {
+            a = b;
+            side_a = side_b;
+            polar_a = None;
+            continue;
+        }
+        let (alpha, dist_a) = polar_a.unwrap_or_else(|| (p.bearing_to(a), p.distance_to(a)));
+        let (beta, dist_b) = (p.bearing_to(b), p.distance_to(b));
+        if let Some(dist) = edge_hit(ray, a, alpha, dist_a, b, beta, dist_b) {
+            if min == -1.0 || dist < min {
+                min = dist;
+            }
+        }
+        a = b;
+        side_a = side_b;
+        polar_a = Some((beta, dist_b));
+    }
+    min
+}
+
+/// [`polygon_ray_distance`] without the miss test: the original's loop, for tests.
+#[cfg(test)]
+pub(crate) fn polygon_ray_distance_unpruned(corners: &[Point], ray: &Ray) -> f64 {
+    let Some(&last) = corners.last() else {
+        return -1.0;
+    };
+    let p = ray.p;
     let mut a = last;
     let mut alpha = p.bearing_to(a);
     let mut dist_a = p.distance_to(a);
@@ -154,35 +297,7 @@ pub(crate) fn polygon_ray_distance(corners: &[Point], p: Point, theta: f64) -> f
     for &b in corners {
         let beta = p.bearing_to(b);
         let dist_b = p.distance_to(b);
-        let delta = beta - alpha;
-        // The four skip conditions of the original, kept in its form.
-        #[allow(clippy::manual_range_contains)]
-        let misses = (delta > PI && theta > alpha && theta < beta)
-            || (delta < -PI && theta > beta && theta < alpha)
-            || (delta <= PI && delta > 0.0 && (theta < alpha || theta > beta))
-            || (delta >= -PI && delta < 0.0 && (theta < beta || theta > alpha));
-        let hit = if misses {
-            None
-        } else if alpha == beta {
-            // p lies on the edge's line with both ends on the same side.
-            (theta == alpha).then_some(if dist_a < dist_b { dist_a } else { dist_b })
-        } else {
-            let (x, y) = if theta == FRAC_PI_2 {
-                let x = p.x;
-                (x, ((b.y - a.y) / (b.x - a.x)) * (x - a.x) + a.y)
-            } else if a.x == b.x {
-                let x = a.x;
-                (x, theta.tan() * (x - p.x) + p.y)
-            } else {
-                let m1 = theta.tan();
-                let b1 = p.y - m1 * p.x;
-                let m2 = (b.y - a.y) / (b.x - a.x);
-                let b2 = a.y - m2 * a.x;
-                ((b1 - b2) / (m2 - m1), (m2 * b1 - m1 * b2) / (m2 - m1))
-            };
-            Some(p.distance_to(Point { x, y }))
-        };
-        if let Some(dist) = hit {
+        if let Some(dist) = edge_hit(ray, a, alpha, dist_a, b, beta, dist_b) {
             if min == -1.0 || dist < min {
                 min = dist;
             }
@@ -239,7 +354,10 @@ impl<'a> Walls<'a> {
     }
 
     /// Distance from `p` to the nearest wall edge; W + H when that is smaller
-    /// (`cblab.cpp` `wallDistance(p)`).
+    /// (`cblab.cpp` `wallDistance(p)`). The queries use the early-exit forms
+    /// [`distance_below`](Self::distance_below) and
+    /// [`ray_blocked_before`](Self::ray_blocked_before); the full forms check them in tests.
+    #[cfg(test)]
     pub(crate) fn distance(&self, p: Point) -> f64 {
         let mut min = self.width + self.height;
         for corners in self.iter() {
@@ -255,10 +373,12 @@ impl<'a> Walls<'a> {
     /// (`cblab.cpp` `wallDistance(p, dir)`).
     ///
     /// As in C, a `NaN` from the first wall that reports anything sticks (no later `dist < NaN`).
+    #[cfg(test)]
     pub(crate) fn ray_distance(&self, p: Point, dir: f64) -> f64 {
+        let ray = Ray::new(p, dir);
         let mut min = -1.0;
         for corners in self.iter() {
-            let dist = polygon_ray_distance(corners, p, dir);
+            let dist = polygon_ray_distance_unpruned(corners, &ray);
             if dist != -1.0 && (min == -1.0 || dist < min) {
                 min = dist;
             }
@@ -266,24 +386,55 @@ impl<'a> Walls<'a> {
         min
     }
 
+    /// Whether [`distance`](Self::distance)`(p) < limit`, stopping at the first wall that
+    /// proves it (the minimum is below `limit` iff W + H or some wall is; `NaN`s never count).
+    pub(crate) fn distance_below(&self, p: Point, limit: f64) -> bool {
+        self.width + self.height < limit
+            || self
+                .iter()
+                .any(|corners| polygon_distance(corners, p) < limit)
+    }
+
+    /// Whether [`ray_distance`](Self::ray_distance)`(p, dir)` is a hit closer than `limit`,
+    /// i.e. `d >= 0 && d < limit`, stopping as soon as the answer is fixed: the running minimum
+    /// never grows, and once it is `NaN` it stays `NaN` (not a hit).
+    pub(crate) fn ray_blocked_before(&self, p: Point, dir: f64, limit: f64) -> bool {
+        let ray = Ray::new(p, dir);
+        let mut min = -1.0;
+        for corners in self.iter() {
+            let dist = polygon_ray_distance(corners, &ray);
+            if dist != -1.0 && (min == -1.0 || dist < min) {
+                min = dist;
+                if min.is_nan() {
+                    return false;
+                }
+                if min >= 0.0 && min < limit {
+                    return true;
+                }
+            }
+        }
+        min >= 0.0 && min < limit
+    }
+
     /// Line of sight from `i` to `f` (`cblab.cpp:214-231`): false iff the ray from `i` towards
     /// `f` meets a wall edge strictly closer than `f`.
     pub(crate) fn reachable(&self, i: Point, f: Point) -> bool {
         let dir_if = f.minus(i).bearing();
         let dist_if = i.distance_to(f);
-        let dist_wall = self.ray_distance(i, dir_if);
-        !(dist_wall >= 0.0 && dist_wall < dist_if)
+        !self.ray_blocked_before(i, dir_if, dist_if)
     }
 
     /// Line of sight for the robot's body (`cblab.cpp` `reachableRobot`): both ends at least
     /// 0.999·radius from every wall, and the centre line plus the two lines offset sideways by
     /// 0.999·radius all [`reachable`](Self::reachable).
+    ///
+    /// The tests are pure, so they run cheapest-to-fail first: the centre line, then the ends.
     pub(crate) fn reachable_robot(&self, i: Point, f: Point) -> bool {
         let clearance = ROBOT_RADIUS * 0.999;
-        if self.distance(i) < clearance || self.distance(f) < clearance {
+        if !self.reachable(i, f) {
             return false;
         }
-        if !self.reachable(i, f) {
+        if self.distance_below(i, clearance) || self.distance_below(f, clearance) {
             return false;
         }
         let offset = f
@@ -361,13 +512,14 @@ mod tests {
     #[test]
     fn ray_hits_the_near_face_of_a_rectangle() {
         let r = rect(3.9, 0.0, 4.1, 2.0);
-        let d = polygon_ray_distance(&r.corners, p(1.0, 1.0), 0.0);
+        let ray = |theta| Ray::new(p(1.0, 1.0), theta);
+        let d = polygon_ray_distance(&r.corners, &ray(0.0));
         assert!((d - 2.9).abs() < 1e-12, "{d}");
-        assert_eq!(polygon_ray_distance(&r.corners, p(1.0, 1.0), PI), -1.0);
-        assert_eq!(
-            polygon_ray_distance(&r.corners, p(1.0, 1.0), FRAC_PI_2),
-            -1.0
-        );
+        assert_eq!(polygon_ray_distance(&r.corners, &ray(PI)), -1.0);
+        assert_eq!(polygon_ray_distance(&r.corners, &ray(FRAC_PI_2)), -1.0);
+        // Bearings outside [−π, π] are folded first.
+        let d_folded = polygon_ray_distance(&r.corners, &ray(2.0 * PI));
+        assert!((d_folded - 2.9).abs() < 1e-12, "{d_folded}");
     }
 
     #[test]
@@ -418,6 +570,79 @@ mod tests {
         let w = Walls::new(&l);
         assert!((0..4).all(|c| !is_convex_corner(w.corners(0), c)));
         assert_eq!(w.len(), 2);
+    }
+
+    #[test]
+    fn early_exit_queries_agree_with_the_full_minimum() {
+        // A C3-like jumble of pieces; probe a deterministic spread of points and bearings,
+        // including points on edges and corners (where NaN and coincidences arise).
+        let l = lab(vec![
+            rect(1.9, 0.0, 2.1, 2.0),
+            rect(0.0, 3.9, 6.0, 4.1),
+            rect(5.9, 2.0, 6.1, 4.0),
+            rect(9.9, 5.9, 14.1, 6.1),
+        ]);
+        let w = Walls::new(&l);
+        let mut checked = 0;
+        for xi in 0..=56 {
+            for yi in 0..=28 {
+                let q = p(
+                    f64::from(xi) * 0.5 - 0.1 * f64::from(xi % 3),
+                    f64::from(yi) * 0.5,
+                );
+                for limit in [0.4995, 0.9, 2.0] {
+                    assert_eq!(w.distance_below(q, limit), w.distance(q) < limit, "{q:?}");
+                }
+                for k in 0..16 {
+                    let dir = f64::from(k) * PI / 8.0 - PI;
+                    let d = w.ray_distance(q, dir);
+                    for limit in [0.5, 2.0, 7.0] {
+                        let expected = d >= 0.0 && d < limit;
+                        assert_eq!(w.ray_blocked_before(q, dir, limit), expected, "{q:?} {dir}");
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 57 * 29 * 16 * 3);
+    }
+
+    #[test]
+    fn ray_miss_test_changes_nothing() {
+        // Rays from a grid of origins (on edges, corners, inside walls and in the open) in 64
+        // bearings plus the exact bearing of every corner (rays through corners and along edges,
+        // where the original's coincidence branches act): pruned and unpruned agree bit for bit.
+        let walls = [
+            rect(1.9, 0.0, 2.1, 2.0),
+            rect(0.0, 3.9, 6.0, 4.1),
+            Wall {
+                height: 4.0,
+                corners: vec![p(8.0, 1.0), p(11.0, 2.5), p(9.0, 5.0)],
+            },
+        ];
+        let l = lab(walls.to_vec());
+        let w = Walls::new(&l);
+        let all_corners: Vec<Point> = w.iter().flatten().copied().collect();
+        let mut compared = 0;
+        for xi in 0..=40 {
+            for yi in 0..=24 {
+                let q = p(f64::from(xi) * 0.3, f64::from(yi) * 0.25);
+                let bearings = (0..64)
+                    .map(|k| f64::from(k) * PI / 32.0 - PI)
+                    .chain(all_corners.iter().map(|&c| q.bearing_to(c)))
+                    .chain([PI, -PI, FRAC_PI_2, -FRAC_PI_2]);
+                for theta in bearings {
+                    let ray = Ray::new(q, theta);
+                    for corners in w.iter() {
+                        let pruned = polygon_ray_distance(corners, &ray);
+                        let full = polygon_ray_distance_unpruned(corners, &ray);
+                        assert_eq!(pruned.to_bits(), full.to_bits(), "{q:?} θ={theta}");
+                        compared += 1;
+                    }
+                }
+            }
+        }
+        assert!(compared > 100_000, "{compared}");
     }
 
     #[test]

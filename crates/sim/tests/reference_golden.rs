@@ -1,0 +1,131 @@
+//! The reference files against those the original simulator wrote (`protocol.md` §4.3–4.4,
+//! `../shared/golden/sim-outputs/`), and the reference loop and distance field on the official
+//! labs (`protocol.md` §4.2, `physics.md` §13).
+//!
+//! The official files are read from `../shared/` beside the workspace; a missing file fails the
+//! test (with a clear message when `CI` is set).
+
+use ciberpath_proto::{Grid, Lab, Point};
+use ciberpath_sim::graph::{DistanceField, UNREACHABLE};
+use ciberpath_sim::reference;
+
+const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared");
+
+fn read(relative: &str) -> String {
+    let path = format!("{SHARED}/{relative}");
+    match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(e) if std::env::var_os("CI").is_some() => {
+            panic!("CI: official file {path} is missing ({e}); the tests need ../shared/")
+        }
+        Err(e) => {
+            panic!("cannot read {path}: {e} (the tests need ../shared/ beside the workspace)")
+        }
+    }
+}
+
+fn lab(challenge: &str) -> Lab {
+    let name = format!("labs/rmi-2122/{challenge}-lab.xml");
+    Lab::parse(&read(&name), &name).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// Grid position 1 of the challenge's grid file.
+fn start(challenge: &str) -> Point {
+    let name = format!("labs/rmi-2122/{challenge}-grid.xml");
+    let grid = Grid::parse(&read(&name), &name).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let first = grid
+        .positions
+        .first()
+        .unwrap_or_else(|| panic!("{name} has no position"));
+    Point {
+        x: first.x,
+        y: first.y,
+    }
+}
+
+#[test]
+fn c2_mapping_out_is_byte_exact() {
+    let got = reference::mapping_out(&lab("C2"), start("C2"));
+    assert_eq!(start("C2"), Point { x: 3.0, y: 11.0 });
+    assert_eq!(got, read("golden/sim-outputs/C2-mapping.out"));
+    assert_eq!(got.lines().count(), 27);
+    assert!(got.lines().all(|l| l.len() == 55));
+    assert_eq!(
+        got.lines().nth(13).and_then(|l| l.chars().nth(27)),
+        Some('I')
+    );
+}
+
+#[test]
+fn c3_planning_out_is_byte_exact() {
+    let got = reference::planning_out(&lab("C3"), start("C3")).expect("C3 beacons are on cells");
+    assert_eq!(got, read("golden/sim-outputs/C3-planning.out"));
+    assert!(got.ends_with("\n 0 1 2 0\n76.000000\n"));
+}
+
+#[test]
+fn c4_planning_out_is_byte_exact() {
+    let got = reference::planning_out(&lab("C4"), start("C4")).expect("C4 beacons are on cells");
+    assert_eq!(got, read("golden/sim-outputs/C4-planning.out"));
+    assert!(got.ends_with("\n 0 1 3 2 0\n116.000000\n"));
+}
+
+#[test]
+fn c1_control_loop_is_closed_and_steps_between_open_neighbours() {
+    let l = lab("C1");
+    let s = start("C1");
+    let path = reference::control_loop(&l, s).expect("C1 has a loop");
+    assert_eq!(path[0], reference::cell_of(s));
+    assert_eq!(path[1], (path[0].0 + 1, path[0].1));
+    // Consecutive cells (wrapping back to the start) are 4-neighbours with a free passage.
+    let centre = |(c, r): (i32, i32)| Point {
+        x: f64::from(2 * c + 1),
+        y: f64::from(2 * r + 1),
+    };
+    for (k, &cell) in path.iter().enumerate().skip(1) {
+        let next = path[(k + 1) % path.len()];
+        assert_eq!(
+            (cell.0 - next.0).abs() + (cell.1 - next.1).abs(),
+            1,
+            "{cell:?} → {next:?}"
+        );
+        assert!(
+            reference::reachable(&l, centre(cell), centre(next)),
+            "{cell:?} → {next:?}"
+        );
+    }
+    // Scored points come every cell (protocol.md §4.2 [verified]: 10, 20, 30 at t = 8, 21, 35
+    // for a robot driving the loop), so the loop has far more than three cells.
+    assert!(path.len() > 3);
+}
+
+#[test]
+fn distance_field_on_c2_is_a_robot_path_no_shorter_than_the_line() {
+    let l = lab("C2");
+    let s = start("C2");
+    let field = DistanceField::new(&l, s);
+    assert_eq!(field.distance(s), 0.0);
+    let mut finite = 0;
+    for col in 0..14 {
+        for row in 0..7 {
+            let q = Point {
+                x: f64::from(2 * col + 1),
+                y: f64::from(2 * row + 1),
+            };
+            let d = field.distance(q);
+            if d == UNREACHABLE {
+                continue;
+            }
+            finite += 1;
+            let straight = ((q.x - s.x).powi(2) + (q.y - s.y).powi(2)).sqrt();
+            assert!(d >= straight - 1e-9, "{q:?}: {d} < {straight}");
+            // A robot path between cell centres is never longer than the cell path (cost 2 per
+            // cell step).
+            let cells = reference::shortest_cell_path(&l, reference::cell_of(s), (col, row));
+            if let Some(steps) = cells {
+                assert!(d <= 2.0 * steps as f64 + 1e-9, "{q:?}: {d} > {steps} steps");
+            }
+        }
+    }
+    assert!(finite > 50, "most C2 cells are reachable, got {finite}");
+}
