@@ -50,7 +50,7 @@ fn the_captured_reply_reads_back() {
     };
     assert_eq!(reply.n_beacons, 3);
     let mut expected = c1_params();
-    expected.beacon_aperture = 3.141593; // %f in the Reply
+    expected.beacon_aperture = "3.141593".parse().expect("number"); // %f in the Reply
     assert_eq!(reply.params, expected);
 }
 

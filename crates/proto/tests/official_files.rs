@@ -1,6 +1,10 @@
 //! Every official lab, grid and parameters file (`../shared/labs/`) parses, with the contents the
 //! spec lists (`physics.md` §15–16); the Lab and Grid dumps equal the original's bytes
 //! (`protocol.md` §3.1.4, §3.2; golden probe); broken copies fail with the place named.
+#![allow(
+    clippy::approx_constant,
+    reason = "3.141593 and 1.5708 are the literals of the shipped files"
+)]
 mod common;
 
 use ciberpath_proto::{frame, Error, Grid, GridPosition, Lab, Params, Point};
@@ -81,7 +85,8 @@ fn every_official_file_parses_as_its_kind() {
 #[test]
 fn beacons_and_targets_are_the_spec_table() {
     // physics.md §16: beacon (x, y, height) = target (x, y) with radius 1.
-    let table: [(&str, &[(f64, f64, f64)]); 14] = [
+    type Beacons = &'static [(f64, f64, f64)];
+    let table: [(&str, Beacons); 14] = [
         (
             "rmi-2122/C1-lab.xml",
             &[(3.0, 11.0, 4.0), (17.0, 9.0, 4.0), (9.0, 5.0, 4.0)],
