@@ -129,3 +129,33 @@ fn distance_field_on_c2_is_a_robot_path_no_shorter_than_the_line() {
     }
     assert!(finite > 50, "most C2 cells are reachable, got {finite}");
 }
+
+#[test]
+fn c2_map_from_another_start_is_the_same_map_shifted() {
+    // The frame is centred on the start cell, so starting in the far corner cell (12, 0) of the
+    // same maze shifts every character by 2 × (cell offset): 10 lines down, 22 columns left.
+    let l = lab("C2");
+    let from_start: Vec<Vec<u8>> = reference::mapping_out(&l, start("C2"))
+        .lines()
+        .rev()
+        .map(|line| line.replace('I', "X").into_bytes())
+        .collect();
+    let from_corner: Vec<Vec<u8>> = reference::mapping_out(&l, Point { x: 25.0, y: 1.0 })
+        .lines()
+        .rev()
+        .map(|line| line.replace('I', "X").into_bytes())
+        .collect();
+    assert_eq!(from_corner.len(), 27);
+    let (dy, dx) = (2 * (0 - 5), 2 * (12 - 1));
+    for (ly, line) in from_corner.iter().enumerate() {
+        for (lx, &c) in line.iter().enumerate() {
+            let (ly1, lx1) = (ly as i64 + dy, lx as i64 + dx);
+            let expected = usize::try_from(ly1)
+                .ok()
+                .zip(usize::try_from(lx1).ok())
+                .and_then(|(y, x)| from_start.get(y)?.get(x).copied())
+                .unwrap_or(b' ');
+            assert_eq!(c, expected, "line {ly} (from the bottom), column {lx}");
+        }
+    }
+}

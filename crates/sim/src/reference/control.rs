@@ -159,8 +159,8 @@ mod tests {
 
     #[test]
     fn open_field_prefers_right_turns() {
-        // 2 × 2 open cells: from (0,0) step to (1,0); right is the border, straight is the
-        // border, so left to (1,1); then right is the border... the walk is the 4-cell square.
+        // 2 × 2 open cells: from (0,0) step to (1,0); right and straight hit the border, so
+        // left to (1,1); there again only left, to (0,1); and left once more back to (0,0).
         let l = lab(4.0, 4.0, vec![]);
         let path = control_loop(&l, p(1.0, 1.0)).expect("square loop");
         assert_eq!(path, vec![(0, 0), (1, 0), (1, 1), (0, 1)]);

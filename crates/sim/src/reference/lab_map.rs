@@ -1,8 +1,9 @@
 //! The reference maps `mapping.out` (scoring mode 2) and `planning.out` (mode 3), byte for byte
 //! (`protocol.md` §4.3–4.4; `cbrobot.cpp:800-973, 980-1253`).
 //!
-//! The map is a character grid L of (4·⌊H⌋/2 − 1) lines × (4·⌊W⌋/2 − 1) columns (`int(W)/2`
-//! cells per row), centred on the start cell: lab cell (cx, cy) sits at
+//! The map is a character grid L of h = 4·(int(H)/2) − 1 lines × w = 4·(int(W)/2) − 1 columns
+//! (C integer division: 27 × 55 for 28 × 14), centred on the start cell (ix, iy) =
+//! ((int)(X₀/2), (int)(Y₀/2)): lab cell (cx, cy) sits at
 //! L[2(cy−iy) + h/2][2(cx−ix) + w/2], line 0 at the **bottom** (written last).
 //!
 //! Fill order, as the original:
