@@ -9,3 +9,5 @@ pub mod plan;
 pub mod estimate;
 pub mod ir_model;
 pub mod control;
+#[doc(hidden)]
+pub mod testmaze;

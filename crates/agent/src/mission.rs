@@ -1,0 +1,495 @@
+//! The mission: the design's four states (exploring; exploring after the token; returning to the
+//! token; returning home) plus `Done`, and the decision the control layer asks for whenever the
+//! robot is at a cell centre (or has just observed new walls).
+//!
+//! # The decision ([`Mission::decide`])
+//!
+//! Input: the map, the robot's cell and heading, whether the ground sensor sees the token now.
+//! Output ([`Decision`]): the state, the next path and the LED changes. The path starts at the
+//! robot's cell (a path of one cell means "stay here and ask again next cycle"); it may hold
+//! several cells, through known passages only, so the controller can run straight on without
+//! stopping. `decide` reads the map and changes only the mission itself: it is deterministic, does
+//! no I/O, and two missions fed the same inputs decide the same.
+//!
+//! # States
+//!
+//! * **Exploring** (no token yet): enter a neighbour behind an Open wall that is unvisited or not
+//!   fully known ([`GridMap::unknown_neighbours`]), the first in N, E, S, W order (the seed's
+//!   order; [`ExploreOrder::StraightFirst`] tries the heading first). Else the shortest
+//!   known-passage path to the nearest such cell ([`nearest_where`]; ties by the N, E, S, W
+//!   order of the first step). Unvisited cells count even when all their walls are known, since
+//!   the token may be there. Nothing left and no token: return home and finish.
+//! * **ExploringAfterToken**: while [`prove`] does not hold, go to [`after_token_target`] (the
+//!   seed's rule: lowest f, then h). As soon as it holds, the proven path is kept and exploration
+//!   stops: nothing more is explored even if unknown walls remain.
+//! * **ReturningToToken**: the shortest known path to the token.
+//! * **ReturningHome**: along the proven path, token → start. Should the robot be off that path
+//!   (a controller's detour), the shortest known path home is taken instead.
+//! * **Done**: at the start with EndLed on; the path is the robot's cell.
+//!
+//! # LEDs (`protocol.md` §4.1, mode 0 scoring)
+//!
+//! * VisitingLed on when the token is first seen, and the decision is to **stay** one cycle in
+//!   the token cell, so the simulator registers the visit before anything else happens. It is
+//!   turned off by the first decision that leaves the token cell (mode 0 adds a penalty for every
+//!   cycle it is on outside a target). If the token was learnt from the map without the robot
+//!   being there, the visit is made when the robot arrives.
+//! * ReturningLed on in the token cell as the return starts (the simulator accepts it only on a
+//!   target with every target visited); it stays on.
+//! * EndLed on at the start cell, at the end (state Done).
+use crate::map::{Cell, Dir, GridMap};
+use crate::plan::{after_token_target, astar, nearest_where, prove, ProofStatus, UnknownAs};
+
+/// The mission states of the design.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum State {
+    /// Looking for the token.
+    Exploring,
+    /// Token found; exploring until the shortest token–start path is proven.
+    ExploringAfterToken,
+    /// Path proven (or nothing left to learn); going back to the token.
+    ReturningToToken,
+    /// Following the proven path home.
+    ReturningHome,
+    /// At home, EndLed on.
+    Done,
+}
+
+/// The three LEDs of a CiberRato robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Led {
+    /// `VisitingLed`: this target was visited.
+    Visiting,
+    /// `ReturningLed`: the return starts here.
+    Returning,
+    /// `EndLed`: finished.
+    End,
+}
+
+/// One LED switched.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct LedChange {
+    /// Which LED.
+    pub led: Led,
+    /// On (`true`) or off.
+    pub on: bool,
+}
+
+/// The LED states the mission has asked for so far.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub struct Leds {
+    /// `VisitingLed`.
+    pub visiting: bool,
+    /// `ReturningLed`.
+    pub returning: bool,
+    /// `EndLed`.
+    pub end: bool,
+}
+
+/// The order in which unknown neighbours are tried while exploring.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum ExploreOrder {
+    /// North, East, South, West: the seed's order.
+    #[default]
+    NorthEastSouthWest,
+    /// The neighbour straight ahead first (no turn), then North, East, South, West.
+    StraightFirst,
+}
+
+/// Mission settings, with the seed's defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub struct MissionOptions {
+    /// Neighbour order while exploring before the token.
+    pub explore_order: ExploreOrder,
+}
+
+/// What to do next.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Decision {
+    /// The state after this decision.
+    pub state: State,
+    /// From the robot's cell on, through known passages; one cell = stay.
+    pub path: Vec<Cell>,
+    /// LEDs to switch now, in order.
+    pub leds: Vec<LedChange>,
+}
+
+/// The mission's memory: state, token, the kept return path, the LEDs.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Mission {
+    options: MissionOptions,
+    state: State,
+    token: Option<Cell>,
+    /// Whether VisitingLed has been on in the token cell.
+    visit_registered: bool,
+    home_path: Vec<Cell>,
+    leds: Leds,
+}
+
+impl Default for Mission {
+    fn default() -> Self {
+        Mission::new(MissionOptions::default())
+    }
+}
+
+impl Mission {
+    /// A mission at its beginning: exploring, LEDs off.
+    pub fn new(options: MissionOptions) -> Mission {
+        Mission {
+            options,
+            state: State::Exploring,
+            token: None,
+            visit_registered: false,
+            home_path: Vec::new(),
+            leds: Leds::default(),
+        }
+    }
+
+    /// The current state.
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// The token cell, once found.
+    pub fn token(&self) -> Option<Cell> {
+        self.token
+    }
+
+    /// The LED states asked for so far.
+    pub fn leds(&self) -> Leds {
+        self.leds
+    }
+
+    /// The return path kept (token → start), empty until the return is decided. When proven, it
+    /// is a shortest token–start path through Open walls.
+    pub fn return_path(&self) -> &[Cell] {
+        &self.home_path
+    }
+
+    /// Decides the next path and LED changes. See the module documentation.
+    pub fn decide(
+        &mut self,
+        map: &GridMap,
+        robot: Cell,
+        heading: Dir,
+        token_seen: bool,
+    ) -> Decision {
+        let mut leds = Vec::new();
+        if self.token.is_none() {
+            self.token = if token_seen { Some(robot) } else { map.token() };
+            if self.token.is_some() && self.state == State::Exploring {
+                self.state = State::ExploringAfterToken;
+            }
+        }
+        let mut path = self.next_path(map, robot, heading, &mut leds);
+        if path.first() != Some(&robot) {
+            path.insert(0, robot);
+        }
+        if self.leds.visiting && path.len() > 1 {
+            self.switch(Led::Visiting, false, &mut leds);
+        }
+        Decision {
+            state: self.state,
+            path,
+            leds,
+        }
+    }
+
+    fn switch(&mut self, led: Led, on: bool, changes: &mut Vec<LedChange>) {
+        let current = match led {
+            Led::Visiting => &mut self.leds.visiting,
+            Led::Returning => &mut self.leds.returning,
+            Led::End => &mut self.leds.end,
+        };
+        if *current != on {
+            *current = on;
+            changes.push(LedChange { led, on });
+        }
+    }
+
+    /// Runs the state machine until a state yields a path.
+    fn next_path(
+        &mut self,
+        map: &GridMap,
+        robot: Cell,
+        heading: Dir,
+        leds: &mut Vec<LedChange>,
+    ) -> Vec<Cell> {
+        // Each state either answers or moves strictly forward (Exploring → … → Done), so this
+        // ends within five rounds.
+        loop {
+            match self.state {
+                State::Exploring => {
+                    if let Some(path) = self.explore(map, robot, heading) {
+                        return path;
+                    }
+                    // Explored everything reachable without finding the token: go home.
+                    self.home_path = known_path(map, robot, Cell::START);
+                    self.state = State::ReturningHome;
+                }
+                State::ExploringAfterToken => {
+                    let token = self.token.unwrap_or(robot);
+                    if robot == token && !self.visit_registered {
+                        self.visit_registered = true;
+                        self.switch(Led::Visiting, true, leds);
+                        return vec![robot];
+                    }
+                    match prove(map, token, Cell::START) {
+                        ProofStatus::Proven { path } => {
+                            self.home_path = path;
+                            self.state = State::ReturningToToken;
+                        }
+                        _ => {
+                            let target = after_token_target(map, token, Cell::START, robot);
+                            if let Some(path) =
+                                target.and_then(|t| astar(map, robot, t, UnknownAs::Closed))
+                            {
+                                return path;
+                            }
+                            // Nothing reachable can improve the known path: keep it.
+                            self.home_path = known_path(map, token, Cell::START);
+                            self.state = State::ReturningToToken;
+                        }
+                    }
+                }
+                State::ReturningToToken => {
+                    let token = self.token.unwrap_or(robot);
+                    if robot != token {
+                        if let Some(path) = astar(map, robot, token, UnknownAs::Closed) {
+                            return path;
+                        }
+                        // The token cannot be reached any more: go home from here.
+                        self.home_path = known_path(map, robot, Cell::START);
+                    } else if !self.visit_registered {
+                        self.visit_registered = true;
+                        self.switch(Led::Visiting, true, leds);
+                        return vec![robot];
+                    } else {
+                        self.switch(Led::Returning, true, leds);
+                    }
+                    self.state = State::ReturningHome;
+                }
+                State::ReturningHome => {
+                    if robot == Cell::START {
+                        self.switch(Led::End, true, leds);
+                        self.state = State::Done;
+                        continue;
+                    }
+                    if let Some(i) = self.home_path.iter().position(|&c| c == robot) {
+                        return self.home_path[i..].to_vec();
+                    }
+                    self.home_path = known_path(map, robot, Cell::START);
+                    return self.home_path.clone();
+                }
+                State::Done => return vec![robot],
+            }
+        }
+    }
+
+    /// The exploration step before the token, or `None` when nothing is left to explore.
+    fn explore(&self, map: &GridMap, robot: Cell, heading: Dir) -> Option<Vec<Cell>> {
+        let neighbours = map.unknown_neighbours(robot);
+        let first = match self.options.explore_order {
+            ExploreOrder::StraightFirst if neighbours.contains(&heading) => Some(heading),
+            _ => neighbours.first().copied(),
+        };
+        if let Some(dir) = first {
+            return Some(vec![robot, robot.step(dir)]);
+        }
+        nearest_where(map, robot, |cell| {
+            cell != robot
+                && map.is_possible(cell)
+                && (!map.is_visited(cell) || map.has_unknown_side(cell))
+        })
+    }
+}
+
+/// The shortest known-passage path, or just `from` when there is none.
+fn known_path(map: &GridMap, from: Cell, to: Cell) -> Vec<Cell> {
+    astar(map, from, to, UnknownAs::Closed).unwrap_or_else(|| vec![from])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::Wall;
+
+    /// A fully known straight corridor along row 0 over `cols`, all other walls Closed.
+    fn corridor(cols: std::ops::RangeInclusive<i32>) -> GridMap {
+        let mut map = GridMap::new();
+        for col in cols.clone() {
+            let cell = Cell::new(0, col);
+            map.mark_visited(cell);
+            map.observe(cell, Dir::North, Wall::Closed);
+            map.observe(cell, Dir::South, Wall::Closed);
+            let east = if col < *cols.end() {
+                Wall::Open
+            } else {
+                Wall::Closed
+            };
+            map.observe(cell, Dir::East, east);
+            if col == *cols.start() {
+                map.observe(cell, Dir::West, Wall::Closed);
+            }
+        }
+        map
+    }
+
+    fn on(led: Led) -> LedChange {
+        LedChange { led, on: true }
+    }
+
+    #[test]
+    fn exploration_takes_unknown_neighbours_north_east_south_west() {
+        let mut map = GridMap::new();
+        for dir in Dir::ALL {
+            map.observe(Cell::START, dir, Wall::Open);
+        }
+        let mut mission = Mission::default();
+        let d = mission.decide(&map, Cell::START, Dir::East, false);
+        assert_eq!(d.state, State::Exploring);
+        assert_eq!(d.path, vec![Cell::START, Cell::new(1, 0)]);
+        // Straight first prefers the heading (East) over North.
+        let mut straight = Mission::new(MissionOptions {
+            explore_order: ExploreOrder::StraightFirst,
+        });
+        let d = straight.decide(&map, Cell::START, Dir::East, false);
+        assert_eq!(d.path, vec![Cell::START, Cell::new(0, 1)]);
+        let d = straight.decide(&map, Cell::START, Dir::South, false);
+        assert_eq!(d.path, vec![Cell::START, Cell::new(-1, 0)]);
+    }
+
+    #[test]
+    fn the_nearest_unexplored_cell_is_reached_by_a_multi_cell_path() {
+        // (0,-1)..=(0,1) visited and fully known, open to the East into the unvisited (0,2).
+        let mut map = GridMap::new();
+        for col in -1..=1 {
+            let cell = Cell::new(0, col);
+            map.mark_visited(cell);
+            map.observe(cell, Dir::North, Wall::Closed);
+            map.observe(cell, Dir::South, Wall::Closed);
+            map.observe(cell, Dir::East, Wall::Open);
+        }
+        map.observe(Cell::new(0, -1), Dir::West, Wall::Closed);
+        let far = Cell::new(0, 2);
+        assert!(map.unknown_neighbours(Cell::new(0, -1)).is_empty());
+        let d = Mission::default().decide(&map, Cell::new(0, -1), Dir::West, false);
+        assert_eq!(d.state, State::Exploring);
+        assert_eq!(
+            d.path,
+            vec![Cell::new(0, -1), Cell::START, Cell::new(0, 1), far]
+        );
+    }
+
+    #[test]
+    fn finding_the_token_lights_visiting_and_stays_one_cycle() {
+        let map = corridor(0..=3);
+        let token = Cell::new(0, 3);
+        let mut mission = Mission::default();
+        let d = mission.decide(&map, token, Dir::East, true);
+        assert_eq!(d.state, State::ExploringAfterToken);
+        assert_eq!(d.path, vec![token]);
+        assert_eq!(d.leds, vec![on(Led::Visiting)]);
+        // The map is fully known: proven at once, no exploration; the return starts here.
+        let d = mission.decide(&map, token, Dir::East, true);
+        assert_eq!(d.state, State::ReturningHome);
+        assert_eq!(
+            d.path,
+            vec![token, Cell::new(0, 2), Cell::new(0, 1), Cell::START]
+        );
+        assert_eq!(
+            d.leds,
+            vec![
+                on(Led::Returning),
+                LedChange {
+                    led: Led::Visiting,
+                    on: false
+                }
+            ]
+        );
+        assert_eq!(mission.return_path(), &d.path[..]);
+        // On the way: the rest of the same path, no LED change.
+        let d = mission.decide(&map, Cell::new(0, 1), Dir::West, false);
+        assert_eq!(d.path, vec![Cell::new(0, 1), Cell::START]);
+        assert!(d.leds.is_empty());
+        // Home: EndLed, Done, and Done stays Done.
+        let d = mission.decide(&map, Cell::START, Dir::West, false);
+        assert_eq!((d.state, d.path.clone()), (State::Done, vec![Cell::START]));
+        assert_eq!(d.leds, vec![on(Led::End)]);
+        let d = mission.decide(&map, Cell::START, Dir::West, false);
+        assert_eq!(d.state, State::Done);
+        assert!(d.leds.is_empty());
+        assert_eq!(
+            mission.leds(),
+            Leds {
+                visiting: false,
+                returning: true,
+                end: true
+            }
+        );
+    }
+
+    #[test]
+    fn a_fully_known_map_is_not_explored_further_after_the_token() {
+        // Token found, then the robot is elsewhere with everything known: back to the token.
+        let map = corridor(-2..=3);
+        let token = Cell::new(0, -2);
+        let mut mission = Mission::default();
+        mission.decide(&map, token, Dir::West, true);
+        let d = mission.decide(&map, Cell::new(0, 2), Dir::East, false);
+        assert_eq!(d.state, State::ReturningToToken);
+        assert_eq!(d.path.last(), Some(&token));
+        assert_eq!(d.path.len(), 5);
+        assert_eq!(
+            d.leds,
+            vec![LedChange {
+                led: Led::Visiting,
+                on: false
+            }]
+        );
+    }
+
+    #[test]
+    fn a_token_learnt_from_the_map_is_visited_on_arrival() {
+        let mut map = corridor(0..=2);
+        let token = Cell::new(0, 2);
+        map.set_token(token);
+        let mut mission = Mission::default();
+        let d = mission.decide(&map, Cell::START, Dir::East, false);
+        assert_eq!(d.state, State::ReturningToToken);
+        assert_eq!(d.path.last(), Some(&token));
+        assert!(d.leds.is_empty());
+        let d = mission.decide(&map, token, Dir::East, true);
+        assert_eq!(
+            (d.path.clone(), d.leds.clone()),
+            (vec![token], vec![on(Led::Visiting)])
+        );
+        let d = mission.decide(&map, token, Dir::East, true);
+        assert_eq!(d.state, State::ReturningHome);
+        assert_eq!(d.leds[0], on(Led::Returning));
+    }
+
+    #[test]
+    fn the_token_at_the_start_finishes_at_once() {
+        let map = corridor(0..=2);
+        let mut mission = Mission::default();
+        let d = mission.decide(&map, Cell::START, Dir::East, true);
+        assert_eq!(d.leds, vec![on(Led::Visiting)]);
+        let d = mission.decide(&map, Cell::START, Dir::East, true);
+        assert_eq!(d.state, State::Done);
+        assert_eq!(d.leds, vec![on(Led::Returning), on(Led::End)]);
+        assert_eq!(mission.return_path(), &[Cell::START]);
+    }
+
+    #[test]
+    fn no_token_anywhere_ends_at_home() {
+        let map = corridor(0..=2);
+        let mut mission = Mission::default();
+        let d = mission.decide(&map, Cell::new(0, 2), Dir::East, false);
+        assert_eq!(d.state, State::ReturningHome);
+        assert_eq!(d.path.last(), Some(&Cell::START));
+        let d = mission.decide(&map, Cell::START, Dir::West, false);
+        assert_eq!(d.state, State::Done);
+        assert_eq!(d.leds, vec![on(Led::End)]);
+    }
+}

@@ -1,0 +1,28 @@
+//! Planning on the [`GridMap`](crate::map::GridMap): shortest cell paths, distance maps, the
+//! nearest frontier, and the proof that the best token–start path is the shortest one.
+//!
+//! * The graph: the possible nodes of the map, 4-connected, one unit per cell step. A step is
+//!   allowed through an Open wall, and through an Unknown one only when planning with
+//!   [`UnknownAs::Open`] (optimistic); never through a Closed wall or into an impossible node.
+//! * [`search`]: A* with the admissible and consistent Manhattan heuristic, BFS distance maps,
+//!   and the nearest node satisfying a predicate; every queue has a total, documented order.
+//! * [`proof`]: "proven shortest" as a computed fact (STYLE habit 7): the shortest token–start
+//!   path with unknown walls Closed has the length of the one with unknown walls Open; and the
+//!   seed's choice of where to explore after the token until that holds.
+//!
+//! Every path in this crate is a `Vec<Cell>` that starts at its origin and ends at its
+//! destination, consecutive cells being 4-neighbours; its length in steps is `len() − 1`.
+pub mod proof;
+pub mod search;
+
+pub use proof::{after_token_target, prove, ProofStatus};
+pub use search::{astar, distances, nearest_frontier, nearest_where, passable, DistanceMap};
+
+/// How a planner treats walls still `Unknown`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum UnknownAs {
+    /// Optimistic: an unknown wall is a passage.
+    Open,
+    /// Pessimistic: an unknown wall is a wall (only known passages are used).
+    Closed,
+}

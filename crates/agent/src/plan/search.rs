@@ -1,0 +1,322 @@
+//! Graph searches on the map: A*, BFS distance maps, the nearest node satisfying a predicate.
+//!
+//! # Orders (determinism, STYLE habit 3)
+//!
+//! * Neighbours are always expanded in N, E, S, W order ([`Dir::ALL`]).
+//! * A*'s open list is ordered by `f = g + h` (h the Manhattan distance to the goal), then by
+//!   lower `h` (the node nearer the goal, i.e. deeper), then first-in first-out by insertion
+//!   number. That is a total order, so the path returned among equally short ones is fixed.
+//! * BFS is first-in first-out with N, E, S, W expansion, so nodes come out by distance and,
+//!   among equal distances, in lexicographic N < E < S < W order of their BFS-tree path (first
+//!   step first). [`nearest_where`] returns the first node out of that queue that satisfies the
+//!   predicate: the nearest, ties broken by the direction of the path's first step, then of the
+//!   second, and so on.
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, VecDeque};
+
+use super::UnknownAs;
+use crate::map::{Cell, Dir, GridMap, Wall, GRID_COLS, GRID_ROWS, MAX_COL_OFFSET, MAX_ROW_OFFSET};
+
+const NODES: usize = (GRID_ROWS * GRID_COLS) as usize;
+
+/// Dense index of a node of the grid.
+fn index(map: &GridMap, cell: Cell) -> Option<usize> {
+    map.contains(cell)
+        .then(|| ((cell.row + MAX_ROW_OFFSET) * GRID_COLS + cell.col + MAX_COL_OFFSET) as usize)
+}
+
+/// Whether one step from `cell` in `dir` is allowed: both nodes possible, and the wall Open (or
+/// Unknown when `unknown` is [`UnknownAs::Open`]).
+pub fn passable(map: &GridMap, cell: Cell, dir: Dir, unknown: UnknownAs) -> bool {
+    map.is_possible(cell)
+        && map.is_possible(cell.step(dir))
+        && match map.wall(cell, dir) {
+            Wall::Open => true,
+            Wall::Unknown => unknown == UnknownAs::Open,
+            Wall::Closed => false,
+        }
+}
+
+/// The path back from `to` through the parents, reversed.
+fn walk_back(map: &GridMap, parent: &[Option<Cell>], to: Cell) -> Vec<Cell> {
+    let mut path = vec![to];
+    let mut cell = to;
+    while let Some(prev) = index(map, cell).and_then(|i| parent[i]) {
+        path.push(prev);
+        cell = prev;
+    }
+    path.reverse();
+    path
+}
+
+/// The shortest path from `from` to `to` (both included), or `None` when there is none or an end
+/// is not a possible node. Ties: see the module documentation.
+pub fn astar(map: &GridMap, from: Cell, to: Cell, unknown: UnknownAs) -> Option<Vec<Cell>> {
+    if !map.is_possible(from) || !map.is_possible(to) {
+        return None;
+    }
+    let start = index(map, from)?;
+    let mut g = vec![u32::MAX; NODES];
+    let mut parent: Vec<Option<Cell>> = vec![None; NODES];
+    let mut closed = vec![false; NODES];
+    // Reverse((f, h, insertion number, cell)): the insertion number is unique, so the cell never
+    // decides the order.
+    let mut open = BinaryHeap::new();
+    let mut inserted: u64 = 0;
+    g[start] = 0;
+    open.push(Reverse((
+        from.manhattan(to),
+        from.manhattan(to),
+        inserted,
+        from,
+    )));
+    while let Some(Reverse((_, _, _, cell))) = open.pop() {
+        let i = index(map, cell)?;
+        if closed[i] {
+            continue;
+        }
+        if cell == to {
+            return Some(walk_back(map, &parent, to));
+        }
+        closed[i] = true;
+        for dir in Dir::ALL {
+            if !passable(map, cell, dir, unknown) {
+                continue;
+            }
+            let next = cell.step(dir);
+            let Some(j) = index(map, next) else {
+                continue;
+            };
+            let g_next = g[i] + 1;
+            if closed[j] || g_next >= g[j] {
+                continue;
+            }
+            g[j] = g_next;
+            parent[j] = Some(cell);
+            inserted += 1;
+            let h = next.manhattan(to);
+            open.push(Reverse((g_next + h, h, inserted, next)));
+        }
+    }
+    None
+}
+
+/// BFS distances (in steps) from one cell to every node.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DistanceMap {
+    origin: Cell,
+    dist: Vec<Option<usize>>,
+    parent: Vec<Option<Cell>>,
+    /// Nodes in the order BFS took them out of its queue.
+    order: Vec<Cell>,
+}
+
+impl DistanceMap {
+    /// The cell the distances are measured from.
+    pub fn origin(&self) -> Cell {
+        self.origin
+    }
+
+    /// Steps from the origin to `cell`, `None` if unreachable or outside the grid.
+    pub fn get(&self, cell: Cell) -> Option<usize> {
+        let row = usize::try_from(cell.row + MAX_ROW_OFFSET).ok()?;
+        let col = usize::try_from(cell.col + MAX_COL_OFFSET).ok()?;
+        if row >= GRID_ROWS as usize || col >= GRID_COLS as usize {
+            return None;
+        }
+        self.dist[row * GRID_COLS as usize + col]
+    }
+
+    /// The BFS-tree path from the origin to `cell` (a shortest path), if reachable.
+    pub fn path_to(&self, map: &GridMap, cell: Cell) -> Option<Vec<Cell>> {
+        self.get(cell)?;
+        Some(walk_back(map, &self.parent, cell))
+    }
+
+    /// The reachable nodes by distance, ties in the BFS order of the module documentation.
+    pub fn order(&self) -> &[Cell] {
+        &self.order
+    }
+}
+
+/// BFS from `from` over the graph chosen by `unknown`. An impossible origin reaches nothing.
+pub fn distances(map: &GridMap, from: Cell, unknown: UnknownAs) -> DistanceMap {
+    let mut out = DistanceMap {
+        origin: from,
+        dist: vec![None; NODES],
+        parent: vec![None; NODES],
+        order: Vec::new(),
+    };
+    let Some(start) = index(map, from).filter(|_| map.is_possible(from)) else {
+        return out;
+    };
+    out.dist[start] = Some(0);
+    let mut queue = VecDeque::from([from]);
+    while let Some(cell) = queue.pop_front() {
+        out.order.push(cell);
+        let Some(d) = index(map, cell).and_then(|i| out.dist[i]) else {
+            continue;
+        };
+        for dir in Dir::ALL {
+            if !passable(map, cell, dir, unknown) {
+                continue;
+            }
+            let next = cell.step(dir);
+            if let Some(j) = index(map, next) {
+                if out.dist[j].is_none() {
+                    out.dist[j] = Some(d + 1);
+                    out.parent[j] = Some(cell);
+                    queue.push_back(next);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The path through known Open walls from `from` to the nearest node satisfying `wanted`
+/// (`from` itself included, at distance 0); ties as in the module documentation.
+pub fn nearest_where(
+    map: &GridMap,
+    from: Cell,
+    wanted: impl Fn(Cell) -> bool,
+) -> Option<Vec<Cell>> {
+    let bfs = distances(map, from, UnknownAs::Closed);
+    let target = bfs.order().iter().copied().find(|&cell| wanted(cell))?;
+    bfs.path_to(map, target)
+}
+
+/// The path through known Open walls to the nearest reachable node with an Unknown wall side
+/// (`from` itself if it has one); ties by path length, then by the N, E, S, W order of the
+/// path's first step (then second, …).
+pub fn nearest_frontier(map: &GridMap, from: Cell) -> Option<Vec<Cell>> {
+    nearest_where(map, from, |cell| map.has_unknown_side(cell))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A map from an ASCII picture: `+` corners, `|`/`-` Closed, ` ` Open, `?` Unknown; the cell
+    /// marked `S` is the start. Rows top to bottom.
+    fn picture(rows: &[&str]) -> GridMap {
+        let mut map = GridMap::new();
+        let start = rows
+            .iter()
+            .enumerate()
+            .find_map(|(y, line)| line.find('S').map(|x| (y, x)))
+            .expect("a start");
+        let cell_at = |y: usize, x: usize| {
+            Cell::new(
+                (start.0 as i32 - y as i32) / 2,
+                (x as i32 - start.1 as i32) / 2,
+            )
+        };
+        for (y, line) in rows.iter().enumerate() {
+            for (x, c) in line.chars().enumerate() {
+                let wall = match c {
+                    ' ' => Wall::Open,
+                    '?' => Wall::Unknown,
+                    '|' | '-' => Wall::Closed,
+                    _ => continue,
+                };
+                match (y % 2, x % 2) {
+                    (1, 0) if x > 0 => map.observe(cell_at(y, x - 1), Dir::East, wall),
+                    (1, 0) => map.observe(cell_at(y, x + 1), Dir::West, wall),
+                    (0, 1) if y > 0 => map.observe(cell_at(y - 1, x), Dir::South, wall),
+                    (0, 1) => map.observe(cell_at(y + 1, x), Dir::North, wall),
+                    _ => continue,
+                };
+            }
+        }
+        map
+    }
+
+    #[test]
+    fn astar_finds_the_shortest_of_two_routes() {
+        // S at the bottom left; a long way round to the right, a short one through the middle.
+        let map = picture(&["+-+-+-+", "|  T  |", "+ +-+ +", "|S    |", "+-+-+-+"]);
+        let token = Cell::new(1, 1);
+        let path = astar(&map, Cell::START, token, UnknownAs::Closed).expect("a path");
+        assert_eq!(path, vec![Cell::START, Cell::new(1, 0), Cell::new(1, 1)]);
+        assert_eq!(
+            distances(&map, Cell::START, UnknownAs::Closed).get(token),
+            Some(2)
+        );
+        assert_eq!(
+            astar(&map, Cell::START, Cell::START, UnknownAs::Closed),
+            Some(vec![Cell::START])
+        );
+    }
+
+    #[test]
+    fn unknown_walls_are_open_only_for_the_optimist() {
+        let map = picture(&[
+            "+-+-+", //
+            "|S?x|", "+-+-+",
+        ]);
+        let x = Cell::new(0, 1);
+        assert_eq!(astar(&map, Cell::START, x, UnknownAs::Closed), None);
+        assert_eq!(
+            astar(&map, Cell::START, x, UnknownAs::Open),
+            Some(vec![Cell::START, x])
+        );
+        assert_eq!(distances(&map, Cell::START, UnknownAs::Closed).get(x), None);
+    }
+
+    #[test]
+    fn ties_go_to_the_first_step_in_north_east_south_west_order() {
+        // Two frontier cells at distance 1, East and West: East comes first.
+        let mut map = GridMap::new();
+        map.observe(Cell::START, Dir::North, Wall::Closed);
+        map.observe(Cell::START, Dir::South, Wall::Closed);
+        map.observe(Cell::START, Dir::East, Wall::Open);
+        map.observe(Cell::START, Dir::West, Wall::Open);
+        assert_eq!(
+            nearest_frontier(&map, Cell::START),
+            Some(vec![Cell::START, Cell::new(0, 1)])
+        );
+        // With the start's own walls known, the nearest frontier is a neighbour, not the start.
+        assert!(!map.has_unknown_side(Cell::START));
+        // The BFS order at distance 1 is N, E, S, W among the reachable ones.
+        let bfs = distances(&map, Cell::START, UnknownAs::Closed);
+        assert_eq!(
+            bfs.order(),
+            &[Cell::START, Cell::new(0, 1), Cell::new(0, -1)]
+        );
+    }
+
+    #[test]
+    fn nearest_where_prefers_the_nearer_over_the_earlier_direction() {
+        // North corridor of 3 to a wanted cell; East neighbour wanted at distance 1.
+        let mut map = GridMap::new();
+        map.observe(Cell::START, Dir::North, Wall::Open);
+        map.observe(Cell::new(1, 0), Dir::North, Wall::Open);
+        map.observe(Cell::START, Dir::East, Wall::Open);
+        let wanted = |c: Cell| c == Cell::new(2, 0) || c == Cell::new(0, 1);
+        assert_eq!(
+            nearest_where(&map, Cell::START, wanted),
+            Some(vec![Cell::START, Cell::new(0, 1)])
+        );
+        assert_eq!(nearest_where(&map, Cell::START, |_| false), None);
+    }
+
+    #[test]
+    fn impossible_nodes_are_not_entered() {
+        let mut map = GridMap::new();
+        let mut cell = Cell::START;
+        for _ in 0..13 {
+            map.observe(cell, Dir::East, Wall::Open);
+            cell = cell.step(Dir::East);
+        }
+        // 14 columns known: column −1 is impossible, even optimistically.
+        let west = Cell::new(0, -1);
+        assert!(!map.is_possible(west));
+        assert_eq!(astar(&map, Cell::START, west, UnknownAs::Open), None);
+        assert!(!passable(&map, Cell::START, Dir::West, UnknownAs::Open));
+        assert_eq!(
+            distances(&map, west, UnknownAs::Open).order(),
+            &[] as &[Cell]
+        );
+    }
+}
