@@ -68,6 +68,11 @@ impl Grid {
         Ok(Grid { positions })
     }
 
+    /// Parses the Grid datagram a viewer receives after `<GridReq/>` (the text up to its NUL).
+    pub fn from_datagram(bytes: &[u8]) -> Result<Grid, Error> {
+        Grid::parse(&xml::datagram_text(bytes), "Grid datagram")
+    }
+
     /// The Grid XML of GridReq replies and logs, without the trailing NUL.
     pub fn to_xml(&self) -> String {
         let mut out = String::from("<Grid>\n");

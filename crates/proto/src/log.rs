@@ -95,7 +95,7 @@ fn write_robot(out: &mut String, robot: &LogRobot) {
         u(view.returning_time),
         u(view.collisions),
         true_false(view.collision),
-        view.visited_mask,
+        escape_attr(&view.visited_mask),
     );
     if let Some(action) = robot.action.as_ref().filter(|a| a.has_actuator_fields()) {
         out.push_str("\t\t<Action");

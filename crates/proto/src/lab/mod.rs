@@ -127,6 +127,11 @@ impl Lab {
         Lab::parse(&String::from_utf8_lossy(bytes), source_name)
     }
 
+    /// Parses the Lab datagram a viewer receives after `<LabReq/>` (the text up to its NUL).
+    pub fn from_datagram(bytes: &[u8]) -> Result<Lab, Error> {
+        Lab::parse(&xml::datagram_text(bytes), "Lab datagram")
+    }
+
     /// [`Lab::parse_bytes`] with the discarded walls reported.
     pub fn parse_bytes_with_warnings(
         bytes: &[u8],

@@ -29,7 +29,7 @@
 use std::fmt::Write as _;
 
 use crate::cfmt::{d, g};
-use crate::xml::{self, cdata, datagram_text, Document, Element, Node};
+use crate::xml::{self, cdata, datagram_text, escape_attr, Document, Element, Node};
 use crate::Error;
 
 const SOURCE: &str = "Measures datagram";
@@ -256,7 +256,7 @@ impl Measures {
                 d(score.returning_time),
                 d(score.collisions),
                 true_false(score.collision),
-                score.visited_mask
+                escape_attr(&score.visited_mask)
             );
         }
         write_tail(&mut out, self.leds, self.buttons);

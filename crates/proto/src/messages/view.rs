@@ -176,7 +176,7 @@ impl RobotView {
             u(self.returning_time),
             u(self.collisions),
             true_false(self.collision),
-            self.visited_mask,
+            escape_attr(&self.visited_mask),
             self.state.as_str(),
             g(self.x),
             g(self.y),
