@@ -1,12 +1,62 @@
 //! A deterministic, headless re-implementation of the CiberRato simulator.
 //!
-//! `Simulator::step` is the sequence of `physics.md` §2. No I/O, no clock, no global state: one
-//! explicitly seeded glibc-compatible generator drives all noise.
+//! [`Simulator::step`] is the sequence of `physics.md` §2. No I/O, no clock, no global state: one
+//! explicitly seeded glibc-compatible generator ([`rng::GlibcRand`]) drives all noise, in the
+//! original's draw order, so runs are reproducible bit for bit.
+//!
+//! Modules, one concept each: [`rng`], [`geometry`], [`walls`] (brute-force wall queries),
+//! [`spatial`] (the index that answers them faster, with identical results), [`motor`],
+//! [`kinematics`], [`collision`], [`latency`], [`sensors`], [`robot`], [`scoring`],
+//! [`simulator`], [`trace`]; [`graph`] and [`reference`] compute the shortest-path distances and
+//! the scoring references.
+//!
+//! ```
+//! use ciberpath_proto::{Actions, Grid, GridPosition, Lab, Params, Registration, RequestedId,
+//!                       RobotRegistration};
+//! use ciberpath_sim::{RegistrationOutcome, SimOptions, SimState, Simulator};
+//!
+//! let lab = Lab { name: "room".into(), width: 6.0, height: 2.0,
+//!                 beacons: vec![], targets: vec![], walls: vec![] };
+//! let grid = Grid { positions: vec![GridPosition { x: 1.0, y: 1.0, dir_deg: 0.0 }] };
+//! let mut sim = Simulator::new(lab, grid, Params::default(), SimOptions::default()).unwrap();
+//! let robot = Registration::Robot(RobotRegistration {
+//!     id: RequestedId::Auto, name: Some("r".into()), ir_angles: vec![] });
+//! assert_eq!(sim.register(&robot), RegistrationOutcome::Robot(1));
+//! sim.step();                       // INIT → STOPPED
+//! sim.start();
+//! sim.step();                       // STOPPED → RUNNING
+//! assert_eq!(sim.state(), SimState::Running);
+//! for _ in 0..10 {
+//!     sim.begin_step();
+//!     let go = Actions { left_motor: Some(0.1), right_motor: Some(0.1), ..Actions::default() };
+//!     sim.apply_actions(1, &go).unwrap();
+//!     sim.step();
+//! }
+//! let (x, _, _) = sim.true_pose(1).unwrap();
+//! assert!(x > 1.5 && sim.time() == 10);
+//! assert_eq!(sim.measures(1).unwrap().time, 10);
+//! ```
 #![deny(missing_docs)]
 
+pub mod collision;
+mod error;
 pub mod geometry;
 pub mod graph;
+pub mod kinematics;
+pub mod latency;
+pub mod motor;
 pub mod reference;
 pub mod rng;
+pub mod robot;
+pub mod scoring;
+pub mod sensors;
+pub mod simulator;
 pub mod spatial;
+pub mod trace;
 pub mod walls;
+
+pub use error::{ActionError, Error};
+pub use simulator::{
+    RefusalReason, RegistrationOutcome, RobotOutcome, ScoringMode, SimOptions, SimState, Simulator,
+};
+pub use trace::{noiseless, run_trace};

@@ -1,0 +1,297 @@
+//! Robot state machines and scores (`physics.md` §4 "Counting and penalties", §13;
+//! `protocol.md` §4; `cbrobot.cpp:571-1301`).
+//!
+//! * Scores update only in RUNNING simulator steps, and not for REMOVED or FINISHED robots. A
+//!   collision counts once per rising edge; competitive scoring adds CollisionWallPenalty /
+//!   CollisionRobotPenalty, control scoring subtracts them.
+//! * **Competitive** (scoring 0, and the score of mapping/planning, which start from 0
+//!   penalties): `penalties₀ = 100 + 100·nTargets`; VisitingLed on an unvisited target −100, off
+//!   any target +5 per cycle (score = 100 + penalties); ReturningLed on a target with all visited
+//!   −100 and records d₀; while RETURNING `score = penalties + ⌊100·d/d₀⌋` (+15 at SimTime
+//!   without EndLed), where d is the shortest collision-free path length from the grid start
+//!   ([`crate::graph::DistanceField`]).
+//! * **Control** (scoring 1): +10 each time the robot's cell is the next cell of the reference
+//!   loop; EndLed leaves only the penalties.
+//! * The C fields are `unsigned int`; arithmetic here wraps the same way.
+//!
+//! The machines run at the end of every step, after the simulator's state change:
+//! competitive RUNNING → REMOVED / STOPPED / FINISHED (EndLed) / RETURNING or FINISHED
+//! (ReturningLed); the other modes only know EndLed → FINISHED and report the STOPPED → RUNNING
+//! transition at Time 0, when the reference loop or files are made.
+use ciberpath_proto::{Lab, Point, RobotState, Target};
+
+use crate::graph::DistanceField;
+use crate::robot::Robot;
+use crate::sensors::target_contains;
+use crate::simulator::{ScoringMode, SimState};
+
+/// `BASESCORE` of the visiting rule.
+const BASE_SCORE: u32 = 100;
+/// `NOTFINISH_PENALTY`: RETURNING at SimTime without EndLed.
+const NOT_FINISHED_PENALTY: u32 = 15;
+/// Penalty per target at the start of a competitive run, plus one for returning.
+const TARGET_PENALTY: u32 = 100;
+/// Penalty per cycle with VisitingLed on off any target.
+const VISITING_OFF_TARGET_PENALTY: u32 = 5;
+/// Control points per loop cell reached.
+const LOOP_CELL_POINTS: i32 = 10;
+
+/// What the score update needs from the simulator.
+#[derive(Debug, Clone, Copy)]
+pub struct ScoreContext<'a> {
+    /// Current cycle.
+    pub time: u32,
+    /// SimTime.
+    pub sim_time: u32,
+    /// The lab (for the shortest-path distances).
+    pub lab: &'a Lab,
+    /// CollisionWallPenalty.
+    pub wall_penalty: i32,
+    /// CollisionRobotPenalty.
+    pub robot_penalty: i32,
+}
+
+/// `scorePenalties` of a new robot (`cbrobot.cpp:173-179`).
+pub fn initial_penalties(mode: ScoringMode, n_targets: usize) -> u32 {
+    match mode {
+        ScoringMode::Competitive => {
+            TARGET_PENALTY.wrapping_add(TARGET_PENALTY.wrapping_mul(n_targets as u32))
+        }
+        _ => 0,
+    }
+}
+
+/// `targetAtPos()`: the first target containing the robot (margin 0.5), or −1.
+pub fn target_at_pos(targets: &[Target], center: Point) -> i32 {
+    targets
+        .iter()
+        .position(|t| target_contains(t, center))
+        .map_or(-1, |i| i as i32)
+}
+
+fn visited_all(robot: &Robot) -> bool {
+    robot.score.visited.iter().all(|&v| v)
+}
+
+fn n_visited(robot: &Robot) -> usize {
+    robot.score.visited.iter().filter(|&&v| v).count()
+}
+
+/// `(unsigned int)` of a double as GCC compiles it on x86-64 (`cvttsd2si` to 64 bits, low 32
+/// bits kept): NaN and out-of-range values give 0.
+fn c_double_to_unsigned(v: f64) -> u32 {
+    if v.is_nan() || v.abs() >= i64::MAX as f64 {
+        0
+    } else {
+        (v as i64) as u32
+    }
+}
+
+/// The shortest-path distance from the robot's grid start to its position (`grAux->dist(id)`).
+fn distance_to_start(robot: &mut Robot, lab: &Lab) -> f64 {
+    let start = robot.start;
+    let here = robot.center();
+    robot
+        .distance_field
+        .get_or_insert_with(|| Box::new(DistanceField::new(lab, start)))
+        .distance(here)
+}
+
+/// `distFromInitScoreCompetitive`: `(unsigned)(100·(float)d / d₀)`.
+fn return_score(d: f64, dist_at_arrival: f64) -> u32 {
+    let scaled = 100.0f32 * (d as f32);
+    c_double_to_unsigned(f64::from(scaled) / dist_at_arrival)
+}
+
+/// The rising-edge collision count; `sign` is +1 (competitive) or −1 (control).
+fn count_collision(robot: &mut Robot, ctx: &ScoreContext<'_>, sign: i32) {
+    if robot.collided() && !robot.score.collision_prev {
+        let amount = ctx
+            .wall_penalty
+            .wrapping_mul(i32::from(robot.collision_wall))
+            .wrapping_add(
+                ctx.robot_penalty
+                    .wrapping_mul(i32::from(robot.collision_robot)),
+            );
+        robot.score.penalties = robot
+            .score
+            .penalties
+            .wrapping_add(amount.wrapping_mul(sign) as u32);
+        robot.score.collision_count = robot.score.collision_count.wrapping_add(1);
+    }
+    robot.score.collision_prev = robot.collided();
+}
+
+/// The VisitingLed rule: mark the target or add the off-target penalty.
+fn visiting_rule(robot: &mut Robot, target: i32) {
+    if let Some(visited) = usize::try_from(target)
+        .ok()
+        .and_then(|t| robot.score.visited.get_mut(t))
+    {
+        if !*visited {
+            *visited = true;
+            robot.score.penalties = robot.score.penalties.wrapping_sub(TARGET_PENALTY);
+        }
+    } else {
+        robot.score.penalties = robot
+            .score
+            .penalties
+            .wrapping_add(VISITING_OFF_TARGET_PENALTY);
+    }
+}
+
+/// `updateScoreCompetitive` (`cbrobot.cpp:620-728`), also used by mapping and planning.
+pub fn update_score_competitive(robot: &mut Robot, targets: &[Target], ctx: &ScoreContext<'_>) {
+    if matches!(robot.state, RobotState::Removed | RobotState::Finished) {
+        return;
+    }
+    count_collision(robot, ctx, 1);
+    let target = target_at_pos(targets, robot.center());
+    match robot.state {
+        RobotState::Running => {
+            robot.score.score = robot.score.penalties;
+            if robot.leds.end && target >= 0 && visited_all(robot) {
+                let d = distance_to_start(robot, ctx.lab);
+                robot.score.dist_at_arrival = d;
+                robot.score.arrival_time = ctx.time;
+                robot.score.start_returning_time = ctx.time;
+                robot.score.returning_time = 0;
+                robot.score.score = robot
+                    .score
+                    .penalties
+                    .wrapping_add(return_score(d, robot.score.dist_at_arrival));
+            } else if robot.leds.returning && target >= 0 && visited_all(robot) {
+                let d = distance_to_start(robot, ctx.lab);
+                robot.score.dist_at_arrival = d;
+                robot.score.start_returning_time = ctx.time;
+                robot.score.returning_time = 0;
+                robot.score.penalties = robot.score.penalties.wrapping_sub(TARGET_PENALTY);
+                robot.score.score = robot
+                    .score
+                    .penalties
+                    .wrapping_add(return_score(d, robot.score.dist_at_arrival));
+            } else if robot.leds.visiting {
+                visiting_rule(robot, target);
+                robot.score.score = BASE_SCORE.wrapping_add(robot.score.penalties);
+            }
+            if n_visited(robot) == 0 {
+                robot.score.arrival_time = ctx.time;
+            }
+        }
+        RobotState::Returning => {
+            if ctx.time == ctx.sim_time && !robot.leds.end {
+                robot.score.penalties = robot.score.penalties.wrapping_add(NOT_FINISHED_PENALTY);
+            }
+            robot.score.returning_time = ctx.time.wrapping_sub(robot.score.start_returning_time);
+            let d = distance_to_start(robot, ctx.lab);
+            robot.score.score = robot
+                .score
+                .penalties
+                .wrapping_add(return_score(d, robot.score.dist_at_arrival));
+            if robot.leds.returning && robot.received.returning && target >= 0 && visited_all(robot)
+            {
+                robot.score.dist_at_arrival = d;
+                robot.score.start_returning_time = ctx.time;
+                robot.score.returning_time = 0;
+                robot.score.score = robot
+                    .score
+                    .penalties
+                    .wrapping_add(return_score(d, robot.score.dist_at_arrival));
+            } else if robot.leds.visiting {
+                visiting_rule(robot, target);
+                robot.score.score = robot
+                    .score
+                    .penalties
+                    .wrapping_add(return_score(d, robot.score.dist_at_arrival));
+            }
+        }
+        _ => {}
+    }
+}
+
+/// `updateScoreControl` (`cbrobot.cpp:1260-1301`).
+pub fn update_score_control(robot: &mut Robot, ctx: &ScoreContext<'_>) {
+    if matches!(robot.state, RobotState::Removed | RobotState::Finished) {
+        return;
+    }
+    count_collision(robot, ctx, -1);
+    if robot.state != RobotState::Running {
+        return;
+    }
+    let cell = ((robot.pose.x / 2.0) as i32, (robot.pose.y / 2.0) as i32);
+    if let Some(path) = &robot.score.control_path {
+        if path.get(robot.score.next_path_index) == Some(&cell) {
+            robot.score.next_path_index += 1;
+            if robot.score.next_path_index >= path.len() {
+                robot.score.next_path_index = 0;
+            }
+            robot.score.control_points = robot.score.control_points.wrapping_add(LOOP_CELL_POINTS);
+        }
+    }
+    robot.score.score = robot
+        .score
+        .penalties
+        .wrapping_add(robot.score.control_points as u32);
+    if robot.leds.end {
+        robot.score.score = robot.score.penalties;
+    }
+}
+
+/// Runs the robot's state machine for `mode` (`updateStateCompetitive`, `updateStateControl`,
+/// `updateStateMapping`, `updateStatePlanning`). Returns true when the robot went from STOPPED
+/// to RUNNING at Time 0 in a non-competitive mode (the moment the reference is computed).
+pub fn update_state(
+    robot: &mut Robot,
+    mode: ScoringMode,
+    sim: SimState,
+    time: u32,
+    targets: &[Target],
+) -> bool {
+    let competitive = mode == ScoringMode::Competitive;
+    match robot.state {
+        RobotState::Running => {
+            if robot.removed {
+                robot.state = RobotState::Removed;
+            } else if sim == SimState::Stopped {
+                robot.unstopped_state = robot.state;
+                robot.state = RobotState::Stopped;
+            } else if robot.leds.end {
+                robot.state = RobotState::Finished;
+            } else if competitive && robot.leds.returning {
+                robot.state = if target_at_pos(targets, robot.center()) != -1 && visited_all(robot)
+                {
+                    RobotState::Returning
+                } else {
+                    RobotState::Finished
+                };
+            }
+            false
+        }
+        RobotState::Returning if competitive => {
+            if robot.removed {
+                robot.state = RobotState::Removed;
+            } else if sim == SimState::Stopped {
+                robot.unstopped_state = robot.state;
+                robot.state = RobotState::Stopped;
+            } else if robot.leds.end {
+                robot.state = RobotState::Finished;
+            }
+            false
+        }
+        RobotState::Stopped => {
+            if robot.removed {
+                robot.state = RobotState::Removed;
+            } else if sim != SimState::Stopped {
+                robot.state = robot.unstopped_state;
+            }
+            !competitive && robot.state == RobotState::Running && time == 0
+        }
+        RobotState::Finished => {
+            if robot.removed {
+                robot.state = RobotState::Removed;
+            }
+            false
+        }
+        _ => false,
+    }
+}

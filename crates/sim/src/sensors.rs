@@ -1,0 +1,391 @@
+//! The robot's sensors and their update in the fixed order Collision, Ground, Compass,
+//! IRSensor0..3, GPS, Beacon0..B−1 (`physics.md` §5–§11, `cbsensor.cpp`, `cbrobot.cpp:50-89`).
+//!
+//! Random draws per update, in this order (`physics.md` §12): compass 1, each IR 1, GPS 3
+//! (x, y, direction), each beacon 1 unless a wall hides it. They happen whether or not the sensor
+//! is enabled, requested or noisy.
+//!
+//! Formulas (σ's in the units of [`Noise`]):
+//!
+//! * Compass: `rnd(wrap1(θ + N(0, σ_c))·180/π)` (degrees).
+//! * IR i at rim angle φ: origin `p = c + 0.5·(cos(φ+θ), sin(φ+θ))`, axis `ψ = wrap1(θ + φ)`;
+//!   `d = min(rays ψ, ψ±π/6; corners within ±π/6; other robots)`;
+//!   value `rnd1((d > 0.01 ? 1/d : 100) + N(0, σ_o))`, unclamped.
+//! * GPS: `rnd1(x + N(0, σ_l) + offset_x)`, same for y, `rnd(θ·180/π + N(0, σ_d))` wrapped into
+//!   [−180, 180] with loops.
+//! * Beacon: bearing Δ = wrap1(angle(c → b) − θ); hidden if the ray from c towards b meets a wall
+//!   at least as high as the beacon before it (no draw); else `v = wrap1(Δ + N(0, σ_b))`, visible
+//!   iff |v| ≤ aperture, value `rnd(v·180/π)`.
+use ciberpath_proto::{Beacon, Point, Target};
+
+use crate::geometry::{angle_to, degrees, distance, rnd, rnd1, wrap1, PI, PI_3, PI_6, TWO_PI};
+use crate::kinematics::{Pose, ROBOT_RADIUS};
+use crate::latency::Latency;
+use crate::rng::GlibcRand;
+use crate::spatial::SpatialIndex;
+use crate::walls::LabGeometry;
+
+/// Number of IR sensors.
+pub const NUM_IR_SENSORS: usize = 4;
+/// Default rim angles of the IR sensors: 0, +60°, −60°, 180° (`cbrobot.h:43`).
+pub const DEFAULT_IR_ANGLES: [f64; NUM_IR_SENSORS] = [0.0, PI_3, -PI_3, PI];
+/// IR distances at or below this read as 100.
+const IR_SATURATION_DISTANCE: f64 = 0.01;
+
+/// The noise standard deviations in the units the sensor code uses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Noise {
+    /// Compass σ in radians (`CompassNoise·π/180`).
+    pub compass: f64,
+    /// Beacon σ in radians (`BeaconNoise·π/180`).
+    pub beacon: f64,
+    /// IR σ on the 1/d scale.
+    pub obstacle: f64,
+    /// GPS position σ in lab units.
+    pub gps_lin: f64,
+    /// GPS direction σ in degrees.
+    pub gps_dir: f64,
+}
+
+/// A GPS reading (x, y include the constant offsets; degrees is never sent).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GpsValue {
+    /// X.
+    pub x: f64,
+    /// Y.
+    pub y: f64,
+    /// Direction in degrees.
+    pub degrees: f64,
+}
+
+/// A beacon reading: the `beaconMeasure` struct of the original.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BeaconMeasure {
+    /// Visible (not hidden and inside the aperture).
+    pub visible: bool,
+    /// Degrees relative to the heading; the last visible value is kept while not visible.
+    pub degrees: f64,
+}
+
+/// What the sensors read from the world.
+#[derive(Debug, Clone, Copy)]
+pub struct World<'a> {
+    /// The walls.
+    pub geometry: &'a LabGeometry,
+    /// Their spatial index.
+    pub index: &'a SpatialIndex,
+    /// Targets (ground sensor).
+    pub targets: &'a [Target],
+    /// Beacons.
+    pub beacons: &'a [Beacon],
+    /// Noise levels.
+    pub noise: Noise,
+    /// Beacon half-aperture in radians.
+    pub aperture: f64,
+    /// GPS offsets (x, y).
+    pub gps_offset: (f64, f64),
+}
+
+/// One robot's sensors: their latency FIFOs and the persistent beacon measures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensorBank {
+    /// Collision flag FIFO.
+    pub collision: Latency<bool>,
+    /// Ground FIFO.
+    pub ground: Latency<i32>,
+    /// Compass (degrees) FIFO.
+    pub compass: Latency<f64>,
+    /// IR value FIFOs.
+    pub ir: [Latency<f64>; NUM_IR_SENSORS],
+    /// GPS FIFO (latency always 0).
+    pub gps: Latency<GpsValue>,
+    /// Beacon FIFOs, one per beacon the lab had when the robot registered.
+    pub beacons: Vec<Latency<BeaconMeasure>>,
+    /// The beacon sensors' persistent measure structs.
+    beacon_state: Vec<BeaconMeasure>,
+}
+
+/// Latencies in steps, per sensor class.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Latencies {
+    /// Collision.
+    pub collision: usize,
+    /// Ground.
+    pub ground: usize,
+    /// Compass.
+    pub compass: usize,
+    /// IR.
+    pub obstacle: usize,
+    /// Beacons.
+    pub beacon: usize,
+}
+
+impl SensorBank {
+    /// Sensors for a robot in a lab with `n_beacons` beacons.
+    pub fn new(latencies: Latencies, n_beacons: usize) -> SensorBank {
+        SensorBank {
+            collision: Latency::new(latencies.collision),
+            ground: Latency::new(latencies.ground),
+            compass: Latency::new(latencies.compass),
+            ir: std::array::from_fn(|_| Latency::new(latencies.obstacle)),
+            gps: Latency::new(0),
+            beacons: (0..n_beacons)
+                .map(|_| Latency::new(latencies.beacon))
+                .collect(),
+            beacon_state: vec![BeaconMeasure::default(); n_beacons],
+        }
+    }
+
+    /// Reported collision (empty: false).
+    pub fn collision_value(&self) -> bool {
+        self.collision.read().unwrap_or(false)
+    }
+
+    /// Reported ground (empty: −1).
+    pub fn ground_value(&self) -> i32 {
+        self.ground.read().unwrap_or(-1)
+    }
+
+    /// Reported compass degrees (empty: 0).
+    pub fn compass_value(&self) -> f64 {
+        self.compass.read().unwrap_or(0.0)
+    }
+
+    /// Reported IR value (empty: 0).
+    pub fn ir_value(&self, i: usize) -> f64 {
+        self.ir[i].read().unwrap_or(0.0)
+    }
+
+    /// Reported GPS (empty: 0, 0, 0).
+    pub fn gps_value(&self) -> GpsValue {
+        self.gps.read().unwrap_or_default()
+    }
+
+    /// Reported beacon `b` (empty: not visible).
+    pub fn beacon_value(&self, b: usize) -> BeaconMeasure {
+        self.beacons[b].read().unwrap_or_default()
+    }
+
+    /// `cbRobot::updateSensors`: updates every sensor in the fixed order.
+    ///
+    /// `collided` is the robot's collision flag; `others` are the centres of the other robots
+    /// that are not REMOVED, in slot order.
+    #[allow(clippy::too_many_arguments)]
+    pub fn update(
+        &mut self,
+        pose: Pose,
+        collided: bool,
+        ir_angles: &[f64; NUM_IR_SENSORS],
+        others: &[Point],
+        world: &World<'_>,
+        rng: &mut GlibcRand,
+    ) {
+        let center = Point {
+            x: pose.x,
+            y: pose.y,
+        };
+        self.collision.push(collided);
+        self.ground.push(ground(world.targets, center));
+        self.compass
+            .push(compass(pose.theta, world.noise.compass, rng));
+        for (fifo, &phi) in self.ir.iter_mut().zip(ir_angles) {
+            let ideal_distance = ir_distance(pose, phi, others, world);
+            fifo.push(ir_value(ideal_distance, world.noise.obstacle, rng));
+        }
+        self.gps.push(gps(pose, world, rng));
+        for (b, fifo) in self.beacons.iter_mut().enumerate() {
+            if let Some(beacon) = world.beacons.get(b) {
+                beacon_update(&mut self.beacon_state[b], pose, beacon, world, rng);
+            }
+            fifo.push(self.beacon_state[b]);
+        }
+    }
+}
+
+/// `cbGroundSensor::update`: the last target containing the robot with margin 0.5, or −1.
+pub fn ground(targets: &[Target], center: Point) -> i32 {
+    let mut value = -1;
+    for (i, t) in targets.iter().enumerate() {
+        if target_contains(t, center) {
+            value = i as i32;
+        }
+    }
+    value
+}
+
+/// `cbTarget::contains(p, ROBOT_RADIUS)`: |c − p| ≤ radius − 0.5.
+pub fn target_contains(target: &Target, p: Point) -> bool {
+    distance(target.position, p) <= target.radius - ROBOT_RADIUS
+}
+
+/// `cbCompassSensor::update`: noisy heading in whole degrees.
+pub fn compass(theta: f64, noise_rad: f64, rng: &mut GlibcRand) -> f64 {
+    let value = wrap1(theta + rng.normal(0.0, noise_rad));
+    rnd(degrees(value))
+}
+
+/// The ideal distance of the IR sensor at rim angle `phi` (`cbIRSensor::update`,
+/// `cbsensor.cpp:311-393`), before the 1/d conversion.
+pub fn ir_distance(pose: Pose, phi: f64, others: &[Point], world: &World<'_>) -> f64 {
+    let rim = phi + pose.theta;
+    let (sin_rim, cos_rim) = (rim.sin(), rim.cos());
+    let p = Point {
+        x: pose.x + ROBOT_RADIUS * cos_rim,
+        y: pose.y + ROBOT_RADIUS * sin_rim,
+    };
+    let psi = wrap1(pose.theta + phi);
+    let axis = Point {
+        x: cos_rim,
+        y: sin_rim,
+    };
+    let mut min = world.index.ir_walls(world.geometry, p, psi, axis);
+    for &other in others {
+        let dist = robot_in_cone_distance(p, psi, other);
+        if dist != -1.0 && (min == -1.0 || dist < min) {
+            min = dist;
+        }
+    }
+    min
+}
+
+/// The distance at which the IR cone at `p` along `psi` meets the disc of the robot centred at
+/// `other`, or −1 (`cbsensor.cpp:349-392`).
+pub fn robot_in_cone_distance(p: Point, psi: f64, other: Point) -> f64 {
+    let phi = angle_to(p, other);
+    let mut delta = (psi - phi).abs();
+    if delta > PI {
+        delta = TWO_PI - delta;
+    }
+    let big_d = distance(p, other);
+    let margin = (ROBOT_RADIUS / big_d).asin();
+    if delta > PI_6 + margin {
+        -1.0
+    } else if delta <= PI_6 {
+        big_d - ROBOT_RADIUS
+    } else {
+        let psi_edge = delta - PI_6;
+        let l2 = big_d * psi_edge.sin();
+        big_d * psi_edge.cos() - (ROBOT_RADIUS * ROBOT_RADIUS - l2 * l2).sqrt()
+    }
+}
+
+/// `cbIRSensor::update(distance)`: 1/d (100 at or below 0.01, or with no hit) plus noise, rounded
+/// to 0.1.
+pub fn ir_value(distance: f64, noise: f64, rng: &mut GlibcRand) -> f64 {
+    let ideal = if distance > IR_SATURATION_DISTANCE {
+        1.0 / distance
+    } else {
+        100.0
+    };
+    rnd1(ideal + rng.normal(0.0, noise))
+}
+
+/// `cbGPSSensor::update`.
+pub fn gps(pose: Pose, world: &World<'_>, rng: &mut GlibcRand) -> GpsValue {
+    let x = pose.x + rng.normal(0.0, world.noise.gps_lin) + world.gps_offset.0;
+    let y = pose.y + rng.normal(0.0, world.noise.gps_lin) + world.gps_offset.1;
+    let d = degrees(pose.theta) + rng.normal(0.0, world.noise.gps_dir) + 0.0;
+    let mut deg = rnd(d);
+    while deg > 180.0 {
+        deg -= 360.0;
+    }
+    while deg < -180.0 {
+        deg += 360.0;
+    }
+    GpsValue {
+        x: rnd1(x),
+        y: rnd1(y),
+        degrees: deg,
+    }
+}
+
+/// `cbBeaconSensor::update` for one beacon, updating its persistent measure.
+pub fn beacon_update(
+    measure: &mut BeaconMeasure,
+    pose: Pose,
+    beacon: &Beacon,
+    world: &World<'_>,
+    rng: &mut GlibcRand,
+) {
+    let center = Point {
+        x: pose.x,
+        y: pose.y,
+    };
+    let delta = wrap1(angle_to(center, beacon.position) - pose.theta);
+    let (bearing, unit) = SpatialIndex::bearing(center, beacon.position);
+    let beacon_distance = distance(center, beacon.position);
+    let hidden = world.index.ray_blocked(
+        world.geometry,
+        center,
+        bearing,
+        unit,
+        beacon.height,
+        beacon_distance,
+    );
+    if hidden {
+        measure.visible = false;
+        return;
+    }
+    measure.visible = true;
+    let value = wrap1(delta + rng.normal(0.0, world.noise.beacon));
+    if value.abs() <= world.aperture {
+        measure.degrees = rnd(value * 180.0 / PI);
+    } else {
+        measure.visible = false;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pt(x: f64, y: f64) -> Point {
+        Point { x, y }
+    }
+
+    #[test]
+    fn ground_takes_the_last_containing_target() {
+        let t = |x: f64| Target {
+            position: pt(x, 0.0),
+            radius: 1.0,
+        };
+        let targets = [t(0.0), t(0.2), t(5.0)];
+        assert_eq!(ground(&targets, pt(0.1, 0.0)), 1);
+        assert_eq!(ground(&targets, pt(0.6, 0.0)), 1);
+        assert_eq!(ground(&targets, pt(0.71, 0.0)), -1);
+        assert_eq!(ground(&[], pt(0.0, 0.0)), -1);
+    }
+
+    #[test]
+    fn ir_value_saturates_and_rounds() {
+        let mut rng = GlibcRand::new(1);
+        assert_eq!(ir_value(1.8, 0.0, &mut rng), 0.6);
+        assert_eq!(ir_value(0.01, 0.0, &mut rng), 100.0);
+        assert_eq!(ir_value(-1.0, 0.0, &mut rng), 100.0);
+        assert_eq!(ir_value(0.4, 0.0, &mut rng), 2.5);
+    }
+
+    #[test]
+    fn robot_seen_in_the_cone() {
+        // Straight ahead at 2: 2 − 0.5.
+        assert_eq!(robot_in_cone_distance(pt(0.0, 0.0), 0.0, pt(2.0, 0.0)), 1.5);
+        // Far outside the cone.
+        assert_eq!(
+            robot_in_cone_distance(pt(0.0, 0.0), 0.0, pt(0.0, 2.0)),
+            -1.0
+        );
+        // Centre outside the cone by less than asin(0.5/D): the edge ray meets the disc.
+        let a = PI_6 + 0.1;
+        let d = robot_in_cone_distance(pt(0.0, 0.0), 0.0, pt(2.0 * a.cos(), 2.0 * a.sin()));
+        let expect = 2.0 * 0.1f64.cos() - (0.25 - (2.0 * 0.1f64.sin()).powi(2)).sqrt();
+        assert_eq!(d, expect);
+    }
+
+    #[test]
+    fn compass_rounds_to_whole_degrees() {
+        let mut rng = GlibcRand::new(1);
+        assert_eq!(compass(0.5f64.to_radians(), 0.0, &mut rng), 1.0);
+        assert_eq!(compass(-0.5f64.to_radians(), 0.0, &mut rng), 0.0);
+        assert_eq!(compass(PI, 0.0, &mut rng), 180.0);
+    }
+}
