@@ -33,7 +33,7 @@
 //! The original writes Latin-1 text; [`crate::latin1`] converts when the names are not ASCII.
 use std::fmt::Write as _;
 
-use crate::cfmt::{g, u};
+use crate::cfmt::{d, g, u};
 use crate::messages::measures::{on_off, true_false, write_beacons, write_gps, write_tail, yes_no};
 use crate::xml::escape_attr;
 use crate::{Actions, Grid, Lab, Measures, Params, RobotView};
@@ -134,7 +134,7 @@ fn write_log_measures(out: &mut String, m: &Measures) {
         let _ = writeln!(
             out,
             "\t\t<IRSensor Id=\"{}\" Value=\"{}\"/>",
-            ir.id,
+            d(i64::from(ir.id)),
             g(ir.value)
         );
     }

@@ -9,10 +9,13 @@
 //! * `<Beacon X Y Height>` (height default 0), `<Target X Y Radius>` (radius default 2), numbered
 //!   in file order; missing X or Y are 0.
 //! * `<Wall Height>` (default 4) with `<Corner X Y>` children: on `</Wall>` the corners are put in
-//!   counter-clockwise order, or the wall is **discarded** when it is not a valid polygon
-//!   ([`wall`] module). A discarded wall is not an error: it is reported as a [`LabWarning`] by
+//!   counter-clockwise order (reversed when their turning angles add up to −2π), or the wall is
+//!   **discarded** when it has fewer than 3 corners or the sum is not ±2π within 0.001
+//!   (`physics.md` §1.4; module `wall`). A discarded wall is not an error: it is reported as a [`LabWarning`] by
 //!   [`Lab::parse_with_warnings`].
-//! * `<Row Pos Pattern>`: the grid-maze shorthand ([`row`] module).
+//! * `<Row Pos Pattern>`: the grid-maze shorthand, every rule of `physics.md` §1.5 and
+//!   `protocol.md` §3.1.2 (characters not bytes, even rows `|`, odd rows runs of `-` at
+//!   `col % 3 == 0`, the column-39 quirk, lost open runs; module `row`).
 //! * Other elements are ignored (their contents are still read, as the original's SAX handler
 //!   sees every element), and so is text.
 //!
