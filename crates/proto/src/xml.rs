@@ -86,6 +86,8 @@ pub(crate) const MAX_DEPTH: usize = 256;
 
 /// Parses and checks a whole document.
 pub(crate) fn parse(text: &str, source_name: &str) -> Result<Document, Error> {
+    // A byte order mark is skipped here, so the reader's offsets and the line index agree.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let lines = LineIndex::new(text);
     let xml_error = |offset: u64, message: String| Error::Xml {
         source_name: source_name.to_string(),
@@ -509,6 +511,13 @@ mod tests {
     fn text_and_cdata_are_joined_and_outside_space_is_fine() {
         let doc = parse("\n <a>x<![CDATA[<y>]]>z</a>\n\n", "t").expect("ok");
         assert_eq!(doc.tree().text, "x<y>z");
+    }
+
+    #[test]
+    fn a_byte_order_mark_and_crlf_line_ends_are_fine() {
+        let doc = parse("\u{feff}<a>\r\n<b/>x\r\ny</a>\r\n", "t").expect("ok");
+        assert_eq!(starts(&doc), vec![("a".into(), 1), ("b".into(), 2)]);
+        assert_eq!(doc.tree().text, "\nx\ny");
     }
 
     #[test]
