@@ -97,31 +97,50 @@ fn wheels(lin: f64, rot: f64, max: f64) -> (f64, f64) {
 }
 
 /// One control step. `outputs` are the estimated motor outputs (o_r, o_l).
-pub fn control(command: &Command, pose: Pose, outputs: (f64, f64), params: &ControlParams) -> Output {
+pub fn control(
+    command: &Command,
+    pose: Pose,
+    outputs: (f64, f64),
+    params: &ControlParams,
+) -> Output {
     let (o_r, o_l) = outputs;
     let coast_lin = (o_r + o_l) / 2.0;
     let coast_rot = o_r - o_l;
     match *command {
-        Command::Stop => Output { left: 0.0, right: 0.0, done: true },
+        Command::Stop => Output {
+            left: 0.0,
+            right: 0.0,
+            done: true,
+        },
         Command::Rotate { heading } => {
             let error = wrap(pose.theta + coast_rot - heading);
-            let done = wrap(pose.theta - heading).abs() < params.heading_tolerance && coast_rot.abs() < 0.02;
+            let done = wrap(pose.theta - heading).abs() < params.heading_tolerance
+                && coast_rot.abs() < 0.02;
             // u_r − u_l = −2·P_θ·error.
             let (left, right) = wheels(0.0, -params.p_theta * error, params.max_power);
             Output { left, right, done }
         }
-        Command::Move { target, heading, stop_at_target } => {
+        Command::Move {
+            target,
+            heading,
+            stop_at_target,
+        } => {
             let (s, c) = heading.sin_cos();
             let (dx, dy) = (pose.x - target[0], pose.y - target[1]);
             let delta = dx * c + dy * s; // along-track, negative before the target
             let lateral = -dx * s + dy * c; // positive left of the line
-            let bend = (params.lateral_gain * lateral).clamp(-params.lateral_max, params.lateral_max);
+            let bend =
+                (params.lateral_gain * lateral).clamp(-params.lateral_max, params.lateral_max);
             let theta_ref = heading - bend;
             let heading_error = wrap(pose.theta + coast_rot - theta_ref);
             let rot = -params.p_theta * heading_error;
             if heading_error.abs() > params.turn_in_place {
                 let (left, right) = wheels(0.0, rot, params.max_power);
-                return Output { left, right, done: false };
+                return Output {
+                    left,
+                    right,
+                    done: false,
+                };
             }
             let ahead = delta + coast_lin;
             if stop_at_target {
@@ -131,7 +150,11 @@ pub fn control(command: &Command, pose: Pose, outputs: (f64, f64), params: &Cont
                 Output { left, right, done }
             } else {
                 let (left, right) = wheels(params.max_power, rot, params.max_power);
-                Output { left, right, done: delta >= 0.0 }
+                Output {
+                    left,
+                    right,
+                    done: delta >= 0.0,
+                }
             }
         }
     }
@@ -175,8 +198,23 @@ mod tests {
 
     #[test]
     fn a_one_cell_move_stops_on_the_centre_near_top_speed() {
-        let mut plant = Plant { pose: Pose { x: 0.0, y: 0.0, theta: 0.0 }, o_r: 0.0, o_l: 0.0 };
-        let cycles = plant.run(&Command::Move { target: [2.0, 0.0], heading: 0.0, stop_at_target: true }, 100);
+        let mut plant = Plant {
+            pose: Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: 0.0,
+            },
+            o_r: 0.0,
+            o_l: 0.0,
+        };
+        let cycles = plant.run(
+            &Command::Move {
+                target: [2.0, 0.0],
+                heading: 0.0,
+                stop_at_target: true,
+            },
+            100,
+        );
         assert!((plant.pose.x - 2.0).abs() < 0.05, "{:?}", plant.pose);
         assert!(plant.pose.y.abs() < 1e-9);
         // 2 units at 0.15/cycle is 13.3 cycles; acceleration and braking cost a few more.
@@ -185,26 +223,67 @@ mod tests {
 
     #[test]
     fn a_quarter_turn_in_place_settles_without_overshoot_and_quickly() {
-        let mut plant = Plant { pose: Pose { x: 0.0, y: 0.0, theta: 0.0 }, o_r: 0.0, o_l: 0.0 };
+        let mut plant = Plant {
+            pose: Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: 0.0,
+            },
+            o_r: 0.0,
+            o_l: 0.0,
+        };
         let target = std::f64::consts::FRAC_PI_2;
         let cycles = plant.run(&Command::Rotate { heading: target }, 60);
         assert!((plant.pose.theta - target).abs() < 0.05, "{:?}", plant.pose);
-        assert!(plant.pose.x.abs() < 1e-9 && plant.pose.y.abs() < 1e-9, "turned in place");
+        assert!(
+            plant.pose.x.abs() < 1e-9 && plant.pose.y.abs() < 1e-9,
+            "turned in place"
+        );
         assert!(cycles <= 16, "{cycles} cycles");
     }
 
     #[test]
     fn a_move_from_an_offset_converges_to_the_centre_line() {
-        let mut plant = Plant { pose: Pose { x: 0.0, y: 0.3, theta: 0.1 }, o_r: 0.0, o_l: 0.0 };
-        plant.run(&Command::Move { target: [8.0, 0.0], heading: 0.0, stop_at_target: true }, 200);
+        let mut plant = Plant {
+            pose: Pose {
+                x: 0.0,
+                y: 0.3,
+                theta: 0.1,
+            },
+            o_r: 0.0,
+            o_l: 0.0,
+        };
+        plant.run(
+            &Command::Move {
+                target: [8.0, 0.0],
+                heading: 0.0,
+                stop_at_target: true,
+            },
+            200,
+        );
         assert!(plant.pose.y.abs() < 0.05, "{:?}", plant.pose);
         assert!((plant.pose.x - 8.0).abs() < 0.05);
     }
 
     #[test]
     fn a_pass_through_run_is_done_at_the_target_at_full_speed() {
-        let mut plant = Plant { pose: Pose { x: 0.0, y: 0.0, theta: 0.0 }, o_r: 0.15, o_l: 0.15 };
-        plant.run(&Command::Move { target: [2.0, 0.0], heading: 0.0, stop_at_target: false }, 30);
+        let mut plant = Plant {
+            pose: Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: 0.0,
+            },
+            o_r: 0.15,
+            o_l: 0.15,
+        };
+        plant.run(
+            &Command::Move {
+                target: [2.0, 0.0],
+                heading: 0.0,
+                stop_at_target: false,
+            },
+            30,
+        );
         assert!(plant.o_r > 0.14 && plant.o_l > 0.14, "still at speed");
     }
 }

@@ -113,11 +113,16 @@ pub fn motion_jacobian(x: &Vector5<f64>, u_r: f64, u_l: f64) -> Matrix5<f64> {
 fn noise_jacobian(x: &Vector5<f64>) -> SMatrix<f64, 5, 2> {
     let (s, c) = x[THETA].sin_cos();
     SMatrix::<f64, 5, 2>::from_row_slice(&[
-        0.5 * c, 0.5 * c, //
-        0.5 * s, 0.5 * s, //
-        1.0, -1.0, //
-        1.0, 0.0, //
-        0.0, 1.0,
+        0.5 * c,
+        0.5 * c, //
+        0.5 * s,
+        0.5 * s, //
+        1.0,
+        -1.0, //
+        1.0,
+        0.0, //
+        0.0,
+        1.0,
     ])
 }
 
@@ -217,9 +222,7 @@ impl PoseFilter {
     pub fn update_ir(&mut self, reading: f64, prediction: &IrPrediction) -> bool {
         let g = prediction.reading_grad();
         let h = RowVector5::new(g[0], g[1], g[2], 0.0, 0.0);
-        let r = self.params.ir_sigma.powi(2)
-            + 0.01 / 12.0
-            + self.params.ir_model_sigma.powi(2);
+        let r = self.params.ir_sigma.powi(2) + 0.01 / 12.0 + self.params.ir_model_sigma.powi(2);
         self.update_scalar(reading - prediction.reading(), h, r)
     }
 
@@ -276,7 +279,11 @@ mod tests {
     fn prediction_follows_the_simulators_motor_filter_exactly_without_noise() {
         // physics.md §3.2: a step input a gives outputs a(1 − 0.5^k).
         let mut filter = PoseFilter::new(
-            Pose { x: 0.0, y: 0.0, theta: 0.0 },
+            Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: 0.0,
+            },
             0.0,
             0.0,
             FilterParams::default(),
@@ -296,7 +303,11 @@ mod tests {
     #[test]
     fn compass_updates_pull_the_heading_and_shrink_its_variance() {
         let mut filter = PoseFilter::new(
-            Pose { x: 0.0, y: 0.0, theta: 0.0 },
+            Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: 0.0,
+            },
             0.01,
             0.2,
             FilterParams::default(),
@@ -309,7 +320,11 @@ mod tests {
         assert!(filter.sigmas()[2] < before / 3.0);
         // Wrap-around: a reading of −179° with the estimate at +179° is a 2° innovation.
         let mut filter = PoseFilter::new(
-            Pose { x: 0.0, y: 0.0, theta: 179f64.to_radians() },
+            Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: 179f64.to_radians(),
+            },
             0.01,
             0.05,
             FilterParams::default(),
@@ -322,12 +337,20 @@ mod tests {
     fn an_ir_reading_corrects_the_position_along_the_wall_normal() {
         use crate::ir_model::{predict, Face, Scene};
         let scene = Scene {
-            faces: vec![Face::Vertical { x: 0.9, y0: -1.0, y1: 1.0 }],
+            faces: vec![Face::Vertical {
+                x: 0.9,
+                y0: -1.0,
+                y1: 1.0,
+            }],
             ..Scene::default()
         };
         // Truth: x = 0.1 → the front sensor is 0.3 from the wall: reading 3.33.
         let mut filter = PoseFilter::new(
-            Pose { x: 0.0, y: 0.0, theta: 0.0 },
+            Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: 0.0,
+            },
             0.1,
             0.01,
             FilterParams::default(),
@@ -336,13 +359,21 @@ mod tests {
             let prediction = predict(&scene, filter.pose(), 0.0).expect("sees the wall");
             filter.update_ir(3.3, &prediction);
         }
-        assert!((filter.pose().x - (0.9 - 0.5 - 1.0 / 3.3)).abs() < 0.01, "{:?}", filter.pose());
+        assert!(
+            (filter.pose().x - (0.9 - 0.5 - 1.0 / 3.3)).abs() < 0.01,
+            "{:?}",
+            filter.pose()
+        );
     }
 
     #[test]
     fn an_outlier_is_rejected_by_the_gate() {
         let mut filter = PoseFilter::new(
-            Pose { x: 0.0, y: 0.0, theta: 0.0 },
+            Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: 0.0,
+            },
             0.01,
             0.01,
             FilterParams::default(),

@@ -215,9 +215,21 @@ mod tests {
     fn corridor() -> Scene {
         Scene {
             faces: vec![
-                Face::Horizontal { y: 0.9, x0: -11.0, x1: 11.0 },
-                Face::Horizontal { y: -0.9, x0: -11.0, x1: 11.0 },
-                Face::Vertical { x: 9.9, y0: -1.0, y1: 1.0 },
+                Face::Horizontal {
+                    y: 0.9,
+                    x0: -11.0,
+                    x1: 11.0,
+                },
+                Face::Horizontal {
+                    y: -0.9,
+                    x0: -11.0,
+                    x1: 11.0,
+                },
+                Face::Vertical {
+                    x: 9.9,
+                    y0: -1.0,
+                    y1: 1.0,
+                },
             ],
             ..Scene::default()
         }
@@ -228,13 +240,21 @@ mod tests {
         // physics.md §18: at a cell centre in a corridor, front 0.6 (the ±30° rays hit the side
         // walls at 1.8), sides 2.1 (1/0.467).
         let scene = corridor();
-        let pose = Pose { x: 0.0, y: 0.0, theta: 0.0 };
+        let pose = Pose {
+            x: 0.0,
+            y: 0.0,
+            theta: 0.0,
+        };
         let front = ideal_reading(&scene, pose, 0.0).expect("determined");
         assert!((front - 1.0 / 1.8).abs() < 1e-12, "{front}");
         let left = ideal_reading(&scene, pose, 60f64.to_radians()).expect("determined");
         assert!((left - 1.0 / (0.9 - 0.5 * 60f64.to_radians().sin())).abs() < 1e-12);
         // Facing the end wall 0.4 from the sensor: 2.5.
-        let near = Pose { x: 9.0, y: 0.0, theta: 0.0 };
+        let near = Pose {
+            x: 9.0,
+            y: 0.0,
+            theta: 0.0,
+        };
         assert!((ideal_reading(&scene, near, 0.0).expect("d") - 2.5).abs() < 1e-9);
     }
 
@@ -253,20 +273,44 @@ mod tests {
             (0.0, 0.0, FRAC_PI_2 + 0.2),
             (-0.2, 0.1, 2.0),
         ] {
-            for phi in [0.0, 60f64.to_radians(), -60f64.to_radians(), std::f64::consts::PI] {
+            for phi in [
+                0.0,
+                60f64.to_radians(),
+                -60f64.to_radians(),
+                std::f64::consts::PI,
+            ] {
                 let pose = Pose { x, y, theta: th };
-                let Some(h) = predict(&scene, pose, phi) else { continue };
+                let Some(h) = predict(&scene, pose, phi) else {
+                    continue;
+                };
                 for k in 0..3 {
                     let mut plus = pose;
                     let mut minus = pose;
                     match k {
-                        0 => { plus.x += eps; minus.x -= eps; }
-                        1 => { plus.y += eps; minus.y -= eps; }
-                        _ => { plus.theta += eps; minus.theta -= eps; }
+                        0 => {
+                            plus.x += eps;
+                            minus.x -= eps;
+                        }
+                        1 => {
+                            plus.y += eps;
+                            minus.y -= eps;
+                        }
+                        _ => {
+                            plus.theta += eps;
+                            minus.theta -= eps;
+                        }
                     }
-                    let (Some(a), Some(b)) = (predict(&scene, plus, phi), predict(&scene, minus, phi)) else { continue };
+                    let (Some(a), Some(b)) =
+                        (predict(&scene, plus, phi), predict(&scene, minus, phi))
+                    else {
+                        continue;
+                    };
                     let fd = (a.d - b.d) / (2.0 * eps);
-                    assert!((fd - h.grad[k]).abs() < 1e-5, "pose {pose:?} phi {phi} k {k}: fd {fd} vs {}", h.grad[k]);
+                    assert!(
+                        (fd - h.grad[k]).abs() < 1e-5,
+                        "pose {pose:?} phi {phi} k {k}: fd {fd} vs {}",
+                        h.grad[k]
+                    );
                     checked += 1;
                 }
             }
@@ -277,13 +321,25 @@ mod tests {
     #[test]
     fn an_uncertain_element_as_close_as_the_hit_makes_the_sensor_unusable() {
         let mut scene = corridor();
-        let pose = Pose { x: 9.0, y: 0.0, theta: 0.0 };
+        let pose = Pose {
+            x: 9.0,
+            y: 0.0,
+            theta: 0.0,
+        };
         assert!(predict(&scene, pose, 0.0).is_some());
-        scene.uncertain_faces.push(Face::Vertical { x: 9.7, y0: -1.0, y1: 1.0 });
+        scene.uncertain_faces.push(Face::Vertical {
+            x: 9.7,
+            y0: -1.0,
+            y1: 1.0,
+        });
         assert!(predict(&scene, pose, 0.0).is_none());
         // Far behind the robot it does not matter.
         let mut scene = corridor();
-        scene.uncertain_faces.push(Face::Vertical { x: -9.9, y0: -1.0, y1: 1.0 });
+        scene.uncertain_faces.push(Face::Vertical {
+            x: -9.9,
+            y0: -1.0,
+            y1: 1.0,
+        });
         assert!(predict(&scene, pose, 0.0).is_some());
     }
 }

@@ -176,7 +176,11 @@ fn serve(args: ServeArgs) -> Result<(), CliError> {
         let _ = std::io::stdout().flush();
     }
     let outcome = server.run()?;
-    tracing::info!(time = outcome.time, robots = outcome.robots.len(), "run ended");
+    tracing::info!(
+        time = outcome.time,
+        robots = outcome.robots.len(),
+        "run ended"
+    );
     Ok(())
 }
 

@@ -47,7 +47,10 @@ impl ScenarioFiles {
             let text = text_of(path)?;
             params = params.parse_over(&text, &path.display().to_string())?;
         }
-        let lab_path = self.lab.clone().or_else(|| params.lab.clone().map(PathBuf::from));
+        let lab_path = self
+            .lab
+            .clone()
+            .or_else(|| params.lab.clone().map(PathBuf::from));
         let grid_path = self
             .grid
             .clone()

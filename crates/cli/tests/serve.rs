@@ -9,12 +9,9 @@ use common::{attr, param_file, time_of, Client, ServeProcess};
 const ROBOT: &str = r#"<Robot Id="1" Name="tester"/>"#;
 
 fn quiet_params(dir: &std::path::Path, extra: &str) -> String {
-    param_file(
-        dir,
-        &format!(r#"GPSLinNoise="0" GPSDirNoise="0" {extra}"#),
-    )
-    .display()
-    .to_string()
+    param_file(dir, &format!(r#"GPSLinNoise="0" GPSDirNoise="0" {extra}"#))
+        .display()
+        .to_string()
 }
 
 /// Reads Measures until one with Start="On" and Time ≥ `time` arrives.
@@ -35,12 +32,21 @@ fn registration_gets_a_reply_from_a_new_port_then_measures_and_the_robot_moves()
     let server = ServeProcess::start(&["--param", &params, "--gps", "--autostart", "1"]);
     let mut client = Client::new();
     let reply = client.register(server.addr, ROBOT);
-    assert!(reply.starts_with("<Reply Status=\"Ok\">\n\t<Parameters SimTime=\"1800\" CycleTime=\"10\""), "{reply}");
-    assert!(reply.contains(r#"NBeacons="1""#) && reply.ends_with("/>\n</Reply>\n"), "{reply}");
+    assert!(
+        reply.starts_with("<Reply Status=\"Ok\">\n\t<Parameters SimTime=\"1800\" CycleTime=\"10\""),
+        "{reply}"
+    );
+    assert!(
+        reply.contains(r#"NBeacons="1""#) && reply.ends_with("/>\n</Reply>\n"),
+        "{reply}"
+    );
 
     let first = client.next_text();
     assert_eq!(time_of(&first), 0);
-    assert!(first.contains(r#"<Buttons Start="Off" Stop="On"/>"#), "{first}");
+    assert!(
+        first.contains(r#"<Buttons Start="Off" Stop="On"/>"#),
+        "{first}"
+    );
     let at_1 = measures_at(&client, 1);
     let x0: f64 = attr(&at_1, "X").parse().expect("GPS X");
     client.act(r#"<Actions LeftMotor="0.15" RightMotor="0.15"/>"#);
@@ -83,11 +89,16 @@ fn a_viewer_gets_lab_grid_and_robot_views_and_starts_the_run() {
     let end = Instant::now() + Duration::from_secs(3);
     while Instant::now() < end && !(saw_lab && saw_grid && saw_robot) {
         let text = viewer.next_text();
-        saw_lab |= text.starts_with("<Lab Name=\"ciberpath default maze\"") && text.contains("<Wall Height=\"4\">");
+        saw_lab |= text.starts_with("<Lab Name=\"ciberpath default maze\"")
+            && text.contains("<Wall Height=\"4\">");
         saw_grid |= text.starts_with("<Grid>\n\t<Position X=\"5\" Y=\"7\" Dir=\"0\"/>");
-        saw_robot |= text.starts_with("<Robot Name=\"tester\" Id=\"1\" Time=\"0\"") && text.contains("State=\"Stopped\"");
+        saw_robot |= text.starts_with("<Robot Name=\"tester\" Id=\"1\" Time=\"0\"")
+            && text.contains("State=\"Stopped\"");
     }
-    assert!(saw_lab && saw_grid && saw_robot, "lab {saw_lab} grid {saw_grid} robot {saw_robot}");
+    assert!(
+        saw_lab && saw_grid && saw_robot,
+        "lab {saw_lab} grid {saw_grid} robot {saw_robot}"
+    );
     // Nothing moves before Start.
     let before = robot.next_text();
     assert_eq!(time_of(&before), 0);
@@ -104,18 +115,23 @@ fn drive_deterministically(server_args: &[&str]) -> (Vec<String>, String) {
     let json = dir.path().join("out.json");
     let json_arg = json.display().to_string();
     let mut args = vec![
-        "--param", &params, "--sync", "--autostart", "1", "--exit-on-finish", "--json", &json_arg,
-        "--seed", "77",
+        "--param",
+        &params,
+        "--sync",
+        "--autostart",
+        "1",
+        "--exit-on-finish",
+        "--json",
+        &json_arg,
+        "--seed",
+        "77",
     ];
     args.extend_from_slice(server_args);
     let mut server = ServeProcess::start(&args);
     let mut client = Client::new();
     client.register(server.addr, ROBOT);
     let mut seen = Vec::new();
-    loop {
-        let Some((bytes, _)) = client.recv_within(Duration::from_secs(3)) else {
-            break;
-        };
+    while let Some((bytes, _)) = client.recv_within(Duration::from_secs(3)) {
         let text = String::from_utf8_lossy(&bytes).into_owned();
         // A reactive wall-follower: a pure function of the Measures.
         let front: f64 = text
@@ -124,7 +140,11 @@ fn drive_deterministically(server_args: &[&str]) -> (Vec<String>, String) {
             .and_then(|s| s.split('"').next())
             .and_then(|s| s.parse().ok())
             .unwrap_or(0.0);
-        let (l, r) = if front > 1.2 { (0.1, -0.1) } else { (0.12, 0.1) };
+        let (l, r) = if front > 1.2 {
+            (0.1, -0.1)
+        } else {
+            (0.12, 0.1)
+        };
         client.act(&format!(r#"<Actions LeftMotor="{l}" RightMotor="{r}"/>"#));
         let done = time_of(&text) >= 150;
         seen.push(text);
@@ -132,7 +152,9 @@ fn drive_deterministically(server_args: &[&str]) -> (Vec<String>, String) {
             break;
         }
     }
-    server.wait_exit(Duration::from_secs(10)).expect("exits at the end");
+    server
+        .wait_exit(Duration::from_secs(10))
+        .expect("exits at the end");
     let outcome = std::fs::read_to_string(&json).expect("json written");
     (seen, outcome)
 }
@@ -141,16 +163,36 @@ fn drive_deterministically(server_args: &[&str]) -> (Vec<String>, String) {
 fn lockstep_runs_are_reproducible_and_skip_no_cycle() {
     let (first, first_json) = drive_deterministically(&[]);
     let (second, second_json) = drive_deterministically(&[]);
-    let times: Vec<u32> = first.iter().map(|m| time_of(m)).filter(|t| *t > 0).collect();
-    assert_eq!(times, (1..=150).collect::<Vec<u32>>(), "one Measures per cycle");
+    let times: Vec<u32> = first
+        .iter()
+        .map(|m| time_of(m))
+        .filter(|t| *t > 0)
+        .collect();
+    assert_eq!(
+        times,
+        (1..=150).collect::<Vec<u32>>(),
+        "one Measures per cycle"
+    );
     assert_eq!(first, second, "same seed, same agent: same Measures");
     assert_eq!(first_json, second_json);
     let outcome: serde_json::Value = serde_json::from_str(&first_json).expect("json");
     let robot = &outcome["robots"][0];
     assert_eq!(robot["id"], 1);
     assert_eq!(robot["name"], "tester");
-    assert!(robot["distance"].as_f64().expect("distance") > 1.0, "{robot}");
-    for key in ["state", "score", "collisions", "cycles", "final_pose", "visiting_led_cycle", "returning_led_cycle", "end_led_cycle"] {
+    assert!(
+        robot["distance"].as_f64().expect("distance") > 1.0,
+        "{robot}"
+    );
+    for key in [
+        "state",
+        "score",
+        "collisions",
+        "cycles",
+        "final_pose",
+        "visiting_led_cycle",
+        "returning_led_cycle",
+        "end_led_cycle",
+    ] {
         assert!(robot.get(key).is_some(), "missing {key} in {robot}");
     }
 }
@@ -161,7 +203,14 @@ fn lockstep_does_not_wait_for_ever_for_a_silent_agent() {
     let params = param_file(dir.path(), r#"SimTime="20" CycleTime="20""#)
         .display()
         .to_string();
-    let mut server = ServeProcess::start(&["--param", &params, "--sync", "--autostart", "1", "--exit-on-finish"]);
+    let mut server = ServeProcess::start(&[
+        "--param",
+        &params,
+        "--sync",
+        "--autostart",
+        "1",
+        "--exit-on-finish",
+    ]);
     let mut client = Client::new();
     client.register(server.addr, ROBOT);
     let last = measures_at(&client, 20);
@@ -184,7 +233,10 @@ fn real_time_mode_paces_steps_at_cycle_time_even_with_an_eager_agent() {
         client.next_text();
     }
     let elapsed = start.elapsed();
-    assert!(elapsed >= Duration::from_millis(180), "10 cycles of 20 ms took {elapsed:?}");
+    assert!(
+        elapsed >= Duration::from_millis(180),
+        "10 cycles of 20 ms took {elapsed:?}"
+    );
 }
 
 #[test]
@@ -219,11 +271,13 @@ fn malformed_unknown_and_oversized_registrations_get_no_reply_and_change_nothing
 fn bad_ids_and_taken_slots_are_refused_with_the_original_bytes() {
     let server = ServeProcess::start(&[]);
     let mut first = Client::new();
-    assert!(first.register(server.addr, ROBOT).starts_with("<Reply Status=\"Ok\">"));
+    assert!(first
+        .register(server.addr, ROBOT)
+        .starts_with("<Reply Status=\"Ok\">"));
     for bad in [
-        ROBOT.to_string(),                              // taken
-        r#"<Robot Id="6" Name="x"/>"#.to_string(),      // the default grid has 5 positions
-        r#"<Robot Id="abc" Name="x"/>"#.to_string(),    // atoi would say 0 = auto
+        ROBOT.to_string(),                           // taken
+        r#"<Robot Id="6" Name="x"/>"#.to_string(),   // the default grid has 5 positions
+        r#"<Robot Id="abc" Name="x"/>"#.to_string(), // atoi would say 0 = auto
         r#"<Robot Id="-5" Name="x"/>"#.to_string(),
         r#"<Robot Id="1.5" Name="x"/>"#.to_string(),
     ] {
@@ -232,7 +286,10 @@ fn bad_ids_and_taken_slots_are_refused_with_the_original_bytes() {
         let (bytes, from) = client
             .recv_within(Duration::from_secs(3))
             .unwrap_or_else(|| panic!("a refusal for {bad}"));
-        assert_eq!(bytes, b"<Reply Status=\"Refused\"></Reply>\n\0", "for {bad}");
+        assert_eq!(
+            bytes, b"<Reply Status=\"Refused\"></Reply>\n\0",
+            "for {bad}"
+        );
         assert_ne!(from.port(), server.addr.port());
         client.robot_addr = Some(from);
     }
@@ -254,10 +311,17 @@ fn actions_from_an_address_that_did_not_register_are_dropped() {
     let intruder = Client::new();
     let robot_port = owner.robot_addr.expect("port");
     for _ in 0..5 {
-        intruder.send_to(br#"<Actions LeftMotor="0.15" RightMotor="0.15"/>"#, robot_port);
+        intruder.send_to(
+            br#"<Actions LeftMotor="0.15" RightMotor="0.15"/>"#,
+            robot_port,
+        );
     }
     let later = measures_at(&owner, 20);
-    assert_eq!(attr(&start, "X"), attr(&later, "X"), "the robot did not move");
+    assert_eq!(
+        attr(&start, "X"),
+        attr(&later, "X"),
+        "the robot did not move"
+    );
 }
 
 #[test]
@@ -275,7 +339,10 @@ fn malformed_actions_are_dropped_and_the_next_good_one_applies() {
     assert_eq!(attr(&start, "X"), attr(&still, "X"), "nothing applied");
     client.act(r#"<Actions LeftMotor="0.15" RightMotor="0.15"/>"#);
     let moved = measures_at(&client, 30);
-    let (x0, x1): (f64, f64) = (attr(&start, "X").parse().expect("x"), attr(&moved, "X").parse().expect("x"));
+    let (x0, x1): (f64, f64) = (
+        attr(&start, "X").parse().expect("x"),
+        attr(&moved, "X").parse().expect("x"),
+    );
     assert!(x1 > x0 + 0.5, "{x0} -> {x1}");
 }
 
@@ -310,7 +377,13 @@ fn dropping_every_action_keeps_the_robot_still() {
     let dir = tempfile::tempdir().expect("tmp");
     let params = quiet_params(dir.path(), r#"CycleTime="10""#);
     let server = ServeProcess::start(&[
-        "--param", &params, "--gps", "--autostart", "1", "--drop-actions", "1",
+        "--param",
+        &params,
+        "--gps",
+        "--autostart",
+        "1",
+        "--drop-actions",
+        "1",
     ]);
     let mut client = Client::new();
     client.register(server.addr, ROBOT);
@@ -333,7 +406,10 @@ fn a_port_in_use_is_a_clear_error() {
         .expect("runs");
     assert!(!output.status.success());
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(stderr.contains(&format!("cannot bind UDP 127.0.0.1:{port}")), "{stderr}");
+    assert!(
+        stderr.contains(&format!("cannot bind UDP 127.0.0.1:{port}")),
+        "{stderr}"
+    );
 }
 
 #[test]
@@ -345,7 +421,11 @@ fn bad_flags_and_files_exit_with_code_2_and_say_what() {
     assert_eq!(out.status.code(), Some(2));
     let dir = tempfile::tempdir().expect("tmp");
     let lab = dir.path().join("broken-lab.xml");
-    std::fs::write(&lab, "<Lab Width=\"28\">\n<Row Pos=\"x\" Pattern=\"\"/>\n</Lab>\n").expect("write");
+    std::fs::write(
+        &lab,
+        "<Lab Width=\"28\">\n<Row Pos=\"x\" Pattern=\"\"/>\n</Lab>\n",
+    )
+    .expect("write");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_ciberpath"))
         .args(["serve", "--port", "0", "--lab"])
         .arg(&lab)
@@ -353,7 +433,10 @@ fn bad_flags_and_files_exit_with_code_2_and_say_what() {
         .expect("runs");
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("broken-lab.xml:2"), "names file and line: {stderr}");
+    assert!(
+        stderr.contains("broken-lab.xml:2"),
+        "names file and line: {stderr}"
+    );
 }
 
 #[test]
@@ -363,8 +446,15 @@ fn exit_on_finish_writes_the_log_and_the_json_outcome() {
     let log = dir.path().join("run.log");
     let json = dir.path().join("run.json");
     let mut server = ServeProcess::start(&[
-        "--param", &params, "--autostart", "1", "--exit-on-finish",
-        "--log", &log.display().to_string(), "--json", &json.display().to_string(),
+        "--param",
+        &params,
+        "--autostart",
+        "1",
+        "--exit-on-finish",
+        "--log",
+        &log.display().to_string(),
+        "--json",
+        &json.display().to_string(),
     ]);
     let mut client = Client::new();
     client.register(server.addr, ROBOT);
@@ -376,7 +466,11 @@ fn exit_on_finish_writes_the_log_and_the_json_outcome() {
     assert!(text.starts_with("<Log Date=\""), "{}", &text[..40]);
     assert!(text.contains("\n<Parameters SimTime=\"25\" CycleTime=\"10\"\n"));
     assert!(text.ends_with("</Log>\n"));
-    assert_eq!(text.matches("<LogInfo Time=").count(), 26, "SimTime + 1 records");
+    assert_eq!(
+        text.matches("<LogInfo Time=").count(),
+        26,
+        "SimTime + 1 records"
+    );
     let outcome: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).expect("json")).expect("valid json");
     assert_eq!(outcome["time"], 25);

@@ -71,8 +71,7 @@ fn seeded_noisy_trace_equals_the_golden_file() {
     .expect("write params");
     let params = params.display().to_string();
     let ours = run_trace(&["--param", &params, "--seed", "12345"], dir.path());
-    let golden =
-        std::fs::read_to_string(shared("golden/trace-C2-seed12345.txt")).expect("golden");
+    let golden = std::fs::read_to_string(shared("golden/trace-C2-seed12345.txt")).expect("golden");
     assert_same_lines(&ours, &golden);
 }
 

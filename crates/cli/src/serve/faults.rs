@@ -59,7 +59,10 @@ mod tests {
         let mut a = Faults::new(0.1, 0.2, 7);
         let mut b = Faults::new(0.1, 0.2, 7);
         let fates: Vec<Fate> = (0..20_000).map(|_| a.fate()).collect();
-        assert!(fates.iter().zip((0..20_000).map(|_| b.fate())).all(|(x, y)| *x == y));
+        assert!(fates
+            .iter()
+            .zip((0..20_000).map(|_| b.fate()))
+            .all(|(x, y)| *x == y));
         let dropped = fates.iter().filter(|f| **f == Fate::Dropped).count() as f64 / 20_000.0;
         let late = fates.iter().filter(|f| **f == Fate::Late).count() as f64 / 20_000.0;
         assert!((dropped - 0.1).abs() < 0.01, "dropped {dropped}");

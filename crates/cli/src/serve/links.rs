@@ -31,8 +31,6 @@ pub struct Datagram {
 pub struct Endpoint {
     /// The non-blocking socket.
     pub socket: UdpSocket,
-    /// Its poll token.
-    pub token: Token,
     /// Read, not yet processed.
     pub queue: VecDeque<Datagram>,
 }
@@ -59,7 +57,6 @@ impl Endpoint {
             })?;
         Ok(Endpoint {
             socket,
-            token,
             queue: VecDeque::new(),
         })
     }
@@ -113,8 +110,6 @@ impl Endpoint {
 /// An accepted robot.
 #[derive(Debug)]
 pub struct RobotLink {
-    /// Grid slot.
-    pub id: u32,
     /// The address that registered; only its datagrams are accepted.
     pub peer: SocketAddr,
     /// The robot's own socket.

@@ -1,13 +1,14 @@
 //! The `--log FILE` writer: the original's log format (`protocol.md` §3.5), opened at the first
 //! registration, one `<LogInfo>` per RUNNING step, closed with a last `<LogInfo>` without
-//! actions and `</Log>` when the run ends.
+//! actions and `</Log>` when the run ends. Text is written in Latin-1, as the original's
+//! `toLatin1`.
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use ciberpath_proto::log::{log_header, log_info, LOG_FOOTER};
-use ciberpath_proto::LogRobot;
+use ciberpath_proto::{latin1, LogRobot};
 use ciberpath_sim::Simulator;
 
 use crate::error::{CliError, WRITE};
@@ -38,14 +39,14 @@ impl LogFile {
             sim.lab(),
             sim.grid(),
         );
-        log.write(header.as_bytes())?;
+        log.write(&latin1(&header))?;
         Ok(log)
     }
 
     /// Writes one `<LogInfo>` block.
     pub fn record(&mut self, time: u32, robots: &[LogRobot]) -> Result<(), CliError> {
         let block = log_info(time, robots);
-        self.write(block.as_bytes())
+        self.write(&latin1(&block))
     }
 
     /// Writes the closing record and `</Log>`, and flushes.

@@ -38,7 +38,9 @@ use mio::{Events, Poll, Token};
 
 pub use complaints::{Complaint, Complaints};
 pub use faults::{Fate, Faults};
-use links::{Datagram, Endpoint, RobotLink, ViewerLink, MAX_MESSAGE, MAX_VIEW_COMMAND, RECV_BUFFER};
+use links::{
+    Datagram, Endpoint, RobotLink, ViewerLink, MAX_MESSAGE, MAX_VIEW_COMMAND, RECV_BUFFER,
+};
 pub use logfile::{ctime_utc, LogFile};
 
 use crate::error::{write_file, CliError};
@@ -403,9 +405,9 @@ impl Server {
                     continue;
                 }
             };
-            let was_init = self.sim.state() == SimState::Init;
+            let was_init = self.sim.next_state() == SimState::Init;
             let outcome = self.sim.register(&registration);
-            if was_init && self.sim.state() != SimState::Init {
+            if was_init && self.sim.next_state() != SimState::Init {
                 self.open_log()?;
             }
             self.answer_registration(datagram.from, outcome)?;
@@ -433,7 +435,7 @@ impl Server {
                 self.complaints.record(
                     peer,
                     Complaint::RefusedRegistration,
-                    &format!("registration refused: {reason}"),
+                    &format!("registration refused: {reason:?}"),
                 );
                 frame(REPLY_REFUSED)
             }
@@ -450,7 +452,6 @@ impl Server {
                 self.robots.insert(
                     id,
                     RobotLink {
-                        id,
                         peer,
                         endpoint,
                         answered: false,
@@ -461,8 +462,7 @@ impl Server {
             RegistrationOutcome::Viewer | RegistrationOutcome::Panel => {
                 let is_panel = matches!(outcome, RegistrationOutcome::Panel);
                 tracing::info!(%peer, is_panel, "viewer registered");
-                self.tokens
-                    .insert(token, Owner::Viewer(self.viewers.len()));
+                self.tokens.insert(token, Owner::Viewer(self.viewers.len()));
                 self.viewers.push(ViewerLink {
                     peer,
                     endpoint,
@@ -616,9 +616,8 @@ impl Server {
         self.complaints.log_summary();
         let outcome = RunOutcome::from_sim(&self.sim, &self.lab_source, self.seed);
         if let Some(path) = &self.config.json {
-            let text = serde_json::to_string_pretty(&outcome).map_err(|e| {
-                CliError::Usage(format!("cannot encode the outcome as JSON: {e}"))
-            })?;
+            let text = serde_json::to_string_pretty(&outcome)
+                .map_err(|e| CliError::Usage(format!("cannot encode the outcome as JSON: {e}")))?;
             write_file(path, text.as_bytes())?;
         }
         Ok(outcome)

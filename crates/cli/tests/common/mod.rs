@@ -111,7 +111,11 @@ impl Client {
             .recv_within(Duration::from_secs(3))
             .expect("a reply within 3 s");
         assert_eq!(bytes.last(), Some(&0), "datagrams end with one NUL");
-        assert_ne!(from.port(), server.port(), "the reply comes from a new port");
+        assert_ne!(
+            from.port(),
+            server.port(),
+            "the reply comes from a new port"
+        );
         self.robot_addr = Some(from);
         String::from_utf8(bytes[..bytes.len() - 1].to_vec()).expect("ascii reply")
     }
