@@ -19,9 +19,10 @@
 //!   known-passage path to the nearest such cell ([`nearest_where`]; ties by the N, E, S, W
 //!   order of the first step). Unvisited cells count even when all their walls are known, since
 //!   the token may be there. Nothing left and no token: return home and finish.
-//! * **ExploringAfterToken**: while [`prove`] does not hold, go to [`after_token_target`] (the
-//!   seed's rule: lowest f, then h). As soon as it holds, the proven path is kept and exploration
-//!   stops: nothing more is explored even if unknown walls remain.
+//! * **ExploringAfterToken**: while [`prove`] does not hold, go to the after-token target
+//!   ([`after_token_target_with`](crate::plan::after_token_target_with): lowest f, then the
+//!   [`MissionOptions::target_order`] tie-break). As soon as the proof holds, the proven path is
+//!   kept and exploration stops: nothing more is explored even if unknown walls remain.
 //! * **ReturningToToken**: the shortest known path to the token.
 //! * **ReturningHome**: along the proven path, token → start. Should the robot be off that path
 //!   (a controller's detour), the shortest known path home is taken instead.
@@ -38,7 +39,8 @@
 //!   target with every target visited); it stays on.
 //! * EndLed on at the start cell, at the end (state Done).
 use crate::map::{Cell, Dir, GridMap};
-use crate::plan::{after_token_target, astar, nearest_where, prove, ProofStatus, UnknownAs};
+use crate::plan::proof::target_while_unproven;
+use crate::plan::{astar, nearest_where, prove, ProofStatus, TargetOrder, UnknownAs};
 
 /// The mission states of the design.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -96,11 +98,15 @@ pub enum ExploreOrder {
     StraightFirst,
 }
 
-/// Mission settings, with the seed's defaults.
+/// Mission settings. Defaults: the seed's N, E, S, W exploration order, and the after-token
+/// tie-break [`TargetOrder::NearestToRobot`] (see [`crate::plan::proof`] for why it is preferred
+/// over the seed's [`TargetOrder::LowestH`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub struct MissionOptions {
     /// Neighbour order while exploring before the token.
     pub explore_order: ExploreOrder,
+    /// Tie-break after `f` when choosing where to explore after the token.
+    pub target_order: TargetOrder,
 }
 
 /// What to do next.
@@ -239,14 +245,27 @@ impl Mission {
                             self.home_path = path;
                             self.state = State::ReturningToToken;
                         }
-                        _ => {
-                            let target = after_token_target(map, token, Cell::START, robot);
+                        ProofStatus::Unproven {
+                            pessimistic_len, ..
+                        } => {
+                            let target = target_while_unproven(
+                                map,
+                                token,
+                                Cell::START,
+                                robot,
+                                pessimistic_len,
+                                self.options.target_order,
+                            );
                             if let Some(path) =
                                 target.and_then(|t| astar(map, robot, t, UnknownAs::Closed))
                             {
                                 return path;
                             }
                             // Nothing reachable can improve the known path: keep it.
+                            self.home_path = known_path(map, token, Cell::START);
+                            self.state = State::ReturningToToken;
+                        }
+                        ProofStatus::NoPath => {
                             self.home_path = known_path(map, token, Cell::START);
                             self.state = State::ReturningToToken;
                         }
@@ -352,6 +371,7 @@ mod tests {
         // Straight first prefers the heading (East) over North.
         let mut straight = Mission::new(MissionOptions {
             explore_order: ExploreOrder::StraightFirst,
+            ..MissionOptions::default()
         });
         let d = straight.decide(&map, Cell::START, Dir::East, false);
         assert_eq!(d.path, vec![Cell::START, Cell::new(0, 1)]);

@@ -131,12 +131,10 @@ impl TestMaze {
             rng.below(rows as usize) as i32,
             rng.below(cols as usize) as i32,
         );
+        let from_start = maze.bfs(maze.start);
         let far: Vec<Cell> = maze
             .cells()
-            .filter(|&cell| {
-                maze.distance(maze.start, cell)
-                    .is_some_and(|d| d >= MIN_TOKEN_DISTANCE)
-            })
+            .filter(|&cell| from_start[maze.index(cell)].is_some_and(|d| d >= MIN_TOKEN_DISTANCE))
             .collect();
         // A connected maze of 98 cells always has cells 6 or more steps away: a radius-5
         // diamond holds at most 61 cells.

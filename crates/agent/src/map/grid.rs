@@ -253,7 +253,14 @@ impl GridMap {
         let evidence = record.evidence;
         if known == Wall::Unknown {
             record.observed = wall;
-            self.refresh();
+            if wall == Wall::Open {
+                // A passage joins its far side to the known cells if its near side is known.
+                if self.is_known_free(cell) {
+                    self.grow(cell.step(dir));
+                } else if self.is_known_free(cell.step(dir)) {
+                    self.grow(cell);
+                }
+            }
             Observation::New
         } else if known == wall {
             // An inferred border wall becomes an observed one; its state is the same.
@@ -295,7 +302,7 @@ impl GridMap {
             return false;
         }
         self.visited[index] = true;
-        self.refresh();
+        self.grow(cell);
         true
     }
 
@@ -310,9 +317,10 @@ impl GridMap {
         if !self.contains(cell) {
             return false;
         }
-        if self.token != Some(cell) {
-            self.token = Some(cell);
-            self.refresh();
+        match self.token.replace(cell) {
+            None => self.grow(cell),
+            Some(previous) if previous != cell => self.refresh(),
+            Some(_) => {}
         }
         true
     }
@@ -329,9 +337,9 @@ impl GridMap {
 
     /// Whether `cell` can still be a cell of the maze, given the known extent.
     pub fn is_possible(&self, cell: Cell) -> bool {
-        self.contains(cell)
-            && (self.possible_rows.0..=self.possible_rows.1).contains(&cell.row)
-            && (self.possible_cols.0..=self.possible_cols.1).contains(&cell.col)
+        // The possible ranges lie within the grid.
+        let (rows, cols) = (self.possible_rows, self.possible_cols);
+        cell.row >= rows.0 && cell.row <= rows.1 && cell.col >= cols.0 && cell.col <= cols.1
     }
 
     /// The bounding box of the known-free cells.
@@ -425,24 +433,24 @@ impl GridMap {
         }
     }
 
-    /// Re-derives the known-free cells, the extent and the possible rows and columns.
-    fn refresh(&mut self) {
-        let mut known = vec![false; self.known.len()];
-        let mut stack: Vec<Cell> = Vec::new();
-        let seeds = self
-            .cells()
-            .filter(|&cell| self.is_visited(cell))
-            .chain([Cell::START])
-            .chain(self.token);
-        for seed in seeds.collect::<Vec<_>>() {
-            if let Some(index) = self.node(seed) {
-                if !known[index] {
-                    known[index] = true;
-                    stack.push(seed);
-                }
-            }
+    /// Adds `seed` and everything joined to it by observed Open walls to the known-free cells,
+    /// then updates the extent and the possible rows and columns. Known cells only ever grow
+    /// this way; [`GridMap::refresh`] recomputes from scratch when they may shrink.
+    fn grow(&mut self, seed: Cell) {
+        let Some(index) = self.node(seed) else {
+            return;
+        };
+        if self.known[index] {
+            return;
         }
+        self.known[index] = true;
+        let mut stack = vec![seed];
         while let Some(cell) = stack.pop() {
+            let extent = &mut self.extent;
+            extent.min_row = extent.min_row.min(cell.row);
+            extent.max_row = extent.max_row.max(cell.row);
+            extent.min_col = extent.min_col.min(cell.col);
+            extent.max_col = extent.max_col.max(cell.col);
             for dir in Dir::ALL {
                 let Some(key) = self.key(cell, dir) else {
                     continue;
@@ -451,31 +459,42 @@ impl GridMap {
                     continue;
                 }
                 let next = cell.step(dir);
-                if let Some(index) = self.node(next) {
-                    if !known[index] {
-                        known[index] = true;
+                if let Some(j) = self.node(next) {
+                    if !self.known[j] {
+                        self.known[j] = true;
                         stack.push(next);
                     }
                 }
             }
         }
-        let mut extent = Extent {
+        self.update_possible();
+    }
+
+    /// Re-derives the known-free cells, the extent and the possible rows and columns from the
+    /// seeds (start, visited cells, token) and the observed Open walls.
+    fn refresh(&mut self) {
+        self.known.iter_mut().for_each(|k| *k = false);
+        self.extent = Extent {
             min_row: 0,
             max_row: 0,
             min_col: 0,
             max_col: 0,
         };
-        for cell in self.cells() {
-            if self.node(cell).is_some_and(|index| known[index]) {
-                extent.min_row = extent.min_row.min(cell.row);
-                extent.max_row = extent.max_row.max(cell.row);
-                extent.min_col = extent.min_col.min(cell.col);
-                extent.max_col = extent.max_col.max(cell.col);
-            }
+        let seeds: Vec<Cell> = self
+            .cells()
+            .filter(|&cell| self.is_visited(cell))
+            .chain([Cell::START])
+            .chain(self.token)
+            .collect();
+        for seed in seeds {
+            self.grow(seed);
         }
-        self.known = known;
-        self.extent = extent;
-        // Within MAZE − span of the extent; never excluding a known cell; within the grid.
+    }
+
+    /// The possible rows and columns: within `MAZE − span` of the extent, never excluding a
+    /// known cell, within the grid.
+    fn update_possible(&mut self) {
+        let extent = self.extent;
         self.possible_rows = (
             (extent.max_row - MAX_ROW_OFFSET)
                 .min(extent.min_row)

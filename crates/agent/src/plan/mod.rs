@@ -15,7 +15,7 @@
 pub mod proof;
 pub mod search;
 
-pub use proof::{after_token_target, prove, ProofStatus};
+pub use proof::{after_token_target, after_token_target_with, prove, ProofStatus, TargetOrder};
 pub use search::{astar, distances, nearest_frontier, nearest_where, passable, DistanceMap};
 
 /// How a planner treats walls still `Unknown`.

@@ -181,9 +181,31 @@ pub fn nearest_where(
     from: Cell,
     wanted: impl Fn(Cell) -> bool,
 ) -> Option<Vec<Cell>> {
-    let bfs = distances(map, from, UnknownAs::Closed);
-    let target = bfs.order().iter().copied().find(|&cell| wanted(cell))?;
-    bfs.path_to(map, target)
+    // The BFS of `distances`, stopped at the first wanted node out of the queue.
+    let start = index(map, from).filter(|_| map.is_possible(from))?;
+    let mut seen = vec![false; NODES];
+    let mut parent: Vec<Option<Cell>> = vec![None; NODES];
+    seen[start] = true;
+    let mut queue = VecDeque::from([from]);
+    while let Some(cell) = queue.pop_front() {
+        if wanted(cell) {
+            return Some(walk_back(map, &parent, cell));
+        }
+        for dir in Dir::ALL {
+            if !passable(map, cell, dir, UnknownAs::Closed) {
+                continue;
+            }
+            let next = cell.step(dir);
+            if let Some(j) = index(map, next) {
+                if !seen[j] {
+                    seen[j] = true;
+                    parent[j] = Some(cell);
+                    queue.push_back(next);
+                }
+            }
+        }
+    }
+    None
 }
 
 /// The path through known Open walls to the nearest reachable node with an Unknown wall side

@@ -1,0 +1,374 @@
+//! End-to-end runs of the mission in the discrete world: a robot with perfect perception (on
+//! entering a cell it observes that cell's four true walls) follows the mission's decisions in
+//! generated mazes (perfect and with loops, random starts) and in the official PathFinder labs.
+//!
+//! Checked on every run: the token is found; the run ends (bounded decisions); the walked return
+//! path is the true BFS shortest token–start length and crosses only open walls; EndLed only at
+//! the start, Visiting and ReturningLed only in the token cell; no observation ever conflicts
+//! with the map (the pruning is sound); and exploration after the token never goes on once the
+//! proof holds. The median number of cell moves is printed (`--nocapture`).
+use ciberpath_agent::map::{Cell, Dir, GridMap, Observation, Wall};
+use ciberpath_agent::mission::{
+    Decision, ExploreOrder, Led, LedChange, Mission, MissionOptions, State,
+};
+use ciberpath_agent::plan::{prove, ProofStatus, TargetOrder};
+use ciberpath_agent::testmaze::TestMaze;
+
+/// More decisions than any run needs: each decision moves at least one cell or changes the
+/// state, and a 98-cell maze is explored in well under 1000 moves.
+const MAX_DECISIONS: usize = 5000;
+
+/// How the simulated controller uses a decision's path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Follow {
+    /// One cell, then ask again (the control layer asks at every cell centre).
+    FirstStep,
+    /// The whole path, observing each cell entered, then ask again.
+    WholePath,
+}
+
+/// What one run did.
+#[derive(Debug, Default)]
+struct Run {
+    moves: usize,
+    turns: usize,
+    moves_before_token: usize,
+    moves_after_token: usize,
+    moves_to_token: usize,
+    moves_home: usize,
+    /// Cells walked while returning home, from the token.
+    home_walk: Vec<Cell>,
+    token_found: bool,
+    done: bool,
+    /// ReturningLed was on at the end.
+    returning_led: bool,
+}
+
+/// Observes the four true walls of `cell`; perfect perception never conflicts with the map.
+fn observe_cell(map: &mut GridMap, maze: &TestMaze, cell: Cell) {
+    map.mark_visited(cell);
+    for dir in Dir::ALL {
+        let observation = map.observe(cell, dir, maze.wall_rel(cell, dir));
+        assert!(
+            !matches!(observation, Observation::Conflict { .. }),
+            "{cell:?} {dir:?}: {observation:?}\n{}",
+            maze.picture()
+        );
+    }
+}
+
+fn check_leds(decision: &Decision, robot: Cell, token: Cell, maze: &TestMaze) {
+    for &LedChange { led, on } in &decision.leds {
+        if !on {
+            continue;
+        }
+        match led {
+            Led::End => assert_eq!(robot, Cell::START, "EndLed away from home"),
+            Led::Returning | Led::Visiting => {
+                assert_eq!(
+                    robot,
+                    token,
+                    "{led:?} outside the token cell\n{}",
+                    maze.picture()
+                )
+            }
+        }
+    }
+}
+
+fn run(maze: &TestMaze, options: MissionOptions, follow: Follow) -> Run {
+    let token = maze.token_rel();
+    let mut map = GridMap::new();
+    let mut mission = Mission::new(options);
+    let mut robot = Cell::START;
+    let mut heading = Dir::East;
+    let mut out = Run::default();
+    observe_cell(&mut map, maze, robot);
+    for _ in 0..MAX_DECISIONS {
+        let seen = robot == token;
+        if seen {
+            map.set_token(robot);
+            out.token_found = true;
+        }
+        let decision = mission.decide(&map, robot, heading, seen);
+        check_leds(&decision, robot, token, maze);
+        assert_eq!(decision.path.first(), Some(&robot));
+        if decision.state == State::ExploringAfterToken && decision.path.len() > 1 {
+            assert!(
+                !matches!(prove(&map, token, Cell::START), ProofStatus::Proven { .. }),
+                "explored after the proof held\n{}",
+                maze.picture()
+            );
+        }
+        if decision.state == State::Done {
+            out.done = true;
+            assert!(mission.leds().end, "Done without EndLed");
+            out.returning_led = mission.leds().returning;
+            break;
+        }
+        let steps = match follow {
+            Follow::FirstStep => decision.path.len().min(2),
+            Follow::WholePath => decision.path.len(),
+        };
+        if decision.state == State::ReturningHome && out.home_walk.is_empty() {
+            out.home_walk.push(robot);
+        }
+        for pair in decision.path[..steps].windows(2) {
+            let (from, to) = (pair[0], pair[1]);
+            let dir = from.dir_to(to).expect("a path of adjacent cells");
+            assert_eq!(
+                map.wall(from, dir),
+                Wall::Open,
+                "a path through a non-open wall"
+            );
+            assert_eq!(maze.wall_rel(from, dir), Wall::Open, "through a true wall");
+            if dir != heading {
+                out.turns += 1;
+            }
+            heading = dir;
+            robot = to;
+            out.moves += 1;
+            match decision.state {
+                State::Exploring => out.moves_before_token += 1,
+                State::ExploringAfterToken => out.moves_after_token += 1,
+                State::ReturningToToken => out.moves_to_token += 1,
+                State::ReturningHome => {
+                    out.moves_home += 1;
+                    out.home_walk.push(robot);
+                }
+                State::Done => unreachable!("Done does not move"),
+            }
+            observe_cell(&mut map, maze, robot);
+            if robot == token && !out.token_found {
+                // Let the mission see the token at once, as the ground sensor would.
+                break;
+            }
+        }
+    }
+    out
+}
+
+/// Checks the claims on one run and returns it.
+fn checked_run(maze: &TestMaze, options: MissionOptions, follow: Follow, label: &str) -> Run {
+    let r = run(maze, options, follow);
+    let picture = maze.picture();
+    assert!(r.token_found, "{label}: token not found\n{picture}");
+    assert!(r.done, "{label}: did not finish\n{picture}");
+    assert!(r.returning_led, "{label}: ReturningLed never on\n{picture}");
+    let optimum = maze.true_shortest_len().expect("token reachable");
+    assert_eq!(
+        r.home_walk.first(),
+        Some(&maze.token_rel()),
+        "{label}: the return starts at the token\n{picture}"
+    );
+    assert_eq!(r.home_walk.last(), Some(&Cell::START), "{label}\n{picture}");
+    assert_eq!(
+        r.home_walk.len() - 1,
+        optimum,
+        "{label}: return path not shortest\n{picture}"
+    );
+    r
+}
+
+fn generated_mazes() -> Vec<(String, TestMaze)> {
+    let loops = [0.05, 0.15, 0.3];
+    (0..600u64)
+        .map(|seed| {
+            let fraction = if seed < 300 {
+                0.0
+            } else {
+                loops[seed as usize % 3]
+            };
+            (
+                format!("seed {seed} loops {fraction}"),
+                TestMaze::generate(seed, fraction),
+            )
+        })
+        .collect()
+}
+
+fn median(mut v: Vec<usize>) -> usize {
+    v.sort_unstable();
+    v[v.len() / 2]
+}
+
+#[test]
+fn the_mission_returns_along_a_true_shortest_path_in_600_generated_mazes_with_every_option() {
+    let mazes = generated_mazes();
+    let orders = [
+        (
+            ExploreOrder::NorthEastSouthWest,
+            TargetOrder::NearestToRobot,
+        ),
+        (ExploreOrder::StraightFirst, TargetOrder::NearestToRobot),
+        (ExploreOrder::NorthEastSouthWest, TargetOrder::LowestH),
+        (ExploreOrder::StraightFirst, TargetOrder::LowestH),
+    ];
+    for (explore_order, target_order) in orders {
+        let options = MissionOptions {
+            explore_order,
+            target_order,
+        };
+        let order = format!("{explore_order:?}+{target_order:?}");
+        let runs: Vec<(bool, Run)> = mazes
+            .iter()
+            .map(|(label, maze)| {
+                let perfect = maze.passages() == 97;
+                (
+                    perfect,
+                    checked_run(maze, options, Follow::FirstStep, label),
+                )
+            })
+            .collect();
+        let all = |f: fn(&Run) -> usize| median(runs.iter().map(|(_, r)| f(r)).collect());
+        let of = |perfect: bool| {
+            median(
+                runs.iter()
+                    .filter(|(p, _)| *p == perfect)
+                    .map(|(_, r)| r.moves)
+                    .collect(),
+            )
+        };
+        println!(
+            "{order}: {} mazes, median moves {} (perfect {}, with loops {}); median before \
+             token {}, after token {}, back to token {}, home {}; median turns {}; max moves {}",
+            runs.len(),
+            all(|r| r.moves),
+            of(true),
+            of(false),
+            all(|r| r.moves_before_token),
+            all(|r| r.moves_after_token),
+            all(|r| r.moves_to_token),
+            all(|r| r.moves_home),
+            all(|r| r.turns),
+            runs.iter().map(|(_, r)| r.moves).max().unwrap_or(0),
+        );
+        let after: Vec<usize> = runs
+            .iter()
+            .map(|(_, r)| r.moves_after_token)
+            .filter(|&m| m > 0)
+            .collect();
+        println!(
+            "{order}: total moves {}; {} runs explored after the token, {} moves in all",
+            runs.iter().map(|(_, r)| r.moves).sum::<usize>(),
+            after.len(),
+            after.iter().sum::<usize>(),
+        );
+    }
+}
+
+#[test]
+fn following_whole_paths_gives_the_same_guarantees() {
+    for (label, maze) in generated_mazes().iter().step_by(5) {
+        checked_run(maze, MissionOptions::default(), Follow::WholePath, label);
+    }
+}
+
+#[test]
+fn runs_are_deterministic() {
+    let maze = TestMaze::generate(4242, 0.15);
+    let a = run(&maze, MissionOptions::default(), Follow::FirstStep);
+    let b = run(&maze, MissionOptions::default(), Follow::FirstStep);
+    assert_eq!(
+        (a.moves, a.turns, a.home_walk.clone()),
+        (b.moves, b.turns, b.home_walk)
+    );
+}
+
+#[test]
+fn a_fully_known_map_is_not_explored_after_the_token() {
+    // Give the robot the whole maze up front: once it stands on the token, it must go home at
+    // once, along the true shortest path, with no exploration move at all.
+    for seed in 0..50 {
+        let maze = TestMaze::generate(seed, 0.2);
+        let mut map = GridMap::new();
+        for abs in maze.cells() {
+            let cell = maze.to_rel(abs);
+            for dir in Dir::ALL {
+                map.observe(cell, dir, maze.wall_rel(cell, dir));
+            }
+        }
+        let token = maze.token_rel();
+        map.set_token(token);
+        let mut mission = Mission::default();
+        let first = mission.decide(&map, token, Dir::East, true);
+        assert_eq!(first.path, vec![token], "stay while VisitingLed registers");
+        let second = mission.decide(&map, token, Dir::East, true);
+        assert_eq!(second.state, State::ReturningHome, "seed {seed}");
+        assert_eq!(
+            second.path.len() - 1,
+            maze.true_shortest_len().expect("connected")
+        );
+    }
+}
+
+/// Reads an official file: missing files fail the test (with a clear message).
+fn official(name: &str) -> String {
+    let path = format!(
+        "{}/../../../shared/labs/pathfinder/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    match std::fs::read(&path) {
+        Ok(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
+        Err(e) => panic!("official lab file {path} is missing or unreadable: {e}"),
+    }
+}
+
+fn lab_cell(x: f64, y: f64) -> Cell {
+    Cell::new((y / 2.0).floor() as i32, (x / 2.0).floor() as i32)
+}
+
+#[test]
+fn the_official_pathfinder_labs_are_solved_with_shortest_returns() {
+    let cases = [
+        ("pathFinderDefault_lab.xml", "pathGrid0.xml"),
+        ("pathFinderEval1.xml", "pathGridEval1.xml"),
+        ("pathFinderEval2.xml", "pathGridEval1.xml"),
+        ("pathFinderEval3.xml", "pathGridEval3.xml"),
+        (
+            "pathFinder_PC_Scenario1_lab.xml",
+            "pathGridPC_Scenario1.xml",
+        ),
+        ("pathFinderCorridor.xml", "pathGrid0.xml"),
+        ("pathFinderCorridor1.xml", "pathGrid0.xml"),
+    ];
+    let mut moves = Vec::new();
+    let mut unreachable = 0;
+    for (lab_name, grid_name) in cases {
+        let lab = ciberpath_proto::Lab::parse(&official(lab_name), lab_name).expect("lab");
+        let grid = ciberpath_proto::Grid::parse(&official(grid_name), grid_name).expect("grid");
+        let target = lab.targets.first().expect("a token target").position;
+        for position in &grid.positions {
+            let start = lab_cell(position.x, position.y);
+            let maze = TestMaze::from_lab(&lab, start, lab_cell(target.x, target.y));
+            let label = format!("{lab_name} from {start:?}");
+            if maze.true_shortest_len().is_none() {
+                // A start walled off from the token: the mission must explore what it can reach,
+                // give up and finish at home.
+                let r = run(&maze, MissionOptions::default(), Follow::FirstStep);
+                assert!(
+                    !r.token_found && r.done,
+                    "{label}: walled-off start\n{}",
+                    maze.picture()
+                );
+                println!(
+                    "{label}: token unreachable, finished at home after {} moves",
+                    r.moves
+                );
+                unreachable += 1;
+                continue;
+            }
+            let r = checked_run(&maze, MissionOptions::default(), Follow::FirstStep, &label);
+            println!(
+                "{label}: {} moves, return {}",
+                r.moves,
+                r.home_walk.len() - 1
+            );
+            moves.push(r.moves);
+        }
+    }
+    // PC_Scenario1 fences three of its four positions into lanes; Corridor1 seals the token
+    // in the row of pathGrid0's first position, so the other four cannot reach it.
+    assert_eq!(unreachable, 3 + 4, "walled-off grid positions");
+    assert_eq!(moves.len(), 5 + 1 + 1 + 1 + 1 + 5 + 1);
+}
