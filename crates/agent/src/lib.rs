@@ -9,5 +9,6 @@ pub mod plan;
 pub mod estimate;
 pub mod ir_model;
 pub mod control;
+pub mod perception;
 #[doc(hidden)]
 pub mod testmaze;
