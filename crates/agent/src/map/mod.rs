@@ -19,7 +19,7 @@
 //!   sides can never disagree.
 //! * [`GridMap::observe`] is the only public writer of walls, and it never silently replaces a
 //!   known wall (see [`grid`]).
-mod grid;
+pub mod grid;
 pub mod text;
 
 pub use grid::{
