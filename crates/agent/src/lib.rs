@@ -10,5 +10,7 @@ pub mod estimate;
 pub mod ir_model;
 pub mod control;
 pub mod perception;
+mod agent;
+pub use agent::{Agent, AgentConfig, Status};
 #[doc(hidden)]
 pub mod testmaze;

@@ -9,6 +9,7 @@
 
 pub mod error;
 pub mod outcome;
+pub mod run;
 pub mod scenario;
 pub mod serve;
 pub mod trace;

@@ -25,6 +25,23 @@ enum Command {
     Serve(ServeArgs),
     /// Run one robot on scripted motor inputs and print the golden-trace lines.
     Trace(TraceArgs),
+    /// Run our simulator and the Pathfinder agent in one process, in lock-step.
+    Run(RunArgs),
+}
+
+#[derive(Debug, Args)]
+struct RunArgs {
+    #[command(flatten)]
+    files: FileArgs,
+    /// Seed of the simulator's noise generator.
+    #[arg(long, default_value_t = 1)]
+    seed: u32,
+    /// Print the outcome as one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Write the agent's map file (27 × 55) here.
+    #[arg(long, value_name = "FILE")]
+    map: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -128,6 +145,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Serve(args) => serve(args),
         Command::Trace(args) => trace(args),
+        Command::Run(args) => return run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -193,4 +211,57 @@ fn trace(args: TraceArgs) -> Result<(), CliError> {
         path: PathBuf::from("<stdout>"),
         source,
     })
+}
+
+fn run(args: RunArgs) -> ExitCode {
+    let result = args
+        .files
+        .files()
+        .load()
+        .and_then(|scenario| ciberpath::run::run(&scenario, args.seed, Default::default()));
+    let report = match result {
+        Ok(report) => report,
+        Err(e) => {
+            eprintln!("ciberpath: {e}");
+            return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(1));
+        }
+    };
+    if let Some(path) = &args.map {
+        if let Err(e) = ciberpath::error::write_file(path, report.map_text.as_bytes()) {
+            eprintln!("ciberpath: {e}");
+            return ExitCode::from(1);
+        }
+    }
+    if args.json {
+        match serde_json::to_string(&report) {
+            Ok(text) => println!("{text}"),
+            Err(e) => {
+                eprintln!("ciberpath: cannot encode the report: {e}");
+                return ExitCode::from(1);
+            }
+        }
+    } else {
+        println!(
+            "{}: {} in {} cycles (token at {:?}, found at cycle {:?}, proven at {:?}); return {} cells, shortest {:?}{}; collisions {}; pose error max {:.3} rms {:.3}; heading error max {:.1}°; score {}",
+            report.lab,
+            if report.success { "success" } else { "FAILED" },
+            report.cycles,
+            report.token_cell,
+            report.token_found_cycle,
+            report.proven_cycle,
+            report.return_path_cells.len().saturating_sub(1),
+            report.shortest_cells,
+            if report.return_optimal { " (optimal)" } else { "" },
+            report.collisions,
+            report.pose_error_max,
+            report.pose_error_rms,
+            report.heading_error_max_deg,
+            report.score,
+        );
+    }
+    if report.success {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
 }

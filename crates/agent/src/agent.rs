@@ -1,0 +1,385 @@
+//! The agent's cycle, one pure function: [`Agent::tick`] takes the Measures of a cycle and
+//! returns the Actions for the next one. No sockets, no clock, no access to the simulator.
+//!
+//! ```text
+//! Measures → estimate (motor-model predict · compass / IR-wall update) → Pose
+//!          → map (IR → wall observations, never overwriting a known wall) → GridMap
+//!          → mission (the four states of the design) → path
+//!          → plan (the path's first straight run as Rotate / Move commands)
+//!          → control (P loops on heading and distance) → Actions
+//! ```
+//!
+//! Timing (`physics.md` §2): the Actions sent after Measures t are applied in cycle t+1, so at
+//! each tick the filter first predicts one cycle (or as many as the Time advanced, when Measures
+//! were missed) with the command sent before, then fuses this cycle's readings.
+use ciberpath_proto::{Actions, Measures};
+
+use crate::control::{control, Command, ControlParams};
+use crate::estimate::{wrap, FilterParams, PoseFilter};
+use crate::ir_model::{predict, Pose};
+use crate::map::{to_path_text, tour, Cell, Dir, GridMap, Observation};
+use crate::mission::{Led, Mission, MissionOptions, State};
+use crate::perception::{classify, near_centre_aligned, nearest_dir, scene, Unknowns};
+
+/// A reading is used by the filter only when the predicted distance is below this (the 1/d
+/// noise makes farther ones nearly uninformative).
+const IR_USEFUL_DISTANCE: f64 = 1.6;
+/// Largest heading error (radians) at which a run starts without turning in place first.
+const RUN_WITHOUT_TURN: f64 = 0.35;
+
+/// Everything tunable about the agent, in one place.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AgentConfig {
+    /// The Kalman filter.
+    pub filter: FilterParams,
+    /// The motion controller.
+    pub control: ControlParams,
+    /// The mission.
+    pub mission: MissionOptions,
+    /// IR sensor rim angles in degrees, as registered with the simulator.
+    pub ir_angles_deg: [f64; 4],
+}
+
+impl Default for AgentConfig {
+    fn default() -> Self {
+        AgentConfig {
+            filter: FilterParams::default(),
+            control: ControlParams::default(),
+            mission: MissionOptions::default(),
+            ir_angles_deg: [0.0, 60.0, -60.0, 180.0],
+        }
+    }
+}
+
+/// What the agent is doing, for reports and tests.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Status {
+    /// Mission state.
+    pub state: State,
+    /// The estimated pose (agent frame), once initialised.
+    pub pose: Option<Pose>,
+    /// Cycle of the last Measures.
+    pub time: u32,
+    /// The cycle at which the token was first seen.
+    pub token_found_cycle: Option<u32>,
+    /// The cycle at which the return path was proven (or accepted).
+    pub proven_cycle: Option<u32>,
+    /// The cycle at which ReturningLed was switched on.
+    pub returning_cycle: Option<u32>,
+    /// The cycle at which EndLed was switched on.
+    pub end_cycle: Option<u32>,
+}
+
+/// The agent.
+#[derive(Debug, Clone)]
+pub struct Agent {
+    config: AgentConfig,
+    angles: [f64; 4],
+    filter: Option<PoseFilter>,
+    map: GridMap,
+    mission: Mission,
+    last_time: Option<u32>,
+    /// The last command sent, (left, right), clamped.
+    sent: (f64, f64),
+    commands: Vec<Command>,
+    leds: ciberpath_proto::Leds,
+    status: Status,
+}
+
+impl Agent {
+    /// A fresh agent, at the start cell, knowing nothing.
+    pub fn new(config: AgentConfig) -> Agent {
+        let angles = config.ir_angles_deg.map(f64::to_radians);
+        let mission = Mission::new(config.mission);
+        Agent {
+            config,
+            angles,
+            filter: None,
+            map: GridMap::new(),
+            mission,
+            last_time: None,
+            sent: (0.0, 0.0),
+            commands: Vec::new(),
+            leds: ciberpath_proto::Leds::default(),
+            status: Status {
+                state: State::Exploring,
+                pose: None,
+                time: 0,
+                token_found_cycle: None,
+                proven_cycle: None,
+                returning_cycle: None,
+                end_cycle: None,
+            },
+        }
+    }
+
+    /// The map so far.
+    pub fn map(&self) -> &GridMap {
+        &self.map
+    }
+
+    /// The mission.
+    pub fn mission(&self) -> &Mission {
+        &self.mission
+    }
+
+    /// Progress figures.
+    pub fn status(&self) -> Status {
+        self.status
+    }
+
+    /// Whether the mission is over (EndLed asked for).
+    pub fn finished(&self) -> bool {
+        self.status.state == State::Done
+    }
+
+    /// The map file text (27 × 55, `protocol.md` §4.3) with the return path marked.
+    pub fn map_text(&self) -> String {
+        self.map.to_map_text(self.mission.return_path())
+    }
+
+    /// The path file text (`protocol.md` §4.5): start → token → start along the return path.
+    pub fn path_text(&self) -> String {
+        to_path_text(&tour(self.mission.return_path()))
+    }
+
+    /// One cycle: Measures in, Actions out.
+    pub fn tick(&mut self, measures: &Measures) -> Actions {
+        self.status.time = measures.time;
+        let readings = self.readings(measures);
+        if self.filter.is_none() {
+            self.initialise(measures);
+        }
+        let running = measures.buttons.start && !measures.leds.end;
+        if running {
+            self.predict(measures);
+        }
+        self.last_time = Some(measures.time);
+        self.update(measures, &readings);
+        if !running || self.finished() {
+            return self.actions(0.0, 0.0);
+        }
+        let Some(pose) = self.filter.as_ref().map(PoseFilter::pose) else {
+            return self.actions(0.0, 0.0);
+        };
+        self.perceive(pose, &readings, measures);
+        let (left, right) = self.drive(pose, measures);
+        self.actions(left, right)
+    }
+
+    fn readings(&self, measures: &Measures) -> [Option<f64>; 4] {
+        let mut out = [None; 4];
+        for ir in &measures.ir {
+            if let Some(slot) = out.get_mut(ir.id as usize) {
+                *slot = Some(ir.value);
+            }
+        }
+        out
+    }
+
+    /// The start pose: the start cell's centre, heading from the compass snapped to the nearest
+    /// quarter turn (the robot starts facing 0°, 90°, 180° or −90°).
+    fn initialise(&mut self, measures: &Measures) {
+        let heading = measures
+            .compass
+            .map(|c| nearest_dir(c.to_radians()).heading_deg().to_radians())
+            .unwrap_or(0.0);
+        self.filter = Some(PoseFilter::new(
+            Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: heading,
+            },
+            0.01,
+            1f64.to_radians(),
+            self.config.filter.clone(),
+        ));
+    }
+
+    fn predict(&mut self, measures: &Measures) {
+        let Some(filter) = self.filter.as_mut() else {
+            return;
+        };
+        let elapsed = match self.last_time {
+            Some(last) => measures.time.saturating_sub(last),
+            None => 0,
+        };
+        let collided = measures.collision == Some(true);
+        for k in 0..elapsed {
+            filter.predict(self.sent.1, self.sent.0, collided && k + 1 == elapsed);
+        }
+        filter.normalise();
+    }
+
+    fn update(&mut self, measures: &Measures, readings: &[Option<f64>; 4]) {
+        let Some(filter) = self.filter.as_mut() else {
+            return;
+        };
+        if let Some(compass) = measures.compass {
+            filter.update_compass(compass);
+        }
+        if measures.collision == Some(true) {
+            return;
+        }
+        let Some(cell) = Cell::containing(filter.pose().x, filter.pose().y) else {
+            return;
+        };
+        let believed = scene(&self.map, cell, Unknowns::Uncertain, None);
+        for (phi, reading) in self.angles.iter().zip(readings) {
+            let Some(z) = *reading else { continue };
+            if !(0.0..50.0).contains(&z) {
+                continue;
+            }
+            if let Some(prediction) = predict(&believed, filter.pose(), *phi) {
+                if prediction.d < IR_USEFUL_DISTANCE {
+                    filter.update_ir(z, &prediction);
+                }
+            }
+        }
+        self.status.pose = Some(filter.pose());
+    }
+
+    fn perceive(&mut self, pose: Pose, readings: &[Option<f64>; 4], measures: &Measures) {
+        for reading in classify(&self.map, pose, &self.angles, readings) {
+            if let Observation::Conflict { .. } =
+                self.map.observe(reading.cell, reading.dir, reading.wall)
+            {
+                self.map.resolve_by_majority(reading.cell, reading.dir);
+            }
+        }
+        if let Some(cell) = near_centre_aligned(pose) {
+            self.map.mark_visited(cell);
+            if measures.ground.is_some_and(|g| g >= 0)
+                && cell != Cell::START
+                && self.map.token().is_none()
+            {
+                self.map.set_token(cell);
+                self.status.token_found_cycle = Some(measures.time);
+                // Stop here so the visit is registered on the target.
+                let (x, y) = cell.centre();
+                self.commands = vec![Command::Move {
+                    target: [x, y],
+                    heading: nearest_dir(pose.theta).heading_deg().to_radians(),
+                    stop_at_target: true,
+                }];
+            }
+        }
+    }
+
+    /// Runs the current command; when it is done, the next; when none is left, asks the mission.
+    fn drive(&mut self, pose: Pose, measures: &Measures) -> (f64, f64) {
+        let outputs = self
+            .filter
+            .as_ref()
+            .map(PoseFilter::motor_outputs)
+            .unwrap_or((0.0, 0.0));
+        for _ in 0..4 {
+            if self.commands.is_empty() {
+                self.decide(pose, measures);
+            }
+            let Some(command) = self.commands.first().copied() else {
+                return (0.0, 0.0);
+            };
+            let out = control(&command, pose, outputs, &self.config.control);
+            if !out.done {
+                return (out.left, out.right);
+            }
+            self.commands.remove(0);
+            if self.commands.is_empty() && self.finished() {
+                return (0.0, 0.0);
+            }
+        }
+        (0.0, 0.0)
+    }
+
+    fn decide(&mut self, pose: Pose, measures: &Measures) {
+        let Some(robot) = Cell::containing(pose.x, pose.y) else {
+            return;
+        };
+        let heading = nearest_dir(pose.theta);
+        let token_seen = self.map.token() == Some(robot);
+        let before = self.mission.state();
+        let decision = self.mission.decide(&self.map, robot, heading, token_seen);
+        self.status.state = decision.state;
+        if before != decision.state
+            && matches!(
+                decision.state,
+                State::ReturningToToken | State::ReturningHome
+            )
+            && self.status.proven_cycle.is_none()
+        {
+            self.status.proven_cycle = Some(measures.time);
+        }
+        for change in &decision.leds {
+            match change.led {
+                Led::Visiting => self.leds.visiting = change.on,
+                Led::Returning => {
+                    self.leds.returning = change.on;
+                    if change.on {
+                        self.status.returning_cycle.get_or_insert(measures.time);
+                    }
+                }
+                Led::End => {
+                    self.leds.end = change.on;
+                    if change.on {
+                        self.status.end_cycle.get_or_insert(measures.time);
+                    }
+                }
+            }
+        }
+        self.commands = plan_commands(&decision.path, pose);
+        if self.commands.is_empty() {
+            // "Stay": hold for this cycle and ask again next time.
+            self.commands.push(Command::Stop);
+        }
+    }
+
+    fn actions(&mut self, left: f64, right: f64) -> Actions {
+        let max = self.config.control.max_power;
+        let (left, right) = (left.clamp(-max, max), right.clamp(-max, max));
+        self.sent = (left, right);
+        Actions {
+            left_motor: Some(left),
+            right_motor: Some(right),
+            end_led: Some(self.leds.end),
+            returning_led: Some(self.leds.returning),
+            visiting_led: Some(self.leds.visiting),
+            sensor_requests: Vec::new(),
+            say: None,
+        }
+    }
+}
+
+/// The first straight run of `path` (which starts at the robot's cell) as commands: a turn in
+/// place when the heading is far off, then one Move to the run's last cell.
+fn plan_commands(path: &[Cell], pose: Pose) -> Vec<Command> {
+    let [from, next, ..] = path else {
+        return Vec::new();
+    };
+    let Some(dir) = from.dir_to(*next) else {
+        return Vec::new();
+    };
+    let mut end = *next;
+    for cell in &path[2..] {
+        if end.dir_to(*cell) != Some(dir) {
+            break;
+        }
+        end = *cell;
+    }
+    let heading = dir_heading(dir);
+    let mut commands = Vec::new();
+    if wrap(pose.theta - heading).abs() > RUN_WITHOUT_TURN {
+        commands.push(Command::Rotate { heading });
+    }
+    let (x, y) = end.centre();
+    commands.push(Command::Move {
+        target: [x, y],
+        heading,
+        stop_at_target: true,
+    });
+    commands
+}
+
+fn dir_heading(dir: Dir) -> f64 {
+    dir.heading_deg().to_radians()
+}

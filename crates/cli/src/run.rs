@@ -1,0 +1,237 @@
+//! `ciberpath run`: our simulator and the agent in one process, in lock-step, with the truth
+//! recorded beside the agent's belief so the outcome can be judged (return path optimal, pose
+//! error, collisions).
+//!
+//! The loop is the same conversation as over UDP, without the sockets: the simulator's Measures
+//! go to [`Agent::tick`], its Actions go back to the simulator, one cycle each. The agent never
+//! sees the simulator's state; only this harness does, to grade the run.
+use ciberpath_agent::{Agent, AgentConfig};
+use ciberpath_proto::{Registration, RequestedId, RobotRegistration};
+use ciberpath_sim::reference::shortest_cell_path;
+use ciberpath_sim::{ScoringMode, SimOptions, SimState, Simulator};
+use serde::Serialize;
+
+use crate::error::CliError;
+use crate::scenario::Scenario;
+
+/// The robot's id (grid position 1).
+const ROBOT: u32 = 1;
+
+/// Everything `run --json` prints (see the README for the meaning of each field).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct RunReport {
+    /// Where the lab came from.
+    pub lab: String,
+    /// The simulator's noise seed.
+    pub seed: u32,
+    /// EndLed lit at the start cell before SimTime.
+    pub success: bool,
+    /// Cycle of EndLed, else the last cycle.
+    pub cycles: u32,
+    /// Cycle at which the agent first saw the token.
+    pub token_found_cycle: Option<u32>,
+    /// Cycle at which the return path was proven.
+    pub proven_cycle: Option<u32>,
+    /// Cycle at which ReturningLed was lit.
+    pub returning_cycle: Option<u32>,
+    /// Collision edges counted by the simulator.
+    pub collisions: i64,
+    /// True start cell `[row, col]`, row 0 at the bottom.
+    pub start_cell: [i32; 2],
+    /// True token cell `[row, col]`.
+    pub token_cell: Option<[i32; 2]>,
+    /// Cells entered on the way home (from the true trajectory), token first.
+    pub return_path_cells: Vec<[i32; 2]>,
+    /// True shortest token–start path length, in cell moves.
+    pub shortest_cells: Option<usize>,
+    /// The way home was a shortest path.
+    pub return_optimal: bool,
+    /// RMS of the position error (estimate vs truth) over the run.
+    pub pose_error_rms: f64,
+    /// Largest position error.
+    pub pose_error_max: f64,
+    /// Largest heading error, degrees.
+    pub heading_error_max_deg: f64,
+    /// The simulator's competitive score.
+    pub score: i64,
+    /// The final mission state.
+    pub final_state: String,
+    /// The map file text written by the agent.
+    #[serde(skip)]
+    pub map_text: String,
+    /// The path file text written by the agent.
+    #[serde(skip)]
+    pub path_text: String,
+}
+
+/// The true cell `[row, col]` of a lab point.
+fn cell_of(x: f64, y: f64) -> [i32; 2] {
+    [(y / 2.0).floor() as i32, (x / 2.0).floor() as i32]
+}
+
+/// Runs the agent on the scenario until EndLed or the end of the run.
+pub fn run(scenario: &Scenario, seed: u32, config: AgentConfig) -> Result<RunReport, CliError> {
+    let start = scenario
+        .grid
+        .positions
+        .first()
+        .copied()
+        .ok_or_else(|| CliError::Usage("the grid has no start position".into()))?;
+    let options = SimOptions {
+        scoring: ScoringMode::Competitive,
+        seed,
+    };
+    let mut sim = Simulator::new(
+        scenario.lab.clone(),
+        scenario.grid.clone(),
+        scenario.params.clone(),
+        options,
+    )?;
+    let registration = Registration::Robot(RobotRegistration {
+        id: RequestedId::Slot(ROBOT),
+        name: Some("ciberpath".into()),
+        ir_angles: config
+            .ir_angles_deg
+            .iter()
+            .enumerate()
+            .map(|(i, a)| (i as u32, *a))
+            .collect(),
+    });
+    sim.register(&registration);
+    sim.step();
+    let mut agent = Agent::new(config);
+    let mut started = false;
+    let mut errors = ErrorStats::default();
+    let mut trajectory: Vec<(u32, [i32; 2])> = Vec::new();
+    loop {
+        let Some(measures) = sim.measures(ROBOT) else {
+            break;
+        };
+        let actions = agent.tick(&measures);
+        tracing::trace!(
+            time = measures.time,
+            truth = ?sim.true_pose(ROBOT),
+            belief = ?agent.status().pose,
+            state = ?agent.status().state,
+            left = ?actions.left_motor,
+            right = ?actions.right_motor,
+            "cycle"
+        );
+        if sim.state() == SimState::Running {
+            if let (Some(truth), Some(belief)) = (sim.true_pose(ROBOT), agent.status().pose) {
+                errors.add(truth, (start.x, start.y), belief);
+                let cell = cell_of(truth.0, truth.1);
+                if trajectory.last().map(|(_, c)| *c) != Some(cell) {
+                    trajectory.push((sim.time(), cell));
+                }
+            }
+        }
+        if agent.finished() && measures.leds.end || sim.state() == SimState::Finished {
+            break;
+        }
+        sim.begin_step();
+        // Our own actions are well-formed; a rejection would be a bug worth seeing.
+        sim.apply_actions(ROBOT, &actions).map_err(|e| {
+            CliError::Usage(format!("the simulator rejected the agent's actions: {e}"))
+        })?;
+        if !started {
+            sim.start();
+            started = true;
+        }
+        sim.step();
+    }
+    let status = agent.status();
+    let outcome = sim.robot_outcomes().into_iter().find(|r| r.id == ROBOT);
+    let start_cell = cell_of(start.x, start.y);
+    let token_cell = scenario
+        .lab
+        .targets
+        .iter()
+        .map(|t| cell_of(t.position.x, t.position.y))
+        .find(|c| *c != start_cell);
+    let shortest_cells = token_cell.and_then(|t| {
+        shortest_cell_path(&scenario.lab, (t[1], t[0]), (start_cell[1], start_cell[0]))
+    });
+    let return_path_cells: Vec<[i32; 2]> = match status.returning_cycle {
+        Some(t0) => {
+            let mut cells: Vec<[i32; 2]> = Vec::new();
+            if let Some(token) = token_cell {
+                cells.push(token);
+            }
+            for (t, c) in &trajectory {
+                if *t > t0 && cells.last() != Some(c) {
+                    cells.push(*c);
+                }
+            }
+            cells
+        }
+        None => Vec::new(),
+    };
+    let end_cycle = outcome.as_ref().and_then(|o| o.end_led_cycle);
+    let final_cell = sim
+        .true_pose(ROBOT)
+        .map(|(x, y, _)| cell_of(x, y))
+        .unwrap_or(start_cell);
+    let success = end_cycle.is_some() && final_cell == start_cell;
+    let return_optimal = success
+        && shortest_cells.is_some_and(|n| return_path_cells.len() == n + 1)
+        && return_path_cells.last() == Some(&start_cell);
+    Ok(RunReport {
+        lab: scenario.lab_source.clone(),
+        seed,
+        success,
+        cycles: end_cycle.unwrap_or(sim.time()),
+        token_found_cycle: status.token_found_cycle,
+        proven_cycle: status.proven_cycle,
+        returning_cycle: status.returning_cycle,
+        collisions: outcome.as_ref().map(|o| o.collisions).unwrap_or(0),
+        start_cell,
+        token_cell,
+        return_path_cells,
+        shortest_cells,
+        return_optimal,
+        pose_error_rms: errors.rms(),
+        pose_error_max: errors.max,
+        heading_error_max_deg: errors.heading_max_deg,
+        score: outcome.as_ref().map(|o| o.score).unwrap_or(0),
+        final_state: format!("{:?}", status.state),
+        map_text: agent.map_text(),
+        path_text: agent.path_text(),
+    })
+}
+
+/// Pose error statistics: the agent's frame has its origin at the start position.
+#[derive(Debug, Default)]
+struct ErrorStats {
+    sum_sq: f64,
+    n: u64,
+    max: f64,
+    heading_max_deg: f64,
+}
+
+impl ErrorStats {
+    fn add(
+        &mut self,
+        truth: (f64, f64, f64),
+        origin: (f64, f64),
+        belief: ciberpath_agent::ir_model::Pose,
+    ) {
+        let (tx, ty) = (truth.0 - origin.0, truth.1 - origin.1);
+        let e = (belief.x - tx).hypot(belief.y - ty);
+        self.sum_sq += e * e;
+        self.n += 1;
+        self.max = self.max.max(e);
+        let dh = ciberpath_agent::estimate::wrap(belief.theta - truth.2)
+            .abs()
+            .to_degrees();
+        self.heading_max_deg = self.heading_max_deg.max(dh);
+    }
+
+    fn rms(&self) -> f64 {
+        if self.n == 0 {
+            0.0
+        } else {
+            (self.sum_sq / self.n as f64).sqrt()
+        }
+    }
+}
