@@ -38,6 +38,39 @@
 //! * ReturningLed on in the token cell as the return starts (the simulator accepts it only on a
 //!   target with every target visited); it stays on.
 //! * EndLed on at the start cell, at the end (state Done).
+//!
+//! # Example
+//!
+//! ```
+//! use ciberpath_agent::map::{Cell, Dir, GridMap, Wall};
+//! use ciberpath_agent::mission::{Led, LedChange, Mission, State};
+//!
+//! // A dead-end corridor of two cells: the start, and the token East of it.
+//! let token = Cell::new(0, 1);
+//! let mut map = GridMap::new();
+//! for cell in [Cell::START, token] {
+//!     for dir in Dir::ALL {
+//!         let open = (cell, dir) == (Cell::START, Dir::East) || (cell, dir) == (token, Dir::West);
+//!         map.observe(cell, dir, if open { Wall::Open } else { Wall::Closed });
+//!     }
+//! }
+//! let mut mission = Mission::default();
+//! // At the start: explore East.
+//! let d = mission.decide(&map, Cell::START, Dir::East, false);
+//! assert_eq!((d.state, d.path), (State::Exploring, vec![Cell::START, token]));
+//! // In the token cell: VisitingLed on, stay one cycle.
+//! map.mark_visited(token);
+//! map.set_token(token);
+//! let d = mission.decide(&map, token, Dir::East, true);
+//! assert_eq!(d.leds, vec![LedChange { led: Led::Visiting, on: true }]);
+//! // Everything is known, so the path is proven at once: ReturningLed on and home.
+//! let d = mission.decide(&map, token, Dir::East, true);
+//! assert_eq!((d.state, d.path), (State::ReturningHome, vec![token, Cell::START]));
+//! // At home: EndLed.
+//! let d = mission.decide(&map, Cell::START, Dir::West, false);
+//! assert_eq!(d.state, State::Done);
+//! assert_eq!(d.leds, vec![LedChange { led: Led::End, on: true }]);
+//! ```
 use crate::map::{Cell, Dir, GridMap};
 use crate::plan::proof::target_while_unproven;
 use crate::plan::{astar, nearest_where, prove, ProofStatus, TargetOrder, UnknownAs};

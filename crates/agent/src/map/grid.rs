@@ -16,20 +16,15 @@
 //!   state), and says so ([`Resolution`]). Repeated noisy observations thus converge on the
 //!   majority, and nothing is ever overwritten without the caller seeing it.
 //!
-//! # Known cells, extent and pruning
+//! # Known cells and pruning
 //!
-//! * The *known-free* cells are the start, the visited cells and the token cell, plus every cell
-//!   joined to them by observed Open walls: they are certainly cells of the maze.
-//! * The *extent* is their bounding box. A maze has at most [`MAZE_COLS`] columns and
-//!   [`MAZE_ROWS`] rows, so once the known cells span `k` columns, only columns within
-//!   `MAZE_COLS − k` of the extent remain possible (likewise rows). Nodes outside are
-//!   *impossible*.
-//! * The effective state of a wall ([`GridMap::wall`]) is what was observed; an unobserved wall
-//!   touching an impossible node (or the edge of the node grid) is `Closed`: it is the maze
-//!   border. Such inferred walls are derived on every change, never stored, so a later change of
-//!   the evidence (a majority flip) re-derives them consistently.
-//! * If the evidence is inconsistent (known cells spanning more than the maximum size), the known
-//!   cells themselves stay possible: the map never declares a visited cell impossible.
+//! The known-free cells, their extent and the impossible nodes are derived in [`super::extent`].
+//! The effective state of a wall ([`GridMap::wall`]) is what was observed; an unobserved wall
+//! touching an impossible node (or the edge of the node grid) is `Closed`: it is the maze
+//! border. Such inferred walls are derived, never stored, so a later change of the evidence (a
+//! majority flip) re-derives them consistently.
+use super::extent::{Extent, Known};
+use super::wall::{Evidence, Observation, Resolution, Wall};
 use super::{Cell, Dir};
 
 /// Columns of the largest Pathfinder maze (28 lab units / 2).
@@ -44,94 +39,6 @@ pub const MAX_ROW_OFFSET: i32 = MAZE_ROWS - 1;
 pub const GRID_COLS: i32 = 2 * MAX_COL_OFFSET + 1;
 /// Node rows of a [`GridMap`]: −6..=6.
 pub const GRID_ROWS: i32 = 2 * MAX_ROW_OFFSET + 1;
-
-/// What the agent knows about one wall.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
-pub enum Wall {
-    /// Not observed and not inferred.
-    #[default]
-    Unknown,
-    /// A passage.
-    Open,
-    /// A wall (observed, or the maze border inferred from the maximum size).
-    Closed,
-}
-
-/// How many observations said Open and how many said Closed (saturating counts).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
-pub struct Evidence {
-    /// Observations of `Open`.
-    pub open: u32,
-    /// Observations of `Closed`.
-    pub closed: u32,
-}
-
-impl Evidence {
-    /// The state with strictly more votes, or `None` on a tie.
-    pub fn majority(self) -> Option<Wall> {
-        match self.open.cmp(&self.closed) {
-            std::cmp::Ordering::Greater => Some(Wall::Open),
-            std::cmp::Ordering::Less => Some(Wall::Closed),
-            std::cmp::Ordering::Equal => None,
-        }
-    }
-}
-
-/// The outcome of [`GridMap::observe`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Observation {
-    /// The wall was unknown and now has the observed state.
-    New,
-    /// The wall already had the observed state; evidence added.
-    Confirmed,
-    /// The observation contradicts the known state, which is kept; evidence added.
-    Conflict {
-        /// The state the map keeps.
-        known: Wall,
-        /// What was observed.
-        observed: Wall,
-        /// The evidence after this observation.
-        evidence: Evidence,
-    },
-    /// `Wall::Unknown` was "observed": nothing recorded.
-    Ignored,
-    /// The cell is outside the node grid: nothing recorded.
-    OutOfGrid,
-}
-
-/// A change made by [`GridMap::resolve_by_majority`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Resolution {
-    /// The effective state before.
-    pub from: Wall,
-    /// The effective state after.
-    pub to: Wall,
-}
-
-/// The bounding box of the known-free cells (inclusive).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Extent {
-    /// Southernmost known row.
-    pub min_row: i32,
-    /// Northernmost known row.
-    pub max_row: i32,
-    /// Westernmost known column.
-    pub min_col: i32,
-    /// Easternmost known column.
-    pub max_col: i32,
-}
-
-impl Extent {
-    /// Rows spanned.
-    pub fn rows(&self) -> i32 {
-        self.max_row - self.min_row + 1
-    }
-
-    /// Columns spanned.
-    pub fn cols(&self) -> i32 {
-        self.max_col - self.min_col + 1
-    }
-}
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 struct WallRecord {
@@ -156,11 +63,8 @@ pub struct GridMap {
     vertical: Vec<WallRecord>,
     visited: Vec<bool>,
     token: Option<Cell>,
-    // Derived by `refresh` after every change.
-    known: Vec<bool>,
-    extent: Extent,
-    possible_rows: (i32, i32),
-    possible_cols: (i32, i32),
+    /// Derived from the seeds and the observed Open walls after every change.
+    known: Known,
 }
 
 impl Default for GridMap {
@@ -178,15 +82,7 @@ impl GridMap {
             vertical: vec![WallRecord::default(); (GRID_ROWS * (GRID_COLS + 1)) as usize],
             visited: vec![false; nodes],
             token: None,
-            known: vec![false; nodes],
-            extent: Extent {
-                min_row: 0,
-                max_row: 0,
-                min_col: 0,
-                max_col: 0,
-            },
-            possible_rows: (-MAX_ROW_OFFSET, MAX_ROW_OFFSET),
-            possible_cols: (-MAX_COL_OFFSET, MAX_COL_OFFSET),
+            known: Known::default(),
         };
         map.mark_visited(Cell::START);
         map
@@ -332,29 +228,29 @@ impl GridMap {
 
     /// Whether `cell` is certainly a cell of the maze (see the module documentation).
     pub fn is_known_free(&self, cell: Cell) -> bool {
-        self.node(cell).is_some_and(|index| self.known[index])
+        self.known.contains(cell)
     }
 
     /// Whether `cell` can still be a cell of the maze, given the known extent.
     pub fn is_possible(&self, cell: Cell) -> bool {
-        // The possible ranges lie within the grid.
-        let (rows, cols) = (self.possible_rows, self.possible_cols);
-        cell.row >= rows.0 && cell.row <= rows.1 && cell.col >= cols.0 && cell.col <= cols.1
+        self.known.is_possible(cell)
     }
 
     /// The bounding box of the known-free cells.
     pub fn extent(&self) -> Extent {
-        self.extent
+        self.known.extent()
     }
 
     /// The rows that can still hold maze cells.
     pub fn possible_rows(&self) -> std::ops::RangeInclusive<i32> {
-        self.possible_rows.0..=self.possible_rows.1
+        let (lo, hi) = self.known.possible_rows();
+        lo..=hi
     }
 
     /// The columns that can still hold maze cells.
     pub fn possible_cols(&self) -> std::ops::RangeInclusive<i32> {
-        self.possible_cols.0..=self.possible_cols.1
+        let (lo, hi) = self.known.possible_cols();
+        lo..=hi
     }
 
     /// The sides of `cell` whose wall is `Unknown`, in N, E, S, W order.
@@ -387,8 +283,7 @@ impl GridMap {
     }
 
     fn node(&self, cell: Cell) -> Option<usize> {
-        self.contains(cell)
-            .then(|| ((cell.row + MAX_ROW_OFFSET) * GRID_COLS + cell.col + MAX_COL_OFFSET) as usize)
+        node_index(cell)
     }
 
     fn key(&self, cell: Cell, dir: Dir) -> Option<WallKey> {
@@ -433,53 +328,22 @@ impl GridMap {
         }
     }
 
-    /// Adds `seed` and everything joined to it by observed Open walls to the known-free cells,
-    /// then updates the extent and the possible rows and columns. Known cells only ever grow
-    /// this way; [`GridMap::refresh`] recomputes from scratch when they may shrink.
-    fn grow(&mut self, seed: Cell) {
-        let Some(index) = self.node(seed) else {
-            return;
-        };
-        if self.known[index] {
-            return;
-        }
-        self.known[index] = true;
-        let mut stack = vec![seed];
-        while let Some(cell) = stack.pop() {
-            let extent = &mut self.extent;
-            extent.min_row = extent.min_row.min(cell.row);
-            extent.max_row = extent.max_row.max(cell.row);
-            extent.min_col = extent.min_col.min(cell.col);
-            extent.max_col = extent.max_col.max(cell.col);
-            for dir in Dir::ALL {
-                let Some(key) = self.key(cell, dir) else {
-                    continue;
-                };
-                if key.grid_edge || self.record(key).observed != Wall::Open {
-                    continue;
-                }
-                let next = cell.step(dir);
-                if let Some(j) = self.node(next) {
-                    if !self.known[j] {
-                        self.known[j] = true;
-                        stack.push(next);
-                    }
-                }
-            }
-        }
-        self.update_possible();
+    /// Whether the wall on side `dir` of `cell` was observed Open (the grid edge never is).
+    fn observed_open(&self, cell: Cell, dir: Dir) -> bool {
+        self.key(cell, dir)
+            .is_some_and(|key| !key.grid_edge && self.record(key).observed == Wall::Open)
     }
 
-    /// Re-derives the known-free cells, the extent and the possible rows and columns from the
-    /// seeds (start, visited cells, token) and the observed Open walls.
+    /// Adds `seed` and everything joined to it by observed Open walls to the known cells.
+    fn grow(&mut self, seed: Cell) {
+        let mut known = std::mem::take(&mut self.known);
+        known.grow(seed, |cell, dir| self.observed_open(cell, dir));
+        self.known = known;
+    }
+
+    /// Re-derives the known cells from the seeds (start, visited cells, token).
     fn refresh(&mut self) {
-        self.known.iter_mut().for_each(|k| *k = false);
-        self.extent = Extent {
-            min_row: 0,
-            max_row: 0,
-            min_col: 0,
-            max_col: 0,
-        };
+        self.known.clear();
         let seeds: Vec<Cell> = self
             .cells()
             .filter(|&cell| self.is_visited(cell))
@@ -490,28 +354,12 @@ impl GridMap {
             self.grow(seed);
         }
     }
+}
 
-    /// The possible rows and columns: within `MAZE − span` of the extent, never excluding a
-    /// known cell, within the grid.
-    fn update_possible(&mut self) {
-        let extent = self.extent;
-        self.possible_rows = (
-            (extent.max_row - MAX_ROW_OFFSET)
-                .min(extent.min_row)
-                .max(-MAX_ROW_OFFSET),
-            (extent.min_row + MAX_ROW_OFFSET)
-                .max(extent.max_row)
-                .min(MAX_ROW_OFFSET),
-        );
-        self.possible_cols = (
-            (extent.max_col - MAX_COL_OFFSET)
-                .min(extent.min_col)
-                .max(-MAX_COL_OFFSET),
-            (extent.min_col + MAX_COL_OFFSET)
-                .max(extent.max_col)
-                .min(MAX_COL_OFFSET),
-        );
-    }
+/// Dense index of a node of the grid, `None` outside.
+pub(super) fn node_index(cell: Cell) -> Option<usize> {
+    (cell.row.abs() <= MAX_ROW_OFFSET && cell.col.abs() <= MAX_COL_OFFSET)
+        .then(|| ((cell.row + MAX_ROW_OFFSET) * GRID_COLS + cell.col + MAX_COL_OFFSET) as usize)
 }
 
 #[cfg(test)]
@@ -608,84 +456,12 @@ mod tests {
         assert_eq!(map.wall(edge, Dir::North), Wall::Closed);
     }
 
-    /// Opens a straight corridor of `len` cells from the start in `dir`.
-    fn corridor(map: &mut GridMap, dir: Dir, len: i32) {
-        let mut cell = Cell::START;
-        for _ in 1..len {
-            map.observe(cell, dir, Wall::Open);
-            cell = cell.step(dir);
-        }
-    }
-
-    #[test]
-    fn fourteen_known_columns_make_every_other_column_impossible() {
-        let mut map = GridMap::new();
-        corridor(&mut map, Dir::East, 10);
-        // Known columns 0..=9: possible columns 9 − 13 = −4 ..= 0 + 13.
-        assert_eq!(map.extent().cols(), 10);
-        assert_eq!(map.possible_cols(), -4..=13);
-        assert!(!map.is_possible(Cell::new(0, -5)));
-        assert!(map.is_possible(Cell::new(0, -4)));
-        assert_eq!(
-            map.wall(Cell::new(0, -4), Dir::West),
-            Wall::Closed,
-            "border"
-        );
-        assert_eq!(map.wall(Cell::new(2, -4), Dir::East), Wall::Unknown);
-        // Reaching 14 columns fixes both borders.
-        map.observe(Cell::START, Dir::West, Wall::Open);
-        map.observe(Cell::new(0, -1), Dir::West, Wall::Open);
-        map.observe(Cell::new(0, -2), Dir::West, Wall::Open);
-        map.observe(Cell::new(0, -3), Dir::West, Wall::Open);
-        assert_eq!(map.extent().cols(), 14);
-        assert_eq!(map.possible_cols(), -4..=9);
-        assert_eq!(map.wall(Cell::new(3, 9), Dir::East), Wall::Closed);
-        assert_eq!(map.wall(Cell::new(-3, -4), Dir::West), Wall::Closed);
-        assert_eq!(
-            map.unknown_sides(Cell::new(0, 9)),
-            vec![Dir::North, Dir::South]
-        );
-    }
-
-    #[test]
-    fn seven_known_rows_close_the_north_and_south_borders() {
-        let mut map = GridMap::new();
-        corridor(&mut map, Dir::South, 3);
-        assert_eq!(map.possible_rows(), -6..=4);
-        corridor(&mut map, Dir::North, 5);
-        assert_eq!(map.extent().rows(), 7);
-        assert_eq!(map.possible_rows(), -2..=4);
-        assert_eq!(map.wall(Cell::new(4, 5), Dir::North), Wall::Closed);
-        assert_eq!(map.wall(Cell::new(-2, -7), Dir::South), Wall::Closed);
-        assert!(!map.is_possible(Cell::new(5, 0)));
-    }
-
-    #[test]
-    fn a_closed_wall_does_not_extend_the_known_cells() {
-        let mut map = GridMap::new();
-        map.observe(Cell::START, Dir::East, Wall::Closed);
-        assert!(!map.is_known_free(Cell::new(0, 1)));
-        assert_eq!(map.extent().cols(), 1);
-        // The token and visited cells are known even when not joined by observed walls.
-        map.set_token(Cell::new(0, 5));
-        map.mark_visited(Cell::new(0, -8));
-        assert_eq!(map.extent().cols(), 14);
-        assert_eq!(map.possible_cols(), -8..=5);
-    }
-
-    #[test]
-    fn inconsistent_evidence_keeps_known_cells_possible() {
-        let mut map = GridMap::new();
-        map.mark_visited(Cell::new(0, -13));
-        map.mark_visited(Cell::new(0, 13));
-        assert_eq!(map.extent().cols(), 27);
-        assert!(map.is_possible(Cell::new(0, -13)) && map.is_possible(Cell::new(0, 13)));
-    }
-
     #[test]
     fn an_inferred_border_wall_conflicts_with_an_open_observation() {
         let mut map = GridMap::new();
-        corridor(&mut map, Dir::East, 14);
+        for col in 0..13 {
+            map.observe(Cell::new(0, col), Dir::East, Wall::Open);
+        }
         assert_eq!(map.wall(Cell::START, Dir::West), Wall::Closed);
         assert_eq!(
             map.observe(Cell::START, Dir::West, Wall::Open),

@@ -19,14 +19,17 @@
 //!   sides can never disagree.
 //! * [`GridMap::observe`] is the only public writer of walls, and it never silently replaces a
 //!   known wall (see [`grid`]).
+pub mod extent;
 pub mod grid;
 pub mod text;
+pub mod wall;
 
+pub use extent::Extent;
 pub use grid::{
-    Evidence, Extent, GridMap, Observation, Resolution, Wall, GRID_COLS, GRID_ROWS, MAX_COL_OFFSET,
-    MAX_ROW_OFFSET, MAZE_COLS, MAZE_ROWS,
+    GridMap, GRID_COLS, GRID_ROWS, MAX_COL_OFFSET, MAX_ROW_OFFSET, MAZE_COLS, MAZE_ROWS,
 };
 pub use text::{to_path_text, tour};
+pub use wall::{Evidence, Observation, Resolution, Wall};
 
 /// A compass direction of the maze: North = +y (90°), East = +x (0°), South = −y, West = −x.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
