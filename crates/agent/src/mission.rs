@@ -28,7 +28,7 @@
 //!   (a controller's detour), the shortest known path home is taken instead.
 //! * **Done**: at the start with EndLed on; the path is the robot's cell.
 //!
-//! # LEDs (`protocol.md` §4.1, mode 0 scoring)
+//! # LEDs (`protocol.md` §4.1 and `physics.md` §13, competitive scoring)
 //!
 //! * VisitingLed on when the token is first seen, and the decision is to **stay** one cycle in
 //!   the token cell, so the simulator registers the visit before anything else happens. It is
