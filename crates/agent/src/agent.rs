@@ -82,6 +82,8 @@ pub struct Agent {
     /// The last command sent, (left, right), clamped.
     sent: (f64, f64),
     commands: Vec<Command>,
+    /// How often the robot turned to look at an unknown side of a cell.
+    looks: std::collections::BTreeMap<(Cell, Dir), u32>,
     leds: ciberpath_proto::Leds,
     status: Status,
 }
@@ -100,6 +102,7 @@ impl Agent {
             last_time: None,
             sent: (0.0, 0.0),
             commands: Vec::new(),
+            looks: std::collections::BTreeMap::new(),
             leds: ciberpath_proto::Leds::default(),
             status: Status {
                 state: State::Exploring,
@@ -280,6 +283,12 @@ impl Agent {
             let Some(command) = self.commands.first().copied() else {
                 return (0.0, 0.0);
             };
+            if command == Command::Stop {
+                // A hold lasts one whole cycle, so what was decided with it (an LED) is sent
+                // while the robot stands still.
+                self.commands.remove(0);
+                return (0.0, 0.0);
+            }
             let out = control(&command, pose, outputs, &self.config.control);
             if !out.done {
                 return (out.left, out.right);
@@ -297,6 +306,23 @@ impl Agent {
             return;
         };
         let heading = nearest_dir(pose.theta);
+        // Every side of the cell must be known before the mission can choose: turn to face an
+        // unknown side (the front sensor tells a wall from a passage best) and look for a few
+        // cycles. A side that stays unknown after two looks is left to the mission.
+        if let Some(&side) = self.map.unknown_sides(robot).first() {
+            let looks = self.looks.entry((robot, side)).or_insert(0);
+            if *looks < 2 {
+                *looks += 1;
+                self.commands = vec![
+                    Command::Rotate {
+                        heading: dir_heading(side),
+                    },
+                    Command::Stop,
+                    Command::Stop,
+                ];
+                return;
+            }
+        }
         let token_seen = self.map.token() == Some(robot);
         let before = self.mission.state();
         let decision = self.mission.decide(&self.map, robot, heading, token_seen);
