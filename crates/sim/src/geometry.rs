@@ -83,16 +83,37 @@ pub fn normalize_loops(mut a: f64) -> f64 {
     a
 }
 
+/// `floor(v)`, exactly as C's, for every input (±0, NaN and ±∞ pass through). Written out
+/// because `f64::floor` is a library call on baseline x86-64, and this one is on the hot path.
+#[inline]
+pub fn floor(v: f64) -> f64 {
+    // 2⁵²: from here on every f64 is an integer.
+    const INTEGRAL: f64 = 4_503_599_627_370_496.0;
+    // `!(a < b)` keeps NaN on this branch.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    let passthrough = !(v.abs() < INTEGRAL) || v == 0.0;
+    if passthrough {
+        return v;
+    }
+    // |v| < 2⁵²: the conversion truncates exactly.
+    let t = v as i64 as f64;
+    if t > v {
+        t - 1.0
+    } else {
+        t
+    }
+}
+
 /// `floor(v + 0.5)`: halves round towards +∞ (`physics.md` §0).
 #[inline]
 pub fn rnd(v: f64) -> f64 {
-    (v + 0.5).floor()
+    floor(v + 0.5)
 }
 
 /// `floor(10·v + 0.5) / 10`: rounding to 0.1 as the IR sensor and the GPS do.
 #[inline]
 pub fn rnd1(v: f64) -> f64 {
-    (10.0 * v + 0.5).floor() / 10.0
+    floor(10.0 * v + 0.5) / 10.0
 }
 
 /// Degrees of a heading as `cbRobot::Degrees()` computes them: `θ·180/π`.
@@ -216,52 +237,144 @@ impl Edge {
         }
         distance(p, Point { x, y })
     }
+}
 
-    /// Conservative pre-test of [`Edge::ray_distance`] for the ray from `p` along the unit vector
-    /// `d` (the direction of `theta`, to within rounding). `In` means the side is not skipped and
-    /// `α ≠ β`, so the result is [`Edge::line_intersection_distance`]; `Out` means skipped.
+/// What the conservative ray pre-test needs of a side, packed for the spatial index.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RaySide {
+    /// Start corner.
+    pub a: Point,
+    /// `b − a`.
+    pub e: Point,
+    /// `|e.x| + |e.y|`.
+    pub e_l1: f64,
+    /// `|e|`.
+    pub e_len: f64,
+}
+
+impl RaySide {
+    /// The pre-test data of `edge`.
+    pub fn new(edge: &Edge) -> RaySide {
+        let e = Point {
+            x: edge.b.x - edge.a.x,
+            y: edge.b.y - edge.a.y,
+        };
+        RaySide {
+            a: edge.a,
+            e,
+            e_l1: e.x.abs() + e.y.abs(),
+            e_len: (e.x * e.x + e.y * e.y).sqrt(),
+        }
+    }
+
+    /// The part of [`RaySide::test`] that depends only on the ray's origin `p`, shared by the
+    /// rays of one sensor.
     #[inline]
-    pub fn classify_ray(&self, p: Point, d: Point) -> Class {
+    pub fn prepare(&self, p: Point) -> SidePrep {
         let ap = Point {
             x: self.a.x - p.x,
             y: self.a.y - p.y,
         };
         let bp = Point {
-            x: self.b.x - p.x,
-            y: self.b.y - p.y,
+            x: ap.x + self.e.x,
+            y: ap.y + self.e.y,
         };
+        SidePrep {
+            ap,
+            bp,
+            la: ap.x.abs() + ap.y.abs(),
+            lb: bp.x.abs() + bp.y.abs(),
+        }
+    }
+
+    /// Conservative pre-test of [`Edge::ray_distance`] for the ray from `p` along the unit
+    /// vector `d` (the direction of `theta`, to within rounding).
+    ///
+    /// [`RayTest::Hit`] means the side is certainly not skipped and `α ≠ β`, so the exact result
+    /// is [`Edge::line_intersection_distance`]; it carries the distance computed the cheap way,
+    /// `t = (a−p)×e / d×e`, and whether the crossing is well conditioned (the ray meets the side
+    /// at more than [`MIN_SIN_CROSSING`]), in which case `t` is within [`APPROX_ERROR`] of the
+    /// exact result for coordinates up to [`MAX_APPROX_COORD`]. [`RayTest::Out`] means certainly
+    /// skipped. Decisions closer than [`ANGLE_TOLERANCE`] (measured with L1 norms, which only
+    /// makes them more cautious) are [`RayTest::Borderline`].
+    #[inline]
+    pub fn test(&self, p: Point, d: Point) -> RayTest {
+        self.test_prepared(&self.prepare(p), d)
+    }
+
+    /// [`RaySide::test`] with the origin-dependent part already computed.
+    #[inline]
+    pub fn test_prepared(&self, prep: &SidePrep, d: Point) -> RayTest {
+        let (ap, bp) = (prep.ap, prep.bp);
+        // sin of the angle between d and the direction to each end, times the distance.
         let ca = d.x * ap.y - d.y * ap.x;
         let cb = d.x * bp.y - d.y * bp.x;
-        let na2 = ap.x * ap.x + ap.y * ap.y;
-        let nb2 = bp.x * bp.x + bp.y * bp.y;
-        const TOL2: f64 = ANGLE_TOLERANCE * ANGLE_TOLERANCE;
         // An end (nearly) on the ray's line: the angular test is decided by rounding.
-        if ca * ca <= TOL2 * na2 || cb * cb <= TOL2 * nb2 {
-            return Class::Borderline;
+        if ca.abs() <= ANGLE_TOLERANCE * prep.la || cb.abs() <= ANGLE_TOLERANCE * prep.lb {
+            return RayTest::Borderline;
         }
         // Both ends clearly on the same side: the directions to them do not bracket θ.
         if (ca > 0.0) == (cb > 0.0) {
-            return Class::Out;
+            return RayTest::Out;
         }
         // The side crosses the ray's line; forward or backward? p's offset from the side's line
         // decides; near zero the directions to a and b are nearly opposite: borderline.
-        let e = Point {
-            x: self.b.x - self.a.x,
-            y: self.b.y - self.a.y,
-        };
-        let ce = ap.x * e.y - ap.y * e.x;
-        let ne2 = e.x * e.x + e.y * e.y;
-        if ce * ce <= TOL2 * ne2 * na2.max(nb2) {
-            return Class::Borderline;
+        let ce = ap.x * self.e.y - ap.y * self.e.x;
+        if ce.abs() <= ANGLE_TOLERANCE * self.e_l1 * prep.la.max(prep.lb) {
+            return RayTest::Borderline;
         }
         // p + t·d = a + s·e  →  t = cross(ap, e) / cross(d, e), and cross(d, e) = cb − ca.
         let de = cb - ca;
-        if (ce > 0.0) == (de > 0.0) {
-            Class::In
-        } else {
-            Class::Out
+        if (ce > 0.0) != (de > 0.0) {
+            return RayTest::Out;
+        }
+        RayTest::Hit {
+            approx: ce / de,
+            well_conditioned: de.abs() >= MIN_SIN_CROSSING * self.e_len,
         }
     }
+}
+
+/// The origin-dependent quantities of [`RaySide::test`]: the corners relative to the origin and
+/// their L1 norms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SidePrep {
+    /// `a − p`.
+    pub ap: Point,
+    /// `b − p`.
+    pub bp: Point,
+    /// `|ap|₁`.
+    pub la: f64,
+    /// `|bp|₁`.
+    pub lb: f64,
+}
+
+/// Below this sine of the angle between a ray and a side the crossing is computed exactly.
+pub const MIN_SIN_CROSSING: f64 = 0.01;
+
+/// Largest coordinate magnitude for which [`APPROX_ERROR`] holds.
+pub const MAX_APPROX_COORD: f64 = 100.0;
+
+/// Bound on |cheap − exact| distance for a well-conditioned crossing with coordinates up to
+/// [`MAX_APPROX_COORD`]. Both the cheap cross-product form and the original's tan formulation
+/// err by about `ε·C/sin φ` with `C` of the order of the coordinates (≲ 1e3) and `sin φ ≥ 0.01`:
+/// ≲ 3e-11. The bound keeps a factor 300 of margin.
+pub const APPROX_ERROR: f64 = 1e-8;
+
+/// The answer of [`RaySide::test`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RayTest {
+    /// Certainly skipped by the exact test.
+    Out,
+    /// Certainly a crossing, at about `approx`.
+    Hit {
+        /// Distance along the ray, computed without the tan formulation.
+        approx: f64,
+        /// True when `approx` is within [`APPROX_ERROR`] of the exact result.
+        well_conditioned: bool,
+    },
+    /// Too close to the decision boundary: run [`Edge::ray_distance`].
+    Borderline,
 }
 
 /// The corner test of `cbWall::cornerDistance` (`cbwall.cpp:247-272`): is `corner` seen from `p`
@@ -325,6 +438,39 @@ mod tests {
     }
 
     #[test]
+    fn floor_matches_the_library_floor() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            2.5,
+            -2.5,
+            1e300,
+            -1e300,
+            4_503_599_627_370_495.5,
+            -4_503_599_627_370_495.5,
+            9_007_199_254_740_993.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ];
+        let mut x = 0.123_456_789f64;
+        for _ in 0..10_000 {
+            x = (x * 7919.37).sin() * 1e3;
+            values.push(x);
+            values.push(x.trunc());
+        }
+        for v in values {
+            assert_eq!(floor(v).to_bits(), v.floor().to_bits(), "{v}");
+        }
+        assert!(floor(f64::NAN).is_nan());
+    }
+
+    #[test]
     fn rounding_is_floor_half_up() {
         assert_eq!(rnd(-2.5), -2.0);
         assert_eq!(rnd(2.5), 3.0);
@@ -376,10 +522,18 @@ mod tests {
             let theta = normalize_loops(f64::from(k) * PI / 180.0 + 0.001);
             let d = pt(theta.cos(), theta.sin());
             let exact = e.ray_distance(p, theta, theta.tan());
-            match e.classify_ray(p, d) {
-                Class::In => assert!(exact.is_some(), "θ={theta}"),
-                Class::Out => assert!(exact.is_none(), "θ={theta}"),
-                Class::Borderline => {}
+            match RaySide::new(&e).test(p, d) {
+                RayTest::Hit {
+                    approx,
+                    well_conditioned,
+                } => {
+                    let exact = exact.expect("hit");
+                    if well_conditioned {
+                        assert!((approx - exact).abs() <= APPROX_ERROR, "θ={theta}");
+                    }
+                }
+                RayTest::Out => assert!(exact.is_none(), "θ={theta}"),
+                RayTest::Borderline => {}
             }
         }
     }

@@ -22,11 +22,14 @@
 use ciberpath_proto::Point;
 
 use crate::geometry::{
-    angle_to, classify_corner, corner_in_cone, distance, normalize_loops, Class, PI, PI_6,
+    angle_to, classify_corner, corner_in_cone, distance, normalize_loops, Class, RaySide, RayTest,
+    APPROX_ERROR, MAX_APPROX_COORD, PI, PI_6,
 };
 use crate::walls::LabGeometry;
 
-/// Side length of a grid cell, in lab units.
+/// Side length of a grid cell, in lab units: one maze cell. The grid is aligned to even
+/// coordinates, so a maze cell's surrounding walls lie in its own grid cell (their centre lines
+/// are the cell boundaries) and most IR rays stop in the first cell.
 const CELL: f64 = 1.0;
 /// Growth of each bounding box when registering it, in lab units (relative to coordinate size).
 const REGISTRATION_MARGIN: f64 = 1e-6;
@@ -41,11 +44,16 @@ pub struct SpatialIndex {
     x0: f64,
     y0: f64,
     cell: f64,
+    inv_cell: f64,
     nx: usize,
     ny: usize,
-    /// CSR offsets into `edge_ids`, one per cell plus one.
+    /// CSR offsets into `edge_ids` / `cell_edges`, one per cell plus one.
     edge_start: Vec<u32>,
     edge_ids: Vec<u32>,
+    /// The sides of each cell, copied inline in CSR order (no indirection in the ray walk).
+    cell_edges: Vec<CellEdge>,
+    /// Coordinates are small enough for the cheap crossing distances ([`APPROX_ERROR`]).
+    approx_ok: bool,
     /// CSR offsets into `corner_ids`.
     corner_start: Vec<u32>,
     corner_ids: Vec<u32>,
@@ -53,12 +61,192 @@ pub struct SpatialIndex {
     usable: bool,
 }
 
-/// Result of walking one ray through the index.
-enum Walk {
-    /// The nearest hit (−1 = none), equal to the brute-force result.
-    Done(f64),
-    /// The index cannot answer exactly: use the brute-force loop.
-    Fallback,
+/// A side as stored in a cell.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct CellEdge {
+    side: RaySide,
+    height: f64,
+    id: u32,
+}
+
+/// Most candidates a ray scan keeps within `2·APPROX_ERROR` of its best; more → brute force.
+const MAX_NEAR: usize = 4;
+
+/// One hit found by a ray scan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Candidate {
+    /// The exact distance, or the cheap one (within [`APPROX_ERROR`]).
+    value: f64,
+    id: u32,
+    exact: bool,
+}
+
+/// The outcome of walking one ray: its best (cheap) hit distance and every hit that may be the
+/// exact minimum, i.e. within `2·APPROX_ERROR` of it.
+#[derive(Debug, Clone, Copy)]
+struct Scan {
+    /// Smallest candidate value, −1 when nothing was hit.
+    best: f64,
+    near: [Candidate; MAX_NEAR],
+    n: usize,
+    /// Normalised direction and its tangent (computed on first need).
+    theta: f64,
+    tan_theta: Option<f64>,
+}
+
+impl Scan {
+    fn new(theta: f64) -> Scan {
+        Scan {
+            best: -1.0,
+            near: [Candidate {
+                id: 0,
+                value: 0.0,
+                exact: true,
+            }; MAX_NEAR],
+            n: 0,
+            theta,
+            tan_theta: None,
+        }
+    }
+
+    fn tan(&mut self) -> f64 {
+        *self.tan_theta.get_or_insert_with(|| self.theta.tan())
+    }
+
+    /// Adds a hit; `false` when too many near-equal hits accumulate (use brute force). A side
+    /// met again in a later cell gives the same value and is kept once.
+    fn offer(&mut self, c: Candidate) -> bool {
+        if self.near[..self.n].iter().any(|k| k.id == c.id) {
+            return true;
+        }
+        if self.best == -1.0 || c.value < self.best {
+            self.best = c.value;
+            let keep = self.best + 2.0 * APPROX_ERROR;
+            let mut k = 0;
+            for i in 0..self.n {
+                if self.near[i].value <= keep {
+                    self.near[k] = self.near[i];
+                    k += 1;
+                }
+            }
+            self.n = k;
+        }
+        if c.value <= self.best + 2.0 * APPROX_ERROR {
+            if self.n == MAX_NEAR {
+                return false;
+            }
+            self.near[self.n] = c;
+            self.n += 1;
+        }
+        true
+    }
+
+    /// The exact minimum (−1 when nothing was hit): the exact values of the near candidates.
+    fn resolve(&mut self, geometry: &LabGeometry, p: Point) -> f64 {
+        if self.best == -1.0 {
+            return -1.0;
+        }
+        let mut min = f64::INFINITY;
+        for i in 0..self.n {
+            let c = self.near[i];
+            let v = if c.exact {
+                c.value
+            } else {
+                let tan = self.tan();
+                geometry.edges[c.id as usize].line_intersection_distance(p, self.theta, tan)
+            };
+            if v < min {
+                min = v;
+            }
+        }
+        min
+    }
+}
+
+/// A ray's start point with its cell and the distances to that cell's sides.
+#[derive(Debug, Clone, Copy)]
+struct Origin {
+    p: Point,
+    cx: usize,
+    cy: usize,
+    to_left: f64,
+    to_right: f64,
+    to_bottom: f64,
+    to_top: f64,
+}
+
+/// The three rays of an IR sensor: ψ+π/6, ψ−π/6 (walked first: usually the nearer) and ψ.
+#[derive(Debug, Clone, Copy)]
+struct Cone {
+    psi: f64,
+    /// Unit vectors, by rotation of the axis (only used by the conservative pre-tests).
+    units: [Point; 3],
+    /// The directions, normalised as `cbWall::distance(p, θ)` does.
+    thetas: [f64; 3],
+}
+
+impl Cone {
+    fn new(psi: f64, d: Point) -> Cone {
+        let (s, c) = (0.5f64, 0.866_025_403_784_438_6f64);
+        let d_plus = Point {
+            x: d.x * c - d.y * s,
+            y: d.x * s + d.y * c,
+        };
+        let d_minus = Point {
+            x: d.x * c + d.y * s,
+            y: -d.x * s + d.y * c,
+        };
+        Cone {
+            psi,
+            units: [d_plus, d_minus, d],
+            thetas: [
+                normalize_loops(psi + PI_6),
+                normalize_loops(psi - PI_6),
+                normalize_loops(psi),
+            ],
+        }
+    }
+
+    fn scans(&self) -> [Scan; 3] {
+        [
+            Scan::new(self.thetas[0]),
+            Scan::new(self.thetas[1]),
+            Scan::new(self.thetas[2]),
+        ]
+    }
+}
+
+/// Combines the three ray scans and the nearest corner into the exact IR wall minimum: only the
+/// rays whose cheap best may be the minimum are resolved exactly.
+fn finish_ir(
+    geometry: &LabGeometry,
+    p: Point,
+    scans: &mut [Scan; 3],
+    approx_min: f64,
+    corner: Option<f64>,
+) -> f64 {
+    let cutoff = corner.map_or(approx_min, |c| c.min(approx_min)) + 2.0 * APPROX_ERROR;
+    let mut min = corner.unwrap_or(f64::INFINITY);
+    for scan in scans.iter_mut() {
+        if scan.best != -1.0 && scan.best <= cutoff {
+            let v = scan.resolve(geometry, p);
+            if v < min {
+                min = v;
+            }
+        }
+    }
+    min
+}
+
+/// How far a ray walk must go.
+#[derive(Debug, Clone, Copy)]
+enum Bound {
+    /// To the nearest hit.
+    None,
+    /// Hits beyond this distance do not matter.
+    Upto(f64),
+    /// Only `hit < limit` matters.
+    Below(f64),
 }
 
 impl SpatialIndex {
@@ -81,22 +269,30 @@ impl SpatialIndex {
             xmax = xmax.max(c.x);
             ymax = ymax.max(c.y);
         }
-        let (x0, y0) = (xmin - 1.0, ymin - 1.0);
-        let (w, h) = (xmax + 1.0 - x0, ymax + 1.0 - y0);
         let mut cell = CELL;
-        while (w / cell).ceil() * (h / cell).ceil() > MAX_CELLS as f64 {
+        while ((xmax - xmin) / cell + 3.0) * ((ymax - ymin) / cell + 3.0) > MAX_CELLS as f64 {
             cell *= 2.0;
         }
+        // One spare cell on each side, boundaries on multiples of the cell size.
+        let (x0, y0) = (
+            (xmin / cell).floor() * cell - cell,
+            (ymin / cell).floor() * cell - cell,
+        );
+        let (w, h) = (xmax + cell - x0, ymax + cell - y0);
         let nx = ((w / cell).ceil() as usize).max(1);
         let ny = ((h / cell).ceil() as usize).max(1);
         let mut index = SpatialIndex {
             x0,
             y0,
             cell,
+            inv_cell: 1.0 / cell,
             nx,
             ny,
             edge_start: Vec::new(),
             edge_ids: Vec::new(),
+            cell_edges: Vec::new(),
+            approx_ok: xmin.abs().max(xmax.abs()).max(ymin.abs()).max(ymax.abs())
+                <= MAX_APPROX_COORD,
             corner_start: Vec::new(),
             corner_ids: Vec::new(),
             usable: true,
@@ -122,6 +318,17 @@ impl SpatialIndex {
             .collect();
         let (s, ids) = index.bucket(&edge_boxes, margin);
         index.edge_start = s;
+        index.cell_edges = ids
+            .iter()
+            .map(|&id| {
+                let edge = &geometry.edges[id as usize];
+                CellEdge {
+                    side: RaySide::new(edge),
+                    height: edge.height,
+                    id,
+                }
+            })
+            .collect();
         index.edge_ids = ids;
         let (s, ids) = index.bucket(&corner_boxes, margin);
         index.corner_start = s;
@@ -134,10 +341,13 @@ impl SpatialIndex {
             x0: 0.0,
             y0: 0.0,
             cell: CELL,
+            inv_cell: 1.0 / CELL,
             nx: 0,
             ny: 0,
             edge_start: vec![0],
             edge_ids: Vec::new(),
+            cell_edges: Vec::new(),
+            approx_ok: false,
             corner_start: vec![0],
             corner_ids: Vec::new(),
             usable: false,
@@ -160,10 +370,11 @@ impl SpatialIndex {
             }
         };
         (
-            clamp(((xmin - self.x0) / self.cell).floor(), self.nx),
-            clamp(((ymin - self.y0) / self.cell).floor(), self.ny),
-            clamp(((xmax - self.x0) / self.cell).floor(), self.nx),
-            clamp(((ymax - self.y0) / self.cell).floor(), self.ny),
+            // Truncation is the floor for the non-negative values that are kept.
+            clamp((xmin - self.x0) * self.inv_cell, self.nx),
+            clamp((ymin - self.y0) * self.inv_cell, self.ny),
+            clamp((xmax - self.x0) * self.inv_cell, self.nx),
+            clamp((ymax - self.y0) * self.inv_cell, self.ny),
         )
     }
 
@@ -202,7 +413,7 @@ impl SpatialIndex {
     }
 
     #[inline]
-    fn cell_edges(&self, c: usize) -> &[u32] {
+    fn cell_edge_ids(&self, c: usize) -> &[u32] {
         &self.edge_ids[self.edge_start[c] as usize..self.edge_start[c + 1] as usize]
     }
 
@@ -234,7 +445,7 @@ impl SpatialIndex {
             self.cell_range(p.x - reach, p.y - reach, p.x + reach, p.y + reach);
         for cy in cy0..=cy1 {
             for cx in cx0..=cx1 {
-                for &e in self.cell_edges(cy * self.nx + cx) {
+                for &e in self.cell_edge_ids(cy * self.nx + cx) {
                     let edge = &geometry.edges[e as usize];
                     if edge.point_distance(p) < radius
                         || (edge.first_of_wall && distance(p, edge.a) < radius)
@@ -266,7 +477,7 @@ impl SpatialIndex {
                     if !on_ring {
                         continue;
                     }
-                    for &e in self.cell_edges(y * self.nx + x) {
+                    for &e in self.cell_edge_ids(y * self.nx + x) {
                         let edge = &geometry.edges[e as usize];
                         let d = edge.point_distance(p);
                         if d < min {
@@ -305,9 +516,12 @@ impl SpatialIndex {
         d: Point,
         min_height: Option<f64>,
     ) -> f64 {
-        match self.walk(geometry, p, dir, d, min_height, None) {
-            Walk::Done(v) => v,
-            Walk::Fallback => geometry.ray_distance_reference(p, dir, min_height),
+        let mut scan = Scan::new(normalize_loops(dir));
+        match self.origin(p) {
+            Some(o) if self.walk(geometry, &o, d, min_height, Bound::None, &mut scan) => {
+                scan.resolve(geometry, p)
+            }
+            _ => geometry.ray_distance_reference(p, dir, min_height),
         }
     }
 
@@ -323,97 +537,149 @@ impl SpatialIndex {
         min_height: f64,
         limit: f64,
     ) -> bool {
-        let hit = match self.walk(geometry, p, dir, d, Some(min_height), Some(limit)) {
-            Walk::Done(v) => v,
-            Walk::Fallback => geometry.ray_distance_reference(p, dir, Some(min_height)),
+        let mut scan = Scan::new(normalize_loops(dir));
+        let walked = self.origin(p).is_some_and(|o| {
+            self.walk(
+                geometry,
+                &o,
+                d,
+                Some(min_height),
+                Bound::Below(limit),
+                &mut scan,
+            )
+        });
+        let hit = if walked {
+            if scan.best == -1.0 {
+                return false;
+            }
+            // Decided without exact values unless the best hit is within the error bound.
+            if scan.best < limit - 2.0 * APPROX_ERROR {
+                return true;
+            }
+            if scan.best > limit + 2.0 * APPROX_ERROR {
+                return false;
+            }
+            scan.resolve(geometry, p)
+        } else {
+            geometry.ray_distance_reference(p, dir, Some(min_height))
         };
         hit != -1.0 && hit < limit
     }
 
-    /// Walks the cells crossed by the ray. Stops once the best hit is nearer than the next cell's
-    /// entry (minus [`STOP_MARGIN`]); with `enough`, also as soon as `hit < enough` is decided
-    /// (the returned value is then only good for that comparison).
+    /// The cell of `p` and its boundaries, shared by every ray from `p`; `None` when `p` is not
+    /// finite or not inside the indexed area.
+    #[inline]
+    fn origin(&self, p: Point) -> Option<Origin> {
+        if !self.covers(p) {
+            return None;
+        }
+        let cx = ((p.x - self.x0) * self.inv_cell) as usize;
+        let cy = ((p.y - self.y0) * self.inv_cell) as usize;
+        let left = self.x0 + cx as f64 * self.cell;
+        let bottom = self.y0 + cy as f64 * self.cell;
+        Some(Origin {
+            p,
+            cx,
+            cy,
+            to_left: left - p.x,
+            to_right: left + self.cell - p.x,
+            to_bottom: bottom - p.y,
+            to_top: bottom + self.cell - p.y,
+        })
+    }
+
+    /// Walks the cells crossed by the ray from `o.p` along `d` (the direction `scan.theta`),
+    /// collecting its hits into `scan`. Stops once the best hit is nearer than the next cell's
+    /// entry (minus [`STOP_MARGIN`]), or earlier as `bound` allows. Returns false when only the
+    /// brute-force loop can answer (a NaN distance, too many near-equal hits, a non-finite
+    /// direction).
     fn walk(
         &self,
         geometry: &LabGeometry,
-        p: Point,
-        dir: f64,
+        o: &Origin,
         d: Point,
         min_height: Option<f64>,
-        enough: Option<f64>,
-    ) -> Walk {
-        if !self.covers(p) || !dir.is_finite() || !d.x.is_finite() || !d.y.is_finite() {
-            return Walk::Fallback;
+        bound: Bound,
+        scan: &mut Scan,
+    ) -> bool {
+        if !scan.theta.is_finite() || !d.x.is_finite() || !d.y.is_finite() {
+            return false;
         }
-        let theta = normalize_loops(dir);
-        let tan_theta = theta.tan();
-        let mut cx = ((p.x - self.x0) / self.cell) as usize;
-        let mut cy = ((p.y - self.y0) / self.cell) as usize;
-        let (step_x, mut t_max_x, t_delta_x) = axis_setup(p.x, d.x, self.x0, self.cell, cx);
-        let (step_y, mut t_max_y, t_delta_y) = axis_setup(p.y, d.y, self.y0, self.cell, cy);
-        let mut best = -1.0f64;
+        let p = o.p;
+        let (mut cx, mut cy) = (o.cx, o.cy);
+        // Amanatides–Woo set-up: t of the first boundary and per cell along each axis.
+        let (step_x, mut t_max_x, t_delta_x) = if d.x > 0.0 {
+            let inv = 1.0 / d.x;
+            (1isize, o.to_right * inv, self.cell * inv)
+        } else if d.x < 0.0 {
+            let inv = 1.0 / d.x;
+            (-1isize, o.to_left * inv, -self.cell * inv)
+        } else {
+            (0isize, f64::INFINITY, f64::INFINITY)
+        };
+        let (step_y, mut t_max_y, t_delta_y) = if d.y > 0.0 {
+            let inv = 1.0 / d.y;
+            (1isize, o.to_top * inv, self.cell * inv)
+        } else if d.y < 0.0 {
+            let inv = 1.0 / d.y;
+            (-1isize, o.to_bottom * inv, -self.cell * inv)
+        } else {
+            (0isize, f64::INFINITY, f64::INFINITY)
+        };
+        let mut c = cy * self.nx + cx;
         loop {
-            for &e in self.cell_edges(cy * self.nx + cx) {
-                let edge = &geometry.edges[e as usize];
+            let (start, end) = (self.edge_start[c] as usize, self.edge_start[c + 1] as usize);
+            for cell_edge in &self.cell_edges[start..end] {
                 if let Some(h) = min_height {
-                    if edge.height < h {
+                    if cell_edge.height < h {
                         continue;
                     }
                 }
-                let dist = match edge.classify_ray(p, d) {
-                    Class::Out => continue,
-                    Class::In => edge.line_intersection_distance(p, theta, tan_theta),
-                    Class::Borderline => match edge.ray_distance(p, theta, tan_theta) {
-                        Some(v) => v,
-                        None => continue,
-                    },
-                };
-                if dist.is_nan() {
-                    return Walk::Fallback;
-                }
-                if best == -1.0 || dist < best {
-                    best = dist;
+                let test = cell_edge.side.test(p, d);
+                match self.candidate(geometry, p, cell_edge, test, scan) {
+                    Some(Some(candidate)) => {
+                        if !scan.offer(candidate) {
+                            return false;
+                        }
+                    }
+                    Some(None) => {}
+                    None => return false,
                 }
             }
-            let t_exit = t_max_x.min(t_max_y);
+            let x_next = t_max_x < t_max_y;
+            let t_exit = if x_next { t_max_x } else { t_max_y };
+            let best = scan.best;
             if best != -1.0 && best <= t_exit - STOP_MARGIN {
-                return Walk::Done(best);
+                return true;
             }
-            if let Some(limit) = enough {
-                // Only `hit < limit` is asked: decided once a hit is below it, or once nothing
-                // unvisited can be.
-                if (best != -1.0 && best < limit) || t_exit - STOP_MARGIN > limit {
-                    return Walk::Done(best);
+            match bound {
+                Bound::None => {}
+                Bound::Upto(limit) => {
+                    if t_exit - STOP_MARGIN > limit {
+                        return true;
+                    }
+                }
+                Bound::Below(limit) => {
+                    if (best != -1.0 && best < limit - 2.0 * APPROX_ERROR)
+                        || t_exit - STOP_MARGIN > limit
+                    {
+                        return true;
+                    }
                 }
             }
-            if t_max_x < t_max_y {
-                if step_x > 0 {
-                    cx += 1;
-                    if cx >= self.nx {
-                        return Walk::Done(best);
-                    }
-                } else {
-                    if cx == 0 {
-                        return Walk::Done(best);
-                    }
-                    cx -= 1;
+            if x_next {
+                if (step_x > 0 && cx + 1 >= self.nx) || (step_x < 0 && cx == 0) {
+                    return true;
                 }
+                cx = cx.wrapping_add_signed(step_x);
+                c = c.wrapping_add_signed(step_x);
                 t_max_x += t_delta_x;
             } else {
-                if t_max_y == f64::INFINITY {
-                    return Walk::Done(best);
+                if step_y == 0 || (step_y > 0 && cy + 1 >= self.ny) || (step_y < 0 && cy == 0) {
+                    return true;
                 }
-                if step_y > 0 {
-                    cy += 1;
-                    if cy >= self.ny {
-                        return Walk::Done(best);
-                    }
-                } else {
-                    if cy == 0 {
-                        return Walk::Done(best);
-                    }
-                    cy -= 1;
-                }
+                cy = cy.wrapping_add_signed(step_y);
+                c = c.wrapping_add_signed(step_y * self.nx as isize);
                 t_max_y += t_delta_y;
             }
         }
@@ -421,60 +687,99 @@ impl SpatialIndex {
 
     /// The wall part of one IR sensor (`cbsensor.cpp:332-346`): the minimum of the rays at ψ,
     /// ψ+π/6 and ψ−π/6 and of the corners within ±π/6, combined with the original's `−1`/`<`
-    /// logic. `d` is the unit vector of `psi`.
+    /// logic; equal to [`LabGeometry::ir_walls_reference`]. `d` is the unit vector of `psi`.
+    ///
+    /// Only the minimum matters, so each ray is walked only as far as the nearest hit found so
+    /// far (the side rays, usually the nearer, go first), corners are searched only within that
+    /// distance, and only the rays whose cheap distance may be the minimum get exact values
+    /// (about one tan per sensor).
     pub fn ir_walls(&self, geometry: &LabGeometry, p: Point, psi: f64, d: Point) -> f64 {
-        // Unit vectors of ψ ± π/6 by rotation (only used by the conservative pre-tests).
-        let (s, c) = (0.5f64, 0.866_025_403_784_438_6f64);
-        let d_plus = Point {
-            x: d.x * c - d.y * s,
-            y: d.x * s + d.y * c,
+        let Some(o) = self.origin(p) else {
+            return geometry.ir_walls_reference(p, psi);
         };
-        let d_minus = Point {
-            x: d.x * c + d.y * s,
-            y: -d.x * s + d.y * c,
-        };
-        let mut min = self.ray_distance(geometry, p, psi, d, None);
-        let dist = self.ray_distance(geometry, p, psi + PI_6, d_plus, None);
-        if dist != -1.0 && (min == -1.0 || dist < min) {
-            min = dist;
+        if !(-PI..=PI).contains(&psi) || !d.x.is_finite() || !d.y.is_finite() {
+            return geometry.ir_walls_reference(p, psi);
         }
-        let dist = self.ray_distance(geometry, p, psi - PI_6, d_minus, None);
-        if dist != -1.0 && (min == -1.0 || dist < min) {
-            min = dist;
-        }
-        // Corners only matter when nearer than the rays' minimum.
-        if min.is_nan() {
-            return min;
-        }
-        if min == -1.0 || !self.covers(p) || !(-PI..=PI).contains(&psi) || !d.x.is_finite() {
-            let dist = geometry.corner_distance_reference(p, psi, PI_6);
-            if dist != -1.0 && (min == -1.0 || dist < min) {
-                min = dist;
+        let cone = Cone::new(psi, d);
+        let mut scans = cone.scans();
+        let mut approx_min = f64::INFINITY;
+        for (scan, &unit) in scans.iter_mut().zip(&cone.units) {
+            let bound = if approx_min.is_finite() {
+                Bound::Upto(approx_min + 2.0 * APPROX_ERROR)
+            } else {
+                Bound::None
+            };
+            if !self.walk(geometry, &o, unit, None, bound, scan) {
+                return geometry.ir_walls_reference(p, psi);
             }
-            return min;
-        }
-        if let Some(dist) = self.nearest_corner_below(geometry, p, psi, d, d_plus, d_minus, min) {
-            if dist < min {
-                min = dist;
+            if scan.best != -1.0 && scan.best < approx_min {
+                approx_min = scan.best;
             }
         }
-        min
+        if approx_min == f64::INFINITY {
+            // No ray hit anything (outside the lab): let the loops decide.
+            return geometry.ir_walls_reference(p, psi);
+        }
+        let limit = approx_min + 2.0 * APPROX_ERROR;
+        let range = self.sector_cells(p, &cone, limit);
+        let corner = self.nearest_corner_in(geometry, p, &cone, range, limit);
+        finish_ir(geometry, p, &mut scans, approx_min, corner)
     }
 
-    /// The nearest corner within ±π/6 of `psi` that is nearer than `limit`, if any.
-    #[allow(clippy::too_many_arguments)]
-    fn nearest_corner_below(
+    /// The candidate a pre-test answer gives: `Some(None)` when the side is skipped, `None` when
+    /// its exact distance is NaN (brute force needed).
+    #[inline]
+    fn candidate(
         &self,
         geometry: &LabGeometry,
         p: Point,
-        psi: f64,
-        d: Point,
-        d_plus: Point,
-        d_minus: Point,
-        limit: f64,
-    ) -> Option<f64> {
-        // Bounding box of the circular sector of radius `limit` and half-angle π/6.
-        let r = limit * (1.0 + 1e-9) + REGISTRATION_MARGIN;
+        cell_edge: &CellEdge,
+        test: RayTest,
+        scan: &mut Scan,
+    ) -> Option<Option<Candidate>> {
+        let candidate = match test {
+            RayTest::Out => return Some(None),
+            RayTest::Hit {
+                approx,
+                well_conditioned,
+            } if well_conditioned && self.approx_ok => Candidate {
+                id: cell_edge.id,
+                value: approx,
+                exact: false,
+            },
+            RayTest::Hit { .. } => {
+                let tan = scan.tan();
+                let edge = &geometry.edges[cell_edge.id as usize];
+                let value = edge.line_intersection_distance(p, scan.theta, tan);
+                Candidate {
+                    id: cell_edge.id,
+                    value,
+                    exact: true,
+                }
+            }
+            RayTest::Borderline => {
+                let tan = scan.tan();
+                let edge = &geometry.edges[cell_edge.id as usize];
+                match edge.ray_distance(p, scan.theta, tan) {
+                    Some(value) => Candidate {
+                        id: cell_edge.id,
+                        value,
+                        exact: true,
+                    },
+                    None => return Some(None),
+                }
+            }
+        };
+        if candidate.value.is_nan() {
+            None
+        } else {
+            Some(Some(candidate))
+        }
+    }
+
+    /// Cells covering the circular sector of `cone` with radius `radius` around `p`.
+    fn sector_cells(&self, p: Point, cone: &Cone, radius: f64) -> (usize, usize, usize, usize) {
+        let r = radius * (1.0 + 1e-9) + REGISTRATION_MARGIN;
         let (mut xmin, mut ymin, mut xmax, mut ymax) = (p.x, p.y, p.x, p.y);
         let mut include = |u: Point| {
             xmin = xmin.min(p.x + r * u.x);
@@ -482,9 +787,10 @@ impl SpatialIndex {
             ymin = ymin.min(p.y + r * u.y);
             ymax = ymax.max(p.y + r * u.y);
         };
-        include(d_plus);
-        include(d_minus);
+        include(cone.units[0]);
+        include(cone.units[1]);
         const COS_CONE: f64 = 0.866_025_403_784_438_6 - 1e-6;
+        let d = cone.units[2];
         for axis in [
             Point { x: 1.0, y: 0.0 },
             Point { x: -1.0, y: 0.0 },
@@ -496,7 +802,21 @@ impl SpatialIndex {
             }
         }
         let m = REGISTRATION_MARGIN;
-        let (cx0, cy0, cx1, cy1) = self.cell_range(xmin - m, ymin - m, xmax + m, ymax + m);
+        self.cell_range(xmin - m, ymin - m, xmax + m, ymax + m)
+    }
+
+    /// The nearest corner of the cells in `range` within ±π/6 of the cone's axis that is nearer
+    /// than `limit`, if any (`cbWall::cornerDistance`).
+    fn nearest_corner_in(
+        &self,
+        geometry: &LabGeometry,
+        p: Point,
+        cone: &Cone,
+        range: (usize, usize, usize, usize),
+        limit: f64,
+    ) -> Option<f64> {
+        let (cx0, cy0, cx1, cy1) = range;
+        let d = cone.units[2];
         let mut best: Option<f64> = None;
         for cy in cy0..=cy1 {
             for cx in cx0..=cx1 {
@@ -505,7 +825,7 @@ impl SpatialIndex {
                     let seen = match classify_corner(p, d, corner) {
                         Class::Out => false,
                         Class::In => true,
-                        Class::Borderline => corner_in_cone(p, psi, PI_6, corner),
+                        Class::Borderline => corner_in_cone(p, cone.psi, PI_6, corner),
                     };
                     if seen {
                         let dist = distance(p, corner);
@@ -536,20 +856,6 @@ impl SpatialIndex {
             }
         };
         (dir, d)
-    }
-}
-
-/// DDA set-up along one axis: (step, t at the first boundary, t per cell).
-#[inline]
-fn axis_setup(p: f64, d: f64, origin: f64, cell: f64, c: usize) -> (i32, f64, f64) {
-    if d > 0.0 {
-        let boundary = origin + (c + 1) as f64 * cell;
-        (1, (boundary - p) / d, cell / d)
-    } else if d < 0.0 {
-        let boundary = origin + c as f64 * cell;
-        (-1, (boundary - p) / d, -cell / d)
-    } else {
-        (0, f64::INFINITY, f64::INFINITY)
     }
 }
 
@@ -604,17 +910,7 @@ mod tests {
                         g.ray_distance_reference(p, dir, None).to_bits(),
                         "{p:?} {dir}"
                     );
-                    let mut expect = g.ray_distance_reference(p, dir, None);
-                    for extra in [dir + PI_6, dir - PI_6] {
-                        let v = g.ray_distance_reference(p, extra, None);
-                        if v != -1.0 && (expect == -1.0 || v < expect) {
-                            expect = v;
-                        }
-                    }
-                    let c = g.corner_distance_reference(p, dir, PI_6);
-                    if c != -1.0 && (expect == -1.0 || c < expect) {
-                        expect = c;
-                    }
+                    let expect = g.ir_walls_reference(p, dir);
                     assert_eq!(
                         idx.ir_walls(&g, p, dir, d).to_bits(),
                         expect.to_bits(),

@@ -10,7 +10,7 @@
 //! results; [`crate::spatial`] computes the same numbers faster.
 use ciberpath_proto::{Lab, Point};
 
-use crate::geometry::{corner_in_cone, distance, normalize_loops, Edge};
+use crate::geometry::{corner_in_cone, distance, normalize_loops, Edge, PI_6};
 
 /// Height of the border wall (`cbWall()` default).
 pub const BORDER_HEIGHT: f64 = 4.0;
@@ -138,6 +138,24 @@ impl LabGeometry {
                 }
             }
             let dist = wall_min;
+            if dist != -1.0 && (min == -1.0 || dist < min) {
+                min = dist;
+            }
+        }
+        min
+    }
+
+    /// The wall part of an IR sensor at `p` with axis `psi` (`cbsensor.cpp:332-346`): rays at ψ,
+    /// ψ+π/6, ψ−π/6, then the corners within ±π/6, combined with `dist != −1 && (min == −1 ||
+    /// dist < min)`.
+    pub fn ir_walls_reference(&self, p: Point, psi: f64) -> f64 {
+        let mut min = self.ray_distance_reference(p, psi, None);
+        let candidates = [
+            self.ray_distance_reference(p, psi + PI_6, None),
+            self.ray_distance_reference(p, psi - PI_6, None),
+            self.corner_distance_reference(p, psi, PI_6),
+        ];
+        for dist in candidates {
             if dist != -1.0 && (min == -1.0 || dist < min) {
                 min = dist;
             }
