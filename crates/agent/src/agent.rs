@@ -17,13 +17,17 @@ use ciberpath_proto::{Actions, Measures};
 use crate::control::{control, Command, ControlParams};
 use crate::estimate::{wrap, FilterParams, PoseFilter};
 use crate::ir_model::{predict, Pose};
-use crate::map::{to_path_text, tour, Cell, Dir, GridMap, Observation};
-use crate::mission::{Led, Mission, MissionOptions, State};
+use crate::map::{to_path_text, tour, Cell, Dir, GridMap, Observation, Wall};
+use crate::mission::{Decision, Led, Mission, MissionOptions, State};
 use crate::perception::{classify, near_centre_aligned, nearest_dir, scene, Unknowns};
 
 /// A reading is used by the filter only when the predicted distance is below this (the 1/d
 /// noise makes farther ones nearly uninformative).
 const IR_USEFUL_DISTANCE: f64 = 1.6;
+/// Readings needed (net, one state over the other) before a wall goes on the map.
+const VOTES_TO_DECIDE: i32 = 3;
+/// How far before the end of a run (lab units) the next decision is taken.
+const DECIDE_AHEAD: f64 = 0.45;
 /// Largest heading error (radians) at which a run starts without turning in place first.
 const RUN_WITHOUT_TURN: f64 = 0.35;
 
@@ -82,6 +86,11 @@ pub struct Agent {
     /// The last command sent, (left, right), clamped.
     sent: (f64, f64),
     commands: Vec<Command>,
+    /// Wall readings not yet on the map: + for Closed, − for Open (keyed by the north or east
+    /// side of a cell).
+    votes: std::collections::BTreeMap<(Cell, Dir), i32>,
+    /// A decision taken on the approach to a cell, to apply on arrival.
+    pending: Option<(Cell, Decision)>,
     /// How often the robot turned to look at an unknown side of a cell.
     looks: std::collections::BTreeMap<(Cell, Dir), u32>,
     leds: ciberpath_proto::Leds,
@@ -102,6 +111,8 @@ impl Agent {
             last_time: None,
             sent: (0.0, 0.0),
             commands: Vec::new(),
+            votes: std::collections::BTreeMap::new(),
+            pending: None,
             looks: std::collections::BTreeMap::new(),
             leds: ciberpath_proto::Leds::default(),
             status: Status {
@@ -244,11 +255,10 @@ impl Agent {
 
     fn perceive(&mut self, pose: Pose, readings: &[Option<f64>; 4], measures: &Measures) {
         for reading in classify(&self.map, pose, &self.angles, readings) {
-            if let Observation::Conflict { .. } =
-                self.map.observe(reading.cell, reading.dir, reading.wall)
-            {
-                self.map.resolve_by_majority(reading.cell, reading.dir);
-            }
+            self.vote(reading.cell, reading.dir, reading.wall, 1);
+        }
+        if measures.collision == Some(true) {
+            self.collided(pose);
         }
         if let Some(cell) = near_centre_aligned(pose) {
             self.map.mark_visited(cell);
@@ -269,6 +279,58 @@ impl Agent {
         }
     }
 
+    /// Counts one reading of a wall. A wall reaches the map only after [`VOTES_TO_DECIDE`]
+    /// readings more for one state than for the other, so a single noisy reading (1/d noise is
+    /// gaussian: a 3σ reading happens every few hundred) cannot send the robot through a wall.
+    /// Once on the map, readings go on as evidence there, and a contradicting majority flips it.
+    fn vote(&mut self, cell: Cell, dir: Dir, wall: Wall, weight: i32) {
+        let key = if matches!(dir, Dir::North | Dir::East) {
+            (cell, dir)
+        } else {
+            (cell.step(dir), dir.opposite())
+        };
+        if self.map.wall(cell, dir) != Wall::Unknown {
+            for _ in 0..weight {
+                if let Observation::Conflict { .. } = self.map.observe(cell, dir, wall) {
+                    self.map.resolve_by_majority(cell, dir);
+                }
+            }
+            return;
+        }
+        let tally = self.votes.entry(key).or_insert(0);
+        *tally += if wall == Wall::Closed {
+            weight
+        } else {
+            -weight
+        };
+        if tally.abs() >= VOTES_TO_DECIDE {
+            let decided = if *tally > 0 { Wall::Closed } else { Wall::Open };
+            self.votes.remove(&key);
+            self.map.observe(cell, dir, decided);
+        }
+    }
+
+    /// The simulator cancelled a move (a wall the map got wrong, or a control error): count the
+    /// wall ahead as closed, strongly, and back off to the cell centre before deciding again.
+    fn collided(&mut self, pose: Pose) {
+        let Some(cell) = Cell::containing(pose.x, pose.y) else {
+            return;
+        };
+        let ahead = nearest_dir(pose.theta);
+        let (cx, cy) = cell.centre();
+        let (s, c) = pose.theta.sin_cos();
+        // The wall touched is the one the robot is pushing towards: ahead if past the centre.
+        if (pose.x - cx) * c + (pose.y - cy) * s > 0.0 {
+            self.vote(cell, ahead, Wall::Closed, VOTES_TO_DECIDE * 3);
+        }
+        self.pending = None;
+        self.commands = vec![Command::Move {
+            target: [cx, cy],
+            heading: dir_heading(ahead),
+            stop_at_target: true,
+        }];
+    }
+
     /// Runs the current command; when it is done, the next; when none is left, asks the mission.
     fn drive(&mut self, pose: Pose, measures: &Measures) -> (f64, f64) {
         let outputs = self
@@ -278,7 +340,13 @@ impl Agent {
             .unwrap_or((0.0, 0.0));
         for _ in 0..4 {
             if self.commands.is_empty() {
-                self.decide(pose, measures);
+                let here = Cell::containing(pose.x, pose.y);
+                match self.pending.take() {
+                    Some((cell, decision)) if Some(cell) == here => {
+                        self.apply(decision, pose, measures.time)
+                    }
+                    _ => self.decide(pose, measures),
+                }
             }
             let Some(command) = self.commands.first().copied() else {
                 return (0.0, 0.0);
@@ -289,6 +357,19 @@ impl Agent {
                 self.commands.remove(0);
                 return (0.0, 0.0);
             }
+            if let Command::Move {
+                target,
+                heading,
+                stop_at_target: true,
+            } = command
+            {
+                if self.commands.len() == 1 && self.pending.is_none() {
+                    self.decide_ahead(target, heading, pose, measures);
+                }
+            }
+            let Some(command) = self.commands.first().copied() else {
+                return (0.0, 0.0);
+            };
             let out = control(&command, pose, outputs, &self.config.control);
             if !out.done {
                 return (out.left, out.right);
@@ -299,6 +380,34 @@ impl Agent {
             }
         }
         (0.0, 0.0)
+    }
+
+    /// On the approach to the end of a run, once that cell's sides are all known, asks the
+    /// mission what comes next. When the answer goes straight on (and switches no LED), the run
+    /// is extended so the robot does not stop; otherwise the decision waits for the arrival.
+    fn decide_ahead(&mut self, target: [f64; 2], heading: f64, pose: Pose, measures: &Measures) {
+        let Some(end) = Cell::containing(target[0], target[1]) else {
+            return;
+        };
+        if Cell::containing(pose.x, pose.y) != Some(end) {
+            return;
+        }
+        let (s, c) = heading.sin_cos();
+        let remaining = (target[0] - pose.x) * c + (target[1] - pose.y) * s;
+        if remaining > DECIDE_AHEAD || !self.map.unknown_sides(end).is_empty() {
+            return;
+        }
+        let dir = nearest_dir(heading);
+        let token_seen = self.map.token() == Some(end);
+        let decision = self.mission.decide(&self.map, end, dir, token_seen);
+        let straight_on = decision.leds.is_empty()
+            && decision.path.len() >= 2
+            && end.dir_to(decision.path[1]) == Some(dir);
+        if straight_on {
+            self.apply(decision, pose, measures.time);
+        } else {
+            self.pending = Some((end, decision));
+        }
     }
 
     fn decide(&mut self, pose: Pose, measures: &Measures) {
@@ -324,31 +433,33 @@ impl Agent {
             }
         }
         let token_seen = self.map.token() == Some(robot);
-        let before = self.mission.state();
         let decision = self.mission.decide(&self.map, robot, heading, token_seen);
-        self.status.state = decision.state;
-        if before != decision.state
-            && matches!(
-                decision.state,
-                State::ReturningToToken | State::ReturningHome
-            )
-            && self.status.proven_cycle.is_none()
+        self.apply(decision, pose, measures.time);
+    }
+
+    /// Takes a mission decision: LEDs, progress figures, and the commands of its first run.
+    fn apply(&mut self, decision: Decision, pose: Pose, time: u32) {
+        if matches!(
+            decision.state,
+            State::ReturningToToken | State::ReturningHome | State::Done
+        ) && self.status.proven_cycle.is_none()
         {
-            self.status.proven_cycle = Some(measures.time);
+            self.status.proven_cycle = Some(time);
         }
+        self.status.state = decision.state;
         for change in &decision.leds {
             match change.led {
                 Led::Visiting => self.leds.visiting = change.on,
                 Led::Returning => {
                     self.leds.returning = change.on;
                     if change.on {
-                        self.status.returning_cycle.get_or_insert(measures.time);
+                        self.status.returning_cycle.get_or_insert(time);
                     }
                 }
                 Led::End => {
                     self.leds.end = change.on;
                     if change.on {
-                        self.status.end_cycle.get_or_insert(measures.time);
+                        self.status.end_cycle.get_or_insert(time);
                     }
                 }
             }

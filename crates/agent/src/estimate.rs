@@ -61,7 +61,11 @@ pub struct PoseFilter {
     p: Matrix5<f64>,
     last_command: (f64, f64),
     params: FilterParams,
+    compass_rejections: u32,
 }
+
+/// Consecutive compass rejections after which the heading's variance is inflated.
+const COMPASS_REJECTIONS_TO_DOUBT: u32 = 3;
 
 /// Indices into the state.
 const X: usize = 0;
@@ -143,6 +147,7 @@ impl PoseFilter {
             p,
             last_command: (0.0, 0.0),
             params,
+            compass_rejections: 0,
         }
     }
 
@@ -215,7 +220,20 @@ impl PoseFilter {
         let r = sigma * sigma + rounding * rounding / 12.0;
         let innovation = wrap(compass_deg.to_radians() - self.x[THETA]);
         let h = RowVector5::new(0.0, 0.0, 1.0, 0.0, 0.0);
-        self.update_scalar(innovation, h, r)
+        if self.update_scalar(innovation, h, r) {
+            self.compass_rejections = 0;
+            return true;
+        }
+        // The compass is an absolute sensor with no association to get wrong: when it keeps
+        // disagreeing, the filter's heading is what is wrong (e.g. the robot turned against a
+        // wall). Admit the doubt instead of locking the heading out for good.
+        self.compass_rejections += 1;
+        if self.compass_rejections >= COMPASS_REJECTIONS_TO_DOUBT {
+            self.p[(THETA, THETA)] += innovation * innovation;
+            self.compass_rejections = 0;
+            return self.update_scalar(innovation, h, r);
+        }
+        false
     }
 
     /// IR update: `reading` as sent, `prediction` the expected distance at the current estimate.
@@ -361,6 +379,28 @@ mod tests {
         }
         assert!(
             (filter.pose().x - (0.9 - 0.5 - 1.0 / 3.3)).abs() < 0.01,
+            "{:?}",
+            filter.pose()
+        );
+    }
+
+    #[test]
+    fn a_compass_that_keeps_disagreeing_is_believed_in_the_end() {
+        let mut filter = PoseFilter::new(
+            Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: 0.0,
+            },
+            0.01,
+            0.001,
+            FilterParams::default(),
+        );
+        let accepted: Vec<bool> = (0..6).map(|_| filter.update_compass(20.0)).collect();
+        assert!(!accepted[0], "one reading far off is an outlier");
+        assert!(accepted.iter().any(|a| *a));
+        assert!(
+            (filter.pose().theta - 20f64.to_radians()).abs() < 0.05,
             "{:?}",
             filter.pose()
         );

@@ -22,8 +22,9 @@ use crate::map::{Cell, Dir, GridMap, Wall};
 const HALF_THICKNESS: f64 = 0.1;
 /// Cells around the robot's cell included in a scene.
 const SCENE_RADIUS: i32 = 2;
-/// A wall decision needs the two hypotheses this far apart (on the 1/d scale: 5σ of the noise).
-const MIN_SEPARATION: f64 = 0.5;
+/// A wall reading needs the two hypotheses this far apart (on the 1/d scale: 6σ of the noise, so
+/// the midpoint is 3σ from each).
+const MIN_SEPARATION: f64 = 0.6;
 /// The highest reading from anything outside a scene.
 const FAR_READING: f64 = 0.4;
 /// Largest heading error (radians) at which walls are classified.
@@ -325,37 +326,39 @@ mod tests {
     #[test]
     fn walls_of_a_corridor_cell_are_classified_from_the_simulated_readings() {
         let truth = corridor_map();
-        let mut known = GridMap::new();
-        let pose = Pose {
-            x: 0.05,
-            y: -0.03,
-            theta: 0.02,
-        };
-        // What the sensors see with the true walls (everything else open far away: the corridor
-        // continues both ways).
         let mut truth_open = truth.clone();
         for col in -3..=2 {
             truth_open.observe(Cell::new(0, col), Dir::East, Wall::Open);
         }
-        let readings = simulated(
-            &scene(&truth_open, Cell::START, Unknowns::Absent, None),
-            pose,
-        );
-        // Decisions build on each other (an open side lowers the no-wall bound of its
-        // neighbours), so classify twice, as the agent does over consecutive cycles.
-        for w in classify(&known, pose, &ANGLES, &readings) {
-            known.observe(w.cell, w.dir, w.wall);
+        let mut known = GridMap::new();
+        // Facing east, then facing north (the agent turns to look at a side it cannot tell).
+        for theta in [0.02, std::f64::consts::FRAC_PI_2 - 0.03] {
+            let pose = Pose {
+                x: 0.05,
+                y: -0.03,
+                theta,
+            };
+            let readings = simulated(
+                &scene(&truth_open, Cell::START, Unknowns::Absent, None),
+                pose,
+            );
+            // Decisions build on each other (an open side lowers the no-wall bound of its
+            // neighbours), so classify over a few rounds, as the agent does over cycles.
+            for _ in 0..3 {
+                for w in classify(&known, pose, &ANGLES, &readings) {
+                    assert_eq!(
+                        w.wall,
+                        truth_open.wall(w.cell, w.dir),
+                        "wrong reading {w:?}"
+                    );
+                    known.observe(w.cell, w.dir, w.wall);
+                }
+            }
         }
-        let decided = classify(&known, pose, &ANGLES, &readings);
-        let get = |dir| decided.iter().find(|w| w.dir == dir).map(|w| w.wall);
-        assert_eq!(get(Dir::North), Some(Wall::Closed), "{decided:?}");
-        assert_eq!(get(Dir::South), Some(Wall::Closed), "{decided:?}");
-        assert_eq!(get(Dir::East), Some(Wall::Open), "{decided:?}");
-        assert_eq!(get(Dir::West), Some(Wall::Open), "{decided:?}");
-        for w in &decided {
-            known.observe(w.cell, w.dir, w.wall);
-        }
+        assert_eq!(known.wall(Cell::START, Dir::East), Wall::Open);
+        assert_eq!(known.wall(Cell::START, Dir::West), Wall::Open);
         assert_eq!(known.wall(Cell::START, Dir::North), Wall::Closed);
+        assert_eq!(known.wall(Cell::START, Dir::South), Wall::Closed);
     }
 
     #[test]

@@ -45,6 +45,13 @@ fn main() {
         let loops = if i % 2 == 0 { 0.0 } else { 0.15 };
         let maze = TestMaze::generate(1000 + i, loops);
         let heading = [0.0, 90.0, 180.0, -90.0][(i % 4) as usize];
+        if let Ok(dir) = std::env::var("DUMP") {
+            let _ = std::fs::write(
+                format!("{dir}/gen{i}-lab.xml"),
+                maze.to_lab_xml(&format!("gen{i}")),
+            );
+            let _ = std::fs::write(format!("{dir}/gen{i}-grid.xml"), maze.to_grid_xml(heading));
+        }
         let lab = Lab::parse(&maze.to_lab_xml(&format!("gen{i}")), "gen").expect("lab");
         let grid = Grid::parse(&maze.to_grid_xml(heading), "gen").expect("grid");
         cases.push((
@@ -60,7 +67,15 @@ fn main() {
     let mut reports: Vec<(String, u32, RunReport)> = Vec::new();
     for (name, scenario) in &cases {
         for seed in 1..=seeds {
-            let r = run(scenario, seed, Default::default()).expect("run");
+            let mut config = ciberpath_agent::AgentConfig::default();
+            if std::env::var("EXPLORE").as_deref() == Ok("straight") {
+                config.mission.explore_order =
+                    ciberpath_agent::mission::ExploreOrder::StraightFirst;
+            }
+            if std::env::var("TARGET").as_deref() == Ok("lowh") {
+                config.mission.target_order = ciberpath_agent::plan::TargetOrder::LowestH;
+            }
+            let r = run(scenario, seed, config).expect("run");
             println!(
                 "{name:>34} seed {seed}: {} cycles {:>5} token {:?}@{:?} proven {:?} ret {:?} return {}/{:?} opt {} coll {} err {:.3}/{:.3} hd {:.1} {}",
                 if r.success { "ok  " } else { "FAIL" },
