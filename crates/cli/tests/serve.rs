@@ -512,3 +512,61 @@ fn a_client_with_the_stock_python_clients_expectations_runs_unchanged() {
     assert_eq!(times.len(), 30);
     assert!(times.windows(2).all(|w| w[1] > w[0]), "{times:?}");
 }
+
+#[test]
+fn scoring_modes_2_and_3_write_the_reference_files_at_the_start() {
+    for (mode, lab, file) in [("2", "C2", "mapping.out"), ("3", "C3", "planning.out")] {
+        let dir = tempfile::tempdir().expect("tmp");
+        let shared = |f: &str| {
+            common::shared(&format!("labs/rmi-2122/{f}"))
+                .display()
+                .to_string()
+        };
+        let out_dir = dir.path().display().to_string();
+        let server = ServeProcess::start(&[
+            "--lab",
+            &shared(&format!("{lab}-lab.xml")),
+            "--grid",
+            &shared(&format!("{lab}-grid.xml")),
+            "--param",
+            &shared(&format!("{lab}-config.xml")),
+            "--scoring",
+            mode,
+            "--autostart",
+            "1",
+            "--output-dir",
+            &out_dir,
+        ]);
+        let mut client = Client::new();
+        client.register(server.addr, ROBOT);
+        measures_at(&client, 1);
+        let written = std::fs::read_to_string(dir.path().join(file)).expect("written at Start");
+        let golden_name = format!("golden/sim-outputs/{lab}-{file}");
+        let golden = std::fs::read_to_string(common::shared(&golden_name)).expect("golden");
+        assert_eq!(written, golden, "{file} for {lab}");
+    }
+}
+
+#[test]
+fn several_robots_take_their_grid_positions_and_all_get_measures() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let params = quiet_params(dir.path(), r#"CycleTime="10""#);
+    let server = ServeProcess::start(&["--param", &params, "--gps", "--autostart", "3"]);
+    let mut clients: Vec<Client> = (0..3).map(|_| Client::new()).collect();
+    for (i, client) in clients.iter_mut().enumerate() {
+        let id = [1, 3, 0][i];
+        client.register(server.addr, &format!(r#"<Robot Id="{id}" Name="r{i}"/>"#));
+    }
+    // Default grid: position 1 (5, 7), 2 (1, 1), 3 (27, 13); Id 0 takes the first free slot, 2.
+    let expected = [(5.0, 7.0), (27.0, 13.0), (1.0, 1.0)];
+    for (client, (x, y)) in clients.iter().zip(expected) {
+        let m = measures_at(client, 1);
+        let gx: f64 = attr(&m, "X").parse().expect("x");
+        let gy: f64 = attr(&m, "Y").parse().expect("y");
+        // The GPS carries the fixed start-up offsets (physics.md §9).
+        assert!(
+            (gx - 840.1877 - x).abs() < 0.2 && (gy - 394.3829 - y).abs() < 0.2,
+            "{m}"
+        );
+    }
+}
