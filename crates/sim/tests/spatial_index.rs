@@ -1,0 +1,150 @@
+//! The spatial index answers every wall query exactly as the original's brute-force loops do,
+//! bit for bit, in all official labs (`physics.md` §4, §5, §8): random poses, and poses snapped to
+//! the lattice of wall faces and headings where the degenerate cases live.
+mod common;
+
+use std::sync::OnceLock;
+
+use ciberpath_proto::{Lab, Point};
+use ciberpath_sim::geometry::{wrap1, PI};
+use ciberpath_sim::sensors::DEFAULT_IR_ANGLES;
+use ciberpath_sim::spatial::SpatialIndex;
+use ciberpath_sim::walls::LabGeometry;
+use proptest::prelude::*;
+
+struct Indexed {
+    lab: Lab,
+    geometry: LabGeometry,
+    index: SpatialIndex,
+}
+
+fn labs() -> &'static Vec<Indexed> {
+    static LABS: OnceLock<Vec<Indexed>> = OnceLock::new();
+    LABS.get_or_init(|| {
+        common::ALL_LABS
+            .iter()
+            .map(|path| {
+                let lab = common::lab(path);
+                let geometry = LabGeometry::new(&lab);
+                let index = SpatialIndex::new(&geometry);
+                Indexed {
+                    lab,
+                    geometry,
+                    index,
+                }
+            })
+            .collect()
+    })
+}
+
+/// Every query at robot pose (x, y, θ): collision, wall distance, the four IR sensors (their
+/// rim points and axes as `cbIRSensor::update` computes them), a free ray, and the beacons.
+fn check_pose(lab: &Indexed, x: f64, y: f64, theta: f64, free_dir: f64) {
+    let (g, idx) = (&lab.geometry, &lab.index);
+    let c = Point { x, y };
+    let reference = g.wall_distance_reference(c);
+    assert_eq!(
+        idx.wall_distance(g, c).to_bits(),
+        reference.to_bits(),
+        "wall distance at {c:?}"
+    );
+    assert_eq!(
+        idx.collides(g, c, 0.5),
+        reference < 0.5,
+        "collision at {c:?}"
+    );
+    for phi in DEFAULT_IR_ANGLES {
+        let rim = phi + theta;
+        let p = Point {
+            x: x + 0.5 * rim.cos(),
+            y: y + 0.5 * rim.sin(),
+        };
+        let psi = wrap1(theta + phi);
+        let axis = Point {
+            x: rim.cos(),
+            y: rim.sin(),
+        };
+        let fast = idx.ir_walls(g, p, psi, axis);
+        let slow = g.ir_walls_reference(p, psi);
+        assert_eq!(
+            fast.to_bits(),
+            slow.to_bits(),
+            "IR at {p:?} ψ={psi}: {fast} vs {slow}"
+        );
+    }
+    let d = Point {
+        x: free_dir.cos(),
+        y: free_dir.sin(),
+    };
+    for h in [None, Some(4.0), Some(5.0)] {
+        let fast = idx.ray_distance(g, c, free_dir, d, h);
+        let slow = g.ray_distance_reference(c, free_dir, h);
+        assert_eq!(
+            fast.to_bits(),
+            slow.to_bits(),
+            "ray at {c:?} dir={free_dir} h={h:?}"
+        );
+    }
+    for b in &lab.lab.beacons {
+        let (bearing, unit) = SpatialIndex::bearing(c, b.position);
+        let limit = ciberpath_sim::geometry::distance(c, b.position);
+        let slow = g.ray_distance_reference(c, bearing, Some(b.height));
+        let expect = slow != -1.0 && slow < limit;
+        assert_eq!(
+            idx.ray_blocked(g, c, bearing, unit, b.height, limit),
+            expect,
+            "beacon {b:?} from {c:?}"
+        );
+    }
+}
+
+fn lab_and_pose() -> impl Strategy<Value = (usize, f64, f64, f64, f64)> {
+    let n = common::ALL_LABS.len();
+    (0..n, 0.0..1.0f64, 0.0..1.0f64, -PI..PI, -PI..PI)
+}
+
+proptest! {
+    // PROPTEST_CASES overrides the count for a deeper run.
+    #![proptest_config(ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(3000),
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn index_equals_brute_force_on_random_poses((k, fx, fy, theta, dir) in lab_and_pose()) {
+        let lab = &labs()[k];
+        let (x, y) = (fx * lab.lab.width, fy * lab.lab.height);
+        check_pose(lab, x, y, theta, dir);
+    }
+
+    /// Poses on the 0.1 lattice (wall faces are at k ± 0.1, robots touch them at ±0.5) with
+    /// headings on multiples of 15°, plus tiny offsets: the exact-decision and NaN paths.
+    #[test]
+    fn index_equals_brute_force_on_lattice_poses(
+        k in 0..common::ALL_LABS.len(),
+        ix in 0i32..=280,
+        iy in 0i32..=140,
+        heading in -12i32..=12,
+        free in -12i32..=12,
+        jitter in prop_oneof![Just(0.0), Just(1e-12), Just(-1e-12), Just(1e-9)],
+    ) {
+        let lab = &labs()[k];
+        let x = f64::from(ix) * 0.1 * lab.lab.width / 28.0 + jitter;
+        let y = f64::from(iy) * 0.1 * lab.lab.height / 14.0 - jitter;
+        let theta = f64::from(heading) * PI / 12.0;
+        let dir = f64::from(free) * PI / 12.0;
+        check_pose(lab, x, y, theta, dir);
+    }
+}
+
+#[test]
+fn all_official_labs_are_indexed() {
+    assert_eq!(labs().len(), common::ALL_LABS.len());
+    for lab in labs() {
+        assert!(
+            lab.geometry.edges.len() > 4,
+            "{} has only the border",
+            lab.lab.name
+        );
+    }
+}
