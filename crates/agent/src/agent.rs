@@ -15,7 +15,7 @@
 use ciberpath_proto::{Actions, Measures};
 
 use crate::control::{control, Command, ControlParams};
-use crate::estimate::{wrap, FilterParams, PoseFilter};
+use crate::estimate::{FilterParams, PoseFilter};
 use crate::ir_model::{predict, Pose};
 use crate::map::{to_path_text, tour, Cell, Dir, GridMap, Observation, Wall};
 use crate::mission::{Decision, Led, Mission, MissionOptions, State};
@@ -28,8 +28,6 @@ const IR_USEFUL_DISTANCE: f64 = 1.6;
 const VOTES_TO_DECIDE: i32 = 3;
 /// How far before the end of a run (lab units) the next decision is taken.
 const DECIDE_AHEAD: f64 = 0.45;
-/// Largest heading error (radians) at which a run starts without turning in place first.
-const RUN_WITHOUT_TURN: f64 = 0.35;
 
 /// Everything tunable about the agent, in one place.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,6 +70,10 @@ pub struct Status {
     pub returning_cycle: Option<u32>,
     /// The cycle at which EndLed was switched on.
     pub end_cycle: Option<u32>,
+    /// Turns made to look at a side that could not be told from where the robot was.
+    pub looks: u32,
+    /// Decisions taken by the mission.
+    pub decisions: u32,
 }
 
 /// The agent.
@@ -123,6 +125,8 @@ impl Agent {
                 proven_cycle: None,
                 returning_cycle: None,
                 end_cycle: None,
+                looks: 0,
+                decisions: 0,
             },
         }
     }
@@ -343,7 +347,7 @@ impl Agent {
                 let here = Cell::containing(pose.x, pose.y);
                 match self.pending.take() {
                     Some((cell, decision)) if Some(cell) == here => {
-                        self.apply(decision, pose, measures.time)
+                        self.apply(decision, measures.time)
                     }
                     _ => self.decide(pose, measures),
                 }
@@ -404,7 +408,7 @@ impl Agent {
             && decision.path.len() >= 2
             && end.dir_to(decision.path[1]) == Some(dir);
         if straight_on {
-            self.apply(decision, pose, measures.time);
+            self.apply(decision, measures.time);
         } else {
             self.pending = Some((end, decision));
         }
@@ -422,6 +426,7 @@ impl Agent {
             let looks = self.looks.entry((robot, side)).or_insert(0);
             if *looks < 2 {
                 *looks += 1;
+                self.status.looks += 1;
                 self.commands = vec![
                     Command::Rotate {
                         heading: dir_heading(side),
@@ -434,11 +439,12 @@ impl Agent {
         }
         let token_seen = self.map.token() == Some(robot);
         let decision = self.mission.decide(&self.map, robot, heading, token_seen);
-        self.apply(decision, pose, measures.time);
+        self.apply(decision, measures.time);
     }
 
     /// Takes a mission decision: LEDs, progress figures, and the commands of its first run.
-    fn apply(&mut self, decision: Decision, pose: Pose, time: u32) {
+    fn apply(&mut self, decision: Decision, time: u32) {
+        self.status.decisions += 1;
         if matches!(
             decision.state,
             State::ReturningToToken | State::ReturningHome | State::Done
@@ -464,7 +470,7 @@ impl Agent {
                 }
             }
         }
-        self.commands = plan_commands(&decision.path, pose);
+        self.commands = plan_commands(&decision.path);
         if self.commands.is_empty() {
             // "Stay": hold for this cycle and ask again next time.
             self.commands.push(Command::Stop);
@@ -487,9 +493,9 @@ impl Agent {
     }
 }
 
-/// The first straight run of `path` (which starts at the robot's cell) as commands: a turn in
-/// place when the heading is far off, then one Move to the run's last cell.
-fn plan_commands(path: &[Cell], pose: Pose) -> Vec<Command> {
+/// The first straight run of `path` (which starts at the robot's cell) as one Move to the run's
+/// last cell.
+fn plan_commands(path: &[Cell]) -> Vec<Command> {
     let [from, next, ..] = path else {
         return Vec::new();
     };
@@ -504,17 +510,14 @@ fn plan_commands(path: &[Cell], pose: Pose) -> Vec<Command> {
         end = *cell;
     }
     let heading = dir_heading(dir);
-    let mut commands = Vec::new();
-    if wrap(pose.theta - heading).abs() > RUN_WITHOUT_TURN {
-        commands.push(Command::Rotate { heading });
-    }
     let (x, y) = end.centre();
-    commands.push(Command::Move {
+    // The Move turns in place first when the heading is far off, and starts driving while it
+    // finishes the turn.
+    vec![Command::Move {
         target: [x, y],
         heading,
         stop_at_target: true,
-    });
-    commands
+    }]
 }
 
 fn dir_heading(dir: Dir) -> f64 {

@@ -33,6 +33,8 @@ pub struct ControlParams {
     pub turn_in_place: f64,
     /// Δ tolerance for a stop.
     pub tolerance: f64,
+    /// Largest speed (lab units per cycle) at which a stop counts as reached.
+    pub stop_speed: f64,
     /// Heading tolerance (radians) for a rotation to be done.
     pub heading_tolerance: f64,
     /// θ_ref bend per unit of lateral offset.
@@ -48,7 +50,8 @@ impl Default for ControlParams {
             p_delta: 0.9,
             max_power: 0.15,
             turn_in_place: 0.45,
-            tolerance: 0.04,
+            tolerance: 0.15,
+            stop_speed: 0.15,
             heading_tolerance: 0.04,
             lateral_gain: 0.7,
             lateral_max: 0.3,
@@ -146,7 +149,7 @@ pub fn control(
             if stop_at_target {
                 let lin = (-params.p_delta * ahead).clamp(-params.max_power, params.max_power);
                 let (left, right) = wheels(lin, rot, params.max_power);
-                let done = delta.abs() < params.tolerance && coast_lin.abs() < 0.03;
+                let done = delta.abs() < params.tolerance && coast_lin.abs() < params.stop_speed;
                 Output { left, right, done }
             } else {
                 let (left, right) = wheels(params.max_power, rot, params.max_power);
@@ -188,6 +191,10 @@ mod tests {
                 let out = control(command, self.pose, (self.o_r, self.o_l), &params);
                 assert!(out.left.abs() <= 0.15 + 1e-12 && out.right.abs() <= 0.15 + 1e-12);
                 if out.done {
+                    // The controller is off: the motors coast down (physics.md §3.2).
+                    for _ in 0..6 {
+                        self.step(0.0, 0.0);
+                    }
                     return cycle;
                 }
                 self.step(out.left, out.right);
@@ -267,6 +274,12 @@ mod tests {
 
     #[test]
     fn a_pass_through_run_is_done_at_the_target_at_full_speed() {
+        let params = ControlParams::default();
+        let command = Command::Move {
+            target: [2.0, 0.0],
+            heading: 0.0,
+            stop_at_target: false,
+        };
         let mut plant = Plant {
             pose: Pose {
                 x: 0.0,
@@ -276,14 +289,18 @@ mod tests {
             o_r: 0.15,
             o_l: 0.15,
         };
-        plant.run(
-            &Command::Move {
-                target: [2.0, 0.0],
-                heading: 0.0,
-                stop_at_target: false,
-            },
-            30,
-        );
-        assert!(plant.o_r > 0.14 && plant.o_l > 0.14, "still at speed");
+        let mut cycles = 0;
+        while !control(&command, plant.pose, (plant.o_r, plant.o_l), &params).done {
+            let out = control(&command, plant.pose, (plant.o_r, plant.o_l), &params);
+            assert_eq!(
+                (out.left, out.right),
+                (0.15, 0.15),
+                "full speed on the line"
+            );
+            plant.step(out.left, out.right);
+            cycles += 1;
+        }
+        assert_eq!(cycles, 14, "2 units at 0.15 per cycle");
+        assert!(plant.pose.x >= 2.0 && plant.o_r > 0.14, "still at speed");
     }
 }

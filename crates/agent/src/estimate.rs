@@ -47,7 +47,7 @@ impl Default for FilterParams {
             motors_noise_pct: 1.5,
             compass_sigma_deg: 2.0,
             ir_sigma: 0.1,
-            command_doubt: 0.35,
+            command_doubt: 0.15,
             ir_model_sigma: 0.03,
             gate: 9.0,
         }

@@ -3,14 +3,14 @@
 //! The cycle is a pipeline: estimate → map → mission → plan → control.
 #![deny(missing_docs)]
 
-pub mod map;
-pub mod mission;
-pub mod plan;
+mod agent;
+pub mod control;
 pub mod estimate;
 pub mod ir_model;
-pub mod control;
+pub mod map;
+pub mod mission;
 pub mod perception;
-mod agent;
+pub mod plan;
 pub use agent::{Agent, AgentConfig, Status};
 #[doc(hidden)]
 pub mod testmaze;

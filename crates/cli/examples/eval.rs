@@ -75,14 +75,28 @@ fn main() {
             if std::env::var("TARGET").as_deref() == Ok("lowh") {
                 config.mission.target_order = ciberpath_agent::plan::TargetOrder::LowestH;
             }
+            if let Some(v) = std::env::var("DOUBT").ok().and_then(|v| v.parse().ok()) {
+                config.filter.command_doubt = v;
+            }
+            if let Some(v) = std::env::var("IRDIST").ok().and_then(|v| v.parse().ok()) {
+                config.filter.ir_model_sigma = v;
+            }
             let r = run(scenario, seed, config).expect("run");
-            println!(
+            if std::env::var("QUIET").is_err() {
+                println!(
                 "{name:>34} seed {seed}: {} cycles {:>5} token {:?}@{:?} proven {:?} ret {:?} return {}/{:?} opt {} coll {} err {:.3}/{:.3} hd {:.1} {}",
                 if r.success { "ok  " } else { "FAIL" },
                 r.cycles, r.token_cell, r.token_found_cycle, r.proven_cycle, r.returning_cycle,
                 r.return_path_cells.len().saturating_sub(1), r.shortest_cells, r.return_optimal,
                 r.collisions, r.pose_error_max, r.pose_error_rms, r.heading_error_max_deg, r.final_state
             );
+            }
+            if std::env::var("LOOKS").is_ok() {
+                println!(
+                    "{name} looks {} decisions {} cycles {}",
+                    r.looks, r.decisions, r.cycles
+                );
+            }
             reports.push((name.clone(), seed, r));
         }
     }
@@ -100,5 +114,10 @@ fn main() {
         .iter()
         .map(|r| r.2.pose_error_max)
         .fold(0.0, f64::max);
+    let worst = reports
+        .iter()
+        .max_by(|a, b| a.2.pose_error_max.total_cmp(&b.2.pose_error_max))
+        .map(|r| format!("{} seed {}", r.0, r.1));
+    println!("worst pose error: {worst:?}");
     println!("runs {} success {ok} optimal {opt} collision-runs {coll} median cycles {median} max pose err {emax:.3}", reports.len());
 }

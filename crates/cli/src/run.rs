@@ -56,6 +56,10 @@ pub struct RunReport {
     pub score: i64,
     /// The final mission state.
     pub final_state: String,
+    /// Turns the agent made to look at a side it could not tell.
+    pub looks: u32,
+    /// Mission decisions taken.
+    pub decisions: u32,
     /// The map file text written by the agent.
     #[serde(skip)]
     pub map_text: String,
@@ -195,6 +199,8 @@ pub fn run(scenario: &Scenario, seed: u32, config: AgentConfig) -> Result<RunRep
         heading_error_max_deg: errors.heading_max_deg,
         score: outcome.as_ref().map(|o| o.score).unwrap_or(0),
         final_state: format!("{:?}", status.state),
+        looks: status.looks,
+        decisions: status.decisions,
         map_text: agent.map_text(),
         path_text: agent.path_text(),
     })
