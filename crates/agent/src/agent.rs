@@ -24,6 +24,8 @@ use crate::perception::{classify, near_centre_aligned, nearest_dir, scene, Unkno
 /// A reading is used by the filter only when the predicted distance is below this (the 1/d
 /// noise makes farther ones nearly uninformative).
 const IR_USEFUL_DISTANCE: f64 = 1.6;
+/// Readings over which the GPS offset is averaged.
+const GPS_WINDOW: u32 = 400;
 /// Readings needed (net, one state over the other) before a wall goes on the map.
 const VOTES_TO_DECIDE: i32 = 3;
 /// How far before the end of a run (lab units) the next decision is taken.
@@ -40,6 +42,13 @@ pub struct AgentConfig {
     pub mission: MissionOptions,
     /// IR sensor rim angles in degrees, as registered with the simulator.
     pub ir_angles_deg: [f64; 4],
+    /// A map known in advance (challenge 1): planned on directly, not re-learnt.
+    pub known_map: Option<GridMap>,
+    /// Use the GPS when the Measures carry it (challenges 1 and 2): position + unknown constant
+    /// offset, the offset learnt against the filter's own estimate.
+    pub use_gps: bool,
+    /// σ assumed for the GPS, lab units.
+    pub gps_sigma: f64,
 }
 
 impl Default for AgentConfig {
@@ -49,6 +58,9 @@ impl Default for AgentConfig {
             control: ControlParams::default(),
             mission: MissionOptions::default(),
             ir_angles_deg: [0.0, 60.0, -60.0, 180.0],
+            known_map: None,
+            use_gps: false,
+            gps_sigma: 0.5,
         }
     }
 }
@@ -83,6 +95,8 @@ pub struct Agent {
     angles: [f64; 4],
     filter: Option<PoseFilter>,
     map: GridMap,
+    /// The GPS offset estimate (x, y) and the number of readings behind it.
+    gps_origin: Option<(f64, f64, u32)>,
     mission: Mission,
     last_time: Option<u32>,
     /// The last command sent, (left, right), clamped.
@@ -104,11 +118,13 @@ impl Agent {
     pub fn new(config: AgentConfig) -> Agent {
         let angles = config.ir_angles_deg.map(f64::to_radians);
         let mission = Mission::new(config.mission);
+        let map = config.known_map.clone().unwrap_or_default();
         Agent {
             config,
             angles,
             filter: None,
-            map: GridMap::new(),
+            map,
+            gps_origin: None,
             mission,
             last_time: None,
             sent: (0.0, 0.0),
@@ -236,6 +252,21 @@ impl Agent {
         if let Some(compass) = measures.compass {
             filter.update_compass(compass);
         }
+        if let (true, Some(gps)) = (self.config.use_gps, measures.gps) {
+            // The GPS reports position + a constant unknown offset + noise (physics.md §9). The
+            // offset is estimated as the running mean of (GPS − estimate), over a window of
+            // GPS_WINDOW readings, and the fix is what remains.
+            let pose = filter.pose();
+            let (ox, oy, n) = self
+                .gps_origin
+                .get_or_insert((gps.x - pose.x, gps.y - pose.y, 0));
+            *n += 1;
+            let alpha = 1.0 / f64::from((*n).min(GPS_WINDOW));
+            *ox += alpha * (gps.x - pose.x - *ox);
+            *oy += alpha * (gps.y - pose.y - *oy);
+            let (ox, oy) = (*ox, *oy);
+            filter.update_position(gps.x - ox, gps.y - oy, self.config.gps_sigma);
+        }
         if measures.collision == Some(true) {
             return;
         }
@@ -258,8 +289,10 @@ impl Agent {
     }
 
     fn perceive(&mut self, pose: Pose, readings: &[Option<f64>; 4], measures: &Measures) {
-        for reading in classify(&self.map, pose, &self.angles, readings) {
-            self.vote(reading.cell, reading.dir, reading.wall, 1);
+        if self.config.known_map.is_none() {
+            for reading in classify(&self.map, pose, &self.angles, readings) {
+                self.vote(reading.cell, reading.dir, reading.wall, 1);
+            }
         }
         if measures.collision == Some(true) {
             self.collided(pose);

@@ -236,6 +236,16 @@ impl PoseFilter {
         false
     }
 
+    /// Position update from an absolute fix (the GPS minus its offset), σ per axis.
+    pub fn update_position(&mut self, x: f64, y: f64, sigma: f64) -> [bool; 2] {
+        let r = sigma * sigma + 0.01 / 12.0;
+        let hx = RowVector5::new(1.0, 0.0, 0.0, 0.0, 0.0);
+        let hy = RowVector5::new(0.0, 1.0, 0.0, 0.0, 0.0);
+        let ax = self.update_scalar(x - self.x[X], hx, r);
+        let ay = self.update_scalar(y - self.x[Y], hy, r);
+        [ax, ay]
+    }
+
     /// IR update: `reading` as sent, `prediction` the expected distance at the current estimate.
     pub fn update_ir(&mut self, reading: f64, prediction: &IrPrediction) -> bool {
         let g = prediction.reading_grad();

@@ -7,6 +7,7 @@ mod agent;
 pub mod control;
 pub mod estimate;
 pub mod ir_model;
+pub mod known_map;
 pub mod map;
 pub mod mission;
 pub mod perception;
