@@ -81,7 +81,7 @@ fn main() {
             if let Some(v) = std::env::var("IRDIST").ok().and_then(|v| v.parse().ok()) {
                 config.filter.ir_model_sigma = v;
             }
-            let r = run(scenario, seed, config).expect("run");
+            let r = run(scenario, seed, 1, config).expect("run");
             if std::env::var("QUIET").is_err() {
                 println!(
                 "{name:>34} seed {seed}: {} cycles {:>5} token {:?}@{:?} proven {:?} ret {:?} return {}/{:?} opt {} coll {} err {:.3}/{:.3} hd {:.1} {}",

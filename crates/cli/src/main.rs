@@ -39,9 +39,15 @@ struct RunArgs {
     /// Print the outcome as one JSON object on stdout.
     #[arg(long)]
     json: bool,
+    /// Grid position (robot id) to start from.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pos: u32,
     /// Write the agent's map file (27 × 55) here.
     #[arg(long, value_name = "FILE")]
     map: Option<PathBuf>,
+    /// Write the agent's path file (start → token → start) here.
+    #[arg(long, value_name = "FILE")]
+    path: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -214,11 +220,13 @@ fn trace(args: TraceArgs) -> Result<(), CliError> {
 }
 
 fn run(args: RunArgs) -> ExitCode {
-    let result = args
-        .files
-        .files()
-        .load()
-        .and_then(|scenario| ciberpath::run::run(&scenario, args.seed, Default::default()));
+    let files = args.files.files();
+    let result = files.load().and_then(|mut scenario| {
+        if files.param.is_none() {
+            scenario.params = ciberpath::scenario::pathfinder_params(scenario.params);
+        }
+        ciberpath::run::run(&scenario, args.seed, args.pos, Default::default())
+    });
     let report = match result {
         Ok(report) => report,
         Err(e) => {
@@ -226,10 +234,15 @@ fn run(args: RunArgs) -> ExitCode {
             return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(1));
         }
     };
-    if let Some(path) = &args.map {
-        if let Err(e) = ciberpath::error::write_file(path, report.map_text.as_bytes()) {
-            eprintln!("ciberpath: {e}");
-            return ExitCode::from(1);
+    for (file, text) in [
+        (&args.map, &report.map_text),
+        (&args.path, &report.path_text),
+    ] {
+        if let Some(file) = file {
+            if let Err(e) = ciberpath::error::write_file(file, text.as_bytes()) {
+                eprintln!("ciberpath: {e}");
+                return ExitCode::from(1);
+            }
         }
     }
     if args.json {

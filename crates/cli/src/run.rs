@@ -14,9 +14,6 @@ use serde::Serialize;
 use crate::error::CliError;
 use crate::scenario::Scenario;
 
-/// The robot's id (grid position 1).
-const ROBOT: u32 = 1;
-
 /// Everything `run --json` prints (see the README for the meaning of each field).
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct RunReport {
@@ -73,14 +70,25 @@ fn cell_of(x: f64, y: f64) -> [i32; 2] {
     [(y / 2.0).floor() as i32, (x / 2.0).floor() as i32]
 }
 
-/// Runs the agent on the scenario until EndLed or the end of the run.
-pub fn run(scenario: &Scenario, seed: u32, config: AgentConfig) -> Result<RunReport, CliError> {
-    let start = scenario
-        .grid
-        .positions
-        .first()
+/// Runs the agent from grid position `position` (1-based, the robot's id) until EndLed or the
+/// end of the run.
+pub fn run(
+    scenario: &Scenario,
+    seed: u32,
+    position: u32,
+    config: AgentConfig,
+) -> Result<RunReport, CliError> {
+    let robot = position;
+    let start = position
+        .checked_sub(1)
+        .and_then(|i| scenario.grid.positions.get(i as usize))
         .copied()
-        .ok_or_else(|| CliError::Usage("the grid has no start position".into()))?;
+        .ok_or_else(|| {
+            CliError::Usage(format!(
+                "grid position {position} does not exist (the grid has {})",
+                scenario.grid.positions.len()
+            ))
+        })?;
     let options = SimOptions {
         scoring: ScoringMode::Competitive,
         seed,
@@ -92,7 +100,7 @@ pub fn run(scenario: &Scenario, seed: u32, config: AgentConfig) -> Result<RunRep
         options,
     )?;
     let registration = Registration::Robot(RobotRegistration {
-        id: RequestedId::Slot(ROBOT),
+        id: RequestedId::Slot(robot),
         name: Some("ciberpath".into()),
         ir_angles: config
             .ir_angles_deg
@@ -108,13 +116,13 @@ pub fn run(scenario: &Scenario, seed: u32, config: AgentConfig) -> Result<RunRep
     let mut errors = ErrorStats::default();
     let mut trajectory: Vec<(u32, [i32; 2])> = Vec::new();
     loop {
-        let Some(measures) = sim.measures(ROBOT) else {
+        let Some(measures) = sim.measures(robot) else {
             break;
         };
         let actions = agent.tick(&measures);
         tracing::trace!(
             time = measures.time,
-            truth = ?sim.true_pose(ROBOT),
+            truth = ?sim.true_pose(robot),
             belief = ?agent.status().pose,
             state = ?agent.status().state,
             left = ?actions.left_motor,
@@ -122,7 +130,7 @@ pub fn run(scenario: &Scenario, seed: u32, config: AgentConfig) -> Result<RunRep
             "cycle"
         );
         if sim.state() == SimState::Running {
-            if let (Some(truth), Some(belief)) = (sim.true_pose(ROBOT), agent.status().pose) {
+            if let (Some(truth), Some(belief)) = (sim.true_pose(robot), agent.status().pose) {
                 errors.add(truth, (start.x, start.y), belief);
                 let cell = cell_of(truth.0, truth.1);
                 if trajectory.last().map(|(_, c)| *c) != Some(cell) {
@@ -135,7 +143,7 @@ pub fn run(scenario: &Scenario, seed: u32, config: AgentConfig) -> Result<RunRep
         }
         sim.begin_step();
         // Our own actions are well-formed; a rejection would be a bug worth seeing.
-        sim.apply_actions(ROBOT, &actions).map_err(|e| {
+        sim.apply_actions(robot, &actions).map_err(|e| {
             CliError::Usage(format!("the simulator rejected the agent's actions: {e}"))
         })?;
         if !started {
@@ -145,7 +153,7 @@ pub fn run(scenario: &Scenario, seed: u32, config: AgentConfig) -> Result<RunRep
         sim.step();
     }
     let status = agent.status();
-    let outcome = sim.robot_outcomes().into_iter().find(|r| r.id == ROBOT);
+    let outcome = sim.robot_outcomes().into_iter().find(|r| r.id == robot);
     let start_cell = cell_of(start.x, start.y);
     let token_cell = scenario
         .lab
@@ -173,7 +181,7 @@ pub fn run(scenario: &Scenario, seed: u32, config: AgentConfig) -> Result<RunRep
     };
     let end_cycle = outcome.as_ref().and_then(|o| o.end_led_cycle);
     let final_cell = sim
-        .true_pose(ROBOT)
+        .true_pose(robot)
         .map(|(x, y, _)| cell_of(x, y))
         .unwrap_or(start_cell);
     let success = end_cycle.is_some() && final_cell == start_cell;

@@ -15,6 +15,17 @@ pub const DEFAULT_LAB_XML: &str = include_str!("default_maze/lab.xml");
 /// The built-in default grid: five start positions, the first one the Pathfinder start.
 pub const DEFAULT_GRID_XML: &str = include_str!("default_maze/grid.xml");
 
+/// The Pathfinder challenge's time limit, in cycles (`Labs/PathFinder` configurations).
+pub const PATHFINDER_SIM_TIME: u32 = 5000;
+
+/// The parameters `run` and `bench` use when no `--param` is given: the original's effective
+/// defaults (their noise is the official Pathfinder noise) with the Pathfinder challenge's time
+/// limit instead of the built-in 1800 cycles.
+pub fn pathfinder_params(mut params: Params) -> Params {
+    params.sim_time = PATHFINDER_SIM_TIME;
+    params
+}
+
 /// A loaded lab, grid and parameter set.
 #[derive(Debug, Clone)]
 pub struct Scenario {
