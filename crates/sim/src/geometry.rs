@@ -59,6 +59,24 @@ pub fn distance(from: Point, to: Point) -> f64 {
     (dx * dx + dy * dy).sqrt()
 }
 
+/// `distance(p, q) < r` without the square root when the squares are clearly apart: the
+/// correctly rounded square root is monotonic and moves by far less than the relative 1e-12
+/// margin.
+#[inline]
+pub fn distance_below(p: Point, q: Point, r: f64) -> bool {
+    let dx = p.x - q.x;
+    let dy = p.y - q.y;
+    let s = dx * dx + dy * dy;
+    let r2 = r * r;
+    if s < r2 * (1.0 - 1e-12) {
+        true
+    } else if s > r2 * (1.0 + 1e-12) {
+        false
+    } else {
+        s.sqrt() < r
+    }
+}
+
 /// The one-shot wrap: `a > π → a − 2π`, else `a < −π → a + 2π`.
 #[inline]
 pub fn wrap1(a: f64) -> f64 {
@@ -186,6 +204,20 @@ impl Edge {
         }
     }
 
+    /// `self.point_distance(p) < r`, decided on squared distances unless they are within a
+    /// relative 1e-12 of r² (then the square root is taken, as the original does).
+    #[inline]
+    pub fn point_distance_below(&self, p: Point, r: f64) -> bool {
+        let (a, b) = (self.a, self.b);
+        if self.norm_x * (p.x - a.x) + self.norm_y * (p.y - a.y) < 0.0 {
+            distance_below(p, a, r)
+        } else if self.norm_x * (p.x - b.x) + self.norm_y * (p.y - b.y) > 0.0 {
+            distance_below(p, b, r)
+        } else {
+            (self.norm_y * (p.x - a.x) - self.norm_x * (p.y - a.y)).abs() < r
+        }
+    }
+
     /// One iteration of `cbWall::distance(p, θ)` (`cbwall.cpp:142-239`) for a direction `theta`
     /// already normalised by [`normalize_loops`]: `None` when the side is skipped.
     ///
@@ -240,21 +272,27 @@ impl Edge {
 }
 
 /// What the conservative ray pre-test needs of a side, packed for the spatial index.
+///
+/// The tolerances are scaled by `reach`, an upper bound of `|a − p|₁` and `|b − p|₁` for every
+/// origin `p` the side will be tested from, so the test needs no norm of its own: a decision is
+/// only taken when it is more than [`ANGLE_TOLERANCE`] radians away from the boundary.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RaySide {
     /// Start corner.
     pub a: Point,
     /// `b − a`.
     pub e: Point,
-    /// `|e.x| + |e.y|`.
-    pub e_l1: f64,
-    /// `|e|`.
-    pub e_len: f64,
+    /// `ANGLE_TOLERANCE · reach`: below it an end is (nearly) on the ray's line.
+    pub end_tol: f64,
+    /// `ANGLE_TOLERANCE · |e|₁ · reach`: below it the origin is (nearly) on the side's line.
+    pub line_tol: f64,
+    /// `MIN_SIN_CROSSING · |e|`: below it the crossing is ill conditioned.
+    pub min_cross: f64,
 }
 
 impl RaySide {
-    /// The pre-test data of `edge`.
-    pub fn new(edge: &Edge) -> RaySide {
+    /// The pre-test data of `edge` for origins within `reach` (L1) of both of its ends.
+    pub fn new(edge: &Edge, reach: f64) -> RaySide {
         let e = Point {
             x: edge.b.x - edge.a.x,
             y: edge.b.y - edge.a.y,
@@ -262,55 +300,57 @@ impl RaySide {
         RaySide {
             a: edge.a,
             e,
-            e_l1: e.x.abs() + e.y.abs(),
-            e_len: (e.x * e.x + e.y * e.y).sqrt(),
-        }
-    }
-
-    /// The part of [`RaySide::test`] that depends only on the ray's origin `p`, shared by the
-    /// rays of one sensor.
-    #[inline]
-    pub fn prepare(&self, p: Point) -> SidePrep {
-        let ap = Point {
-            x: self.a.x - p.x,
-            y: self.a.y - p.y,
-        };
-        let bp = Point {
-            x: ap.x + self.e.x,
-            y: ap.y + self.e.y,
-        };
-        SidePrep {
-            ap,
-            bp,
-            la: ap.x.abs() + ap.y.abs(),
-            lb: bp.x.abs() + bp.y.abs(),
+            end_tol: ANGLE_TOLERANCE * reach,
+            line_tol: ANGLE_TOLERANCE * (e.x.abs() + e.y.abs()) * reach,
+            min_cross: MIN_SIN_CROSSING * (e.x * e.x + e.y * e.y).sqrt(),
         }
     }
 
     /// Conservative pre-test of [`Edge::ray_distance`] for the ray from `p` along the unit
-    /// vector `d` (the direction of `theta`, to within rounding).
+    /// vector `d` (the direction of `theta`, to within rounding); `p` must be within the
+    /// `reach` given to [`RaySide::new`].
     ///
     /// [`RayTest::Hit`] means the side is certainly not skipped and `α ≠ β`, so the exact result
     /// is [`Edge::line_intersection_distance`]; it carries the distance computed the cheap way,
     /// `t = (a−p)×e / d×e`, and whether the crossing is well conditioned (the ray meets the side
     /// at more than [`MIN_SIN_CROSSING`]), in which case `t` is within [`APPROX_ERROR`] of the
     /// exact result for coordinates up to [`MAX_APPROX_COORD`]. [`RayTest::Out`] means certainly
-    /// skipped. Decisions closer than [`ANGLE_TOLERANCE`] (measured with L1 norms, which only
-    /// makes them more cautious) are [`RayTest::Borderline`].
+    /// skipped; decisions too close to call are [`RayTest::Borderline`].
     #[inline]
     pub fn test(&self, p: Point, d: Point) -> RayTest {
-        self.test_prepared(&self.prepare(p), d)
+        let ap = Point {
+            x: self.a.x - p.x,
+            y: self.a.y - p.y,
+        };
+        self.test_from(ap, d)
     }
 
-    /// [`RaySide::test`] with the origin-dependent part already computed.
+    /// [`RaySide::test`] for three rays from the same origin.
     #[inline]
-    pub fn test_prepared(&self, prep: &SidePrep, d: Point) -> RayTest {
-        let (ap, bp) = (prep.ap, prep.bp);
-        // sin of the angle between d and the direction to each end, times the distance.
+    pub fn test3(&self, p: Point, d: &[Point; 3]) -> [RayTest; 3] {
+        let ap = Point {
+            x: self.a.x - p.x,
+            y: self.a.y - p.y,
+        };
+        [
+            self.test_from(ap, d[0]),
+            self.test_from(ap, d[1]),
+            self.test_from(ap, d[2]),
+        ]
+    }
+
+    /// [`RaySide::test`] given `ap = a − p`.
+    #[inline]
+    fn test_from(&self, ap: Point, d: Point) -> RayTest {
+        let bp = Point {
+            x: ap.x + self.e.x,
+            y: ap.y + self.e.y,
+        };
+        // |ca| = |a − p|·sin(angle between d and a − p), likewise cb.
         let ca = d.x * ap.y - d.y * ap.x;
         let cb = d.x * bp.y - d.y * bp.x;
         // An end (nearly) on the ray's line: the angular test is decided by rounding.
-        if ca.abs() <= ANGLE_TOLERANCE * prep.la || cb.abs() <= ANGLE_TOLERANCE * prep.lb {
+        if ca.abs() <= self.end_tol || cb.abs() <= self.end_tol {
             return RayTest::Borderline;
         }
         // Both ends clearly on the same side: the directions to them do not bracket θ.
@@ -320,7 +360,7 @@ impl RaySide {
         // The side crosses the ray's line; forward or backward? p's offset from the side's line
         // decides; near zero the directions to a and b are nearly opposite: borderline.
         let ce = ap.x * self.e.y - ap.y * self.e.x;
-        if ce.abs() <= ANGLE_TOLERANCE * self.e_l1 * prep.la.max(prep.lb) {
+        if ce.abs() <= self.line_tol {
             return RayTest::Borderline;
         }
         // p + t·d = a + s·e  →  t = cross(ap, e) / cross(d, e), and cross(d, e) = cb − ca.
@@ -330,23 +370,9 @@ impl RaySide {
         }
         RayTest::Hit {
             approx: ce / de,
-            well_conditioned: de.abs() >= MIN_SIN_CROSSING * self.e_len,
+            well_conditioned: de.abs() >= self.min_cross,
         }
     }
-}
-
-/// The origin-dependent quantities of [`RaySide::test`]: the corners relative to the origin and
-/// their L1 norms.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SidePrep {
-    /// `a − p`.
-    pub ap: Point,
-    /// `b − p`.
-    pub bp: Point,
-    /// `|ap|₁`.
-    pub la: f64,
-    /// `|bp|₁`.
-    pub lb: f64,
 }
 
 /// Below this sine of the angle between a ray and a side the crossing is computed exactly.
@@ -491,6 +517,29 @@ mod tests {
     }
 
     #[test]
+    fn distance_below_agrees_with_the_square_root() {
+        let e = Edge::new(pt(0.0, 0.0), pt(2.0, 0.0), 4.0, false);
+        let mut x = 0.37f64;
+        for _ in 0..20_000 {
+            x = (x * 4099.1).sin();
+            let p = pt(2.2 * x, 0.5 * (x * 13.0).cos());
+            for r in [
+                0.5,
+                0.5 + 1e-15,
+                0.5 - 1e-15,
+                p.y.abs(),
+                (p.x - 2.0).hypot(p.y),
+            ] {
+                assert_eq!(
+                    e.point_distance_below(p, r),
+                    e.point_distance(p) < r,
+                    "{p:?} {r}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn point_distance_to_a_side() {
         let e = Edge::new(pt(0.0, 0.0), pt(2.0, 0.0), 4.0, false);
         assert_eq!(e.point_distance(pt(1.0, 0.5)), 0.5);
@@ -522,7 +571,7 @@ mod tests {
             let theta = normalize_loops(f64::from(k) * PI / 180.0 + 0.001);
             let d = pt(theta.cos(), theta.sin());
             let exact = e.ray_distance(p, theta, theta.tan());
-            match RaySide::new(&e).test(p, d) {
+            match RaySide::new(&e, 10.0).test(p, d) {
                 RayTest::Hit {
                     approx,
                     well_conditioned,

@@ -26,7 +26,10 @@ impl<T: Copy> Latency<T> {
         // The back is the slot just before the front; after popping the front it becomes the
         // back, so overwrite it and advance.
         self.slots[self.front] = Some(value);
-        self.front = (self.front + 1) % self.slots.len();
+        self.front += 1;
+        if self.front == self.slots.len() {
+            self.front = 0;
+        }
     }
 
     /// The reported value: the front entry, `None` while it is still empty.

@@ -60,10 +60,14 @@ impl GlibcRand {
     /// One step of the feedback; returns the new 32-bit word.
     fn next_word(&mut self) -> u32 {
         let i = self.next;
-        let lagged = self.ring[(i + DEGREE - SEPARATION) % DEGREE];
-        let word = self.ring[i].wrapping_add(lagged);
+        let j = if i >= SEPARATION {
+            i - SEPARATION
+        } else {
+            i + DEGREE - SEPARATION
+        };
+        let word = self.ring[i].wrapping_add(self.ring[j]);
         self.ring[i] = word;
-        self.next = (i + 1) % DEGREE;
+        self.next = if i + 1 == DEGREE { 0 } else { i + 1 };
         word
     }
 
@@ -90,6 +94,12 @@ impl GlibcRand {
                 break (a, r);
             }
         };
+        if stddev == 0.0 && r != 0.0 {
+            // Same bits without the logarithm: r ≥ 2⁻⁶⁰ (a and b are multiples of 2⁻³⁰), so the
+            // factor √(−2 ln r / r) is finite and positive, and a·factor·0 is a zero with a's
+            // sign, exactly like a·0. Only r = 0 (a = b = 0) would make the product NaN.
+            return a * stddev + mean;
+        }
         a * ((-2.0 * r.ln()) / r).sqrt() * stddev + mean
     }
 }
@@ -161,6 +171,29 @@ mod tests {
         assert_eq!(z, unit * 2.0 + 3.0);
         // a and b consumed the same number of outputs.
         assert_eq!(a.rand(), b.rand());
+    }
+
+    #[test]
+    fn zero_deviation_shortcut_is_bit_exact() {
+        let mut g = GlibcRand::new(99);
+        for mean in [0.0, 100.0, -3.5] {
+            for _ in 0..10_000 {
+                let mut probe = g.clone();
+                let fast = g.normal(mean, 0.0);
+                // The full formula on the same draws.
+                let (a, r) = loop {
+                    let a = 2.0 * (f64::from(probe.rand()) / RAND_MAX_PLUS_ONE) - 1.0;
+                    let b = 2.0 * (f64::from(probe.rand()) / RAND_MAX_PLUS_ONE) - 1.0;
+                    let r = a * a + b * b;
+                    if r <= 1.0 {
+                        break (a, r);
+                    }
+                };
+                let full = a * ((-2.0 * r.ln()) / r).sqrt() * 0.0 + mean;
+                assert_eq!(fast.to_bits(), full.to_bits());
+                assert_eq!(probe, g);
+            }
+        }
     }
 
     #[test]

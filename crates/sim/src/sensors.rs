@@ -18,11 +18,13 @@
 //!   iff |v| ≤ aperture, value `rnd(v·180/π)`.
 use ciberpath_proto::{Beacon, Point, Target};
 
-use crate::geometry::{angle_to, degrees, distance, rnd, rnd1, wrap1, PI, PI_3, PI_6, TWO_PI};
+use crate::geometry::{
+    angle_to, degrees, distance, floor, rnd, rnd1, wrap1, APPROX_ERROR, PI, PI_3, PI_6, TWO_PI,
+};
 use crate::kinematics::{Pose, ROBOT_RADIUS};
 use crate::latency::Latency;
 use crate::rng::GlibcRand;
-use crate::spatial::SpatialIndex;
+use crate::spatial::{IrScratch, SpatialIndex};
 use crate::walls::LabGeometry;
 
 /// Number of IR sensors.
@@ -87,7 +89,7 @@ pub struct World<'a> {
 }
 
 /// One robot's sensors: their latency FIFOs and the persistent beacon measures.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct SensorBank {
     /// Collision flag FIFO.
     pub collision: Latency<bool>,
@@ -103,6 +105,8 @@ pub struct SensorBank {
     pub beacons: Vec<Latency<BeaconMeasure>>,
     /// The beacon sensors' persistent measure structs.
     beacon_state: Vec<BeaconMeasure>,
+    /// Working memory of the IR queries.
+    scratch: IrScratch,
 }
 
 /// Latencies in steps, per sensor class.
@@ -133,6 +137,7 @@ impl SensorBank {
                 .map(|_| Latency::new(latencies.beacon))
                 .collect(),
             beacon_state: vec![BeaconMeasure::default(); n_beacons],
+            scratch: IrScratch::default(),
         }
     }
 
@@ -189,8 +194,7 @@ impl SensorBank {
         self.compass
             .push(compass(pose.theta, world.noise.compass, rng));
         for (fifo, &phi) in self.ir.iter_mut().zip(ir_angles) {
-            let ideal_distance = ir_distance(pose, phi, others, world);
-            fifo.push(ir_value(ideal_distance, world.noise.obstacle, rng));
+            fifo.push(ir_reading(pose, phi, others, world, rng, &mut self.scratch));
         }
         self.gps.push(gps(pose, world, rng));
         for (b, fifo) in self.beacons.iter_mut().enumerate() {
@@ -225,20 +229,33 @@ pub fn compass(theta: f64, noise_rad: f64, rng: &mut GlibcRand) -> f64 {
 }
 
 /// The ideal distance of the IR sensor at rim angle `phi` (`cbIRSensor::update`,
-/// `cbsensor.cpp:311-393`), before the 1/d conversion.
+/// `cbsensor.cpp:311-393`), before the 1/d conversion: exact.
 pub fn ir_distance(pose: Pose, phi: f64, others: &[Point], world: &World<'_>) -> f64 {
+    let (p, psi, axis) = ir_origin(pose, phi);
+    let walls = world.index.ir_walls(world.geometry, p, psi, axis);
+    with_robots(walls, p, psi, others)
+}
+
+/// Rim point, axis angle ψ and axis unit vector of the IR sensor at rim angle `phi`.
+fn ir_origin(pose: Pose, phi: f64) -> (Point, f64, Point) {
     let rim = phi + pose.theta;
     let (sin_rim, cos_rim) = (rim.sin(), rim.cos());
     let p = Point {
         x: pose.x + ROBOT_RADIUS * cos_rim,
         y: pose.y + ROBOT_RADIUS * sin_rim,
     };
-    let psi = wrap1(pose.theta + phi);
-    let axis = Point {
-        x: cos_rim,
-        y: sin_rim,
-    };
-    let mut min = world.index.ir_walls(world.geometry, p, psi, axis);
+    (
+        p,
+        wrap1(pose.theta + phi),
+        Point {
+            x: cos_rim,
+            y: sin_rim,
+        },
+    )
+}
+
+/// The other robots part of the IR minimum, combined with the walls' minimum `min`.
+fn with_robots(mut min: f64, p: Point, psi: f64, others: &[Point]) -> f64 {
     for &other in others {
         let dist = robot_in_cone_distance(p, psi, other);
         if dist != -1.0 && (min == -1.0 || dist < min) {
@@ -246,6 +263,60 @@ pub fn ir_distance(pose: Pose, phi: f64, others: &[Point], world: &World<'_>) ->
         }
     }
     min
+}
+
+/// One IR reading: the draw and the value of `cbIRSensor::update`, with the wall distance first
+/// taken from [`SpatialIndex::ir_walls_estimate`]. The exact distance is computed only when the
+/// estimate's error bound could change the rounded value; otherwise the value is provably the
+/// one the exact distance gives.
+fn ir_reading(
+    pose: Pose,
+    phi: f64,
+    others: &[Point],
+    world: &World<'_>,
+    rng: &mut GlibcRand,
+    scratch: &mut IrScratch,
+) -> f64 {
+    let (p, psi, axis) = ir_origin(pose, phi);
+    let estimate = world
+        .index
+        .ir_walls_estimate(world.geometry, p, psi, axis, scratch);
+    let noise = rng.normal(0.0, world.noise.obstacle);
+    if !estimate.exact {
+        let d = with_robots(estimate.value, p, psi, others);
+        if let Some(value) = ir_value_if_certain(d, noise) {
+            return value;
+        }
+    }
+    let d = if estimate.exact {
+        with_robots(estimate.value, p, psi, others)
+    } else {
+        ir_distance(pose, phi, others, world)
+    };
+    ir_value_from(d, noise)
+}
+
+/// The IR value of distance `d`, when every distance within [`APPROX_ERROR`] of `d` gives the
+/// same value; `None` otherwise.
+fn ir_value_if_certain(d: f64, noise: f64) -> Option<f64> {
+    let e = APPROX_ERROR;
+    if d < IR_SATURATION_DISTANCE - 2.0 * e {
+        // Every candidate reads 100.
+        return Some(ir_value_from(d, noise));
+    }
+    if !d.is_finite() || d <= IR_SATURATION_DISTANCE + 2.0 * e {
+        return None;
+    }
+    // 1/d moves by at most e/(d(d−e)); the rounding argument 10(1/d + n) + 0.5 by ten times
+    // that, plus a margin for the rounding of the operations themselves.
+    let v = 10.0 * (1.0 / d + noise) + 0.5;
+    let spread = 10.0 * e / (d * (d - e)) + 1e-9 * (1.0 + v.abs());
+    let low = floor(v - spread);
+    if low == floor(v + spread) {
+        Some(low / 10.0)
+    } else {
+        None
+    }
 }
 
 /// The distance at which the IR cone at `p` along `psi` meets the disc of the robot centred at
@@ -272,12 +343,17 @@ pub fn robot_in_cone_distance(p: Point, psi: f64, other: Point) -> f64 {
 /// `cbIRSensor::update(distance)`: 1/d (100 at or below 0.01, or with no hit) plus noise, rounded
 /// to 0.1.
 pub fn ir_value(distance: f64, noise: f64, rng: &mut GlibcRand) -> f64 {
+    ir_value_from(distance, rng.normal(0.0, noise))
+}
+
+/// The value for a distance and an already drawn noise.
+fn ir_value_from(distance: f64, noise: f64) -> f64 {
     let ideal = if distance > IR_SATURATION_DISTANCE {
         1.0 / distance
     } else {
         100.0
     };
-    rnd1(ideal + rng.normal(0.0, noise))
+    rnd1(ideal + noise)
 }
 
 /// `cbGPSSensor::update`.
@@ -311,8 +387,9 @@ pub fn beacon_update(
         x: pose.x,
         y: pose.y,
     };
-    let delta = wrap1(angle_to(center, beacon.position) - pose.theta);
+    // `angle(c → b)` is computed once; `|c − b|` equals the norm of the bearing's vector.
     let (bearing, unit) = SpatialIndex::bearing(center, beacon.position);
+    let delta = wrap1(bearing - pose.theta);
     let beacon_distance = distance(center, beacon.position);
     let hidden = world.index.ray_blocked(
         world.geometry,

@@ -22,8 +22,8 @@
 use ciberpath_proto::Point;
 
 use crate::geometry::{
-    angle_to, classify_corner, corner_in_cone, distance, normalize_loops, Class, RaySide, RayTest,
-    APPROX_ERROR, MAX_APPROX_COORD, PI, PI_6,
+    angle_to, classify_corner, corner_in_cone, distance, distance_below, normalize_loops, Class,
+    RaySide, RayTest, APPROX_ERROR, MAX_APPROX_COORD, PI, PI_6,
 };
 use crate::walls::LabGeometry;
 
@@ -54,9 +54,10 @@ pub struct SpatialIndex {
     cell_edges: Vec<CellEdge>,
     /// Coordinates are small enough for the cheap crossing distances ([`APPROX_ERROR`]).
     approx_ok: bool,
-    /// CSR offsets into `corner_ids`.
+    /// CSR offsets into `corner_points`.
     corner_start: Vec<u32>,
-    corner_ids: Vec<u32>,
+    /// The corners of each cell, copied inline in CSR order.
+    corner_points: Vec<Point>,
     /// False when the geometry is not finite: every query then uses the brute-force loops.
     usable: bool,
 }
@@ -85,7 +86,7 @@ struct Candidate {
 /// exact minimum, i.e. within `2·APPROX_ERROR` of it.
 #[derive(Debug, Clone, Copy)]
 struct Scan {
-    /// Smallest candidate value, −1 when nothing was hit.
+    /// Smallest candidate value, +∞ when nothing was hit.
     best: f64,
     near: [Candidate; MAX_NEAR],
     n: usize,
@@ -97,7 +98,7 @@ struct Scan {
 impl Scan {
     fn new(theta: f64) -> Scan {
         Scan {
-            best: -1.0,
+            best: f64::INFINITY,
             near: [Candidate {
                 id: 0,
                 value: 0.0,
@@ -109,17 +110,30 @@ impl Scan {
         }
     }
 
+    /// Empties the scan for a new ray (the candidate slots are not cleared: `n` is what counts).
+    #[inline]
+    fn reset(&mut self, theta: f64) {
+        self.best = f64::INFINITY;
+        self.n = 0;
+        self.theta = theta;
+        self.tan_theta = None;
+    }
+
     fn tan(&mut self) -> f64 {
         *self.tan_theta.get_or_insert_with(|| self.theta.tan())
     }
 
     /// Adds a hit; `false` when too many near-equal hits accumulate (use brute force). A side
     /// met again in a later cell gives the same value and is kept once.
+    #[inline]
     fn offer(&mut self, c: Candidate) -> bool {
+        if c.value > self.best + 2.0 * APPROX_ERROR {
+            return true;
+        }
         if self.near[..self.n].iter().any(|k| k.id == c.id) {
             return true;
         }
-        if self.best == -1.0 || c.value < self.best {
+        if c.value < self.best {
             self.best = c.value;
             let keep = self.best + 2.0 * APPROX_ERROR;
             let mut k = 0;
@@ -131,19 +145,23 @@ impl Scan {
             }
             self.n = k;
         }
-        if c.value <= self.best + 2.0 * APPROX_ERROR {
-            if self.n == MAX_NEAR {
-                return false;
-            }
-            self.near[self.n] = c;
-            self.n += 1;
+        if self.n == MAX_NEAR {
+            return false;
         }
+        self.near[self.n] = c;
+        self.n += 1;
         true
+    }
+
+    /// True when the ray hit something.
+    #[inline]
+    fn hit(&self) -> bool {
+        self.best < f64::INFINITY
     }
 
     /// The exact minimum (−1 when nothing was hit): the exact values of the near candidates.
     fn resolve(&mut self, geometry: &LabGeometry, p: Point) -> f64 {
-        if self.best == -1.0 {
+        if !self.hit() {
             return -1.0;
         }
         let mut min = f64::INFINITY;
@@ -206,14 +224,6 @@ impl Cone {
             ],
         }
     }
-
-    fn scans(&self) -> [Scan; 3] {
-        [
-            Scan::new(self.thetas[0]),
-            Scan::new(self.thetas[1]),
-            Scan::new(self.thetas[2]),
-        ]
-    }
 }
 
 /// Combines the three ray scans and the nearest corner into the exact IR wall minimum: only the
@@ -228,7 +238,7 @@ fn finish_ir(
     let cutoff = corner.map_or(approx_min, |c| c.min(approx_min)) + 2.0 * APPROX_ERROR;
     let mut min = corner.unwrap_or(f64::INFINITY);
     for scan in scans.iter_mut() {
-        if scan.best != -1.0 && scan.best <= cutoff {
+        if scan.hit() && scan.best <= cutoff {
             let v = scan.resolve(geometry, p);
             if v < min {
                 min = v;
@@ -236,6 +246,68 @@ fn finish_ir(
         }
     }
     min
+}
+
+/// The IR wall query before its final exact evaluation.
+enum IrScan {
+    /// Answered exactly (by the brute-force loops).
+    Exact(f64),
+    /// The three ray scans are in the caller's array; their cheap minimum and the nearest
+    /// corner below it.
+    Scanned {
+        approx_min: f64,
+        corner: Option<f64>,
+    },
+}
+
+/// Working memory of [`SpatialIndex::ir_walls_estimate`], kept by the caller so a query does not
+/// re-initialise it.
+#[derive(Debug, Clone)]
+pub struct IrScratch {
+    scans: [Scan; 3],
+}
+
+impl Default for IrScratch {
+    fn default() -> IrScratch {
+        IrScratch {
+            scans: [Scan::new(0.0); 3],
+        }
+    }
+}
+
+/// The result of [`SpatialIndex::ir_walls_estimate`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallEstimate {
+    /// The distance (−1 = nothing, only when exact).
+    pub value: f64,
+    /// False when `value` may differ from the exact result by up to [`APPROX_ERROR`].
+    pub exact: bool,
+}
+
+impl Origin {
+    /// The distance along the unit vector `d` at which the ray leaves the origin's cell.
+    #[inline]
+    fn exit(&self, d: Point) -> f64 {
+        let tx = if d.x > 0.0 {
+            self.to_right / d.x
+        } else if d.x < 0.0 {
+            self.to_left / d.x
+        } else {
+            f64::INFINITY
+        };
+        let ty = if d.y > 0.0 {
+            self.to_top / d.y
+        } else if d.y < 0.0 {
+            self.to_bottom / d.y
+        } else {
+            f64::INFINITY
+        };
+        if tx < ty {
+            tx
+        } else {
+            ty
+        }
+    }
 }
 
 /// How far a ray walk must go.
@@ -294,7 +366,7 @@ impl SpatialIndex {
             approx_ok: xmin.abs().max(xmax.abs()).max(ymin.abs()).max(ymax.abs())
                 <= MAX_APPROX_COORD,
             corner_start: Vec::new(),
-            corner_ids: Vec::new(),
+            corner_points: Vec::new(),
             usable: true,
         };
         let margin = REGISTRATION_MARGIN
@@ -318,12 +390,15 @@ impl SpatialIndex {
             .collect();
         let (s, ids) = index.bucket(&edge_boxes, margin);
         index.edge_start = s;
+        // Every ray origin (inside the grid) and every corner lie in the grid's box, so the L1
+        // distance between them is at most its width plus its height.
+        let reach = (nx + ny) as f64 * cell;
         index.cell_edges = ids
             .iter()
             .map(|&id| {
                 let edge = &geometry.edges[id as usize];
                 CellEdge {
-                    side: RaySide::new(edge),
+                    side: RaySide::new(edge, reach),
                     height: edge.height,
                     id,
                 }
@@ -332,7 +407,7 @@ impl SpatialIndex {
         index.edge_ids = ids;
         let (s, ids) = index.bucket(&corner_boxes, margin);
         index.corner_start = s;
-        index.corner_ids = ids;
+        index.corner_points = ids.iter().map(|&k| geometry.corners[k as usize]).collect();
         index
     }
 
@@ -349,7 +424,7 @@ impl SpatialIndex {
             cell_edges: Vec::new(),
             approx_ok: false,
             corner_start: vec![0],
-            corner_ids: Vec::new(),
+            corner_points: Vec::new(),
             usable: false,
         }
     }
@@ -418,8 +493,8 @@ impl SpatialIndex {
     }
 
     #[inline]
-    fn cell_corners(&self, c: usize) -> &[u32] {
-        &self.corner_ids[self.corner_start[c] as usize..self.corner_start[c + 1] as usize]
+    fn cell_corners(&self, c: usize) -> &[Point] {
+        &self.corner_points[self.corner_start[c] as usize..self.corner_start[c + 1] as usize]
     }
 
     /// True when `p` is finite and inside the indexed area.
@@ -447,8 +522,8 @@ impl SpatialIndex {
             for cx in cx0..=cx1 {
                 for &e in self.cell_edge_ids(cy * self.nx + cx) {
                     let edge = &geometry.edges[e as usize];
-                    if edge.point_distance(p) < radius
-                        || (edge.first_of_wall && distance(p, edge.a) < radius)
+                    if edge.point_distance_below(p, radius)
+                        || (edge.first_of_wall && distance_below(p, edge.a, radius))
                     {
                         return true;
                     }
@@ -518,7 +593,7 @@ impl SpatialIndex {
     ) -> f64 {
         let mut scan = Scan::new(normalize_loops(dir));
         match self.origin(p) {
-            Some(o) if self.walk(geometry, &o, d, min_height, Bound::None, &mut scan) => {
+            Some(o) if self.walk(geometry, &o, d, min_height, Bound::None, &mut scan, false) => {
                 scan.resolve(geometry, p)
             }
             _ => geometry.ray_distance_reference(p, dir, min_height),
@@ -546,10 +621,11 @@ impl SpatialIndex {
                 Some(min_height),
                 Bound::Below(limit),
                 &mut scan,
+                false,
             )
         });
         let hit = if walked {
-            if scan.best == -1.0 {
+            if !scan.hit() {
                 return false;
             }
             // Decided without exact values unless the best hit is within the error bound.
@@ -593,6 +669,8 @@ impl SpatialIndex {
     /// entry (minus [`STOP_MARGIN`]), or earlier as `bound` allows. Returns false when only the
     /// brute-force loop can answer (a NaN distance, too many near-equal hits, a non-finite
     /// direction).
+    // The walk's inputs are all independent knobs of one loop; bundling them would only hide it.
+    #[allow(clippy::too_many_arguments)]
     fn walk(
         &self,
         geometry: &LabGeometry,
@@ -601,11 +679,20 @@ impl SpatialIndex {
         min_height: Option<f64>,
         bound: Bound,
         scan: &mut Scan,
+        skip_first: bool,
     ) -> bool {
         if !scan.theta.is_finite() || !d.x.is_finite() || !d.y.is_finite() {
             return false;
         }
         let p = o.p;
+        let mut skip = skip_first;
+        let min_height = min_height.unwrap_or(f64::NEG_INFINITY);
+        // Walking stops beyond `t_cap`; with `Below`, also once a hit is certainly below it.
+        let (t_cap, below) = match bound {
+            Bound::None => (f64::INFINITY, f64::NEG_INFINITY),
+            Bound::Upto(limit) => (limit + STOP_MARGIN, f64::NEG_INFINITY),
+            Bound::Below(limit) => (limit + STOP_MARGIN, limit - 2.0 * APPROX_ERROR),
+        };
         let (mut cx, mut cy) = (o.cx, o.cy);
         // Amanatides–Woo set-up: t of the first boundary and per cell along each axis.
         let (step_x, mut t_max_x, t_delta_x) = if d.x > 0.0 {
@@ -628,44 +715,41 @@ impl SpatialIndex {
         };
         let mut c = cy * self.nx + cx;
         loop {
-            let (start, end) = (self.edge_start[c] as usize, self.edge_start[c + 1] as usize);
-            for cell_edge in &self.cell_edges[start..end] {
-                if let Some(h) = min_height {
-                    if cell_edge.height < h {
-                        continue;
-                    }
+            let cell_edges = match self.edge_start.get(c..c + 2) {
+                Some(&[start, end]) if !skip => self.cell_edges.get(start as usize..end as usize),
+                _ => None,
+            };
+            skip = false;
+            for cell_edge in cell_edges.unwrap_or_default() {
+                if cell_edge.height < min_height {
+                    continue;
                 }
-                let test = cell_edge.side.test(p, d);
-                match self.candidate(geometry, p, cell_edge, test, scan) {
-                    Some(Some(candidate)) => {
+                match cell_edge.side.test(p, d) {
+                    RayTest::Out => {}
+                    RayTest::Hit {
+                        approx,
+                        well_conditioned: true,
+                    } if self.approx_ok => {
+                        let candidate = Candidate {
+                            id: cell_edge.id,
+                            value: approx,
+                            exact: false,
+                        };
                         if !scan.offer(candidate) {
                             return false;
                         }
                     }
-                    Some(None) => {}
-                    None => return false,
+                    test => {
+                        if !self.offer_exact(geometry, p, cell_edge, test, scan) {
+                            return false;
+                        }
+                    }
                 }
             }
             let x_next = t_max_x < t_max_y;
             let t_exit = if x_next { t_max_x } else { t_max_y };
-            let best = scan.best;
-            if best != -1.0 && best <= t_exit - STOP_MARGIN {
+            if scan.best <= t_exit - STOP_MARGIN || t_exit > t_cap || scan.best < below {
                 return true;
-            }
-            match bound {
-                Bound::None => {}
-                Bound::Upto(limit) => {
-                    if t_exit - STOP_MARGIN > limit {
-                        return true;
-                    }
-                }
-                Bound::Below(limit) => {
-                    if (best != -1.0 && best < limit - 2.0 * APPROX_ERROR)
-                        || t_exit - STOP_MARGIN > limit
-                    {
-                        return true;
-                    }
-                }
             }
             if x_next {
                 if (step_x > 0 && cx + 1 >= self.nx) || (step_x < 0 && cx == 0) {
@@ -685,6 +769,92 @@ impl SpatialIndex {
         }
     }
 
+    /// Tests the sides of the origin's cell against the three rays of `cone`, sharing the
+    /// origin-dependent arithmetic. False when only the brute-force loops can answer.
+    fn first_cell(
+        &self,
+        geometry: &LabGeometry,
+        o: &Origin,
+        cone: &Cone,
+        scans: &mut [Scan; 3],
+    ) -> bool {
+        if cone
+            .units
+            .iter()
+            .any(|u| !u.x.is_finite() || !u.y.is_finite())
+            || cone.thetas.iter().any(|t| !t.is_finite())
+        {
+            return false;
+        }
+        let c = o.cy * self.nx + o.cx;
+        let cell_edges = match self.edge_start.get(c..c + 2) {
+            Some(&[start, end]) => self.cell_edges.get(start as usize..end as usize),
+            _ => None,
+        };
+        for cell_edge in cell_edges.unwrap_or_default() {
+            let tests = cell_edge.side.test3(o.p, &cone.units);
+            for (scan, test) in scans.iter_mut().zip(tests) {
+                match test {
+                    RayTest::Out => {}
+                    RayTest::Hit {
+                        approx,
+                        well_conditioned: true,
+                    } if self.approx_ok => {
+                        let candidate = Candidate {
+                            id: cell_edge.id,
+                            value: approx,
+                            exact: false,
+                        };
+                        if !scan.offer(candidate) {
+                            return false;
+                        }
+                    }
+                    test => {
+                        if !self.offer_exact(geometry, o.p, cell_edge, test, scan) {
+                            return false;
+                        }
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// The slow path of a ray test: the exact distance of a borderline or ill-conditioned side,
+    /// offered to `scan`. False when it is NaN or the scan overflows (brute force needed).
+    #[cold]
+    #[inline(never)]
+    fn offer_exact(
+        &self,
+        geometry: &LabGeometry,
+        p: Point,
+        cell_edge: &CellEdge,
+        test: RayTest,
+        scan: &mut Scan,
+    ) -> bool {
+        let edge = &geometry.edges[cell_edge.id as usize];
+        let value = match test {
+            RayTest::Out => return true,
+            RayTest::Hit { .. } => {
+                let tan = scan.tan();
+                edge.line_intersection_distance(p, scan.theta, tan)
+            }
+            RayTest::Borderline => {
+                let tan = scan.tan();
+                match edge.ray_distance(p, scan.theta, tan) {
+                    Some(value) => value,
+                    None => return true,
+                }
+            }
+        };
+        !value.is_nan()
+            && scan.offer(Candidate {
+                id: cell_edge.id,
+                value,
+                exact: true,
+            })
+    }
+
     /// The wall part of one IR sensor (`cbsensor.cpp:332-346`): the minimum of the rays at ψ,
     /// ψ+π/6 and ψ−π/6 and of the corners within ±π/6, combined with the original's `−1`/`<`
     /// logic; equal to [`LabGeometry::ir_walls_reference`]. `d` is the unit vector of `psi`.
@@ -694,87 +864,87 @@ impl SpatialIndex {
     /// distance, and only the rays whose cheap distance may be the minimum get exact values
     /// (about one tan per sensor).
     pub fn ir_walls(&self, geometry: &LabGeometry, p: Point, psi: f64, d: Point) -> f64 {
+        let mut scans = [Scan::new(0.0); 3];
+        match self.ir_scan(geometry, p, psi, d, &mut scans) {
+            IrScan::Exact(v) => v,
+            IrScan::Scanned { approx_min, corner } => {
+                finish_ir(geometry, p, &mut scans, approx_min, corner)
+            }
+        }
+    }
+
+    /// [`SpatialIndex::ir_walls`] without the final exact evaluation: the result is either
+    /// exact, or a non-negative value within [`APPROX_ERROR`] of the exact one (the minimum of
+    /// the cheap crossing distances and the exact corner distances).
+    pub fn ir_walls_estimate(
+        &self,
+        geometry: &LabGeometry,
+        p: Point,
+        psi: f64,
+        d: Point,
+        scratch: &mut IrScratch,
+    ) -> WallEstimate {
+        match self.ir_scan(geometry, p, psi, d, &mut scratch.scans) {
+            IrScan::Exact(value) => WallEstimate { value, exact: true },
+            IrScan::Scanned { approx_min, corner } => WallEstimate {
+                value: corner.map_or(approx_min, |c| c.min(approx_min)),
+                exact: false,
+            },
+        }
+    }
+
+    /// The walks and the corner search of [`SpatialIndex::ir_walls`].
+    fn ir_scan(
+        &self,
+        geometry: &LabGeometry,
+        p: Point,
+        psi: f64,
+        d: Point,
+        scans: &mut [Scan; 3],
+    ) -> IrScan {
         let Some(o) = self.origin(p) else {
-            return geometry.ir_walls_reference(p, psi);
+            return IrScan::Exact(geometry.ir_walls_reference(p, psi));
         };
         if !(-PI..=PI).contains(&psi) || !d.x.is_finite() || !d.y.is_finite() {
-            return geometry.ir_walls_reference(p, psi);
+            return IrScan::Exact(geometry.ir_walls_reference(p, psi));
         }
         let cone = Cone::new(psi, d);
-        let mut scans = cone.scans();
-        let mut approx_min = f64::INFINITY;
+        for (scan, &theta) in scans.iter_mut().zip(&cone.thetas) {
+            scan.reset(theta);
+        }
+        // The three rays start in the same cell: its sides are tested once for all of them.
+        if !self.first_cell(geometry, &o, &cone, scans) {
+            return IrScan::Exact(geometry.ir_walls_reference(p, psi));
+        }
+        let mut approx_min = scans.iter().fold(f64::INFINITY, |m, s| m.min(s.best));
         for (scan, &unit) in scans.iter_mut().zip(&cone.units) {
+            let t_exit = o.exit(unit);
+            let done = scan.best <= t_exit - STOP_MARGIN
+                || (approx_min.is_finite()
+                    && t_exit - STOP_MARGIN > approx_min + 2.0 * APPROX_ERROR);
+            if done {
+                continue;
+            }
             let bound = if approx_min.is_finite() {
                 Bound::Upto(approx_min + 2.0 * APPROX_ERROR)
             } else {
                 Bound::None
             };
-            if !self.walk(geometry, &o, unit, None, bound, scan) {
-                return geometry.ir_walls_reference(p, psi);
+            if !self.walk(geometry, &o, unit, None, bound, scan, true) {
+                return IrScan::Exact(geometry.ir_walls_reference(p, psi));
             }
-            if scan.best != -1.0 && scan.best < approx_min {
+            if scan.best < approx_min {
                 approx_min = scan.best;
             }
         }
         if approx_min == f64::INFINITY {
             // No ray hit anything (outside the lab): let the loops decide.
-            return geometry.ir_walls_reference(p, psi);
+            return IrScan::Exact(geometry.ir_walls_reference(p, psi));
         }
         let limit = approx_min + 2.0 * APPROX_ERROR;
         let range = self.sector_cells(p, &cone, limit);
-        let corner = self.nearest_corner_in(geometry, p, &cone, range, limit);
-        finish_ir(geometry, p, &mut scans, approx_min, corner)
-    }
-
-    /// The candidate a pre-test answer gives: `Some(None)` when the side is skipped, `None` when
-    /// its exact distance is NaN (brute force needed).
-    #[inline]
-    fn candidate(
-        &self,
-        geometry: &LabGeometry,
-        p: Point,
-        cell_edge: &CellEdge,
-        test: RayTest,
-        scan: &mut Scan,
-    ) -> Option<Option<Candidate>> {
-        let candidate = match test {
-            RayTest::Out => return Some(None),
-            RayTest::Hit {
-                approx,
-                well_conditioned,
-            } if well_conditioned && self.approx_ok => Candidate {
-                id: cell_edge.id,
-                value: approx,
-                exact: false,
-            },
-            RayTest::Hit { .. } => {
-                let tan = scan.tan();
-                let edge = &geometry.edges[cell_edge.id as usize];
-                let value = edge.line_intersection_distance(p, scan.theta, tan);
-                Candidate {
-                    id: cell_edge.id,
-                    value,
-                    exact: true,
-                }
-            }
-            RayTest::Borderline => {
-                let tan = scan.tan();
-                let edge = &geometry.edges[cell_edge.id as usize];
-                match edge.ray_distance(p, scan.theta, tan) {
-                    Some(value) => Candidate {
-                        id: cell_edge.id,
-                        value,
-                        exact: true,
-                    },
-                    None => return Some(None),
-                }
-            }
-        };
-        if candidate.value.is_nan() {
-            None
-        } else {
-            Some(Some(candidate))
-        }
+        let corner = self.nearest_corner_in(p, &cone, range, limit);
+        IrScan::Scanned { approx_min, corner }
     }
 
     /// Cells covering the circular sector of `cone` with radius `radius` around `p`.
@@ -809,7 +979,6 @@ impl SpatialIndex {
     /// than `limit`, if any (`cbWall::cornerDistance`).
     fn nearest_corner_in(
         &self,
-        geometry: &LabGeometry,
         p: Point,
         cone: &Cone,
         range: (usize, usize, usize, usize),
@@ -820,8 +989,7 @@ impl SpatialIndex {
         let mut best: Option<f64> = None;
         for cy in cy0..=cy1 {
             for cx in cx0..=cx1 {
-                for &k in self.cell_corners(cy * self.nx + cx) {
-                    let corner = geometry.corners[k as usize];
+                for &corner in self.cell_corners(cy * self.nx + cx) {
                     let seen = match classify_corner(p, d, corner) {
                         Class::Out => false,
                         Class::In => true,

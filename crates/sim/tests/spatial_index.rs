@@ -7,7 +7,9 @@ use std::sync::OnceLock;
 
 use ciberpath_proto::{Lab, Point};
 use ciberpath_sim::geometry::{wrap1, PI};
-use ciberpath_sim::sensors::DEFAULT_IR_ANGLES;
+use ciberpath_sim::kinematics::Pose;
+use ciberpath_sim::rng::GlibcRand;
+use ciberpath_sim::sensors::{self, Latencies, Noise, SensorBank, World, DEFAULT_IR_ANGLES};
 use ciberpath_sim::spatial::SpatialIndex;
 use ciberpath_sim::walls::LabGeometry;
 use proptest::prelude::*;
@@ -98,6 +100,41 @@ fn check_pose(lab: &Indexed, x: f64, y: f64, theta: f64, free_dir: f64) {
     }
 }
 
+/// The IR readings of the sensor bank (cheap distances, exact only when the rounding could
+/// depend on it) equal readings from the exact distances, with the same noise draws.
+fn check_ir_readings(lab: &Indexed, x: f64, y: f64, theta: f64, seed: u32) {
+    let world = World {
+        geometry: &lab.geometry,
+        index: &lab.index,
+        targets: &lab.lab.targets,
+        beacons: &lab.lab.beacons,
+        noise: Noise {
+            compass: 0.03,
+            beacon: 0.03,
+            obstacle: 0.1,
+            gps_lin: 0.0,
+            gps_dir: 0.0,
+        },
+        aperture: PI,
+        gps_offset: (0.0, 0.0),
+    };
+    let pose = Pose { x, y, theta };
+    let mut bank = SensorBank::new(Latencies::default(), lab.lab.beacons.len());
+    let mut rng = GlibcRand::new(seed);
+    bank.update(pose, false, &DEFAULT_IR_ANGLES, &[], &world, &mut rng);
+    let mut exact_rng = GlibcRand::new(seed);
+    let _compass = sensors::compass(theta, world.noise.compass, &mut exact_rng);
+    for (i, &phi) in DEFAULT_IR_ANGLES.iter().enumerate() {
+        let d = sensors::ir_distance(pose, phi, &[], &world);
+        let exact = sensors::ir_value(d, world.noise.obstacle, &mut exact_rng);
+        assert_eq!(
+            bank.ir_value(i).to_bits(),
+            exact.to_bits(),
+            "IR{i} at ({x}, {y}, {theta})"
+        );
+    }
+}
+
 fn lab_and_pose() -> impl Strategy<Value = (usize, f64, f64, f64, f64)> {
     let n = common::ALL_LABS.len();
     (0..n, 0.0..1.0f64, 0.0..1.0f64, -PI..PI, -PI..PI)
@@ -115,6 +152,7 @@ proptest! {
         let lab = &labs()[k];
         let (x, y) = (fx * lab.lab.width, fy * lab.lab.height);
         check_pose(lab, x, y, theta, dir);
+        check_ir_readings(lab, x, y, theta, (fx * 1e9) as u32);
     }
 
     /// Poses on the 0.1 lattice (wall faces are at k ± 0.1, robots touch them at ±0.5) with
@@ -134,6 +172,7 @@ proptest! {
         let theta = f64::from(heading) * PI / 12.0;
         let dir = f64::from(free) * PI / 12.0;
         check_pose(lab, x, y, theta, dir);
+        check_ir_readings(lab, x, y, theta, ix as u32 * 1000 + iy as u32);
     }
 }
 
