@@ -237,8 +237,10 @@ fn time_limit_finishes_the_run_and_measures_keep_coming() {
 fn run_five(seed: u32) -> Vec<(u64, u64, u64)> {
     let lab = common::lab("pathfinder/pathFinderDefault_lab.xml");
     let grid = common::grid("pathfinder/pathGrid0.xml");
-    let mut params = Params::default();
-    params.sim_time = 0;
+    let params = Params {
+        sim_time: 0,
+        ..Params::default()
+    };
     let mut sim = match Simulator::new(
         lab,
         grid,
