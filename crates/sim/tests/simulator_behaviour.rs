@@ -669,3 +669,67 @@ fn beacon_readings_are_relative_to_the_heading() {
         Some(BeaconValue::Visible(-90.0))
     );
 }
+
+#[test]
+fn planning_scoring_writes_the_reference_with_the_best_tour() {
+    for (lab, golden) in [
+        ("rmi-2122/C3-lab.xml", "golden/sim-outputs/C3-planning.out"),
+        ("rmi-2122/C4-lab.xml", "golden/sim-outputs/C4-planning.out"),
+    ] {
+        let sim = new_sim(
+            common::lab(lab),
+            common::grid("rmi-2122/C3-grid.xml"),
+            noiseless(),
+            ScoringMode::Planning,
+        );
+        let mut sim = running(sim, 1);
+        let files = sim.take_reference_files();
+        assert_eq!(files.len(), 1, "{lab}");
+        assert_eq!(files[0].0, "planning.out");
+        assert_eq!(files[0].1, common::shared(golden), "{lab}");
+    }
+}
+
+#[test]
+fn log_records_exist_only_while_running_and_show_the_received_actions() {
+    let mut sim = new_sim(
+        room(),
+        grid(&[(3.0, 5.0, 0.0)]),
+        noiseless(),
+        ScoringMode::Competitive,
+    );
+    assert_eq!(
+        sim.register(&robot(RequestedId::Auto)),
+        RegistrationOutcome::Robot(1)
+    );
+    cycle(&mut sim, &[]);
+    assert!(sim.log_robots().is_none(), "no log record while stopped");
+    sim.start();
+    cycle(&mut sim, &[]);
+    sim.begin_step();
+    assert_eq!(sim.apply_actions(1, &motors(0.3, 0.1)), Ok(()));
+    let records = sim.log_robots().expect("a record while running");
+    let action = records[0].action.clone().expect("motors arrived");
+    // Motors are logged clamped.
+    assert_eq!(
+        (action.left_motor, action.right_motor),
+        (Some(0.15), Some(0.1))
+    );
+    assert_eq!(records[0].view.time, 0);
+    sim.step();
+    sim.begin_step();
+    let visiting_only = Actions {
+        visiting_led: Some(true),
+        ..Actions::default()
+    };
+    assert_eq!(sim.apply_actions(1, &visiting_only), Ok(()));
+    let records = sim.log_robots().expect("record");
+    assert!(
+        records[0].action.is_none(),
+        "VisitingLed alone does not make an <Action>"
+    );
+    assert_eq!(
+        sim.apply_actions(9, &visiting_only),
+        Err(ciberpath_sim::ActionError::UnknownRobot(9))
+    );
+}
