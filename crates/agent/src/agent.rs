@@ -49,6 +49,8 @@ pub struct AgentConfig {
     pub use_gps: bool,
     /// σ assumed for the GPS, lab units.
     pub gps_sigma: f64,
+    /// Position σ (lab units) above which the robot slows down, to half speed at twice this.
+    pub caution_from: f64,
 }
 
 impl Default for AgentConfig {
@@ -61,6 +63,7 @@ impl Default for AgentConfig {
             known_map: None,
             use_gps: false,
             gps_sigma: 0.5,
+            caution_from: 0.05,
         }
     }
 }
@@ -407,7 +410,7 @@ impl Agent {
             let Some(command) = self.commands.first().copied() else {
                 return (0.0, 0.0);
             };
-            let out = control(&command, pose, outputs, &self.config.control);
+            let out = control(&command, pose, outputs, &self.cautious_control());
             if !out.done {
                 return (out.left, out.right);
             }
@@ -417,6 +420,25 @@ impl Agent {
             }
         }
         (0.0, 0.0)
+    }
+
+    /// The control parameters for this cycle: where no wall has been measured for a while (an
+    /// open field), the position uncertainty grows and the robot slows down, since the lateral
+    /// drift from the heading error then grows with the speed (the motor noise that perturbs the
+    /// heading is proportional to the output, physics.md §3.2, while the compass corrects it at
+    /// a fixed rate per cycle).
+    fn cautious_control(&self) -> ControlParams {
+        let mut params = self.config.control.clone();
+        if let Some(filter) = &self.filter {
+            let [sx, sy, _] = filter.sigmas();
+            let sigma = sx.max(sy);
+            let (calm, wary) = (self.config.caution_from, 2.0 * self.config.caution_from);
+            if sigma > calm {
+                let t = ((sigma - calm) / (wary - calm)).min(1.0);
+                params.max_power *= 1.0 - 0.5 * t;
+            }
+        }
+        params
     }
 
     /// On the approach to the end of a run, once that cell's sides are all known, asks the

@@ -21,7 +21,8 @@ pub struct RunReport {
     pub lab: String,
     /// The simulator's noise seed.
     pub seed: u32,
-    /// EndLed lit at the start cell before SimTime.
+    /// The token was found, ReturningLed lit there, and EndLed lit back in the start cell before
+    /// SimTime.
     pub success: bool,
     /// Cycle of EndLed, else the last cycle.
     pub cycles: u32,
@@ -184,7 +185,13 @@ pub fn run(
         .true_pose(robot)
         .map(|(x, y, _)| cell_of(x, y))
         .unwrap_or(start_cell);
-    let success = end_cycle.is_some() && final_cell == start_cell;
+    // The mission is done when the robot saw the token, lit ReturningLed there and EndLed back
+    // in the start cell. (A robot that finds the token unreachable also ends at home with
+    // EndLed, but that is not a success.)
+    let success = end_cycle.is_some()
+        && final_cell == start_cell
+        && status.token_found_cycle.is_some()
+        && status.returning_cycle.is_some();
     let return_optimal = success
         && shortest_cells.is_some_and(|n| return_path_cells.len() == n + 1)
         && return_path_cells.last() == Some(&start_cell);
