@@ -32,6 +32,10 @@ pub enum CliError {
     /// A command-line value is out of range or inconsistent.
     #[error("{0}")]
     Usage(String),
+    /// A mission over the network failed: refused, the run ended without EndLed, the simulator
+    /// went silent.
+    #[error("{0}")]
+    Mission(String),
     /// An input file (e.g. the trace inputs) has a bad line.
     #[error("{path}:{line}: {message}")]
     Input {
@@ -51,7 +55,7 @@ impl CliError {
             CliError::Format(_) | CliError::Usage(_) | CliError::Input { .. } => 2,
             CliError::File { action, .. } if *action == READ => 2,
             CliError::Sim(_) => 2,
-            CliError::File { .. } | CliError::Net { .. } => 1,
+            CliError::File { .. } | CliError::Net { .. } | CliError::Mission(_) => 1,
         }
     }
 }

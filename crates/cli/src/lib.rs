@@ -4,9 +4,11 @@
 //! * [`scenario`] loads the lab, grid and parameter files (or the built-in defaults);
 //! * [`serve`] is the UDP simulator server (`protocol.md` §1–2) in real-time or lock-step mode;
 //! * [`trace`] runs the scripted single-robot trace of the golden files;
+//! * [`agent_cmd`] is the Pathfinder agent over UDP against any CiberRato simulator;
 //! * [`outcome`] is the JSON the server writes at the end of a run.
 #![deny(missing_docs)]
 
+pub mod agent_cmd;
 pub mod error;
 pub mod outcome;
 pub mod run;

@@ -27,6 +27,74 @@ enum Command {
     Trace(TraceArgs),
     /// Run our simulator and the Pathfinder agent in one process, in lock-step.
     Run(RunArgs),
+    /// Run the Pathfinder agent over UDP against a CiberRato simulator (the original or ours).
+    #[command(disable_help_flag = true)]
+    Agent(AgentArgs),
+}
+
+/// The assignment's agent command line (`protocol.md` §4.5); `-h` is the host, help is `--help`.
+#[derive(Debug, Args)]
+struct AgentArgs {
+    /// Simulator host.
+    #[arg(short = 'h', long, default_value = "127.0.0.1")]
+    host: String,
+    /// Grid position = robot id (0: the first free one).
+    #[arg(short = 'p', long, default_value_t = 1)]
+    pos: u32,
+    /// Robot name.
+    #[arg(short = 'r', long, default_value = "ciberpath")]
+    robname: String,
+    /// A known lab file (challenge 1).
+    #[arg(short = 'm', long, value_name = "LAB.xml")]
+    map: Option<PathBuf>,
+    /// Start cell R,C in the -m lab (row 0 at the bottom).
+    #[arg(short = 's', long, value_name = "R,C", value_parser = ciberpath::agent_cmd::parse_cell)]
+    start: Option<ciberpath_agent::map::Cell>,
+    /// Target cell R,C in the -m lab (default: the lab's target outside the start cell).
+    #[arg(short = 't', long, value_name = "R,C", value_parser = ciberpath::agent_cmd::parse_cell)]
+    target: Option<ciberpath_agent::map::Cell>,
+    /// Challenge: 1 map known (-m), 2 unknown map with GPS, 3 no GPS.
+    #[arg(short = 'c', long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(1..=3))]
+    challenge: u8,
+    /// Map file (27 x 55); the path goes beside it with extension .path (a name without
+    /// extension is a basename: NAME.map and NAME.path).
+    #[arg(short = 'f', long, default_value = "map.out", value_name = "FILE")]
+    file: PathBuf,
+    /// Simulator receptionist port.
+    #[arg(long, default_value_t = 6000)]
+    port: u16,
+    /// Write a JSON summary of the run to FILE at the end.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+    /// Print help.
+    #[arg(long, action = clap::ArgAction::Help)]
+    help: Option<bool>,
+}
+
+impl AgentArgs {
+    fn run(self) -> Result<(), CliError> {
+        let options = ciberpath::agent_cmd::AgentOptions {
+            host: self.host,
+            port: self.port,
+            position: self.pos,
+            name: self.robname,
+            map: self.map,
+            start: self.start,
+            target: self.target,
+            challenge: ciberpath::agent_cmd::Challenge::from_number(self.challenge)?,
+            file: self.file,
+            json: self.json,
+            ..Default::default()
+        };
+        let summary = ciberpath::agent_cmd::run(&options)?;
+        println!(
+            "ciberpath agent: {}; wrote {} and {}",
+            summary.message,
+            summary.map_file.display(),
+            summary.path_file.display()
+        );
+        Ok(())
+    }
 }
 
 #[derive(Debug, Args)]
@@ -152,6 +220,7 @@ fn main() -> ExitCode {
         Command::Serve(args) => serve(args),
         Command::Trace(args) => trace(args),
         Command::Run(args) => return run(args),
+        Command::Agent(args) => args.run(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
