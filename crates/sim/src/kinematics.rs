@@ -34,22 +34,40 @@ pub struct Motion {
     pub vel: f64,
 }
 
+/// sin and cos of an angle already computed elsewhere (the IR sensor at rim angle 0 evaluates
+/// them for the heading), so the next motion step need not call libm again.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trig {
+    /// The angle's bits.
+    pub angle_bits: u64,
+    /// sin(angle).
+    pub sin: f64,
+    /// cos(angle).
+    pub cos: f64,
+}
+
 /// `cbRobot::computeNextPosition`: steps both motors (right first) and moves from `pose`.
+/// `known` may carry sin/cos of some angle; they are used only when it is exactly `pose.theta`.
 pub fn next_pose(
     pose: Pose,
     left: &mut Motor,
     right: &mut Motor,
     rng: &mut GlibcRand,
     noise_percent: f64,
+    known: Option<Trig>,
 ) -> Motion {
     let out_r = right.step(rng, noise_percent);
     let out_l = left.step(rng, noise_percent);
     let vel = (out_r + out_l) / 2.0;
     let rot = (out_r - out_l) / (2.0 * ROBOT_RADIUS);
     let theta = pose.theta;
+    let (sin, cos) = match known {
+        Some(t) if t.angle_bits == theta.to_bits() => (t.sin, t.cos),
+        _ => (theta.sin(), theta.cos()),
+    };
     let next = Pose {
-        x: pose.x + vel * theta.cos(),
-        y: pose.y + vel * theta.sin(),
+        x: pose.x + vel * cos,
+        y: pose.y + vel * sin,
         theta: wrap1(theta + rot),
     };
     Motion { next, vel }
@@ -65,7 +83,7 @@ mod tests {
         let (mut l, mut r) = (Motor::default(), Motor::default());
         l.set_input(-0.1);
         r.set_input(0.1);
-        let m = next_pose(Pose::default(), &mut l, &mut r, &mut rng, 0.0);
+        let m = next_pose(Pose::default(), &mut l, &mut r, &mut rng, 0.0, None);
         assert_eq!(m.vel, 0.0);
         assert_eq!(
             m.next,
@@ -82,7 +100,7 @@ mod tests {
             y: 1.0,
             theta: 0.5,
         };
-        let m = next_pose(start, &mut l, &mut r, &mut rng, 0.0);
+        let m = next_pose(start, &mut l, &mut r, &mut rng, 0.0, None);
         // Filter: left 0.5·0.15 + 0.5·(−0.05) = 0.05, right 0.5·0.15 + 0.5·0.05 = 0.1.
         assert_eq!(
             (l.output, r.output),

@@ -21,7 +21,7 @@ use ciberpath_proto::{Beacon, Point, Target};
 use crate::geometry::{
     angle_to, degrees, distance, floor, rnd, rnd1, wrap1, APPROX_ERROR, PI, PI_3, PI_6, TWO_PI,
 };
-use crate::kinematics::{Pose, ROBOT_RADIUS};
+use crate::kinematics::{Pose, Trig, ROBOT_RADIUS};
 use crate::latency::Latency;
 use crate::rng::GlibcRand;
 use crate::spatial::{IrScratch, SpatialIndex};
@@ -107,6 +107,8 @@ pub struct SensorBank {
     beacon_state: Vec<BeaconMeasure>,
     /// Working memory of the IR queries.
     scratch: IrScratch,
+    /// sin/cos of the heading, when an IR sensor at rim angle 0 computed them in the last update.
+    pub heading_trig: Option<Trig>,
 }
 
 /// Latencies in steps, per sensor class.
@@ -138,6 +140,7 @@ impl SensorBank {
                 .collect(),
             beacon_state: vec![BeaconMeasure::default(); n_beacons],
             scratch: IrScratch::default(),
+            heading_trig: None,
         }
     }
 
@@ -193,8 +196,18 @@ impl SensorBank {
         self.ground.push(ground(world.targets, center));
         self.compass
             .push(compass(pose.theta, world.noise.compass, rng));
+        self.heading_trig = None;
         for (fifo, &phi) in self.ir.iter_mut().zip(ir_angles) {
-            fifo.push(ir_reading(pose, phi, others, world, rng, &mut self.scratch));
+            let (p, psi, axis) = ir_origin(pose, phi);
+            if (phi + pose.theta).to_bits() == pose.theta.to_bits() {
+                self.heading_trig = Some(Trig {
+                    angle_bits: pose.theta.to_bits(),
+                    sin: axis.y,
+                    cos: axis.x,
+                });
+            }
+            let origin = IrOrigin { p, psi, axis };
+            fifo.push(ir_reading(&origin, others, world, rng, &mut self.scratch));
         }
         self.gps.push(gps(pose, world, rng));
         for (b, fifo) in self.beacons.iter_mut().enumerate() {
@@ -236,6 +249,14 @@ pub fn ir_distance(pose: Pose, phi: f64, others: &[Point], world: &World<'_>) ->
     with_robots(walls, p, psi, others)
 }
 
+/// An IR sensor's rim point, axis angle ψ and axis unit vector.
+#[derive(Debug, Clone, Copy)]
+struct IrOrigin {
+    p: Point,
+    psi: f64,
+    axis: Point,
+}
+
 /// Rim point, axis angle ψ and axis unit vector of the IR sensor at rim angle `phi`.
 fn ir_origin(pose: Pose, phi: f64) -> (Point, f64, Point) {
     let rim = phi + pose.theta;
@@ -270,14 +291,13 @@ fn with_robots(mut min: f64, p: Point, psi: f64, others: &[Point]) -> f64 {
 /// estimate's error bound could change the rounded value; otherwise the value is provably the
 /// one the exact distance gives.
 fn ir_reading(
-    pose: Pose,
-    phi: f64,
+    origin: &IrOrigin,
     others: &[Point],
     world: &World<'_>,
     rng: &mut GlibcRand,
     scratch: &mut IrScratch,
 ) -> f64 {
-    let (p, psi, axis) = ir_origin(pose, phi);
+    let IrOrigin { p, psi, axis } = *origin;
     let estimate = world
         .index
         .ir_walls_estimate(world.geometry, p, psi, axis, scratch);
@@ -291,7 +311,8 @@ fn ir_reading(
     let d = if estimate.exact {
         with_robots(estimate.value, p, psi, others)
     } else {
-        ir_distance(pose, phi, others, world)
+        let walls = world.index.ir_walls(world.geometry, p, psi, axis);
+        with_robots(walls, p, psi, others)
     };
     ir_value_from(d, noise)
 }

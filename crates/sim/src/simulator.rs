@@ -575,7 +575,15 @@ impl Simulator {
             if r.state == RobotState::Removed {
                 continue;
             }
-            let motion = next_pose(r.pose, &mut r.left, &mut r.right, &mut self.rng, noise);
+            let known = r.sensors.heading_trig;
+            let motion = next_pose(
+                r.pose,
+                &mut r.left,
+                &mut r.right,
+                &mut self.rng,
+                noise,
+                known,
+            );
             r.next = motion.next;
             r.vel = motion.vel;
         }
