@@ -88,10 +88,14 @@ impl IrPrediction {
     }
 }
 
-/// Distance along a ray from `p` with direction angle `alpha` to `face`, with its gradient with
-/// respect to the pose (through p and alpha). `dp` = ∂p/∂θ.
-fn ray_hit(p: [f64; 2], dp_dtheta: [f64; 2], alpha: f64, face: &Face) -> Option<IrPrediction> {
-    let (s, c) = alpha.sin_cos();
+/// Distance along a ray from `p` with direction (cos α, sin α) = (`c`, `s`) to `face`, with its
+/// gradient with respect to the pose (through p and α). `dp_dtheta` = ∂p/∂θ.
+fn ray_hit(
+    p: [f64; 2],
+    dp_dtheta: [f64; 2],
+    (s, c): (f64, f64),
+    face: &Face,
+) -> Option<IrPrediction> {
     match *face {
         Face::Vertical { x, y0, y1 } => {
             if c.abs() < 1e-12 {
@@ -133,20 +137,22 @@ fn ray_hit(p: [f64; 2], dp_dtheta: [f64; 2], alpha: f64, face: &Face) -> Option<
     }
 }
 
-/// Distance to a corner inside the cone, with its gradient.
-fn corner_hit(p: [f64; 2], dp_dtheta: [f64; 2], psi: f64, q: [f64; 2]) -> Option<IrPrediction> {
+/// Distance to a corner inside the cone (bearing within ±π/6 of the axis (cos ψ, sin ψ) =
+/// `axis`), with its gradient.
+fn corner_hit(
+    p: [f64; 2],
+    dp_dtheta: [f64; 2],
+    axis: (f64, f64),
+    q: [f64; 2],
+) -> Option<IrPrediction> {
     let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
-    let d = dx.hypot(dy);
-    if d <= 0.0 {
+    let along = dx * axis.1 + dy * axis.0;
+    let d2 = dx * dx + dy * dy;
+    // cos(bearing − ψ) ≥ cos π/6  ⇔  along ≥ 0 and along² ≥ cos²(π/6)·d².
+    if along <= 0.0 || along * along < 0.75 * d2 {
         return None;
     }
-    let mut diff = (dy.atan2(dx) - psi).rem_euclid(std::f64::consts::TAU);
-    if diff > std::f64::consts::PI {
-        diff = std::f64::consts::TAU - diff;
-    }
-    if diff > FRAC_PI_6 {
-        return None;
-    }
+    let d = d2.sqrt();
     Some(IrPrediction {
         d,
         grad: [
@@ -179,12 +185,14 @@ fn nearest(pose: Pose, phi: f64, faces: &[Face], corners: &[[f64; 2]]) -> Option
         }
     };
     for alpha in [psi, psi + FRAC_PI_6, psi - FRAC_PI_6] {
+        let direction = alpha.sin_cos();
         for face in faces {
-            consider(ray_hit(p, dp, alpha, face));
+            consider(ray_hit(p, dp, direction, face));
         }
     }
+    let axis = psi.sin_cos();
     for q in corners {
-        consider(corner_hit(p, dp, psi, *q));
+        consider(corner_hit(p, dp, axis, *q));
     }
     best
 }

@@ -201,20 +201,31 @@ pub fn scene(
     unknowns: Unknowns,
     assume: Option<(Cell, Dir, Wall)>,
 ) -> Scene {
+    scene_within(map, around, SCENE_RADIUS, unknowns, assume)
+}
+
+/// [`scene`] over the cells within `radius` of `around`.
+fn scene_within(
+    map: &GridMap,
+    around: Cell,
+    radius: i32,
+    unknowns: Unknowns,
+    assume: Option<(Cell, Dir, Wall)>,
+) -> Scene {
     let mut b = Builder {
         scene: Scene::default(),
         unknowns,
     };
-    for dr in -SCENE_RADIUS..=SCENE_RADIUS {
-        for dc in -SCENE_RADIUS..=SCENE_RADIUS {
+    for dr in -radius..=radius {
+        for dc in -radius..=radius {
             let cell = Cell::new(around.row + dr, around.col + dc);
             // Each wall once: the north and east sides, plus the region's south and west edges.
             add_wall(&mut b, map, cell, Dir::North, assume);
             add_wall(&mut b, map, cell, Dir::East, assume);
-            if dr == -SCENE_RADIUS {
+            if dr == -radius {
                 add_wall(&mut b, map, cell, Dir::South, assume);
             }
-            if dc == -SCENE_RADIUS {
+            if dc == -radius {
                 add_wall(&mut b, map, cell, Dir::West, assume);
             }
         }
@@ -274,8 +285,22 @@ pub fn classify(
         if wrap(pose.theta + phi - dir.heading_deg().to_radians()).abs() > 0.6 {
             continue;
         }
-        let present = scene(map, cell, Unknowns::Absent, Some((cell, dir, Wall::Closed)));
-        let absent = scene(map, cell, Unknowns::Present, Some((cell, dir, Wall::Open)));
+        // The robot is within half a cell of its cell's centre: walls one cell around decide
+        // what its sensors can see of that cell's sides.
+        let present = scene_within(
+            map,
+            cell,
+            1,
+            Unknowns::Absent,
+            Some((cell, dir, Wall::Closed)),
+        );
+        let absent = scene_within(
+            map,
+            cell,
+            1,
+            Unknowns::Present,
+            Some((cell, dir, Wall::Open)),
+        );
         let Some(r_closed) = ideal_reading(&present, pose, *phi) else {
             continue;
         };

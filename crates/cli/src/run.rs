@@ -79,6 +79,18 @@ pub fn run(
     position: u32,
     config: AgentConfig,
 ) -> Result<RunReport, CliError> {
+    run_observed(scenario, seed, position, config, |_, _| {})
+}
+
+/// [`run`], calling `observe` with every Measures the agent receives and the Actions it answers
+/// (for benchmarks and recordings).
+pub fn run_observed(
+    scenario: &Scenario,
+    seed: u32,
+    position: u32,
+    config: AgentConfig,
+    mut observe: impl FnMut(&ciberpath_proto::Measures, &ciberpath_proto::Actions),
+) -> Result<RunReport, CliError> {
     let robot = position;
     let start = position
         .checked_sub(1)
@@ -121,6 +133,7 @@ pub fn run(
             break;
         };
         let actions = agent.tick(&measures);
+        observe(&measures, &actions);
         tracing::trace!(
             time = measures.time,
             truth = ?sim.true_pose(robot),
