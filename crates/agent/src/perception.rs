@@ -193,7 +193,7 @@ fn add_wall(
     }
 }
 
-/// The believed geometry around `around` (cells within [`SCENE_RADIUS`]), with `assume`
+/// The believed geometry around `around` (cells within two of it), with `assume`
 /// overriding one wall.
 pub fn scene(
     map: &GridMap,

@@ -2,6 +2,7 @@
 //! of a whole recorded mission on the built-in default maze with the official noise.
 //!
 //! Reports criterion's per-tick time, then the worst single tick over the whole run (printed).
+#![allow(missing_docs)] // criterion_group! generates undocumented functions
 use std::time::{Duration, Instant};
 
 use ciberpath::run::run_observed;

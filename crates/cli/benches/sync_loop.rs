@@ -1,5 +1,6 @@
 //! The UDP `--sync` loop: a minimal client that answers every Measures at once, against the real
 //! server on loopback. One iteration = one full cycle (Measures out, Actions back, one step).
+#![allow(missing_docs)] // criterion_group! generates undocumented functions
 use std::net::UdpSocket;
 use std::time::{Duration, Instant};
 

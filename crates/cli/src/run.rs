@@ -128,10 +128,7 @@ pub fn run_observed(
     let mut started = false;
     let mut errors = ErrorStats::default();
     let mut trajectory: Vec<(u32, [i32; 2])> = Vec::new();
-    loop {
-        let Some(measures) = sim.measures(robot) else {
-            break;
-        };
+    while let Some(measures) = sim.measures(robot) {
         let actions = agent.tick(&measures);
         observe(&measures, &actions);
         tracing::trace!(
