@@ -329,9 +329,12 @@ fn ir_value_if_certain(d: f64, noise: f64) -> Option<f64> {
         return None;
     }
     // 1/d moves by at most e/(d(d−e)); the rounding argument 10(1/d + n) + 0.5 by ten times
-    // that, plus a margin for the rounding of the operations themselves.
-    let v = 10.0 * (1.0 / d + noise) + 0.5;
-    let spread = 10.0 * e / (d * (d - e)) + 1e-9 * (1.0 + v.abs());
+    // that, plus a margin for the rounding of the operations themselves. `v` is computed exactly
+    // as `rnd1(1/d + n)` computes its argument.
+    let inv = 1.0 / d;
+    let v = 10.0 * (inv + noise) + 0.5;
+    // e/(d(d−e)) = e·inv²/(1 − e·inv) and e·inv < 1e-6 here, so 1% of slack covers it.
+    let spread = 10.0 * e * inv * inv * 1.01 + 1e-9 * (1.0 + v.abs());
     let low = floor(v - spread);
     if low == floor(v + spread) {
         Some(low / 10.0)

@@ -285,20 +285,20 @@ pub struct WallEstimate {
 }
 
 impl Origin {
-    /// The distance along the unit vector `d` at which the ray leaves the origin's cell.
+    /// The distance along the ray at which it leaves the origin's cell (as the walk computes it).
     #[inline]
-    fn exit(&self, d: Point) -> f64 {
-        let tx = if d.x > 0.0 {
-            self.to_right / d.x
-        } else if d.x < 0.0 {
-            self.to_left / d.x
+    fn exit(&self, r: &RayDir) -> f64 {
+        let tx = if r.d.x > 0.0 {
+            self.to_right * r.inv.x
+        } else if r.d.x < 0.0 {
+            self.to_left * r.inv.x
         } else {
             f64::INFINITY
         };
-        let ty = if d.y > 0.0 {
-            self.to_top / d.y
-        } else if d.y < 0.0 {
-            self.to_bottom / d.y
+        let ty = if r.d.y > 0.0 {
+            self.to_top * r.inv.y
+        } else if r.d.y < 0.0 {
+            self.to_bottom * r.inv.y
         } else {
             f64::INFINITY
         };
@@ -306,6 +306,26 @@ impl Origin {
             tx
         } else {
             ty
+        }
+    }
+}
+
+/// A ray direction: its unit vector and the reciprocals of its components (for the cell walk).
+#[derive(Debug, Clone, Copy)]
+struct RayDir {
+    d: Point,
+    inv: Point,
+}
+
+impl RayDir {
+    #[inline]
+    fn new(d: Point) -> RayDir {
+        RayDir {
+            d,
+            inv: Point {
+                x: 1.0 / d.x,
+                y: 1.0 / d.y,
+            },
         }
     }
 }
@@ -593,7 +613,17 @@ impl SpatialIndex {
     ) -> f64 {
         let mut scan = Scan::new(normalize_loops(dir));
         match self.origin(p) {
-            Some(o) if self.walk(geometry, &o, d, min_height, Bound::None, &mut scan, false) => {
+            Some(o)
+                if self.walk(
+                    geometry,
+                    &o,
+                    &RayDir::new(d),
+                    min_height,
+                    Bound::None,
+                    &mut scan,
+                    false,
+                ) =>
+            {
                 scan.resolve(geometry, p)
             }
             _ => geometry.ray_distance_reference(p, dir, min_height),
@@ -617,7 +647,7 @@ impl SpatialIndex {
             self.walk(
                 geometry,
                 &o,
-                d,
+                &RayDir::new(d),
                 Some(min_height),
                 Bound::Below(limit),
                 &mut scan,
@@ -675,12 +705,13 @@ impl SpatialIndex {
         &self,
         geometry: &LabGeometry,
         o: &Origin,
-        d: Point,
+        ray: &RayDir,
         min_height: Option<f64>,
         bound: Bound,
         scan: &mut Scan,
         skip_first: bool,
     ) -> bool {
+        let d = ray.d;
         if !scan.theta.is_finite() || !d.x.is_finite() || !d.y.is_finite() {
             return false;
         }
@@ -696,20 +727,16 @@ impl SpatialIndex {
         let (mut cx, mut cy) = (o.cx, o.cy);
         // Amanatides–Woo set-up: t of the first boundary and per cell along each axis.
         let (step_x, mut t_max_x, t_delta_x) = if d.x > 0.0 {
-            let inv = 1.0 / d.x;
-            (1isize, o.to_right * inv, self.cell * inv)
+            (1isize, o.to_right * ray.inv.x, self.cell * ray.inv.x)
         } else if d.x < 0.0 {
-            let inv = 1.0 / d.x;
-            (-1isize, o.to_left * inv, -self.cell * inv)
+            (-1isize, o.to_left * ray.inv.x, -self.cell * ray.inv.x)
         } else {
             (0isize, f64::INFINITY, f64::INFINITY)
         };
         let (step_y, mut t_max_y, t_delta_y) = if d.y > 0.0 {
-            let inv = 1.0 / d.y;
-            (1isize, o.to_top * inv, self.cell * inv)
+            (1isize, o.to_top * ray.inv.y, self.cell * ray.inv.y)
         } else if d.y < 0.0 {
-            let inv = 1.0 / d.y;
-            (-1isize, o.to_bottom * inv, -self.cell * inv)
+            (-1isize, o.to_bottom * ray.inv.y, -self.cell * ray.inv.y)
         } else {
             (0isize, f64::INFINITY, f64::INFINITY)
         };
@@ -917,8 +944,9 @@ impl SpatialIndex {
             return IrScan::Exact(geometry.ir_walls_reference(p, psi));
         }
         let mut approx_min = scans.iter().fold(f64::INFINITY, |m, s| m.min(s.best));
-        for (scan, &unit) in scans.iter_mut().zip(&cone.units) {
-            let t_exit = o.exit(unit);
+        let rays = cone.units.map(RayDir::new);
+        for (scan, ray) in scans.iter_mut().zip(&rays) {
+            let t_exit = o.exit(ray);
             let done = scan.best <= t_exit - STOP_MARGIN
                 || (approx_min.is_finite()
                     && t_exit - STOP_MARGIN > approx_min + 2.0 * APPROX_ERROR);
@@ -930,7 +958,7 @@ impl SpatialIndex {
             } else {
                 Bound::None
             };
-            if !self.walk(geometry, &o, unit, None, bound, scan, true) {
+            if !self.walk(geometry, &o, ray, None, bound, scan, true) {
                 return IrScan::Exact(geometry.ir_walls_reference(p, psi));
             }
             if scan.best < approx_min {
