@@ -411,10 +411,10 @@ pub fn beacon_update(
         x: pose.x,
         y: pose.y,
     };
-    // `angle(c → b)` is computed once; `|c − b|` equals the norm of the bearing's vector.
-    let (bearing, unit) = SpatialIndex::bearing(center, beacon.position);
+    // `angle(c → b)` is computed once; `|c − b|` is the norm of the bearing's vector (the squares
+    // of opposite differences are equal).
+    let (bearing, unit, beacon_distance) = SpatialIndex::bearing(center, beacon.position);
     let delta = wrap1(bearing - pose.theta);
-    let beacon_distance = distance(center, beacon.position);
     let hidden = world.index.ray_blocked(
         world.geometry,
         center,

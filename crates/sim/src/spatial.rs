@@ -1014,10 +1014,16 @@ impl SpatialIndex {
     ) -> Option<f64> {
         let (cx0, cy0, cx1, cy1) = range;
         let d = cone.units[2];
+        // Corners certainly not nearer than `limit` are skipped on their squared distance.
+        let far2 = limit * limit * (1.0 + 1e-9);
         let mut best: Option<f64> = None;
         for cy in cy0..=cy1 {
             for cx in cx0..=cx1 {
                 for &corner in self.cell_corners(cy * self.nx + cx) {
+                    let (vx, vy) = (corner.x - p.x, corner.y - p.y);
+                    if vx * vx + vy * vy > far2 {
+                        continue;
+                    }
                     let seen = match classify_corner(p, d, corner) {
                         Class::Out => false,
                         Class::In => true,
@@ -1035,8 +1041,9 @@ impl SpatialIndex {
         best
     }
 
-    /// The bearing from `from` to `to` and its unit vector, for queries towards a point.
-    pub fn bearing(from: Point, to: Point) -> (f64, Point) {
+    /// The bearing from `from` to `to` (`cbPoint::angle`), its unit vector, and the distance
+    /// `|from − to|` (`cbPoint::distance`, the same value as the vector's norm).
+    pub fn bearing(from: Point, to: Point) -> (f64, Point, f64) {
         let dir = angle_to(from, to);
         let (dx, dy) = (to.x - from.x, to.y - from.y);
         let n = (dx * dx + dy * dy).sqrt();
@@ -1051,7 +1058,7 @@ impl SpatialIndex {
                 y: dir.sin(),
             }
         };
-        (dir, d)
+        (dir, d, n)
     }
 }
 

@@ -88,8 +88,11 @@ fn check_pose(lab: &Indexed, x: f64, y: f64, theta: f64, free_dir: f64) {
         );
     }
     for b in &lab.lab.beacons {
-        let (bearing, unit) = SpatialIndex::bearing(c, b.position);
-        let limit = ciberpath_sim::geometry::distance(c, b.position);
+        let (bearing, unit, limit) = SpatialIndex::bearing(c, b.position);
+        assert_eq!(
+            limit.to_bits(),
+            ciberpath_sim::geometry::distance(c, b.position).to_bits()
+        );
         let slow = g.ray_distance_reference(c, bearing, Some(b.height));
         let expect = slow != -1.0 && slow < limit;
         assert_eq!(
