@@ -7,7 +7,7 @@
 //! Modules, one concept each: [`rng`], [`geometry`], [`walls`] (brute-force wall queries),
 //! [`spatial`] (the index that answers them faster, with identical results), [`motor`],
 //! [`kinematics`], [`collision`], [`latency`], [`sensors`], [`robot`], [`scoring`],
-//! [`simulator`], [`trace`]; [`graph`] and [`reference`] compute the shortest-path distances and
+//! [`simulator`], [`trace`]; [`graph`] and [`mod@reference`] compute the shortest-path distances and
 //! the scoring references.
 //!
 //! ```

@@ -16,6 +16,11 @@
 //! * Beacon: bearing Δ = wrap1(angle(c → b) − θ); hidden if the ray from c towards b meets a wall
 //!   at least as high as the beacon before it (no draw); else `v = wrap1(Δ + N(0, σ_b))`, visible
 //!   iff |v| ≤ aperture, value `rnd(v·180/π)`.
+//!
+//! The IR wall distance is first taken from [`SpatialIndex::ir_walls_estimate`] (within
+//! [`APPROX_ERROR`] of the exact value); when every distance that close gives the same rounded
+//! reading for the drawn noise, that reading is the original's; otherwise the exact distance is
+//! computed. `tests/spatial_index.rs` compares the readings with the exact path.
 use ciberpath_proto::{Beacon, Point, Target};
 
 use crate::geometry::{

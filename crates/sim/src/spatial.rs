@@ -1,24 +1,33 @@
 //! A uniform-grid spatial index over the lab's wall sides and corners that answers the queries of
 //! [`crate::walls`] with the same results, faster (`physics.md` §4, §5, §8).
 //!
-//! **Exactness.** The index only decides *which* sides and corners are evaluated; each one that
-//! is evaluated goes through the original's formula ([`crate::geometry::Edge::point_distance`],
-//! [`crate::geometry::Edge::ray_distance`], [`corner_in_cone`]). Culling is conservative:
+//! **Exactness.** The index only decides *which* sides and corners matter; every value it returns
+//! comes from the original's formulas ([`crate::geometry::Edge::point_distance`],
+//! [`crate::geometry::Edge::ray_distance`] / `line_intersection_distance`, [`corner_in_cone`]).
 //!
-//! * every side and corner is registered in every cell its bounding box touches, grown by
-//!   [`REGISTRATION_MARGIN`];
-//! * rays walk the cells they cross in order (Amanatides–Woo) and stop only once the nearest hit
-//!   found is closer than the entry of the next cell by [`STOP_MARGIN`], which is far more than
-//!   the rounding error of the tan formulation;
-//! * inside a cell, [`crate::geometry::Edge::classify_ray`] / [`classify_corner`] reject only what the exact
-//!   angular tests certainly reject, and send borderline cases to the exact test.
+//! * Every side and corner is registered in every cell its bounding box touches, grown by
+//!   `REGISTRATION_MARGIN` (1e-6).
+//! * Rays walk the cells they cross in order (Amanatides–Woo) and stop only once the nearest hit
+//!   found is closer than the entry of the next cell by `STOP_MARGIN` (0.01), far more than any
+//!   rounding error involved.
+//! * Inside a cell, [`crate::geometry::RaySide::test`] / [`classify_corner`] reject only what the
+//!   exact angular tests certainly reject and send borderline cases to the exact test. A certain
+//!   hit carries a cheap distance `t = (a−p)×e / d×e`, within
+//!   [`crate::geometry::APPROX_ERROR`] of the exact one when the crossing is well conditioned
+//!   (else the exact one is computed at once). A scan keeps every hit within twice that bound of
+//!   its best, and only those get the exact tan-formulation value at the end
+//!   (`Scan::resolve`), so the minimum is the brute-force minimum.
+//! * An IR query tests the sides of the sensor's own cell once for its three rays, walks on only
+//!   the rays that may still matter, each no farther than the nearest hit so far, and searches
+//!   corners only within that distance. [`SpatialIndex::ir_walls_estimate`] stops before the
+//!   exact evaluation; the IR sensor uses it when the rounded reading provably does not depend
+//!   on the difference (`crate::sensors`).
 //!
-//! The minimum of the evaluated values is therefore the minimum the brute-force loops compute.
-//! The one order-dependent behaviour of those loops — a NaN distance that becomes sticky when it
-//! arrives first — is handled by falling back to the brute-force loop whenever a NaN appears, as
-//! it does for points outside the indexed area, non-finite input, or a cone direction outside
-//! [−π, π]. `tests/spatial_index.rs` checks index == brute force bit for bit on random poses in
-//! all official labs.
+//! The one order-dependent behaviour of the original loops — a NaN distance that becomes sticky
+//! when it arrives first — is handled by falling back to the brute-force loop whenever a NaN
+//! appears, as for points outside the indexed area, non-finite input, more near-equal hits than
+//! a scan keeps, or a cone direction outside [−π, π]. `tests/spatial_index.rs` checks index ==
+//! brute force bit for bit on random and lattice poses in all official labs.
 use ciberpath_proto::Point;
 
 use crate::geometry::{
@@ -27,9 +36,8 @@ use crate::geometry::{
 };
 use crate::walls::LabGeometry;
 
-/// Side length of a grid cell, in lab units: one maze cell. The grid is aligned to even
-/// coordinates, so a maze cell's surrounding walls lie in its own grid cell (their centre lines
-/// are the cell boundaries) and most IR rays stop in the first cell.
+/// Side length of a grid cell, in lab units (half a maze cell; measured fastest on the official
+/// mazes against 0.5, 0.75, 1.5 and 2).
 const CELL: f64 = 1.0;
 /// Growth of each bounding box when registering it, in lab units (relative to coordinate size).
 const REGISTRATION_MARGIN: f64 = 1e-6;
