@@ -62,6 +62,10 @@ pub struct SpatialIndex {
     cell_edges: Vec<CellEdge>,
     /// Coordinates are small enough for the cheap crossing distances ([`APPROX_ERROR`]).
     approx_ok: bool,
+    /// CSR offsets into `near_corner_points`.
+    near_corner_start: Vec<u32>,
+    /// For each cell, every corner within [`CORNER_REACH`] (L∞) of it, copied inline.
+    near_corner_points: Vec<Point>,
     /// CSR offsets into `corner_points`.
     corner_start: Vec<u32>,
     /// The corners of each cell, copied inline in CSR order.
@@ -338,6 +342,37 @@ impl RayDir {
     }
 }
 
+/// The nearest of `corners` within ±π/6 of the cone's axis that is nearer than `limit`, if any
+/// (`cbWall::cornerDistance`).
+#[inline]
+fn nearest_corner_of(corners: &[Point], p: Point, cone: &Cone, limit: f64) -> Option<f64> {
+    let d = cone.units[2];
+    // Corners certainly not nearer than `limit` are skipped on their squared distance.
+    let far2 = limit * limit * (1.0 + 1e-9);
+    let mut best: Option<f64> = None;
+    for &corner in corners {
+        let (vx, vy) = (corner.x - p.x, corner.y - p.y);
+        if vx * vx + vy * vy > far2 {
+            continue;
+        }
+        let seen = match classify_corner(p, d, corner) {
+            Class::Out => false,
+            Class::In => true,
+            Class::Borderline => corner_in_cone(p, cone.psi, PI_6, corner),
+        };
+        if seen {
+            let dist = distance(p, corner);
+            if dist < limit && best.is_none_or(|b| dist < b) {
+                best = Some(dist);
+            }
+        }
+    }
+    best
+}
+
+/// Reach of the per-cell corner neighbourhood lists, in lab units.
+const CORNER_REACH: f64 = 1.5;
+
 /// How far a ray walk must go.
 #[derive(Debug, Clone, Copy)]
 enum Bound {
@@ -393,6 +428,8 @@ impl SpatialIndex {
             cell_edges: Vec::new(),
             approx_ok: xmin.abs().max(xmax.abs()).max(ymin.abs()).max(ymax.abs())
                 <= MAX_APPROX_COORD,
+            near_corner_start: Vec::new(),
+            near_corner_points: Vec::new(),
             corner_start: Vec::new(),
             corner_points: Vec::new(),
             usable: true,
@@ -436,6 +473,9 @@ impl SpatialIndex {
         let (s, ids) = index.bucket(&corner_boxes, margin);
         index.corner_start = s;
         index.corner_points = ids.iter().map(|&k| geometry.corners[k as usize]).collect();
+        let (s, ids) = index.bucket(&corner_boxes, margin + CORNER_REACH);
+        index.near_corner_start = s;
+        index.near_corner_points = ids.iter().map(|&k| geometry.corners[k as usize]).collect();
         index
     }
 
@@ -451,6 +491,8 @@ impl SpatialIndex {
             edge_ids: Vec::new(),
             cell_edges: Vec::new(),
             approx_ok: false,
+            near_corner_start: vec![0],
+            near_corner_points: Vec::new(),
             corner_start: vec![0],
             corner_points: Vec::new(),
             usable: false,
@@ -978,8 +1020,18 @@ impl SpatialIndex {
             return IrScan::Exact(geometry.ir_walls_reference(p, psi));
         }
         let limit = approx_min + 2.0 * APPROX_ERROR;
-        let range = self.sector_cells(p, &cone, limit);
-        let corner = self.nearest_corner_in(p, &cone, range, limit);
+        let corner = if limit < CORNER_REACH {
+            // Every corner nearer than `limit` is in the origin cell's neighbourhood list.
+            let c = o.cy * self.nx + o.cx;
+            let near = match self.near_corner_start.get(c..c + 2) {
+                Some(&[start, end]) => self.near_corner_points.get(start as usize..end as usize),
+                _ => None,
+            };
+            nearest_corner_of(near.unwrap_or_default(), p, &cone, limit)
+        } else {
+            let range = self.sector_cells(p, &cone, limit);
+            self.nearest_corner_in(p, &cone, range, limit)
+        };
         IrScan::Scanned { approx_min, corner }
     }
 
@@ -1021,27 +1073,13 @@ impl SpatialIndex {
         limit: f64,
     ) -> Option<f64> {
         let (cx0, cy0, cx1, cy1) = range;
-        let d = cone.units[2];
-        // Corners certainly not nearer than `limit` are skipped on their squared distance.
-        let far2 = limit * limit * (1.0 + 1e-9);
         let mut best: Option<f64> = None;
         for cy in cy0..=cy1 {
             for cx in cx0..=cx1 {
-                for &corner in self.cell_corners(cy * self.nx + cx) {
-                    let (vx, vy) = (corner.x - p.x, corner.y - p.y);
-                    if vx * vx + vy * vy > far2 {
-                        continue;
-                    }
-                    let seen = match classify_corner(p, d, corner) {
-                        Class::Out => false,
-                        Class::In => true,
-                        Class::Borderline => corner_in_cone(p, cone.psi, PI_6, corner),
-                    };
-                    if seen {
-                        let dist = distance(p, corner);
-                        if dist < limit && best.is_none_or(|b| dist < b) {
-                            best = Some(dist);
-                        }
+                let corners = self.cell_corners(cy * self.nx + cx);
+                if let Some(dist) = nearest_corner_of(corners, p, cone, limit) {
+                    if best.is_none_or(|b| dist < b) {
+                        best = Some(dist);
                     }
                 }
             }
