@@ -112,8 +112,10 @@ pub struct SensorBank {
     beacon_state: Vec<BeaconMeasure>,
     /// Working memory of the IR queries.
     scratch: IrScratch,
-    /// sin/cos of the heading, when an IR sensor at rim angle 0 computed them in the last update.
+    /// sin/cos of the heading computed in the last update (reused by the next motion step).
     pub heading_trig: Option<Trig>,
+    /// (bits, sin, cos) of each IR rim angle, computed once.
+    rim_trig: [(u64, f64, f64); NUM_IR_SENSORS],
 }
 
 /// Latencies in steps, per sensor class.
@@ -146,6 +148,7 @@ impl SensorBank {
             beacon_state: vec![BeaconMeasure::default(); n_beacons],
             scratch: IrScratch::default(),
             heading_trig: None,
+            rim_trig: [(u64::MAX, 0.0, 0.0); NUM_IR_SENSORS],
         }
     }
 
@@ -201,18 +204,48 @@ impl SensorBank {
         self.ground.push(ground(world.targets, center));
         self.compass
             .push(compass(pose.theta, world.noise.compass, rng));
-        self.heading_trig = None;
-        for (fifo, &phi) in self.ir.iter_mut().zip(ir_angles) {
-            let (p, psi, axis) = ir_origin(pose, phi);
-            if (phi + pose.theta).to_bits() == pose.theta.to_bits() {
-                self.heading_trig = Some(Trig {
-                    angle_bits: pose.theta.to_bits(),
-                    sin: axis.y,
-                    cos: axis.x,
-                });
-            }
-            let origin = IrOrigin { p, psi, axis };
-            fifo.push(ir_reading(&origin, others, world, rng, &mut self.scratch));
+        // sin/cos of the heading: exact, shared with the next motion step.
+        let theta = pose.theta;
+        let trig = Trig {
+            angle_bits: theta.to_bits(),
+            sin: theta.sin(),
+            cos: theta.cos(),
+        };
+        self.heading_trig = Some(trig);
+        for (i, (fifo, &phi)) in self.ir.iter_mut().zip(ir_angles).enumerate() {
+            let reading = if (phi + theta).to_bits() == theta.to_bits() {
+                // The rim angle is the heading itself: its sin/cos are `trig`.
+                let axis = Point {
+                    x: trig.cos,
+                    y: trig.sin,
+                };
+                let origin = IrOrigin {
+                    p: rim_point(pose, axis),
+                    psi: wrap1(theta + phi),
+                    axis,
+                };
+                ir_reading(&origin, others, world, rng, &mut self.scratch)
+            } else if others.is_empty() && phi.abs() <= 4.0 * PI {
+                if self.rim_trig[i].0 != phi.to_bits() {
+                    self.rim_trig[i] = (phi.to_bits(), phi.sin(), phi.cos());
+                }
+                let (_, sin_phi, cos_phi) = self.rim_trig[i];
+                ir_reading_rotated(
+                    pose,
+                    phi,
+                    trig,
+                    sin_phi,
+                    cos_phi,
+                    world,
+                    rng,
+                    &mut self.scratch,
+                )
+            } else {
+                let (p, psi, axis) = ir_origin(pose, phi);
+                let origin = IrOrigin { p, psi, axis };
+                ir_reading(&origin, others, world, rng, &mut self.scratch)
+            };
+            fifo.push(reading);
         }
         self.gps.push(gps(pose, world, rng));
         for (b, fifo) in self.beacons.iter_mut().enumerate() {
@@ -265,19 +298,19 @@ struct IrOrigin {
 /// Rim point, axis angle ψ and axis unit vector of the IR sensor at rim angle `phi`.
 fn ir_origin(pose: Pose, phi: f64) -> (Point, f64, Point) {
     let rim = phi + pose.theta;
-    let (sin_rim, cos_rim) = (rim.sin(), rim.cos());
-    let p = Point {
-        x: pose.x + ROBOT_RADIUS * cos_rim,
-        y: pose.y + ROBOT_RADIUS * sin_rim,
+    let axis = Point {
+        x: rim.cos(),
+        y: rim.sin(),
     };
-    (
-        p,
-        wrap1(pose.theta + phi),
-        Point {
-            x: cos_rim,
-            y: sin_rim,
-        },
-    )
+    (rim_point(pose, axis), wrap1(pose.theta + phi), axis)
+}
+
+/// `(x + 0.5·cos, y + 0.5·sin)`: the rim point in the direction `axis`.
+fn rim_point(pose: Pose, axis: Point) -> Point {
+    Point {
+        x: pose.x + ROBOT_RADIUS * axis.x,
+        y: pose.y + ROBOT_RADIUS * axis.y,
+    }
 }
 
 /// The other robots part of the IR minimum, combined with the walls' minimum `min`.
@@ -307,9 +340,37 @@ fn ir_reading(
         .index
         .ir_walls_estimate(world.geometry, p, psi, axis, scratch);
     let noise = rng.normal(0.0, world.noise.obstacle);
+    finish_reading(origin, others, world, noise, estimate)
+}
+
+/// [`ir_reading`] with the noise already drawn.
+fn ir_reading_with_noise(
+    origin: &IrOrigin,
+    others: &[Point],
+    world: &World<'_>,
+    noise: f64,
+    scratch: &mut IrScratch,
+) -> f64 {
+    let IrOrigin { p, psi, axis } = *origin;
+    let estimate = world
+        .index
+        .ir_walls_estimate(world.geometry, p, psi, axis, scratch);
+    finish_reading(origin, others, world, noise, estimate)
+}
+
+/// The reading from an estimate at the original's rim point: the estimate when provably the
+/// same, else the exact distance.
+fn finish_reading(
+    origin: &IrOrigin,
+    others: &[Point],
+    world: &World<'_>,
+    noise: f64,
+    estimate: crate::spatial::WallEstimate,
+) -> f64 {
+    let IrOrigin { p, psi, axis } = *origin;
     if !estimate.exact {
         let d = with_robots(estimate.value, p, psi, others);
-        if let Some(value) = ir_value_if_certain(d, noise) {
+        if let Some(value) = ir_value_if_certain(d, noise, APPROX_ERROR) {
             return value;
         }
     }
@@ -322,10 +383,44 @@ fn ir_reading(
     ir_value_from(d, noise)
 }
 
-/// The IR value of distance `d`, when every distance within [`APPROX_ERROR`] of `d` gives the
-/// same value; `None` otherwise.
-fn ir_value_if_certain(d: f64, noise: f64) -> Option<f64> {
-    let e = APPROX_ERROR;
+/// An IR reading with no other robot around, first from a rim point rotated from the heading's
+/// sin/cos instead of `cos(φ+θ)`, `sin(φ+θ)` (saving two libm calls). The rotated point is within
+/// 1e-14 of the original's; when the estimate from it is clean (`WallEstimate::clean`) it is
+/// within 2·[`APPROX_ERROR`] of the exact distance, and the reading is used when that cannot
+/// change it. Otherwise the sensor is evaluated from the original's rim point.
+#[allow(clippy::too_many_arguments)]
+fn ir_reading_rotated(
+    pose: Pose,
+    phi: f64,
+    heading: Trig,
+    sin_phi: f64,
+    cos_phi: f64,
+    world: &World<'_>,
+    rng: &mut GlibcRand,
+    scratch: &mut IrScratch,
+) -> f64 {
+    let axis = Point {
+        x: heading.cos * cos_phi - heading.sin * sin_phi,
+        y: heading.sin * cos_phi + heading.cos * sin_phi,
+    };
+    let p = rim_point(pose, axis);
+    let psi = wrap1(pose.theta + phi);
+    let estimate = world
+        .index
+        .ir_walls_estimate(world.geometry, p, psi, axis, scratch);
+    let noise = rng.normal(0.0, world.noise.obstacle);
+    if estimate.clean && !estimate.exact {
+        if let Some(value) = ir_value_if_certain(estimate.value, noise, 2.0 * APPROX_ERROR) {
+            return value;
+        }
+    }
+    let (p, psi, axis) = ir_origin(pose, phi);
+    ir_reading_with_noise(&IrOrigin { p, psi, axis }, &[], world, noise, scratch)
+}
+
+/// The IR value of distance `d`, when every distance within `e` of `d` gives the same value;
+/// `None` otherwise.
+fn ir_value_if_certain(d: f64, noise: f64, e: f64) -> Option<f64> {
     if d < IR_SATURATION_DISTANCE - 2.0 * e {
         // Every candidate reads 100.
         return Some(ir_value_from(d, noise));

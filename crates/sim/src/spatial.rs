@@ -105,6 +105,8 @@ struct Scan {
     /// Normalised direction and its tangent (computed on first need).
     theta: f64,
     tan_theta: Option<f64>,
+    /// No hit needed an exact evaluation (every decision had a margin; see `WallEstimate`).
+    clean: bool,
 }
 
 impl Scan {
@@ -119,6 +121,7 @@ impl Scan {
             n: 0,
             theta,
             tan_theta: None,
+            clean: true,
         }
     }
 
@@ -129,6 +132,7 @@ impl Scan {
         self.n = 0;
         self.theta = theta;
         self.tan_theta = None;
+        self.clean = true;
     }
 
     fn tan(&mut self) -> f64 {
@@ -264,11 +268,12 @@ fn finish_ir(
 enum IrScan {
     /// Answered exactly (by the brute-force loops).
     Exact(f64),
-    /// The three ray scans are in the caller's array; their cheap minimum and the nearest
-    /// corner below it.
+    /// The three ray scans are in the caller's array; their cheap minimum, the nearest corner
+    /// below it, and whether every decision had its margin (no exact test was needed).
     Scanned {
         approx_min: f64,
         corner: Option<f64>,
+        clean: bool,
     },
 }
 
@@ -294,6 +299,10 @@ pub struct WallEstimate {
     pub value: f64,
     /// False when `value` may differ from the exact result by up to [`APPROX_ERROR`].
     pub exact: bool,
+    /// Every decision was taken with its full margin, without an exact angular test or exact
+    /// distance: then an origin moved by less than 1e-14 gives an estimate within another 1e-10
+    /// of this one (the decisions are the same, distances move by at most 100× the offset).
+    pub clean: bool,
 }
 
 impl Origin {
@@ -343,9 +352,15 @@ impl RayDir {
 }
 
 /// The nearest of `corners` within ±π/6 of the cone's axis that is nearer than `limit`, if any
-/// (`cbWall::cornerDistance`).
+/// (`cbWall::cornerDistance`); `clean` is cleared when a corner needed the exact angular test.
 #[inline]
-fn nearest_corner_of(corners: &[Point], p: Point, cone: &Cone, limit: f64) -> Option<f64> {
+fn nearest_corner_of(
+    corners: &[Point],
+    p: Point,
+    cone: &Cone,
+    limit: f64,
+    clean: &mut bool,
+) -> Option<f64> {
     let d = cone.units[2];
     // Corners certainly not nearer than `limit` are skipped on their squared distance.
     let far2 = limit * limit * (1.0 + 1e-9);
@@ -358,7 +373,10 @@ fn nearest_corner_of(corners: &[Point], p: Point, cone: &Cone, limit: f64) -> Op
         let seen = match classify_corner(p, d, corner) {
             Class::Out => false,
             Class::In => true,
-            Class::Borderline => corner_in_cone(p, cone.psi, PI_6, corner),
+            Class::Borderline => {
+                *clean = false;
+                corner_in_cone(p, cone.psi, PI_6, corner)
+            }
         };
         if seen {
             let dist = distance(p, corner);
@@ -910,6 +928,9 @@ impl SpatialIndex {
         scan: &mut Scan,
     ) -> bool {
         let edge = &geometry.edges[cell_edge.id as usize];
+        if test != RayTest::Out {
+            scan.clean = false;
+        }
         let value = match test {
             RayTest::Out => return true,
             RayTest::Hit { .. } => {
@@ -944,9 +965,9 @@ impl SpatialIndex {
         let mut scans = [Scan::new(0.0); 3];
         match self.ir_scan(geometry, p, psi, d, &mut scans) {
             IrScan::Exact(v) => v,
-            IrScan::Scanned { approx_min, corner } => {
-                finish_ir(geometry, p, &mut scans, approx_min, corner)
-            }
+            IrScan::Scanned {
+                approx_min, corner, ..
+            } => finish_ir(geometry, p, &mut scans, approx_min, corner),
         }
     }
 
@@ -962,10 +983,19 @@ impl SpatialIndex {
         scratch: &mut IrScratch,
     ) -> WallEstimate {
         match self.ir_scan(geometry, p, psi, d, &mut scratch.scans) {
-            IrScan::Exact(value) => WallEstimate { value, exact: true },
-            IrScan::Scanned { approx_min, corner } => WallEstimate {
+            IrScan::Exact(value) => WallEstimate {
+                value,
+                exact: true,
+                clean: false,
+            },
+            IrScan::Scanned {
+                approx_min,
+                corner,
+                clean,
+            } => WallEstimate {
                 value: corner.map_or(approx_min, |c| c.min(approx_min)),
                 exact: false,
+                clean,
             },
         }
     }
@@ -1020,6 +1050,8 @@ impl SpatialIndex {
             return IrScan::Exact(geometry.ir_walls_reference(p, psi));
         }
         let limit = approx_min + 2.0 * APPROX_ERROR;
+        // Tiny limits leave no room for the corner margins: not clean.
+        let mut clean = scans.iter().all(|s| s.clean) && limit > 1e-4;
         let corner = if limit < CORNER_REACH {
             // Every corner nearer than `limit` is in the origin cell's neighbourhood list.
             let c = o.cy * self.nx + o.cx;
@@ -1027,12 +1059,16 @@ impl SpatialIndex {
                 Some(&[start, end]) => self.near_corner_points.get(start as usize..end as usize),
                 _ => None,
             };
-            nearest_corner_of(near.unwrap_or_default(), p, &cone, limit)
+            nearest_corner_of(near.unwrap_or_default(), p, &cone, limit, &mut clean)
         } else {
             let range = self.sector_cells(p, &cone, limit);
-            self.nearest_corner_in(p, &cone, range, limit)
+            self.nearest_corner_in(p, &cone, range, limit, &mut clean)
         };
-        IrScan::Scanned { approx_min, corner }
+        IrScan::Scanned {
+            approx_min,
+            corner,
+            clean,
+        }
     }
 
     /// Cells covering the circular sector of `cone` with radius `radius` around `p`.
@@ -1071,13 +1107,14 @@ impl SpatialIndex {
         cone: &Cone,
         range: (usize, usize, usize, usize),
         limit: f64,
+        clean: &mut bool,
     ) -> Option<f64> {
         let (cx0, cy0, cx1, cy1) = range;
         let mut best: Option<f64> = None;
         for cy in cy0..=cy1 {
             for cx in cx0..=cx1 {
                 let corners = self.cell_corners(cy * self.nx + cx);
-                if let Some(dist) = nearest_corner_of(corners, p, cone, limit) {
+                if let Some(dist) = nearest_corner_of(corners, p, cone, limit, clean) {
                     if best.is_none_or(|b| dist < b) {
                         best = Some(dist);
                     }

@@ -122,12 +122,19 @@ fn check_ir_readings(lab: &Indexed, x: f64, y: f64, theta: f64, seed: u32) {
         gps_offset: (0.0, 0.0),
     };
     let pose = Pose { x, y, theta };
+    // The default rim angles, and registration-style custom ones (degrees → radians).
+    let custom = [90.0f64, -45.0, 170.0, 12.5].map(|deg| deg / 180.0 * PI);
+    let angles = if seed % 2 == 0 {
+        DEFAULT_IR_ANGLES
+    } else {
+        custom
+    };
     let mut bank = SensorBank::new(Latencies::default(), lab.lab.beacons.len());
     let mut rng = GlibcRand::new(seed);
-    bank.update(pose, false, &DEFAULT_IR_ANGLES, &[], &world, &mut rng);
+    bank.update(pose, false, &angles, &[], &world, &mut rng);
     let mut exact_rng = GlibcRand::new(seed);
     let _compass = sensors::compass(theta, world.noise.compass, &mut exact_rng);
-    for (i, &phi) in DEFAULT_IR_ANGLES.iter().enumerate() {
+    for (i, &phi) in angles.iter().enumerate() {
         let d = sensors::ir_distance(pose, phi, &[], &world);
         let exact = sensors::ir_value(d, world.noise.obstacle, &mut exact_rng);
         assert_eq!(
