@@ -24,6 +24,9 @@ use crate::perception::{classify, near_centre_aligned, nearest_dir, scene, Unkno
 /// A reading is used by the filter only when the predicted distance is below this (the 1/d
 /// noise makes farther ones nearly uninformative).
 const IR_USEFUL_DISTANCE: f64 = 1.6;
+/// Radius of the arcs on which corners are taken (the distance from a cell centre to its wall
+/// faces, so the arc is centred on the inner corner).
+const CORNER_RADIUS: f64 = 0.9;
 /// Readings over which the GPS offset is averaged.
 const GPS_WINDOW: u32 = 400;
 /// Readings needed (net, one state over the other) before a wall goes on the map.
@@ -548,31 +551,63 @@ impl Agent {
     }
 }
 
-/// The first straight run of `path` (which starts at the robot's cell) as one Move to the run's
-/// last cell.
+/// The whole of `path` (which starts at the robot's cell) as commands: one Move per straight
+/// run, the last one stopping on the path's last cell. A quarter turn inside the path is taken as
+/// an [`Command::Arc`] of radius [`CORNER_RADIUS`] around the corner of the turning cell, so the
+/// robot does not stop there; any other change of direction stops and turns in place.
+///
+/// The arc is safe in any cell: its centre is the inner corner of the turn (0.9 from the cell
+/// centre along both axes, where the wall faces meet), so the robot's centre stays 0.9 from that
+/// corner and farther from every other wall face of the cell (`physics.md` §1.3, §1.6).
 fn plan_commands(path: &[Cell]) -> Vec<Command> {
-    let [from, next, ..] = path else {
-        return Vec::new();
-    };
-    let Some(dir) = from.dir_to(*next) else {
-        return Vec::new();
-    };
-    let mut end = *next;
-    for cell in &path[2..] {
-        if end.dir_to(*cell) != Some(dir) {
-            break;
+    let mut commands = Vec::new();
+    let mut i = 0;
+    while i + 1 < path.len() {
+        let Some(dir) = path[i].dir_to(path[i + 1]) else {
+            return commands;
+        };
+        let mut end = i + 1;
+        while end + 1 < path.len() && path[end].dir_to(path[end + 1]) == Some(dir) {
+            end += 1;
         }
-        end = *cell;
+        let heading = dir_heading(dir);
+        let (cx, cy) = path[end].centre();
+        let turn = path
+            .get(end + 1)
+            .and_then(|next| path[end].dir_to(*next))
+            .filter(|next| *next == dir.left() || *next == dir.right());
+        match turn {
+            Some(next) => {
+                let (dx, dy) = delta(dir);
+                let (nx, ny) = delta(next);
+                let r = CORNER_RADIUS;
+                commands.push(Command::Move {
+                    target: [cx - r * dx, cy - r * dy],
+                    heading,
+                    stop_at_target: false,
+                });
+                commands.push(Command::Arc {
+                    centre: [cx - r * dx + r * nx, cy - r * dy + r * ny],
+                    radius: r,
+                    left: next == dir.left(),
+                    to_heading: dir_heading(next),
+                });
+            }
+            None => commands.push(Command::Move {
+                target: [cx, cy],
+                heading,
+                stop_at_target: true,
+            }),
+        }
+        i = end;
     }
-    let heading = dir_heading(dir);
-    let (x, y) = end.centre();
-    // The Move turns in place first when the heading is far off, and starts driving while it
-    // finishes the turn.
-    vec![Command::Move {
-        target: [x, y],
-        heading,
-        stop_at_target: true,
-    }]
+    commands
+}
+
+/// The unit vector (x, y) of a direction.
+fn delta(dir: Dir) -> (f64, f64) {
+    let (dr, dc) = dir.delta();
+    (f64::from(dc), f64::from(dr))
 }
 
 fn dir_heading(dir: Dir) -> f64 {

@@ -76,8 +76,26 @@ pub enum Command {
         /// Radians.
         heading: f64,
     },
+    /// Follow a circular arc around `centre` (counter-clockwise when `left`), at constant speed,
+    /// until the heading reaches `to_heading`: a corner taken without stopping.
+    Arc {
+        /// The arc's centre (the corner the robot turns around).
+        centre: [f64; 2],
+        /// The arc's radius.
+        radius: f64,
+        /// Turning left (counter-clockwise) or right.
+        left: bool,
+        /// The heading at the end of the arc, radians.
+        to_heading: f64,
+    },
     /// Motors off.
     Stop,
+}
+
+/// The fastest speed on an arc of `radius` with both wheels within `max` (physics.md §3.3:
+/// rotation = outR − outL, speed = their mean): v·(1 + 1/(2R)) ≤ max.
+pub fn arc_speed(radius: f64, max: f64) -> f64 {
+    max / (1.0 + 1.0 / (2.0 * radius))
 }
 
 /// Wheel powers and whether the command is complete.
@@ -115,6 +133,35 @@ pub fn control(
             right: 0.0,
             done: true,
         },
+        Command::Arc {
+            centre,
+            radius,
+            left,
+            to_heading,
+        } => {
+            let (dx, dy) = (pose.x - centre[0], pose.y - centre[1]);
+            let sense = if left { 1.0 } else { -1.0 };
+            let tangent = dy.atan2(dx) + sense * std::f64::consts::FRAC_PI_2;
+            // Outside the circle: bend towards the centre.
+            let radial = dx.hypot(dy) - radius;
+            let theta_ref = tangent
+                + sense
+                    * (params.lateral_gain * radial).clamp(-params.lateral_max, params.lateral_max);
+            let v = arc_speed(radius, params.max_power);
+            // Both sides looked at one cycle ahead: the heading with its coasting rotation, the
+            // tangent advanced by the arc's own rotation v/R.
+            let heading_error = wrap(pose.theta + coast_rot - theta_ref - sense * v / radius);
+            // Feed-forward rotation v/R per cycle (wheels differ by half of it each side), plus
+            // the heading loop.
+            let rot = sense * v / radius / 2.0 - params.p_theta * heading_error;
+            let (left_power, right_power) = wheels(v, rot, params.max_power);
+            let done = sense * wrap(pose.theta - to_heading) >= -params.heading_tolerance;
+            Output {
+                left: left_power,
+                right: right_power,
+                done,
+            }
+        }
         Command::Rotate { heading } => {
             let error = wrap(pose.theta + coast_rot - heading);
             let done = wrap(pose.theta - heading).abs() < params.heading_tolerance
@@ -270,6 +317,51 @@ mod tests {
         );
         assert!(plant.pose.y.abs() < 0.05, "{:?}", plant.pose);
         assert!((plant.pose.x - 8.0).abs() < 0.05);
+    }
+
+    #[test]
+    fn an_arc_turns_a_corner_at_speed_and_stays_on_its_circle() {
+        // Entering a cell from the west at its boundary region, turning north around the
+        // cell's north-west corner (radius 0.9).
+        let mut plant = Plant {
+            pose: Pose {
+                x: -0.9,
+                y: 0.0,
+                theta: 0.0,
+            },
+            o_r: 0.09,
+            o_l: 0.09,
+        };
+        let params = ControlParams::default();
+        let command = Command::Arc {
+            centre: [-0.9, 0.9],
+            radius: 0.9,
+            left: true,
+            to_heading: std::f64::consts::FRAC_PI_2,
+        };
+        let mut cycles = 0;
+        loop {
+            let out = control(&command, plant.pose, (plant.o_r, plant.o_l), &params);
+            if out.done {
+                break;
+            }
+            plant.step(out.left, out.right);
+            let r = (plant.pose.x + 0.9).hypot(plant.pose.y - 0.9);
+            assert!(
+                (r - 0.9).abs() < 0.12,
+                "off the circle: {r} at {:?}",
+                plant.pose
+            );
+            cycles += 1;
+            assert!(cycles < 40, "arc not done");
+        }
+        // A quarter of a 0.9 circle is 1.41 units: about 15 cycles at the arc speed.
+        assert!(cycles <= 18, "{cycles} cycles");
+        assert!(
+            plant.pose.x.abs() < 0.15 && (plant.pose.y - 0.9).abs() < 0.15,
+            "{:?}",
+            plant.pose
+        );
     }
 
     #[test]
