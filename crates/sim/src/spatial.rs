@@ -62,8 +62,11 @@ pub struct SpatialIndex {
     cell_edges: Vec<CellEdge>,
     /// Coordinates are small enough for the cheap crossing distances ([`APPROX_ERROR`]).
     approx_ok: bool,
-    /// CSR offsets into `near_corner_points`.
+    /// CSR offsets into `near_corner_points` / `near_corner_gap`.
     near_corner_start: Vec<u32>,
+    /// For each entry of `near_corner_points`, a lower bound of the distance from any point of
+    /// its cell to the corner; each cell's entries are sorted by it.
+    near_corner_gap: Vec<f64>,
     /// For each cell, every corner within [`CORNER_REACH`] (L∞) of it, copied inline.
     near_corner_points: Vec<Point>,
     /// CSR offsets into `corner_points`.
@@ -447,6 +450,7 @@ impl SpatialIndex {
             approx_ok: xmin.abs().max(xmax.abs()).max(ymin.abs()).max(ymax.abs())
                 <= MAX_APPROX_COORD,
             near_corner_start: Vec::new(),
+            near_corner_gap: Vec::new(),
             near_corner_points: Vec::new(),
             corner_start: Vec::new(),
             corner_points: Vec::new(),
@@ -493,8 +497,43 @@ impl SpatialIndex {
         index.corner_points = ids.iter().map(|&k| geometry.corners[k as usize]).collect();
         let (s, ids) = index.bucket(&corner_boxes, margin + CORNER_REACH);
         index.near_corner_start = s;
-        index.near_corner_points = ids.iter().map(|&k| geometry.corners[k as usize]).collect();
+        index.sort_near_corners(geometry, &ids);
         index
+    }
+
+    /// Fills `near_corner_points` / `near_corner_gap` from the CSR ids, each cell's corners
+    /// sorted by their distance to the cell (a hair less, so it stays a lower bound).
+    fn sort_near_corners(&mut self, geometry: &LabGeometry, ids: &[u32]) {
+        let mut points = Vec::with_capacity(ids.len());
+        let mut gaps = Vec::with_capacity(ids.len());
+        let mut entries: Vec<(f64, Point)> = Vec::new();
+        for c in 0..self.nx * self.ny {
+            let (cx, cy) = (c % self.nx, c / self.nx);
+            let (left, bottom) = (
+                self.x0 + cx as f64 * self.cell,
+                self.y0 + cy as f64 * self.cell,
+            );
+            let (start, end) = (
+                self.near_corner_start[c] as usize,
+                self.near_corner_start[c + 1] as usize,
+            );
+            entries.clear();
+            for &k in &ids[start..end] {
+                let q = geometry.corners[k as usize];
+                let dx = (left - q.x).max(q.x - (left + self.cell)).max(0.0);
+                let dy = (bottom - q.y).max(q.y - (bottom + self.cell)).max(0.0);
+                let gap =
+                    ((dx * dx + dy * dy).sqrt() * (1.0 - 1e-9) - REGISTRATION_MARGIN).max(0.0);
+                entries.push((gap, q));
+            }
+            entries.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for &(gap, q) in &entries {
+                gaps.push(gap);
+                points.push(q);
+            }
+        }
+        self.near_corner_points = points;
+        self.near_corner_gap = gaps;
     }
 
     fn unusable() -> SpatialIndex {
@@ -510,6 +549,7 @@ impl SpatialIndex {
             cell_edges: Vec::new(),
             approx_ok: false,
             near_corner_start: vec![0],
+            near_corner_gap: Vec::new(),
             near_corner_points: Vec::new(),
             corner_start: vec![0],
             corner_points: Vec::new(),
@@ -1054,12 +1094,18 @@ impl SpatialIndex {
         let mut clean = scans.iter().all(|s| s.clean) && limit > 1e-4;
         let corner = if limit < CORNER_REACH {
             // Every corner nearer than `limit` is in the origin cell's neighbourhood list.
+            // Sorted by their distance to the cell: those at `limit` or beyond cannot be nearer.
             let c = o.cy * self.nx + o.cx;
-            let near = match self.near_corner_start.get(c..c + 2) {
-                Some(&[start, end]) => self.near_corner_points.get(start as usize..end as usize),
-                _ => None,
+            let (points, gaps) = match self.near_corner_start.get(c..c + 2) {
+                Some(&[start, end]) => (
+                    self.near_corner_points.get(start as usize..end as usize),
+                    self.near_corner_gap.get(start as usize..end as usize),
+                ),
+                _ => (None, None),
             };
-            nearest_corner_of(near.unwrap_or_default(), p, &cone, limit, &mut clean)
+            let (points, gaps) = (points.unwrap_or_default(), gaps.unwrap_or_default());
+            let k = gaps.partition_point(|&gap| gap < limit).min(points.len());
+            nearest_corner_of(&points[..k], p, &cone, limit, &mut clean)
         } else {
             let range = self.sector_cells(p, &cone, limit);
             self.nearest_corner_in(p, &cone, range, limit, &mut clean)
