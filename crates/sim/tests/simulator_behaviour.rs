@@ -733,3 +733,84 @@ fn log_records_exist_only_while_running_and_show_the_received_actions() {
         Err(ciberpath_sim::ActionError::UnknownRobot(9))
     );
 }
+
+#[test]
+fn returning_score_is_penalties_plus_the_shortest_path_ratio_and_fifteen_at_the_end() {
+    let mut params = score_params();
+    params.sim_time = 40;
+    let mut sim = c1(ScoringMode::Competitive, params);
+    let lab = sim.lab().clone();
+    let visiting = Actions {
+        visiting_led: Some(true),
+        ..Actions::default()
+    };
+    // Visit targets 0, 1, 2 (the last one far from the start), then signal the return there.
+    for t in &lab.targets {
+        assert!(sim.place_robot(1, t.position.x, t.position.y, 0.0));
+        cycle(&mut sim, &[(1, visiting.clone())]);
+    }
+    let returning = Actions {
+        visiting_led: Some(false),
+        returning_led: Some(true),
+        ..Actions::default()
+    };
+    cycle(&mut sim, &[(1, returning)]);
+    // penalties: 400 − 3·100 − 100 = 0; d = d₀, so ⌊100·(float)d/d₀⌋ is 100 (or 99 by the float).
+    let (s, _, mask) = score(&sim);
+    assert_eq!(mask, "111");
+    assert!(s == 100 || s == 99, "score {s}");
+    assert_eq!(sim.robot_outcomes()[0].state, RobotState::Returning);
+    // Back at the start the ratio is 0.
+    let start = common::grid("rmi-2122/C1-grid.xml").positions[0];
+    assert!(sim.place_robot(1, start.x, start.y, 0.0));
+    cycle(&mut sim, &[]);
+    assert_eq!(score(&sim).0, 0);
+    // Still RETURNING at Time = SimTime without EndLed: +15.
+    while sim.time() < 40 {
+        cycle(&mut sim, &[]);
+    }
+    assert_eq!(score(&sim).0, 15);
+    assert_eq!(sim.state(), SimState::Finished);
+}
+
+#[test]
+fn registration_after_the_end_is_accepted_and_never_moves() {
+    let mut params = noiseless();
+    params.sim_time = 2;
+    let mut sim = running(
+        new_sim(
+            room(),
+            grid(&[(3.0, 5.0, 0.0), (3.0, 8.0, 0.0)]),
+            params,
+            ScoringMode::Competitive,
+        ),
+        1,
+    );
+    cycle(&mut sim, &[]);
+    cycle(&mut sim, &[]);
+    assert_eq!(sim.state(), SimState::Finished);
+    assert_eq!(
+        sim.register(&robot(RequestedId::Auto)),
+        RegistrationOutcome::Robot(2)
+    );
+    for _ in 0..5 {
+        cycle(&mut sim, &[(2, motors(0.15, 0.15))]);
+    }
+    assert_eq!(sim.true_pose(2), Some((3.0, 8.0, 0.0)));
+    assert_eq!(sim.measures(2).map(|m| m.time), Some(2));
+}
+
+#[test]
+fn control_end_led_leaves_only_the_penalties() {
+    let mut sim = c1(ScoringMode::Control, score_params());
+    assert!(sim.place_robot(1, 5.0, 11.0, 0.0));
+    cycle(&mut sim, &[]);
+    assert_eq!(score(&sim).0, 10);
+    let end = Actions {
+        end_led: Some(true),
+        ..Actions::default()
+    };
+    cycle(&mut sim, &[(1, end)]);
+    assert_eq!(score(&sim).0, 0, "lap points are lost with EndLed");
+    assert_eq!(sim.robot_outcomes()[0].state, RobotState::Finished);
+}
