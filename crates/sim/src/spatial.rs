@@ -309,28 +309,23 @@ pub struct WallEstimate {
 }
 
 impl Origin {
-    /// The distance along the ray at which it leaves the origin's cell (as the walk computes it).
+    /// Whether the ray along `d` is still in the origin's cell at distance `t` (`t ≤ t_exit`, or
+    /// `t < t_exit` when `strict`), decided with products instead of divisions by `d`;
+    /// the callers' margins dwarf the difference.
     #[inline]
-    fn exit(&self, r: &RayDir) -> f64 {
-        let tx = if r.d.x > 0.0 {
-            self.to_right * r.inv.x
-        } else if r.d.x < 0.0 {
-            self.to_left * r.inv.x
-        } else {
-            f64::INFINITY
-        };
-        let ty = if r.d.y > 0.0 {
-            self.to_top * r.inv.y
-        } else if r.d.y < 0.0 {
-            self.to_bottom * r.inv.y
-        } else {
-            f64::INFINITY
-        };
-        if tx < ty {
-            tx
-        } else {
-            ty
+    fn holds(&self, d: Point, t: f64, strict: bool) -> bool {
+        if !t.is_finite() {
+            return false;
         }
+        let (sx, sy) = (t * d.x, t * d.y);
+        let within = |s: f64, lo: f64, hi: f64| {
+            if strict {
+                s < hi && s > lo
+            } else {
+                s <= hi && s >= lo
+            }
+        };
+        within(sx, self.to_left, self.to_right) && within(sy, self.to_bottom, self.to_top)
     }
 }
 
@@ -1064,15 +1059,16 @@ impl SpatialIndex {
             return IrScan::Exact(geometry.ir_walls_reference(p, psi));
         }
         let mut approx_min = scans.iter().fold(f64::INFINITY, |m, s| m.min(s.best));
-        let rays = cone.units.map(RayDir::new);
-        for (scan, ray) in scans.iter_mut().zip(&rays) {
-            let t_exit = o.exit(ray);
-            let done = scan.best <= t_exit - STOP_MARGIN
+        for (scan, &unit) in scans.iter_mut().zip(&cone.units) {
+            // Done: the best hit is in the cell by the stop margin, or the cell holds the ray
+            // beyond every distance that can still matter.
+            let done = o.holds(unit, scan.best + STOP_MARGIN, false)
                 || (approx_min.is_finite()
-                    && t_exit - STOP_MARGIN > approx_min + 2.0 * APPROX_ERROR);
+                    && o.holds(unit, approx_min + 2.0 * APPROX_ERROR + STOP_MARGIN, true));
             if done {
                 continue;
             }
+            let ray = &RayDir::new(unit);
             let bound = if approx_min.is_finite() {
                 Bound::Upto(approx_min + 2.0 * APPROX_ERROR)
             } else {
@@ -1104,8 +1100,14 @@ impl SpatialIndex {
                 _ => (None, None),
             };
             let (points, gaps) = (points.unwrap_or_default(), gaps.unwrap_or_default());
-            let k = gaps.partition_point(|&gap| gap < limit).min(points.len());
-            nearest_corner_of(&points[..k], p, &cone, limit, &mut clean)
+            let k = gaps.iter().take_while(|&&gap| gap < limit).count();
+            nearest_corner_of(
+                points.get(..k).unwrap_or(points),
+                p,
+                &cone,
+                limit,
+                &mut clean,
+            )
         } else {
             let range = self.sector_cells(p, &cone, limit);
             self.nearest_corner_in(p, &cone, range, limit, &mut clean)
