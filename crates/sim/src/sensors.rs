@@ -270,7 +270,18 @@ pub fn ground(targets: &[Target], center: Point) -> i32 {
 
 /// `cbTarget::contains(p, ROBOT_RADIUS)`: |c − p| ≤ radius − 0.5.
 pub fn target_contains(target: &Target, p: Point) -> bool {
-    distance(target.position, p) <= target.radius - ROBOT_RADIUS
+    let reach = target.radius - ROBOT_RADIUS;
+    let (dx, dy) = (target.position.x - p.x, target.position.y - p.y);
+    let s = dx * dx + dy * dy;
+    // Clearly inside or outside on the squares (the rounded square root is monotonic and moves
+    // far less than the relative 1e-12); the original's comparison otherwise.
+    if reach > 0.0 && s < reach * reach * (1.0 - 1e-12) {
+        true
+    } else if reach >= 0.0 && s > reach * reach * (1.0 + 1e-12) {
+        false
+    } else {
+        distance(target.position, p) <= reach
+    }
 }
 
 /// `cbCompassSensor::update`: noisy heading in whole degrees.
@@ -435,8 +446,9 @@ fn ir_value_if_certain(d: f64, noise: f64, e: f64) -> Option<f64> {
     let v = 10.0 * (inv + noise) + 0.5;
     // e/(d(d−e)) = e·inv²/(1 − e·inv) and e·inv < 1e-6 here, so 1% of slack covers it.
     let spread = 10.0 * e * inv * inv * 1.01 + 1e-9 * (1.0 + v.abs());
-    let low = floor(v - spread);
-    if low == floor(v + spread) {
+    let low = floor(v);
+    let fraction = v - low;
+    if fraction > spread && fraction < 1.0 - spread {
         Some(low / 10.0)
     } else {
         None
@@ -555,6 +567,39 @@ mod tests {
         assert_eq!(ground(&targets, pt(0.6, 0.0)), 1);
         assert_eq!(ground(&targets, pt(0.71, 0.0)), -1);
         assert_eq!(ground(&[], pt(0.0, 0.0)), -1);
+    }
+
+    #[test]
+    fn target_containment_matches_the_square_root_comparison() {
+        let t = Target {
+            position: pt(3.0, 11.0),
+            radius: 1.0,
+        };
+        let mut x = 0.1f64;
+        for _ in 0..20_000 {
+            x = (x * 7717.3).sin();
+            let p = pt(3.0 + 0.6 * x, 11.0 + 0.6 * (x * 31.0).cos());
+            assert_eq!(
+                target_contains(&t, p),
+                distance(t.position, p) <= 0.5,
+                "{p:?}"
+            );
+        }
+        assert!(target_contains(&t, pt(3.5, 11.0)));
+        assert!(target_contains(
+            &Target {
+                position: pt(0.0, 0.0),
+                radius: 0.5
+            },
+            pt(0.0, 0.0)
+        ));
+        assert!(!target_contains(
+            &Target {
+                position: pt(0.0, 0.0),
+                radius: 0.4
+            },
+            pt(0.0, 0.0)
+        ));
     }
 
     #[test]
