@@ -570,3 +570,32 @@ fn several_robots_take_their_grid_positions_and_all_get_measures() {
         );
     }
 }
+
+#[test]
+fn a_viewer_removes_a_robot_which_then_gets_no_more_measures() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let params = quiet_params(dir.path(), r#"CycleTime="10""#);
+    let server = ServeProcess::start(&["--param", &params]);
+    let mut robot = Client::new();
+    robot.register(server.addr, ROBOT);
+    let mut viewer = Client::new();
+    viewer.register(server.addr, "<View/>\0");
+    robot.next_text();
+    viewer.act(r#"<Robot Id="1" Removed="Yes"/>"#);
+    // Within a few cycles the viewer sees the robot Removed ...
+    let mut removed = false;
+    for _ in 0..50 {
+        let text = viewer.next_text();
+        if text.contains(r#"State="Removed""#) {
+            removed = true;
+            break;
+        }
+    }
+    assert!(removed, "the viewer reports the robot removed");
+    // ... and the robot's Measures stop (drain what was already queued).
+    while robot.recv_within(Duration::from_millis(30)).is_some() {}
+    assert!(
+        robot.recv_within(Duration::from_millis(200)).is_none(),
+        "a removed robot gets no Measures"
+    );
+}
