@@ -33,6 +33,9 @@ pub enum Error {
     /// Writing the trace failed.
     #[error("writing the trace: {0}")]
     Io(#[from] std::io::Error),
+    /// An action was rejected.
+    #[error(transparent)]
+    Action(#[from] ActionError),
 }
 
 /// A rejected `<Actions>` datagram.

@@ -83,8 +83,7 @@ pub fn run_trace(
             right_motor: Some(right),
             ..Actions::default()
         };
-        sim.apply_actions(id, &actions)
-            .map_err(|_| Error::TraceRefused(crate::simulator::RefusalReason::IdOutOfRange))?;
+        sim.apply_actions(id, &actions)?;
         sim.step();
         if let Some(line) = trace_line(&sim, id) {
             writeln!(out, "{line}")?;
