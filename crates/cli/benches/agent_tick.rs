@@ -15,8 +15,8 @@ fn recording() -> Vec<Measures> {
     let mut scenario = ScenarioFiles::default().load().expect("default maze");
     scenario.params = pathfinder_params(scenario.params);
     let mut measures = Vec::new();
-    let report = run_observed(&scenario, 1, 1, AgentConfig::default(), |m, _| {
-        measures.push(m.clone())
+    let report = run_observed(&scenario, 1, 1, AgentConfig::default(), |o| {
+        measures.push(o.measures.clone())
     })
     .expect("runs");
     assert!(report.success, "the recorded mission succeeds");

@@ -79,17 +79,32 @@ pub fn run(
     position: u32,
     config: AgentConfig,
 ) -> Result<RunReport, CliError> {
-    run_observed(scenario, seed, position, config, |_, _| {})
+    run_observed(scenario, seed, position, config, |_| {})
 }
 
-/// [`run`], calling `observe` with every Measures the agent receives and the Actions it answers
-/// (for benchmarks and recordings).
+/// One cycle as an observer of [`run_observed`] sees it.
+#[derive(Debug)]
+pub struct Observation<'a> {
+    /// What the agent received.
+    pub measures: &'a ciberpath_proto::Measures,
+    /// What it answered.
+    pub actions: &'a ciberpath_proto::Actions,
+    /// The simulator's true pose `(x, y, heading_rad)` in lab coordinates.
+    pub truth: Option<(f64, f64, f64)>,
+    /// The agent after the tick (its belief, map and mission).
+    pub agent: &'a Agent,
+    /// The start position `(x, y)` in lab coordinates: the origin of the agent's frame.
+    pub origin: (f64, f64),
+}
+
+/// [`run`], calling `observe` once per cycle after the agent's tick (for benchmarks, recordings
+/// and pictures).
 pub fn run_observed(
     scenario: &Scenario,
     seed: u32,
     position: u32,
     config: AgentConfig,
-    mut observe: impl FnMut(&ciberpath_proto::Measures, &ciberpath_proto::Actions),
+    mut observe: impl FnMut(&Observation<'_>),
 ) -> Result<RunReport, CliError> {
     let robot = position;
     let start = position
@@ -130,7 +145,13 @@ pub fn run_observed(
     let mut trajectory: Vec<(u32, [i32; 2])> = Vec::new();
     while let Some(measures) = sim.measures(robot) {
         let actions = agent.tick(&measures);
-        observe(&measures, &actions);
+        observe(&Observation {
+            measures: &measures,
+            actions: &actions,
+            truth: sim.true_pose(robot),
+            agent: &agent,
+            origin: (start.x, start.y),
+        });
         tracing::trace!(
             time = measures.time,
             truth = ?sim.true_pose(robot),
