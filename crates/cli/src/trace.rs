@@ -5,8 +5,6 @@
 use std::io::Write;
 use std::path::Path;
 
-use ciberpath_proto::Params;
-
 use crate::error::{read_file, CliError};
 use crate::scenario::ScenarioFiles;
 
@@ -49,17 +47,6 @@ pub fn parse_inputs(text: &str) -> Result<Vec<(f64, f64)>, (usize, String)> {
     Ok(inputs)
 }
 
-/// Params with every noise set to 0.
-pub fn noiseless(mut params: Params) -> Params {
-    params.compass_noise = 0.0;
-    params.beacon_noise = 0.0;
-    params.obstacle_noise = 0.0;
-    params.motors_noise = 0.0;
-    params.gps_lin_noise = 0.0;
-    params.gps_dir_noise = 0.0;
-    params
-}
-
 /// Runs the trace and writes its lines to `out`.
 pub fn run(
     files: &ScenarioFiles,
@@ -71,7 +58,7 @@ pub fn run(
     let params = if files.param.is_some() {
         scenario.params
     } else {
-        noiseless(scenario.params)
+        ciberpath_sim::noiseless(scenario.params)
     };
     let inputs = read_inputs(inputs_path)?;
     ciberpath_sim::run_trace(scenario.lab, scenario.grid, params, &inputs, seed, out)?;
