@@ -52,6 +52,8 @@ pub mod scoring;
 pub mod sensors;
 pub mod simulator;
 pub mod spatial;
+#[cfg(test)]
+mod test_labs;
 pub mod trace;
 pub mod walls;
 

@@ -104,29 +104,8 @@ pub fn control_loop(lab: &Lab, start: Point) -> Result<Vec<(i32, i32)>, NoLoop> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ciberpath_proto::Wall;
 
-    fn p(x: f64, y: f64) -> Point {
-        Point { x, y }
-    }
-
-    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Wall {
-        Wall {
-            height: 4.0,
-            corners: vec![p(x0, y0), p(x1, y0), p(x1, y1), p(x0, y1)],
-        }
-    }
-
-    fn lab(width: f64, height: f64, walls: Vec<Wall>) -> Lab {
-        Lab {
-            name: "t".into(),
-            width,
-            height,
-            beacons: vec![],
-            targets: vec![],
-            walls,
-        }
-    }
+    use crate::test_labs::{lab, p, rect};
 
     #[test]
     fn cells_truncate_towards_zero() {
