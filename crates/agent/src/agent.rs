@@ -52,7 +52,8 @@ pub struct AgentConfig {
     pub use_gps: bool,
     /// σ assumed for the GPS, lab units.
     pub gps_sigma: f64,
-    /// Position σ (lab units) above which the robot slows down, to half speed at twice this.
+    /// Lateral position σ (lab units) above which the robot slows down, to half speed at twice
+    /// this.
     pub caution_from: f64,
 }
 
@@ -66,7 +67,7 @@ impl Default for AgentConfig {
             known_map: None,
             use_gps: false,
             gps_sigma: 0.5,
-            caution_from: 0.05,
+            caution_from: 0.04,
         }
     }
 }
@@ -433,8 +434,9 @@ impl Agent {
     fn cautious_control(&self) -> ControlParams {
         let mut params = self.config.control.clone();
         if let Some(filter) = &self.filter {
-            let [sx, sy, _] = filter.sigmas();
-            let sigma = sx.max(sy);
+            // Only the lateral uncertainty: along the run it does not steer the robot into a
+            // wall.
+            let sigma = filter.sigma_across();
             let (calm, wary) = (self.config.caution_from, 2.0 * self.config.caution_from);
             if sigma > calm {
                 let t = ((sigma - calm) / (wary - calm)).min(1.0);

@@ -174,6 +174,15 @@ impl PoseFilter {
         ]
     }
 
+    /// Standard deviation of the position across the heading (the lateral direction).
+    pub fn sigma_across(&self) -> f64 {
+        let (s, c) = self.x[THETA].sin_cos();
+        let (nx, ny) = (-s, c);
+        let var =
+            nx * nx * self.p[(X, X)] + 2.0 * nx * ny * self.p[(X, Y)] + ny * ny * self.p[(Y, Y)];
+        var.max(0.0).sqrt()
+    }
+
     /// One cycle of motion with the commands (already clamped to ±0.15) that were sent for it.
     /// `collided`: the simulator cancelled the translation (physics.md §4), keep X, Y.
     pub fn predict(&mut self, u_r: f64, u_l: f64, collided: bool) {

@@ -74,8 +74,32 @@ pub struct TestMaze {
 
 impl TestMaze {
     /// A random 14 × 7 maze from `seed`; `loop_fraction` of the walls left by the spanning tree
-    /// are removed (0 gives a perfect maze).
+    /// are removed (0 gives a perfect maze). The token is at least [`MIN_TOKEN_DISTANCE`] steps
+    /// from the start.
     pub fn generate(seed: u64, loop_fraction: f64) -> TestMaze {
+        let (mut maze, mut rng) = TestMaze::carve(seed, loop_fraction);
+        // Always succeeds: a connected maze of 98 cells always has cells 6 or more steps from
+        // any start (a radius-5 diamond holds at most 61 cells). Were it to fail, the token would
+        // stay on the start, as before this function had a sibling.
+        maze.place_start_and_token(&mut rng, MIN_TOKEN_DISTANCE);
+        maze
+    }
+
+    /// [`TestMaze::generate`] with the least token–start distance as a parameter;
+    /// `generate_with(seed, f, MIN_TOKEN_DISTANCE)` is `Some(generate(seed, f))`.
+    ///
+    /// The start is drawn at random; if no cell lies `min_distance` steps from it, the start is
+    /// drawn again among the cells that have one (one more draw), and the token among the cells
+    /// that far from it. `None` when no two cells of the maze are `min_distance` steps apart
+    /// (the maze's diameter is smaller).
+    pub fn generate_with(seed: u64, loop_fraction: f64, min_distance: usize) -> Option<TestMaze> {
+        let (mut maze, mut rng) = TestMaze::carve(seed, loop_fraction);
+        maze.place_start_and_token(&mut rng, min_distance)
+            .then_some(maze)
+    }
+
+    /// The walls: a random spanning tree, then loops. Returns the generator for the next draws.
+    fn carve(seed: u64, loop_fraction: f64) -> (TestMaze, SplitMix64) {
         let mut rng = SplitMix64::new(seed);
         let (cols, rows) = (MAZE_COLS, MAZE_ROWS);
         let n = (cols * rows) as usize;
@@ -127,19 +151,48 @@ impl TestMaze {
                 }
             }
         }
-        maze.start = Cell::new(
-            rng.below(rows as usize) as i32,
-            rng.below(cols as usize) as i32,
+        (maze, rng)
+    }
+
+    /// Draws the start, then the token among the cells at least `min_distance` steps away (see
+    /// [`TestMaze::generate_with`]); `false`, with the token on the start, when no cell pair is
+    /// that far apart.
+    fn place_start_and_token(&mut self, rng: &mut SplitMix64, min_distance: usize) -> bool {
+        self.start = Cell::new(
+            rng.below(self.rows as usize) as i32,
+            rng.below(self.cols as usize) as i32,
         );
-        let from_start = maze.bfs(maze.start);
-        let far: Vec<Cell> = maze
-            .cells()
-            .filter(|&cell| from_start[maze.index(cell)].is_some_and(|d| d >= MIN_TOKEN_DISTANCE))
-            .collect();
-        // A connected maze of 98 cells always has cells 6 or more steps away: a radius-5
-        // diamond holds at most 61 cells.
-        maze.token = far.get(rng.below(far.len())).copied().unwrap_or(maze.start);
-        maze
+        let mut far = self.cells_at_least(self.start, min_distance);
+        if far.is_empty() {
+            let starts: Vec<Cell> = self
+                .cells()
+                .filter(|&cell| !self.cells_at_least(cell, min_distance).is_empty())
+                .collect();
+            let Some(&start) = starts.get(rng.below(starts.len())) else {
+                self.token = self.start;
+                return false;
+            };
+            self.start = start;
+            far = self.cells_at_least(start, min_distance);
+        }
+        match far.get(rng.below(far.len())) {
+            Some(&token) => {
+                self.token = token;
+                true
+            }
+            None => {
+                self.token = self.start;
+                false
+            }
+        }
+    }
+
+    /// The cells at least `d` steps from `from`, row by row from the bottom.
+    fn cells_at_least(&self, from: Cell, d: usize) -> Vec<Cell> {
+        let dist = self.bfs(from);
+        self.cells()
+            .filter(|&cell| dist[self.index(cell)].is_some_and(|steps| steps >= d))
+            .collect()
     }
 
     /// A maze from a parsed lab: a wall separates two neighbouring cells when the midpoint of
