@@ -12,6 +12,7 @@ pub mod agent_cmd;
 pub mod error;
 pub mod outcome;
 pub mod record;
+pub mod render;
 pub mod run;
 pub mod scenario;
 pub mod serve;

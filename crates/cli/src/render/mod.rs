@@ -1,0 +1,170 @@
+//! Pictures of a run, drawn from its [`Recording`]: a still picture of the whole run as SVG
+//! ([`svg`]), the pose and heading errors against the cycle as PNG (`plot`), and a
+//! self-contained HTML page that replays the run cycle by cycle (`replay`).
+//!
+//! Everything here computes text or bytes; the caller (the binary) writes the files. The
+//! [`Scene`] is what the three share: the true maze parsed from the recording's Lab XML, its
+//! walls per cell side (the cell-centre midpoint rule of `ciberpath_agent::known_map`), and the
+//! agent's final belief about each side, so "known right", "known wrong" and "unknown" mean the
+//! same in every picture. Lab coordinates have y up; pictures flip it.
+use std::collections::BTreeMap;
+
+use ciberpath_agent::map::{Cell, Dir, Wall};
+use ciberpath_proto::Lab;
+
+use crate::error::CliError;
+use crate::record::Recording;
+
+pub mod svg;
+
+/// A side of a cell as the recording numbers it: 0 N, 1 E, 2 S, 3 W.
+pub const SIDES: [Dir; 4] = [Dir::North, Dir::East, Dir::South, Dir::West];
+
+/// What the agent believes about one wall, compared with the truth.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Belief {
+    /// Never classified.
+    Unknown,
+    /// Believed closed, and it is.
+    ClosedRight,
+    /// Believed open, and it is.
+    OpenRight,
+    /// Believed closed, but it is open.
+    ClosedWrong,
+    /// Believed open, but there is a wall.
+    OpenWrong,
+}
+
+/// One wall segment between two cells (or a cell and the border), named by the cell below or to
+/// the left of it: `side` is North or East of `(row, col)`, or South / West for the border row
+/// and column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Segment {
+    /// Cell row, 0 at the bottom.
+    pub row: i32,
+    /// Cell column.
+    pub col: i32,
+    /// 0 N, 1 E, 2 S, 3 W.
+    pub side: u8,
+}
+
+impl Segment {
+    /// The two end points in lab coordinates.
+    pub fn ends(&self) -> ((f64, f64), (f64, f64)) {
+        let (x0, y0) = (f64::from(2 * self.col), f64::from(2 * self.row));
+        match self.side {
+            0 => ((x0, y0 + 2.0), (x0 + 2.0, y0 + 2.0)),
+            1 => ((x0 + 2.0, y0), (x0 + 2.0, y0 + 2.0)),
+            2 => ((x0, y0), (x0 + 2.0, y0)),
+            _ => ((x0, y0), (x0, y0 + 2.0)),
+        }
+    }
+}
+
+/// The true maze and the agent's final belief about it.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The parsed lab.
+    pub lab: Lab,
+    /// Rows of cells (lab height / 2).
+    pub rows: i32,
+    /// Columns of cells (lab width / 2).
+    pub cols: i32,
+    /// Per cell (row-major, row 0 at the bottom), bit `side` set when that side is truly closed.
+    pub closed: Vec<u8>,
+}
+
+impl Scene {
+    /// The scene of a recording.
+    pub fn new(rec: &Recording) -> Result<Scene, CliError> {
+        let lab = Lab::parse(&rec.lab_xml, "recorded lab")?;
+        let rows = (lab.height / 2.0).round().max(1.0) as i32;
+        let cols = (lab.width / 2.0).round().max(1.0) as i32;
+        let start = Cell::new(rec.start_cell[0], rec.start_cell[1]);
+        let truth = ciberpath_agent::known_map::from_lab(&lab, start, None);
+        let mut closed = Vec::with_capacity((rows * cols) as usize);
+        for row in 0..rows {
+            for col in 0..cols {
+                let rel = Cell::new(row - start.row, col - start.col);
+                let mut bits = 0u8;
+                for (side, dir) in SIDES.iter().enumerate() {
+                    if truth.wall(rel, *dir) != Wall::Open {
+                        bits |= 1 << side;
+                    }
+                }
+                closed.push(bits);
+            }
+        }
+        Ok(Scene {
+            lab,
+            rows,
+            cols,
+            closed,
+        })
+    }
+
+    /// Every wall segment of the maze once: North and East of every cell, South of row 0 and
+    /// West of column 0, in row, column, side order.
+    pub fn segments(&self) -> Vec<Segment> {
+        let mut out = Vec::new();
+        for row in 0..self.rows {
+            for col in 0..self.cols {
+                for side in [0u8, 1, 2, 3] {
+                    if (side == 2 && row != 0) || (side == 3 && col != 0) {
+                        continue;
+                    }
+                    out.push(Segment { row, col, side });
+                }
+            }
+        }
+        out
+    }
+
+    /// The segment is truly closed.
+    pub fn is_closed(&self, s: Segment) -> bool {
+        let index = (s.row * self.cols + s.col) as usize;
+        self.closed
+            .get(index)
+            .is_some_and(|bits| bits & (1 << s.side) != 0)
+    }
+}
+
+/// The belief states after all wall events up to and including cycle `until`, per
+/// `(row, col, side)` as recorded (both cells of a wall may appear).
+pub fn beliefs_at(rec: &Recording, until: u32) -> BTreeMap<(i32, i32, u8), u8> {
+    let mut out = BTreeMap::new();
+    for e in rec.walls.iter().take_while(|e| e.t <= until) {
+        out.insert((e.row, e.col, e.side), e.wall);
+    }
+    out
+}
+
+/// What the agent believes about segment `s` (either of its two cells may carry the belief),
+/// compared with the truth.
+pub fn judge(scene: &Scene, beliefs: &BTreeMap<(i32, i32, u8), u8>, s: Segment) -> Belief {
+    let (dr, dc) = match s.side {
+        0 => (1, 0),
+        1 => (0, 1),
+        2 => (-1, 0),
+        _ => (0, -1),
+    };
+    let here = beliefs.get(&(s.row, s.col, s.side)).copied().unwrap_or(0);
+    let there = beliefs
+        .get(&(s.row + dr, s.col + dc, (s.side + 2) % 4))
+        .copied()
+        .unwrap_or(0);
+    let believed = if here != 0 { here } else { there };
+    let truly_closed = scene.is_closed(s);
+    match (believed, truly_closed) {
+        (1, false) => Belief::OpenRight,
+        (1, true) => Belief::OpenWrong,
+        (2, true) => Belief::ClosedRight,
+        (2, false) => Belief::ClosedWrong,
+        _ => Belief::Unknown,
+    }
+}
+
+/// The heading error `estimate - truth` wrapped to (-π, π].
+pub fn heading_error(estimate: f64, truth: f64) -> f64 {
+    ciberpath_agent::estimate::wrap(estimate - truth)
+}
