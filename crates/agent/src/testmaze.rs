@@ -9,6 +9,9 @@
 //!   from a random cell, neighbours drawn among the unvisited ones), then each remaining inner
 //!   wall removed with probability `loop_fraction` (loops), a random start cell, and the token in
 //!   a random cell at least [`MIN_TOKEN_DISTANCE`] steps from the start.
+//!   [`TestMaze::generate_with`] takes the least distance as a parameter (`ciberpath gen`); with
+//!   [`MIN_TOKEN_DISTANCE`] it gives exactly the maze of `generate`, so existing seeds keep their
+//!   mazes (a test holds their fingerprint).
 //! * Coordinates here are **absolute** lab cells: `Cell { row, col }` with row 0 at the bottom
 //!   and column 0 at the left, centre `(2·col + 1, 2·row + 1)`; the agent's relative cells are
 //!   `absolute − start` ([`TestMaze::to_rel`]).
@@ -483,6 +486,62 @@ mod tests {
     fn the_same_seed_gives_the_same_maze() {
         assert_eq!(TestMaze::generate(7, 0.1), TestMaze::generate(7, 0.1));
         assert_ne!(TestMaze::generate(7, 0.1), TestMaze::generate(8, 0.1));
+    }
+
+    /// The mazes of existing seeds never change: the mission tests and `ciberpath gen` depend
+    /// on them. The fingerprint (FNV-1a of the Lab and Grid XML of seeds 0..100, even seeds
+    /// perfect, odd ones with loops 0.15) was taken before `generate_with` existed.
+    #[test]
+    fn existing_seeds_keep_their_mazes() {
+        let mut h = 0xcbf2_9ce4_8422_2325_u64;
+        for seed in 0..100u64 {
+            let maze = TestMaze::generate(seed, if seed % 2 == 0 { 0.0 } else { 0.15 });
+            for b in (maze.to_lab_xml("m") + &maze.to_grid_xml(0.0)).bytes() {
+                h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        }
+        assert_eq!(h, 0xac6d_b0e1_ffd2_1509);
+    }
+
+    #[test]
+    fn generate_with_the_default_distance_is_generate() {
+        for seed in 0..200 {
+            for f in [0.0, 0.15] {
+                assert_eq!(
+                    TestMaze::generate_with(seed, f, MIN_TOKEN_DISTANCE),
+                    Some(TestMaze::generate(seed, f))
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn generate_with_keeps_the_token_at_least_min_distance_away_or_says_none() {
+        let mut found_far = 0;
+        for seed in 0..100 {
+            for d in [1, 10, 19, 30] {
+                match TestMaze::generate_with(seed, 0.0, d) {
+                    Some(maze) => {
+                        let steps = maze.true_shortest_len().expect("perfect mazes connect");
+                        assert!(
+                            steps >= d,
+                            "seed {seed}, d {d}: {steps}\n{}",
+                            maze.picture()
+                        );
+                        found_far += usize::from(d == 30);
+                    }
+                    // A 14 × 7 grid has two cells 19 steps apart (opposite corners, at least
+                    // the Manhattan distance), so only d = 30 may be out of reach.
+                    None => assert_eq!(d, 30, "seed {seed}"),
+                }
+            }
+            // No two cells of 98 are 98 steps apart.
+            assert_eq!(TestMaze::generate_with(seed, 0.0, 98), None);
+        }
+        assert!(
+            found_far > 50,
+            "most perfect mazes have a diameter ≥ 30: {found_far}"
+        );
     }
 
     #[test]
