@@ -145,3 +145,126 @@ fn the_picture_shows_what_the_run_did() {
     // This run classified every wall it saw correctly: nothing is drawn in the "wrong" red.
     assert!(!group(&svg, "belief").contains("#d7191c"));
 }
+
+/// Headless Chromium: `$CHROMIUM`, else `chromium` / `chromium-browser` on the PATH.
+fn chromium() -> Option<PathBuf> {
+    if let Some(path) = std::env::var_os("CHROMIUM") {
+        return Some(PathBuf::from(path));
+    }
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .flat_map(|dir| ["chromium", "chromium-browser"].map(|name| dir.join(name)))
+        .find(|p| p.is_file())
+}
+
+/// Runs headless Chromium with the flags this machine needs (no sandbox as root, no network
+/// chatter, a fresh profile), killing it after a minute.
+fn run_chromium(browser: &Path, profile: &Path, args: &[String]) -> std::process::Output {
+    let child = std::process::Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot start {}: {e}", browser.display()));
+    let id = child.id();
+    let (done, wait) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = done.send(child.wait_with_output());
+    });
+    match wait.recv_timeout(std::time::Duration::from_secs(60)) {
+        Ok(output) => output.expect("chromium output"),
+        Err(_) => {
+            let _ = std::process::Command::new("kill")
+                .arg(id.to_string())
+                .status();
+            panic!("chromium did not finish within a minute");
+        }
+    }
+}
+
+#[test]
+fn the_replay_plays_in_headless_chromium() {
+    let Some(browser) = chromium() else {
+        if std::env::var("CI").as_deref() == Ok("true") {
+            panic!("chromium not found (CI=true): .ci/run installs Debian's chromium");
+        }
+        eprintln!("SKIPPED the_replay_plays_in_headless_chromium: no chromium on the PATH");
+        return;
+    };
+    let json = {
+        let _turn = GOLDEN.lock().unwrap_or_else(|e| e.into_inner());
+        std::fs::read_to_string(golden("render_run.json")).expect("golden recording")
+    };
+    let rec: Recording = serde_json::from_str(&json).expect("parses");
+    let html = ciberpath::render::replay::render(&rec).expect("renders");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let page = dir.path().join("replay.html");
+    std::fs::write(&page, &html).expect("write page");
+    let url = format!("file://{}#autoplay", page.display());
+
+    // The page clicks its own Play button and reports into <pre id="result">.
+    let output = run_chromium(
+        &browser,
+        &dir.path().join("profile-dom"),
+        &[
+            "--virtual-time-budget=6000".into(),
+            "--dump-dom".into(),
+            url.clone(),
+        ],
+    );
+    let dom = String::from_utf8_lossy(&output.stdout);
+    let result = dom
+        .split("<pre id=\"result\">")
+        .nth(1)
+        .and_then(|rest| rest.split("</pre>").next())
+        .unwrap_or("");
+    assert!(
+        result.starts_with("PASS cycle 0 to ") && result.ends_with(" errors 0"),
+        "the replay did not play: result {result:?}; stderr {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let after: u32 = result
+        .trim_start_matches("PASS cycle 0 to ")
+        .trim_end_matches(" errors 0")
+        .parse()
+        .expect("a cycle number");
+    assert!(after > 50, "only reached cycle {after}");
+    assert!(
+        dom.contains("<div id=\"errors\"></div>"),
+        "the page shows errors: {dom:.3000}"
+    );
+
+    // A screenshot to look at (mid-run: 1.5 s of play), kept in the target directory.
+    let shot = Path::new(env!("CARGO_TARGET_TMPDIR")).join("replay.png");
+    let _ = std::fs::remove_file(&shot);
+    let output = run_chromium(
+        &browser,
+        &dir.path().join("profile-shot"),
+        &[
+            "--virtual-time-budget=1500".into(),
+            "--window-size=1200,800".into(),
+            format!("--screenshot={}", shot.display()),
+            url,
+        ],
+    );
+    let png = std::fs::read(&shot).unwrap_or_else(|e| {
+        panic!(
+            "no screenshot {}: {e}; stderr {}",
+            shot.display(),
+            String::from_utf8_lossy(&output.stderr)
+        )
+    });
+    assert!(png.starts_with(b"\x89PNG") && png.len() > 10_000);
+    eprintln!("replay screenshot: {}", shot.display());
+}

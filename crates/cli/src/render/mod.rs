@@ -15,6 +15,7 @@ use ciberpath_proto::Lab;
 use crate::error::CliError;
 use crate::record::Recording;
 
+pub mod replay;
 pub mod svg;
 
 /// A side of a cell as the recording numbers it: 0 N, 1 E, 2 S, 3 W.
