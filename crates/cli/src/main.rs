@@ -30,6 +30,59 @@ enum Command {
     /// Run the Pathfinder agent over UDP against a CiberRato simulator (the original or ours).
     #[command(disable_help_flag = true)]
     Agent(AgentArgs),
+    /// Draw a run recorded with `run --record`: picture, error plot, replay page.
+    Render(RenderArgs),
+}
+
+/// Picture files of a run (`run` and `render`).
+#[derive(Debug, Args)]
+struct PictureArgs {
+    /// Write the picture of the run (true maze, believed walls, trajectories) here: .svg or .png.
+    #[arg(long, value_name = "FILE")]
+    render: Option<PathBuf>,
+    /// Write the pose and heading error against the cycle here (PNG).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+    /// Write a self-contained HTML page that replays the run here.
+    #[arg(long, value_name = "FILE")]
+    replay: Option<PathBuf>,
+}
+
+impl PictureArgs {
+    fn outputs(&self, record: Option<PathBuf>) -> ciberpath::render::Outputs {
+        ciberpath::render::Outputs {
+            render: self.render.clone(),
+            plot: self.plot.clone(),
+            replay: self.replay.clone(),
+            record,
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+struct RenderArgs {
+    /// The recording (`run --record FILE`).
+    #[arg(value_name = "RUN.json")]
+    recording: PathBuf,
+    /// The picture (.svg or .png); same as --render.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    pictures: PictureArgs,
+}
+
+fn render(args: RenderArgs) -> Result<(), CliError> {
+    let rec = ciberpath::render::load(&args.recording)?;
+    let mut outputs = args.pictures.outputs(None);
+    if args.out.is_some() {
+        outputs.render = args.out;
+    }
+    if !outputs.any() {
+        return Err(CliError::Usage(
+            "nothing to draw: give --out, --render, --plot or --replay".into(),
+        ));
+    }
+    outputs.write(&rec)
 }
 
 /// The assignment's agent command line (`protocol.md` §4.5); `-h` is the host, help is `--help`.
@@ -116,6 +169,11 @@ struct RunArgs {
     /// Write the agent's path file (start → token → start) here.
     #[arg(long, value_name = "FILE")]
     path: Option<PathBuf>,
+    #[command(flatten)]
+    pictures: PictureArgs,
+    /// Write the run's recording (JSON, for `ciberpath render`) here.
+    #[arg(long, value_name = "FILE")]
+    record: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -222,6 +280,7 @@ fn main() -> ExitCode {
         Command::Trace(args) => trace(args),
         Command::Run(args) => return run(args),
         Command::Agent(args) => args.run(),
+        Command::Render(args) => render(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -291,11 +350,18 @@ fn trace(args: TraceArgs) -> Result<(), CliError> {
 
 fn run(args: RunArgs) -> ExitCode {
     let files = args.files.files();
+    let outputs = args.pictures.outputs(args.record.clone());
     let result = files.load().and_then(|mut scenario| {
         if files.param.is_none() {
             scenario.params = ciberpath::scenario::pathfinder_params(scenario.params);
         }
-        ciberpath::run::run(&scenario, args.seed, args.pos, Default::default())
+        if outputs.any() {
+            let (report, rec) = ciberpath::render::record_run(&scenario, args.seed, args.pos)?;
+            outputs.write(&rec)?;
+            Ok(report)
+        } else {
+            ciberpath::run::run(&scenario, args.seed, args.pos, Default::default())
+        }
     });
     let report = match result {
         Ok(report) => report,

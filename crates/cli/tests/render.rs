@@ -268,3 +268,67 @@ fn the_replay_plays_in_headless_chromium() {
     assert!(png.starts_with(b"\x89PNG") && png.len() > 10_000);
     eprintln!("replay screenshot: {}", shot.display());
 }
+
+#[test]
+fn run_and_render_write_every_picture() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = |name: &str| dir.path().join(name);
+    let bin = env!("CARGO_BIN_EXE_ciberpath");
+    let status = std::process::Command::new(bin)
+        .arg("run")
+        .arg("--render")
+        .arg(file("run.svg"))
+        .arg("--plot")
+        .arg(file("errors.png"))
+        .arg("--replay")
+        .arg(file("replay.html"))
+        .arg("--record")
+        .arg(file("run.json"))
+        .stdout(std::process::Stdio::null())
+        .status()
+        .expect("ciberpath runs");
+    assert!(status.success(), "run on the default maze: {status}");
+    let status = std::process::Command::new(bin)
+        .arg("render")
+        .arg(file("run.json"))
+        .arg("--out")
+        .arg(file("again.svg"))
+        .arg("--render")
+        .arg(file("ignored.png"))
+        .status()
+        .expect("ciberpath runs");
+    assert!(status.success());
+    let status = std::process::Command::new(bin)
+        .arg("render")
+        .arg(file("run.json"))
+        .arg("--out")
+        .arg(file("run.png"))
+        .status()
+        .expect("ciberpath runs");
+    assert!(status.success());
+    // The recording draws the same picture again; the PNGs are PNGs of a sensible size.
+    let svg = std::fs::read_to_string(file("run.svg")).expect("svg written");
+    assert_eq!(
+        std::fs::read_to_string(file("again.svg")).expect("svg"),
+        svg
+    );
+    assert!(svg.starts_with("<svg ") && svg.contains("ciberpath default maze"));
+    for png in ["errors.png", "run.png"] {
+        let bytes = std::fs::read(file(png)).expect("png written");
+        assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"), "{png}");
+        let width = u32::from_be_bytes([bytes[16], bytes[17], bytes[18], bytes[19]]);
+        assert!(width >= 800, "{png} is {width} px wide");
+    }
+    let html = std::fs::read_to_string(file("replay.html")).expect("html written");
+    assert!(html.contains("\"frames\":[") && !html.contains("<script src"));
+    // Nothing asked for is an error (exit 2), and so is an unknown picture format.
+    let status = std::process::Command::new(bin)
+        .arg("render")
+        .arg(file("run.json"))
+        .arg("--out")
+        .arg(file("run.gif"))
+        .stderr(std::process::Stdio::null())
+        .status()
+        .expect("ciberpath runs");
+    assert_eq!(status.code(), Some(2));
+}

@@ -8,13 +8,17 @@
 //! agent's final belief about each side, so "known right", "known wrong" and "unknown" mean the
 //! same in every picture. Lab coordinates have y up; pictures flip it.
 use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 
 use ciberpath_agent::map::{Cell, Dir, Wall};
 use ciberpath_proto::Lab;
 
 use crate::error::CliError;
 use crate::record::Recording;
+use crate::run::RunReport;
+use crate::scenario::Scenario;
 
+pub mod plot;
 pub mod replay;
 pub mod svg;
 
@@ -168,4 +172,105 @@ pub fn judge(scene: &Scene, beliefs: &BTreeMap<(i32, i32, u8), u8>, s: Segment) 
 /// The heading error `estimate - truth` wrapped to (-π, π].
 pub fn heading_error(estimate: f64, truth: f64) -> f64 {
     ciberpath_agent::estimate::wrap(estimate - truth)
+}
+
+/// The picture files a command line asked for.
+#[derive(Debug, Clone, Default)]
+pub struct Outputs {
+    /// The still picture: `.svg` (or `.png`).
+    pub render: Option<PathBuf>,
+    /// Pose and heading error against the cycle (PNG).
+    pub plot: Option<PathBuf>,
+    /// The replay page (HTML).
+    pub replay: Option<PathBuf>,
+    /// The recording itself (JSON), for `ciberpath render` later.
+    pub record: Option<PathBuf>,
+}
+
+impl Outputs {
+    /// Some file was asked for (so the run must be recorded).
+    pub fn any(&self) -> bool {
+        self.render.is_some()
+            || self.plot.is_some()
+            || self.replay.is_some()
+            || self.record.is_some()
+    }
+
+    /// Draws and writes every file asked for.
+    pub fn write(&self, rec: &Recording) -> Result<(), CliError> {
+        if let Some(path) = &self.render {
+            let bytes = still_picture(rec, path)?;
+            crate::error::write_file(path, &bytes)?;
+        }
+        if let Some(path) = &self.plot {
+            crate::error::write_file(path, &plot::render_png(rec)?)?;
+        }
+        if let Some(path) = &self.replay {
+            crate::error::write_file(path, replay::render(rec)?.as_bytes())?;
+        }
+        if let Some(path) = &self.record {
+            let json = serde_json::to_string(rec)
+                .map_err(|e| CliError::Usage(format!("cannot encode the recording: {e}")))?;
+            crate::error::write_file(path, json.as_bytes())?;
+        }
+        Ok(())
+    }
+}
+
+/// The still picture in the format the file's extension names (`.svg` or `.png`).
+fn still_picture(rec: &Recording, path: &Path) -> Result<Vec<u8>, CliError> {
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match extension.as_deref() {
+        Some("svg") => Ok(svg::render(rec)?.into_bytes()),
+        Some("png") => plot::rasterize(&svg::render(rec)?),
+        _ => Err(CliError::Usage(format!(
+            "{}: the picture's extension must be .svg or .png",
+            path.display()
+        ))),
+    }
+}
+
+/// Runs the mission like [`crate::run::run`], recording every cycle.
+pub fn record_run(
+    scenario: &Scenario,
+    seed: u32,
+    position: u32,
+) -> Result<(RunReport, Recording), CliError> {
+    let start = position
+        .checked_sub(1)
+        .and_then(|i| scenario.grid.positions.get(i as usize))
+        .map(|p| ciberpath_agent::known_map::cell_of(p.x, p.y))
+        .ok_or_else(|| {
+            CliError::Usage(format!(
+                "grid position {position} does not exist (the grid has {})",
+                scenario.grid.positions.len()
+            ))
+        })?;
+    let token = ciberpath_agent::known_map::token_of(&scenario.lab, start);
+    let mut rec = Recording::new(
+        scenario.lab.to_xml(),
+        [start.row, start.col],
+        token.map(|t| [t.row, t.col]),
+    );
+    let report = crate::run::run_observed(
+        scenario,
+        seed,
+        position,
+        ciberpath_agent::AgentConfig::default(),
+        |o| rec.observe(o),
+    )?;
+    Ok((report, rec))
+}
+
+/// Reads a recording written by `run --record`.
+pub fn load(path: &Path) -> Result<Recording, CliError> {
+    let bytes = crate::error::read_file(path)?;
+    serde_json::from_slice(&bytes).map_err(|e| CliError::Input {
+        path: path.to_path_buf(),
+        line: e.line(),
+        message: format!("not a ciberpath recording: {e}"),
+    })
 }
