@@ -274,3 +274,84 @@ pub fn load(path: &Path) -> Result<Recording, CliError> {
         message: format!("not a ciberpath recording: {e}"),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::WallEvent;
+    use ciberpath_agent::testmaze::TestMaze;
+
+    fn event(t: u32, row: i32, col: i32, side: u8, wall: u8) -> WallEvent {
+        WallEvent {
+            t,
+            row,
+            col,
+            side,
+            wall,
+        }
+    }
+
+    #[test]
+    fn beliefs_are_judged_against_the_true_maze_from_either_cell() {
+        let maze = TestMaze::generate(5, 0.0);
+        let start = maze.start();
+        let mut rec = Recording::new(maze.to_lab_xml("t"), [start.row, start.col], None);
+        let scene = Scene::new(&rec).expect("scene");
+        let origin = Cell::new(0, 0);
+        let code = |open: bool| if open { 1 } else { 2 };
+        let east_open = maze.is_open(origin, Dir::East);
+        let north_open = maze.is_open(origin, Dir::North);
+        // East of (0, 0) believed as it is, from (0, 0); North of (0, 0) believed the other way,
+        // from (1, 0)'s South side, at cycle 7; the West border left unknown.
+        rec.walls.push(event(3, 0, 0, 1, code(east_open)));
+        rec.walls.push(event(7, 1, 0, 2, code(!north_open)));
+        let east = Segment {
+            row: 0,
+            col: 0,
+            side: 1,
+        };
+        let north = Segment {
+            row: 0,
+            col: 0,
+            side: 0,
+        };
+        let west = Segment {
+            row: 0,
+            col: 0,
+            side: 3,
+        };
+        assert_eq!(scene.is_closed(east), !east_open);
+        assert!(scene.is_closed(west), "the border is a wall");
+        let beliefs = beliefs_at(&rec, u32::MAX);
+        let right = if east_open {
+            Belief::OpenRight
+        } else {
+            Belief::ClosedRight
+        };
+        let wrong = if north_open {
+            Belief::ClosedWrong
+        } else {
+            Belief::OpenWrong
+        };
+        assert_eq!(judge(&scene, &beliefs, east), right);
+        assert_eq!(judge(&scene, &beliefs, north), wrong);
+        assert_eq!(judge(&scene, &beliefs, west), Belief::Unknown);
+        // Before cycle 7 the North side was not known yet.
+        let early = beliefs_at(&rec, 6);
+        assert_eq!(judge(&scene, &early, north), Belief::Unknown);
+        assert_eq!(judge(&scene, &early, east), right);
+    }
+
+    #[test]
+    fn every_wall_segment_is_listed_once() {
+        let maze = TestMaze::generate(1, 0.0);
+        let rec = Recording::new(maze.to_lab_xml("t"), [0, 0], None);
+        let scene = Scene::new(&rec).expect("scene");
+        let segments = scene.segments();
+        assert_eq!(segments.len(), (14 * 7 * 2 + 14 + 7) as usize);
+        let mut ends: Vec<String> = segments.iter().map(|s| format!("{:?}", s.ends())).collect();
+        ends.sort();
+        ends.dedup();
+        assert_eq!(ends.len(), segments.len());
+    }
+}
