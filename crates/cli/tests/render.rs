@@ -131,8 +131,14 @@ fn the_picture_shows_what_the_run_did() {
         group(&svg, "visited").matches("<rect ").count(),
         rec.visits.len()
     );
-    // Every cell was visited but the two the agent never needed (bottom left).
-    assert_eq!(rec.visits.len(), 14 * 7 - 2);
+    // Each visited cell once, the start and every cell of the way home among them.
+    let mut cells: Vec<[i32; 2]> = rec.visits.iter().map(|v| [v[1], v[2]]).collect();
+    cells.sort();
+    cells.dedup();
+    assert_eq!(cells.len(), rec.visits.len());
+    for cell in rec.return_path.iter().chain([&rec.start_cell]) {
+        assert!(cells.binary_search(cell).is_ok(), "{cell:?} not visited");
+    }
     for id in [
         "true-trajectory",
         "estimated-trajectory",
