@@ -5,11 +5,15 @@
 //! * [`serve`] is the UDP simulator server (`protocol.md` §1–2) in real-time or lock-step mode;
 //! * [`trace`] runs the scripted single-robot trace of the golden files;
 //! * [`agent_cmd`] is the Pathfinder agent over UDP against any CiberRato simulator;
-//! * [`outcome`] is the JSON the server writes at the end of a run.
+//! * [`outcome`] is the JSON the server writes at the end of a run;
+//! * [`gen`] writes random mazes as official Lab + Grid files;
+//! * [`bench`](mod@bench) runs the agent on many cases in parallel, with a lower bound per case.
 #![deny(missing_docs)]
 
 pub mod agent_cmd;
+pub mod bench;
 pub mod error;
+pub mod gen;
 pub mod outcome;
 pub mod record;
 pub mod render;

@@ -30,6 +30,10 @@ enum Command {
     /// Run the Pathfinder agent over UDP against a CiberRato simulator (the original or ours).
     #[command(disable_help_flag = true)]
     Agent(AgentArgs),
+    /// Generate random 14 × 7 mazes as NAME-lab.xml + NAME-grid.xml (official Row format).
+    Gen(ciberpath::gen::GenArgs),
+    /// Run the agent on many cases × noise seeds in parallel and summarise (also `bench merge`).
+    Bench(ciberpath::bench::BenchArgs),
     /// Draw a run recorded with `run --record`: picture, error plot, replay page.
     Render(RenderArgs),
 }
@@ -280,6 +284,8 @@ fn main() -> ExitCode {
         Command::Trace(args) => trace(args),
         Command::Run(args) => return run(args),
         Command::Agent(args) => args.run(),
+        Command::Gen(args) => ciberpath::gen::main(args),
+        Command::Bench(args) => ciberpath::bench::main(args),
         Command::Render(args) => render(args),
     };
     match result {

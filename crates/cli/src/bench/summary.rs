@@ -1,0 +1,213 @@
+//! The numbers a bench reports over its runs, the table it prints and the CSV it writes.
+//!
+//! Rates are fractions of all runs. Percentiles are nearest-rank over all runs (a failed run
+//! counts with its last cycle): the p-th percentile of n sorted values is the value at rank
+//! ⌈p·n⌉, so the median of an even count is the lower middle value. Everything here is computed
+//! from the sorted runs alone, so it never depends on `--jobs` or on how the runs were sharded.
+use std::fmt::Write as _;
+
+use serde::{Deserialize, Serialize};
+
+use super::BenchRun;
+
+/// The `summary` object of the bench JSON.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Number of runs.
+    pub runs: usize,
+    /// Fraction of runs that succeeded.
+    pub success_rate: Option<f64>,
+    /// Number of runs with at least one collision.
+    pub collision_runs: usize,
+    /// Fraction of runs that came home along a shortest path.
+    pub optimal_rate: Option<f64>,
+    /// Median cycles.
+    pub cycles_median: Option<u32>,
+    /// 90th percentile of the cycles.
+    pub cycles_p90: Option<u32>,
+    /// Most cycles.
+    pub cycles_max: Option<u32>,
+    /// Largest position error of any run.
+    pub pose_error_max: Option<f64>,
+    /// Median of `cycles / bound_cycles` over the runs that have a bound.
+    pub ratio_median: Option<f64>,
+    /// Largest `cycles / bound_cycles`.
+    pub ratio_max: Option<f64>,
+}
+
+/// The value at nearest rank ⌈p·n⌉ of sorted `values`.
+fn percentile<T: Copy>(sorted: &[T], p: f64) -> Option<T> {
+    let n = sorted.len();
+    let rank = ((p * n as f64).ceil() as usize).clamp(1, n.max(1));
+    sorted.get(rank - 1).copied()
+}
+
+impl Summary {
+    /// The summary of `runs`.
+    pub fn of(runs: &[BenchRun]) -> Summary {
+        let n = runs.len();
+        let rate = |count: usize| (n > 0).then(|| count as f64 / n as f64);
+        let mut cycles: Vec<u32> = runs.iter().map(|r| r.facts.cycles).collect();
+        cycles.sort_unstable();
+        let mut ratios: Vec<f64> = runs.iter().filter_map(|r| r.ratio).collect();
+        ratios.sort_by(f64::total_cmp);
+        Summary {
+            runs: n,
+            success_rate: rate(runs.iter().filter(|r| r.facts.success).count()),
+            collision_runs: runs.iter().filter(|r| r.facts.collisions > 0).count(),
+            optimal_rate: rate(runs.iter().filter(|r| r.facts.return_optimal).count()),
+            cycles_median: percentile(&cycles, 0.5),
+            cycles_p90: percentile(&cycles, 0.9),
+            cycles_max: cycles.last().copied(),
+            pose_error_max: runs
+                .iter()
+                .map(|r| r.facts.pose_error_max)
+                .max_by(f64::total_cmp),
+            ratio_median: percentile(&ratios, 0.5),
+            ratio_max: ratios.last().copied(),
+        }
+    }
+
+    /// The summary as a markdown table (header, rule, one row).
+    pub fn table(&self) -> String {
+        let pct = |r: Option<f64>| match r {
+            Some(r) if (r * 100.0).fract() == 0.0 => format!("{:.0} %", r * 100.0),
+            Some(r) => format!("{:.1} %", r * 100.0),
+            None => "–".into(),
+        };
+        let num = |v: Option<u32>| v.map_or("–".into(), |v| v.to_string());
+        let fixed =
+            |v: Option<f64>, digits: usize| v.map_or("–".into(), |v| format!("{v:.digits$}"));
+        format!(
+            "| runs | success | runs with collisions | optimal return | cycles median / p90 / max | cycles ÷ bound median / max | pose error max |\n\
+             |---|---|---|---|---|---|---|\n\
+             | {} | {} | {} | {} | {} / {} / {} | {} / {} | {} |\n",
+            self.runs,
+            pct(self.success_rate),
+            self.collision_runs,
+            pct(self.optimal_rate),
+            num(self.cycles_median),
+            num(self.cycles_p90),
+            num(self.cycles_max),
+            fixed(self.ratio_median, 2),
+            fixed(self.ratio_max, 2),
+            fixed(self.pose_error_max, 3),
+        )
+    }
+}
+
+/// The `k` worst runs: failures first, then runs with collisions, then non-optimal returns,
+/// then the highest `cycles / bound_cycles`; ties in run order.
+pub fn worst(runs: &[BenchRun], k: usize) -> Vec<&BenchRun> {
+    let mut sorted: Vec<&BenchRun> = runs.iter().collect();
+    sorted.sort_by(|a, b| {
+        let key = |r: &BenchRun| {
+            (
+                r.facts.success,
+                r.facts.collisions == 0,
+                r.facts.return_optimal,
+            )
+        };
+        key(a)
+            .cmp(&key(b))
+            .then(
+                b.ratio
+                    .unwrap_or(f64::INFINITY)
+                    .total_cmp(&a.ratio.unwrap_or(f64::INFINITY)),
+            )
+            .then(a.order_key().cmp(&b.order_key()))
+    });
+    sorted.truncate(k);
+    sorted
+}
+
+/// One line naming the worst runs and why.
+pub fn worst_line(runs: &[BenchRun], k: usize) -> String {
+    let items: Vec<String> = worst(runs, k)
+        .into_iter()
+        .map(|r| {
+            let why = if !r.facts.success {
+                "failed".to_string()
+            } else if r.facts.collisions > 0 {
+                format!("{} collisions", r.facts.collisions)
+            } else if !r.facts.return_optimal {
+                "return not shortest".to_string()
+            } else {
+                match r.ratio {
+                    Some(ratio) => format!("{} cycles, {ratio:.2} × bound", r.facts.cycles),
+                    None => format!("{} cycles, no bound", r.facts.cycles),
+                }
+            };
+            format!("{} seed {} ({why})", r.case, r.noise_seed)
+        })
+        .collect();
+    format!("worst: {}", items.join("; "))
+}
+
+/// The runs as CSV: one header line, one line per run.
+pub fn csv(runs: &[BenchRun]) -> String {
+    let mut out = String::from(
+        "case,case_index,noise_seed,success,cycles,bound_cycles,ratio,collisions,return_optimal,shortest_cells,pose_error_max,token_found_cycle,proven_cycle,returning_cycle,score,final_state\n",
+    );
+    let opt = |v: Option<&serde_json::Value>| match v {
+        None | Some(serde_json::Value::Null) => String::new(),
+        Some(serde_json::Value::String(s)) => csv_field(s),
+        Some(other) => other.to_string(),
+    };
+    for r in runs {
+        let field = |name: &str| opt(r.report.get(name));
+        // Writing to a String cannot fail.
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            csv_field(&r.case),
+            r.case_index,
+            r.noise_seed,
+            r.facts.success,
+            r.facts.cycles,
+            r.bound_cycles.map_or(String::new(), |b| b.to_string()),
+            r.ratio.map_or(String::new(), |x| x.to_string()),
+            r.facts.collisions,
+            r.facts.return_optimal,
+            field("shortest_cells"),
+            r.facts.pose_error_max,
+            field("token_found_cycle"),
+            field("proven_cycle"),
+            field("returning_cycle"),
+            field("score"),
+            field("final_state"),
+        );
+    }
+    out
+}
+
+/// A CSV field, quoted when it holds a comma, a quote or a line break.
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nearest_rank_percentiles() {
+        let v = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10];
+        assert_eq!(percentile(&v, 0.5), Some(5));
+        assert_eq!(percentile(&v, 0.9), Some(9));
+        assert_eq!(percentile(&v[..1], 0.9), Some(1));
+        assert_eq!(percentile(&[1, 2, 3], 0.5), Some(2));
+        assert_eq!(percentile::<u32>(&[], 0.5), None);
+    }
+
+    #[test]
+    fn csv_fields_are_quoted_when_needed() {
+        assert_eq!(csv_field("a,b"), "\"a,b\"");
+        assert_eq!(csv_field("say \"x\""), "\"say \"\"x\"\"\"");
+        assert_eq!(csv_field("plain"), "plain");
+    }
+}

@@ -1,0 +1,330 @@
+//! `ciberpath gen`: random 14 × 7 mazes as Lab + Grid files in the official Row-pattern format
+//! (`protocol.md` §3.1.2, `physics.md` §1.5), which our `proto` and the original simulator load.
+//!
+//! Each maze is [`TestMaze::generate_with`]: a random spanning tree (depth-first backtracking),
+//! then each remaining inner wall removed with probability `--loops`, a random start cell and the
+//! token (beacon and target, radius 1, as in the PathFinder labs) in a random cell at least
+//! `--min-distance` steps away. The grid holds one position, the start cell's centre, with the
+//! `--heading`.
+//!
+//! Seeds: maze `i` of `--seed S` is built from the `i`-th output of SplitMix64 seeded with `S`
+//! (so the same `S` gives the same mazes, and a longer `--count` only appends). When that maze
+//! has no two cells `--min-distance` apart, the next candidate seed is the first output of
+//! SplitMix64 seeded with the rejected one, up to [`MAX_ATTEMPTS`] candidates. A random heading is
+//! drawn from SplitMix64 seeded with the maze's seed XOR [`HEADING_SALT`], so it never shifts the
+//! maze's own draws. Files are `NAME-lab.xml` and `NAME-grid.xml`, `NAME = gen-sS-III` (the
+//! index zero-padded to at least 3 digits); the lab's `Name` is `NAME`.
+use std::path::{Path, PathBuf};
+
+use ciberpath_agent::testmaze::{SplitMix64, TestMaze, MIN_TOKEN_DISTANCE};
+use ciberpath_proto::{Grid, Lab, Params};
+
+use crate::error::{write_file, CliError, WRITE};
+use crate::scenario::Scenario;
+
+/// Candidate seeds tried per maze before `--min-distance` is declared out of reach.
+pub const MAX_ATTEMPTS: usize = 64;
+/// Mixed into a maze's seed to draw its random heading ("HEADING!" in ASCII).
+pub const HEADING_SALT: u64 = 0x4845_4144_494E_4721;
+/// The headings a maze can start with, degrees.
+pub const HEADINGS: [f64; 4] = [0.0, 90.0, 180.0, -90.0];
+
+/// The start heading of generated mazes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Heading {
+    /// One of [`HEADINGS`], drawn per maze.
+    Random,
+    /// This one, degrees.
+    Fixed(f64),
+}
+
+/// Parses `random`, `0`, `90`, `180` or `-90` (clap value parser).
+pub fn parse_heading(text: &str) -> Result<Heading, String> {
+    match text {
+        "random" => Ok(Heading::Random),
+        "0" => Ok(Heading::Fixed(0.0)),
+        "90" => Ok(Heading::Fixed(90.0)),
+        "180" => Ok(Heading::Fixed(180.0)),
+        "-90" => Ok(Heading::Fixed(-90.0)),
+        _ => Err(format!(
+            "`{text}` is not a heading: use random, 0, 90, 180 or -90"
+        )),
+    }
+}
+
+/// What to generate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GenOptions {
+    /// The set's seed.
+    pub seed: u64,
+    /// How many mazes.
+    pub count: usize,
+    /// Fraction of the spanning tree's remaining inner walls removed (0: perfect mazes).
+    pub loops: f64,
+    /// Least token–start distance, cell steps.
+    pub min_distance: usize,
+    /// Start heading.
+    pub heading: Heading,
+}
+
+impl Default for GenOptions {
+    fn default() -> Self {
+        GenOptions {
+            seed: 1,
+            count: 1,
+            loops: DEFAULT_LOOPS,
+            min_distance: MIN_TOKEN_DISTANCE,
+            heading: Heading::Random,
+        }
+    }
+}
+
+/// The default `--loops`.
+pub const DEFAULT_LOOPS: f64 = 0.1;
+
+/// One generated maze with its name and start heading.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneratedMaze {
+    /// `gen-sS-III`.
+    pub name: String,
+    /// The seed [`TestMaze::generate_with`] was called with.
+    pub maze_seed: u64,
+    /// The maze.
+    pub maze: TestMaze,
+    /// Start heading, degrees.
+    pub heading_deg: f64,
+}
+
+impl GeneratedMaze {
+    /// The Lab file text.
+    pub fn lab_xml(&self) -> String {
+        self.maze.to_lab_xml(&self.name)
+    }
+
+    /// The Grid file text.
+    pub fn grid_xml(&self) -> String {
+        self.maze.to_grid_xml(self.heading_deg)
+    }
+
+    /// The maze as a scenario with the given parameters (parsed back from its own XML, exactly
+    /// as the files would load).
+    pub fn scenario(&self, params: Params) -> Result<Scenario, CliError> {
+        Ok(Scenario {
+            lab: Lab::parse(&self.lab_xml(), &self.name)?,
+            grid: Grid::parse(&self.grid_xml(), &self.name)?,
+            params,
+            lab_source: self.name.clone(),
+        })
+    }
+}
+
+/// The mazes of `options` (module documentation for the seeds and names).
+pub fn generate(options: &GenOptions) -> Result<Vec<GeneratedMaze>, CliError> {
+    if !(0.0..=1.0).contains(&options.loops) {
+        return Err(CliError::Usage(format!(
+            "--loops {} is not a fraction from 0 to 1",
+            options.loops
+        )));
+    }
+    if options.min_distance == 0 {
+        return Err(CliError::Usage(
+            "--min-distance must be at least 1 (the token outside the start cell)".into(),
+        ));
+    }
+    let width = options.count.saturating_sub(1).to_string().len().max(3);
+    let mut seeds = SplitMix64::new(options.seed);
+    (0..options.count)
+        .map(|i| {
+            let first = seeds.next_u64();
+            let name = format!("gen-s{}-{i:0width$}", options.seed);
+            let (maze_seed, maze) = first_that_fits(first, options)
+                .ok_or_else(|| CliError::Usage(format!(
+                    "{name}: no maze among {MAX_ATTEMPTS} candidates (loops {}) has two cells {} steps apart; lower --min-distance",
+                    options.loops, options.min_distance
+                )))?;
+            let heading_deg = match options.heading {
+                Heading::Fixed(deg) => deg,
+                Heading::Random => {
+                    HEADINGS[SplitMix64::new(maze_seed ^ HEADING_SALT).below(HEADINGS.len())]
+                }
+            };
+            Ok(GeneratedMaze {
+                name,
+                maze_seed,
+                maze,
+                heading_deg,
+            })
+        })
+        .collect()
+}
+
+/// The first candidate seed from `first` whose maze holds the distance.
+fn first_that_fits(first: u64, options: &GenOptions) -> Option<(u64, TestMaze)> {
+    let mut seed = first;
+    for _ in 0..MAX_ATTEMPTS {
+        if let Some(maze) = TestMaze::generate_with(seed, options.loops, options.min_distance) {
+            return Some((seed, maze));
+        }
+        seed = SplitMix64::new(seed).next_u64();
+    }
+    None
+}
+
+/// Writes `NAME-lab.xml` and `NAME-grid.xml` of every maze into `dir` (created if missing);
+/// returns the lab files written.
+pub fn write(dir: &Path, mazes: &[GeneratedMaze]) -> Result<Vec<PathBuf>, CliError> {
+    std::fs::create_dir_all(dir).map_err(|source| CliError::File {
+        action: WRITE,
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let mut labs = Vec::with_capacity(mazes.len());
+    for maze in mazes {
+        let lab = dir.join(format!("{}-lab.xml", maze.name));
+        write_file(&lab, maze.lab_xml().as_bytes())?;
+        write_file(
+            &dir.join(format!("{}-grid.xml", maze.name)),
+            maze.grid_xml().as_bytes(),
+        )?;
+        labs.push(lab);
+    }
+    Ok(labs)
+}
+
+/// The maze options `gen` and `bench --generate` share.
+#[derive(Debug, Clone, clap::Args)]
+pub struct MazeArgs {
+    /// Fraction of the spanning tree's remaining inner walls removed, for loops (0: perfect).
+    #[arg(long, default_value_t = DEFAULT_LOOPS, value_name = "FRACTION")]
+    pub loops: f64,
+    /// Least token–start distance, in cell steps.
+    #[arg(long, default_value_t = MIN_TOKEN_DISTANCE, value_name = "CELLS")]
+    pub min_distance: usize,
+    /// Start heading: random (one of 0, 90, 180, -90 per maze) or one of them for all.
+    #[arg(long, default_value = "random", value_parser = parse_heading, allow_hyphen_values = true)]
+    pub heading: Heading,
+}
+
+impl MazeArgs {
+    /// The options for `count` mazes of set `seed`.
+    pub fn options(&self, seed: u64, count: usize) -> GenOptions {
+        GenOptions {
+            seed,
+            count,
+            loops: self.loops,
+            min_distance: self.min_distance,
+            heading: self.heading,
+        }
+    }
+}
+
+/// `ciberpath gen`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct GenArgs {
+    /// Seed of the set: the same seed gives the same mazes.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Number of mazes.
+    #[arg(long, default_value_t = 1)]
+    pub count: usize,
+    /// The maze options.
+    #[command(flatten)]
+    pub maze: MazeArgs,
+    /// Directory for NAME-lab.xml and NAME-grid.xml (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+/// Runs `ciberpath gen`: writes the files and prints one line per maze.
+pub fn main(args: GenArgs) -> Result<(), CliError> {
+    let mazes = generate(&args.maze.options(args.seed, args.count))?;
+    let labs = write(&args.out, &mazes)?;
+    for (maze, lab) in mazes.iter().zip(&labs) {
+        println!(
+            "{}: start {:?} heading {}, token {:?}, {} steps, {} passages",
+            lab.display(),
+            [maze.maze.start().row, maze.maze.start().col],
+            maze.heading_deg,
+            [maze.maze.token().row, maze.maze.token().col],
+            maze.maze.true_shortest_len().unwrap_or(0),
+            maze.maze.passages()
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_same_seed_gives_the_same_mazes_and_a_longer_count_appends() {
+        let options = GenOptions {
+            count: 5,
+            ..GenOptions::default()
+        };
+        let a = generate(&options).expect("generates");
+        assert_eq!(a, generate(&options).expect("generates"));
+        let longer = generate(&GenOptions {
+            count: 8,
+            ..options
+        })
+        .expect("generates");
+        assert_eq!(a[..], longer[..5]);
+        let other = generate(&GenOptions { seed: 2, ..options }).expect("generates");
+        assert!(a.iter().zip(&other).all(|(x, y)| x.maze != y.maze));
+        assert_eq!(a[3].name, "gen-s1-003");
+    }
+
+    #[test]
+    fn options_are_honoured() {
+        let options = GenOptions {
+            seed: 9,
+            count: 20,
+            loops: 0.0,
+            min_distance: 25,
+            heading: Heading::Fixed(-90.0),
+        };
+        for m in generate(&options).expect("generates") {
+            assert_eq!(m.maze.passages(), 97, "perfect");
+            assert!(m.maze.true_shortest_len().expect("connected") >= 25);
+            assert_eq!(m.heading_deg, -90.0);
+        }
+        let random = generate(&GenOptions {
+            count: 40,
+            ..GenOptions::default()
+        })
+        .expect("generates");
+        for h in HEADINGS {
+            assert!(random.iter().any(|m| m.heading_deg == h), "{h} drawn");
+        }
+    }
+
+    #[test]
+    fn impossible_options_are_usage_errors() {
+        for options in [
+            GenOptions {
+                loops: 1.5,
+                ..GenOptions::default()
+            },
+            GenOptions {
+                min_distance: 0,
+                ..GenOptions::default()
+            },
+            GenOptions {
+                min_distance: 98,
+                ..GenOptions::default()
+            },
+        ] {
+            let err = generate(&options).expect_err("refused");
+            assert_eq!(err.exit_code(), 2, "{err}");
+        }
+    }
+
+    #[test]
+    fn headings_parse() {
+        assert_eq!(parse_heading("random"), Ok(Heading::Random));
+        assert_eq!(parse_heading("-90"), Ok(Heading::Fixed(-90.0)));
+        assert!(parse_heading("45").is_err());
+    }
+}
