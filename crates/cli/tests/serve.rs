@@ -355,7 +355,10 @@ fn a_burst_of_bad_datagrams_delays_a_registration_by_at_most_a_few_cycles() {
     witness.register(server.addr, ROBOT);
     witness.next_text();
     let attacker = Client::new();
-    for i in 0..2000 {
+    // 200 datagrams: as many as the kernel's default socket buffer (about 200 KiB, some 270
+    // small datagrams) surely holds, so none is lost before the server can read it, even on a
+    // loaded machine; what is measured is the server's handling of the queue.
+    for i in 0..200 {
         attacker.send_to(format!("<Garbage n=\"{i}\"").as_bytes(), server.addr);
     }
     let late = Client::new();
