@@ -854,26 +854,8 @@ impl SpatialIndex {
                 if cell_edge.height < min_height {
                     continue;
                 }
-                match cell_edge.side.test(p, d) {
-                    RayTest::Out => {}
-                    RayTest::Hit {
-                        approx,
-                        well_conditioned: true,
-                    } if self.approx_ok => {
-                        let candidate = Candidate {
-                            id: cell_edge.id,
-                            value: approx,
-                            exact: false,
-                        };
-                        if !scan.offer(candidate) {
-                            return false;
-                        }
-                    }
-                    test => {
-                        if !self.offer_exact(geometry, p, cell_edge, test, scan) {
-                            return false;
-                        }
-                    }
+                if !self.offer_test(geometry, p, cell_edge, cell_edge.side.test(p, d), scan) {
+                    return false;
                 }
             }
             let x_next = t_max_x < t_max_y;
@@ -924,30 +906,37 @@ impl SpatialIndex {
         for cell_edge in cell_edges.unwrap_or_default() {
             let tests = cell_edge.side.test3(o.p, &cone.units);
             for (scan, test) in scans.iter_mut().zip(tests) {
-                match test {
-                    RayTest::Out => {}
-                    RayTest::Hit {
-                        approx,
-                        well_conditioned: true,
-                    } if self.approx_ok => {
-                        let candidate = Candidate {
-                            id: cell_edge.id,
-                            value: approx,
-                            exact: false,
-                        };
-                        if !scan.offer(candidate) {
-                            return false;
-                        }
-                    }
-                    test => {
-                        if !self.offer_exact(geometry, o.p, cell_edge, test, scan) {
-                            return false;
-                        }
-                    }
+                if !self.offer_test(geometry, o.p, cell_edge, test, scan) {
+                    return false;
                 }
             }
         }
         true
+    }
+
+    /// Offers one edge's ray test to a scan: a well-conditioned hit as its cheap value when the
+    /// fast path is allowed, anything else through [`Self::offer_exact`]. `false` when the scan
+    /// is decided and the walk can stop.
+    fn offer_test(
+        &self,
+        geometry: &LabGeometry,
+        p: Point,
+        cell_edge: &CellEdge,
+        test: RayTest,
+        scan: &mut Scan,
+    ) -> bool {
+        match test {
+            RayTest::Out => true,
+            RayTest::Hit {
+                approx,
+                well_conditioned: true,
+            } if self.approx_ok => scan.offer(Candidate {
+                id: cell_edge.id,
+                value: approx,
+                exact: false,
+            }),
+            test => self.offer_exact(geometry, p, cell_edge, test, scan),
+        }
     }
 
     /// The slow path of a ray test: the exact distance of a borderline or ill-conditioned side,
