@@ -114,6 +114,7 @@ impl GeneratedMaze {
             grid: Grid::parse(&self.grid_xml(), &self.name)?,
             params,
             lab_source: self.name.clone(),
+            distance_fields: Default::default(),
         })
     }
 }

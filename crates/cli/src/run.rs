@@ -127,6 +127,7 @@ pub fn run_observed(
         scenario.params.clone(),
         options,
     )?;
+    sim.share_distance_fields(scenario.distance_fields.clone());
     let registration = Registration::Robot(RobotRegistration {
         id: RequestedId::Slot(robot),
         name: Some("ciberpath".into()),

@@ -7,6 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use ciberpath_proto::{Grid, Lab, Params};
+use ciberpath_sim::graph::DistanceFieldCache;
 
 use crate::error::{read_file, CliError};
 
@@ -37,6 +38,9 @@ pub struct Scenario {
     pub params: Params,
     /// Where the lab came from ("built-in default maze" or the path).
     pub lab_source: String,
+    /// The return score's distance fields, built by the first run that needs one and shared by
+    /// every run of this scenario (and of its clones), e.g. the noise seeds of a bench case.
+    pub distance_fields: DistanceFieldCache,
 }
 
 /// The files named on a command line.
@@ -88,6 +92,7 @@ impl ScenarioFiles {
             grid,
             params,
             lab_source,
+            distance_fields: Default::default(),
         })
     }
 }

@@ -44,6 +44,7 @@ fn generated(i: u64) -> Scenario {
         grid: Grid::parse(&maze.to_grid_xml(heading), &name).expect("generated grid"),
         params: official_params(),
         lab_source: name,
+        distance_fields: Default::default(),
     }
 }
 

@@ -52,6 +52,7 @@ fn record_run() -> Recording {
         grid: Grid::parse(&maze.to_grid_xml(90.0), name).expect("generated grid"),
         params: pathfinder_params(Params::default()),
         lab_source: name.into(),
+        distance_fields: Default::default(),
     };
     let start = [maze.start().row, maze.start().col];
     let token = [maze.token().row, maze.token().col];

@@ -38,6 +38,7 @@ use ciberpath_proto::{Lab, Point};
 use std::cmp::{Ordering, Reverse};
 use std::collections::{BTreeMap, BinaryHeap};
 use std::f64::consts::{FRAC_PI_2, PI};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// Wall and corner index of a node that is not on a corner circle (start or end point).
 const OFF_CORNER: (usize, usize) = (usize::MAX, usize::MAX);
@@ -473,6 +474,66 @@ impl DistanceField {
     }
 }
 
+/// One lab and start point of a [`DistanceFieldCache`], with its field once built.
+#[derive(Debug)]
+struct CacheEntry {
+    lab: Lab,
+    start: Point,
+    field: Arc<OnceLock<Arc<DistanceField>>>,
+}
+
+/// Distance fields shared between simulators, e.g. the noise seeds of one maze in a batch run:
+/// each (lab, start) pair is built once, by the first simulator that needs it, and then handed
+/// to the others. A field depends only on the lab and the start, so sharing changes no score.
+///
+/// Clones share one store. Without a cache each simulator builds its own fields.
+#[derive(Debug, Clone, Default)]
+pub struct DistanceFieldCache {
+    entries: Arc<Mutex<Vec<CacheEntry>>>,
+}
+
+impl DistanceFieldCache {
+    /// An empty cache.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The field of `lab` from `from`, built now if no simulator sharing this cache has built it
+    /// yet (a second caller asking meanwhile waits for that build rather than repeating it).
+    pub fn get(&self, lab: &Lab, from: Point) -> Arc<DistanceField> {
+        let slot = {
+            // A panic while holding the lock leaves the list itself intact.
+            let mut entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+            match entries
+                .iter()
+                .find(|e| e.start.same_as(from) && e.lab == *lab)
+            {
+                Some(e) => Arc::clone(&e.field),
+                None => {
+                    let field = Arc::new(OnceLock::new());
+                    entries.push(CacheEntry {
+                        lab: lab.clone(),
+                        start: from,
+                        field: Arc::clone(&field),
+                    });
+                    field
+                }
+            }
+        };
+        Arc::clone(slot.get_or_init(|| Arc::new(DistanceField::new(lab, from))))
+    }
+
+    /// Number of (lab, start) pairs asked for so far.
+    pub fn len(&self) -> usize {
+        self.entries.lock().unwrap_or_else(|e| e.into_inner()).len()
+    }
+
+    /// Whether nothing was asked for yet.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -531,6 +592,34 @@ mod tests {
         // detour along the two sides.
         let d = field.distance(p(11.0, 11.0));
         assert!(d > 200f64.sqrt() && d < 20.0, "{d}");
+    }
+
+    #[test]
+    fn cache_builds_each_lab_and_start_once() {
+        let l = lab(10.0, 10.0, vec![rect(4.9, 0.0, 5.1, 6.0)]);
+        let cache = DistanceFieldCache::new();
+        let a = cache.get(&l, p(3.0, 1.0));
+        let b = cache.clone().get(&l, p(3.0, 1.0));
+        assert!(
+            Arc::ptr_eq(&a, &b),
+            "the second simulator gets the first one's field"
+        );
+        let other_start = cache.get(&l, p(7.0, 1.0));
+        assert!(!Arc::ptr_eq(&a, &other_start));
+        let other_lab = lab(10.0, 10.0, vec![rect(4.9, 4.0, 5.1, 10.0)]);
+        let c = cache.get(&other_lab, p(3.0, 1.0));
+        assert!(!Arc::ptr_eq(&a, &c));
+        assert_eq!(cache.len(), 3);
+        let fresh = DistanceField::new(&l, p(3.0, 1.0));
+        assert_eq!(
+            a.distance(p(7.0, 1.0)).to_bits(),
+            fresh.distance(p(7.0, 1.0)).to_bits()
+        );
+        assert_ne!(
+            a.distance(p(7.0, 1.0)).to_bits(),
+            c.distance(p(7.0, 1.0)).to_bits(),
+            "a different lab gives a different field"
+        );
     }
 
     #[test]

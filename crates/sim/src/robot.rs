@@ -13,7 +13,10 @@ use ciberpath_proto::{
 use crate::graph::DistanceField;
 use crate::kinematics::Pose;
 use crate::motor::Motor;
+use crate::scoring::return_score;
 use crate::sensors::{SensorBank, NUM_IR_SENSORS};
+use std::cell::OnceCell;
+use std::sync::Arc;
 
 /// Index of `GPS` in the request list.
 const GPS_REQUEST: usize = 3 + NUM_IR_SENSORS;
@@ -40,8 +43,8 @@ pub struct Received {
 /// Score bookkeeping (`cbrobot.h`): the C fields are `unsigned int`, so arithmetic wraps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScoreState {
-    /// `score`.
-    pub score: u32,
+    /// `score`; read it with [`ScoreState::score`].
+    pub(crate) score: ScoreValue,
     /// `scorePenalties`.
     pub penalties: u32,
     /// `arrivalTime`.
@@ -64,6 +67,54 @@ pub struct ScoreState {
     pub next_path_index: usize,
     /// `scoreControl`: 10 per loop cell reached.
     pub control_points: i32,
+}
+
+impl ScoreState {
+    /// The current score (`score`), as the score sensor, the viewers and the log see it.
+    pub fn score(&self) -> u32 {
+        self.score.get()
+    }
+}
+
+/// The `score` field. While RETURNING the original recomputes `penalties + ⌊100·d/d₀⌋` every
+/// step, d being a shortest-path query; here the step records what the query needs and the
+/// value is computed when somebody reads it (at most once per step), so a run nobody watches
+/// pays for one query at the end instead of one per cycle. The value read is the same.
+#[derive(Debug, Clone)]
+pub(crate) enum ScoreValue {
+    /// A computed value.
+    Known(u32),
+    /// A return score waiting for its distance.
+    Return(Box<PendingReturn>),
+}
+
+/// What a return score `penalties + ⌊100·d/d₀⌋` needs, d being the distance from the start to
+/// `at`.
+#[derive(Debug, Clone)]
+pub(crate) struct PendingReturn {
+    pub(crate) penalties: u32,
+    pub(crate) at: Point,
+    pub(crate) dist_at_arrival: f64,
+    pub(crate) field: Arc<DistanceField>,
+    pub(crate) value: OnceCell<u32>,
+}
+
+impl ScoreValue {
+    fn get(&self) -> u32 {
+        match self {
+            ScoreValue::Known(v) => *v,
+            ScoreValue::Return(p) => *p.value.get_or_init(|| {
+                p.penalties
+                    .wrapping_add(return_score(p.field.distance(p.at), p.dist_at_arrival))
+            }),
+        }
+    }
+}
+
+impl PartialEq for ScoreValue {
+    fn eq(&self, other: &Self) -> bool {
+        self.get() == other.get()
+    }
 }
 
 /// Per-run statistics that are not part of the original's state.
@@ -122,8 +173,9 @@ pub struct Robot {
     pub sensors: SensorBank,
     /// Score bookkeeping.
     pub score: ScoreState,
-    /// Shortest-path distances from the start, built on first use.
-    pub distance_field: Option<Box<DistanceField>>,
+    /// Shortest-path distances from the start, built (or taken from the simulator's
+    /// [`DistanceFieldCache`](crate::graph::DistanceFieldCache)) on first use.
+    pub distance_field: Option<Arc<DistanceField>>,
     /// Statistics.
     pub stats: Stats,
     /// Whether Measures went to this robot in the last step (not REMOVED at send time).
@@ -227,7 +279,7 @@ impl Robot {
             name: self.display_name(),
             id: self.id,
             time,
-            score: i64::from(self.score.score as i32),
+            score: i64::from(self.score.score() as i32),
             arrival_time: i64::from(self.score.arrival_time as i32),
             returning_time: i64::from(self.score.returning_time as i32),
             collisions: i64::from(self.score.collision_count as i32),
@@ -243,7 +295,7 @@ impl Robot {
     /// The `<Score>` element of the score sensor.
     pub fn score_report(&self) -> ScoreReport {
         ScoreReport {
-            score: i64::from(self.score.score as i32),
+            score: i64::from(self.score.score() as i32),
             arrival_time: i64::from(self.score.arrival_time as i32),
             returning_time: i64::from(self.score.returning_time as i32),
             collisions: i64::from(self.score.collision_count as i32),

@@ -20,10 +20,12 @@
 //! transition at Time 0, when the reference loop or files are made.
 use ciberpath_proto::{Lab, Point, RobotState, Target};
 
-use crate::graph::DistanceField;
-use crate::robot::Robot;
+use crate::graph::{DistanceField, DistanceFieldCache};
+use crate::robot::{PendingReturn, Robot, ScoreValue};
 use crate::sensors::target_contains;
 use crate::simulator::{ScoringMode, SimState};
+use std::cell::OnceCell;
+use std::sync::Arc;
 
 /// `BASESCORE` of the visiting rule.
 const BASE_SCORE: u32 = 100;
@@ -49,6 +51,8 @@ pub struct ScoreContext<'a> {
     pub wall_penalty: i32,
     /// CollisionRobotPenalty.
     pub robot_penalty: i32,
+    /// Distance fields shared with other simulators, if any.
+    pub fields: Option<&'a DistanceFieldCache>,
 }
 
 /// `scorePenalties` of a new robot (`cbrobot.cpp:173-179`).
@@ -87,18 +91,40 @@ fn c_double_to_unsigned(v: f64) -> u32 {
     }
 }
 
-/// The shortest-path distance from the robot's grid start to its position (`grAux->dist(id)`).
-fn distance_to_start(robot: &mut Robot, lab: &Lab) -> f64 {
+/// The robot's distance field: its own, else the simulator's shared cache's, else built now.
+fn distance_field(robot: &mut Robot, ctx: &ScoreContext<'_>) -> Arc<DistanceField> {
     let start = robot.start;
+    Arc::clone(
+        robot
+            .distance_field
+            .get_or_insert_with(|| match ctx.fields {
+                Some(cache) => cache.get(ctx.lab, start),
+                None => Arc::new(DistanceField::new(ctx.lab, start)),
+            }),
+    )
+}
+
+/// The shortest-path distance from the robot's grid start to its position (`grAux->dist(id)`).
+fn distance_to_start(robot: &mut Robot, ctx: &ScoreContext<'_>) -> f64 {
     let here = robot.center();
-    robot
-        .distance_field
-        .get_or_insert_with(|| Box::new(DistanceField::new(lab, start)))
-        .distance(here)
+    distance_field(robot, ctx).distance(here)
+}
+
+/// `score = penalties + ⌊100·d/d₀⌋` with d the distance at the robot's current position, left
+/// for the reader to evaluate ([`ScoreValue::Return`]).
+fn set_pending_return_score(robot: &mut Robot, ctx: &ScoreContext<'_>) {
+    let field = distance_field(robot, ctx);
+    robot.score.score = ScoreValue::Return(Box::new(PendingReturn {
+        penalties: robot.score.penalties,
+        at: robot.center(),
+        dist_at_arrival: robot.score.dist_at_arrival,
+        field,
+        value: OnceCell::new(),
+    }));
 }
 
 /// `distFromInitScoreCompetitive`: `(unsigned)(100·(float)d / d₀)`.
-fn return_score(d: f64, dist_at_arrival: f64) -> u32 {
+pub(crate) fn return_score(d: f64, dist_at_arrival: f64) -> u32 {
     let scaled = 100.0f32 * (d as f32);
     c_double_to_unsigned(f64::from(scaled) / dist_at_arrival)
 }
@@ -149,30 +175,35 @@ pub fn update_score_competitive(robot: &mut Robot, targets: &[Target], ctx: &Sco
     let target = target_at_pos(targets, robot.center());
     match robot.state {
         RobotState::Running => {
-            robot.score.score = robot.score.penalties;
+            robot.score.score = ScoreValue::Known(robot.score.penalties);
             if robot.leds.end && target >= 0 && visited_all(robot) {
-                let d = distance_to_start(robot, ctx.lab);
+                let d = distance_to_start(robot, ctx);
                 robot.score.dist_at_arrival = d;
                 robot.score.arrival_time = ctx.time;
                 robot.score.start_returning_time = ctx.time;
                 robot.score.returning_time = 0;
-                robot.score.score = robot
-                    .score
-                    .penalties
-                    .wrapping_add(return_score(d, robot.score.dist_at_arrival));
+                robot.score.score = ScoreValue::Known(
+                    robot
+                        .score
+                        .penalties
+                        .wrapping_add(return_score(d, robot.score.dist_at_arrival)),
+                );
             } else if robot.leds.returning && target >= 0 && visited_all(robot) {
-                let d = distance_to_start(robot, ctx.lab);
+                let d = distance_to_start(robot, ctx);
                 robot.score.dist_at_arrival = d;
                 robot.score.start_returning_time = ctx.time;
                 robot.score.returning_time = 0;
                 robot.score.penalties = robot.score.penalties.wrapping_sub(TARGET_PENALTY);
-                robot.score.score = robot
-                    .score
-                    .penalties
-                    .wrapping_add(return_score(d, robot.score.dist_at_arrival));
+                robot.score.score = ScoreValue::Known(
+                    robot
+                        .score
+                        .penalties
+                        .wrapping_add(return_score(d, robot.score.dist_at_arrival)),
+                );
             } else if robot.leds.visiting {
                 visiting_rule(robot, target);
-                robot.score.score = BASE_SCORE.wrapping_add(robot.score.penalties);
+                robot.score.score =
+                    ScoreValue::Known(BASE_SCORE.wrapping_add(robot.score.penalties));
             }
             if n_visited(robot) == 0 {
                 robot.score.arrival_time = ctx.time;
@@ -183,26 +214,25 @@ pub fn update_score_competitive(robot: &mut Robot, targets: &[Target], ctx: &Sco
                 robot.score.penalties = robot.score.penalties.wrapping_add(NOT_FINISHED_PENALTY);
             }
             robot.score.returning_time = ctx.time.wrapping_sub(robot.score.start_returning_time);
-            let d = distance_to_start(robot, ctx.lab);
-            robot.score.score = robot
-                .score
-                .penalties
-                .wrapping_add(return_score(d, robot.score.dist_at_arrival));
+            // score = penalties + ⌊100·d/d₀⌋ (d at the current position), whichever branch.
             if robot.leds.returning && robot.received.returning && target >= 0 && visited_all(robot)
             {
+                // A new start of the return: d₀ = d now, so d is needed at once.
+                let d = distance_to_start(robot, ctx);
                 robot.score.dist_at_arrival = d;
                 robot.score.start_returning_time = ctx.time;
                 robot.score.returning_time = 0;
-                robot.score.score = robot
-                    .score
-                    .penalties
-                    .wrapping_add(return_score(d, robot.score.dist_at_arrival));
-            } else if robot.leds.visiting {
-                visiting_rule(robot, target);
-                robot.score.score = robot
-                    .score
-                    .penalties
-                    .wrapping_add(return_score(d, robot.score.dist_at_arrival));
+                robot.score.score = ScoreValue::Known(
+                    robot
+                        .score
+                        .penalties
+                        .wrapping_add(return_score(d, robot.score.dist_at_arrival)),
+                );
+            } else {
+                if robot.leds.visiting {
+                    visiting_rule(robot, target);
+                }
+                set_pending_return_score(robot, ctx);
             }
         }
         _ => {}
@@ -228,13 +258,14 @@ pub fn update_score_control(robot: &mut Robot, ctx: &ScoreContext<'_>) {
             robot.score.control_points = robot.score.control_points.wrapping_add(LOOP_CELL_POINTS);
         }
     }
-    robot.score.score = robot
-        .score
-        .penalties
-        .wrapping_add(robot.score.control_points as u32);
-    if robot.leds.end {
-        robot.score.score = robot.score.penalties;
-    }
+    robot.score.score = ScoreValue::Known(if robot.leds.end {
+        robot.score.penalties
+    } else {
+        robot
+            .score
+            .penalties
+            .wrapping_add(robot.score.control_points as u32)
+    });
 }
 
 /// Runs the robot's state machine for `mode` (`updateStateCompetitive`, `updateStateControl`,

@@ -29,11 +29,13 @@ use ciberpath_proto::{
 use crate::collision::{commit, moving_towards, next_centres_overlap};
 use crate::error::{ActionError, Error};
 use crate::geometry::{degrees, distance, PI};
+use crate::graph::DistanceFieldCache;
 use crate::kinematics::{next_pose, Pose, ROBOT_RADIUS};
 use crate::reference;
 use crate::rng::GlibcRand;
 use crate::robot::{
-    beacon_request, gps_request, ir_request, request_slots, Received, Robot, ScoreState, Stats,
+    beacon_request, gps_request, ir_request, request_slots, Received, Robot, ScoreState,
+    ScoreValue, Stats,
 };
 use crate::scoring::{
     initial_penalties, update_score_competitive, update_score_control, update_state, ScoreContext,
@@ -189,6 +191,8 @@ pub struct Simulator {
     final_log: Option<Vec<LogRobot>>,
     /// Scratch list of the other robots' centres (no allocation per step).
     others: Vec<Point>,
+    /// Distance fields shared with other simulators ([`Simulator::share_distance_fields`]).
+    distance_fields: Option<DistanceFieldCache>,
 }
 
 impl Simulator {
@@ -280,12 +284,21 @@ impl Simulator {
             buttons_sent: Buttons::default(),
             final_log: None,
             others: Vec::new(),
+            distance_fields: None,
         })
     }
 
     /// `srand(seed)` again (the trace seeds just before cycle 1).
     pub fn reseed(&mut self, seed: u32) {
         self.rng = GlibcRand::new(seed);
+    }
+
+    /// Share the return score's distance fields (one per lab and start, `physics.md` §13) with
+    /// the other simulators holding a clone of `cache`: the first to need a field builds it.
+    /// Only worth it when several simulators run the same lab, e.g. one maze with several noise
+    /// seeds; the scores are the same either way.
+    pub fn share_distance_fields(&mut self, cache: DistanceFieldCache) {
+        self.distance_fields = Some(cache);
     }
 
     /// The lab (with any RobotBeacon beacons added).
@@ -500,7 +513,7 @@ impl Simulator {
             removed: false,
             sensors: SensorBank::new(self.latencies, n_beacons),
             score: ScoreState {
-                score: 0,
+                score: ScoreValue::Known(0),
                 penalties: initial_penalties(self.options.scoring, n_targets),
                 arrival_time: 0,
                 start_returning_time: 0,
@@ -719,6 +732,7 @@ impl Simulator {
             lab: &self.lab,
             wall_penalty: self.params.collision_wall_penalty,
             robot_penalty: self.params.collision_robot_penalty,
+            fields: self.distance_fields.as_ref(),
         };
         for r in self.robots.iter_mut().flatten() {
             match self.options.scoring {
@@ -914,7 +928,7 @@ impl Simulator {
                 id: r.id,
                 name: r.display_name(),
                 state: r.state,
-                score: i64::from(r.score.score as i32),
+                score: i64::from(r.score.score() as i32),
                 collisions: i64::from(r.score.collision_count),
                 cycles: r.stats.last_active_cycle,
                 visiting_led_cycle: r.stats.first_lit[0],

@@ -774,6 +774,79 @@ fn returning_score_is_penalties_plus_the_shortest_path_ratio_and_fifteen_at_the_
 }
 
 #[test]
+fn return_score_is_the_ratio_at_the_position_of_its_step_whoever_reads_it() {
+    use ciberpath_proto::Point;
+    use ciberpath_sim::graph::{DistanceField, DistanceFieldCache};
+    let lab = common::lab("rmi-2122/C1-lab.xml");
+    let start = common::grid("rmi-2122/C1-grid.xml").positions[0];
+    let field = DistanceField::new(
+        &lab,
+        Point {
+            x: start.x,
+            y: start.y,
+        },
+    );
+    let last = lab.targets[lab.targets.len() - 1].position;
+    let d0 = field.distance(last);
+    let expected = |at: Point| (f64::from(100.0f32 * field.distance(at) as f32) / d0) as u32;
+    let cache = DistanceFieldCache::new();
+    let mut sims: Vec<Simulator> = (0..3)
+        .map(|k| {
+            let mut sim = c1(ScoringMode::Competitive, score_params());
+            if k > 0 {
+                sim.share_distance_fields(cache.clone());
+            }
+            sim
+        })
+        .collect();
+    let visiting = Actions {
+        visiting_led: Some(true),
+        ..Actions::default()
+    };
+    let returning = Actions {
+        visiting_led: Some(false),
+        returning_led: Some(true),
+        ..Actions::default()
+    };
+    // Cell centres the disc can reach, closer to the start than the last target: some ways back.
+    let cells = (0..14).flat_map(|i| (0..7).map(move |j| (i, j)));
+    let along: Vec<Point> = cells
+        .map(|(i, j)| Point {
+            x: f64::from(2 * i + 1),
+            y: f64::from(2 * j + 1),
+        })
+        .filter(|&at| {
+            let d = field.distance(at);
+            d > 0.05 * d0 && d < 0.95 * d0
+        })
+        .step_by(5)
+        .take(6)
+        .collect();
+    assert!(along.len() >= 4, "{along:?}");
+    for sim in &mut sims {
+        for t in &lab.targets {
+            assert!(sim.place_robot(1, t.position.x, t.position.y, 0.0));
+            cycle(sim, &[(1, visiting.clone())]);
+        }
+        cycle(sim, &[(1, returning.clone())]);
+        assert_eq!(sim.robot_outcomes()[0].state, RobotState::Returning);
+        for &at in &along {
+            assert!(sim.place_robot(1, at.x, at.y, 0.0));
+            cycle(sim, &[]);
+            // Moving the robot after the step does not change that step's score.
+            assert!(sim.place_robot(1, start.x, start.y, 0.0));
+            let want = i64::from(expected(at));
+            assert!(want > 0 && want < 100, "a point on the way back: {want}");
+            assert_eq!(score(sim).0, want, "score sensor at {at:?}");
+            assert_eq!(sim.robot_views()[0].score, want, "viewer");
+            assert_eq!(sim.robot_outcomes()[0].score, want, "outcome");
+            assert!(sim.place_robot(1, at.x, at.y, 0.0));
+        }
+    }
+    assert_eq!(cache.len(), 1, "the two sharing simulators built one field");
+}
+
+#[test]
 fn registration_after_the_end_is_accepted_and_never_moves() {
     let mut params = noiseless();
     params.sim_time = 2;

@@ -102,6 +102,7 @@ impl CaseSpec {
                     grid: grid_value,
                     params,
                     lab_source: lab_name,
+                    distance_fields: Default::default(),
                 };
                 (scenario, *position)
             }
