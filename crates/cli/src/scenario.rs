@@ -10,11 +10,24 @@ use ciberpath_proto::{Grid, Lab, Params};
 use ciberpath_sim::graph::DistanceFieldCache;
 
 use crate::error::{read_file, CliError};
+use crate::gen::{GenOptions, Heading};
 
-/// The built-in default maze: a 14 × 7 lab with loops, token 12 cells from the start.
+/// The built-in default maze: a 14 × 7 lab with loops, token 12 cell steps from the start, made
+/// by `ciberpath gen --seed 38 --loops 0.15 --min-distance 12 --heading 0` with the lab renamed
+/// "ciberpath default maze" ([`DEFAULT_MAZE_GEN`]; a test regenerates it).
 pub const DEFAULT_LAB_XML: &str = include_str!("default_maze/lab.xml");
-/// The built-in default grid: five start positions, the first one the Pathfinder start.
+/// The built-in default grid: the generated maze's one start position, heading 0.
 pub const DEFAULT_GRID_XML: &str = include_str!("default_maze/grid.xml");
+/// The lab `Name` of the built-in default maze.
+pub const DEFAULT_LAB_NAME: &str = "ciberpath default maze";
+/// The `ciberpath gen` options that made the built-in default maze.
+pub const DEFAULT_MAZE_GEN: GenOptions = GenOptions {
+    seed: 38,
+    count: 1,
+    loops: 0.15,
+    min_distance: 12,
+    heading: Heading::Fixed(0.0),
+};
 
 /// The Pathfinder challenge's time limit, in cycles (`Labs/PathFinder` configurations).
 pub const PATHFINDER_SIM_TIME: u32 = 5000;
@@ -112,10 +125,35 @@ mod tests {
         assert_eq!((scenario.lab.width, scenario.lab.height), (28.0, 14.0));
         assert_eq!(scenario.lab.targets.len(), 1);
         assert_eq!(scenario.lab.beacons.len(), 1);
-        assert_eq!(scenario.grid.positions.len(), 5);
+        assert_eq!(scenario.grid.positions.len(), 1);
         assert!(scenario.lab.walls.len() > 40, "a maze has many walls");
         assert_eq!(scenario.params.lab, None);
         assert_eq!(scenario.params.sim_time, 1800);
+    }
+
+    #[test]
+    fn default_maze_is_what_the_generator_makes() {
+        let mazes = crate::gen::generate(&DEFAULT_MAZE_GEN).expect("generates");
+        let [maze] = &mazes[..] else {
+            panic!("one maze, got {}", mazes.len())
+        };
+        let lab = maze.lab_xml();
+        let renamed = lab.replacen(
+            &format!("Name=\"{}\"", maze.name),
+            &format!("Name=\"{DEFAULT_LAB_NAME}\""),
+            1,
+        );
+        assert_ne!(renamed, lab, "the generated lab names itself {}", maze.name);
+        assert_eq!(DEFAULT_LAB_XML, renamed);
+        assert_eq!(DEFAULT_GRID_XML, maze.grid_xml());
+        // The token is the promised distance from the start.
+        let scenario = ScenarioFiles::default().load().expect("defaults load");
+        assert_eq!(scenario.lab.name, DEFAULT_LAB_NAME);
+        let steps = maze
+            .maze
+            .true_shortest_len()
+            .expect("the token is reachable");
+        assert!(steps >= 12, "{steps}");
     }
 
     #[test]

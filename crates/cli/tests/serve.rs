@@ -4,7 +4,7 @@ mod common;
 
 use std::time::{Duration, Instant};
 
-use common::{attr, param_file, time_of, Client, ServeProcess};
+use common::{attr, five_position_grid, open_lab, param_file, time_of, Client, ServeProcess};
 
 const ROBOT: &str = r#"<Robot Id="1" Name="tester"/>"#;
 
@@ -12,6 +12,15 @@ fn quiet_params(dir: &std::path::Path, extra: &str) -> String {
     param_file(dir, &format!(r#"GPSLinNoise="0" GPSDirNoise="0" {extra}"#))
         .display()
         .to_string()
+}
+
+/// A lab without inner walls and a grid whose first position (5, 7) faces 10 free units east,
+/// for tests that drive (the default maze's start faces a wall).
+fn open_room(dir: &std::path::Path) -> (String, String) {
+    (
+        open_lab(dir).display().to_string(),
+        five_position_grid(dir).display().to_string(),
+    )
 }
 
 /// Reads Measures until one with Start="On" and Time ≥ `time` arrives.
@@ -29,7 +38,18 @@ fn measures_at(client: &Client, time: u32) -> String {
 fn registration_gets_a_reply_from_a_new_port_then_measures_and_the_robot_moves() {
     let dir = tempfile::tempdir().expect("tmp");
     let params = quiet_params(dir.path(), r#"CycleTime="10""#);
-    let server = ServeProcess::start(&["--param", &params, "--gps", "--autostart", "1"]);
+    let (lab, grid) = open_room(dir.path());
+    let server = ServeProcess::start(&[
+        "--param",
+        &params,
+        "--lab",
+        &lab,
+        "--grid",
+        &grid,
+        "--gps",
+        "--autostart",
+        "1",
+    ]);
     let mut client = Client::new();
     let reply = client.register(server.addr, ROBOT);
     assert!(
@@ -91,7 +111,7 @@ fn a_viewer_gets_lab_grid_and_robot_views_and_starts_the_run() {
         let text = viewer.next_text();
         saw_lab |= text.starts_with("<Lab Name=\"ciberpath default maze\"")
             && text.contains("<Wall Height=\"4\">");
-        saw_grid |= text.starts_with("<Grid>\n\t<Position X=\"5\" Y=\"7\" Dir=\"0\"/>");
+        saw_grid |= text.starts_with("<Grid>\n\t<Position X=\"25\" Y=\"5\" Dir=\"0\"/>");
         saw_robot |= text.starts_with("<Robot Name=\"tester\" Id=\"1\" Time=\"0\"")
             && text.contains("State=\"Stopped\"");
     }
@@ -269,14 +289,16 @@ fn malformed_unknown_and_oversized_registrations_get_no_reply_and_change_nothing
 
 #[test]
 fn bad_ids_and_taken_slots_are_refused_with_the_original_bytes() {
-    let server = ServeProcess::start(&[]);
+    let dir = tempfile::tempdir().expect("tmp");
+    let grid = five_position_grid(dir.path()).display().to_string();
+    let server = ServeProcess::start(&["--grid", &grid]);
     let mut first = Client::new();
     assert!(first
         .register(server.addr, ROBOT)
         .starts_with("<Reply Status=\"Ok\">"));
     for bad in [
         ROBOT.to_string(),                           // taken
-        r#"<Robot Id="6" Name="x"/>"#.to_string(),   // the default grid has 5 positions
+        r#"<Robot Id="6" Name="x"/>"#.to_string(),   // the grid has 5 positions
         r#"<Robot Id="abc" Name="x"/>"#.to_string(), // atoi would say 0 = auto
         r#"<Robot Id="-5" Name="x"/>"#.to_string(),
         r#"<Robot Id="1.5" Name="x"/>"#.to_string(),
@@ -328,7 +350,18 @@ fn actions_from_an_address_that_did_not_register_are_dropped() {
 fn malformed_actions_are_dropped_and_the_next_good_one_applies() {
     let dir = tempfile::tempdir().expect("tmp");
     let params = quiet_params(dir.path(), r#"CycleTime="10""#);
-    let server = ServeProcess::start(&["--param", &params, "--gps", "--autostart", "1"]);
+    let (lab, grid) = open_room(dir.path());
+    let server = ServeProcess::start(&[
+        "--param",
+        &params,
+        "--lab",
+        &lab,
+        "--grid",
+        &grid,
+        "--gps",
+        "--autostart",
+        "1",
+    ]);
     let mut client = Client::new();
     client.register(server.addr, ROBOT);
     let start = measures_at(&client, 1);
@@ -350,7 +383,8 @@ fn malformed_actions_are_dropped_and_the_next_good_one_applies() {
 fn a_burst_of_bad_datagrams_delays_a_registration_by_at_most_a_few_cycles() {
     let dir = tempfile::tempdir().expect("tmp");
     let params = quiet_params(dir.path(), r#"CycleTime="20""#);
-    let server = ServeProcess::start(&["--param", &params]);
+    let grid = five_position_grid(dir.path()).display().to_string();
+    let server = ServeProcess::start(&["--param", &params, "--grid", &grid]);
     let mut witness = Client::new();
     witness.register(server.addr, ROBOT);
     witness.next_text();
@@ -554,13 +588,22 @@ fn scoring_modes_2_and_3_write_the_reference_files_at_the_start() {
 fn several_robots_take_their_grid_positions_and_all_get_measures() {
     let dir = tempfile::tempdir().expect("tmp");
     let params = quiet_params(dir.path(), r#"CycleTime="10""#);
-    let server = ServeProcess::start(&["--param", &params, "--gps", "--autostart", "3"]);
+    let grid = five_position_grid(dir.path()).display().to_string();
+    let server = ServeProcess::start(&[
+        "--param",
+        &params,
+        "--grid",
+        &grid,
+        "--gps",
+        "--autostart",
+        "3",
+    ]);
     let mut clients: Vec<Client> = (0..3).map(|_| Client::new()).collect();
     for (i, client) in clients.iter_mut().enumerate() {
         let id = [1, 3, 0][i];
         client.register(server.addr, &format!(r#"<Robot Id="{id}" Name="r{i}"/>"#));
     }
-    // Default grid: position 1 (5, 7), 2 (1, 1), 3 (27, 13); Id 0 takes the first free slot, 2.
+    // Grid positions 1 (5, 7), 2 (1, 1), 3 (27, 13); Id 0 takes the first free slot, 2.
     let expected = [(5.0, 7.0), (27.0, 13.0), (1.0, 1.0)];
     for (client, (x, y)) in clients.iter().zip(expected) {
         let m = measures_at(client, 1);
