@@ -363,6 +363,8 @@ pub struct DistanceField {
     start: Point,
     /// Dijkstra labels of the base graph from the start node.
     label: Vec<f64>,
+    /// Whether the wall queries may skip far walls (always, except in the tests that compare).
+    skip_far_walls: bool,
 }
 
 impl DistanceField {
@@ -371,7 +373,12 @@ impl DistanceField {
     /// Cost: about 4·k² body-line-of-sight tests for k convex corners (a few hundred for the
     /// 28 × 14 mazes), each against every wall edge; build it once per run.
     pub fn new(lab: &Lab, from: Point) -> Self {
-        let walls = Walls::new(lab);
+        Self::build(lab, from, true)
+    }
+
+    /// [`DistanceField::new`], with or without the far-wall skip of the wall queries.
+    fn build(lab: &Lab, from: Point, skip_far_walls: bool) -> Self {
+        let walls = Self::walls_of(lab, skip_far_walls);
         let convex = convex_corners(&walls);
         let mut graph = build_corner_graph(&walls, &convex);
         let start_node = graph.find_or_add(from, OFF_CORNER);
@@ -405,6 +412,16 @@ impl DistanceField {
             graph,
             start: from,
             label,
+            skip_far_walls,
+        }
+    }
+
+    fn walls_of(lab: &Lab, skip_far_walls: bool) -> Walls<'_> {
+        let walls = Walls::new(lab);
+        if skip_far_walls {
+            walls
+        } else {
+            walls.without_skip()
         }
     }
 
@@ -422,7 +439,7 @@ impl DistanceField {
     /// (`cbGraph::addFinalPoint` + `dist`): 0 if `to` is the start exactly, [`UNREACHABLE`] if
     /// no path exists (e.g. `to` is within 0.4995 of a wall and sees no tangent point).
     pub fn distance(&self, to: Point) -> f64 {
-        let walls = Walls::new(&self.lab);
+        let walls = Self::walls_of(&self.lab, self.skip_far_walls);
         let mut layered = Layered {
             base: &self.graph,
             top: Graph::default(),
@@ -620,6 +637,64 @@ mod tests {
             c.distance(p(7.0, 1.0)).to_bits(),
             "a different lab gives a different field"
         );
+    }
+
+    /// Both fields hold the same graph and labels and give the same distances, bit for bit,
+    /// at every cell centre and at points just off the cell lines.
+    fn assert_same_field(l: &Lab, from: Point, name: &str) {
+        let fast = DistanceField::build(l, from, true);
+        let plain = DistanceField::build(l, from, false);
+        assert_eq!(fast.node_count(), plain.node_count(), "{name}");
+        let bits = |f: &DistanceField| f.label.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&fast), bits(&plain), "{name}: labels");
+        let mut reachable = 0;
+        for i in 0..(l.width / 2.0).ceil() as i32 {
+            for j in 0..(l.height / 2.0).ceil() as i32 {
+                let (x, y) = (f64::from(2 * i + 1), f64::from(2 * j + 1));
+                for q in [p(x, y), p(x + 0.37, y - 0.21), p(x - 0.5, y + 0.5)] {
+                    let d = fast.distance(q);
+                    assert_eq!(d.to_bits(), plain.distance(q).to_bits(), "{name}: {q:?}");
+                    reachable += usize::from(d < UNREACHABLE);
+                }
+            }
+        }
+        assert!(reachable > 0, "{name}: some point is reachable");
+    }
+
+    #[test]
+    fn far_wall_skip_changes_no_distance() {
+        let shared = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/labs");
+        let official = [
+            ("pathfinder/pathFinderDefault_lab.xml", p(5.0, 7.0)),
+            ("pathfinder/pathFinderEval1.xml", p(3.0, 7.0)),
+            ("pathfinder/pathFinderEval3.xml", p(25.0, 9.0)),
+            ("pathfinder/pathFinder_PC_Scenario1_lab.xml", p(1.0, 1.0)),
+            ("rmi-2122/C2-lab.xml", p(5.0, 7.0)),
+            ("rmi-2122/C3-lab.xml", p(1.0, 1.0)),
+            ("rmi-2122/C4-lab.xml", p(1.0, 3.0)),
+        ];
+        for (name, from) in official {
+            let path = format!("{shared}/{name}");
+            let text = std::fs::read_to_string(&path).unwrap_or_else(|e| {
+                panic!("official lab {path} is missing ({e}): needs ../shared")
+            });
+            let l = Lab::parse(&text, name).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_same_field(&l, from, name);
+        }
+        // Hand-made: walls touching, overlapping and sharing lines, a start on a wall's line.
+        let l = lab(
+            28.0,
+            14.0,
+            vec![
+                rect(3.9, 0.0, 4.1, 6.1),
+                rect(3.9, 5.9, 12.1, 6.1),
+                rect(11.9, 2.0, 12.1, 10.0),
+                rect(16.0, 7.9, 24.0, 8.1),
+                rect(20.0, 4.0, 22.0, 6.0),
+            ],
+        );
+        assert_same_field(&l, p(1.0, 1.0), "hand-made");
+        assert_same_field(&l, p(2.0, 6.1), "hand-made, start on a wall line");
     }
 
     #[test]
