@@ -9,7 +9,9 @@
 //!   any target +5 per cycle (score = 100 + penalties); ReturningLed on a target with all visited
 //!   −100 and records d₀; while RETURNING `score = penalties + ⌊100·d/d₀⌋` (+15 at SimTime
 //!   without EndLed), where d is the shortest collision-free path length from the grid start
-//!   ([`crate::graph::DistanceField`]).
+//!   ([`crate::graph::DistanceField`]). The RETURNING step records the position and the value
+//!   is computed when read (`ScoreValue::Return`): the same number, without a path query in
+//!   every cycle nobody looks at.
 //! * **Control** (scoring 1): +10 each time the robot's cell is the next cell of the reference
 //!   loop; EndLed leaves only the penalties.
 //! * The C fields are `unsigned int`; arithmetic here wraps the same way.
