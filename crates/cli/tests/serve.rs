@@ -14,13 +14,24 @@ fn quiet_params(dir: &std::path::Path, extra: &str) -> String {
         .to_string()
 }
 
-/// A lab without inner walls and a grid whose first position (5, 7) faces 10 free units east,
-/// for tests that drive (the default maze's start faces a wall).
-fn open_room(dir: &std::path::Path) -> (String, String) {
-    (
-        open_lab(dir).display().to_string(),
-        five_position_grid(dir).display().to_string(),
-    )
+/// A quiet server (CycleTime 10, GPS, autostart with one robot) on a lab without inner walls,
+/// starting at (5, 7) facing 10 free units east: for tests that drive (the default maze's start
+/// faces a wall).
+fn open_room_server(dir: &std::path::Path) -> ServeProcess {
+    let params = quiet_params(dir, r#"CycleTime="10""#);
+    let lab = open_lab(dir).display().to_string();
+    let grid = five_position_grid(dir).display().to_string();
+    ServeProcess::start(&[
+        "--param",
+        &params,
+        "--lab",
+        &lab,
+        "--grid",
+        &grid,
+        "--gps",
+        "--autostart",
+        "1",
+    ])
 }
 
 /// Reads Measures until one with Start="On" and Time ≥ `time` arrives.
@@ -37,19 +48,7 @@ fn measures_at(client: &Client, time: u32) -> String {
 #[test]
 fn registration_gets_a_reply_from_a_new_port_then_measures_and_the_robot_moves() {
     let dir = tempfile::tempdir().expect("tmp");
-    let params = quiet_params(dir.path(), r#"CycleTime="10""#);
-    let (lab, grid) = open_room(dir.path());
-    let server = ServeProcess::start(&[
-        "--param",
-        &params,
-        "--lab",
-        &lab,
-        "--grid",
-        &grid,
-        "--gps",
-        "--autostart",
-        "1",
-    ]);
+    let server = open_room_server(dir.path());
     let mut client = Client::new();
     let reply = client.register(server.addr, ROBOT);
     assert!(
@@ -349,19 +348,7 @@ fn actions_from_an_address_that_did_not_register_are_dropped() {
 #[test]
 fn malformed_actions_are_dropped_and_the_next_good_one_applies() {
     let dir = tempfile::tempdir().expect("tmp");
-    let params = quiet_params(dir.path(), r#"CycleTime="10""#);
-    let (lab, grid) = open_room(dir.path());
-    let server = ServeProcess::start(&[
-        "--param",
-        &params,
-        "--lab",
-        &lab,
-        "--grid",
-        &grid,
-        "--gps",
-        "--autostart",
-        "1",
-    ]);
+    let server = open_room_server(dir.path());
     let mut client = Client::new();
     client.register(server.addr, ROBOT);
     let start = measures_at(&client, 1);

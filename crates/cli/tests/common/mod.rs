@@ -152,33 +152,34 @@ pub fn attr(text: &str, name: &str) -> String {
     text[start..end].to_string()
 }
 
-/// Writes a parameters file with the given attributes over nothing else.
+/// Writes `text` as `dir/name`.
+fn test_file(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap_or_else(|e| panic!("write {}: {e}", path.display()));
+    path
+}
+
 /// A grid file with five start positions, for tests with several robots (the built-in default
 /// grid has one).
 pub fn five_position_grid(dir: &Path) -> PathBuf {
-    let path = dir.join("five-grid.xml");
-    std::fs::write(
-        &path,
+    test_file(
+        dir,
+        "five-grid.xml",
         "<Grid>\n\t<Position X=\"5\" Y=\"7\" Dir=\"0\"/>\n\t<Position X=\"1\" Y=\"1\" Dir=\"0\"/>\n\t<Position X=\"27\" Y=\"13\" Dir=\"180\"/>\n\t<Position X=\"1\" Y=\"13\" Dir=\"0\"/>\n\t<Position X=\"27\" Y=\"1\" Dir=\"180\"/>\n</Grid>\n",
     )
-    .expect("write grid");
-    path
 }
 
 /// A 14 × 7 lab without inner walls and with the token at (21, 7), for tests that drive the
 /// robot around freely.
 pub fn open_lab(dir: &Path) -> PathBuf {
-    let path = dir.join("open-lab.xml");
-    std::fs::write(
-        &path,
+    test_file(
+        dir,
+        "open-lab.xml",
         "<Lab Name=\"open\" Height=\"14\" Width=\"28\">\n\t<Beacon X=\"21\" Y=\"7\" Height=\"4\"/>\n\t<Target X=\"21\" Y=\"7\" Radius=\"1\"/>\n</Lab>\n",
     )
-    .expect("write lab");
-    path
 }
 
+/// Writes a parameters file with the given attributes over nothing else.
 pub fn param_file(dir: &Path, attributes: &str) -> PathBuf {
-    let path = dir.join("params.xml");
-    std::fs::write(&path, format!("<Parameters {attributes} />\n")).expect("write params");
-    path
+    test_file(dir, "params.xml", &format!("<Parameters {attributes} />\n"))
 }
