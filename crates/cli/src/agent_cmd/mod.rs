@@ -37,19 +37,19 @@
 //! the start cell, and the GPS is used when the simulator sends it; 2 = map unknown, GPS used;
 //! 3 (default) = map unknown, GPS ignored even if sent. `-m`, `-s` and `-t` belong to
 //! challenge 1 only; anything else is a usage error (exit code 2).
-use std::net::{IpAddr, Ipv4Addr, SocketAddr, ToSocketAddrs, UdpSocket};
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use ciberpath_agent::known_map::{from_lab, token_of};
 use ciberpath_agent::map::Cell;
 use ciberpath_agent::{Agent, AgentConfig};
-use ciberpath_proto::{
-    latin1, Lab, Measures, Registration, Reply, ReplyParams, RequestedId, RobotRegistration,
-};
+use ciberpath_proto::{Lab, ReplyParams};
 use serde::Serialize;
 
 use crate::error::{read_file, CliError};
+use link::register;
+
+mod link;
 
 /// The map and path files are rewritten at least this often (in simulator cycles).
 pub const WRITE_EVERY_CYCLES: u32 = 100;
@@ -58,8 +58,6 @@ pub const REPLY_TIMEOUT: Duration = Duration::from_secs(3);
 /// How long without any datagram means the simulator is gone (raised to four cycles for slow
 /// CycleTimes).
 pub const SILENCE: Duration = Duration::from_secs(2);
-/// Largest datagram read (the original builds Measures in 16 KiB, `protocol.md` §1.2).
-const MAX_DATAGRAM: usize = 65536;
 /// Malformed datagrams logged at `warn` before the rest go to `debug`.
 const WARN_MALFORMED: u64 = 5;
 
@@ -314,224 +312,6 @@ fn prepare(options: &AgentOptions) -> Result<Prepared, CliError> {
         map_file,
         path_file,
     })
-}
-
-/// The first IPv4 address of `host:port` (the protocol is IPv4, `protocol.md` §1.1).
-fn resolve(host: &str, port: u16) -> Result<SocketAddr, CliError> {
-    let addrs = (host, port)
-        .to_socket_addrs()
-        .map_err(|e| CliError::Usage(format!("-h {host}: cannot resolve the host: {e}")))?;
-    addrs
-        .into_iter()
-        .find(SocketAddr::is_ipv4)
-        .ok_or_else(|| CliError::Usage(format!("-h {host}: no IPv4 address")))
-}
-
-/// The socket, and where the robot's traffic goes.
-struct Link {
-    socket: UdpSocket,
-    /// The per-robot port: the Reply's source.
-    robot: SocketAddr,
-    buffer: Vec<u8>,
-}
-
-/// Registers and waits for the Reply (`protocol.md` §1.4).
-fn register(
-    options: &AgentOptions,
-    config: &AgentConfig,
-    simulator: &str,
-) -> Result<(Link, ReplyParams), CliError> {
-    let server = resolve(&options.host, options.port)?;
-    let local: IpAddr = if server.ip().is_loopback() {
-        Ipv4Addr::LOCALHOST.into()
-    } else {
-        Ipv4Addr::UNSPECIFIED.into()
-    };
-    let net = |action: String| move |source| CliError::Net { action, source };
-    let socket = UdpSocket::bind((local, 0)).map_err(net(format!("cannot bind UDP {local}:0")))?;
-    let registration = Registration::Robot(RobotRegistration {
-        id: if options.position == 0 {
-            RequestedId::Auto
-        } else {
-            RequestedId::Slot(options.position)
-        },
-        name: Some(options.name.clone()),
-        ir_angles: (0u32..).zip(config.ir_angles_deg).collect(),
-    });
-    socket
-        .send_to(&latin1(&registration.to_xml()), server)
-        .map_err(net(format!("cannot send the registration to {simulator}")))?;
-    let mut buffer = vec![0u8; MAX_DATAGRAM];
-    let deadline = Instant::now() + options.reply_timeout;
-    let no_answer = || CliError::Net {
-        action: format!("no simulator answered at {simulator}"),
-        source: std::io::Error::new(
-            std::io::ErrorKind::TimedOut,
-            format!(
-                "no Reply within {:.1} s to the registration",
-                options.reply_timeout.as_secs_f64()
-            ),
-        ),
-    };
-    loop {
-        let now = Instant::now();
-        if now >= deadline {
-            return Err(no_answer());
-        }
-        socket
-            .set_read_timeout(Some(deadline - now))
-            .map_err(net("cannot set a socket timeout".into()))?;
-        let (n, from) = match socket.recv_from(&mut buffer) {
-            Ok(received) => received,
-            Err(e) if is_timeout(&e) || e.kind() == std::io::ErrorKind::Interrupted => continue,
-            // ICMP port unreachable, where the OS reports it: nothing listens there.
-            Err(e) if is_refused(&e) => return Err(no_answer()),
-            Err(source) => {
-                return Err(CliError::Net {
-                    action: format!("waiting for the Reply from {simulator}"),
-                    source,
-                })
-            }
-        };
-        let Some(bytes) = buffer.get(..n) else {
-            continue;
-        };
-        match Reply::parse(bytes) {
-            Ok(Reply::Ok(params)) => {
-                tracing::info!(%from, id = options.position, "registered");
-                return Ok((
-                    Link {
-                        socket,
-                        robot: from,
-                        buffer,
-                    },
-                    params,
-                ));
-            }
-            Ok(Reply::Refused) => {
-                return Err(CliError::Mission(format!(
-                    "the simulator at {simulator} refused robot {} {:?} (the id is taken, \
-                     beyond the grid's positions, or the grid is full)",
-                    options.position, options.name
-                )))
-            }
-            Err(e) => tracing::warn!(%from, "not a Reply, ignored: {e}"),
-        }
-    }
-}
-
-fn is_timeout(e: &std::io::Error) -> bool {
-    matches!(
-        e.kind(),
-        std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
-    )
-}
-
-fn is_refused(e: &std::io::Error) -> bool {
-    matches!(
-        e.kind(),
-        std::io::ErrorKind::ConnectionRefused | std::io::ErrorKind::ConnectionReset
-    )
-}
-
-/// The newest usable Measures of what was queued, and the counts.
-#[derive(Debug, Default)]
-struct Batch {
-    newest: Option<Measures>,
-    measures: u64,
-    malformed: u64,
-}
-
-impl Link {
-    /// Waits up to `silence` for a datagram from the robot's port, then drains the queue.
-    /// `None` when nothing came.
-    fn next_batch(&mut self, silence: Duration) -> Result<Option<Batch>, CliError> {
-        let deadline = Instant::now() + silence;
-        let mut batch = Batch::default();
-        let mut got_any = false;
-        loop {
-            let now = Instant::now();
-            if !got_any && now >= deadline {
-                return Ok(None);
-            }
-            let result = if got_any {
-                self.socket.recv_from(&mut self.buffer)
-            } else {
-                self.set_timeout(Some(deadline - now))?;
-                self.socket.recv_from(&mut self.buffer)
-            };
-            match result {
-                Ok((n, from)) => {
-                    if from != self.robot {
-                        tracing::debug!(%from, "datagram from another address, ignored");
-                        continue;
-                    }
-                    if !got_any {
-                        got_any = true;
-                        self.set_nonblocking(true)?;
-                    }
-                    let bytes = self.buffer.get(..n).unwrap_or_default();
-                    match Measures::parse(bytes) {
-                        Ok(m) => {
-                            batch.measures += 1;
-                            batch.newest = Some(m);
-                        }
-                        Err(e) => {
-                            batch.malformed += 1;
-                            tracing::warn!("malformed datagram skipped: {e}");
-                        }
-                    }
-                }
-                Err(e) if got_any && e.kind() == std::io::ErrorKind::WouldBlock => {
-                    self.set_nonblocking(false)?;
-                    return Ok(Some(batch));
-                }
-                Err(e)
-                    if is_timeout(&e)
-                        || is_refused(&e)
-                        || e.kind() == std::io::ErrorKind::Interrupted =>
-                {
-                    continue
-                }
-                Err(source) => {
-                    return Err(CliError::Net {
-                        action: format!("receiving from {}", self.robot),
-                        source,
-                    })
-                }
-            }
-        }
-    }
-
-    fn set_timeout(&self, timeout: Option<Duration>) -> Result<(), CliError> {
-        self.socket
-            .set_read_timeout(timeout.map(|t| t.max(Duration::from_millis(1))))
-            .map_err(|source| CliError::Net {
-                action: "cannot set a socket timeout".into(),
-                source,
-            })
-    }
-
-    fn set_nonblocking(&self, on: bool) -> Result<(), CliError> {
-        self.socket
-            .set_nonblocking(on)
-            .map_err(|source| CliError::Net {
-                action: "cannot switch the socket mode".into(),
-                source,
-            })
-    }
-
-    fn send(&self, text: &str) -> Result<(), CliError> {
-        match self.socket.send_to(&latin1(text), self.robot) {
-            Ok(_) => Ok(()),
-            // A refused send means the simulator's port closed: the silence timer will tell.
-            Err(e) if is_refused(&e) || is_timeout(&e) => Ok(()),
-            Err(source) => Err(CliError::Net {
-                action: format!("cannot send the actions to {}", self.robot),
-                source,
-            }),
-        }
-    }
 }
 
 /// σ of the GPS as the simulator adds it: its Gaussian noise and the 0.1 rounding (a uniform
