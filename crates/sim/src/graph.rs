@@ -32,7 +32,7 @@
 //! the left-to-right floating-point sums. The original converts d to `float` before dividing
 //! (`distFromInitScoreCompetitive`); that belongs to the caller.
 
-use crate::reference::geometry::{is_convex_corner, PointOps, Walls, ROBOT_RADIUS};
+use crate::reference::geometry::{is_convex_corner, FarWalls, PointOps, Walls, ROBOT_RADIUS};
 pub use crate::reference::UNREACHABLE;
 use ciberpath_proto::{Lab, Point};
 use std::cmp::{Ordering, Reverse};
@@ -363,6 +363,8 @@ pub struct DistanceField {
     start: Point,
     /// Dijkstra labels of the base graph from the start node.
     label: Vec<f64>,
+    /// The far-wall data of `lab`, prepared once for all queries.
+    far: FarWalls,
     /// Whether the wall queries may skip far walls (always, except in the tests that compare).
     skip_far_walls: bool,
 }
@@ -378,7 +380,8 @@ impl DistanceField {
 
     /// [`DistanceField::new`], with or without the far-wall skip of the wall queries.
     fn build(lab: &Lab, from: Point, skip_far_walls: bool) -> Self {
-        let walls = Self::walls_of(lab, skip_far_walls);
+        let far = FarWalls::new(lab);
+        let walls = Self::walls_of(lab, &far, skip_far_walls);
         let convex = convex_corners(&walls);
         let mut graph = build_corner_graph(&walls, &convex);
         let start_node = graph.find_or_add(from, OFF_CORNER);
@@ -412,12 +415,13 @@ impl DistanceField {
             graph,
             start: from,
             label,
+            far,
             skip_far_walls,
         }
     }
 
-    fn walls_of(lab: &Lab, skip_far_walls: bool) -> Walls<'_> {
-        let walls = Walls::new(lab);
+    fn walls_of<'a>(lab: &'a Lab, far: &'a FarWalls, skip_far_walls: bool) -> Walls<'a> {
+        let walls = Walls::prepared(lab, far);
         if skip_far_walls {
             walls
         } else {
@@ -439,7 +443,7 @@ impl DistanceField {
     /// (`cbGraph::addFinalPoint` + `dist`): 0 if `to` is the start exactly, [`UNREACHABLE`] if
     /// no path exists (e.g. `to` is within 0.4995 of a wall and sees no tangent point).
     pub fn distance(&self, to: Point) -> f64 {
-        let walls = Self::walls_of(&self.lab, self.skip_far_walls);
+        let walls = Self::walls_of(&self.lab, &self.far, self.skip_far_walls);
         let mut layered = Layered {
             base: &self.graph,
             top: Graph::default(),

@@ -18,7 +18,8 @@
 mod far_walls;
 
 use ciberpath_proto::{Lab, Point, Wall};
-use far_walls::FarWalls;
+pub(crate) use far_walls::FarWalls;
+use std::borrow::Cow;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Robot radius, `physics.md` §1.2.
@@ -319,13 +320,23 @@ pub(crate) struct Walls<'a> {
     inner: &'a [Wall],
     width: f64,
     height: f64,
-    /// What the far-wall skip knows of the walls.
-    far: FarWalls,
+    /// What the far-wall skip knows of the walls (built here, or prepared once by the caller).
+    far: Cow<'a, FarWalls>,
 }
 
 impl<'a> Walls<'a> {
     /// The walls of `lab`, with the implicit border prepended (`physics.md` §1.3).
     pub(crate) fn new(lab: &'a Lab) -> Self {
+        Self::with_far(lab, Cow::Owned(FarWalls::new(lab)))
+    }
+
+    /// [`Walls::new`] with the far-wall data prepared once for many queries
+    /// ([`FarWalls::new`] of the same lab).
+    pub(crate) fn prepared(lab: &'a Lab, far: &'a FarWalls) -> Self {
+        Self::with_far(lab, Cow::Borrowed(far))
+    }
+
+    fn with_far(lab: &'a Lab, far: Cow<'a, FarWalls>) -> Self {
         let (w, h) = (lab.width, lab.height);
         Walls {
             border: [
@@ -337,13 +348,13 @@ impl<'a> Walls<'a> {
             inner: &lab.walls,
             width: w,
             height: h,
-            far: FarWalls::new(lab),
+            far,
         }
     }
 
     /// The same walls, always visited one by one (to compare with the far-wall skip).
     pub(crate) fn without_skip(mut self) -> Self {
-        self.far.skip = false;
+        self.far.to_mut().skip = false;
         self
     }
 

@@ -252,7 +252,7 @@ fn off_all(sorted: &[f64], v: f64) -> bool {
 }
 /// What the far-wall skip knows of a lab's inner walls.
 #[derive(Debug, Clone)]
-pub(super) struct FarWalls {
+pub(crate) struct FarWalls {
     /// One box per inner wall.
     boxes: Vec<WallBox>,
     /// Whether the skip may be used for this lab.
@@ -266,8 +266,12 @@ pub(super) struct FarWalls {
     buckets: WallBuckets,
 }
 
+/// Labs with more 1 × 1 squares than this get no buckets (queries then look at every box).
+const MAX_BUCKETS: f64 = 65536.0;
+
 impl FarWalls {
-    pub(super) fn new(lab: &Lab) -> FarWalls {
+    /// The boxes, coordinates and buckets of `lab`'s walls.
+    pub(crate) fn new(lab: &Lab) -> FarWalls {
         let (w, h) = (lab.width, lab.height);
         let boxes: Vec<WallBox> = lab.walls.iter().map(|w| WallBox::of(&w.corners)).collect();
         let within = |v: f64| v.abs() < SKIP_EXTENT;
@@ -292,7 +296,7 @@ impl FarWalls {
             v
         };
         let (xs, ys) = (sorted(|c| c.x), sorted(|c| c.y));
-        let buckets = if skip {
+        let buckets = if skip && w.ceil() * h.ceil() <= MAX_BUCKETS {
             WallBuckets::new(w, h, &boxes)
         } else {
             WallBuckets::default()
