@@ -516,6 +516,17 @@ mod tests {
     }
 
     #[test]
+    fn a_lab_too_large_for_buckets_gives_the_same_answers() {
+        let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+        let mut l = maze_lab(&mut rng, vec![]);
+        (l.width, l.height) = (300.0, 300.0);
+        let far = FarWalls::new(&l);
+        assert!(far.skip && far.buckets.cols == 0, "skip on, no buckets");
+        let (compared, _) = compare_skip(&l, &mut rng, 300);
+        assert_eq!(compared, 300 * 12);
+    }
+
+    #[test]
     fn far_wall_skip_changes_no_answer() {
         let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
         let mut total = 0;
