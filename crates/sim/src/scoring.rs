@@ -112,6 +112,12 @@ fn distance_to_start(robot: &mut Robot, ctx: &ScoreContext<'_>) -> f64 {
     distance_field(robot, ctx).distance(here)
 }
 
+/// `score = penalties + ⌊100·d/d₀⌋` for a distance `d` already looked up.
+fn set_return_score(robot: &mut Robot, d: f64) {
+    let value = return_score(d, robot.score.dist_at_arrival);
+    robot.score.score = ScoreValue::Known(robot.score.penalties.wrapping_add(value));
+}
+
 /// `score = penalties + ⌊100·d/d₀⌋` with d the distance at the robot's current position, left
 /// for the reader to evaluate ([`ScoreValue::Return`]).
 fn set_pending_return_score(robot: &mut Robot, ctx: &ScoreContext<'_>) {
@@ -184,24 +190,14 @@ pub fn update_score_competitive(robot: &mut Robot, targets: &[Target], ctx: &Sco
                 robot.score.arrival_time = ctx.time;
                 robot.score.start_returning_time = ctx.time;
                 robot.score.returning_time = 0;
-                robot.score.score = ScoreValue::Known(
-                    robot
-                        .score
-                        .penalties
-                        .wrapping_add(return_score(d, robot.score.dist_at_arrival)),
-                );
+                set_return_score(robot, d);
             } else if robot.leds.returning && target >= 0 && visited_all(robot) {
                 let d = distance_to_start(robot, ctx);
                 robot.score.dist_at_arrival = d;
                 robot.score.start_returning_time = ctx.time;
                 robot.score.returning_time = 0;
                 robot.score.penalties = robot.score.penalties.wrapping_sub(TARGET_PENALTY);
-                robot.score.score = ScoreValue::Known(
-                    robot
-                        .score
-                        .penalties
-                        .wrapping_add(return_score(d, robot.score.dist_at_arrival)),
-                );
+                set_return_score(robot, d);
             } else if robot.leds.visiting {
                 visiting_rule(robot, target);
                 robot.score.score =
@@ -224,12 +220,7 @@ pub fn update_score_competitive(robot: &mut Robot, targets: &[Target], ctx: &Sco
                 robot.score.dist_at_arrival = d;
                 robot.score.start_returning_time = ctx.time;
                 robot.score.returning_time = 0;
-                robot.score.score = ScoreValue::Known(
-                    robot
-                        .score
-                        .penalties
-                        .wrapping_add(return_score(d, robot.score.dist_at_arrival)),
-                );
+                set_return_score(robot, d);
             } else {
                 if robot.leds.visiting {
                     visiting_rule(robot, target);

@@ -346,12 +346,9 @@ fn ir_reading(
     rng: &mut GlibcRand,
     scratch: &mut IrScratch,
 ) -> f64 {
-    let IrOrigin { p, psi, axis } = *origin;
-    let estimate = world
-        .index
-        .ir_walls_estimate(world.geometry, p, psi, axis, scratch);
+    // The estimate draws no random numbers, so the noise may be drawn first.
     let noise = rng.normal(0.0, world.noise.obstacle);
-    finish_reading(origin, others, world, noise, estimate)
+    ir_reading_with_noise(origin, others, world, noise, scratch)
 }
 
 /// [`ir_reading`] with the noise already drawn.

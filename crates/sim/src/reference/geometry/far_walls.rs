@@ -91,6 +91,11 @@ const OFF_LINE: f64 = 1e-6;
 /// its error bound covers.
 const SKIP_EXTENT: f64 = 1000.0;
 
+/// Whether a coordinate or length is inside the range the skip's error bound covers.
+fn within(v: f64) -> bool {
+    v.abs() < SKIP_EXTENT
+}
+
 /// The bounding box of one inner wall, for the far-wall skip.
 #[derive(Debug, Clone, Copy)]
 struct WallBox {
@@ -274,7 +279,6 @@ impl FarWalls {
     pub(crate) fn new(lab: &Lab) -> FarWalls {
         let (w, h) = (lab.width, lab.height);
         let boxes: Vec<WallBox> = lab.walls.iter().map(|w| WallBox::of(&w.corners)).collect();
-        let within = |v: f64| v.abs() < SKIP_EXTENT;
         let skip = within(w)
             && within(h)
             && lab
@@ -333,7 +337,6 @@ impl Walls<'_> {
     /// the full walk in order knows the answer).
     pub(super) fn ray_blocked_skipping(&self, ray: &Ray, limit: f64) -> Option<bool> {
         let (far, p) = (&self.far, ray.p);
-        let within = |v: f64| v.abs() < SKIP_EXTENT;
         if !(far.skip && ray.prunable && within(p.x) && within(p.y) && within(limit)) {
             return None;
         }
