@@ -11,6 +11,7 @@
 #![deny(missing_docs)]
 
 pub mod agent_cmd;
+pub mod args;
 pub mod bench;
 pub mod error;
 pub mod gen;
