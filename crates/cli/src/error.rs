@@ -82,3 +82,17 @@ pub fn write_file(path: &std::path::Path, contents: &[u8]) -> Result<(), CliErro
         source,
     })
 }
+
+/// Says on stderr that a file the user asked for was written (`wrote run.svg`): every output file
+/// of a command is named this way once, when it is complete.
+pub fn announce_written(path: &std::path::Path) {
+    eprintln!("wrote {}", path.display());
+}
+
+/// [`write_file`], then [`announce_written`]: for a command's final output files (not for files
+/// rewritten periodically while running, which are announced once at the end).
+pub fn write_output(path: &std::path::Path, contents: &[u8]) -> Result<(), CliError> {
+    write_file(path, contents)?;
+    announce_written(path);
+    Ok(())
+}

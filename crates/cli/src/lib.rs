@@ -15,6 +15,7 @@ pub mod args;
 pub mod bench;
 pub mod error;
 pub mod gen;
+pub mod human;
 pub mod outcome;
 pub mod record;
 pub mod render;
