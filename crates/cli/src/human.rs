@@ -37,6 +37,9 @@ mod tests {
         assert_eq!(maybe_cell(Some([6, 13])), "[6, 13]");
         assert_eq!(maybe(Some(1522)), "1522");
         assert_eq!(maybe::<u32>(None), "–");
-        assert_eq!(competitive_score(200), "score 200 (penalty: lower is better)");
+        assert_eq!(
+            competitive_score(200),
+            "score 200 (penalty: lower is better)"
+        );
     }
 }

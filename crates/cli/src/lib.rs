@@ -16,6 +16,7 @@ pub mod bench;
 pub mod error;
 pub mod gen;
 pub mod human;
+pub mod out;
 pub mod outcome;
 pub mod record;
 pub mod render;
