@@ -302,16 +302,10 @@ fn a_fully_known_map_is_not_explored_after_the_token() {
     }
 }
 
-/// Reads an official file: missing files fail the test (with a clear message).
+/// Reads an official PathFinder lab file: a missing file fails the test (with the one message
+/// of `ciberpath_testdata::Missing`).
 fn official(name: &str) -> String {
-    let path = format!(
-        "{}/../../../shared/labs/pathfinder/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    match std::fs::read(&path) {
-        Ok(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
-        Err(e) => panic!("official lab file {path} is missing or unreadable: {e}"),
-    }
+    ciberpath_testdata::text(&format!("labs/pathfinder/{name}"))
 }
 
 fn lab_cell(x: f64, y: f64) -> Cell {

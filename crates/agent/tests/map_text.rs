@@ -11,11 +11,7 @@ use ciberpath_agent::mission::{Mission, State};
 use ciberpath_agent::testmaze::TestMaze;
 
 fn shared(path: &str) -> String {
-    let full = format!("{}/../../../shared/{path}", env!("CARGO_MANIFEST_DIR"));
-    match std::fs::read(&full) {
-        Ok(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
-        Err(e) => panic!("shared file {full} is missing or unreadable: {e}"),
-    }
+    ciberpath_testdata::text(path)
 }
 
 /// The simulator's `mapping.out` for `maze` (§4.3 steps 1–6), from the true walls.

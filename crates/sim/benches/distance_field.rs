@@ -10,8 +10,7 @@ use ciberpath_proto::{Lab, Point};
 use ciberpath_sim::graph::DistanceField;
 
 fn shared(path: &str) -> String {
-    let full = format!("{}/../../../shared/{path}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read_to_string(&full).unwrap_or_else(|e| panic!("{full}: {e}"))
+    ciberpath_testdata::text(path)
 }
 
 fn bench(c: &mut Criterion) {

@@ -12,8 +12,7 @@ use ciberpath_proto::{Actions, Grid, Lab, Params, Registration, RequestedId, Rob
 use ciberpath_sim::{RegistrationOutcome, SimOptions, SimState, Simulator};
 
 fn shared(path: &str) -> String {
-    let full = format!("{}/../../../shared/{path}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read_to_string(&full).unwrap_or_else(|e| panic!("{full}: {e}"))
+    ciberpath_testdata::text(path)
 }
 
 fn running_simulator() -> Simulator {

@@ -667,7 +667,6 @@ mod tests {
 
     #[test]
     fn far_wall_skip_changes_no_distance() {
-        let shared = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/labs");
         let official = [
             ("pathfinder/pathFinderDefault_lab.xml", p(5.0, 7.0)),
             ("pathfinder/pathFinderEval1.xml", p(3.0, 7.0)),
@@ -678,10 +677,7 @@ mod tests {
             ("rmi-2122/C4-lab.xml", p(1.0, 3.0)),
         ];
         for (name, from) in official {
-            let path = format!("{shared}/{name}");
-            let text = std::fs::read_to_string(&path).unwrap_or_else(|e| {
-                panic!("official lab {path} is missing ({e}): needs ../shared")
-            });
+            let text = ciberpath_testdata::text(&format!("labs/{name}"));
             let l = Lab::parse(&text, name).unwrap_or_else(|e| panic!("{name}: {e}"));
             assert_same_field(&l, from, name);
         }

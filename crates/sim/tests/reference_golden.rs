@@ -3,25 +3,14 @@
 //! labs (`protocol.md` §4.2, `physics.md` §13).
 //!
 //! The official files are read from `../shared/` beside the workspace; a missing file fails the
-//! test (with a clear message when `CI` is set).
+//! test with the one message of `ciberpath_testdata::Missing`.
 
 use ciberpath_proto::{Grid, Lab, Point};
 use ciberpath_sim::graph::{DistanceField, UNREACHABLE};
 use ciberpath_sim::reference;
 
-const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared");
-
 fn read(relative: &str) -> String {
-    let path = format!("{SHARED}/{relative}");
-    match std::fs::read_to_string(&path) {
-        Ok(text) => text,
-        Err(e) if std::env::var_os("CI").is_some() => {
-            panic!("CI: official file {path} is missing ({e}); the tests need ../shared/")
-        }
-        Err(e) => {
-            panic!("cannot read {path}: {e} (the tests need ../shared/ beside the workspace)")
-        }
-    }
+    ciberpath_testdata::text(relative)
 }
 
 fn lab(challenge: &str) -> Lab {

@@ -503,12 +503,9 @@ mod tests {
             ..AgentOptions::default()
         };
         assert!(usage(c1.clone()).contains("-m"));
-        let lab = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../../shared/labs/pathfinder/pathFinderCorridor.xml"
-        );
+        let lab = ciberpath_testdata::path("labs/pathfinder/pathFinderCorridor.xml");
         let with_map = AgentOptions {
-            map: Some(PathBuf::from(lab)),
+            map: Some(lab),
             ..c1.clone()
         };
         assert!(usage(with_map.clone()).contains("-s"));

@@ -8,17 +8,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// The workspace's `../shared` folder; panics loudly if it is missing.
+/// An official file or folder of `<shared>/` (found at run time, see `ciberpath_testdata`); a
+/// missing one fails the test with the one message of `ciberpath_testdata::Missing`.
 pub fn shared(relative: &str) -> PathBuf {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared")
-        .join(relative);
-    assert!(
-        path.exists(),
-        "missing {} (the official files must sit in ../shared beside the checkout)",
-        path.display()
-    );
-    path
+    ciberpath_testdata::path(relative)
 }
 
 /// A running `ciberpath serve`.

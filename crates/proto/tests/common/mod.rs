@@ -4,49 +4,22 @@
 #![allow(dead_code, reason = "each test binary uses a different subset")]
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
-
-/// `/work/shared` seen from this crate: `<workspace>/../shared`.
-pub fn shared_dir() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared"))
-}
 
 /// The bytes of an official file, e.g. `labs/rmi-2122/C1-lab.xml`. A missing file fails the test
-/// with a message saying where it was expected (always: these tests are the claim that the files
-/// parse, so they must not pass vacuously).
+/// with the one message of `ciberpath_testdata::Missing` (always: these tests are the claim that
+/// the files parse, so they must not pass vacuously).
 pub fn shared_bytes(relative: &str) -> Vec<u8> {
-    let path = shared_dir().join(relative);
-    match std::fs::read(&path) {
-        Ok(bytes) => bytes,
-        Err(e) => {
-            let ci = std::env::var("CI").unwrap_or_default();
-            panic!(
-                "official file {} is missing ({e}); the tests expect the shared data beside the \
-                 workspace root (../shared){}",
-                path.display(),
-                if ci == "true" { " [CI=true]" } else { "" }
-            )
-        }
-    }
+    ciberpath_testdata::bytes(relative)
 }
 
 /// [`shared_bytes`] as text (lossy UTF-8).
 pub fn shared_text(relative: &str) -> String {
-    String::from_utf8_lossy(&shared_bytes(relative)).into_owned()
+    ciberpath_testdata::text(relative)
 }
 
 /// Every file name in a shared directory, sorted.
 pub fn shared_listing(relative_dir: &str) -> Vec<String> {
-    let dir = shared_dir().join(relative_dir);
-    let entries = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("official directory {} is missing: {e}", dir.display()));
-    let mut names: Vec<String> = entries
-        .filter_map(|entry| entry.ok())
-        .map(|entry| entry.file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    assert!(!names.is_empty(), "{} is empty", dir.display());
-    names
+    ciberpath_testdata::listing(relative_dir)
 }
 
 /// Decodes a Python bytes literal such as `b'<a>\n\x00'` (single or double quotes).

@@ -3,17 +3,10 @@
 
 use ciberpath_proto::{Grid, Lab, Params};
 
-/// Reads `../shared/<path>` relative to the workspace root. A missing file fails the test with a
-/// clear message (also outside CI: these tests are not optional).
+/// The text of an official file `<shared>/<path>`; a missing file fails the test with the one
+/// message of `ciberpath_testdata::Missing` (also outside CI: these tests are not optional).
 pub fn shared(path: &str) -> String {
-    let full = format!("{}/../../../shared/{path}", env!("CARGO_MANIFEST_DIR"));
-    match std::fs::read_to_string(&full) {
-        Ok(text) => text,
-        Err(e) => {
-            let ci = std::env::var("CI").is_ok_and(|v| v == "true");
-            panic!("official file {full} is missing ({e}); CI={ci}: these tests need ../shared")
-        }
-    }
+    ciberpath_testdata::text(path)
 }
 
 /// A lab file of `../shared/labs/`.
