@@ -245,10 +245,11 @@ fn help_flags(help: &str) -> std::collections::BTreeSet<String> {
         }
         // "-p, --pos <POS>  text": the flags come before the first double space.
         let head = trimmed.split("  ").next().unwrap_or(trimmed);
-        out.extend(flags(head));
-    }
-    for builtin in ["--help", "-V", "--version"] {
-        out.remove(builtin);
+        let named = flags(head);
+        // clap's own `-h, --help` and `-V, --version` are not in the synopses.
+        if !(named.contains("--help") || named.contains("--version")) {
+            out.extend(named);
+        }
     }
     out
 }
