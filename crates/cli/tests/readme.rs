@@ -272,7 +272,8 @@ fn every_synopsis_names_the_flags_of_its_help() {
         documented.remove("--help");
         let listed = help_flags(&help_of(&subcommand));
         assert_eq!(
-            documented, listed,
+            documented,
+            listed,
             "README:{}: the synopsis of `ciberpath {}` and its --help disagree \
              (left: README, right: --help)",
             block.line,

@@ -12,6 +12,9 @@ use ciberpath_proto::{
 use super::AgentOptions;
 use crate::error::CliError;
 
+/// How often an unanswered registration is sent again while waiting for the Reply.
+const REGISTRATION_RESEND: Duration = Duration::from_millis(250);
+
 /// Largest datagram read (the original builds Measures in 16 KiB, `protocol.md` §1.2).
 const MAX_DATAGRAM: usize = 65536;
 
@@ -57,11 +60,22 @@ pub(super) fn register(
         name: Some(options.name.clone()),
         ir_angles: (0u32..).zip(config.ir_angles_deg).collect(),
     });
-    socket
-        .send_to(&latin1(&registration.to_xml()), server)
-        .map_err(net(format!("cannot send the registration to {simulator}")))?;
+    let registration = latin1(&registration.to_xml());
+    let send_registration = || {
+        socket
+            .send_to(&registration, server)
+            .map(|_| ())
+            .map_err(net(format!("cannot send the registration to {simulator}")))
+    };
+    send_registration()?;
     let mut buffer = vec![0u8; MAX_DATAGRAM];
     let deadline = Instant::now() + options.reply_timeout;
+    // A simulator started a moment before the agent (`serve … &` then `agent`) may not listen
+    // yet: the registration is sent again every REGISTRATION_RESEND until a Reply comes. Only for
+    // an explicit position: a second copy of it is refused as a duplicate (after the first was
+    // accepted), while a second `Id="0"` would register a second robot.
+    let resend = options.position != 0;
+    let mut next_send = Instant::now() + REGISTRATION_RESEND;
     let no_answer = || CliError::Net {
         action: format!("no simulator answered at {simulator}"),
         source: std::io::Error::new(
@@ -77,13 +91,26 @@ pub(super) fn register(
         if now >= deadline {
             return Err(no_answer());
         }
+        if resend && now >= next_send {
+            send_registration()?;
+            next_send = now + REGISTRATION_RESEND;
+        }
+        let wake = if resend {
+            deadline.min(next_send)
+        } else {
+            deadline
+        };
         socket
-            .set_read_timeout(Some(deadline - now))
+            .set_read_timeout(Some(
+                wake.saturating_duration_since(now)
+                    .max(Duration::from_millis(1)),
+            ))
             .map_err(net("cannot set a socket timeout".into()))?;
         let (n, from) = match socket.recv_from(&mut buffer) {
             Ok(received) => received,
             Err(e) if is_timeout(&e) || e.kind() == std::io::ErrorKind::Interrupted => continue,
-            // ICMP port unreachable, where the OS reports it: nothing listens there.
+            // ICMP port unreachable, where the OS reports it: nothing listens there (yet).
+            Err(e) if is_refused(&e) && resend => continue,
             Err(e) if is_refused(&e) => return Err(no_answer()),
             Err(source) => {
                 return Err(CliError::Net {
