@@ -14,20 +14,41 @@
 //! drawn from SplitMix64 seeded with the maze's seed XOR [`HEADING_SALT`], so it never shifts the
 //! maze's own draws. Files are `NAME-lab.xml` and `NAME-grid.xml`, `NAME = gen-sS-III` (the
 //! index zero-padded to at least 3 digits); the lab's `Name` is `NAME`.
+//!
+//! The command checks its flags before anything is generated (`--count` at least 1, `--loops`
+//! from 0 to 1, `--min-distance` from 1 to [`MAX_DISTANCE`], `--out` a folder it can create),
+//! names both files of each maze on stderr (`wrote DIR/NAME-lab.xml and DIR/NAME-grid.xml`),
+//! prints one line per maze on stdout ([`describe`]), and says when the folder holds other labs
+//! too (which `bench --labs DIR` would run with these).
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use ciberpath_agent::testmaze::{SplitMix64, TestMaze, MIN_TOKEN_DISTANCE};
 use ciberpath_proto::{Grid, Lab, Params};
 
-use crate::error::{write_file, CliError, WRITE};
+use crate::args::{at_least, between};
+use crate::error::{write_file, CliError};
+use crate::human;
 use crate::scenario::Scenario;
 
+/// The largest `--min-distance`: a path through all 14 × 7 = 98 cells takes 97 steps.
+pub const MAX_DISTANCE: usize = 97;
 /// Candidate seeds tried per maze before `--min-distance` is declared out of reach.
 pub const MAX_ATTEMPTS: usize = 64;
 /// Mixed into a maze's seed to draw its random heading ("HEADING!" in ASCII).
 pub const HEADING_SALT: u64 = 0x4845_4144_494E_4721;
 /// The headings a maze can start with, degrees.
 pub const HEADINGS: [f64; 4] = [0.0, 90.0, 180.0, -90.0];
+
+/// A whole number of type `T`, at least 1: read as an `i64` with [`at_least`] first, so that
+/// `-3` is refused as "must be at least 1" rather than as not a number (clap value parser).
+pub fn positive<T: TryFrom<i64>>(text: &str) -> Result<T, String> {
+    let value = at_least(1i64)(text).map_err(|e| match text.trim().parse::<i64>() {
+        Ok(_) => e,
+        Err(_) => "must be a whole number, at least 1".to_string(),
+    })?;
+    T::try_from(value).map_err(|_| format!("{value} is too large"))
+}
 
 /// The start heading of generated mazes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,10 +148,11 @@ pub fn generate(options: &GenOptions) -> Result<Vec<GeneratedMaze>, CliError> {
             options.loops
         )));
     }
-    if options.min_distance == 0 {
-        return Err(CliError::Usage(
-            "--min-distance must be at least 1 (the token outside the start cell)".into(),
-        ));
+    if !(1..=MAX_DISTANCE).contains(&options.min_distance) {
+        return Err(CliError::Usage(format!(
+            "--min-distance {} is not from 1 to {MAX_DISTANCE} (the token outside the start cell, at most {MAX_DISTANCE} steps away in 98 cells)",
+            options.min_distance
+        )));
     }
     let width = options.count.saturating_sub(1).to_string().len().max(3);
     let mut seeds = SplitMix64::new(options.seed);
@@ -140,7 +162,7 @@ pub fn generate(options: &GenOptions) -> Result<Vec<GeneratedMaze>, CliError> {
             let name = format!("gen-s{}-{i:0width$}", options.seed);
             let (maze_seed, maze) = first_that_fits(first, options)
                 .ok_or_else(|| CliError::Usage(format!(
-                    "{name}: no maze among {MAX_ATTEMPTS} candidates (loops {}) has two cells {} steps apart; lower --min-distance",
+                    "{name}: none of {MAX_ATTEMPTS} candidate mazes (loops {}) has its start and token {} steps apart; lower --min-distance (or --loops: loops shorten the distances)",
                     options.loops, options.min_distance
                 )))?;
             let heading_deg = match options.heading {
@@ -171,35 +193,74 @@ fn first_that_fits(first: u64, options: &GenOptions) -> Option<(u64, TestMaze)> 
     None
 }
 
-/// Writes `NAME-lab.xml` and `NAME-grid.xml` of every maze into `dir` (created if missing);
-/// returns the lab files written.
-pub fn write(dir: &Path, mazes: &[GeneratedMaze]) -> Result<Vec<PathBuf>, CliError> {
-    std::fs::create_dir_all(dir).map_err(|source| CliError::File {
-        action: WRITE,
-        path: dir.to_path_buf(),
-        source,
-    })?;
-    let mut labs = Vec::with_capacity(mazes.len());
-    for maze in mazes {
-        let lab = dir.join(format!("{}-lab.xml", maze.name));
-        write_file(&lab, maze.lab_xml().as_bytes())?;
-        write_file(
-            &dir.join(format!("{}-grid.xml", maze.name)),
-            maze.grid_xml().as_bytes(),
-        )?;
-        labs.push(lab);
+/// Creates the folder `dir` (and its parents) for the files. A path that cannot be made a folder
+/// is bad input (exit 2), found before anything is generated.
+pub fn prepare(dir: &Path) -> Result<(), CliError> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(CliError::Usage(format!(
+            "--out {}: not a folder (it is a file)",
+            dir.display()
+        )));
     }
-    Ok(labs)
+    std::fs::create_dir_all(dir).map_err(|e| {
+        CliError::Usage(format!(
+            "--out {}: cannot create the folder: {e}",
+            dir.display()
+        ))
+    })
 }
 
-/// The maze options `gen` and `bench --generate` share.
+/// Writes `NAME-lab.xml` and `NAME-grid.xml` of `maze` into `dir`; returns both paths.
+pub fn write(dir: &Path, maze: &GeneratedMaze) -> Result<(PathBuf, PathBuf), CliError> {
+    let lab = dir.join(format!("{}-lab.xml", maze.name));
+    let grid = dir.join(format!("{}-grid.xml", maze.name));
+    write_file(&lab, maze.lab_xml().as_bytes())?;
+    write_file(&grid, maze.grid_xml().as_bytes())?;
+    Ok((lab, grid))
+}
+
+/// The maze on one line: `gen-s1-000: start [2, 2] heading 90°, token [3, 11], 16 steps, 113
+/// passages` (steps: the shortest start–token path; passages: open sides between cells, 97 in
+/// a maze without loops).
+pub fn describe(maze: &GeneratedMaze) -> String {
+    let cell = |c: ciberpath_agent::map::Cell| human::cell([c.row, c.col]);
+    format!(
+        "{}: start {} heading {}°, token {}, {} steps, {} passages",
+        maze.name,
+        cell(maze.maze.start()),
+        maze.heading_deg,
+        cell(maze.maze.token()),
+        human::maybe(maze.maze.true_shortest_len()),
+        maze.maze.passages()
+    )
+}
+
+/// How many `NAME-lab.xml` files of `dir` are not among `written` (`bench --labs` runs them
+/// all).
+fn other_labs(dir: &Path, written: &BTreeSet<String>) -> usize {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    entries
+        .filter_map(Result::ok)
+        .filter_map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            name.strip_suffix("-lab.xml").map(str::to_string)
+        })
+        .filter(|x| !written.contains(x))
+        .count()
+}
+
+/// The maze options of `gen` (`bench` has the same flags, for `--generate`).
 #[derive(Debug, Clone, clap::Args)]
 pub struct MazeArgs {
     /// Fraction of the spanning tree's remaining inner walls removed, for loops (0: perfect).
-    #[arg(long, default_value_t = DEFAULT_LOOPS, value_name = "FRACTION")]
+    #[arg(long, default_value_t = DEFAULT_LOOPS, value_name = "FRACTION",
+          value_parser = between(0.0, 1.0), allow_negative_numbers = true)]
     pub loops: f64,
     /// Least token–start distance, in cell steps.
-    #[arg(long, default_value_t = MIN_TOKEN_DISTANCE, value_name = "CELLS")]
+    #[arg(long, default_value_t = MIN_TOKEN_DISTANCE, value_name = "CELLS",
+          value_parser = between(1, MAX_DISTANCE), allow_negative_numbers = true)]
     pub min_distance: usize,
     /// Start heading: random (one of 0, 90, 180, -90 per maze) or one of them for all.
     #[arg(long, default_value = "random", value_parser = parse_heading, allow_hyphen_values = true)]
@@ -226,7 +287,7 @@ pub struct GenArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Number of mazes.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_name = "N", value_parser = positive::<usize>, allow_negative_numbers = true)]
     pub count: usize,
     /// The maze options.
     #[command(flatten)]
@@ -236,19 +297,24 @@ pub struct GenArgs {
     pub out: PathBuf,
 }
 
-/// Runs `ciberpath gen`: writes the files and prints one line per maze.
+/// Runs `ciberpath gen`: writes the files, names both files of each maze on stderr and prints
+/// one line per maze ([`describe`]) on stdout.
 pub fn main(args: GenArgs) -> Result<(), CliError> {
-    let mazes = generate(&args.maze.options(args.seed, args.count))?;
-    let labs = write(&args.out, &mazes)?;
-    for (maze, lab) in mazes.iter().zip(&labs) {
-        println!(
-            "{}: start {:?} heading {}, token {:?}, {} steps, {} passages",
-            lab.display(),
-            [maze.maze.start().row, maze.maze.start().col],
-            maze.heading_deg,
-            [maze.maze.token().row, maze.maze.token().col],
-            maze.maze.true_shortest_len().unwrap_or(0),
-            maze.maze.passages()
+    let options = args.maze.options(args.seed, args.count);
+    prepare(&args.out)?;
+    let mazes = generate(&options)?;
+    for maze in &mazes {
+        let (lab, grid) = write(&args.out, maze)?;
+        eprintln!("wrote {} and {}", lab.display(), grid.display());
+        crate::out::line(&describe(maze))?;
+    }
+    let written: BTreeSet<String> = mazes.iter().map(|m| m.name.clone()).collect();
+    let others = other_labs(&args.out, &written);
+    if others > 0 {
+        eprintln!(
+            "note: {} also holds {others} other NAME-lab.xml files, which `ciberpath bench --labs {}` runs too",
+            args.out.display(),
+            args.out.display()
         );
     }
     Ok(())
