@@ -287,7 +287,8 @@ pub struct GenArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Number of mazes.
-    #[arg(long, default_value_t = 1, value_name = "N", value_parser = positive::<usize>, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1, value_name = "N", value_parser = positive::<usize>,
+          allow_negative_numbers = true)]
     pub count: usize,
     /// The maze options.
     #[command(flatten)]
@@ -311,8 +312,9 @@ pub fn main(args: GenArgs) -> Result<(), CliError> {
     let written: BTreeSet<String> = mazes.iter().map(|m| m.name.clone()).collect();
     let others = other_labs(&args.out, &written);
     if others > 0 {
+        let files = if others == 1 { "file" } else { "files" };
         eprintln!(
-            "note: {} also holds {others} other NAME-lab.xml files, which `ciberpath bench --labs {}` runs too",
+            "note: {} also holds {others} other NAME-lab.xml {files}, which `ciberpath bench --labs {}` runs too",
             args.out.display(),
             args.out.display()
         );
