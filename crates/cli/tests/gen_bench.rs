@@ -3,7 +3,7 @@
 //! where the original simulator looks for it (`physics.md` §1.5); the same seed gives the same
 //! mazes; a bench gives the same JSON whatever `--jobs`; shards merged equal the unsharded run;
 //! the lower bound is never above the cycles measured, even those of the agent that knows the
-//! map (`-c 1`); bad input exits with 2.
+//! map (`-c 1`); bad input exits with 2 (the messages are checked in `bench_cli.rs`).
 mod common;
 
 use std::path::Path;
@@ -334,17 +334,28 @@ fn bench_json_is_the_same_for_any_jobs_and_shards_merge_to_it() {
         }
         assert_eq!(run.report["seed"], run.noise_seed);
     }
-    // A run kept twice with different numbers is refused.
+    // The merged file says it is the whole bench, as the unsharded one does.
+    assert_eq!(report.shard, None);
+    assert_eq!(report.bench, shard0.bench, "the shards' bench");
+    assert_eq!(shard0.shard.map(|s| s.to_string()).as_deref(), Some("0/3"));
+    // A shard given twice, even with other numbers, is refused.
     let mut doctored = read(&path("shard1.json"));
     doctored = doctored.replacen("\"collisions\":0", "\"collisions\":7", 1);
     std::fs::write(path("doctored.json"), doctored).expect("writes");
     let refused = ciberpath(&[
         "bench",
         "merge",
+        p(&path("shard0.json")),
         p(&path("shard1.json")),
         p(&path("doctored.json")),
+        p(&path("shard2.json")),
     ]);
     assert_eq!(refused.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&refused.stderr).contains("shard 1/3 given twice"),
+        "{}",
+        String::from_utf8_lossy(&refused.stderr)
+    );
 }
 
 #[test]
@@ -383,7 +394,13 @@ fn labs_written_by_gen_bench_like_the_generated_set() {
     };
     let (a, b) = (strip(&from_files), strip(&generated));
     assert_eq!(a.runs.len(), 2);
-    assert_eq!(a, b, "the files run exactly as the mazes in memory");
+    assert_eq!(
+        a.runs, b.runs,
+        "the files run exactly as the mazes in memory"
+    );
+    assert_eq!(a.summary, b.summary);
+    // Not the same bench, though: the runs name their labs differently (paths, names).
+    assert_ne!(a.bench.case_list, b.bench.case_list);
     assert_eq!(a.runs[0].case, "gen-s4-000");
 }
 

@@ -10,234 +10,48 @@
 //!   parameters of `--param` or, without it, [`pathfinder_params`] of the effective defaults
 //!   (the official noise and the Pathfinder's 5000 cycles). The lab and grid of a parameter file
 //!   are not used: every case names its own.
+//! * Every case of the whole list is loaded and checked (files exist and parse, the position is
+//!   in the grid) and every output file is checked writable before the first run, whatever the
+//!   shard: bad input is reported at once with exit 2, not after a long run.
 //! * Runs execute on a rayon pool of `--jobs` threads; the results are collected and kept in
-//!   (`case_index`, `noise_seed`) order, so the output never depends on `--jobs`. A progress bar
-//!   (cases done, successes, ETA) goes to stderr when it is a terminal.
-//! * `--shard I/N` (0 ≤ I < N) runs only the cases whose index is I modulo N. `bench merge`
-//!   concatenates shard files, sorts by (`case_index`, `noise_seed`) and recomputes the summary,
-//!   which gives byte for byte the JSON of the unsharded run.
+//!   (`case_index`, `noise_seed`) order, so the output never depends on `--jobs`. The progress
+//!   goes to stderr ([`progress`]): a bar on a terminal, a line every few seconds otherwise.
+//! * `--shard I/N` (0 ≤ I < N) runs only the cases whose index is I modulo N. Every bench JSON
+//!   records its shard and the identity of the whole bench ([`shard`]); `bench merge` checks
+//!   that its files are every shard of one bench exactly once, concatenates them, sorts by
+//!   (`case_index`, `noise_seed`) and recomputes the summary, which gives byte for byte the JSON
+//!   of the unsharded run (`"shard": null` included).
 //! * Each run of the JSON has the fields of `ciberpath run --json` plus `case`, `case_index`,
 //!   `noise_seed`, `bound_cycles` ([`bound::lower_bound`]) and `ratio` (`cycles / bound_cycles`).
 //!   The fields are written in alphabetical order, the same whether a run was just measured or
 //!   read back from a shard (floats are read back exactly: serde_json's `float_roundtrip`).
+//!   The file reads `{"bench": {...}, "shard": "I/N" or null, "runs": [...], "summary": {...}}`
+//!   with one run per line.
 pub mod bound;
+pub mod cases;
+pub mod progress;
+pub mod shard;
 pub mod summary;
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use ciberpath_agent::AgentConfig;
-use ciberpath_proto::{Grid, Lab, Params, Point};
+use ciberpath_proto::Params;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
-use crate::error::{read_file, write_file, CliError};
-use crate::gen::{self, MazeArgs};
+use crate::args::between;
+use crate::error::{read_file, write_output, CliError};
+use crate::gen::{self, positive, GenOptions, Heading, MAX_DISTANCE};
 use crate::run::{run, RunReport};
-use crate::scenario::{pathfinder_params, Scenario};
+use crate::scenario::pathfinder_params;
 use bound::LowerBound;
+pub use cases::{labs_in, parse_case, Case, CaseSpec};
+use progress::{Progress, ProgressMode};
+pub use shard::{parse_shard, BenchIdentity, Shard};
 pub use summary::Summary;
-
-/// One case: what to run, and its name in the reports.
-#[derive(Debug, Clone)]
-pub struct Case {
-    /// Name in the reports (`X` of `X-lab.xml`, the lab file's stem, or the generated name).
-    pub name: String,
-    /// Index in the unsharded case list.
-    pub index: usize,
-    /// Lab, grid and parameters.
-    pub scenario: Scenario,
-    /// Grid position (1-based) the robot starts from.
-    pub position: u32,
-}
-
-/// Where a case comes from, before it is loaded.
-#[derive(Debug, Clone)]
-pub enum CaseSpec {
-    /// A lab file and a grid file, from position `position`.
-    Files {
-        /// Name in the reports.
-        name: String,
-        /// The lab file.
-        lab: PathBuf,
-        /// The grid file.
-        grid: PathBuf,
-        /// Grid position (1-based).
-        position: u32,
-    },
-    /// A generated maze (position 1 of its one-position grid).
-    Generated(gen::GeneratedMaze),
-}
-
-impl CaseSpec {
-    /// The case's name.
-    pub fn name(&self) -> &str {
-        match self {
-            CaseSpec::Files { name, .. } => name,
-            CaseSpec::Generated(maze) => &maze.name,
-        }
-    }
-
-    /// Loads the case with `params` (their `lab` / `grid` set to the files loaded).
-    pub fn load(&self, index: usize, params: &Params) -> Result<Case, CliError> {
-        let (scenario, position) = match self {
-            CaseSpec::Files {
-                lab,
-                grid,
-                position,
-                ..
-            } => {
-                let lab_name = lab.display().to_string();
-                let grid_name = grid.display().to_string();
-                let lab_value = Lab::parse_bytes(&read_file(lab)?, &lab_name)?;
-                let grid_text = String::from_utf8_lossy(&read_file(grid)?).into_owned();
-                let grid_value = Grid::parse(&grid_text, &grid_name)?;
-                let mut params = params.clone();
-                params.lab = Some(lab_name.clone());
-                params.grid = Some(grid_name);
-                let scenario = Scenario {
-                    lab: lab_value,
-                    grid: grid_value,
-                    params,
-                    lab_source: lab_name,
-                    distance_fields: Default::default(),
-                };
-                (scenario, *position)
-            }
-            CaseSpec::Generated(maze) => (maze.scenario(params.clone())?, 1),
-        };
-        let positions = scenario.grid.positions.len();
-        if position == 0 || position as usize > positions {
-            return Err(CliError::Usage(format!(
-                "case {}: grid position {position} does not exist (the grid has {positions})",
-                self.name()
-            )));
-        }
-        Ok(Case {
-            name: self.name().to_string(),
-            index,
-            scenario,
-            position,
-        })
-    }
-}
-
-/// `--shard I/N`: the cases whose index is `I` modulo `N`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Shard {
-    /// This shard, `0..count`.
-    pub index: usize,
-    /// Number of shards.
-    pub count: usize,
-}
-
-impl Shard {
-    /// Whether case `case_index` belongs to this shard.
-    pub fn holds(&self, case_index: usize) -> bool {
-        case_index % self.count == self.index
-    }
-}
-
-/// Parses `I/N` with `0 ≤ I < N` (clap value parser).
-pub fn parse_shard(text: &str) -> Result<Shard, String> {
-    let bad = || format!("`{text}` is not a shard I/N with 0 ≤ I < N (e.g. 0/4)");
-    let (i, n) = text.split_once('/').ok_or_else(bad)?;
-    let index: usize = i.trim().parse().map_err(|_| bad())?;
-    let count: usize = n.trim().parse().map_err(|_| bad())?;
-    if count == 0 || index >= count {
-        return Err(bad());
-    }
-    Ok(Shard { index, count })
-}
-
-/// Parses `LAB,GRID` or `LAB,GRID,POS` (clap value parser). The name is the lab file's stem,
-/// without a trailing `-lab`, with `@POS` when a position is given.
-pub fn parse_case(text: &str) -> Result<CaseSpec, String> {
-    let parts: Vec<&str> = text.split(',').collect();
-    let bad = || format!("`{text}` is not a case LAB,GRID or LAB,GRID,POS");
-    let (lab, grid, position) = match parts[..] {
-        [lab, grid] => (lab, grid, None),
-        [lab, grid, pos] => (
-            lab,
-            grid,
-            Some(
-                pos.trim()
-                    .parse::<u32>()
-                    .ok()
-                    .filter(|&p| p >= 1)
-                    .ok_or_else(bad)?,
-            ),
-        ),
-        _ => return Err(bad()),
-    };
-    if lab.is_empty() || grid.is_empty() {
-        return Err(bad());
-    }
-    let lab = PathBuf::from(lab);
-    let stem = lab
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| lab.display().to_string());
-    let stem = stem.strip_suffix("-lab").unwrap_or(&stem).to_string();
-    let name = match position {
-        Some(p) => format!("{stem}@{p}"),
-        None => stem,
-    };
-    Ok(CaseSpec::Files {
-        name,
-        lab,
-        grid: PathBuf::from(grid),
-        position: position.unwrap_or(1),
-    })
-}
-
-/// The `X-lab.xml` + `X-grid.xml` pairs of `dir`, sorted by `X`. Every lab needs its grid.
-pub fn labs_in(dir: &Path) -> Result<Vec<CaseSpec>, CliError> {
-    let entries = std::fs::read_dir(dir).map_err(|source| CliError::File {
-        action: crate::error::READ,
-        path: dir.to_path_buf(),
-        source,
-    })?;
-    let mut names = Vec::new();
-    for entry in entries {
-        let entry = entry.map_err(|source| CliError::File {
-            action: crate::error::READ,
-            path: dir.to_path_buf(),
-            source,
-        })?;
-        let file = entry.file_name().to_string_lossy().into_owned();
-        if let Some(x) = file.strip_suffix("-lab.xml") {
-            names.push(x.to_string());
-        }
-    }
-    names.sort();
-    if names.is_empty() {
-        return Err(CliError::Usage(format!(
-            "{}: no X-lab.xml files",
-            dir.display()
-        )));
-    }
-    names
-        .into_iter()
-        .map(|x| {
-            let grid = dir.join(format!("{x}-grid.xml"));
-            if !grid.is_file() {
-                return Err(CliError::Usage(format!(
-                    "{}: {x}-lab.xml has no {x}-grid.xml beside it",
-                    dir.display()
-                )));
-            }
-            Ok(CaseSpec::Files {
-                lab: dir.join(format!("{x}-lab.xml")),
-                grid,
-                name: x,
-                position: 1,
-            })
-        })
-        .collect()
-}
 
 /// What a run's success, collisions and the summary are computed from, read from its report.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -340,9 +154,13 @@ impl BenchRun {
     }
 }
 
-/// The bench JSON: `{"runs": [...], "summary": {...}}`.
+/// The bench JSON: `{"bench": {...}, "shard": ..., "runs": [...], "summary": {...}}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BenchReport {
+    /// The whole bench these runs belong to ([`shard`]).
+    pub bench: BenchIdentity,
+    /// The shard of the bench these runs are; `None` for the whole bench.
+    pub shard: Option<Shard>,
     /// Every run, in (`case_index`, `noise_seed`) order.
     pub runs: Vec<BenchRun>,
     /// Over all runs.
@@ -350,17 +168,37 @@ pub struct BenchReport {
 }
 
 impl BenchReport {
-    /// The report of `runs` (sorted here).
-    pub fn new(mut runs: Vec<BenchRun>) -> BenchReport {
+    /// The report of `runs` (sorted here) of shard `shard` of bench `bench`.
+    pub fn new(bench: BenchIdentity, shard: Option<Shard>, mut runs: Vec<BenchRun>) -> BenchReport {
         runs.sort_by_key(BenchRun::order_key);
         let summary = Summary::of(&runs);
-        BenchReport { runs, summary }
+        BenchReport {
+            bench,
+            shard,
+            runs,
+            summary,
+        }
     }
 
-    /// Reads a bench JSON file (`name` for messages).
+    /// Reads a bench JSON file (`name` for messages). A file without `bench` and `shard`
+    /// (written before they were recorded) is refused: its shard cannot be known.
     pub fn parse(text: &str, name: &str) -> Result<BenchReport, CliError> {
-        let mut report: BenchReport = serde_json::from_str(text)
-            .map_err(|e| CliError::Usage(format!("{name}: not a bench JSON file: {e}")))?;
+        let not_bench = |why: &dyn std::fmt::Display| {
+            CliError::Usage(format!("{name}: not a bench JSON file: {why}"))
+        };
+        let value: Value = serde_json::from_str(text).map_err(|e| not_bench(&e))?;
+        let Some(object) = value.as_object() else {
+            return Err(not_bench(&"not a JSON object"));
+        };
+        if !(object.contains_key("runs") && object.contains_key("summary")) {
+            return Err(not_bench(&"no `runs` and `summary`"));
+        }
+        if !(object.contains_key("bench") && object.contains_key("shard")) {
+            return Err(CliError::Usage(format!(
+                "{name}: this bench JSON does not say which bench and shard it is (written by an older ciberpath); run the bench (or shard) again"
+            )));
+        }
+        let mut report: BenchReport = serde_json::from_value(value).map_err(|e| not_bench(&e))?;
         for (i, run) in report.runs.iter_mut().enumerate() {
             run.facts = RunFacts::of(&run.report)
                 .map_err(|e| CliError::Usage(format!("{name}: run {i}: {e}")))?;
@@ -368,40 +206,40 @@ impl BenchReport {
         Ok(report)
     }
 
-    /// Shards (with their file names) merged: runs sorted, a run present in two shards kept
-    /// once if identical and refused if not, the summary recomputed.
-    pub fn merge(shards: Vec<(String, BenchReport)>) -> Result<BenchReport, CliError> {
-        let mut runs: Vec<(String, BenchRun)> = shards
-            .into_iter()
-            .flat_map(|(name, report)| report.runs.into_iter().map(move |r| (name.clone(), r)))
+    /// Files (with their names) merged into the whole bench: they must be every shard of one
+    /// bench once, each with exactly its runs, or one whole bench ([`shard::check_set`],
+    /// [`shard::check_runs`]); the runs are sorted and the summary recomputed.
+    pub fn merge(files: Vec<(String, BenchReport)>) -> Result<BenchReport, CliError> {
+        let parts: Vec<shard::Part> = files
+            .iter()
+            .map(|(file, report)| shard::Part {
+                file,
+                identity: &report.bench,
+                shard: report.shard,
+            })
             .collect();
-        runs.sort_by_key(|(_, r)| r.order_key());
-        let mut merged: Vec<BenchRun> = Vec::with_capacity(runs.len());
-        let mut last_file = String::new();
-        for (file, run) in runs {
-            if let Some(previous) = merged.last() {
-                if previous.order_key() == run.order_key() {
-                    if *previous != run {
-                        return Err(CliError::Usage(format!(
-                            "{last_file} and {file} hold different results for case {} (index {}) seed {}",
-                            run.case, run.case_index, run.noise_seed
-                        )));
-                    }
-                    continue;
-                }
-            }
-            last_file = file;
-            merged.push(run);
+        shard::check_set(&parts)?;
+        for (part, (_, report)) in parts.iter().zip(&files) {
+            let keys: Vec<(usize, u32)> = report.runs.iter().map(BenchRun::order_key).collect();
+            shard::check_runs(part, &keys)?;
         }
-        Ok(BenchReport::new(merged))
+        let Some(bench) = files.first().map(|(_, r)| r.bench.clone()) else {
+            return Err(CliError::Usage("bench merge: no files given".into()));
+        };
+        let runs = files.into_iter().flat_map(|(_, r)| r.runs).collect();
+        Ok(BenchReport::new(bench, None, runs))
     }
 
-    /// The JSON text: one run per line, then the summary.
+    /// The JSON text: the bench and the shard, one run per line, then the summary.
     pub fn to_json(&self) -> Result<String, CliError> {
         let encode = |e: serde_json::Error| {
             CliError::Mission(format!("cannot encode the bench report: {e}"))
         };
-        let mut out = String::from("{\"runs\": [\n");
+        let mut out = String::from("{\"bench\": ");
+        out.push_str(&serde_json::to_string(&self.bench).map_err(encode)?);
+        out.push_str(",\n\"shard\": ");
+        out.push_str(&serde_json::to_string(&self.shard).map_err(encode)?);
+        out.push_str(",\n\"runs\": [\n");
         for (i, run) in self.runs.iter().enumerate() {
             out.push_str(&serde_json::to_string(run).map_err(encode)?);
             out.push_str(if i + 1 < self.runs.len() { ",\n" } else { "\n" });
@@ -419,37 +257,14 @@ impl BenchReport {
 }
 
 /// How to run the cases.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunOptions {
     /// Noise seeds 1..=`seeds` per case.
     pub seeds: u32,
     /// Threads (`None`: one per core).
     pub jobs: Option<usize>,
-    /// Draw a progress bar on stderr (only when it is a terminal).
-    pub progress: bool,
-}
-
-impl Case {
-    /// [`bound::lower_bound`] of the case, with the start and the token as [`crate::run`] judges
-    /// them: the start is the grid position, the token the first target outside the start cell.
-    pub fn lower_bound(&self) -> Option<LowerBound> {
-        let lab = &self.scenario.lab;
-        let start = self
-            .scenario
-            .grid
-            .positions
-            .get((self.position as usize).checked_sub(1)?)?;
-        let start = Point {
-            x: start.x,
-            y: start.y,
-        };
-        let cell = |p: Point| ((p.x / 2.0).floor(), (p.y / 2.0).floor());
-        let token = lab
-            .targets
-            .iter()
-            .find(|t| cell(t.position) != cell(start))?;
-        bound::lower_bound(lab, start, token)
-    }
+    /// How the progress is shown on stderr.
+    pub progress: ProgressMode,
 }
 
 /// Runs every case with every noise seed; the runs come back in (`case_index`, `noise_seed`)
@@ -464,78 +279,34 @@ pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, 
         .num_threads(threads)
         .build()
         .map_err(|e| CliError::Mission(format!("cannot start {threads} threads: {e}")))?;
-    let progress = Progress::new(cases.len(), jobs.len(), options.seeds, options.progress);
-    let results: Vec<Result<BenchRun, CliError>> = pool.install(|| {
-        jobs.par_iter()
-            .map(|&(c, seed)| {
-                let case = &cases[c];
-                let result = run(&case.scenario, seed, case.position, AgentConfig::default())
-                    .and_then(|report| BenchRun::new(&report, case, seed, bounds[c]));
-                progress.done(c, result.as_ref().is_ok_and(|r| r.facts.success));
-                result
-            })
-            .collect()
+    let progress = Progress::new(jobs.len(), options.progress);
+    let results: Vec<Result<BenchRun, CliError>> = progress.around(options.progress, || {
+        pool.install(|| {
+            jobs.par_iter()
+                .map(|&(c, seed)| {
+                    let case = &cases[c];
+                    let result = run(&case.scenario, seed, case.position, AgentConfig::default())
+                        .and_then(|report| BenchRun::new(&report, case, seed, bounds[c]));
+                    progress.done(result.as_ref().is_ok_and(|r| r.facts.success));
+                    result
+                })
+                .collect()
+        })
     });
-    progress.finish();
     results.into_iter().collect()
 }
 
-/// The progress bar: runs done of all, cases whose every seed is done, successes, ETA.
-struct Progress {
-    bar: indicatif::ProgressBar,
-    seeds_left: Vec<AtomicUsize>,
-    cases_done: AtomicUsize,
-    successes: AtomicUsize,
-    cases: usize,
-}
-
-impl Progress {
-    fn new(cases: usize, runs: usize, seeds: u32, draw: bool) -> Progress {
-        let bar = if draw {
-            indicatif::ProgressBar::with_draw_target(
-                Some(runs as u64),
-                indicatif::ProgressDrawTarget::stderr(),
-            )
-        } else {
-            indicatif::ProgressBar::hidden()
-        };
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{bar:30} {pos}/{len} runs · {msg} · {elapsed} elapsed, ETA {eta}",
-        ) {
-            bar.set_style(style);
-        }
-        bar.set_message(format!("0/{cases} cases, 0 successes"));
-        Progress {
-            bar,
-            seeds_left: (0..cases)
-                .map(|_| AtomicUsize::new(seeds as usize))
-                .collect(),
-            cases_done: AtomicUsize::new(0),
-            successes: AtomicUsize::new(0),
-            cases,
-        }
-    }
-
-    fn done(&self, case: usize, success: bool) {
-        let successes = self
-            .successes
-            .fetch_add(usize::from(success), Ordering::Relaxed)
-            + usize::from(success);
-        let case_done = self.seeds_left[case].fetch_sub(1, Ordering::Relaxed) == 1;
-        let cases_done = self
-            .cases_done
-            .fetch_add(usize::from(case_done), Ordering::Relaxed)
-            + usize::from(case_done);
-        self.bar.set_message(format!(
-            "{cases_done}/{} cases, {successes} successes",
-            self.cases
-        ));
-        self.bar.inc(1);
-    }
-
-    fn finish(&self) {
-        self.bar.finish_and_clear();
-    }
+/// A bench ready to run: this shard's cases, checked, and what the report records.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// The cases of this shard (all of them without `--shard`).
+    pub cases: Vec<Case>,
+    /// The number of cases of the whole bench.
+    pub all_cases: usize,
+    /// The whole bench.
+    pub identity: BenchIdentity,
+    /// `--shard`.
+    pub shard: Option<Shard>,
 }
 
 /// `ciberpath bench`.
@@ -553,14 +324,14 @@ pub struct BenchArgs {
 /// `ciberpath bench` subcommands.
 #[derive(Debug, clap::Subcommand)]
 pub enum BenchCommand {
-    /// Combine shard JSON files into the JSON of the whole bench.
+    /// Combine the shard files of one bench (every shard once) into the JSON of the whole bench.
     Merge(MergeArgs),
 }
 
 /// `ciberpath bench merge`.
 #[derive(Debug, clap::Args)]
 pub struct MergeArgs {
-    /// Shard JSON files written by `bench --shard I/N --json FILE`.
+    /// Shard JSON files written by `bench --shard I/N --json FILE`, every I from 0 to N−1 once.
     #[arg(required = true, value_name = "SHARD.json")]
     pub shards: Vec<PathBuf>,
     /// Write the merged JSON here.
@@ -574,31 +345,44 @@ pub struct MergeArgs {
 /// Options of `ciberpath bench` (without a subcommand).
 #[derive(Debug, clap::Args)]
 pub struct BenchRunArgs {
-    /// Every X-lab.xml of DIR with its X-grid.xml.
+    /// Every NAME-lab.xml of DIR with its NAME-grid.xml.
     #[arg(long, value_name = "DIR")]
     pub labs: Option<PathBuf>,
     /// A case LAB,GRID or LAB,GRID,POS (grid position, default 1); repeatable.
     #[arg(long = "case", value_name = "LAB,GRID[,POS]", value_parser = parse_case)]
     pub cases: Vec<CaseSpec>,
     /// Generate N mazes (as `ciberpath gen --seed S --count N`).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = positive::<usize>,
+          allow_negative_numbers = true)]
     pub generate: Option<usize>,
-    /// Seed of the generated set.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// The maze options.
-    #[command(flatten)]
-    pub maze: MazeArgs,
+    /// Seed of the --generate set [default: 1] (not a noise seed: those are 1..=--seeds).
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// With --generate: fraction of the spanning tree's remaining inner walls removed, for
+    /// loops (0: perfect) [default: 0.1].
+    #[arg(long, value_name = "FRACTION", value_parser = between(0.0, 1.0),
+          allow_negative_numbers = true)]
+    pub loops: Option<f64>,
+    /// With --generate: least token–start distance, in cell steps [default: 6].
+    #[arg(long, value_name = "CELLS", value_parser = between(1, MAX_DISTANCE),
+          allow_negative_numbers = true)]
+    pub min_distance: Option<usize>,
+    /// With --generate: start heading, random (one of 0, 90, 180, -90 per maze) or one of them
+    /// for all [default: random].
+    #[arg(long, value_parser = gen::parse_heading, allow_hyphen_values = true)]
+    pub heading: Option<Heading>,
     /// Parameters file (default: the effective defaults with SimTime 5000).
     #[arg(long, value_name = "FILE")]
     pub param: Option<PathBuf>,
     /// Noise seeds per case (1..=K).
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, value_name = "K", default_value_t = 3, value_parser = positive::<u32>,
+          allow_negative_numbers = true)]
     pub seeds: u32,
     /// Threads (default: one per core).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
-    pub jobs: Option<u64>,
-    /// Write {"runs": [...], "summary": {...}} here.
+    #[arg(long, value_name = "N", value_parser = positive::<usize>,
+          allow_negative_numbers = true)]
+    pub jobs: Option<usize>,
+    /// Write {"bench": ..., "shard": ..., "runs": [...], "summary": {...}} here.
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
     /// Write one CSV line per run here.
@@ -607,18 +391,50 @@ pub struct BenchRunArgs {
     /// Run only the cases whose index is I modulo N (0 ≤ I < N).
     #[arg(long, value_name = "I/N", value_parser = parse_shard)]
     pub shard: Option<Shard>,
+    /// Seconds between two progress lines when stderr is not a terminal.
+    #[arg(long, value_name = "SECONDS", hide = true, default_value_t = 5.0,
+          value_parser = between(0.01, 86_400.0))]
+    pub progress_every: f64,
 }
 
 impl BenchRunArgs {
+    /// The `--generate` options; the maze flags without `--generate` are refused (they would
+    /// change nothing).
+    fn generation(&self) -> Result<Option<GenOptions>, CliError> {
+        let Some(count) = self.generate else {
+            let given = [
+                ("--seed", self.seed.is_some()),
+                ("--loops", self.loops.is_some()),
+                ("--min-distance", self.min_distance.is_some()),
+                ("--heading", self.heading.is_some()),
+            ];
+            if let Some((flag, _)) = given.iter().find(|(_, given)| *given) {
+                return Err(CliError::Usage(format!(
+                    "{flag} describes the mazes of --generate N, and no --generate was given (the noise seeds are 1..=--seeds)"
+                )));
+            }
+            return Ok(None);
+        };
+        let defaults = GenOptions::default();
+        Ok(Some(GenOptions {
+            seed: self.seed.unwrap_or(defaults.seed),
+            count,
+            loops: self.loops.unwrap_or(defaults.loops),
+            min_distance: self.min_distance.unwrap_or(defaults.min_distance),
+            heading: self.heading.unwrap_or(defaults.heading),
+        }))
+    }
+
     /// The case list (unloaded), in case-index order.
     pub fn specs(&self) -> Result<Vec<CaseSpec>, CliError> {
+        let generation = self.generation()?;
         let mut specs = Vec::new();
         if let Some(dir) = &self.labs {
             specs.extend(labs_in(dir)?);
         }
         specs.extend(self.cases.iter().cloned());
-        if let Some(n) = self.generate {
-            let mazes = gen::generate(&self.maze.options(self.seed, n))?;
+        if let Some(options) = generation {
+            let mazes = gen::generate(&options)?;
             specs.extend(mazes.into_iter().map(CaseSpec::Generated));
         }
         if specs.is_empty() {
@@ -629,26 +445,35 @@ impl BenchRunArgs {
         Ok(specs)
     }
 
-    /// The parameters every case runs with.
-    pub fn params(&self) -> Result<Params, CliError> {
-        match &self.param {
-            Some(path) => {
-                let text = String::from_utf8_lossy(&read_file(path)?).into_owned();
-                Ok(Params::default().parse_over(&text, &path.display().to_string())?)
-            }
-            None => Ok(pathfinder_params(Params::default())),
-        }
-    }
-
-    /// Loads this shard's cases.
-    pub fn load(&self) -> Result<Vec<Case>, CliError> {
-        let params = self.params()?;
-        self.specs()?
+    /// Loads and checks every case, keeps this shard's, and records the bench's identity.
+    pub fn plan(&self) -> Result<Plan, CliError> {
+        let param_bytes = self.param.as_deref().map(read_file).transpose()?;
+        let params = match (&self.param, &param_bytes) {
+            (Some(path), Some(bytes)) => Params::default()
+                .parse_over(&String::from_utf8_lossy(bytes), &path.display().to_string())?,
+            _ => pathfinder_params(Params::default()),
+        };
+        let specs = self.specs()?;
+        let mut cases = specs
             .iter()
             .enumerate()
-            .filter(|(i, _)| self.shard.is_none_or(|s| s.holds(*i)))
             .map(|(i, spec)| spec.load(i, &params))
-            .collect()
+            .collect::<Result<Vec<Case>, CliError>>()?;
+        let identity = BenchIdentity {
+            cases: specs.len(),
+            case_list: cases::case_list_digest(&specs)?,
+            param: param_bytes.map(|b| shard::Digest::default().field(&b).text()),
+            seeds: self.seeds,
+        };
+        if let Some(shard) = self.shard {
+            cases.retain(|case| shard.holds(case.index));
+        }
+        Ok(Plan {
+            cases,
+            all_cases: specs.len(),
+            identity,
+            shard: self.shard,
+        })
     }
 }
 
@@ -661,28 +486,45 @@ pub fn main(args: BenchArgs) -> Result<(), CliError> {
 }
 
 fn run_main(args: BenchRunArgs) -> Result<(), CliError> {
-    let cases = args.load()?;
+    check_outputs(args.json.as_deref(), args.csv.as_deref())?;
+    let plan = args.plan()?;
+    if let (Some(shard), true) = (plan.shard, plan.cases.is_empty()) {
+        eprintln!(
+            "bench: shard {shard} holds no cases (the bench has {}); its report has no runs",
+            plan.all_cases
+        );
+    }
     let began = Instant::now();
     let options = RunOptions {
         seeds: args.seeds,
-        jobs: args.jobs.map(|j| j as usize),
-        progress: true,
+        jobs: args.jobs,
+        progress: ProgressMode::for_stderr(Duration::from_secs_f64(args.progress_every)),
     };
-    let report = BenchReport::new(run_cases(&cases, &options)?);
+    let runs = run_cases(&plan.cases, &options)?;
+    let report = BenchReport::new(plan.identity, plan.shard, runs);
     let elapsed = began.elapsed();
     let threads = options.jobs.unwrap_or_else(rayon::current_num_threads);
     finish(&report, args.json.as_deref(), args.csv.as_deref())?;
-    println!(
-        "{} cases × {} seeds in {:.1} s on {threads} threads",
-        cases.len(),
-        args.seeds,
-        elapsed.as_secs_f64()
-    );
+    let cases = match plan.shard {
+        Some(shard) => format!(
+            "{} (shard {shard} of {})",
+            plural(plan.cases.len(), "case"),
+            plan.all_cases
+        ),
+        None => plural(plan.cases.len(), "case"),
+    };
+    crate::out::line(&format!(
+        "{cases} × {} in {:.1} s on {}",
+        plural(args.seeds as usize, "seed"),
+        elapsed.as_secs_f64(),
+        plural(threads, "thread")
+    ))?;
     verdict(&report)
 }
 
 fn merge_main(args: MergeArgs) -> Result<(), CliError> {
-    let shards = args
+    check_outputs(args.json.as_deref(), args.csv.as_deref())?;
+    let files = args
         .shards
         .iter()
         .map(|path| {
@@ -691,24 +533,86 @@ fn merge_main(args: MergeArgs) -> Result<(), CliError> {
             Ok((name.clone(), BenchReport::parse(&text, &name)?))
         })
         .collect::<Result<Vec<_>, CliError>>()?;
-    let report = BenchReport::merge(shards)?;
+    let report = BenchReport::merge(files)?;
     finish(&report, args.json.as_deref(), args.csv.as_deref())?;
     verdict(&report)
 }
 
-/// Writes the files and prints the table and the worst runs.
-fn finish(report: &BenchReport, json: Option<&Path>, csv: Option<&Path>) -> Result<(), CliError> {
-    if let Some(path) = json {
-        write_file(path, report.to_json()?.as_bytes())?;
+/// Refuses, before anything runs, output files that could not be written: a folder, a file in
+/// a folder that does not exist, a file without write permission, `--json` and `--csv` the same.
+fn check_outputs(json: Option<&Path>, csv: Option<&Path>) -> Result<(), CliError> {
+    if let (Some(j), Some(c)) = (json, csv) {
+        if j == c {
+            return Err(CliError::Usage(format!(
+                "--json and --csv both name {}",
+                j.display()
+            )));
+        }
     }
-    if let Some(path) = csv {
-        write_file(path, summary::csv(&report.runs).as_bytes())?;
-    }
-    print!("{}", report.summary.table());
-    if !report.runs.is_empty() {
-        println!("{}", summary::worst_line(&report.runs, 5));
+    for (flag, path) in [("--json", json), ("--csv", csv)] {
+        if let Some(path) = path {
+            check_writable(flag, path)?;
+        }
     }
     Ok(())
+}
+
+/// `path` can be written: opened for appending if it exists (nothing changes), else created
+/// and removed again.
+pub(crate) fn check_writable(flag: &str, path: &Path) -> Result<(), CliError> {
+    let refuse =
+        |why: String| CliError::Usage(format!("{flag} {}: cannot write it: {why}", path.display()));
+    if path.is_dir() {
+        return Err(refuse("it is a folder".into()));
+    }
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if !folder.is_dir() {
+        return Err(refuse(format!(
+            "the folder {} does not exist",
+            folder.display()
+        )));
+    }
+    if path.exists() {
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map(drop)
+            .map_err(|e| refuse(e.to_string()))
+    } else {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(path)
+            .map_err(|e| refuse(e.to_string()))?;
+        std::fs::remove_file(path).map_err(|e| refuse(e.to_string()))
+    }
+}
+
+/// Writes the files (each named on stderr) and prints the table and the worst runs.
+fn finish(report: &BenchReport, json: Option<&Path>, csv: Option<&Path>) -> Result<(), CliError> {
+    if let Some(path) = json {
+        write_output(path, report.to_json()?.as_bytes())?;
+    }
+    if let Some(path) = csv {
+        write_output(path, summary::csv(&report.runs).as_bytes())?;
+    }
+    crate::out::text(&report.summary.table())?;
+    if !report.runs.is_empty() {
+        crate::out::line(&summary::worst_line(&report.runs, 5))?;
+    }
+    Ok(())
+}
+
+/// `1 run`, `3 runs`.
+pub(crate) fn plural(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
 }
 
 /// Exit 1 when a run failed.
@@ -725,38 +629,43 @@ fn verdict(report: &BenchReport) -> Result<(), CliError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use clap::Args as _;
 
     #[test]
-    fn shards_parse_and_partition() {
-        assert_eq!(parse_shard("1/4"), Ok(Shard { index: 1, count: 4 }));
-        for bad in ["4/4", "1/0", "x/2", "1", "-1/3", "1/2/3"] {
-            assert!(parse_shard(bad).is_err(), "{bad}");
-        }
-        let shards: Vec<Shard> = (0..3).map(|index| Shard { index, count: 3 }).collect();
-        for case in 0..20 {
-            assert_eq!(shards.iter().filter(|s| s.holds(case)).count(), 1);
-        }
+    fn the_maze_flags_document_the_generator_defaults() {
+        let command = BenchRunArgs::augment_args(clap::Command::new("bench"));
+        let help = |id: &str| {
+            command
+                .get_arguments()
+                .find(|a| a.get_id() == id)
+                .and_then(|a| a.get_help())
+                .map(|h| h.to_string())
+                .unwrap_or_default()
+        };
+        let defaults = GenOptions::default();
+        assert!(help("seed").contains(&format!("[default: {}]", defaults.seed)));
+        assert!(help("loops").contains(&format!("[default: {}]", defaults.loops)));
+        assert!(help("min_distance").contains(&format!("[default: {}]", defaults.min_distance)));
+        assert_eq!(defaults.heading, Heading::Random);
+        assert!(help("heading").contains("[default: random]"));
     }
 
     #[test]
-    fn cases_parse() {
-        let CaseSpec::Files {
-            name,
-            lab,
-            grid,
-            position,
-        } = parse_case("labs/pathFinderEval1.xml,labs/pathGridEval1.xml").expect("parses")
-        else {
-            panic!("files");
-        };
-        assert_eq!(name, "pathFinderEval1");
-        assert_eq!(lab, PathBuf::from("labs/pathFinderEval1.xml"));
-        assert_eq!(grid, PathBuf::from("labs/pathGridEval1.xml"));
-        assert_eq!(position, 1);
-        let with_pos = parse_case("d/m-lab.xml,d/m-grid.xml,4").expect("parses");
-        assert_eq!(with_pos.name(), "m@4");
-        for bad in ["a.xml", "a.xml,", "a,b,0", "a,b,x", "a,b,1,2"] {
-            assert!(parse_case(bad).is_err(), "{bad}");
-        }
+    fn outputs_are_checked_without_leaving_a_file() {
+        let dir = tempfile::tempdir().expect("dir");
+        let fresh = dir.path().join("fresh.json");
+        assert!(check_writable("--json", &fresh).is_ok());
+        assert!(!fresh.exists(), "the probe is removed");
+        std::fs::write(&fresh, "kept").expect("writes");
+        assert!(check_writable("--json", &fresh).is_ok());
+        assert_eq!(std::fs::read_to_string(&fresh).expect("reads"), "kept");
+        let nowhere = dir.path().join("nodir/out.json");
+        let err = check_writable("--json", &nowhere).expect_err("refused");
+        assert_eq!(err.exit_code(), 2);
+        assert!(err.to_string().contains("does not exist"), "{err}");
+        let err = check_writable("--csv", dir.path()).expect_err("refused");
+        assert!(err.to_string().contains("is a folder"), "{err}");
+        let same = check_outputs(Some(&fresh), Some(&fresh)).expect_err("refused");
+        assert!(same.to_string().contains("both name"), "{same}");
     }
 }

@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use serde::{Deserialize, Serialize};
 
 use super::BenchRun;
+use crate::human::{self, ABSENT};
 
 /// The `summary` object of the bench JSON.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -73,11 +74,11 @@ impl Summary {
         let pct = |r: Option<f64>| match r {
             Some(r) if (r * 100.0).fract() == 0.0 => format!("{:.0} %", r * 100.0),
             Some(r) => format!("{:.1} %", r * 100.0),
-            None => "–".into(),
+            None => ABSENT.into(),
         };
-        let num = |v: Option<u32>| v.map_or("–".into(), |v| v.to_string());
+        let num = |v: Option<u32>| human::maybe(v);
         let fixed =
-            |v: Option<f64>, digits: usize| v.map_or("–".into(), |v| format!("{v:.digits$}"));
+            |v: Option<f64>, digits: usize| v.map_or(ABSENT.into(), |v| format!("{v:.digits$}"));
         format!(
             "| runs | success | runs with collisions | optimal return | cycles median / p90 / max | cycles ÷ bound median / max | pose error max |\n\
              |---|---|---|---|---|---|---|\n\
@@ -127,7 +128,7 @@ pub fn worst_line(runs: &[BenchRun], k: usize) -> String {
         .into_iter()
         .map(|r| {
             let why = if !r.facts.success {
-                "failed".to_string()
+                failure(r)
             } else if r.facts.collisions > 0 {
                 format!("{} collisions", r.facts.collisions)
             } else if !r.facts.return_optimal {
@@ -142,6 +143,19 @@ pub fn worst_line(runs: &[BenchRun], k: usize) -> String {
         })
         .collect();
     format!("worst: {}", items.join("; "))
+}
+
+/// Why a run failed, from its report: `failed: token never found, 5000 cycles`.
+fn failure(r: &BenchRun) -> String {
+    let has = |field: &str| r.report.get(field).is_some_and(|v| !v.is_null());
+    let what = if !has("token_found_cycle") {
+        "token never found"
+    } else if !has("returning_cycle") {
+        "token found, never turned home from it"
+    } else {
+        "not back in the start cell with EndLed"
+    };
+    format!("failed: {what}, {} cycles", r.facts.cycles)
 }
 
 /// The runs as CSV: one header line, one line per run.
@@ -202,6 +216,56 @@ mod tests {
         assert_eq!(percentile(&v[..1], 0.9), Some(1));
         assert_eq!(percentile(&[1, 2, 3], 0.5), Some(2));
         assert_eq!(percentile::<u32>(&[], 0.5), None);
+    }
+
+    fn run(case: &str, report: serde_json::Value, ratio: Option<f64>) -> BenchRun {
+        let serde_json::Value::Object(report) = report else {
+            panic!("an object")
+        };
+        let facts = super::super::RunFacts::of(&report).expect("facts");
+        BenchRun {
+            report,
+            case: case.into(),
+            case_index: 0,
+            noise_seed: 1,
+            bound_cycles: ratio.map(|_| 100),
+            ratio,
+            facts,
+        }
+    }
+
+    #[test]
+    fn the_worst_runs_say_why_in_words() {
+        let facts = |success: bool, cycles: u32, collisions: i64| {
+            serde_json::json!({"success": success, "cycles": cycles, "collisions": collisions,
+                "return_optimal": success, "pose_error_max": 0.1,
+                "token_found_cycle": null, "returning_cycle": null})
+        };
+        let mut found = facts(false, 5000, 0);
+        found["token_found_cycle"] = 900.into();
+        let runs = [
+            run("good", facts(true, 800, 0), Some(8.0)),
+            run("lost", facts(false, 5000, 0), None),
+            run("stuck", found, None),
+            run("bumpy", facts(true, 900, 2), Some(9.0)),
+            run("open", facts(true, 700, 0), None),
+        ];
+        assert_eq!(
+            worst_line(&runs, 5),
+            "worst: lost seed 1 (failed: token never found, 5000 cycles); \
+             stuck seed 1 (failed: token found, never turned home from it, 5000 cycles); \
+             bumpy seed 1 (2 collisions); open seed 1 (700 cycles, no bound); \
+             good seed 1 (800 cycles, 8.00 × bound)"
+        );
+        let summary = Summary::of(&runs[..1]);
+        assert!(summary
+            .table()
+            .ends_with("| 1 | 100 % | 0 | 100 % | 800 / 800 / 800 | 8.00 / 8.00 | 0.100 |\n"));
+        let empty = Summary::of(&[]).table();
+        assert!(
+            empty.ends_with("| 0 | – | 0 | – | – / – / – | – / – | – |\n"),
+            "{empty}"
+        );
     }
 
     #[test]
