@@ -254,11 +254,12 @@ fn other_labs(dir: &Path, written: &BTreeSet<String>) -> usize {
 /// The maze options of `gen` (`bench` has the same flags, for `--generate`).
 #[derive(Debug, Clone, clap::Args)]
 pub struct MazeArgs {
-    /// Fraction of the spanning tree's remaining inner walls removed, for loops (0: perfect).
+    /// Fraction of the spanning tree's remaining inner walls removed, for loops, from 0
+    /// (perfect mazes) to 1.
     #[arg(long, default_value_t = DEFAULT_LOOPS, value_name = "FRACTION",
           value_parser = between(0.0, 1.0), allow_negative_numbers = true)]
     pub loops: f64,
-    /// Least token–start distance, in cell steps.
+    /// Least token–start distance, in cell steps, from 1 to 97.
     #[arg(long, default_value_t = MIN_TOKEN_DISTANCE, value_name = "CELLS",
           value_parser = between(1, MAX_DISTANCE), allow_negative_numbers = true)]
     pub min_distance: usize,

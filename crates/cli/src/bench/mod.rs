@@ -355,15 +355,15 @@ pub struct BenchRunArgs {
     #[arg(long, value_name = "N", value_parser = positive::<usize>,
           allow_negative_numbers = true)]
     pub generate: Option<usize>,
-    /// Seed of the --generate set [default: 1] (not a noise seed: those are 1..=--seeds).
+    /// With --generate: seed of the set (not a noise seed: those are 1..=--seeds) [default: 1].
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
     /// With --generate: fraction of the spanning tree's remaining inner walls removed, for
-    /// loops (0: perfect) [default: 0.1].
+    /// loops, from 0 (perfect mazes) to 1 [default: 0.1].
     #[arg(long, value_name = "FRACTION", value_parser = between(0.0, 1.0),
           allow_negative_numbers = true)]
     pub loops: Option<f64>,
-    /// With --generate: least token–start distance, in cell steps [default: 6].
+    /// With --generate: least token–start distance, in cell steps, from 1 to 97 [default: 6].
     #[arg(long, value_name = "CELLS", value_parser = between(1, MAX_DISTANCE),
           allow_negative_numbers = true)]
     pub min_distance: Option<usize>,
@@ -371,7 +371,8 @@ pub struct BenchRunArgs {
     /// for all [default: random].
     #[arg(long, value_parser = gen::parse_heading, allow_hyphen_values = true)]
     pub heading: Option<Heading>,
-    /// Parameters file (default: the effective defaults with SimTime 5000).
+    /// Parameters file (default: the effective defaults with SimTime 5000); its Lab= and Grid=
+    /// are not used, every case names its own.
     #[arg(long, value_name = "FILE")]
     pub param: Option<PathBuf>,
     /// Noise seeds per case (1..=K).
@@ -388,7 +389,8 @@ pub struct BenchRunArgs {
     /// Write one CSV line per run here.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
-    /// Run only the cases whose index is I modulo N (0 ≤ I < N).
+    /// Run only the cases whose index is I modulo N (0 ≤ I < N); the JSON records it for
+    /// `bench merge`.
     #[arg(long, value_name = "I/N", value_parser = parse_shard)]
     pub shard: Option<Shard>,
     /// Seconds between two progress lines when stderr is not a terminal.
