@@ -12,9 +12,10 @@ where
     T: FromStr + PartialOrd + Display + Copy + Send + Sync + 'static,
 {
     move |text| {
-        let value = number::<T>(text)?;
+        let range = format!("at least {min}");
+        let value = number::<T>(text, &range)?;
         if value < min {
-            return Err(format!("must be at least {min}"));
+            return Err(format!("must be {range}"));
         }
         Ok(value)
     }
@@ -29,19 +30,30 @@ where
     T: FromStr + PartialOrd + Display + Copy + Send + Sync + 'static,
 {
     move |text| {
-        let value = number::<T>(text)?;
+        let range = format!("from {min} to {max}");
+        let value = number::<T>(text, &range)?;
         // `!(a <= b)` rather than `a > b`, so a NaN is refused too.
         if !(min <= value && value <= max) {
-            return Err(format!("must be from {min} to {max}"));
+            return Err(format!("must be {range}"));
         }
         Ok(value)
     }
 }
 
-fn number<T: FromStr>(text: &str) -> Result<T, String> {
-    text.trim()
-        .parse::<T>()
-        .map_err(|_| format!("{text:?} is not a number of the kind expected here"))
+/// `text` as a `T`; when it is not one, the message says why in terms of `range` ("at least 1"):
+/// a fraction where a whole number is wanted, a negative or too large number for the type, or no
+/// number at all.
+fn number<T: FromStr>(text: &str, range: &str) -> Result<T, String> {
+    let text = text.trim();
+    if let Ok(value) = text.parse::<T>() {
+        return Ok(value);
+    }
+    match text.parse::<f64>() {
+        Ok(x) if x.fract() != 0.0 => Err(format!("must be a whole number, {range}")),
+        Ok(x) if x < 0.0 => Err(format!("must be {range}")),
+        Ok(_) => Err(format!("is too large: it must be {range}")),
+        Err(_) => Err(format!("`{text}` is not a number: it must be {range}")),
+    }
 }
 
 #[cfg(test)]
@@ -54,8 +66,19 @@ mod tests {
         assert_eq!(parse("1"), Ok(1));
         assert_eq!(parse("40"), Ok(40));
         assert_eq!(parse("0"), Err("must be at least 1".to_string()));
-        assert!(parse("-3").is_err());
-        assert!(parse("x").unwrap_err().contains("\"x\""));
+        assert_eq!(parse("-3"), Err("must be at least 1".to_string()));
+        assert_eq!(
+            parse("2.5"),
+            Err("must be a whole number, at least 1".to_string())
+        );
+        assert_eq!(
+            parse("x"),
+            Err("`x` is not a number: it must be at least 1".to_string())
+        );
+        assert_eq!(
+            parse("99999999999"),
+            Err("is too large: it must be at least 1".to_string())
+        );
     }
 
     #[test]

@@ -40,16 +40,6 @@ pub const HEADING_SALT: u64 = 0x4845_4144_494E_4721;
 /// The headings a maze can start with, degrees.
 pub const HEADINGS: [f64; 4] = [0.0, 90.0, 180.0, -90.0];
 
-/// A whole number of type `T`, at least 1: read as an `i64` with [`at_least`] first, so that
-/// `-3` is refused as "must be at least 1" rather than as not a number (clap value parser).
-pub fn positive<T: TryFrom<i64>>(text: &str) -> Result<T, String> {
-    let value = at_least(1i64)(text).map_err(|e| match text.trim().parse::<i64>() {
-        Ok(_) => e,
-        Err(_) => "must be a whole number, at least 1".to_string(),
-    })?;
-    T::try_from(value).map_err(|_| format!("{value} is too large"))
-}
-
 /// The start heading of generated mazes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Heading {
@@ -288,7 +278,7 @@ pub struct GenArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Number of mazes.
-    #[arg(long, default_value_t = 1, value_name = "N", value_parser = positive::<usize>,
+    #[arg(long, default_value_t = 1, value_name = "N", value_parser = at_least(1usize),
           allow_negative_numbers = true)]
     pub count: usize,
     /// The maze options.

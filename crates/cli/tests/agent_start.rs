@@ -14,7 +14,14 @@ fn an_agent_started_before_the_server_registers_once_the_server_listens() {
     let dir = tempfile::tempdir().expect("temporary folder");
     let bin = env!("CARGO_BIN_EXE_ciberpath");
     let mut agent = Command::new(bin)
-        .args(["agent", "-h", "127.0.0.1", "--port", &port.to_string(), "-f"])
+        .args([
+            "agent",
+            "-h",
+            "127.0.0.1",
+            "--port",
+            &port.to_string(),
+            "-f",
+        ])
         .arg(dir.path().join("run"))
         .stdin(Stdio::null())
         .stdout(Stdio::null())
@@ -44,8 +51,15 @@ fn an_agent_started_before_the_server_registers_once_the_server_listens() {
     let _ = agent.kill();
     let server_status = server.wait_timeout_or_kill(Duration::from_secs(10));
     let status = status.expect("the agent ends within 2 minutes in lock-step");
-    assert!(status.success(), "the agent completes the mission: {status:?}");
-    assert_eq!(server_status.map(|s| s.success()), Some(true), "serve exits 0");
+    assert!(
+        status.success(),
+        "the agent completes the mission: {status:?}"
+    );
+    assert_eq!(
+        server_status.map(|s| s.success()),
+        Some(true),
+        "serve exits 0"
+    );
     assert!(dir.path().join("run.map").is_file());
 }
 

@@ -42,9 +42,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
-use crate::args::between;
+use crate::args::{at_least, between};
 use crate::error::{read_file, write_output, CliError};
-use crate::gen::{self, positive, GenOptions, Heading, MAX_DISTANCE};
+use crate::gen::{self, GenOptions, Heading, MAX_DISTANCE};
 use crate::run::{run, RunReport};
 use crate::scenario::pathfinder_params;
 use bound::LowerBound;
@@ -352,7 +352,7 @@ pub struct BenchRunArgs {
     #[arg(long = "case", value_name = "LAB,GRID[,POS]", value_parser = parse_case)]
     pub cases: Vec<CaseSpec>,
     /// Generate N mazes (as `ciberpath gen --seed S --count N`).
-    #[arg(long, value_name = "N", value_parser = positive::<usize>,
+    #[arg(long, value_name = "N", value_parser = at_least(1usize),
           allow_negative_numbers = true)]
     pub generate: Option<usize>,
     /// With --generate: seed of the set (not a noise seed: those are 1..=--seeds) [default: 1].
@@ -376,11 +376,11 @@ pub struct BenchRunArgs {
     #[arg(long, value_name = "FILE")]
     pub param: Option<PathBuf>,
     /// Noise seeds per case (1..=K).
-    #[arg(long, value_name = "K", default_value_t = 3, value_parser = positive::<u32>,
+    #[arg(long, value_name = "K", default_value_t = 3, value_parser = at_least(1u32),
           allow_negative_numbers = true)]
     pub seeds: u32,
     /// Threads (default: one per core).
-    #[arg(long, value_name = "N", value_parser = positive::<usize>,
+    #[arg(long, value_name = "N", value_parser = at_least(1usize),
           allow_negative_numbers = true)]
     pub jobs: Option<usize>,
     /// Write {"bench": ..., "shard": ..., "runs": [...], "summary": {...}} here.
