@@ -182,10 +182,13 @@ struct RunArgs {
 
 #[derive(Debug, Args)]
 struct FileArgs {
-    /// Lab file (default: the built-in default maze).
+    /// Lab file (the maze). Needs its grid: --grid, or for a lab named X-lab.xml the file
+    /// X-grid.xml beside it when it exists. Without --lab and --grid: the built-in default maze
+    /// and its grid. The parameter file's Lab= counts like --lab.
     #[arg(long, value_name = "FILE")]
     lab: Option<PathBuf>,
-    /// Grid file (default: the built-in grid).
+    /// Grid file (the start positions) of the --lab maze; a grid without a lab is refused. The
+    /// parameter file's Grid= counts like --grid.
     #[arg(long, value_name = "FILE")]
     grid: Option<PathBuf>,
     /// Parameters file (default: the original's effective defaults).

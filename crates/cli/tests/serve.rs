@@ -4,7 +4,9 @@ mod common;
 
 use std::time::{Duration, Instant};
 
-use common::{attr, five_position_grid, open_lab, param_file, time_of, Client, ServeProcess};
+use common::{
+    attr, default_maze_lab, five_position_grid, open_lab, param_file, time_of, Client, ServeProcess,
+};
 
 const ROBOT: &str = r#"<Robot Id="1" Name="tester"/>"#;
 
@@ -290,7 +292,8 @@ fn malformed_unknown_and_oversized_registrations_get_no_reply_and_change_nothing
 fn bad_ids_and_taken_slots_are_refused_with_the_original_bytes() {
     let dir = tempfile::tempdir().expect("tmp");
     let grid = five_position_grid(dir.path()).display().to_string();
-    let server = ServeProcess::start(&["--grid", &grid]);
+    let lab = default_maze_lab(dir.path()).display().to_string();
+    let server = ServeProcess::start(&["--lab", &lab, "--grid", &grid]);
     let mut first = Client::new();
     assert!(first
         .register(server.addr, ROBOT)
@@ -371,7 +374,8 @@ fn a_burst_of_bad_datagrams_delays_a_registration_by_at_most_a_few_cycles() {
     let dir = tempfile::tempdir().expect("tmp");
     let params = quiet_params(dir.path(), r#"CycleTime="20""#);
     let grid = five_position_grid(dir.path()).display().to_string();
-    let server = ServeProcess::start(&["--param", &params, "--grid", &grid]);
+    let lab = default_maze_lab(dir.path()).display().to_string();
+    let server = ServeProcess::start(&["--param", &params, "--lab", &lab, "--grid", &grid]);
     let mut witness = Client::new();
     witness.register(server.addr, ROBOT);
     witness.next_text();
@@ -576,9 +580,12 @@ fn several_robots_take_their_grid_positions_and_all_get_measures() {
     let dir = tempfile::tempdir().expect("tmp");
     let params = quiet_params(dir.path(), r#"CycleTime="10""#);
     let grid = five_position_grid(dir.path()).display().to_string();
+    let lab = default_maze_lab(dir.path()).display().to_string();
     let server = ServeProcess::start(&[
         "--param",
         &params,
+        "--lab",
+        &lab,
         "--grid",
         &grid,
         "--gps",

@@ -169,6 +169,16 @@ pub fn five_position_grid(dir: &Path) -> PathBuf {
     )
 }
 
+/// The built-in default maze's lab as a file, for tests that pair it with a grid of their own (a
+/// grid alone is refused: its lab must be named).
+pub fn default_maze_lab(dir: &Path) -> PathBuf {
+    test_file(
+        dir,
+        "default-maze.xml",
+        ciberpath::scenario::DEFAULT_LAB_XML,
+    )
+}
+
 /// A 14 × 7 lab without inner walls and with the token at (21, 7), for tests that drive the
 /// robot around freely.
 pub fn open_lab(dir: &Path) -> PathBuf {
