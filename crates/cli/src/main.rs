@@ -44,10 +44,10 @@ struct PictureArgs {
     /// Write the picture of the run (true maze, believed walls, trajectories) here: .svg or .png.
     #[arg(long, value_name = "FILE")]
     render: Option<PathBuf>,
-    /// Write the pose and heading error against the cycle here (PNG).
+    /// Write the pose and heading error against the cycle here: .png or .svg.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
-    /// Write a self-contained HTML page that replays the run here.
+    /// Write a self-contained HTML page that replays the run here: .html.
     #[arg(long, value_name = "FILE")]
     replay: Option<PathBuf>,
 }
@@ -69,23 +69,26 @@ struct RenderArgs {
     #[arg(value_name = "RUN.json")]
     recording: PathBuf,
     /// The picture (.svg or .png); same as --render.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "render")]
     out: Option<PathBuf>,
     #[command(flatten)]
     pictures: PictureArgs,
 }
 
 fn render(args: RenderArgs) -> Result<(), CliError> {
-    let rec = ciberpath::render::load(&args.recording)?;
     let mut outputs = args.pictures.outputs(None);
+    let mut render_flag = "--render";
     if args.out.is_some() {
         outputs.render = args.out;
+        render_flag = "--out";
     }
     if !outputs.any() {
         return Err(CliError::Usage(
             "nothing to draw: give --out, --render, --plot or --replay".into(),
         ));
     }
+    ciberpath::render::output::check(&outputs.requested(render_flag), &[args.recording.as_path()])?;
+    let rec = ciberpath::render::load(&args.recording)?;
     outputs.write(&rec)
 }
 
@@ -165,7 +168,7 @@ struct RunArgs {
     #[arg(long)]
     json: bool,
     /// Grid position (robot id) to start from.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, default_value_t = 1, value_parser = ciberpath::args::at_least(1u32))]
     pos: u32,
     /// Write the agent's map file (27 × 55) here.
     #[arg(long, value_name = "FILE")]
@@ -175,9 +178,29 @@ struct RunArgs {
     path: Option<PathBuf>,
     #[command(flatten)]
     pictures: PictureArgs,
-    /// Write the run's recording (JSON, for `ciberpath render`) here.
+    /// Write the run's recording (for `ciberpath render`) here: .json.
     #[arg(long, value_name = "FILE")]
     record: Option<PathBuf>,
+}
+
+impl RunArgs {
+    /// Every output file asked for, the pictures' and the agent's.
+    fn requested<'a>(
+        &'a self,
+        outputs: &'a ciberpath::render::Outputs,
+    ) -> Vec<ciberpath::render::output::Requested<'a>> {
+        let mut requested = outputs.requested("--render");
+        for (flag, path) in [("--map", &self.map), ("--path", &self.path)] {
+            if let Some(path) = path {
+                requested.push(ciberpath::render::output::Requested {
+                    flag,
+                    path,
+                    extensions: &[],
+                });
+            }
+        }
+        requested
+    }
 }
 
 #[derive(Debug, Args)]
@@ -357,65 +380,64 @@ fn trace(args: TraceArgs) -> Result<(), CliError> {
     })
 }
 
+/// `run`: the outputs checked, the mission run, the summary (or JSON) printed, then the files
+/// written. Exit 0 on success, 1 when the mission failed or a file could not be written after
+/// the run, 2 on bad input (before the run).
 fn run(args: RunArgs) -> ExitCode {
+    let fail = |e: CliError| {
+        eprintln!("ciberpath: {e}");
+        ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(1))
+    };
     let files = args.files.files();
     let outputs = args.pictures.outputs(args.record.clone());
+    let inputs: Vec<&std::path::Path> = [&files.lab, &files.grid, &files.param]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect();
+    if let Err(e) = ciberpath::render::output::check(&args.requested(&outputs), &inputs) {
+        return fail(e);
+    }
     let result = files.load().and_then(|mut scenario| {
         if files.param.is_none() {
             scenario.params = ciberpath::scenario::pathfinder_params(scenario.params);
         }
         if outputs.any() {
             let (report, rec) = ciberpath::render::record_run(&scenario, args.seed, args.pos)?;
-            outputs.write(&rec)?;
-            Ok(report)
+            Ok((report, Some(rec)))
         } else {
-            ciberpath::run::run(&scenario, args.seed, args.pos, Default::default())
+            let report = ciberpath::run::run(&scenario, args.seed, args.pos, Default::default())?;
+            Ok((report, None))
         }
     });
-    let report = match result {
-        Ok(report) => report,
-        Err(e) => {
-            eprintln!("ciberpath: {e}");
-            return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(1));
-        }
+    let (report, rec) = match result {
+        Ok(done) => done,
+        Err(e) => return fail(e),
     };
-    for (file, text) in [
-        (&args.map, &report.map_text),
-        (&args.path, &report.path_text),
-    ] {
-        if let Some(file) = file {
-            if let Err(e) = ciberpath::error::write_file(file, text.as_bytes()) {
-                eprintln!("ciberpath: {e}");
-                return ExitCode::from(1);
-            }
-        }
-    }
-    if args.json {
-        match serde_json::to_string(&report) {
-            Ok(text) => println!("{text}"),
-            Err(e) => {
-                eprintln!("ciberpath: cannot encode the report: {e}");
-                return ExitCode::from(1);
-            }
-        }
+    let printed = if args.json {
+        serde_json::to_string(&report)
+            .map_err(|e| CliError::Usage(format!("cannot encode the report: {e}")))
+            .and_then(|text| ciberpath::out::line(&text))
     } else {
-        println!(
-            "{}: {} in {} cycles (token at {:?}, found at cycle {:?}, proven at {:?}); return {} cells, shortest {:?}{}; collisions {}; pose error max {:.3} rms {:.3}; heading error max {:.1}°; score {}",
-            report.lab,
-            if report.success { "success" } else { "FAILED" },
-            report.cycles,
-            report.token_cell,
-            report.token_found_cycle,
-            report.proven_cycle,
-            report.return_path_cells.len().saturating_sub(1),
-            report.shortest_cells,
-            if report.return_optimal { " (optimal)" } else { "" },
-            report.collisions,
-            report.pose_error_max,
-            report.pose_error_rms,
-            report.heading_error_max_deg,
-            report.score,
-        );
+        ciberpath::out::line(&report.summary())
+    };
+    let written = printed
+        .and_then(|()| {
+            for (file, text) in [
+                (&args.map, &report.map_text),
+                (&args.path, &report.path_text),
+            ] {
+                if let Some(file) = file {
+                    ciberpath::error::write_output(file, text.as_bytes())?;
+                }
+            }
+            Ok(())
+        })
+        .and_then(|()| rec.map_or(Ok(()), |rec| outputs.write(&rec)));
+    if let Err(e) = written {
+        // The run is over: whatever went wrong now is a failure while running.
+        eprintln!("ciberpath: {e}");
+        return ExitCode::from(1);
     }
     if report.success {
         ExitCode::SUCCESS

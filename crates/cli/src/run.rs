@@ -6,12 +6,13 @@
 //! go to [`Agent::tick`], its Actions go back to the simulator, one cycle each. The agent never
 //! sees the simulator's state; only this harness does, to grade the run.
 use ciberpath_agent::{Agent, AgentConfig};
-use ciberpath_proto::{Registration, RequestedId, RobotRegistration};
+use ciberpath_proto::{GridPosition, Registration, RequestedId, RobotRegistration};
 use ciberpath_sim::reference::shortest_cell_path;
 use ciberpath_sim::{ScoringMode, SimOptions, SimState, Simulator};
 use serde::Serialize;
 
 use crate::error::CliError;
+use crate::human;
 use crate::scenario::Scenario;
 
 /// Everything `run --json` prints (see the README for the meaning of each field).
@@ -66,9 +67,84 @@ pub struct RunReport {
     pub path_text: String,
 }
 
+impl RunReport {
+    /// The summary `run` prints for people, one line: the verdict, the token (where, when
+    /// found), the proof, the way home, collisions, the pose errors and the score with its
+    /// meaning; cells as `[row, col]`, absent values in words.
+    pub fn summary(&self) -> String {
+        let outcome = crate::record::Outcome::of(self);
+        let token = match (self.token_cell, self.token_found_cycle) {
+            (None, _) => "no token in the lab apart from the start".to_string(),
+            (Some(cell), Some(found)) => {
+                format!("token at {} found at cycle {found}", human::cell(cell))
+            }
+            (Some(cell), None) => format!("token at {} never found", human::cell(cell)),
+        };
+        let proof = match (self.token_found_cycle, self.proven_cycle) {
+            (Some(_), Some(cycle)) => format!("shortest way home proven at cycle {cycle}"),
+            (Some(_), None) => "shortest way home never proven".to_string(),
+            (None, Some(cycle)) => format!("nothing left to explore at cycle {cycle}"),
+            (None, None) => "exploring until the end".to_string(),
+        };
+        let shortest = match (self.token_cell, self.shortest_cells) {
+            (_, Some(n)) => format!("shortest {n}"),
+            (Some(_), None) => "the token cannot be reached from the start".to_string(),
+            (None, None) => format!("shortest {}", human::ABSENT),
+        };
+        let home = match self.returning_cycle {
+            Some(cycle) => format!(
+                "return from cycle {cycle}: {} cell moves, {shortest}{}",
+                self.return_path_cells.len().saturating_sub(1),
+                if self.return_optimal {
+                    " (optimal)"
+                } else {
+                    " (not optimal)"
+                }
+            ),
+            None => format!("no return from the token ({shortest})"),
+        };
+        format!(
+            "{}: {} (final state {}); {token}; {proof}; {home}; collisions {}; pose error max {:.3} rms {:.3}; heading error max {:.1}°; {}",
+            self.lab,
+            outcome.headline(),
+            self.final_state,
+            self.collisions,
+            self.pose_error_max,
+            self.pose_error_rms,
+            self.heading_error_max_deg,
+            human::competitive_score(self.score),
+        )
+    }
+}
+
 /// The true cell `[row, col]` of a lab point.
 fn cell_of(x: f64, y: f64) -> [i32; 2] {
     [(y / 2.0).floor() as i32, (x / 2.0).floor() as i32]
+}
+
+/// Grid position `position` (1-based, the robot's id) of the scenario; one that does not exist
+/// is bad input, with the positions there are.
+pub fn start_position(scenario: &Scenario, position: u32) -> Result<GridPosition, CliError> {
+    let positions = scenario.grid.positions.len();
+    position
+        .checked_sub(1)
+        .and_then(|i| scenario.grid.positions.get(i as usize))
+        .copied()
+        .ok_or_else(|| {
+            let grid = scenario
+                .params
+                .grid
+                .clone()
+                .unwrap_or_else(|| "the built-in default grid".into());
+            let there = match positions {
+                0 => "none".to_string(),
+                1 => "only position 1".to_string(),
+                n => format!("positions 1 to {n}"),
+            };
+            CliError::Usage(format!(
+                "grid position {position} does not exist: {grid} has {there}"
+            ))
+        })
 }
 
 /// Runs the agent from grid position `position` (1-based, the robot's id) until EndLed or the
@@ -107,16 +183,7 @@ pub fn run_observed(
     mut observe: impl FnMut(&Observation<'_>),
 ) -> Result<RunReport, CliError> {
     let robot = position;
-    let start = position
-        .checked_sub(1)
-        .and_then(|i| scenario.grid.positions.get(i as usize))
-        .copied()
-        .ok_or_else(|| {
-            CliError::Usage(format!(
-                "grid position {position} does not exist (the grid has {})",
-                scenario.grid.positions.len()
-            ))
-        })?;
+    let start = start_position(scenario, position)?;
     let options = SimOptions {
         scoring: ScoringMode::Competitive,
         seed,
@@ -286,5 +353,78 @@ impl ErrorStats {
         } else {
             (self.sum_sq / self.n as f64).sqrt()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn report(success: bool) -> RunReport {
+        RunReport {
+            lab: "built-in default maze".into(),
+            seed: 1,
+            success,
+            cycles: 1724,
+            token_found_cycle: Some(1522),
+            proven_cycle: Some(1527),
+            returning_cycle: Some(1530),
+            collisions: 0,
+            start_cell: [3, 10],
+            token_cell: Some([0, 4]),
+            return_path_cells: (0..13).map(|i| [0, i]).collect(),
+            shortest_cells: Some(12),
+            return_optimal: success,
+            pose_error_rms: 0.018,
+            pose_error_max: 0.068,
+            heading_error_max_deg: 2.6,
+            score: 0,
+            final_state: "Done".into(),
+            looks: 0,
+            decisions: 10,
+            map_text: String::new(),
+            path_text: String::new(),
+        }
+    }
+
+    #[test]
+    fn a_successful_runs_summary_reads_as_words_and_cells() {
+        assert_eq!(
+            report(true).summary(),
+            "built-in default maze: success in 1724 cycles (final state Done); token at [0, 4] \
+             found at cycle 1522; shortest way home proven at cycle 1527; return from cycle 1530: \
+             12 cell moves, shortest 12 (optimal); collisions 0; pose error max 0.068 rms 0.018; \
+             heading error max 2.6°; score 0 (penalty: lower is better)"
+        );
+    }
+
+    #[test]
+    fn a_failed_runs_summary_says_what_never_happened() {
+        let mut r = report(false);
+        r.cycles = 231;
+        r.token_cell = Some([3, 11]);
+        r.token_found_cycle = None;
+        r.proven_cycle = Some(164);
+        r.returning_cycle = None;
+        r.return_path_cells.clear();
+        r.shortest_cells = None;
+        r.score = 200;
+        let text = r.summary();
+        assert_eq!(
+            text,
+            "built-in default maze: FAILED after 231 cycles (final state Done); token at [3, 11] \
+             never found; nothing left to explore at cycle 164; no return from the token (the \
+             token cannot be reached from the start); collisions 0; pose error max 0.068 rms \
+             0.018; heading error max 2.6°; score 200 (penalty: lower is better)"
+        );
+        for debug in ["Some(", "None"] {
+            assert!(!text.contains(debug), "{debug} in {text}");
+        }
+        // Found but never proven: said so, and the shortest length is a number again.
+        r.token_found_cycle = Some(900);
+        r.proven_cycle = None;
+        r.shortest_cells = Some(7);
+        let text = r.summary();
+        assert!(text.contains("token at [3, 11] found at cycle 900; shortest way home never proven; no return from the token (shortest 7)"), "{text}");
     }
 }

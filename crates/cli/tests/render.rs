@@ -300,8 +300,6 @@ fn run_and_render_write_every_picture() {
         .arg(file("run.json"))
         .arg("--out")
         .arg(file("again.svg"))
-        .arg("--render")
-        .arg(file("ignored.png"))
         .status()
         .expect("ciberpath runs");
     assert!(status.success());

@@ -1,6 +1,7 @@
 //! Pictures of a run, drawn from its [`Recording`]: a still picture of the whole run as SVG
-//! ([`svg`]), the pose and heading errors against the cycle as PNG (`plot`), and a
-//! self-contained HTML page that replays the run cycle by cycle (`replay`).
+//! ([`svg`], or PNG), the pose and heading errors against the cycle as PNG or SVG ([`plot`]), and
+//! a self-contained HTML page that replays the run cycle by cycle ([`replay`]). [`output`]
+//! checks the files asked for before the run.
 //!
 //! Everything here computes text or bytes; the caller (the binary) writes the files. The
 //! [`Scene`] is what the three share: the true maze parsed from the recording's Lab XML, its
@@ -18,6 +19,7 @@ use crate::record::Recording;
 use crate::run::RunReport;
 use crate::scenario::Scenario;
 
+pub mod output;
 pub mod plot;
 pub mod replay;
 pub mod svg;
@@ -174,16 +176,35 @@ pub fn heading_error(estimate: f64, truth: f64) -> f64 {
     ciberpath_agent::estimate::wrap(estimate - truth)
 }
 
+/// What the run came to, for the pictures' titles: the recorded outcome's verdict (`success in
+/// 1724 cycles`, `FAILED after 231 cycles: token never found`), or for a recording without one
+/// the cycles recorded.
+pub fn verdict(rec: &Recording) -> String {
+    match &rec.outcome {
+        Some(outcome) => outcome.verdict(),
+        None => format!("{} cycles recorded (outcome not recorded)", rec.cycles()),
+    }
+}
+
+/// The extensions of the still picture.
+pub const RENDER_EXTENSIONS: &[&str] = &["svg", "png"];
+/// The extensions of the error plot.
+pub const PLOT_EXTENSIONS: &[&str] = &["png", "svg"];
+/// The extension of the replay page.
+pub const REPLAY_EXTENSIONS: &[&str] = &["html"];
+/// The extension of the recording.
+pub const RECORD_EXTENSIONS: &[&str] = &["json"];
+
 /// The picture files a command line asked for.
 #[derive(Debug, Clone, Default)]
 pub struct Outputs {
-    /// The still picture: `.svg` (or `.png`).
+    /// The still picture: `.svg` or `.png`.
     pub render: Option<PathBuf>,
-    /// Pose and heading error against the cycle (PNG).
+    /// Pose and heading error against the cycle: `.png` or `.svg`.
     pub plot: Option<PathBuf>,
-    /// The replay page (HTML).
+    /// The replay page: `.html`.
     pub replay: Option<PathBuf>,
-    /// The recording itself (JSON), for `ciberpath render` later.
+    /// The recording itself (`.json`), for `ciberpath render` later.
     pub record: Option<PathBuf>,
 }
 
@@ -196,41 +217,62 @@ impl Outputs {
             || self.record.is_some()
     }
 
-    /// Draws and writes every file asked for.
+    /// The files asked for, for [`output::check`]; `render_flag` is the flag that named the
+    /// still picture (`--render`, or `render`'s `--out`).
+    pub fn requested(&self, render_flag: &'static str) -> Vec<output::Requested<'_>> {
+        [
+            (render_flag, &self.render, RENDER_EXTENSIONS),
+            ("--plot", &self.plot, PLOT_EXTENSIONS),
+            ("--replay", &self.replay, REPLAY_EXTENSIONS),
+            ("--record", &self.record, RECORD_EXTENSIONS),
+        ]
+        .into_iter()
+        .filter_map(|(flag, path, extensions)| {
+            path.as_deref().map(|path| output::Requested {
+                flag,
+                path,
+                extensions,
+            })
+        })
+        .collect()
+    }
+
+    /// Draws and writes every file asked for, each named on stderr once written.
     pub fn write(&self, rec: &Recording) -> Result<(), CliError> {
         if let Some(path) = &self.render {
-            let bytes = still_picture(rec, path)?;
-            crate::error::write_file(path, &bytes)?;
+            let svg = svg::render(rec)?;
+            let bytes = match lower_extension(path).as_deref() {
+                Some("png") => plot::rasterize(&svg)?,
+                _ => svg.into_bytes(),
+            };
+            crate::error::write_output(path, &bytes)?;
         }
         if let Some(path) = &self.plot {
-            crate::error::write_file(path, &plot::render_png(rec)?)?;
+            let svg = plot::svg(rec);
+            let bytes = match lower_extension(path).as_deref() {
+                Some("svg") => svg.into_bytes(),
+                _ => plot::rasterize(&svg)?,
+            };
+            crate::error::write_output(path, &bytes)?;
         }
         if let Some(path) = &self.replay {
-            crate::error::write_file(path, replay::render(rec)?.as_bytes())?;
+            crate::error::write_output(path, replay::render(rec)?.as_bytes())?;
         }
         if let Some(path) = &self.record {
             let json = serde_json::to_string(rec)
                 .map_err(|e| CliError::Usage(format!("cannot encode the recording: {e}")))?;
-            crate::error::write_file(path, json.as_bytes())?;
+            crate::error::write_output(path, json.as_bytes())?;
         }
         Ok(())
     }
 }
 
-/// The still picture in the format the file's extension names (`.svg` or `.png`).
-fn still_picture(rec: &Recording, path: &Path) -> Result<Vec<u8>, CliError> {
-    let extension = path
-        .extension()
+/// A file's extension in lower case (the format it is written in; [`output::check`] has made
+/// sure it is one the file can have).
+fn lower_extension(path: &Path) -> Option<String> {
+    path.extension()
         .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match extension.as_deref() {
-        Some("svg") => Ok(svg::render(rec)?.into_bytes()),
-        Some("png") => plot::rasterize(&svg::render(rec)?),
-        _ => Err(CliError::Usage(format!(
-            "{}: the picture's extension must be .svg or .png",
-            path.display()
-        ))),
-    }
+        .map(str::to_ascii_lowercase)
 }
 
 /// Runs the mission like [`crate::run::run`], recording every cycle.
@@ -239,16 +281,8 @@ pub fn record_run(
     seed: u32,
     position: u32,
 ) -> Result<(RunReport, Recording), CliError> {
-    let start = position
-        .checked_sub(1)
-        .and_then(|i| scenario.grid.positions.get(i as usize))
-        .map(|p| ciberpath_agent::known_map::cell_of(p.x, p.y))
-        .ok_or_else(|| {
-            CliError::Usage(format!(
-                "grid position {position} does not exist (the grid has {})",
-                scenario.grid.positions.len()
-            ))
-        })?;
+    let start = crate::run::start_position(scenario, position)?;
+    let start = ciberpath_agent::known_map::cell_of(start.x, start.y);
     let token = ciberpath_agent::known_map::token_of(&scenario.lab, start);
     let mut rec = Recording::new(
         scenario.lab.to_xml(),
@@ -262,6 +296,7 @@ pub fn record_run(
         ciberpath_agent::AgentConfig::default(),
         |o| rec.observe(o),
     )?;
+    rec.outcome = Some(crate::record::Outcome::of(&report));
     Ok((report, rec))
 }
 
