@@ -1,23 +1,33 @@
 //! The pose error (distance between the estimate and the truth) and the heading error (estimate
-//! minus truth, wrapped) against the cycle, as a two-panel plot; and the rasterizer that turns
+//! minus truth, wrapped) against the cycle, as a two-panel plot whose cycle axis runs from 0 to
+//! the run's last cycle, with the run's events marked (token found, way home proven or nothing
+//! left to explore, return started) as labelled vertical lines; and the rasterizer that turns
 //! this crate's SVG pictures into PNG.
 //!
 //! The plot is written as SVG text like the maze picture (deterministic, one decimal), then
-//! rasterized with `resvg` (text in the system's sans-serif font; without any font installed
-//! the lines still draw, the labels do not).
+//! rasterized with `resvg` for a `.png` (text in the system's sans-serif font; without any font
+//! installed the lines still draw, the labels do not).
 use std::fmt::Write;
 
 use crate::error::CliError;
 use crate::record::Recording;
 
-use super::heading_error;
+use super::{heading_error, verdict};
 
 const WIDTH: f64 = 900.0;
 const PANEL: f64 = 220.0;
 const LEFT: f64 = 70.0;
-const RIGHT: f64 = 20.0;
-const TOP: f64 = 40.0;
-const GAP: f64 = 60.0;
+const RIGHT: f64 = 30.0;
+/// Baseline of the title.
+const TITLE: f64 = 22.0;
+/// Baseline of the first row of event labels; each further row is [`EVENT_ROW`] lower.
+const EVENTS: f64 = 44.0;
+const EVENT_ROW: f64 = 15.0;
+/// Rows of event labels (events closer than a label's width go to the next row).
+const EVENT_ROWS: usize = 3;
+const GAP: f64 = 50.0;
+/// Width of one character of a 12-pixel label, roughly, pixels (for the label rows).
+const CHAR_WIDTH: f64 = 6.6;
 
 /// A number for the SVG text: one decimal, never `-0.0`.
 fn n(v: f64) -> String {
@@ -36,14 +46,18 @@ fn nice(max: f64) -> (f64, f64) {
     } else {
         1.0
     };
-    let raw = max / 4.0;
+    let step = nice_step(max / 4.0);
+    ((max / step).ceil() * step, step)
+}
+
+/// The smallest round step (1, 2, 2.5 or 5 times a power of ten) no smaller than `raw`.
+fn nice_step(raw: f64) -> f64 {
     let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+    [1.0, 2.0, 2.5, 5.0, 10.0]
         .iter()
         .map(|m| m * mag)
         .find(|s| *s >= raw)
-        .unwrap_or(10.0 * mag);
-    ((max / step).ceil() * step, step)
+        .unwrap_or(10.0 * mag)
 }
 
 /// The series: `(cycle, pose error, heading error in degrees)` for every frame with an estimate.
@@ -62,14 +76,45 @@ pub fn errors(rec: &Recording) -> Vec<(u32, f64, f64)> {
         .collect()
 }
 
-/// One panel: axes, ticks, grid, the series, a title. `symmetric` puts 0 in the middle.
+/// The top of the first panel: below the title and the event labels.
+fn first_panel_top() -> f64 {
+    EVENTS + (EVENT_ROWS as f64 - 1.0) * EVENT_ROW + 12.0
+}
+
+/// The cycle axis: from 0 to `t_end` (the run's last cycle), `x(t)` in pixels.
+#[derive(Debug, Clone, Copy)]
+struct CycleAxis {
+    t_end: f64,
+}
+
+impl CycleAxis {
+    fn x(&self, t: f64) -> f64 {
+        LEFT + t / self.t_end * (WIDTH - LEFT - RIGHT)
+    }
+
+    /// Tick cycles: round steps from 0 (about six to the end), then the end itself; a round
+    /// tick too close to the end to label both is left out.
+    fn ticks(&self) -> Vec<(f64, String)> {
+        let step = nice_step(self.t_end / 6.0);
+        let min_gap = 45.0 / (WIDTH - LEFT - RIGHT) * self.t_end;
+        let mut ticks = Vec::new();
+        let mut t = 0.0;
+        while t < self.t_end - min_gap {
+            ticks.push((t, format_tick(t, step)));
+            t += step;
+        }
+        ticks.push((self.t_end, format_tick(self.t_end, 1.0)));
+        ticks
+    }
+}
+
+/// One panel: axes, ticks, grid, the series, the unit. `symmetric` puts 0 in the middle.
 #[allow(clippy::too_many_arguments)]
 fn panel(
     s: &mut String,
     top: f64,
-    title: &str,
     unit: &str,
-    t_max: f64,
+    axis: CycleAxis,
     points: &[(f64, f64)],
     symmetric: bool,
     colour: &str,
@@ -78,15 +123,7 @@ fn panel(
     let peak = points.iter().fold(0.0f64, |m, p| m.max(p.1.abs()));
     let (y_max, y_step) = nice(peak);
     let y_min = if symmetric { -y_max } else { 0.0 };
-    let (t_top, t_step) = nice(t_max);
-    let x = |t: f64| LEFT + t / t_top * width;
     let y = |v: f64| top + (y_max - v) / (y_max - y_min) * PANEL;
-    let _ = writeln!(
-        s,
-        "<text x=\"{}\" y=\"{}\" font-size=\"15\">{title}</text>",
-        n(LEFT),
-        n(top - 10.0)
-    );
     let mut v = y_min;
     while v <= y_max + 1e-9 {
         let _ = writeln!(
@@ -101,18 +138,15 @@ fn panel(
         );
         v += y_step;
     }
-    let mut t = 0.0;
-    while t <= t_top + 1e-9 {
+    for (t, label) in axis.ticks() {
         let _ = writeln!(
             s,
-            "<line x1=\"{a}\" y1=\"{b}\" x2=\"{a}\" y2=\"{c}\" stroke=\"#dddddd\"/><text x=\"{a}\" y=\"{d}\" text-anchor=\"middle\">{}</text>",
-            format_tick(t, t_step),
-            a = n(x(t)),
+            "<line x1=\"{a}\" y1=\"{b}\" x2=\"{a}\" y2=\"{c}\" stroke=\"#dddddd\"/><text x=\"{a}\" y=\"{d}\" text-anchor=\"middle\">{label}</text>",
+            a = n(axis.x(t)),
             b = n(top),
             c = n(top + PANEL),
             d = n(top + PANEL + 16.0)
         );
-        t += t_step;
     }
     let _ = writeln!(
         s,
@@ -130,13 +164,85 @@ fn panel(
     );
     let line: Vec<String> = points
         .iter()
-        .map(|p| format!("{},{}", n(x(p.0)), n(y(p.1))))
+        .map(|p| format!("{},{}", n(axis.x(p.0)), n(y(p.1))))
         .collect();
     let _ = writeln!(
         s,
         "<polyline points=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"1.2\"/>",
         line.join(" ")
     );
+}
+
+/// A run's event on the cycle axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    /// Cycle.
+    pub t: u32,
+    /// What happened, e.g. `token found`.
+    pub what: &'static str,
+    /// The line's colour.
+    pub colour: &'static str,
+}
+
+/// The events of the recorded outcome, in the order they happen: token found, the way home
+/// proven (or, the token never found, nothing left to explore), the return started. None for a
+/// recording without an outcome.
+pub fn events(rec: &Recording) -> Vec<Event> {
+    let Some(outcome) = &rec.outcome else {
+        return Vec::new();
+    };
+    let found = outcome.token_found_cycle.is_some();
+    [
+        (outcome.token_found_cycle, "token found", "#b8860b"),
+        (
+            outcome.proven_cycle,
+            if found {
+                "way home proven"
+            } else {
+                "nothing left to explore"
+            },
+            "#1a9641",
+        ),
+        (outcome.returning_cycle, "return starts", "#762a83"),
+    ]
+    .into_iter()
+    .filter_map(|(t, what, colour)| t.map(|t| Event { t, what, colour }))
+    .collect()
+}
+
+/// The events' vertical lines through both panels and their labels above the first, each label
+/// in the first row where it does not run into the one before it.
+fn draw_events(s: &mut String, axis: CycleAxis, events: &[Event], bottom: f64) {
+    let _ = writeln!(s, "<g id=\"events\" font-size=\"12\">");
+    let mut row_ends = [f64::NEG_INFINITY; EVENT_ROWS];
+    for event in events {
+        let x = axis.x(f64::from(event.t));
+        let label = format!("{} {}", event.what, event.t);
+        let width = label.len() as f64 * CHAR_WIDTH;
+        // Left of the line when it would run past the right edge.
+        let (start, anchor, text_x) = if x + 4.0 + width > WIDTH {
+            (x - 4.0 - width, "end", x - 4.0)
+        } else {
+            (x + 4.0, "start", x + 4.0)
+        };
+        let row = row_ends
+            .iter()
+            .position(|end| *end + 8.0 < start)
+            .unwrap_or(EVENT_ROWS - 1);
+        row_ends[row] = start + width;
+        let baseline = EVENTS + row as f64 * EVENT_ROW;
+        let _ = writeln!(
+            s,
+            "<line x1=\"{a}\" y1=\"{b}\" x2=\"{a}\" y2=\"{c}\" stroke=\"{colour}\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\"/><text x=\"{d}\" y=\"{e}\" text-anchor=\"{anchor}\" fill=\"{colour}\">{label}</text>",
+            a = n(x),
+            b = n(baseline - 10.0),
+            c = n(bottom),
+            d = n(text_x),
+            e = n(baseline),
+            colour = event.colour,
+        );
+    }
+    let _ = writeln!(s, "</g>");
 }
 
 /// A tick label with as many decimals as the step needs.
@@ -158,10 +264,14 @@ fn format_tick(v: f64, step: f64) -> String {
 /// The plot as SVG text.
 pub fn svg(rec: &Recording) -> String {
     let series = errors(rec);
-    let t_max = series.last().map_or(1.0, |p| f64::from(p.0));
+    let axis = CycleAxis {
+        t_end: f64::from(rec.cycles().max(1)),
+    };
     let pose: Vec<(f64, f64)> = series.iter().map(|p| (f64::from(p.0), p.1)).collect();
     let heading: Vec<(f64, f64)> = series.iter().map(|p| (f64::from(p.0), p.2)).collect();
-    let height = TOP + 2.0 * PANEL + GAP + 40.0;
+    let top = first_panel_top();
+    let second = top + PANEL + GAP;
+    let height = second + PANEL + 46.0;
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -170,34 +280,53 @@ pub fn svg(rec: &Recording) -> String {
         h = n(height)
     );
     let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>");
+    let name = ciberpath_proto::Lab::parse(&rec.lab_xml, "recorded lab")
+        .map(|lab| format!("{}, ", lab.name))
+        .unwrap_or_default();
+    let _ = writeln!(
+        s,
+        "<text id=\"title\" x=\"{}\" y=\"{}\" font-size=\"15\">Pose and heading error — {}{}</text>",
+        n(LEFT),
+        n(TITLE),
+        escape(&name),
+        escape(&verdict(rec))
+    );
     panel(
         &mut s,
-        TOP,
-        "Pose error |estimate − truth| against cycle",
-        "lab units",
-        t_max,
+        top,
+        "pose error (lab units)",
+        axis,
         &pose,
         false,
         "#2166ac",
     );
     panel(
         &mut s,
-        TOP + PANEL + GAP,
-        "Heading error (estimate − truth) against cycle",
-        "degrees",
-        t_max,
+        second,
+        "heading error (degrees)",
+        axis,
         &heading,
         true,
         "#e66101",
     );
+    draw_events(&mut s, axis, &events(rec), second + PANEL);
     let _ = writeln!(
         s,
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">cycle</text>",
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">cycle</text><text x=\"{}\" y=\"{}\" fill=\"#555555\" font-size=\"11\">error = estimate − truth (pose: the distance between them)</text>",
         n(LEFT + (WIDTH - LEFT - RIGHT) / 2.0),
-        n(height - 6.0)
+        n(height - 8.0),
+        n(8.0),
+        n(height - 8.0)
     );
     s.push_str("</svg>\n");
     s
+}
+
+/// Escapes text for an SVG text node.
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 /// The plot as PNG bytes.
@@ -258,6 +387,46 @@ mod tests {
         assert!(close(nice(0.137), (0.15, 0.05)), "{:?}", nice(0.137));
         assert!(close(nice(2755.0), (3000.0, 1000.0)));
         assert!(close(nice(0.0), (1.0, 0.25)));
+    }
+
+    #[test]
+    fn the_cycle_axis_ends_at_the_last_cycle_with_round_ticks_before_it() {
+        let ticks = |t_end: f64| -> Vec<String> {
+            CycleAxis { t_end }
+                .ticks()
+                .into_iter()
+                .map(|(_, label)| label)
+                .collect()
+        };
+        assert_eq!(ticks(1724.0), ["0", "500", "1000", "1500", "1724"]);
+        assert_eq!(ticks(231.0), ["0", "50", "100", "150", "200", "231"]);
+        // A round tick too close to the end to label both is left out.
+        assert_eq!(ticks(2010.0), ["0", "500", "1000", "1500", "2010"]);
+        let axis = CycleAxis { t_end: 1724.0 };
+        assert_eq!(axis.x(0.0), LEFT);
+        assert_eq!(axis.x(1724.0), WIDTH - RIGHT);
+    }
+
+    #[test]
+    fn close_events_get_label_rows_of_their_own() {
+        let event = |t, what| Event {
+            t,
+            what,
+            colour: "#000000",
+        };
+        let mut s = String::new();
+        let events = [
+            event(1522, "token found"),
+            event(1527, "way home proven"),
+            event(1530, "return starts"),
+        ];
+        draw_events(&mut s, CycleAxis { t_end: 1724.0 }, &events, 500.0);
+        let baselines: Vec<&str> = s
+            .split("<text ")
+            .skip(1)
+            .filter_map(|t| t.split("y=\"").nth(1)?.split('"').next())
+            .collect();
+        assert_eq!(baselines, ["44.0", "59.0", "74.0"]);
     }
 
     #[test]
