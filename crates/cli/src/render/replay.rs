@@ -1,13 +1,19 @@
 //! The replay page: one self-contained HTML file (no network, no external script, style or
 //! font) that plays a recorded run cycle by cycle — play, pause, step back and forth, speed, a
-//! cycle slider — showing the true maze, the true pose and the estimate, the IR readings (as
-//! rays from the true pose, length 1 / reading, and as numbers), the belief map as it grows
-//! (coloured as in the SVG: right, wrong, unknown), the visited cells, the mission state and the
-//! LEDs.
+//! cycle slider — showing the true maze with its row and column numbers, the true pose and the
+//! estimate, the IR readings (as rays from the true pose, length 1 / reading, and as numbers),
+//! the belief map as it grows (coloured as in the SVG: right, wrong, unknown), the visited cells,
+//! the start cell, the token, the return path from ReturningLed on (when there is one), the
+//! mission state and the LEDs. The title says how the run ended and the cycle counter counts to
+//! the run's cycles (a run of N cycles has N + 2 frames: see [`crate::record`]).
+//!
+//! Every mark's look is one entry of the page's `STYLE` table or one painter function, used both
+//! for the maze and for its legend swatch, so the legend shows what the maze draws.
 //!
 //! The page is `replay.html` with the recording and its [`Scene`] spliced in as one JSON
 //! literal. Opened with `#autoplay` in its address it tests itself: it clicks its own Play
-//! button, waits two seconds and writes `PASS cycle A to B errors 0` (or `FAIL …`) into
+//! button, waits two seconds and writes `PASS cycle A to B errors 0` (or `FAIL …`, with what is
+//! wrong with the legend if anything: a blank swatch, a dashed kind not dashed) into
 //! `<pre id="result">` and the document title; errors raised in the page are counted
 //! (`window.onerror`). `crates/cli/tests/render.rs` runs that in headless Chromium.
 use serde::Serialize;
@@ -42,6 +48,10 @@ struct PageScene {
 struct PageData<'a> {
     recording: &'a Recording,
     scene: PageScene,
+    /// How the run ended, for the title (`success in 1724 cycles`).
+    verdict: String,
+    /// The run's cycles, what the cycle counter counts to.
+    cycles: u32,
 }
 
 /// The replay page of a recorded run.
@@ -49,6 +59,8 @@ pub fn render(rec: &Recording) -> Result<String, CliError> {
     let scene = Scene::new(rec)?;
     let data = PageData {
         recording: rec,
+        verdict: super::verdict(rec),
+        cycles: rec.cycles(),
         scene: PageScene {
             name: scene.lab.name.clone(),
             width: scene.lab.width,
