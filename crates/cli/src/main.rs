@@ -68,7 +68,7 @@ struct RenderArgs {
     /// The recording (`run --record FILE`).
     #[arg(value_name = "RUN.json")]
     recording: PathBuf,
-    /// The picture (.svg or .png); same as --render.
+    /// The picture (.svg or .png): another name for --render (give one of the two).
     #[arg(long, value_name = "FILE", conflicts_with = "render")]
     out: Option<PathBuf>,
     #[command(flatten)]
@@ -214,7 +214,8 @@ struct FileArgs {
     /// parameter file's Grid= counts like --grid.
     #[arg(long, value_name = "FILE")]
     grid: Option<PathBuf>,
-    /// Parameters file (default: the original's effective defaults).
+    /// Parameters file. Without it the original's effective defaults apply, except that `run`
+    /// uses the Pathfinder challenge's SimTime of 5000 cycles and `trace` sets every noise to 0.
     #[arg(long, value_name = "FILE")]
     param: Option<PathBuf>,
 }

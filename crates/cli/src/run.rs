@@ -242,9 +242,10 @@ pub fn run_observed(
             break;
         }
         sim.begin_step();
-        // Our own actions are well-formed; a rejection would be a bug worth seeing.
+        // Our own actions are well-formed; a rejection would be a bug worth seeing, and a
+        // failure while running (exit 1), not bad input.
         sim.apply_actions(robot, &actions).map_err(|e| {
-            CliError::Usage(format!("the simulator rejected the agent's actions: {e}"))
+            CliError::Mission(format!("the simulator rejected the agent's actions: {e}"))
         })?;
         if !started {
             sim.start();

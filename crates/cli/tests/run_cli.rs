@@ -108,6 +108,7 @@ fn a_grid_without_positions_is_refused_naming_the_file() {
 fn output_paths_are_checked_before_the_run() {
     let dir = tempfile::tempdir().expect("temp dir");
     std::fs::create_dir(dir.path().join("pictures.svg")).expect("mkdir");
+    std::fs::create_dir(dir.path().join("outdir")).expect("mkdir");
     std::fs::write(dir.path().join("plain"), "x").expect("write");
     for (flag, path, why) in [
         (
@@ -116,6 +117,7 @@ fn output_paths_are_checked_before_the_run() {
             "the folder nodir does not exist",
         ),
         ("--render", "pictures.svg", "is a folder"),
+        ("--record", "outdir", "is a folder"),
         ("--replay", "plain/run.html", "plain is not a folder"),
         (
             "--record",
@@ -147,7 +149,7 @@ fn output_paths_are_checked_before_the_run() {
         .expect("list")
         .map(|e| e.expect("entry").file_name())
         .collect();
-    assert_eq!(left.len(), 2, "{left:?}");
+    assert_eq!(left.len(), 3, "{left:?}");
 }
 
 #[test]
@@ -373,4 +375,21 @@ fn json_output_keeps_its_fields_and_a_closed_pipe_is_quiet() {
     let out = child.wait_with_output().expect("waits");
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert_eq!(stderr(&out), "");
+}
+
+#[test]
+fn the_help_states_the_rule_that_pairs_a_lab_with_its_grid() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = ciberpath(&["run", "--help"], dir.path());
+    assert_eq!(out.status.code(), Some(0));
+    let help = stdout(&out);
+    for piece in [
+        "for a lab named X-lab.xml the file X-grid.xml beside it",
+        "a grid without a lab is refused",
+        "Without --lab and --grid: the built-in default maze and its grid",
+        "SimTime of 5000 cycles",
+        ".png or .svg",
+    ] {
+        assert!(help.contains(piece), "{piece:?} missing from {help}");
+    }
 }

@@ -2,9 +2,9 @@
 //! "cannot write" is refused at once (exit 2) instead of after the whole mission.
 //!
 //! Each requested file names its flag (for the message) and the extensions it can be written
-//! as. The checks: the extension is one of them (so `--plot errs.svg` never gets PNG bytes),
-//! the path is not a folder, its folder exists and is a folder, no two outputs name the same
-//! file, and no output names an input file of the command.
+//! as. The checks: the path is not a folder, its extension is one of them (so a `.svg` never
+//! gets PNG bytes), its folder exists and is a folder, no two outputs name the same file, and no
+//! output names an input file of the command.
 use std::path::{Path, PathBuf};
 
 use crate::error::CliError;
@@ -49,6 +49,9 @@ pub fn check(requested: &[Requested<'_>], inputs: &[&Path]) -> Result<(), CliErr
 fn check_one(out: &Requested<'_>) -> Result<(), CliError> {
     let problem =
         |what: String| CliError::Usage(format!("{} {}: {what}", out.flag, out.path.display()));
+    if out.path.is_dir() {
+        return Err(problem("is a folder; give a file name".into()));
+    }
     if !out.extensions.is_empty() {
         let extension = out
             .path
@@ -61,9 +64,6 @@ fn check_one(out: &Requested<'_>) -> Result<(), CliError> {
                 alternatives(out.extensions)
             )));
         }
-    }
-    if out.path.is_dir() {
-        return Err(problem("is a folder; give a file name".into()));
     }
     let folder = folder_of(out.path);
     if !folder.exists() {
