@@ -11,7 +11,7 @@ use ciberpath::CliError;
 use ciberpath_sim::{ScoringMode, SimOptions};
 use clap::{Args, Parser, Subcommand};
 
-/// A faithful, fast, headless CiberRato simulator (and, soon, the Pathfinder agent).
+/// A faithful, fast, headless CiberRato simulator and a Pathfinder agent for it.
 #[derive(Debug, Parser)]
 #[command(name = "ciberpath", version, about)]
 struct Cli {
