@@ -257,16 +257,34 @@ struct ServeArgs {
     output_dir: PathBuf,
 }
 
+/// `trace`'s files: as [`FileArgs`], but without `--param` every noise is 0.
 #[derive(Debug, Args)]
 struct TraceArgs {
-    #[command(flatten)]
-    files: FileArgs,
-    /// Motor inputs: one `left right` line per cycle.
+    /// Lab file (default: the built-in default maze).
+    #[arg(long, value_name = "FILE")]
+    lab: Option<PathBuf>,
+    /// Grid file; the robot starts at its position 1 (default: the built-in grid).
+    #[arg(long, value_name = "FILE")]
+    grid: Option<PathBuf>,
+    /// Parameters file, noise included (default: the original's defaults with every noise 0).
+    #[arg(long, value_name = "FILE")]
+    param: Option<PathBuf>,
+    /// Motor inputs: one `left right` line per cycle (blank lines and `#` comments skipped).
     #[arg(long, value_name = "FILE")]
     inputs: PathBuf,
     /// Seed given to the generator just before cycle 1.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_name = "S")]
     seed: u32,
+}
+
+impl TraceArgs {
+    fn files(&self) -> ScenarioFiles {
+        ScenarioFiles {
+            lab: self.lab.clone(),
+            grid: self.grid.clone(),
+            param: self.param.clone(),
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -343,15 +361,12 @@ fn serve(args: ServeArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The trace lines go to stdout; a reader that goes away (`| head`) ends the trace quietly.
 fn trace(args: TraceArgs) -> Result<(), CliError> {
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
-    ciberpath::trace::run(&args.files.files(), &args.inputs, args.seed, &mut out)?;
-    out.flush().map_err(|source| CliError::File {
-        action: ciberpath::error::WRITE,
-        path: PathBuf::from("<stdout>"),
-        source,
-    })
+    ciberpath::trace::run(&args.files(), &args.inputs, args.seed, &mut out)?;
+    ciberpath::out::quiet_on_closed_pipe(out.flush())
 }
 
 fn run(args: RunArgs) -> ExitCode {

@@ -2,10 +2,15 @@
 //! per cycle in the format of the golden traces (`../shared/golden/README.md`).
 //!
 //! Without `--param` every noise is 0 (the other parameters keep their defaults).
+//!
+//! The lines stream into any [`Write`]: a reader that goes away (`ciberpath trace … | head`) ends
+//! the trace quietly ([`crate::out::is_closed_pipe`]), and inputs beyond the time limit (SimTime)
+//! are said to be unused on stderr rather than dropped in silence.
 use std::io::Write;
 use std::path::Path;
 
 use crate::error::{read_file, CliError};
+use crate::out::is_closed_pipe;
 use crate::scenario::ScenarioFiles;
 
 /// Reads an inputs file: one `left right` pair per line. Blank lines and lines starting with
@@ -47,22 +52,77 @@ pub fn parse_inputs(text: &str) -> Result<Vec<(f64, f64)>, (usize, String)> {
     Ok(inputs)
 }
 
-/// Runs the trace and writes its lines to `out`.
+/// Runs the trace and writes its lines to `out`; returns how many were written. A closed pipe
+/// ends it early, quietly (`Ok`).
 pub fn run(
     files: &ScenarioFiles,
     inputs_path: &Path,
     seed: u32,
     out: &mut impl Write,
-) -> Result<(), CliError> {
+) -> Result<usize, CliError> {
     let scenario = files.load()?;
+    if scenario.grid.positions.is_empty() {
+        let grid = scenario.params.grid.as_deref().map_or_else(
+            || "the built-in default grid".to_string(),
+            |g| format!("grid {g}"),
+        );
+        return Err(CliError::Usage(format!(
+            "{grid} has no start positions: the trace robot starts at position 1"
+        )));
+    }
     let params = if files.param.is_some() {
         scenario.params
     } else {
         ciberpath_sim::noiseless(scenario.params)
     };
+    let sim_time = params.sim_time;
     let inputs = read_inputs(inputs_path)?;
-    ciberpath_sim::run_trace(scenario.lab, scenario.grid, params, &inputs, seed, out)?;
-    Ok(())
+    let mut counted = LineCounter { out, lines: 0 };
+    match ciberpath_sim::run_trace(
+        scenario.lab,
+        scenario.grid,
+        params,
+        &inputs,
+        seed,
+        &mut counted,
+    ) {
+        Err(ciberpath_sim::Error::Io(e)) if is_closed_pipe(&e) => return Ok(counted.lines),
+        result => result?,
+    }
+    let lines = counted.lines;
+    if lines < inputs.len() {
+        eprintln!(
+            "ciberpath trace: the run ended at SimTime {sim_time}: {} of the {} input lines of {} \
+             were not used",
+            inputs.len() - lines,
+            inputs.len(),
+            inputs_path.display()
+        );
+    }
+    Ok(lines)
+}
+
+/// Counts the lines that go through it.
+struct LineCounter<'a, W: Write> {
+    out: &'a mut W,
+    lines: usize,
+}
+
+impl<W: Write> Write for LineCounter<'_, W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.out.write(buf)?;
+        self.lines += buf
+            .get(..n)
+            .unwrap_or(buf)
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.out.flush()
+    }
 }
 
 #[cfg(test)]

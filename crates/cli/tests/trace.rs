@@ -90,3 +90,100 @@ fn a_bad_inputs_line_is_reported_with_its_line_number() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("bad.txt:2"), "{stderr}");
 }
+
+/// `n` input lines driving slowly forward.
+fn slow_inputs(dir: &std::path::Path, n: usize) -> std::path::PathBuf {
+    let inputs = dir.join("inputs.txt");
+    std::fs::write(&inputs, "0.01 0.01\n".repeat(n)).expect("write inputs");
+    inputs
+}
+
+#[test]
+fn a_reader_that_goes_away_ends_the_trace_quietly() {
+    use std::io::{BufRead, BufReader};
+    let dir = tempfile::tempdir().expect("tmp");
+    // 20,000 lines of about 200 bytes: far more than a pipe holds, so the trace is still
+    // writing when its reader goes away.
+    let inputs = slow_inputs(dir.path(), 20_000);
+    let params = dir.path().join("long.xml");
+    std::fs::write(&params, r#"<Parameters SimTime="100000"/>"#).expect("write params");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+        .arg("trace")
+        .arg("--param")
+        .arg(&params)
+        .arg("--inputs")
+        .arg(&inputs)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("ciberpath runs");
+    let stdout = child.stdout.take().expect("stdout");
+    let first: Vec<String> = BufReader::new(stdout)
+        .lines()
+        .take(3)
+        .map(|l| l.expect("a line"))
+        .collect();
+    assert!(first[0].starts_with("t=1 in=(0.01,0.01)"), "{first:?}");
+    // The reader is dropped here, like `| head -3`.
+    let output = child.wait_with_output().expect("exits");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+    assert_eq!(stderr, "", "nothing on stderr");
+}
+
+#[test]
+fn inputs_beyond_the_time_limit_are_said_to_be_unused() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let inputs = slow_inputs(dir.path(), 1850);
+    let output = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+        .arg("trace")
+        .arg("--inputs")
+        .arg(&inputs)
+        .output()
+        .expect("runs");
+    assert!(output.status.success());
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(stdout.lines().count(), 1800, "SimTime 1800 by default");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("the run ended at SimTime 1800: 50 of the 1850 input lines of")
+            && stderr.contains("inputs.txt were not used"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_grid_without_positions_is_refused_naming_it() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let inputs = slow_inputs(dir.path(), 10);
+    let grid = dir.path().join("empty-grid.xml");
+    std::fs::write(&grid, "<Grid>\n</Grid>\n").expect("write grid");
+    let output = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+        .arg("trace")
+        .arg("--grid")
+        .arg(&grid)
+        .arg("--inputs")
+        .arg(&inputs)
+        .output()
+        .expect("runs");
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("empty-grid.xml has no start positions"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn help_says_that_without_param_every_noise_is_zero() {
+    let output = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+        .args(["trace", "--help"])
+        .output()
+        .expect("runs");
+    let help = String::from_utf8_lossy(&output.stdout);
+    let help = help.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        help.contains("the original's defaults with every noise 0"),
+        "{help}"
+    );
+}
