@@ -94,13 +94,22 @@ impl Client {
         self.socket.send_to(bytes, to).expect("send");
     }
 
-    /// Receives one datagram (bytes, sender), or None on timeout.
+    /// Receives one datagram (bytes, sender), or None on timeout. A receive interrupted by a
+    /// signal (EINTR: a socket with a timeout is not restarted) is tried again.
     pub fn recv_within(&self, limit: Duration) -> Option<(Vec<u8>, SocketAddr)> {
-        self.socket.set_read_timeout(Some(limit)).expect("timeout");
+        let end = Instant::now() + limit;
         let mut buf = vec![0u8; 65536];
-        match self.socket.recv_from(&mut buf) {
-            Ok((n, from)) => Some((buf[..n].to_vec(), from)),
-            Err(_) => None,
+        loop {
+            let left = end.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return None;
+            }
+            self.socket.set_read_timeout(Some(left)).expect("timeout");
+            match self.socket.recv_from(&mut buf) {
+                Ok((n, from)) => return Some((buf[..n].to_vec(), from)),
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                Err(_) => return None,
+            }
         }
     }
 
