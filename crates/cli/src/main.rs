@@ -211,28 +211,30 @@ struct ServeArgs {
     #[arg(long, default_value_t = 6000)]
     port: u16,
     /// Address to bind.
-    #[arg(long, default_value = "127.0.0.1")]
+    #[arg(long, default_value = "127.0.0.1", value_name = "ADDR")]
     bind: IpAddr,
     /// Seed of the simulator's glibc-compatible generator.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_name = "S")]
     seed: u32,
     /// Lock-step: step as soon as every running robot answered (at the latest after CycleTime).
     #[arg(long)]
     sync: bool,
-    /// Start the run once N robots have registered.
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    /// Start the run once N robots have registered (at most the grid's positions).
+    #[arg(long, value_name = "N", value_parser = ciberpath::args::at_least(1u32))]
     autostart: Option<u32>,
-    /// Exit when the run ends (SimTime reached or every robot finished).
+    /// Exit when the run ends (SimTime reached or every robot finished); without it the server
+    /// keeps serving the final state until Ctrl-C.
     #[arg(long)]
     exit_on_finish: bool,
-    /// Write the original's log format to FILE.
+    /// Write the original's log format to FILE (complete when the run ends).
     #[arg(long, value_name = "FILE")]
     log: Option<PathBuf>,
-    /// Write the per-robot outcome as JSON to FILE when the run ends.
+    /// Write the per-robot outcome as JSON to FILE when the run ends (or is interrupted).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
     /// Scoring: 0 competitive, 1 control, 2 mapping, 3 planning.
-    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u8).range(0..=3))]
+    #[arg(long, default_value_t = 0, value_name = "0|1|2|3",
+          value_parser = ciberpath::args::between(0u8, 3))]
     scoring: u8,
     /// Force the GPS on (as the original's --gps).
     #[arg(long)]
@@ -244,13 +246,15 @@ struct ServeArgs {
     #[arg(long)]
     compass: bool,
     /// Lose this fraction of the robots' action datagrams (fault injection).
-    #[arg(long, default_value_t = 0.0, value_name = "P")]
+    #[arg(long, default_value_t = 0.0, value_name = "P",
+          value_parser = ciberpath::args::between(0.0f64, 1.0))]
     drop_actions: f64,
     /// Apply this fraction of the robots' action datagrams one cycle late (fault injection).
-    #[arg(long, default_value_t = 0.0, value_name = "P")]
+    #[arg(long, default_value_t = 0.0, value_name = "P",
+          value_parser = ciberpath::args::between(0.0f64, 1.0))]
     late_actions: f64,
     /// Seed of the fault-injection generator (separate from the physics generator).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_name = "S")]
     fault_seed: u64,
     /// Directory for mapping.out / planning.out (scoring 2 and 3).
     #[arg(long, default_value = ".", value_name = "DIR")]
@@ -348,17 +352,29 @@ fn serve(args: ServeArgs) -> Result<(), CliError> {
     };
     let lab_source = scenario.lab_source.clone();
     let server = Server::new(scenario, options, config)?;
+    stop_on_ctrl_c(server.stop_handle());
     if let Some(addr) = server.local_addr() {
-        println!("ciberpath serve: listening on {addr} ({lab_source})");
-        let _ = std::io::stdout().flush();
+        ciberpath::out::line(&format!(
+            "ciberpath serve: listening on {addr} ({lab_source})"
+        ))?;
     }
-    let outcome = server.run()?;
-    tracing::info!(
-        time = outcome.time,
-        robots = outcome.robots.len(),
-        "run ended"
-    );
+    ciberpath::serve::report::tell(&server.waiting_line());
+    server.run()?;
     Ok(())
+}
+
+/// Ctrl-C (or SIGTERM, SIGHUP) ends the run cleanly: the server tells each robot's outcome and
+/// completes its files. A second Ctrl-C, while that is under way, ends the process at once.
+fn stop_on_ctrl_c(stop: ciberpath::serve::StopHandle) {
+    let installed = ctrlc::set_handler(move || {
+        if !stop.stop() {
+            ciberpath::serve::report::tell("ciberpath serve: stopped at once (second Ctrl-C)");
+            std::process::exit(1);
+        }
+    });
+    if let Err(e) = installed {
+        tracing::warn!("Ctrl-C will end serve without its end-of-run report: {e}");
+    }
 }
 
 /// The trace lines go to stdout; a reader that goes away (`| head`) ends the trace quietly.

@@ -20,12 +20,24 @@
 //! Deliberate differences from the original, each for robustness against bad input: a registration
 //! that fails to parse is dropped without holding back the ones queued behind it; datagrams on a
 //! robot's or viewer's socket from an address other than the one that registered are dropped.
+//!
+//! **Start-up checks** ([`Server::new`]): a grid without positions, an `--autostart N` larger
+//! than the grid's positions (the run could never start), an output file in a folder that does
+//! not exist and a port that cannot be bound are errors before anything runs (exit code 2).
+//!
+//! **The end of a run** (SimTime reached, every robot finished, or [`StopHandle::stop`], which
+//! `main` calls on Ctrl-C) is told on stderr with each robot's outcome ([`report`]), and the
+//! `--log` and `--json` files are completed then. With `--exit-on-finish` [`Server::run`]
+//! returns; without it the server keeps serving the final state until it is stopped.
 mod complaints;
 mod faults;
 mod links;
 mod logfile;
+pub mod report;
+mod startup;
+mod stop;
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::net::{IpAddr, SocketAddr};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -34,7 +46,7 @@ use ciberpath_proto::{
     frame, reply_ok, Actions, Registration, RobotState, ViewCommand, REPLY_REFUSED,
 };
 use ciberpath_sim::{RegistrationOutcome, SimOptions, SimState, Simulator};
-use mio::{Events, Poll, Token};
+use mio::{Events, Poll, Token, Waker};
 
 pub use complaints::{Complaint, Complaints};
 pub use faults::{Fate, Faults};
@@ -42,14 +54,20 @@ use links::{
     Datagram, Endpoint, RobotLink, ViewerLink, MAX_MESSAGE, MAX_VIEW_COMMAND, RECV_BUFFER,
 };
 pub use logfile::{ctime_utc, LogFile};
+use report::{EndCause, StartCause};
+pub use startup::check_output_file;
+use startup::{check_fraction, check_grid, check_outputs, explain_bind_error};
+pub use stop::StopHandle;
 
-use crate::error::{write_file, CliError};
+use crate::error::{announce_written, write_file, write_output, CliError};
 use crate::outcome::RunOutcome;
 use crate::scenario::Scenario;
 
 /// Most registrations handled in one step, so a flood cannot stall the cycle.
 const MAX_REGISTRATIONS_PER_STEP: usize = 4096;
 const RECEPTIONIST: Token = Token(0);
+/// The token of the [`StopHandle`]'s waker (client tokens count up from 1).
+const STOP: Token = Token(usize::MAX);
 
 /// How `serve` runs.
 #[derive(Debug, Clone)]
@@ -114,6 +132,15 @@ pub struct Server {
     autostart_pending: bool,
     autostarted: bool,
     buffer: Vec<u8>,
+    stop: StopHandle,
+    /// What will have started the run, once a start was asked for.
+    start_cause: Option<StartCause>,
+    /// The run has been seen RUNNING (and its start told).
+    started: bool,
+    /// The outcome, once the run has ended (and its end told).
+    ended: Option<RunOutcome>,
+    /// Output files already named on stderr (`mapping.out` is rewritten per robot).
+    announced: BTreeSet<PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -123,7 +150,8 @@ enum Owner {
 }
 
 impl Server {
-    /// Binds the receptionist and builds the simulator.
+    /// Checks the configuration against the scenario, binds the receptionist and builds the
+    /// simulator. Every error here is bad input (exit code 2): see the module documentation.
     pub fn new(
         scenario: Scenario,
         options: SimOptions,
@@ -131,6 +159,8 @@ impl Server {
     ) -> Result<Server, CliError> {
         check_fraction("--drop-actions", config.drop_actions)?;
         check_fraction("--late-actions", config.late_actions)?;
+        check_grid(&scenario, config.autostart)?;
+        check_outputs(&config)?;
         let seed = options.seed;
         let lab_source = scenario.lab_source.clone();
         let sim = Simulator::new(scenario.lab, scenario.grid, scenario.params, options)?;
@@ -138,11 +168,14 @@ impl Server {
             action: "cannot create the socket poll".into(),
             source,
         })?;
-        let receptionist = Endpoint::bind(
-            SocketAddr::new(config.bind, config.port),
-            RECEPTIONIST,
-            poll.registry(),
-        )?;
+        let addr = SocketAddr::new(config.bind, config.port);
+        let receptionist = Endpoint::bind(addr, RECEPTIONIST, poll.registry())
+            .map_err(|e| explain_bind_error(e, addr))?;
+        let waker = Waker::new(poll.registry(), STOP).map_err(|source| CliError::Net {
+            action: "cannot create the stop signal of the socket poll".into(),
+            source,
+        })?;
+        let stop = StopHandle::new(waker);
         let faults = Faults::new(config.drop_actions, config.late_actions, config.fault_seed);
         Ok(Server {
             sim,
@@ -161,7 +194,22 @@ impl Server {
             autostart_pending: false,
             autostarted: false,
             buffer: vec![0; RECV_BUFFER],
+            stop,
+            start_cause: None,
+            started: false,
+            ended: None,
+            announced: BTreeSet::new(),
         })
+    }
+
+    /// A handle that stops [`Server::run`] from another thread (e.g. a Ctrl-C handler).
+    pub fn stop_handle(&self) -> StopHandle {
+        self.stop.clone()
+    }
+
+    /// What the server waits for before the run starts, for the person who started it.
+    pub fn waiting_line(&self) -> String {
+        report::waiting_line(self.config.autostart, self.sim.grid().positions.len())
     }
 
     /// The receptionist's address (useful with port 0).
@@ -179,13 +227,21 @@ impl Server {
         &self.complaints
     }
 
-    /// Runs until the run ends (with `--exit-on-finish`) or for ever, then writes the outcome.
+    /// Runs until the run ends (with `--exit-on-finish`) or until [`StopHandle::stop`]. The end
+    /// of the run is told on stderr and completes the `--log` and `--json` files; the outcome is
+    /// returned.
     pub fn run(mut self) -> Result<RunOutcome, CliError> {
         let cycle = Duration::from_millis(u64::from(self.sim.params().cycle_time));
         let mut events = Events::with_capacity(256);
         let mut deadline = Instant::now() + cycle;
         loop {
             self.wait(&mut events, deadline)?;
+            if self.stop.requested() {
+                return match self.ended.take() {
+                    Some(outcome) => Ok(outcome),
+                    None => self.end_run(EndCause::Interrupted),
+                };
+            }
             let step_start = Instant::now();
             self.cycle()?;
             deadline = if self.config.sync {
@@ -199,8 +255,18 @@ impl Server {
                     next
                 }
             };
-            if self.config.exit_on_finish && self.sim.is_over() {
-                return self.finish();
+            if self.ended.is_none() && self.sim.is_over() {
+                let cause = if self.sim.state() == SimState::Finished {
+                    EndCause::SimTime
+                } else {
+                    EndCause::AllFinished
+                };
+                let outcome = self.end_run(cause)?;
+                if self.config.exit_on_finish {
+                    return Ok(outcome);
+                }
+                report::tell(&report::still_serving_line(self.local_addr()));
+                self.ended = Some(outcome);
             }
         }
     }
@@ -209,7 +275,7 @@ impl Server {
     /// answered. Reads what arrives into the queues.
     fn wait(&mut self, events: &mut Events, deadline: Instant) -> Result<(), CliError> {
         loop {
-            if self.lockstep_ready() {
+            if self.lockstep_ready() || self.stop.requested() {
                 return Ok(());
             }
             let now = Instant::now();
@@ -307,6 +373,7 @@ impl Server {
         self.check_in()?;
         self.view_commands();
         self.sim.step();
+        self.tell_start();
         self.write_reference_files()?;
         self.send_sensors();
         self.update_views();
@@ -479,7 +546,9 @@ impl Server {
         if self.autostart_pending {
             self.autostart_pending = false;
             self.autostarted = true;
-            tracing::info!("autostart: starting");
+            if let Some(n) = self.config.autostart {
+                self.start_cause.get_or_insert(StartCause::Autostart(n));
+            }
             self.sim.start();
         }
         for index in 0..self.viewers.len() {
@@ -519,7 +588,10 @@ impl Server {
                     }
                 };
                 match command {
-                    ViewCommand::Start => self.sim.start(),
+                    ViewCommand::Start => {
+                        self.start_cause.get_or_insert(StartCause::Viewer);
+                        self.sim.start();
+                    }
                     ViewCommand::Stop => self.sim.stop(),
                     ViewCommand::RemoveRobot(id) => self.sim.remove_robot(id),
                     ViewCommand::LabReq => {
@@ -543,11 +615,30 @@ impl Server {
         }
     }
 
+    /// Tells the start of the run, the first time the simulator is seen RUNNING.
+    fn tell_start(&mut self) {
+        if self.started || self.sim.state() != SimState::Running {
+            return;
+        }
+        self.started = true;
+        let robots: Vec<(u32, String)> = self
+            .sim
+            .robot_outcomes()
+            .into_iter()
+            .map(|r| (r.id, r.name))
+            .collect();
+        let cause = self.start_cause.unwrap_or(StartCause::Viewer);
+        report::tell(&report::start_line(cause, &robots));
+    }
+
+    /// Writes `mapping.out` / `planning.out` (named on stderr the first time each is written).
     fn write_reference_files(&mut self) -> Result<(), CliError> {
         for (name, contents) in self.sim.take_reference_files() {
             let path = self.config.output_dir.join(&name);
             write_file(&path, contents.as_bytes())?;
-            tracing::info!(path = %path.display(), "reference file written");
+            if self.announced.insert(path.clone()) {
+                announce_written(&path);
+            }
         }
         Ok(())
     }
@@ -607,29 +698,26 @@ impl Server {
         }
     }
 
-    /// Ends the run: closes the log, writes the JSON outcome.
-    fn finish(mut self) -> Result<RunOutcome, CliError> {
+    /// Ends the run: tells why and each robot's outcome, completes the log, writes the JSON
+    /// outcome (each file named on stderr).
+    fn end_run(&mut self, cause: EndCause) -> Result<RunOutcome, CliError> {
+        let outcome = RunOutcome::from_sim(&self.sim, &self.lab_source, self.seed);
+        for line in report::end_lines(cause, &outcome, self.sim.options().scoring) {
+            report::tell(&line);
+        }
+        self.complaints.log_summary();
         if let Some(log) = self.log.take() {
             let robots = self.sim.final_log_robots();
             log.finish(self.sim.time(), &robots)?;
+            if let Some(path) = &self.config.log {
+                announce_written(path);
+            }
         }
-        self.complaints.log_summary();
-        let outcome = RunOutcome::from_sim(&self.sim, &self.lab_source, self.seed);
         if let Some(path) = &self.config.json {
             let text = serde_json::to_string_pretty(&outcome)
                 .map_err(|e| CliError::Usage(format!("cannot encode the outcome as JSON: {e}")))?;
-            write_file(path, text.as_bytes())?;
+            write_output(path, text.as_bytes())?;
         }
         Ok(outcome)
-    }
-}
-
-fn check_fraction(flag: &str, value: f64) -> Result<(), CliError> {
-    if (0.0..=1.0).contains(&value) {
-        Ok(())
-    } else {
-        Err(CliError::Usage(format!(
-            "{flag} takes a fraction from 0 to 1, not {value}"
-        )))
     }
 }
