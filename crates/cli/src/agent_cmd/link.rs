@@ -14,6 +14,11 @@ use crate::error::CliError;
 
 /// Largest datagram read (the original builds Measures in 16 KiB, `protocol.md` §1.2).
 const MAX_DATAGRAM: usize = 65536;
+/// A registration for a fixed grid position without a Reply is sent again this often until the
+/// Reply timeout (the simulator may not listen yet: `ciberpath serve … &` just started).
+const RESEND_EVERY: Duration = Duration::from_millis(500);
+/// After a Refused to a repeated registration, how long an Ok to an earlier one may still come.
+const REFUSED_GRACE: Duration = Duration::from_millis(300);
 
 /// The first IPv4 address of `host:port` (the protocol is IPv4, `protocol.md` §1.1).
 fn resolve(host: &str, port: u16) -> Result<SocketAddr, CliError> {
@@ -35,6 +40,13 @@ pub(super) struct Link {
 }
 
 /// Registers and waits for the Reply (`protocol.md` §1.4).
+///
+/// A datagram sent before the simulator listens is lost without a word (Linux reports no ICMP
+/// error on an unconnected socket), so a registration for a fixed position (`-p N`, N ≥ 1) is
+/// sent again every [`RESEND_EVERY`] until a Reply comes: if two arrive, the first is accepted
+/// and the second refused as a duplicate id, which changes nothing. A Refused after such a
+/// repeat ends the wait only when no Ok follows within [`REFUSED_GRACE`]. `-p 0` (the first
+/// free slot) is sent once: a repeat would take a second slot.
 pub(super) fn register(
     options: &AgentOptions,
     config: &AgentConfig,
@@ -57,9 +69,19 @@ pub(super) fn register(
         name: Some(options.name.clone()),
         ir_angles: (0u32..).zip(config.ir_angles_deg).collect(),
     });
-    socket
-        .send_to(&latin1(&registration.to_xml()), server)
-        .map_err(net(format!("cannot send the registration to {simulator}")))?;
+    let registration = latin1(&registration.to_xml());
+    let send = |socket: &UdpSocket| {
+        socket
+            .send_to(&registration, server)
+            .map(|_| ())
+            .or_else(|e| if is_refused(&e) { Ok(()) } else { Err(e) })
+            .map_err(net(format!("cannot send the registration to {simulator}")))
+    };
+    send(&socket)?;
+    let resend = options.position != 0;
+    let mut sends = 1u32;
+    let mut next_send = Instant::now() + RESEND_EVERY;
+    let mut refused_at: Option<Instant> = None;
     let mut buffer = vec![0u8; MAX_DATAGRAM];
     let deadline = Instant::now() + options.reply_timeout;
     let no_answer = || CliError::Net {
@@ -72,19 +94,53 @@ pub(super) fn register(
             ),
         ),
     };
+    let refused = || {
+        CliError::Mission(format!(
+            "the simulator at {simulator} refused robot {} {:?} (the id is taken, beyond the \
+             grid's positions, or the grid is full)",
+            options.position, options.name
+        ))
+    };
     loop {
         let now = Instant::now();
+        if refused_at.is_some_and(|t| now >= t + REFUSED_GRACE) {
+            return Err(refused());
+        }
         if now >= deadline {
-            return Err(no_answer());
+            return Err(if refused_at.is_some() {
+                refused()
+            } else {
+                no_answer()
+            });
+        }
+        if resend && refused_at.is_none() && now >= next_send {
+            send(&socket)?;
+            sends += 1;
+            next_send = now + RESEND_EVERY;
+        }
+        let mut wake = deadline;
+        if resend {
+            wake = wake.min(next_send);
+        }
+        if let Some(t) = refused_at {
+            wake = wake.min(t + REFUSED_GRACE);
         }
         socket
-            .set_read_timeout(Some(deadline - now))
+            .set_read_timeout(Some(
+                wake.saturating_duration_since(now)
+                    .max(Duration::from_millis(1)),
+            ))
             .map_err(net("cannot set a socket timeout".into()))?;
         let (n, from) = match socket.recv_from(&mut buffer) {
             Ok(received) => received,
-            Err(e) if is_timeout(&e) || e.kind() == std::io::ErrorKind::Interrupted => continue,
-            // ICMP port unreachable, where the OS reports it: nothing listens there.
-            Err(e) if is_refused(&e) => return Err(no_answer()),
+            // ICMP port unreachable, where the OS reports it: nothing listens there (yet).
+            Err(e)
+                if is_timeout(&e)
+                    || is_refused(&e)
+                    || e.kind() == std::io::ErrorKind::Interrupted =>
+            {
+                continue
+            }
             Err(source) => {
                 return Err(CliError::Net {
                     action: format!("waiting for the Reply from {simulator}"),
@@ -107,12 +163,9 @@ pub(super) fn register(
                     params,
                 ));
             }
+            Ok(Reply::Refused) if sends == 1 => return Err(refused()),
             Ok(Reply::Refused) => {
-                return Err(CliError::Mission(format!(
-                    "the simulator at {simulator} refused robot {} {:?} (the id is taken, \
-                     beyond the grid's positions, or the grid is full)",
-                    options.position, options.name
-                )))
+                refused_at.get_or_insert(Instant::now());
             }
             Err(e) => tracing::warn!(%from, "not a Reply, ignored: {e}"),
         }
