@@ -111,16 +111,21 @@ struct AgentArgs {
     #[arg(short = 't', long, value_name = "R,C", value_parser = ciberpath::agent_cmd::parse_cell)]
     target: Option<ciberpath_agent::map::Cell>,
     /// Challenge: 1 map known (-m), 2 unknown map with GPS, 3 no GPS.
-    #[arg(short = 'c', long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(1..=3))]
+    #[arg(short = 'c', long, default_value_t = 3, value_name = "1|2|3",
+          value_parser = ciberpath::args::between(1u8, 3))]
     challenge: u8,
-    /// Map file (27 x 55); the path goes beside it with extension .path (a name without
-    /// extension is a basename: NAME.map and NAME.path).
+    /// Map file (27 × 55), rewritten while running; the path file goes beside it with the
+    /// extension .path. A name without extension is a basename: `-f run` writes run.map and
+    /// run.path; the default writes map.out and map.path.
     #[arg(short = 'f', long, default_value = "map.out", value_name = "FILE")]
     file: PathBuf,
     /// Simulator receptionist port.
-    #[arg(long, default_value_t = 6000)]
+    #[arg(long, default_value_t = 6000, value_parser = ciberpath::args::at_least(1u16))]
     port: u16,
-    /// Write a JSON summary of the run to FILE at the end.
+    /// Write a JSON summary of the run to FILE at the end. Its `cycles` is the simulator's cycle
+    /// whose Measures showed EndLed (as `serve --json`'s `end_led_cycle`); `end_cycle` and the
+    /// other `*_cycle` fields are the cycles whose Measures the agent answered with that step,
+    /// so `end_cycle` is normally `cycles` − 1.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
     /// Print help.
@@ -144,13 +149,7 @@ impl AgentArgs {
             ..Default::default()
         };
         let summary = ciberpath::agent_cmd::run(&options)?;
-        println!(
-            "ciberpath agent: {}; wrote {} and {}",
-            summary.message,
-            summary.map_file.display(),
-            summary.path_file.display()
-        );
-        Ok(())
+        ciberpath::out::line(&summary.final_line())
     }
 }
 

@@ -22,8 +22,18 @@
 //! 4. **The end.** EndLed seen in the Measures → success. Both buttons Off while EndLed is off
 //!    (the simulator is FINISHED, §1.5) → the mission failed. No datagram for
 //!    [`AgentOptions::silence`] (at least four cycles) → the simulator is lost. In every case the
-//!    map and path files and the `--json` summary are written first; failures then return
-//!    [`CliError::Mission`] (exit code 1).
+//!    map and path files and the `--json` summary are written first (each named on stderr,
+//!    `wrote run.map`); failures then return [`CliError::Mission`] (exit code 1), success an
+//!    [`AgentSummary`] whose [`AgentSummary::final_line`] `main` prints.
+//!
+//! **Progress**: while running, a terminal on stderr shows the cycle, the mission state and the
+//! cells known, updated in place ([`progress`]); nothing is drawn when stderr is not a terminal.
+//!
+//! **Cycles in the summary**: the agent answers the Measures of cycle t and the simulator applies
+//! the answer in cycle t+1 (`physics.md` §2). `cycles` is the simulator's side, the Time of the
+//! Measures that showed EndLed (as `serve --json`'s `end_led_cycle` and `run --json`'s `cycles`);
+//! the `*_cycle` fields are the agent's side, the Time of the Measures it answered with that
+//! step, so `end_cycle` is normally `cycles − 1` (more if the answer was late or lost).
 //!
 //! **Output files** (`-f NAME`, default `map.out`): the map text (27 × 55, §4.3) goes to NAME
 //! and the path text (§4.5) to NAME with the extension `.path` (`map.out` → `map.path`). A NAME
@@ -46,10 +56,14 @@ use ciberpath_agent::{Agent, AgentConfig};
 use ciberpath_proto::{Lab, ReplyParams};
 use serde::Serialize;
 
-use crate::error::{read_file, CliError};
+use crate::error::{announce_written, read_file, CliError};
+use crate::human::maybe;
+use crate::serve::check_output_file;
 use link::register;
+use progress::Progress;
 
 mod link;
+pub mod progress;
 
 /// The map and path files are rewritten at least this often (in simulator cycles).
 pub const WRITE_EVERY_CYCLES: u32 = 100;
@@ -80,7 +94,7 @@ impl Challenge {
             2 => Ok(Challenge::Gps),
             3 => Ok(Challenge::NoGps),
             other => Err(CliError::Usage(format!(
-                "-c {other}: the challenge is 1 (map known), 2 (GPS) or 3 (no GPS)"
+                "-c {other}: must be from 1 to 3: 1 (map known), 2 (GPS) or 3 (no GPS)"
             ))),
         }
     }
@@ -110,7 +124,8 @@ pub struct AgentOptions {
     pub target: Option<Cell>,
     /// `-c`.
     pub challenge: Challenge,
-    /// `-f`: the output name (see the module doc for the two files it names).
+    /// `-f`: the output name (see the module doc for the two files it names; default `map.out`,
+    /// which names `map.out` and `map.path`).
     pub file: PathBuf,
     /// `--json`: where to write the [`AgentSummary`].
     pub json: Option<PathBuf>,
@@ -193,7 +208,8 @@ pub enum Ending {
     SimulatorLost,
 }
 
-/// What `--json` writes (and what [`run`] returns on success).
+/// What `--json` writes (and what [`run`] returns on success). The cycle fields: see "Cycles in
+/// the summary" in the module documentation.
 #[derive(Debug, Clone, Serialize)]
 pub struct AgentSummary {
     /// EndLed was seen.
@@ -210,15 +226,18 @@ pub struct AgentSummary {
     pub robot_id: u32,
     /// The challenge played.
     pub challenge: Challenge,
-    /// Time of the Measures with EndLed, else of the last Measures.
+    /// The simulator's side: the Time of the Measures that showed EndLed (the cycle the simulator
+    /// lit it, `serve --json`'s `end_led_cycle`), else of the last Measures.
     pub cycles: u32,
-    /// Cycle at which the agent first saw the token.
+    /// The agent's side: the Time of the Measures in which it first saw the token.
     pub token_found_cycle: Option<u32>,
-    /// Cycle at which the return path was proven.
+    /// The agent's side: the Time of the Measures after which the return path was proven.
     pub proven_cycle: Option<u32>,
-    /// Cycle at which ReturningLed was lit.
+    /// The agent's side: the Time of the Measures it answered with ReturningLed on (the
+    /// simulator lights it in the next cycle).
     pub returning_cycle: Option<u32>,
-    /// Cycle at which the agent lit EndLed.
+    /// The agent's side: the Time of the Measures it answered with EndLed on; the simulator
+    /// lights it in the next cycle, so this is normally `cycles − 1`.
     pub end_cycle: Option<u32>,
     /// The final mission state.
     pub final_state: String,
@@ -234,6 +253,25 @@ pub struct AgentSummary {
     pub path_file: PathBuf,
     /// Both files were written at the end.
     pub files_written: bool,
+}
+
+impl AgentSummary {
+    /// The line printed at the end of the run, e.g. `ciberpath agent: success: EndLed at cycle
+    /// 1724 (token found at cycle 602, path proven at 1203, ReturningLed at 1290)`; for a failure
+    /// the [`message`](AgentSummary::message).
+    pub fn final_line(&self) -> String {
+        if !self.success {
+            return format!("ciberpath agent: {}", self.message);
+        }
+        format!(
+            "ciberpath agent: success: EndLed at cycle {} (token found at cycle {}, path proven \
+             at {}, ReturningLed at {})",
+            self.cycles,
+            maybe(self.token_found_cycle),
+            maybe(self.proven_cycle),
+            maybe(self.returning_cycle),
+        )
+    }
 }
 
 /// What the options mean once checked: the agent's configuration and where things go.
@@ -305,6 +343,10 @@ fn prepare(options: &AgentOptions) -> Result<Prepared, CliError> {
     if options.name.is_empty() {
         return Err(CliError::Usage("-r: the robot name is empty".into()));
     }
+    check_output_file("-f", &options.file)?;
+    if let Some(json) = &options.json {
+        check_output_file("--json", json)?;
+    }
     let (map_file, path_file) = output_files(&options.file);
     Ok(Prepared {
         config,
@@ -349,6 +391,7 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
     let mut config = prepared.config.clone();
     config.gps_sigma = gps_sigma(&params);
     let mut agent = Agent::new(config);
+    let progress = Progress::on_terminal(params.params.sim_time);
 
     let mut received = 0u64;
     let mut skipped = 0u64;
@@ -383,6 +426,7 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
         link.send(&actions.to_xml())?;
 
         let status = agent.status();
+        progress.update(measures.time, status.state, agent.map());
         let due = last_write.is_none_or(|t| measures.time >= t + WRITE_EVERY_CYCLES);
         if due || last_state != Some(status.state) {
             match write_outputs(&agent, &prepared) {
@@ -404,22 +448,30 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
         }
     };
 
+    progress.clear();
     let status = agent.status();
     let time = last_time.unwrap_or(0);
     let message = match ending {
         Ending::EndLed => format!("EndLed at cycle {time}"),
         Ending::RunEnded => format!(
-            "the simulator at {} ended the run at cycle {time} without EndLed (mission state {:?})",
-            prepared.simulator, status.state
+            "mission failed: the simulator at {} ended the run at cycle {time} without EndLed \
+             (the agent was {})",
+            prepared.simulator,
+            progress::state_words(status.state)
         ),
         Ending::SimulatorLost => format!(
-            "the simulator at {} went silent: no datagram for {:.1} s after cycle {time}; \
-             the simulator is lost",
+            "mission failed: the simulator at {} went silent: no datagram for {:.1} s after \
+             cycle {time}; the simulator is lost (the agent was {})",
             prepared.simulator,
-            silence.as_secs_f64()
+            silence.as_secs_f64(),
+            progress::state_words(status.state)
         ),
     };
     let written = write_outputs(&agent, &prepared);
+    if written.is_ok() {
+        announce_written(&prepared.map_file);
+        announce_written(&prepared.path_file);
+    }
     let summary = AgentSummary {
         success: ending == Ending::EndLed,
         ending,
@@ -448,7 +500,7 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
                 path.display()
             ))
         })?;
-        crate::error::write_file(path, format!("{text}\n").as_bytes())?;
+        crate::error::write_output(path, format!("{text}\n").as_bytes())?;
     }
     written?;
     if summary.success {
