@@ -237,7 +237,8 @@ fn without_exit_on_finish_the_server_says_it_still_serves_and_ctrl_c_ends_it() {
     assert!(
         stderr.contains(&format!(
             "ciberpath serve: still serving on {addr} (agents and viewers see the final state): \
-             press Ctrl-C to stop it, or give --exit-on-finish to end serve with the run"
+             stop it with Ctrl-C (or kill {}), or give --exit-on-finish to end serve with the run",
+            server.child.id()
         )),
         "{stderr}"
     );
@@ -293,7 +294,7 @@ fn ctrl_c_during_a_run_ends_it_as_interrupted_with_log_and_json_complete() {
     assert_eq!(status.code(), Some(0), "{}", server.stderr());
     let stderr = server.stderr();
     assert!(
-        stderr.contains(": interrupted (Ctrl-C)\n")
+        stderr.contains(": interrupted (Ctrl-C or kill)\n")
             && stderr.contains("ciberpath serve:   robot 1 \"tester\": Running, "),
         "{stderr}"
     );
@@ -391,4 +392,36 @@ fn a_closed_stdout_is_no_error_for_serve() {
     let status = server.wait(SECOND);
     assert_eq!(status.code(), Some(0), "{}", server.stderr());
     assert_no_error(&server.stderr());
+}
+
+#[test]
+fn ctrl_c_before_any_robot_registered_says_so_and_what_was_not_written() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let mut server = Ciberpath::start(
+        dir.path(),
+        "serve",
+        &[
+            "serve", "--port", "0", "--json", "out.json", "--log", "run.log",
+        ],
+    );
+    server.listening_addr();
+    server.wait_stderr("waiting for robots", SECOND);
+    server.interrupt();
+    let status = server.wait(SECOND);
+    assert_eq!(status.code(), Some(0), "{}", server.stderr());
+    let stderr = server.stderr();
+    for needle in [
+        "ciberpath serve: stopped before the run started, at cycle ",
+        ": interrupted (Ctrl-C or kill)\n",
+        "ciberpath serve:   no robot had registered\n",
+        "ciberpath serve: --log run.log: not written, no robot registered\n",
+        "wrote out.json\n",
+    ] {
+        assert!(stderr.contains(needle), "{needle:?} in:\n{stderr}");
+    }
+    assert!(!dir.path().join("run.log").exists());
+    let outcome: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("out.json")).expect("json"))
+            .expect("valid JSON");
+    assert_eq!(outcome["robots"], serde_json::json!([]), "{outcome}");
 }

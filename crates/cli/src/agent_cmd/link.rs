@@ -96,8 +96,9 @@ pub(super) fn register(
     };
     let refused = || {
         CliError::Mission(format!(
-            "the simulator at {simulator} refused robot {} {:?} (the id is taken, beyond the \
-             grid's positions, or the grid is full)",
+            "the simulator at {simulator} refused robot {} {:?}: the id is taken (by an \
+             earlier agent, if this simulator has already run), beyond the grid's positions, or \
+             the grid is full",
             options.position, options.name
         ))
     };

@@ -39,7 +39,7 @@ mod stop;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::net::{IpAddr, SocketAddr};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use ciberpath_proto::{
@@ -265,7 +265,10 @@ impl Server {
                 if self.config.exit_on_finish {
                     return Ok(outcome);
                 }
-                report::tell(&report::still_serving_line(self.local_addr()));
+                report::tell(&report::still_serving_line(
+                    self.local_addr(),
+                    std::process::id(),
+                ));
                 self.ended = Some(outcome);
             }
         }
@@ -634,7 +637,11 @@ impl Server {
     /// Writes `mapping.out` / `planning.out` (named on stderr the first time each is written).
     fn write_reference_files(&mut self) -> Result<(), CliError> {
         for (name, contents) in self.sim.take_reference_files() {
-            let path = self.config.output_dir.join(&name);
+            let path = if self.config.output_dir == Path::new(".") {
+                PathBuf::from(&name)
+            } else {
+                self.config.output_dir.join(&name)
+            };
             write_file(&path, contents.as_bytes())?;
             if self.announced.insert(path.clone()) {
                 announce_written(&path);
@@ -702,7 +709,7 @@ impl Server {
     /// outcome (each file named on stderr).
     fn end_run(&mut self, cause: EndCause) -> Result<RunOutcome, CliError> {
         let outcome = RunOutcome::from_sim(&self.sim, &self.lab_source, self.seed);
-        for line in report::end_lines(cause, &outcome, self.sim.options().scoring) {
+        for line in report::end_lines(cause, &outcome, self.sim.options().scoring, self.started) {
             report::tell(&line);
         }
         self.complaints.log_summary();
@@ -712,6 +719,8 @@ impl Server {
             if let Some(path) = &self.config.log {
                 announce_written(path);
             }
+        } else if let Some(path) = &self.config.log {
+            report::tell(&report::no_log_line(path));
         }
         if let Some(path) = &self.config.json {
             let text = serde_json::to_string_pretty(&outcome)

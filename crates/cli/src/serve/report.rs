@@ -80,20 +80,28 @@ pub fn start_line(cause: StartCause, robots: &[(u32, String)]) -> String {
     format!("{PREFIX} run started {how}, {who}")
 }
 
-/// The lines printed when the run ends: why, then one line per robot.
-pub fn end_lines(cause: EndCause, outcome: &RunOutcome, scoring: ScoringMode) -> Vec<String> {
+/// The lines printed when the run ends (or the server stops before it `started`): why, then one
+/// line per robot.
+pub fn end_lines(
+    cause: EndCause,
+    outcome: &RunOutcome,
+    scoring: ScoringMode,
+    started: bool,
+) -> Vec<String> {
     let why = match cause {
         EndCause::SimTime => "SimTime reached".to_string(),
         EndCause::AllFinished if outcome.robots.iter().any(|r| r.state == "Removed") => {
             "every robot finished or was removed".to_string()
         }
         EndCause::AllFinished => "every robot finished".to_string(),
-        EndCause::Interrupted => "interrupted (Ctrl-C)".to_string(),
+        EndCause::Interrupted => "interrupted (Ctrl-C or kill)".to_string(),
     };
-    let mut lines = vec![format!(
-        "{PREFIX} run ended at cycle {}: {why}",
-        outcome.time
-    )];
+    let what = if started {
+        "run ended"
+    } else {
+        "stopped before the run started,"
+    };
+    let mut lines = vec![format!("{PREFIX} {what} at cycle {}: {why}", outcome.time)];
     if outcome.robots.is_empty() {
         lines.push(format!("{PREFIX}   no robot had registered"));
     }
@@ -136,12 +144,21 @@ pub fn score_words(scoring: ScoringMode, score: i64) -> String {
     }
 }
 
-/// The line printed when the run has ended and the server keeps running.
-pub fn still_serving_line(addr: Option<SocketAddr>) -> String {
+/// The line printed when the run has ended and the server (process `pid`) keeps running.
+pub fn still_serving_line(addr: Option<SocketAddr>, pid: u32) -> String {
     let on = addr.map_or_else(String::new, |a| format!(" on {a}"));
     format!(
-        "{PREFIX} still serving{on} (agents and viewers see the final state): press Ctrl-C to \
-         stop it, or give --exit-on-finish to end serve with the run"
+        "{PREFIX} still serving{on} (agents and viewers see the final state): stop it with \
+         Ctrl-C (or kill {pid}), or give --exit-on-finish to end serve with the run"
+    )
+}
+
+/// The line printed at the end when `--log` was asked for but no robot ever registered (the log
+/// opens at the first registration, as the original's).
+pub fn no_log_line(path: &std::path::Path) -> String {
+    format!(
+        "{PREFIX} --log {}: not written, no robot registered",
+        path.display()
     )
 }
 
@@ -209,6 +226,7 @@ mod tests {
             EndCause::AllFinished,
             &outcome(vec![robot(1, "ciberpath", "Finished", 0, 0)]),
             ScoringMode::Competitive,
+            true,
         );
         assert_eq!(
             lines,
@@ -222,16 +240,19 @@ mod tests {
             EndCause::Interrupted,
             &outcome(vec![]),
             ScoringMode::Competitive,
+            false,
         );
         assert_eq!(
             lines[0],
-            "ciberpath serve: run ended at cycle 1724: interrupted (Ctrl-C)"
+            "ciberpath serve: stopped before the run started, at cycle 1724: interrupted (Ctrl-C \
+             or kill)"
         );
         assert!(lines[1].contains("no robot had registered"), "{lines:?}");
         let removed = end_lines(
             EndCause::AllFinished,
             &outcome(vec![robot(1, "a", "Removed", 200, 1)]),
             ScoringMode::Competitive,
+            true,
         );
         assert!(removed[0].ends_with("every robot finished or was removed"));
         assert!(removed[1].ends_with("1 collision"), "{removed:?}");
@@ -250,8 +271,8 @@ mod tests {
         assert!(waiting_line(Some(2), 5).contains("when 2 robots have registered"));
         assert!(waiting_line(None, 1).contains("a viewer's Start"));
         assert!(waiting_line(None, 1).contains("1 grid position)"));
-        let still = still_serving_line(Some(SocketAddr::from(([127, 0, 0, 1], 6000))));
+        let still = still_serving_line(Some(SocketAddr::from(([127, 0, 0, 1], 6000))), 4242);
         assert!(still.contains("still serving on 127.0.0.1:6000"), "{still}");
-        assert!(still.contains("Ctrl-C") && still.contains("--exit-on-finish"));
+        assert!(still.contains("Ctrl-C (or kill 4242)") && still.contains("--exit-on-finish"));
     }
 }
