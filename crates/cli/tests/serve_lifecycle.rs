@@ -263,6 +263,10 @@ fn without_exit_on_finish_the_server_says_it_still_serves_and_ctrl_c_ends_it() {
         "told once:\n{stderr}"
     );
     assert_eq!(stderr.matches("wrote out.json").count(), 1, "{stderr}");
+    assert!(
+        stderr.ends_with("ciberpath serve: stopped (Ctrl-C or kill)\n"),
+        "{stderr}"
+    );
 }
 
 #[test]

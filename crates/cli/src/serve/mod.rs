@@ -238,7 +238,10 @@ impl Server {
             self.wait(&mut events, deadline)?;
             if self.stop.requested() {
                 return match self.ended.take() {
-                    Some(outcome) => Ok(outcome),
+                    Some(outcome) => {
+                        report::tell(&format!("{} stopped (Ctrl-C or kill)", report::PREFIX));
+                        Ok(outcome)
+                    }
                     None => self.end_run(EndCause::Interrupted),
                 };
             }
