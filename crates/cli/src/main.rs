@@ -114,16 +114,21 @@ struct AgentArgs {
     #[arg(short = 't', long, value_name = "R,C", value_parser = ciberpath::agent_cmd::parse_cell)]
     target: Option<ciberpath_agent::map::Cell>,
     /// Challenge: 1 map known (-m), 2 unknown map with GPS, 3 no GPS.
-    #[arg(short = 'c', long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(1..=3))]
+    #[arg(short = 'c', long, default_value_t = 3, value_name = "1|2|3",
+          value_parser = ciberpath::args::between(1u8, 3))]
     challenge: u8,
-    /// Map file (27 x 55); the path goes beside it with extension .path (a name without
-    /// extension is a basename: NAME.map and NAME.path).
+    /// Map file (27 × 55), rewritten while running; the path file goes beside it with the
+    /// extension .path. A name without extension is a basename: `-f run` writes run.map and
+    /// run.path; the default writes map.out and map.path.
     #[arg(short = 'f', long, default_value = "map.out", value_name = "FILE")]
     file: PathBuf,
     /// Simulator receptionist port.
-    #[arg(long, default_value_t = 6000)]
+    #[arg(long, default_value_t = 6000, value_parser = ciberpath::args::at_least(1u16))]
     port: u16,
-    /// Write a JSON summary of the run to FILE at the end.
+    /// Write a JSON summary of the run to FILE at the end. Its `cycles` is the simulator's cycle
+    /// whose Measures showed EndLed (as `serve --json`'s `end_led_cycle`); `end_cycle` and the
+    /// other `*_cycle` fields are the cycles whose Measures the agent answered with that step,
+    /// so `end_cycle` is normally `cycles` − 1.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
     /// Print help.
@@ -147,13 +152,7 @@ impl AgentArgs {
             ..Default::default()
         };
         let summary = ciberpath::agent_cmd::run(&options)?;
-        println!(
-            "ciberpath agent: {}; wrote {} and {}",
-            summary.message,
-            summary.map_file.display(),
-            summary.path_file.display()
-        );
-        Ok(())
+        ciberpath::out::line(&summary.final_line())
     }
 }
 
@@ -238,28 +237,30 @@ struct ServeArgs {
     #[arg(long, default_value_t = 6000)]
     port: u16,
     /// Address to bind.
-    #[arg(long, default_value = "127.0.0.1")]
+    #[arg(long, default_value = "127.0.0.1", value_name = "ADDR")]
     bind: IpAddr,
     /// Seed of the simulator's glibc-compatible generator.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_name = "S")]
     seed: u32,
     /// Lock-step: step as soon as every running robot answered (at the latest after CycleTime).
     #[arg(long)]
     sync: bool,
-    /// Start the run once N robots have registered.
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    /// Start the run once N robots have registered (at most the grid's positions).
+    #[arg(long, value_name = "N", value_parser = ciberpath::args::at_least(1u32))]
     autostart: Option<u32>,
-    /// Exit when the run ends (SimTime reached or every robot finished).
+    /// Exit when the run ends (SimTime reached or every robot finished); without it the server
+    /// keeps serving the final state until Ctrl-C.
     #[arg(long)]
     exit_on_finish: bool,
-    /// Write the original's log format to FILE.
+    /// Write the original's log format to FILE (complete when the run ends).
     #[arg(long, value_name = "FILE")]
     log: Option<PathBuf>,
-    /// Write the per-robot outcome as JSON to FILE when the run ends.
+    /// Write the per-robot outcome as JSON to FILE when the run ends (or is interrupted).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
     /// Scoring: 0 competitive, 1 control, 2 mapping, 3 planning.
-    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u8).range(0..=3))]
+    #[arg(long, default_value_t = 0, value_name = "0|1|2|3",
+          value_parser = ciberpath::args::between(0u8, 3))]
     scoring: u8,
     /// Force the GPS on (as the original's --gps).
     #[arg(long)]
@@ -271,29 +272,49 @@ struct ServeArgs {
     #[arg(long)]
     compass: bool,
     /// Lose this fraction of the robots' action datagrams (fault injection).
-    #[arg(long, default_value_t = 0.0, value_name = "P")]
+    #[arg(long, default_value_t = 0.0, value_name = "P",
+          value_parser = ciberpath::args::between(0.0f64, 1.0))]
     drop_actions: f64,
     /// Apply this fraction of the robots' action datagrams one cycle late (fault injection).
-    #[arg(long, default_value_t = 0.0, value_name = "P")]
+    #[arg(long, default_value_t = 0.0, value_name = "P",
+          value_parser = ciberpath::args::between(0.0f64, 1.0))]
     late_actions: f64,
     /// Seed of the fault-injection generator (separate from the physics generator).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_name = "S")]
     fault_seed: u64,
     /// Directory for mapping.out / planning.out (scoring 2 and 3).
     #[arg(long, default_value = ".", value_name = "DIR")]
     output_dir: PathBuf,
 }
 
+/// `trace`'s files: as [`FileArgs`], but without `--param` every noise is 0.
 #[derive(Debug, Args)]
 struct TraceArgs {
-    #[command(flatten)]
-    files: FileArgs,
-    /// Motor inputs: one `left right` line per cycle.
+    /// Lab file (default: the built-in default maze).
+    #[arg(long, value_name = "FILE")]
+    lab: Option<PathBuf>,
+    /// Grid file; the robot starts at its position 1 (default: the built-in grid).
+    #[arg(long, value_name = "FILE")]
+    grid: Option<PathBuf>,
+    /// Parameters file, noise included (default: the original's defaults with every noise 0).
+    #[arg(long, value_name = "FILE")]
+    param: Option<PathBuf>,
+    /// Motor inputs: one `left right` line per cycle (blank lines and `#` comments skipped).
     #[arg(long, value_name = "FILE")]
     inputs: PathBuf,
     /// Seed given to the generator just before cycle 1.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_name = "S")]
     seed: u32,
+}
+
+impl TraceArgs {
+    fn files(&self) -> ScenarioFiles {
+        ScenarioFiles {
+            lab: self.lab.clone(),
+            grid: self.grid.clone(),
+            param: self.param.clone(),
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -357,28 +378,37 @@ fn serve(args: ServeArgs) -> Result<(), CliError> {
     };
     let lab_source = scenario.lab_source.clone();
     let server = Server::new(scenario, options, config)?;
+    stop_on_ctrl_c(server.stop_handle());
     if let Some(addr) = server.local_addr() {
-        println!("ciberpath serve: listening on {addr} ({lab_source})");
-        let _ = std::io::stdout().flush();
+        ciberpath::out::line(&format!(
+            "ciberpath serve: listening on {addr} ({lab_source})"
+        ))?;
     }
-    let outcome = server.run()?;
-    tracing::info!(
-        time = outcome.time,
-        robots = outcome.robots.len(),
-        "run ended"
-    );
+    ciberpath::serve::report::tell(&server.waiting_line());
+    server.run()?;
     Ok(())
 }
 
+/// Ctrl-C (or SIGTERM, SIGHUP) ends the run cleanly: the server tells each robot's outcome and
+/// completes its files. A second Ctrl-C, while that is under way, ends the process at once.
+fn stop_on_ctrl_c(stop: ciberpath::serve::StopHandle) {
+    let installed = ctrlc::set_handler(move || {
+        if !stop.stop() {
+            ciberpath::serve::report::tell("ciberpath serve: stopped at once (second Ctrl-C)");
+            std::process::exit(1);
+        }
+    });
+    if let Err(e) = installed {
+        tracing::warn!("Ctrl-C will end serve without its end-of-run report: {e}");
+    }
+}
+
+/// The trace lines go to stdout; a reader that goes away (`| head`) ends the trace quietly.
 fn trace(args: TraceArgs) -> Result<(), CliError> {
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
-    ciberpath::trace::run(&args.files.files(), &args.inputs, args.seed, &mut out)?;
-    out.flush().map_err(|source| CliError::File {
-        action: ciberpath::error::WRITE,
-        path: PathBuf::from("<stdout>"),
-        source,
-    })
+    ciberpath::trace::run(&args.files(), &args.inputs, args.seed, &mut out)?;
+    ciberpath::out::quiet_on_closed_pipe(out.flush())
 }
 
 /// `run`: the outputs checked, the mission run, the summary (or JSON) printed, then the files
