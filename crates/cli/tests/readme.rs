@@ -235,20 +235,36 @@ fn help_of(subcommand: &[&str]) -> String {
     String::from_utf8_lossy(&output.stdout).into_owned()
 }
 
-/// The option words of a `--help` text: the first word(s) of each option line.
-fn help_flags(help: &str) -> std::collections::BTreeSet<String> {
-    let mut out = std::collections::BTreeSet::new();
+/// The options of a `--help` text, each as the set of its names (`-p, --pos` → {-p, --pos}),
+/// without clap's own `--help` and `--version`.
+fn help_options(help: &str) -> Vec<std::collections::BTreeSet<String>> {
+    let mut out = Vec::new();
     for line in help.lines() {
         let trimmed = line.trim_start();
         if !trimmed.starts_with('-') {
             continue;
         }
-        // "-p, --pos <POS>  text": the flags come before the first double space.
+        // "-p, --pos <POS>  text": the names come before the first double space.
         let head = trimmed.split("  ").next().unwrap_or(trimmed);
-        let named = flags(head);
-        // clap's own `-h, --help` and `-V, --version` are not in the synopses.
-        if !(named.contains("--help") || named.contains("--version")) {
-            out.extend(named);
+        let names = flags(head);
+        if !(names.is_empty() || names.contains("--help") || names.contains("--version")) {
+            out.push(names);
+        }
+    }
+    out
+}
+
+/// The commands of a synopsis block: a line opening with `ciberpath ` starts one, indented
+/// lines continue it.
+fn synopsis_commands(body: &str) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for line in body.lines() {
+        match out.last_mut() {
+            Some(command) if !line.starts_with("ciberpath ") => {
+                command.push(' ');
+                command.push_str(line.trim());
+            }
+            _ => out.push(line.to_string()),
         }
     }
     out
@@ -260,24 +276,41 @@ fn every_synopsis_names_the_flags_of_its_help() {
         .into_iter()
         .filter(|b| b.info == "text" && b.body.starts_with("ciberpath "))
         .collect();
-    assert!(synopses.len() >= 4, "the README has its synopses");
+    let mut checked = 0;
     for block in synopses {
-        let words: Vec<&str> = block.body.split_whitespace().skip(1).collect();
-        let subcommand: Vec<&str> = words
-            .iter()
-            .take_while(|w| w.chars().all(|c| c.is_ascii_lowercase()))
-            .copied()
-            .collect();
-        let mut documented = flags(&block.body);
-        documented.remove("--help");
-        let listed = help_flags(&help_of(&subcommand));
-        assert_eq!(
-            documented,
-            listed,
-            "README:{}: the synopsis of `ciberpath {}` and its --help disagree \
-             (left: README, right: --help)",
-            block.line,
-            subcommand.join(" ")
-        );
+        for command in synopsis_commands(&block.body) {
+            let subcommand: Vec<&str> = command
+                .split_whitespace()
+                .skip(1)
+                .take_while(|w| w.chars().all(|c| c.is_ascii_lowercase()))
+                .collect();
+            let mut documented = flags(&command);
+            documented.remove("--help");
+            let options = help_options(&help_of(&subcommand));
+            let name = format!(
+                "README:{}: `ciberpath {}`",
+                block.line,
+                subcommand.join(" ")
+            );
+            let undocumented: Vec<_> = options
+                .iter()
+                .filter(|names| names.is_disjoint(&documented))
+                .collect();
+            assert!(
+                undocumented.is_empty(),
+                "{name}: --help has options the synopsis lacks: {undocumented:?}"
+            );
+            let unknown: Vec<_> = documented
+                .iter()
+                .filter(|flag| !options.iter().any(|names| names.contains(*flag)))
+                .collect();
+            assert!(
+                unknown.is_empty(),
+                "{name}: the synopsis names options --help does not have: {unknown:?}"
+            );
+            checked += 1;
+        }
     }
+    // serve, run, agent, trace, gen, bench, bench merge, render.
+    assert!(checked >= 8, "checked {checked} synopses");
 }
