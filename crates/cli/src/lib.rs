@@ -18,6 +18,7 @@ pub mod gen;
 pub mod human;
 pub mod out;
 pub mod outcome;
+pub mod output;
 pub mod record;
 pub mod render;
 pub mod run;

@@ -87,7 +87,7 @@ fn render(args: RenderArgs) -> Result<(), CliError> {
             "nothing to draw: give --out, --render, --plot or --replay".into(),
         ));
     }
-    ciberpath::render::output::check(&outputs.requested(render_flag), &[args.recording.as_path()])?;
+    ciberpath::output::check(&outputs.requested(render_flag), &[args.recording.as_path()])?;
     let rec = ciberpath::render::load(&args.recording)?;
     outputs.write(&rec)
 }
@@ -187,11 +187,11 @@ impl RunArgs {
     fn requested<'a>(
         &'a self,
         outputs: &'a ciberpath::render::Outputs,
-    ) -> Vec<ciberpath::render::output::Requested<'a>> {
+    ) -> Vec<ciberpath::output::Requested<'a>> {
         let mut requested = outputs.requested("--render");
         for (flag, path) in [("--map", &self.map), ("--path", &self.path)] {
             if let Some(path) = path {
-                requested.push(ciberpath::render::output::Requested {
+                requested.push(ciberpath::output::Requested {
                     flag,
                     path,
                     extensions: &[],
@@ -426,7 +426,7 @@ fn run(args: RunArgs) -> ExitCode {
         .flatten()
         .map(PathBuf::as_path)
         .collect();
-    if let Err(e) = ciberpath::render::output::check(&args.requested(&outputs), &inputs) {
+    if let Err(e) = ciberpath::output::check(&args.requested(&outputs), &inputs) {
         return fail(e);
     }
     let result = files.load().and_then(|mut scenario| {

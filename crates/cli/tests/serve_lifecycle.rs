@@ -8,7 +8,7 @@ mod process;
 use std::process::Stdio;
 use std::time::Duration;
 
-use common::{five_position_grid, open_lab, param_file, time_of, Client};
+use common::{default_maze_lab, five_position_grid, open_lab, param_file, time_of, Client};
 use process::{assert_no_error, free_port, run, write, Ciberpath};
 
 const ROBOT: &str = r#"<Robot Id="1" Name="tester"/>"#;
@@ -51,12 +51,15 @@ const SLOW: &str = r#"<Actions LeftMotor="0.05" RightMotor="0.05"/>"#;
 fn a_grid_without_positions_is_refused_at_start_up_naming_the_grid() {
     let dir = tempfile::tempdir().expect("tmp");
     write(dir.path(), "empty-grid.xml", "<Grid>\n</Grid>\n");
+    let lab = default_maze_lab(dir.path()).display().to_string();
     let (code, stdout, stderr) = run(
         dir.path(),
         &[
             "serve",
             "--port",
             "0",
+            "--lab",
+            &lab,
             "--grid",
             "empty-grid.xml",
             "--autostart",
@@ -66,7 +69,7 @@ fn a_grid_without_positions_is_refused_at_start_up_naming_the_grid() {
     );
     assert_eq!(code, Some(2), "{stderr}");
     assert!(
-        stderr.contains("grid empty-grid.xml has no start positions"),
+        stderr.contains("empty-grid.xml: the grid has no start positions"),
         "{stderr}"
     );
     assert!(!stdout.contains("listening"), "{stdout}");
@@ -84,7 +87,17 @@ fn an_autostart_the_grid_cannot_satisfy_is_refused_at_start_up() {
     let grid = five_position_grid(dir.path()).display().to_string();
     let (code, _, stderr) = run(
         dir.path(),
-        &["serve", "--port", "0", "--grid", &grid, "--autostart", "6"],
+        &[
+            "serve",
+            "--port",
+            "0",
+            "--lab",
+            &default_maze_lab(dir.path()).display().to_string(),
+            "--grid",
+            &grid,
+            "--autostart",
+            "6",
+        ],
     );
     assert_eq!(code, Some(2), "{stderr}");
     assert!(stderr.contains("has only 5 start positions"), "{stderr}");

@@ -58,7 +58,7 @@ use serde::Serialize;
 
 use crate::error::{announce_written, read_file, CliError};
 use crate::human::maybe;
-use crate::serve::check_output_file;
+use crate::output::check_file;
 use link::register;
 use progress::Progress;
 
@@ -343,9 +343,9 @@ fn prepare(options: &AgentOptions) -> Result<Prepared, CliError> {
     if options.name.is_empty() {
         return Err(CliError::Usage("-r: the robot name is empty".into()));
     }
-    check_output_file("-f", &options.file)?;
+    check_file("-f", &options.file)?;
     if let Some(json) = &options.json {
-        check_output_file("--json", json)?;
+        check_file("--json", json)?;
     }
     let (map_file, path_file) = output_files(&options.file);
     Ok(Prepared {

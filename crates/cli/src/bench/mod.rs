@@ -45,6 +45,7 @@ use serde_json::{Map, Value};
 use crate::args::{at_least, between};
 use crate::error::{read_file, write_output, CliError};
 use crate::gen::{self, GenOptions, Heading, MAX_DISTANCE};
+use crate::output::Requested;
 use crate::run::{run, RunReport};
 use crate::scenario::pathfinder_params;
 use bound::LowerBound;
@@ -540,57 +541,21 @@ fn merge_main(args: MergeArgs) -> Result<(), CliError> {
     verdict(&report)
 }
 
-/// Refuses, before anything runs, output files that could not be written: a folder, a file in
-/// a folder that does not exist, a file without write permission, `--json` and `--csv` the same.
+/// Refuses, before anything runs, output files that could not be written (`crate::output`):
+/// a folder, a file in a folder that does not exist, a file without write permission, `--json`
+/// and `--csv` the same.
 fn check_outputs(json: Option<&Path>, csv: Option<&Path>) -> Result<(), CliError> {
-    if let (Some(j), Some(c)) = (json, csv) {
-        if j == c {
-            return Err(CliError::Usage(format!(
-                "--json and --csv both name {}",
-                j.display()
-            )));
-        }
-    }
-    for (flag, path) in [("--json", json), ("--csv", csv)] {
-        if let Some(path) = path {
-            check_writable(flag, path)?;
-        }
-    }
-    Ok(())
-}
-
-/// `path` can be written: opened for appending if it exists (nothing changes), else created
-/// and removed again.
-pub(crate) fn check_writable(flag: &str, path: &Path) -> Result<(), CliError> {
-    let refuse =
-        |why: String| CliError::Usage(format!("{flag} {}: cannot write it: {why}", path.display()));
-    if path.is_dir() {
-        return Err(refuse("it is a folder".into()));
-    }
-    let folder = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    if !folder.is_dir() {
-        return Err(refuse(format!(
-            "the folder {} does not exist",
-            folder.display()
-        )));
-    }
-    if path.exists() {
-        std::fs::OpenOptions::new()
-            .append(true)
-            .open(path)
-            .map(drop)
-            .map_err(|e| refuse(e.to_string()))
-    } else {
-        std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(path)
-            .map_err(|e| refuse(e.to_string()))?;
-        std::fs::remove_file(path).map_err(|e| refuse(e.to_string()))
-    }
+    let requested: Vec<Requested<'_>> = [("--json", json), ("--csv", csv)]
+        .into_iter()
+        .filter_map(|(flag, path)| {
+            path.map(|path| Requested {
+                flag,
+                path,
+                extensions: &[],
+            })
+        })
+        .collect();
+    crate::output::check(&requested, &[])
 }
 
 /// Writes the files (each named on stderr) and prints the table and the worst runs.
@@ -653,21 +618,12 @@ mod tests {
     }
 
     #[test]
-    fn outputs_are_checked_without_leaving_a_file() {
+    fn json_and_csv_on_one_file_are_refused() {
         let dir = tempfile::tempdir().expect("dir");
         let fresh = dir.path().join("fresh.json");
-        assert!(check_writable("--json", &fresh).is_ok());
-        assert!(!fresh.exists(), "the probe is removed");
-        std::fs::write(&fresh, "kept").expect("writes");
-        assert!(check_writable("--json", &fresh).is_ok());
-        assert_eq!(std::fs::read_to_string(&fresh).expect("reads"), "kept");
-        let nowhere = dir.path().join("nodir/out.json");
-        let err = check_writable("--json", &nowhere).expect_err("refused");
-        assert_eq!(err.exit_code(), 2);
-        assert!(err.to_string().contains("does not exist"), "{err}");
-        let err = check_writable("--csv", dir.path()).expect_err("refused");
-        assert!(err.to_string().contains("is a folder"), "{err}");
+        assert!(check_outputs(Some(&fresh), None).is_ok());
         let same = check_outputs(Some(&fresh), Some(&fresh)).expect_err("refused");
+        assert_eq!(same.exit_code(), 2);
         assert!(same.to_string().contains("both name"), "{same}");
     }
 }

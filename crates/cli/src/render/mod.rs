@@ -19,7 +19,6 @@ use crate::record::Recording;
 use crate::run::RunReport;
 use crate::scenario::Scenario;
 
-pub mod output;
 pub mod plot;
 pub mod replay;
 pub mod svg;
@@ -219,7 +218,7 @@ impl Outputs {
 
     /// The files asked for, for [`output::check`]; `render_flag` is the flag that named the
     /// still picture (`--render`, or `render`'s `--out`).
-    pub fn requested(&self, render_flag: &'static str) -> Vec<output::Requested<'_>> {
+    pub fn requested(&self, render_flag: &'static str) -> Vec<crate::output::Requested<'_>> {
         [
             (render_flag, &self.render, RENDER_EXTENSIONS),
             ("--plot", &self.plot, PLOT_EXTENSIONS),
@@ -228,7 +227,7 @@ impl Outputs {
         ]
         .into_iter()
         .filter_map(|(flag, path, extensions)| {
-            path.as_deref().map(|path| output::Requested {
+            path.as_deref().map(|path| crate::output::Requested {
                 flag,
                 path,
                 extensions,

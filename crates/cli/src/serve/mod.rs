@@ -55,7 +55,6 @@ use links::{
 };
 pub use logfile::{ctime_utc, LogFile};
 use report::{EndCause, StartCause};
-pub use startup::check_output_file;
 use startup::{check_fraction, check_grid, check_outputs, explain_bind_error};
 pub use stop::StopHandle;
 

@@ -2,32 +2,24 @@
 //! is refused before the receptionist is bound, as bad input (exit code 2), instead of a server
 //! that waits for ever or fails at the end of the run.
 //!
-//! * a grid without positions (no robot could register);
 //! * `--autostart N` with fewer than N grid positions (the run could never start);
 //! * `--log` / `--json` in a folder that does not exist, `--output-dir` that is not a folder;
 //! * `--drop-actions` / `--late-actions` outside 0–1;
 //! * a receptionist port that cannot be bound, with what to do (port in use, address not local).
 use std::net::SocketAddr;
-use std::path::Path;
 
 use super::ServeConfig;
 use crate::error::CliError;
 use crate::scenario::Scenario;
 
-/// A grid without positions, or an `--autostart` it cannot satisfy, would leave the server
-/// waiting for ever.
+/// An `--autostart` the grid cannot satisfy would leave the server waiting for ever. (A grid
+/// without positions is refused where it is loaded, `scenario::load_grid`.)
 pub(super) fn check_grid(scenario: &Scenario, autostart: Option<usize>) -> Result<(), CliError> {
     let grid = scenario.params.grid.as_deref().map_or_else(
         || "the built-in default grid".to_string(),
         |g| format!("grid {g}"),
     );
     let positions = scenario.grid.positions.len();
-    if positions == 0 {
-        return Err(CliError::Usage(format!(
-            "{grid} has no start positions, so no robot could register: give --grid a file with \
-             at least one <Position>"
-        )));
-    }
     match autostart {
         Some(n) if n > positions => Err(CliError::Usage(format!(
             "--autostart {n}: {grid} has only {positions} start position{}, so {n} robots can \
@@ -42,36 +34,13 @@ pub(super) fn check_grid(scenario: &Scenario, autostart: Option<usize>) -> Resul
 pub(super) fn check_outputs(config: &ServeConfig) -> Result<(), CliError> {
     for (flag, path) in [("--log", &config.log), ("--json", &config.json)] {
         if let Some(path) = path {
-            check_output_file(flag, path)?;
+            crate::output::check_file(flag, path)?;
         }
     }
     if !config.output_dir.is_dir() {
         return Err(CliError::Usage(format!(
             "--output-dir {}: no such folder",
             config.output_dir.display()
-        )));
-    }
-    Ok(())
-}
-
-/// An output file named by `flag` can be written where it is asked for: it is not a folder and
-/// its folder exists (checked before a run, so that the run's result is not lost at its end).
-pub fn check_output_file(flag: &str, path: &Path) -> Result<(), CliError> {
-    if path.is_dir() {
-        return Err(CliError::Usage(format!(
-            "{flag} {}: is a folder, not a file",
-            path.display()
-        )));
-    }
-    let folder = match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent,
-        _ => Path::new("."),
-    };
-    if !folder.is_dir() {
-        return Err(CliError::Usage(format!(
-            "{flag} {}: the folder {} does not exist",
-            path.display(),
-            folder.display()
         )));
     }
     Ok(())
@@ -117,20 +86,6 @@ pub(super) fn check_fraction(flag: &str, value: f64) -> Result<(), CliError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn output_files_need_an_existing_folder() {
-        let dir = tempfile::tempdir().expect("tmp");
-        let inside = dir.path().join("out.json");
-        assert!(check_output_file("--json", &inside).is_ok());
-        assert!(check_output_file("--json", Path::new("out.json")).is_ok());
-        let missing = dir.path().join("nodir/out.json");
-        let err = check_output_file("--json", &missing).expect_err("no folder");
-        assert!(err.to_string().contains("nodir") && err.to_string().contains("does not exist"));
-        assert_eq!(err.exit_code(), 2);
-        let err = check_output_file("--log", dir.path()).expect_err("a folder");
-        assert!(err.to_string().contains("is a folder"), "{err}");
-    }
 
     #[test]
     fn a_port_in_use_says_what_to_do() {

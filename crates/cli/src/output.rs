@@ -1,10 +1,13 @@
-//! The files a command line asked for, checked before any work is done: a run that would end in
-//! "cannot write" is refused at once (exit 2) instead of after the whole mission.
+//! The files a command line asked for, checked before any work is done: a run, a bench or a
+//! server that would end in "cannot write" is refused at once (exit 2) instead of after the work.
+//! Every command's output flags go through here (`run`, `render`, `bench`, `serve`, `agent`).
 //!
 //! Each requested file names its flag (for the message) and the extensions it can be written
 //! as. The checks: the path is not a folder, its extension is one of them (so a `.svg` never
-//! gets PNG bytes), its folder exists and is a folder, no two outputs name the same file, and no
-//! output names an input file of the command.
+//! gets PNG bytes), its folder exists and is a folder, the file can be opened for writing (an
+//! existing file is opened for appending, which changes nothing; a new one is created and
+//! removed again), no two outputs name the same file, and no output names an input file of the
+//! command.
 use std::path::{Path, PathBuf};
 
 use crate::error::CliError;
@@ -18,6 +21,18 @@ pub struct Requested<'a> {
     pub path: &'a Path,
     /// The extensions it can be written as, lower case without the dot; empty: any name.
     pub extensions: &'static [&'static str],
+}
+
+/// [`check`] for one output file of any name (no extension required, no inputs to compare).
+pub fn check_file(flag: &'static str, path: &Path) -> Result<(), CliError> {
+    check(
+        &[Requested {
+            flag,
+            path,
+            extensions: &[],
+        }],
+        &[],
+    )
 }
 
 /// Every check of the module documentation, in the order the outputs are given; `inputs` are
@@ -75,7 +90,21 @@ fn check_one(out: &Requested<'_>) -> Result<(), CliError> {
     if !folder.is_dir() {
         return Err(problem(format!("{} is not a folder", folder.display())));
     }
-    Ok(())
+    let cannot_write = |e: std::io::Error| problem(format!("cannot write it: {e}"));
+    if out.path.exists() {
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(out.path)
+            .map(drop)
+            .map_err(cannot_write)
+    } else {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(out.path)
+            .map_err(cannot_write)?;
+        std::fs::remove_file(out.path).map_err(cannot_write)
+    }
 }
 
 /// `.svg or .png`, `.png, .svg or .jpg`.
@@ -153,6 +182,20 @@ mod tests {
         let err = check(&[picture(&file.join("run.svg"))], &[]).expect_err("file as folder");
         assert!(err.to_string().contains("is not a folder"), "{err}");
         assert!(check(&[picture(&dir.path().join("run.svg"))], &[]).is_ok());
+    }
+
+    #[test]
+    fn the_write_check_keeps_an_existing_file_and_leaves_no_probe() {
+        let dir = tempfile::tempdir().expect("dir");
+        let fresh = dir.path().join("fresh.json");
+        assert!(check_file("--json", &fresh).is_ok());
+        assert!(!fresh.exists(), "the probe is removed");
+        std::fs::write(&fresh, "kept").expect("writes");
+        assert!(check_file("--json", &fresh).is_ok());
+        assert_eq!(std::fs::read_to_string(&fresh).expect("reads"), "kept");
+        let err = check_file("--csv", dir.path()).expect_err("a folder");
+        assert_eq!(err.exit_code(), 2);
+        assert!(err.to_string().starts_with("--csv "), "{err}");
     }
 
     #[test]
