@@ -14,21 +14,16 @@
 //! were missed) with the command sent before, then fuses this cycle's readings.
 use ciberpath_proto::{Actions, Measures};
 
-use crate::control::{control, Command, ControlParams};
-use crate::estimate::{FilterParams, PoseFilter};
-use crate::ir_model::{predict, Pose};
+use crate::control::{control, Command, ControlParams, Wheels};
+use crate::estimate::{is_running, Estimate, Estimator, FilterParams};
+use crate::ir_model::Pose;
 use crate::map::{to_path_text, tour, Cell, Dir, GridMap, Observation, Wall};
 use crate::mission::{Decision, Led, Mission, MissionOptions, State};
-use crate::perception::{classify, near_centre_aligned, nearest_dir, scene, Unknowns};
+use crate::perception::{classify, near_centre_aligned, nearest_dir};
 
-/// A reading is used by the filter only when the predicted distance is below this (the 1/d
-/// noise makes farther ones nearly uninformative).
-const IR_USEFUL_DISTANCE: f64 = 1.6;
 /// Radius of the arcs on which corners are taken (the distance from a cell centre to its wall
 /// faces, so the arc is centred on the inner corner).
 const CORNER_RADIUS: f64 = 0.9;
-/// Readings over which the GPS offset is averaged.
-const GPS_WINDOW: u32 = 400;
 /// Readings needed (net, one state over the other) before a wall goes on the map.
 const VOTES_TO_DECIDE: i32 = 3;
 /// How far before the end of a run (lab units) the next decision is taken.
@@ -100,14 +95,11 @@ pub struct Status {
 pub struct Agent {
     config: AgentConfig,
     angles: [f64; 4],
-    filter: Option<PoseFilter>,
+    estimator: Estimator,
     map: GridMap,
-    /// The GPS offset estimate (x, y) and the number of readings behind it.
-    gps_origin: Option<(f64, f64, u32)>,
     mission: Mission,
-    last_time: Option<u32>,
-    /// The last command sent, (left, right), clamped.
-    sent: (f64, f64),
+    /// The last powers sent, clamped.
+    sent: Wheels,
     commands: Vec<Command>,
     /// Wall readings not yet on the map: + for Closed, − for Open (keyed by the north or east
     /// side of a cell).
@@ -126,15 +118,15 @@ impl Agent {
         let angles = config.ir_angles_deg.map(f64::to_radians);
         let mission = Mission::new(config.mission);
         let map = config.known_map.clone().unwrap_or_default();
+        let gps_sigma = config.use_gps.then_some(config.gps_sigma);
+        let estimator = Estimator::new(config.filter.clone(), angles, gps_sigma);
         Agent {
             config,
             angles,
-            filter: None,
+            estimator,
             map,
-            gps_origin: None,
             mission,
-            last_time: None,
-            sent: (0.0, 0.0),
+            sent: Wheels::STOP,
             commands: Vec::new(),
             votes: std::collections::BTreeMap::new(),
             pending: None,
@@ -187,112 +179,19 @@ impl Agent {
     /// One cycle: Measures in, Actions out.
     pub fn tick(&mut self, measures: &Measures) -> Actions {
         self.status.time = measures.time;
-        let readings = self.readings(measures);
-        if self.filter.is_none() {
-            self.initialise(measures);
+        let readings = ir_readings(measures);
+        let estimate = self
+            .estimator
+            .estimate(measures, &readings, self.sent, &self.map);
+        if estimate.walls_fused {
+            self.status.pose = Some(estimate.pose);
         }
-        let running = measures.buttons.start && !measures.leds.end;
-        if running {
-            self.predict(measures);
+        if !is_running(measures) || self.finished() {
+            return self.actions(Wheels::STOP);
         }
-        self.last_time = Some(measures.time);
-        self.update(measures, &readings);
-        if !running || self.finished() {
-            return self.actions(0.0, 0.0);
-        }
-        let Some(pose) = self.filter.as_ref().map(PoseFilter::pose) else {
-            return self.actions(0.0, 0.0);
-        };
-        self.perceive(pose, &readings, measures);
-        let (left, right) = self.drive(pose, measures);
-        self.actions(left, right)
-    }
-
-    fn readings(&self, measures: &Measures) -> [Option<f64>; 4] {
-        let mut out = [None; 4];
-        for ir in &measures.ir {
-            if let Some(slot) = out.get_mut(ir.id as usize) {
-                *slot = Some(ir.value);
-            }
-        }
-        out
-    }
-
-    /// The start pose: the start cell's centre, heading from the compass snapped to the nearest
-    /// quarter turn (the robot starts facing 0°, 90°, 180° or −90°).
-    fn initialise(&mut self, measures: &Measures) {
-        let heading = measures
-            .compass
-            .map(|c| nearest_dir(c.to_radians()).heading_deg().to_radians())
-            .unwrap_or(0.0);
-        self.filter = Some(PoseFilter::new(
-            Pose {
-                x: 0.0,
-                y: 0.0,
-                theta: heading,
-            },
-            0.01,
-            1f64.to_radians(),
-            self.config.filter.clone(),
-        ));
-    }
-
-    fn predict(&mut self, measures: &Measures) {
-        let Some(filter) = self.filter.as_mut() else {
-            return;
-        };
-        let elapsed = match self.last_time {
-            Some(last) => measures.time.saturating_sub(last),
-            None => 0,
-        };
-        let collided = measures.collision == Some(true);
-        for k in 0..elapsed {
-            filter.predict(self.sent.1, self.sent.0, collided && k + 1 == elapsed);
-        }
-        filter.normalise();
-    }
-
-    fn update(&mut self, measures: &Measures, readings: &[Option<f64>; 4]) {
-        let Some(filter) = self.filter.as_mut() else {
-            return;
-        };
-        if let Some(compass) = measures.compass {
-            filter.update_compass(compass);
-        }
-        if let (true, Some(gps)) = (self.config.use_gps, measures.gps) {
-            // The GPS reports position + a constant unknown offset + noise (physics.md §9). The
-            // offset is estimated as the running mean of (GPS − estimate), over a window of
-            // GPS_WINDOW readings, and the fix is what remains.
-            let pose = filter.pose();
-            let (ox, oy, n) = self
-                .gps_origin
-                .get_or_insert((gps.x - pose.x, gps.y - pose.y, 0));
-            *n += 1;
-            let alpha = 1.0 / f64::from((*n).min(GPS_WINDOW));
-            *ox += alpha * (gps.x - pose.x - *ox);
-            *oy += alpha * (gps.y - pose.y - *oy);
-            let (ox, oy) = (*ox, *oy);
-            filter.update_position(gps.x - ox, gps.y - oy, self.config.gps_sigma);
-        }
-        if measures.collision == Some(true) {
-            return;
-        }
-        let Some(cell) = Cell::containing(filter.pose().x, filter.pose().y) else {
-            return;
-        };
-        let believed = scene(&self.map, cell, Unknowns::Uncertain, None);
-        for (phi, reading) in self.angles.iter().zip(readings) {
-            let Some(z) = *reading else { continue };
-            if !(0.0..50.0).contains(&z) {
-                continue;
-            }
-            if let Some(prediction) = predict(&believed, filter.pose(), *phi) {
-                if prediction.d < IR_USEFUL_DISTANCE {
-                    filter.update_ir(z, &prediction);
-                }
-            }
-        }
-        self.status.pose = Some(filter.pose());
+        self.perceive(estimate.pose, &readings, measures);
+        let wheels = self.drive(&estimate, measures);
+        self.actions(wheels)
     }
 
     fn perceive(&mut self, pose: Pose, readings: &[Option<f64>; 4], measures: &Measures) {
@@ -376,12 +275,9 @@ impl Agent {
     }
 
     /// Runs the current command; when it is done, the next; when none is left, asks the mission.
-    fn drive(&mut self, pose: Pose, measures: &Measures) -> (f64, f64) {
-        let outputs = self
-            .filter
-            .as_ref()
-            .map(PoseFilter::motor_outputs)
-            .unwrap_or((0.0, 0.0));
+    fn drive(&mut self, estimate: &Estimate, measures: &Measures) -> Wheels {
+        let (pose, outputs) = (estimate.pose, estimate.motor_outputs);
+        let params = self.cautious_control(estimate.sigma_across);
         for _ in 0..4 {
             if self.commands.is_empty() {
                 let here = Cell::containing(pose.x, pose.y);
@@ -393,13 +289,13 @@ impl Agent {
                 }
             }
             let Some(command) = self.commands.first().copied() else {
-                return (0.0, 0.0);
+                return Wheels::STOP;
             };
             if command == Command::Stop {
                 // A hold lasts one whole cycle, so what was decided with it (an LED) is sent
                 // while the robot stands still.
                 self.commands.remove(0);
-                return (0.0, 0.0);
+                return Wheels::STOP;
             }
             if let Command::Move {
                 target,
@@ -412,18 +308,18 @@ impl Agent {
                 }
             }
             let Some(command) = self.commands.first().copied() else {
-                return (0.0, 0.0);
+                return Wheels::STOP;
             };
-            let out = control(&command, pose, outputs, &self.cautious_control());
+            let out = control(&command, pose, outputs, &params);
             if !out.done {
-                return (out.left, out.right);
+                return out.wheels();
             }
             self.commands.remove(0);
             if self.commands.is_empty() && self.finished() {
-                return (0.0, 0.0);
+                return Wheels::STOP;
             }
         }
-        (0.0, 0.0)
+        Wheels::STOP
     }
 
     /// The control parameters for this cycle: where no wall has been measured for a while (an
@@ -431,17 +327,15 @@ impl Agent {
     /// drift from the heading error then grows with the speed (the motor noise that perturbs the
     /// heading is proportional to the output, physics.md §3.2, while the compass corrects it at
     /// a fixed rate per cycle).
-    fn cautious_control(&self) -> ControlParams {
+    ///
+    /// Only the lateral uncertainty `sigma_across` counts: along the run it does not steer the
+    /// robot into a wall.
+    fn cautious_control(&self, sigma_across: f64) -> ControlParams {
         let mut params = self.config.control.clone();
-        if let Some(filter) = &self.filter {
-            // Only the lateral uncertainty: along the run it does not steer the robot into a
-            // wall.
-            let sigma = filter.sigma_across();
-            let (calm, wary) = (self.config.caution_from, 2.0 * self.config.caution_from);
-            if sigma > calm {
-                let t = ((sigma - calm) / (wary - calm)).min(1.0);
-                params.max_power *= 1.0 - 0.5 * t;
-            }
+        let (calm, wary) = (self.config.caution_from, 2.0 * self.config.caution_from);
+        if sigma_across > calm {
+            let t = ((sigma_across - calm) / (wary - calm)).min(1.0);
+            params.max_power *= 1.0 - 0.5 * t;
         }
         params
     }
@@ -537,10 +431,10 @@ impl Agent {
         }
     }
 
-    fn actions(&mut self, left: f64, right: f64) -> Actions {
+    fn actions(&mut self, wheels: Wheels) -> Actions {
         let max = self.config.control.max_power;
-        let (left, right) = (left.clamp(-max, max), right.clamp(-max, max));
-        self.sent = (left, right);
+        let (left, right) = (wheels.left.clamp(-max, max), wheels.right.clamp(-max, max));
+        self.sent = Wheels { left, right };
         Actions {
             left_motor: Some(left),
             right_motor: Some(right),
@@ -614,4 +508,15 @@ fn delta(dir: Dir) -> (f64, f64) {
 
 fn dir_heading(dir: Dir) -> f64 {
     dir.heading_deg().to_radians()
+}
+
+/// This cycle's IR readings by sensor id (`None` for a sensor not reported).
+fn ir_readings(measures: &Measures) -> [Option<f64>; 4] {
+    let mut out = [None; 4];
+    for ir in &measures.ir {
+        if let Some(slot) = out.get_mut(ir.id as usize) {
+            *slot = Some(ir.value);
+        }
+    }
+    out
 }

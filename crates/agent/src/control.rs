@@ -98,6 +98,23 @@ pub fn arc_speed(radius: f64, max: f64) -> f64 {
     max / (1.0 + 1.0 / (2.0 * radius))
 }
 
+/// Wheel powers: what the control stage hands on to the Actions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wheels {
+    /// Left wheel power.
+    pub left: f64,
+    /// Right wheel power.
+    pub right: f64,
+}
+
+impl Wheels {
+    /// Both motors off.
+    pub const STOP: Wheels = Wheels {
+        left: 0.0,
+        right: 0.0,
+    };
+}
+
 /// Wheel powers and whether the command is complete.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Output {
@@ -107,6 +124,16 @@ pub struct Output {
     pub right: f64,
     /// The command reached its goal.
     pub done: bool,
+}
+
+impl Output {
+    /// The wheel powers.
+    pub fn wheels(&self) -> Wheels {
+        Wheels {
+            left: self.left,
+            right: self.right,
+        }
+    }
 }
 
 /// Splits `lin` ± `rot` into wheel powers within the limit, the rotation keeping priority.

@@ -12,6 +12,7 @@ pub mod map;
 pub mod mission;
 pub mod perception;
 pub mod plan;
+pub mod scene;
 pub use agent::{Agent, AgentConfig, Status};
 #[doc(hidden)]
 pub mod testmaze;

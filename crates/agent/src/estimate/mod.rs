@@ -1,0 +1,308 @@
+//! The estimate stage: from a cycle's Measures to the [`Estimate`] of the robot's pose.
+//!
+//! * [`filter`]: the extended Kalman filter over (X, Y, Θ, o_r, o_l) and its models.
+//! * [`gps`]: the GPS offset, learnt against the filter's own estimate (challenges 1 and 2).
+//! * [`Estimator`]: the stage. At the first Measures it starts the filter at the start cell's
+//!   centre, facing the compass reading snapped to a quarter turn (the robot starts facing 0°,
+//!   90°, 180° or −90°). Then, every cycle (`physics.md` §2: the Actions sent after Measures t
+//!   are applied in cycle t+1):
+//!
+//!   1. **predict**, while the simulator runs, one cycle per step of `Time` since the last
+//!      Measures (more than one when Measures were missed) with the powers sent before; the
+//!      translation of the last one is cancelled when the Measures report a collision;
+//!   2. **compass** update;
+//!   3. **GPS** update with the reading minus its learnt offset, when the GPS is used;
+//!   4. **IR** updates, except on a collision cycle: each reading the believed walls around the
+//!      robot's cell explain ([`crate::scene`] with unknown walls uncertain) and that is near
+//!      enough to be informative.
+//!
+//! Frame: lab units, origin at the start cell's centre, X east, Y north, Θ counter-clockwise from
+//! east in radians.
+pub mod filter;
+pub mod gps;
+
+use ciberpath_proto::Measures;
+
+pub use filter::{motion_jacobian, motion_model, wrap, FilterParams, PoseFilter};
+pub use gps::{GpsOffset, GPS_WINDOW};
+
+use crate::control::Wheels;
+use crate::ir_model::{predict, Pose};
+use crate::map::{Cell, GridMap};
+use crate::perception::nearest_dir;
+use crate::scene::{scene, Unknowns};
+
+/// A reading is used by the filter only when the predicted distance is below this (the 1/d
+/// noise makes farther ones nearly uninformative).
+const IR_USEFUL_DISTANCE: f64 = 1.6;
+/// σ of the start position (lab units): the robot starts on its cell's centre.
+const START_SIGMA_XY: f64 = 0.01;
+/// σ of the start heading (degrees) once snapped to a quarter turn.
+const START_SIGMA_THETA_DEG: f64 = 1.0;
+
+/// Whether the simulator is moving the robot: started, and EndLed not yet on.
+pub fn is_running(measures: &Measures) -> bool {
+    measures.buttons.start && !measures.leds.end
+}
+
+/// What the estimate stage hands on: the pose and what the controller needs of the filter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// The estimated pose after this cycle's updates.
+    pub pose: Pose,
+    /// The estimated motor outputs (o_r, o_l).
+    pub motor_outputs: (f64, f64),
+    /// σ of the position across the heading (lab units).
+    pub sigma_across: f64,
+    /// Whether this cycle's IR readings were fused (not on a collision cycle).
+    pub walls_fused: bool,
+}
+
+/// The estimate stage: see the module documentation.
+#[derive(Debug, Clone)]
+pub struct Estimator {
+    params: FilterParams,
+    ir_angles_rad: [f64; 4],
+    /// σ of the GPS (lab units) when it is used.
+    gps_sigma: Option<f64>,
+    /// Started at the first Measures.
+    filter: Option<PoseFilter>,
+    gps_offset: GpsOffset,
+    last_time: Option<u32>,
+}
+
+impl Estimator {
+    /// An estimator waiting for its first Measures. `ir_angles_rad`: the IR sensors' rim angles
+    /// by id; `gps_sigma`: use the GPS, with this σ, when the Measures carry it.
+    pub fn new(params: FilterParams, ir_angles_rad: [f64; 4], gps_sigma: Option<f64>) -> Self {
+        Estimator {
+            params,
+            ir_angles_rad,
+            gps_sigma,
+            filter: None,
+            gps_offset: GpsOffset::default(),
+            last_time: None,
+        }
+    }
+
+    /// One cycle: `ir` holds this cycle's IR readings by sensor id, `sent` the powers sent after
+    /// the last Measures (clamped, as the simulator applies them), `map` the believed walls.
+    pub fn estimate(
+        &mut self,
+        measures: &Measures,
+        ir: &[Option<f64>; 4],
+        sent: Wheels,
+        map: &GridMap,
+    ) -> Estimate {
+        let params = &self.params;
+        let filter = self
+            .filter
+            .get_or_insert_with(|| start(measures, params.clone()));
+        let collided = measures.collision == Some(true);
+        if is_running(measures) {
+            let elapsed = match self.last_time {
+                Some(last) => measures.time.saturating_sub(last),
+                None => 0,
+            };
+            for k in 0..elapsed {
+                filter.predict(sent.right, sent.left, collided && k + 1 == elapsed);
+            }
+            filter.normalise();
+        }
+        self.last_time = Some(measures.time);
+        if let Some(compass) = measures.compass {
+            filter.update_compass(compass);
+        }
+        if let (Some(sigma), Some(gps)) = (self.gps_sigma, measures.gps) {
+            let (x, y) = self.gps_offset.fix(gps.x, gps.y, filter.pose());
+            filter.update_position(x, y, sigma);
+        }
+        let walls_fused = !collided && fuse_ir(filter, map, &self.ir_angles_rad, ir);
+        Estimate {
+            pose: filter.pose(),
+            motor_outputs: filter.motor_outputs(),
+            sigma_across: filter.sigma_across(),
+            walls_fused,
+        }
+    }
+}
+
+/// The filter at the start: see the module documentation.
+fn start(measures: &Measures, params: FilterParams) -> PoseFilter {
+    let heading = measures
+        .compass
+        .map(|c| nearest_dir(c.to_radians()).heading_deg().to_radians())
+        .unwrap_or(0.0);
+    PoseFilter::new(
+        Pose {
+            x: 0.0,
+            y: 0.0,
+            theta: heading,
+        },
+        START_SIGMA_XY,
+        START_SIGMA_THETA_DEG.to_radians(),
+        params,
+    )
+}
+
+/// The IR updates (step 4). `false` when the pose is outside any cell (nothing fused).
+fn fuse_ir(
+    filter: &mut PoseFilter,
+    map: &GridMap,
+    ir_angles_rad: &[f64; 4],
+    ir: &[Option<f64>; 4],
+) -> bool {
+    let Some(cell) = Cell::containing(filter.pose().x, filter.pose().y) else {
+        return false;
+    };
+    let believed = scene(map, cell, Unknowns::Uncertain, None);
+    for (phi, reading) in ir_angles_rad.iter().zip(ir) {
+        let Some(z) = *reading else { continue };
+        if !(0.0..50.0).contains(&z) {
+            continue;
+        }
+        if let Some(prediction) = predict(&believed, filter.pose(), *phi) {
+            if prediction.d < IR_USEFUL_DISTANCE {
+                filter.update_ir(z, &prediction);
+            }
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use ciberpath_proto::{Buttons, GpsReading};
+
+    use super::*;
+    use crate::map::{Dir, Wall};
+
+    const ANGLES: [f64; 4] = [
+        0.0,
+        1.0471975511965976,
+        -1.0471975511965976,
+        std::f64::consts::PI,
+    ];
+
+    fn measures(time: u32, compass: f64) -> Measures {
+        Measures {
+            time,
+            compass: Some(compass),
+            collision: Some(false),
+            buttons: Buttons {
+                start: true,
+                stop: false,
+            },
+            ..Measures::default()
+        }
+    }
+
+    fn estimator() -> Estimator {
+        Estimator::new(FilterParams::default(), ANGLES, None)
+    }
+
+    const AHEAD: Wheels = Wheels {
+        left: 0.1,
+        right: 0.1,
+    };
+
+    #[test]
+    fn the_first_measures_start_the_filter_on_the_start_centre_facing_a_quarter_turn() {
+        let e = estimator().estimate(&measures(0, 93.0), &[None; 4], AHEAD, &GridMap::new());
+        assert_eq!(
+            (e.pose.x, e.pose.y),
+            (0.0, 0.0),
+            "no prediction before a step"
+        );
+        // Snapped to 90°, then one compass update towards 93°.
+        assert!(e.pose.theta > 90f64.to_radians() && e.pose.theta < 93f64.to_radians());
+        assert!(e.walls_fused);
+    }
+
+    #[test]
+    fn prediction_covers_every_cycle_since_the_last_measures_and_only_while_running() {
+        let map = GridMap::new();
+        let mut every = estimator();
+        let mut missed = estimator();
+        for time in 0..=3 {
+            every.estimate(&measures(time, 0.0), &[None; 4], AHEAD, &map);
+        }
+        missed.estimate(&measures(0, 0.0), &[None; 4], AHEAD, &map);
+        let a = every.estimate(&measures(4, 0.0), &[None; 4], AHEAD, &map);
+        let b = missed.estimate(&measures(4, 0.0), &[None; 4], AHEAD, &map);
+        assert!(a.pose.x > 0.2, "{a:?}");
+        assert!((a.pose.x - b.pose.x).abs() < 1e-9, "{a:?} vs {b:?}");
+        // Stopped (EndLed on): the robot does not move.
+        let mut ended = measures(5, 0.0);
+        ended.leds.end = true;
+        let c = every.estimate(&ended, &[None; 4], AHEAD, &map);
+        assert_eq!(c.pose.x, a.pose.x);
+    }
+
+    #[test]
+    fn a_collision_cancels_the_translation_and_skips_the_walls() {
+        let map = GridMap::new();
+        let mut estimator = estimator();
+        estimator.estimate(&measures(0, 0.0), &[None; 4], AHEAD, &map);
+        let mut bumped = measures(1, 0.0);
+        bumped.collision = Some(true);
+        let e = estimator.estimate(&bumped, &[Some(2.0); 4], AHEAD, &map);
+        assert_eq!((e.pose.x, e.pose.y), (0.0, 0.0));
+        assert!(!e.walls_fused);
+    }
+
+    #[test]
+    fn an_ir_reading_of_a_known_wall_moves_the_estimate_and_an_unknown_one_does_not() {
+        let fused = |map: &GridMap| {
+            let mut estimator = estimator();
+            // The front sensor reads 2.7: its rim point is 1/2.7 = 0.37 from the east wall's
+            // face (x = 0.9), 0.03 nearer than the estimate (x = 0) says.
+            let ir = [Some(2.7), None, None, None];
+            let mut pose = None;
+            for time in 0..10 {
+                let mut m = measures(time, 0.0);
+                m.buttons.start = false;
+                pose = Some(estimator.estimate(&m, &ir, Wheels::STOP, map).pose);
+            }
+            pose.map_or(0.0, |p| p.x)
+        };
+        let mut map = GridMap::new();
+        map.observe(Cell::START, Dir::East, Wall::Closed);
+        assert_eq!(
+            fused(&map),
+            0.0,
+            "a wall of unknown thickness is not measured against"
+        );
+        // The cell beyond is known to be in the maze (reached round the north): an inner wall.
+        map.observe(Cell::START, Dir::North, Wall::Open);
+        map.observe(Cell::new(1, 0), Dir::East, Wall::Open);
+        map.observe(Cell::new(1, 1), Dir::South, Wall::Open);
+        let x = fused(&map);
+        assert!(x > 0.005 && x < 0.03, "{x}");
+    }
+
+    #[test]
+    fn the_gps_is_used_only_when_asked_for_and_net_of_its_offset() {
+        let map = GridMap::new();
+        let with_gps = |time: u32, x: f64| Measures {
+            gps: Some(GpsReading {
+                x,
+                y: 7.0,
+                dir: None,
+            }),
+            ..measures(time, 0.0)
+        };
+        // The estimate stands still at the start; the GPS, offset by (20, 7), says the same and
+        // then 0.5 farther east: the fix pulls the estimate east.
+        let mut used = Estimator::new(FilterParams::default(), ANGLES, Some(0.5));
+        let mut ignored = estimator();
+        for (time, x) in [(0, 20.0), (1, 20.0), (2, 20.5), (3, 20.5)] {
+            used.estimate(&with_gps(time, x), &[None; 4], Wheels::STOP, &map);
+            ignored.estimate(&with_gps(time, x), &[None; 4], Wheels::STOP, &map);
+        }
+        let used = used.estimate(&with_gps(4, 20.5), &[None; 4], Wheels::STOP, &map);
+        let ignored = ignored.estimate(&with_gps(4, 20.5), &[None; 4], Wheels::STOP, &map);
+        assert_eq!(ignored.pose.x, 0.0);
+        assert!(used.pose.x > 0.0, "{used:?}");
+    }
+}
