@@ -17,15 +17,16 @@ use ciberpath_proto::{Actions, Measures};
 use crate::control::{control, Command, ControlParams, Wheels};
 use crate::estimate::{is_running, Estimate, Estimator, FilterParams};
 use crate::ir_model::Pose;
-use crate::map::{to_path_text, tour, Cell, Dir, GridMap, Observation, Wall};
+use crate::map::{to_path_text, tour, Cell, Dir, GridMap, Wall, WallReading, READINGS_TO_DECIDE};
 use crate::mission::{Decision, Led, Mission, MissionOptions, State};
 use crate::perception::{classify, near_centre_aligned, nearest_dir};
 
 /// Radius of the arcs on which corners are taken (the distance from a cell centre to its wall
 /// faces, so the arc is centred on the inner corner).
 const CORNER_RADIUS: f64 = 0.9;
-/// Readings needed (net, one state over the other) before a wall goes on the map.
-const VOTES_TO_DECIDE: i32 = 3;
+/// Readings a collision is worth for the wall pushed against: it decides an unknown wall at once
+/// and outweighs earlier readings of a known one.
+const BUMP_READINGS: u32 = 3 * READINGS_TO_DECIDE;
 /// How far before the end of a run (lab units) the next decision is taken.
 const DECIDE_AHEAD: f64 = 0.45;
 
@@ -101,9 +102,6 @@ pub struct Agent {
     /// The last powers sent, clamped.
     sent: Wheels,
     commands: Vec<Command>,
-    /// Wall readings not yet on the map: + for Closed, − for Open (keyed by the north or east
-    /// side of a cell).
-    votes: std::collections::BTreeMap<(Cell, Dir), i32>,
     /// A decision taken on the approach to a cell, to apply on arrival.
     pending: Option<(Cell, Decision)>,
     /// How often the robot turned to look at an unknown side of a cell.
@@ -128,7 +126,6 @@ impl Agent {
             mission,
             sent: Wheels::STOP,
             commands: Vec::new(),
-            votes: std::collections::BTreeMap::new(),
             pending: None,
             looks: std::collections::BTreeMap::new(),
             leds: ciberpath_proto::Leds::default(),
@@ -197,7 +194,7 @@ impl Agent {
     fn perceive(&mut self, pose: Pose, readings: &[Option<f64>; 4], measures: &Measures) {
         if self.config.known_map.is_none() {
             for reading in classify(&self.map, pose, &self.angles, readings) {
-                self.vote(reading.cell, reading.dir, reading.wall, 1);
+                self.map.read(reading, 1);
             }
         }
         if measures.collision == Some(true) {
@@ -222,37 +219,6 @@ impl Agent {
         }
     }
 
-    /// Counts one reading of a wall. A wall reaches the map only after [`VOTES_TO_DECIDE`]
-    /// readings more for one state than for the other, so a single noisy reading (1/d noise is
-    /// gaussian: a 3σ reading happens every few hundred) cannot send the robot through a wall.
-    /// Once on the map, readings go on as evidence there, and a contradicting majority flips it.
-    fn vote(&mut self, cell: Cell, dir: Dir, wall: Wall, weight: i32) {
-        let key = if matches!(dir, Dir::North | Dir::East) {
-            (cell, dir)
-        } else {
-            (cell.step(dir), dir.opposite())
-        };
-        if self.map.wall(cell, dir) != Wall::Unknown {
-            for _ in 0..weight {
-                if let Observation::Conflict { .. } = self.map.observe(cell, dir, wall) {
-                    self.map.resolve_by_majority(cell, dir);
-                }
-            }
-            return;
-        }
-        let tally = self.votes.entry(key).or_insert(0);
-        *tally += if wall == Wall::Closed {
-            weight
-        } else {
-            -weight
-        };
-        if tally.abs() >= VOTES_TO_DECIDE {
-            let decided = if *tally > 0 { Wall::Closed } else { Wall::Open };
-            self.votes.remove(&key);
-            self.map.observe(cell, dir, decided);
-        }
-    }
-
     /// The simulator cancelled a move (a wall the map got wrong, or a control error): count the
     /// wall ahead as closed, strongly, and back off to the cell centre before deciding again.
     fn collided(&mut self, pose: Pose) {
@@ -264,7 +230,12 @@ impl Agent {
         let (s, c) = pose.theta.sin_cos();
         // The wall touched is the one the robot is pushing towards: ahead if past the centre.
         if (pose.x - cx) * c + (pose.y - cy) * s > 0.0 {
-            self.vote(cell, ahead, Wall::Closed, VOTES_TO_DECIDE * 3);
+            let pushed = WallReading {
+                cell,
+                dir: ahead,
+                wall: Wall::Closed,
+            };
+            self.map.read(pushed, BUMP_READINGS);
         }
         self.pending = None;
         self.commands = vec![Command::Move {

@@ -8,7 +8,7 @@
 //!   axis and near the cell's centre.
 use crate::estimate::wrap;
 use crate::ir_model::{ideal_reading, Pose};
-use crate::map::{Cell, Dir, GridMap, Wall};
+use crate::map::{Cell, Dir, GridMap, Wall, WallReading};
 use crate::scene::{scene_within, Unknowns};
 
 /// A wall reading needs the two hypotheses this far apart (on the 1/d scale: 6σ of the noise, so
@@ -24,17 +24,6 @@ const NEAR_CENTRE_ACROSS: f64 = 0.3;
 /// The axis direction nearest to an angle (radians).
 pub fn nearest_dir(angle: f64) -> Dir {
     Dir::from_heading_deg(wrap(angle).to_degrees())
-}
-
-/// One wall decision.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct WallReading {
-    /// The robot's cell.
-    pub cell: Cell,
-    /// The side.
-    pub dir: Dir,
-    /// What the reading says.
-    pub wall: Wall,
 }
 
 /// Whether the pose is aligned with an axis and near its cell's centre (where walls are

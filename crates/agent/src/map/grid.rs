@@ -16,6 +16,9 @@
 //!   state), and says so ([`Resolution`]). Repeated noisy observations thus converge on the
 //!   majority, and nothing is ever overwritten without the caller seeing it.
 //!
+//! The record also holds the tally of readings of a wall still Unknown, not yet enough to decide
+//! it: [`GridMap::read`] (in [`super::reading`]) is that policy, built on the two writers above.
+//!
 //! # Known cells and pruning
 //!
 //! The known-free cells, their extent and the impossible nodes are derived in [`super::extent`].
@@ -44,6 +47,8 @@ pub const GRID_ROWS: i32 = 2 * MAX_ROW_OFFSET + 1;
 struct WallRecord {
     observed: Wall,
     evidence: Evidence,
+    /// Net readings (+ Closed, − Open) while the wall is Unknown: see [`super::reading`].
+    undecided: i32,
 }
 
 /// Where a wall's record lives, and whether it is on the edge of the node grid.
@@ -129,6 +134,20 @@ impl GridMap {
         self.key(cell, dir)
             .map(|key| self.record(key).evidence)
             .unwrap_or_default()
+    }
+
+    /// The net readings (+ Closed, − Open) of the wall on side `dir` of `cell` not yet enough to
+    /// decide it (zero outside the grid); see [`super::reading`].
+    pub fn undecided(&self, cell: Cell, dir: Dir) -> i32 {
+        self.key(cell, dir)
+            .map(|key| self.record(key).undecided)
+            .unwrap_or_default()
+    }
+
+    /// The tally of [`GridMap::undecided`], to count on (`None` outside the grid).
+    pub(super) fn undecided_mut(&mut self, cell: Cell, dir: Dir) -> Option<&mut i32> {
+        let key = self.key(cell, dir)?;
+        Some(&mut self.record_mut(key).undecided)
     }
 
     /// Records an observation of the wall on side `dir` of `cell` (the neighbour sees the same

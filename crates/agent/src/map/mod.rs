@@ -18,9 +18,11 @@
 //! * A wall is shared by the two cells it separates: there is one record per wall, so the two
 //!   sides can never disagree.
 //! * [`GridMap::observe`] is the only public writer of walls, and it never silently replaces a
-//!   known wall (see [`grid`]).
+//!   known wall (see [`grid`]). Noisy readings reach it through one tally, [`GridMap::read`]
+//!   (see [`reading`]).
 pub mod extent;
 pub mod grid;
+pub mod reading;
 pub mod text;
 pub mod wall;
 
@@ -28,6 +30,7 @@ pub use extent::Extent;
 pub use grid::{
     GridMap, GRID_COLS, GRID_ROWS, MAX_COL_OFFSET, MAX_ROW_OFFSET, MAZE_COLS, MAZE_ROWS,
 };
+pub use reading::{WallReading, READINGS_TO_DECIDE};
 pub use text::{to_path_text, tour};
 pub use wall::{Evidence, Observation, Resolution, Wall};
 
