@@ -17,16 +17,13 @@ use ciberpath_proto::{Actions, Measures};
 use crate::control::{control, Command, ControlParams, Wheels};
 use crate::estimate::{is_running, Estimate, Estimator, FilterParams};
 use crate::ir_model::Pose;
-use crate::map::{to_path_text, tour, Cell, Dir, GridMap, Wall, WallReading, READINGS_TO_DECIDE};
+use crate::map::{to_path_text, tour, Cell, Dir, GridMap, MapUpdate};
 use crate::mission::{Decision, Led, Mission, MissionOptions, State};
-use crate::perception::{classify, near_centre_aligned, nearest_dir};
+use crate::perception::{nearest_dir, perceive};
 
 /// Radius of the arcs on which corners are taken (the distance from a cell centre to its wall
 /// faces, so the arc is centred on the inner corner).
 const CORNER_RADIUS: f64 = 0.9;
-/// Readings a collision is worth for the wall pushed against: it decides an unknown wall at once
-/// and outweighs earlier readings of a known one.
-const BUMP_READINGS: u32 = 3 * READINGS_TO_DECIDE;
 /// How far before the end of a run (lab units) the next decision is taken.
 const DECIDE_AHEAD: f64 = 0.45;
 
@@ -186,63 +183,42 @@ impl Agent {
         if !is_running(measures) || self.finished() {
             return self.actions(Wheels::STOP);
         }
-        self.perceive(estimate.pose, &readings, measures);
+        let sighting = perceive(
+            &self.map,
+            estimate.pose,
+            &self.angles,
+            &readings,
+            measures,
+            self.config.known_map.is_none(),
+        );
+        let update = self.map.update(&sighting);
+        self.react(&update, estimate.pose, measures.time);
         let wheels = self.drive(&estimate, measures);
         self.actions(wheels)
     }
 
-    fn perceive(&mut self, pose: Pose, readings: &[Option<f64>; 4], measures: &Measures) {
-        if self.config.known_map.is_none() {
-            for reading in classify(&self.map, pose, &self.angles, readings) {
-                self.map.read(reading, 1);
-            }
+    /// The answer to the map update: after a collision, back off to the cell's centre before
+    /// deciding again (a decision waiting for an arrival no longer holds); on the token just
+    /// found, stop on its centre so the visit registers there.
+    fn react(&mut self, update: &MapUpdate, pose: Pose, time: u32) {
+        if let Some(bump) = update.bump {
+            self.pending = None;
+            let (cx, cy) = bump.cell.centre();
+            self.commands = vec![Command::Move {
+                target: [cx, cy],
+                heading: dir_heading(bump.ahead),
+                stop_at_target: true,
+            }];
         }
-        if measures.collision == Some(true) {
-            self.collided(pose);
+        if let Some(cell) = update.token_found {
+            self.status.token_found_cycle = Some(time);
+            let (x, y) = cell.centre();
+            self.commands = vec![Command::Move {
+                target: [x, y],
+                heading: dir_heading(nearest_dir(pose.theta)),
+                stop_at_target: true,
+            }];
         }
-        if let Some(cell) = near_centre_aligned(pose) {
-            self.map.mark_visited(cell);
-            if measures.ground.is_some_and(|g| g >= 0)
-                && cell != Cell::START
-                && self.map.token().is_none()
-            {
-                self.map.set_token(cell);
-                self.status.token_found_cycle = Some(measures.time);
-                // Stop here so the visit is registered on the target.
-                let (x, y) = cell.centre();
-                self.commands = vec![Command::Move {
-                    target: [x, y],
-                    heading: nearest_dir(pose.theta).heading_deg().to_radians(),
-                    stop_at_target: true,
-                }];
-            }
-        }
-    }
-
-    /// The simulator cancelled a move (a wall the map got wrong, or a control error): count the
-    /// wall ahead as closed, strongly, and back off to the cell centre before deciding again.
-    fn collided(&mut self, pose: Pose) {
-        let Some(cell) = Cell::containing(pose.x, pose.y) else {
-            return;
-        };
-        let ahead = nearest_dir(pose.theta);
-        let (cx, cy) = cell.centre();
-        let (s, c) = pose.theta.sin_cos();
-        // The wall touched is the one the robot is pushing towards: ahead if past the centre.
-        if (pose.x - cx) * c + (pose.y - cy) * s > 0.0 {
-            let pushed = WallReading {
-                cell,
-                dir: ahead,
-                wall: Wall::Closed,
-            };
-            self.map.read(pushed, BUMP_READINGS);
-        }
-        self.pending = None;
-        self.commands = vec![Command::Move {
-            target: [cx, cy],
-            heading: dir_heading(ahead),
-            stop_at_target: true,
-        }];
     }
 
     /// Runs the current command; when it is done, the next; when none is left, asks the mission.

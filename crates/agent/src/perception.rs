@@ -1,4 +1,5 @@
-//! From IR readings to walls.
+//! The perception stage: from this cycle's readings, at the estimated pose, to what they say
+//! about the maze ([`perceive`] → [`Sighting`], the map update's input).
 //!
 //! * [`classify`] decides Open / Closed for the sides of the robot's cell with a *dynamic
 //!   threshold*: for each sensor, the lowest reading the simulator could give if the wall is
@@ -6,9 +7,15 @@
 //!   walls present) are computed for the current pose estimate; only when they are far apart is
 //!   the reading compared with their midpoint. It runs only while the robot is aligned with an
 //!   axis and near the cell's centre.
+//! * A collision is a [`Bump`]: the robot's cell and the direction it faces, and whether it was
+//!   past the centre, so that the wall it touched is the one ahead.
+//! * The cell whose centre the robot is at ([`near_centre_aligned`]) is where it has been, and
+//!   where the ground sensor's target is.
+use ciberpath_proto::Measures;
+
 use crate::estimate::wrap;
 use crate::ir_model::{ideal_reading, Pose};
-use crate::map::{Cell, Dir, GridMap, Wall, WallReading};
+use crate::map::{Bump, Cell, Dir, GridMap, Sighting, Wall, WallReading};
 use crate::scene::{scene_within, Unknowns};
 
 /// A wall reading needs the two hypotheses this far apart (on the 1/d scale: 6σ of the noise, so
@@ -21,6 +28,46 @@ pub const ALIGNED: f64 = 0.2;
 /// Largest offset from the cell centre, along and across the heading, for classification.
 const NEAR_CENTRE_ALONG: f64 = 0.45;
 const NEAR_CENTRE_ACROSS: f64 = 0.3;
+
+/// The perception stage. `angles`: the IR sensors' rim angles (radians) by id, `readings` this
+/// cycle's IR readings by id; with `classify_walls` false (a map known in advance) the walls are
+/// not read.
+pub fn perceive(
+    map: &GridMap,
+    pose: Pose,
+    angles: &[f64; 4],
+    readings: &[Option<f64>; 4],
+    measures: &Measures,
+    classify_walls: bool,
+) -> Sighting {
+    Sighting {
+        walls: if classify_walls {
+            classify(map, pose, angles, readings)
+        } else {
+            Vec::new()
+        },
+        bump: if measures.collision == Some(true) {
+            bump(pose)
+        } else {
+            None
+        },
+        centred: near_centre_aligned(pose),
+        on_target: measures.ground.is_some_and(|g| g >= 0),
+    }
+}
+
+/// The collision at `pose` (`None` outside any cell).
+fn bump(pose: Pose) -> Option<Bump> {
+    let cell = Cell::containing(pose.x, pose.y)?;
+    let (cx, cy) = cell.centre();
+    let (s, c) = pose.theta.sin_cos();
+    Some(Bump {
+        cell,
+        ahead: nearest_dir(pose.theta),
+        pushing_ahead: (pose.x - cx) * c + (pose.y - cy) * s > 0.0,
+    })
+}
+
 /// The axis direction nearest to an angle (radians).
 pub fn nearest_dir(angle: f64) -> Dir {
     Dir::from_heading_deg(wrap(angle).to_degrees())
@@ -187,6 +234,88 @@ mod tests {
             }),
             "{decided:?}"
         );
+    }
+
+    fn at(x: f64, y: f64, theta: f64) -> Pose {
+        Pose { x, y, theta }
+    }
+
+    #[test]
+    fn a_collision_is_a_bump_pushing_ahead_only_past_the_centre() {
+        let map = GridMap::new();
+        let bumped = Measures {
+            collision: Some(true),
+            ..Measures::default()
+        };
+        let sighting = |pose: Pose, measures: &Measures| {
+            perceive(&map, pose, &ANGLES, &[None; 4], measures, true)
+        };
+        let ahead = sighting(at(2.3, 0.1, 0.1), &bumped).bump;
+        assert_eq!(
+            ahead,
+            Some(Bump {
+                cell: Cell::new(0, 1),
+                ahead: Dir::East,
+                pushing_ahead: true
+            })
+        );
+        // Facing West at the same place: short of the centre.
+        let behind = sighting(at(2.3, 0.1, 3.1), &bumped).bump;
+        assert_eq!(
+            behind.map(|b| (b.ahead, b.pushing_ahead)),
+            Some((Dir::West, false))
+        );
+        let calm = Measures {
+            collision: Some(false),
+            ..Measures::default()
+        };
+        assert_eq!(sighting(at(2.3, 0.1, 0.1), &calm).bump, None);
+    }
+
+    #[test]
+    fn the_centred_cell_and_the_ground_sensor_are_handed_on() {
+        let map = GridMap::new();
+        let on_target = Measures {
+            ground: Some(0),
+            ..Measures::default()
+        };
+        let s = perceive(
+            &map,
+            at(-2.1, 4.2, 1.6),
+            &ANGLES,
+            &[None; 4],
+            &on_target,
+            true,
+        );
+        assert_eq!((s.centred, s.on_target), (Some(Cell::new(2, -1)), true));
+        let off_target = Measures {
+            ground: Some(-1),
+            ..Measures::default()
+        };
+        let s = perceive(
+            &map,
+            at(-1.2, 4.2, 1.6),
+            &ANGLES,
+            &[None; 4],
+            &off_target,
+            true,
+        );
+        assert_eq!((s.centred, s.on_target), (None, false), "off centre");
+    }
+
+    #[test]
+    fn walls_are_read_only_when_asked_for() {
+        let truth = corridor_map();
+        let pose = at(0.05, -0.03, 0.02);
+        let ir: Vec<Option<f64>> =
+            simulated(&scene(&truth, Cell::START, Unknowns::Absent, None), pose);
+        let ir = [ir[0], ir[1], ir[2], ir[3]];
+        let calm = Measures::default();
+        let learnt = perceive(&GridMap::new(), pose, &ANGLES, &ir, &calm, true);
+        assert_eq!(learnt.walls, classify(&GridMap::new(), pose, &ANGLES, &ir));
+        assert!(!learnt.walls.is_empty());
+        let known = perceive(&GridMap::new(), pose, &ANGLES, &ir, &calm, false);
+        assert!(known.walls.is_empty());
     }
 
     #[test]

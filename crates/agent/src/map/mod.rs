@@ -24,6 +24,7 @@ pub mod extent;
 pub mod grid;
 pub mod reading;
 pub mod text;
+pub mod update;
 pub mod wall;
 
 pub use extent::Extent;
@@ -32,6 +33,7 @@ pub use grid::{
 };
 pub use reading::{WallReading, READINGS_TO_DECIDE};
 pub use text::{to_path_text, tour};
+pub use update::{Bump, MapUpdate, Sighting, BUMP_READINGS};
 pub use wall::{Evidence, Observation, Resolution, Wall};
 
 /// A compass direction of the maze: North = +y (90°), East = +x (0°), South = −y, West = −x.
