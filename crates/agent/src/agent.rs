@@ -1,31 +1,37 @@
 //! The agent's cycle, one pure function: [`Agent::tick`] takes the Measures of a cycle and
 //! returns the Actions for the next one. No sockets, no clock, no access to the simulator.
 //!
+//! `tick` is the pipeline of the stages, each handing the next a typed value:
+//!
 //! ```text
-//! Measures → estimate (motor-model predict · compass / IR-wall update) → Pose
-//!          → map (IR → wall observations, never overwriting a known wall) → GridMap
-//!          → mission (the four states of the design) → path
-//!          → plan (the path's first straight run as Rotate / Move commands)
-//!          → control (P loops on heading and distance) → Actions
+//! Measures → estimate   (estimate/)        Estimator::estimate → Estimate (the pose)
+//!          → perception (perception.rs)    perceive            → Sighting (wall readings)
+//!          → map        (map/update.rs)    GridMap::update     → MapUpdate
+//!          → mission    (decision.rs)      Decider::react/next → Intent (Mission::decide inside)
+//!          → plan       (plan/commands.rs) commands_for        → Vec<Command>
+//!          → control    (control.rs)       control             → Wheels → Actions
 //! ```
+//!
+//! The last three run in a loop within the cycle ([`Agent::tick`]'s `drive`): when a command is
+//! done the next one runs, and when none is left the decision stage is asked again, so that a
+//! cycle's powers always come from the command in force.
 //!
 //! Timing (`physics.md` §2): the Actions sent after Measures t are applied in cycle t+1, so at
 //! each tick the filter first predicts one cycle (or as many as the Time advanced, when Measures
-//! were missed) with the command sent before, then fuses this cycle's readings.
+//! were missed) with the powers sent before, then fuses this cycle's readings.
 use ciberpath_proto::{Actions, Measures};
 
 use crate::control::{control, Command, ControlParams, Wheels};
+use crate::decision::Decider;
 use crate::estimate::{is_running, Estimate, Estimator, FilterParams};
 use crate::ir_model::Pose;
-use crate::map::{to_path_text, tour, Cell, Dir, GridMap, MapUpdate};
-use crate::mission::{Decision, Led, Mission, MissionOptions, State};
-use crate::perception::{nearest_dir, perceive};
+use crate::map::{to_path_text, tour, GridMap};
+use crate::mission::{Mission, MissionOptions, State};
+use crate::perception::perceive;
+use crate::plan::commands_for;
 
-/// Radius of the arcs on which corners are taken (the distance from a cell centre to its wall
-/// faces, so the arc is centred on the inner corner).
-const CORNER_RADIUS: f64 = 0.9;
-/// How far before the end of a run (lab units) the next decision is taken.
-const DECIDE_AHEAD: f64 = 0.45;
+/// Commands run at most in one cycle (a done command hands over to the next within the cycle).
+const COMMANDS_PER_TICK: usize = 4;
 
 /// Everything tunable about the agent, in one place.
 #[derive(Debug, Clone, PartialEq)]
@@ -70,7 +76,8 @@ impl Default for AgentConfig {
 pub struct Status {
     /// Mission state.
     pub state: State,
-    /// The estimated pose (agent frame), once initialised.
+    /// The estimated pose (agent frame) of the last cycle whose IR readings were fused (a
+    /// collision cycle keeps the one before), once initialised.
     pub pose: Option<Pose>,
     /// Cycle of the last Measures.
     pub time: u32,
@@ -92,51 +99,38 @@ pub struct Status {
 #[derive(Debug, Clone)]
 pub struct Agent {
     config: AgentConfig,
+    /// The IR sensors' rim angles in radians, by id.
     angles: [f64; 4],
     estimator: Estimator,
     map: GridMap,
-    mission: Mission,
+    decider: Decider,
+    /// The commands in force, the first one running.
+    commands: Vec<Command>,
     /// The last powers sent, clamped.
     sent: Wheels,
-    commands: Vec<Command>,
-    /// A decision taken on the approach to a cell, to apply on arrival.
-    pending: Option<(Cell, Decision)>,
-    /// How often the robot turned to look at an unknown side of a cell.
-    looks: std::collections::BTreeMap<(Cell, Dir), u32>,
-    leds: ciberpath_proto::Leds,
-    status: Status,
+    /// Cycle of the last Measures.
+    time: u32,
+    /// See [`Status::pose`].
+    pose: Option<Pose>,
+    token_found_cycle: Option<u32>,
 }
 
 impl Agent {
     /// A fresh agent, at the start cell, knowing nothing.
     pub fn new(config: AgentConfig) -> Agent {
         let angles = config.ir_angles_deg.map(f64::to_radians);
-        let mission = Mission::new(config.mission);
-        let map = config.known_map.clone().unwrap_or_default();
         let gps_sigma = config.use_gps.then_some(config.gps_sigma);
-        let estimator = Estimator::new(config.filter.clone(), angles, gps_sigma);
         Agent {
-            config,
             angles,
-            estimator,
-            map,
-            mission,
-            sent: Wheels::STOP,
+            estimator: Estimator::new(config.filter.clone(), angles, gps_sigma),
+            map: config.known_map.clone().unwrap_or_default(),
+            decider: Decider::new(config.mission),
             commands: Vec::new(),
-            pending: None,
-            looks: std::collections::BTreeMap::new(),
-            leds: ciberpath_proto::Leds::default(),
-            status: Status {
-                state: State::Exploring,
-                pose: None,
-                time: 0,
-                token_found_cycle: None,
-                proven_cycle: None,
-                returning_cycle: None,
-                end_cycle: None,
-                looks: 0,
-                decisions: 0,
-            },
+            sent: Wheels::STOP,
+            time: 0,
+            pose: None,
+            token_found_cycle: None,
+            config,
         }
     }
 
@@ -147,92 +141,83 @@ impl Agent {
 
     /// The mission.
     pub fn mission(&self) -> &Mission {
-        &self.mission
+        self.decider.mission()
     }
 
     /// Progress figures.
     pub fn status(&self) -> Status {
-        self.status
+        let progress = self.decider.progress();
+        Status {
+            state: progress.state,
+            pose: self.pose,
+            time: self.time,
+            token_found_cycle: self.token_found_cycle,
+            proven_cycle: progress.proven_cycle,
+            returning_cycle: progress.returning_cycle,
+            end_cycle: progress.end_cycle,
+            looks: progress.looks,
+            decisions: progress.decisions,
+        }
     }
 
     /// Whether the mission is over (EndLed asked for).
     pub fn finished(&self) -> bool {
-        self.status.state == State::Done
+        self.decider.progress().state == State::Done
     }
 
     /// The map file text (27 × 55, `protocol.md` §4.3) with the return path marked.
     pub fn map_text(&self) -> String {
-        self.map.to_map_text(self.mission.return_path())
+        self.map.to_map_text(self.mission().return_path())
     }
 
     /// The path file text (`protocol.md` §4.5): start → token → start along the return path.
     pub fn path_text(&self) -> String {
-        to_path_text(&tour(self.mission.return_path()))
+        to_path_text(&tour(self.mission().return_path()))
     }
 
-    /// One cycle: Measures in, Actions out.
+    /// One cycle: Measures in, Actions out. See the module documentation.
     pub fn tick(&mut self, measures: &Measures) -> Actions {
-        self.status.time = measures.time;
+        self.time = measures.time;
         let readings = ir_readings(measures);
         let estimate = self
             .estimator
             .estimate(measures, &readings, self.sent, &self.map);
         if estimate.walls_fused {
-            self.status.pose = Some(estimate.pose);
+            self.pose = Some(estimate.pose);
         }
         if !is_running(measures) || self.finished() {
             return self.actions(Wheels::STOP);
         }
+        let learn_walls = self.config.known_map.is_none();
         let sighting = perceive(
             &self.map,
             estimate.pose,
             &self.angles,
             &readings,
             measures,
-            self.config.known_map.is_none(),
+            learn_walls,
         );
         let update = self.map.update(&sighting);
-        self.react(&update, estimate.pose, measures.time);
-        let wheels = self.drive(&estimate, measures);
+        if update.token_found.is_some() {
+            self.token_found_cycle = Some(measures.time);
+        }
+        if let Some(intent) = self.decider.react(&update, estimate.pose) {
+            self.commands = commands_for(&intent);
+        }
+        let wheels = self.drive(&estimate);
         self.actions(wheels)
     }
 
-    /// The answer to the map update: after a collision, back off to the cell's centre before
-    /// deciding again (a decision waiting for an arrival no longer holds); on the token just
-    /// found, stop on its centre so the visit registers there.
-    fn react(&mut self, update: &MapUpdate, pose: Pose, time: u32) {
-        if let Some(bump) = update.bump {
-            self.pending = None;
-            let (cx, cy) = bump.cell.centre();
-            self.commands = vec![Command::Move {
-                target: [cx, cy],
-                heading: dir_heading(bump.ahead),
-                stop_at_target: true,
-            }];
-        }
-        if let Some(cell) = update.token_found {
-            self.status.token_found_cycle = Some(time);
-            let (x, y) = cell.centre();
-            self.commands = vec![Command::Move {
-                target: [x, y],
-                heading: dir_heading(nearest_dir(pose.theta)),
-                stop_at_target: true,
-            }];
-        }
-    }
-
-    /// Runs the current command; when it is done, the next; when none is left, asks the mission.
-    fn drive(&mut self, estimate: &Estimate, measures: &Measures) -> Wheels {
-        let (pose, outputs) = (estimate.pose, estimate.motor_outputs);
+    /// Decision → commands → control, within one cycle: runs the current command; when it is
+    /// done, the next; when none is left, takes the decision stage's next intent. On the last run
+    /// of the commands, the decision stage may take the next decision ahead.
+    fn drive(&mut self, estimate: &Estimate) -> Wheels {
+        let pose = estimate.pose;
         let params = self.cautious_control(estimate.sigma_across);
-        for _ in 0..4 {
+        for _ in 0..COMMANDS_PER_TICK {
             if self.commands.is_empty() {
-                let here = Cell::containing(pose.x, pose.y);
-                match self.pending.take() {
-                    Some((cell, decision)) if Some(cell) == here => {
-                        self.apply(decision, measures.time)
-                    }
-                    _ => self.decide(pose, measures),
+                if let Some(intent) = self.decider.next(&self.map, pose, self.time) {
+                    self.commands = commands_for(&intent);
                 }
             }
             let Some(command) = self.commands.first().copied() else {
@@ -244,20 +229,26 @@ impl Agent {
                 self.commands.remove(0);
                 return Wheels::STOP;
             }
+            // The last run of the commands, to a stop: the next decision may be taken ahead.
             if let Command::Move {
                 target,
                 heading,
                 stop_at_target: true,
             } = command
             {
-                if self.commands.len() == 1 && self.pending.is_none() {
-                    self.decide_ahead(target, heading, pose, measures);
+                if self.commands.len() == 1 {
+                    let ahead = self
+                        .decider
+                        .ahead(&self.map, target, heading, pose, self.time);
+                    if let Some(intent) = ahead {
+                        self.commands = commands_for(&intent);
+                    }
                 }
             }
             let Some(command) = self.commands.first().copied() else {
                 return Wheels::STOP;
             };
-            let out = control(&command, pose, outputs, &params);
+            let out = control(&command, pose, estimate.motor_outputs, &params);
             if !out.done {
                 return out.wheels();
             }
@@ -287,174 +278,23 @@ impl Agent {
         params
     }
 
-    /// On the approach to the end of a run, once that cell's sides are all known, asks the
-    /// mission what comes next. When the answer goes straight on (and switches no LED), the run
-    /// is extended so the robot does not stop; otherwise the decision waits for the arrival.
-    fn decide_ahead(&mut self, target: [f64; 2], heading: f64, pose: Pose, measures: &Measures) {
-        let Some(end) = Cell::containing(target[0], target[1]) else {
-            return;
-        };
-        if Cell::containing(pose.x, pose.y) != Some(end) {
-            return;
-        }
-        let (s, c) = heading.sin_cos();
-        let remaining = (target[0] - pose.x) * c + (target[1] - pose.y) * s;
-        if remaining > DECIDE_AHEAD || !self.map.unknown_sides(end).is_empty() {
-            return;
-        }
-        let dir = nearest_dir(heading);
-        let token_seen = self.map.token() == Some(end);
-        let decision = self.mission.decide(&self.map, end, dir, token_seen);
-        let straight_on = decision.leds.is_empty()
-            && decision.path.len() >= 2
-            && end.dir_to(decision.path[1]) == Some(dir);
-        if straight_on {
-            self.apply(decision, measures.time);
-        } else {
-            self.pending = Some((end, decision));
-        }
-    }
-
-    fn decide(&mut self, pose: Pose, measures: &Measures) {
-        let Some(robot) = Cell::containing(pose.x, pose.y) else {
-            return;
-        };
-        let heading = nearest_dir(pose.theta);
-        // Every side of the cell must be known before the mission can choose: turn to face an
-        // unknown side (the front sensor tells a wall from a passage best) and look for a few
-        // cycles. A side that stays unknown after two looks is left to the mission.
-        if let Some(&side) = self.map.unknown_sides(robot).first() {
-            let looks = self.looks.entry((robot, side)).or_insert(0);
-            if *looks < 2 {
-                *looks += 1;
-                self.status.looks += 1;
-                self.commands = vec![
-                    Command::Rotate {
-                        heading: dir_heading(side),
-                    },
-                    Command::Stop,
-                    Command::Stop,
-                ];
-                return;
-            }
-        }
-        let token_seen = self.map.token() == Some(robot);
-        let decision = self.mission.decide(&self.map, robot, heading, token_seen);
-        self.apply(decision, measures.time);
-    }
-
-    /// Takes a mission decision: LEDs, progress figures, and the commands of its first run.
-    fn apply(&mut self, decision: Decision, time: u32) {
-        self.status.decisions += 1;
-        if matches!(
-            decision.state,
-            State::ReturningToToken | State::ReturningHome | State::Done
-        ) && self.status.proven_cycle.is_none()
-        {
-            self.status.proven_cycle = Some(time);
-        }
-        self.status.state = decision.state;
-        for change in &decision.leds {
-            match change.led {
-                Led::Visiting => self.leds.visiting = change.on,
-                Led::Returning => {
-                    self.leds.returning = change.on;
-                    if change.on {
-                        self.status.returning_cycle.get_or_insert(time);
-                    }
-                }
-                Led::End => {
-                    self.leds.end = change.on;
-                    if change.on {
-                        self.status.end_cycle.get_or_insert(time);
-                    }
-                }
-            }
-        }
-        self.commands = plan_commands(&decision.path);
-        if self.commands.is_empty() {
-            // "Stay": hold for this cycle and ask again next time.
-            self.commands.push(Command::Stop);
-        }
-    }
-
+    /// The Actions: the powers clamped to the limit (and kept for the next prediction), and the
+    /// LEDs the decisions have switched.
     fn actions(&mut self, wheels: Wheels) -> Actions {
         let max = self.config.control.max_power;
         let (left, right) = (wheels.left.clamp(-max, max), wheels.right.clamp(-max, max));
         self.sent = Wheels { left, right };
+        let leds = self.decider.leds();
         Actions {
             left_motor: Some(left),
             right_motor: Some(right),
-            end_led: Some(self.leds.end),
-            returning_led: Some(self.leds.returning),
-            visiting_led: Some(self.leds.visiting),
+            end_led: Some(leds.end),
+            returning_led: Some(leds.returning),
+            visiting_led: Some(leds.visiting),
             sensor_requests: Vec::new(),
             say: None,
         }
     }
-}
-
-/// The whole of `path` (which starts at the robot's cell) as commands: one Move per straight
-/// run, the last one stopping on the path's last cell. A quarter turn inside the path is taken as
-/// an [`Command::Arc`] of radius [`CORNER_RADIUS`] around the corner of the turning cell, so the
-/// robot does not stop there; any other change of direction stops and turns in place.
-///
-/// The arc is safe in any cell: its centre is the inner corner of the turn (0.9 from the cell
-/// centre along both axes, where the wall faces meet), so the robot's centre stays 0.9 from that
-/// corner and farther from every other wall face of the cell (`physics.md` §1.3, §1.6).
-fn plan_commands(path: &[Cell]) -> Vec<Command> {
-    let mut commands = Vec::new();
-    let mut i = 0;
-    while i + 1 < path.len() {
-        let Some(dir) = path[i].dir_to(path[i + 1]) else {
-            return commands;
-        };
-        let mut end = i + 1;
-        while end + 1 < path.len() && path[end].dir_to(path[end + 1]) == Some(dir) {
-            end += 1;
-        }
-        let heading = dir_heading(dir);
-        let (cx, cy) = path[end].centre();
-        let turn = path
-            .get(end + 1)
-            .and_then(|next| path[end].dir_to(*next))
-            .filter(|next| *next == dir.left() || *next == dir.right());
-        match turn {
-            Some(next) => {
-                let (dx, dy) = delta(dir);
-                let (nx, ny) = delta(next);
-                let r = CORNER_RADIUS;
-                commands.push(Command::Move {
-                    target: [cx - r * dx, cy - r * dy],
-                    heading,
-                    stop_at_target: false,
-                });
-                commands.push(Command::Arc {
-                    centre: [cx - r * dx + r * nx, cy - r * dy + r * ny],
-                    radius: r,
-                    left: next == dir.left(),
-                    to_heading: dir_heading(next),
-                });
-            }
-            None => commands.push(Command::Move {
-                target: [cx, cy],
-                heading,
-                stop_at_target: true,
-            }),
-        }
-        i = end;
-    }
-    commands
-}
-
-/// The unit vector (x, y) of a direction.
-fn delta(dir: Dir) -> (f64, f64) {
-    let (dr, dc) = dir.delta();
-    (f64::from(dc), f64::from(dr))
-}
-
-fn dir_heading(dir: Dir) -> f64 {
-    dir.heading_deg().to_radians()
 }
 
 /// This cycle's IR readings by sensor id (`None` for a sensor not reported).
@@ -466,4 +306,63 @@ fn ir_readings(measures: &Measures) -> [Option<f64>; 4] {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use ciberpath_proto::{Buttons, IrReading};
+
+    use super::*;
+
+    fn measures(time: u32, start: bool) -> Measures {
+        Measures {
+            time,
+            compass: Some(0.0),
+            collision: Some(false),
+            buttons: Buttons { start, stop: false },
+            ..Measures::default()
+        }
+    }
+
+    #[test]
+    fn readings_are_placed_by_sensor_id_and_unknown_ids_ignored() {
+        let m = Measures {
+            ir: vec![
+                IrReading { id: 3, value: 1.5 },
+                IrReading { id: 0, value: 2.5 },
+                IrReading { id: 7, value: 9.0 },
+            ],
+            ..Measures::default()
+        };
+        assert_eq!(ir_readings(&m), [Some(2.5), None, None, Some(1.5)]);
+    }
+
+    #[test]
+    fn before_start_the_agent_stands_still_and_only_estimates() {
+        let mut agent = Agent::new(AgentConfig::default());
+        let actions = agent.tick(&measures(0, false));
+        assert_eq!(
+            (actions.left_motor, actions.right_motor),
+            (Some(0.0), Some(0.0))
+        );
+        assert_eq!(actions.end_led, Some(false));
+        let status = agent.status();
+        assert_eq!((status.time, status.decisions), (0, 0));
+        assert!(status.pose.is_some());
+    }
+
+    #[test]
+    fn once_started_the_agent_looks_at_the_unknown_sides_of_the_start_then_moves() {
+        let mut agent = Agent::new(AgentConfig::default());
+        agent.tick(&measures(0, false));
+        // Nothing seen: the first side looked at is North, a quarter turn left.
+        let turn = agent.tick(&measures(1, true));
+        let (left, right) = (
+            turn.left_motor.unwrap_or_default(),
+            turn.right_motor.unwrap_or_default(),
+        );
+        assert!(right > 0.0 && left < 0.0, "{turn:?}");
+        assert!(left.abs() <= 0.15 && right.abs() <= 0.15, "clamped");
+        assert_eq!(agent.status().looks, 1);
+    }
 }

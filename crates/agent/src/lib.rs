@@ -5,6 +5,7 @@
 
 mod agent;
 pub mod control;
+pub mod decision;
 pub mod estimate;
 pub mod ir_model;
 pub mod known_map;

@@ -1,5 +1,6 @@
 //! Planning on the [`GridMap`](crate::map::GridMap): shortest cell paths, distance maps, the
-//! nearest frontier, and the proof that the best token–start path is the shortest one.
+//! nearest frontier, and the proof that the best token–start path is the shortest one; and the
+//! command planner, from what the decision stage intends to the controller's commands.
 //!
 //! * The graph: the possible nodes of the map, 4-connected, one unit per cell step. A step is
 //!   allowed through an Open wall, and through an Unknown one only when planning with
@@ -9,12 +10,16 @@
 //! * [`proof`]: "proven shortest" as a computed fact (STYLE habit 7): the shortest token–start
 //!   path with unknown walls Closed has the length of the one with unknown walls Open; and the
 //!   seed's choice of where to explore after the token until that holds.
+//! * [`commands`]: an [`Intent`] (follow a path, look at a side, stop on a cell's centre) as
+//!   Move / Arc / Rotate / Stop commands.
 //!
 //! Every path in this crate is a `Vec<Cell>` that starts at its origin and ends at its
 //! destination, consecutive cells being 4-neighbours; its length in steps is `len() − 1`.
+pub mod commands;
 pub mod proof;
 pub mod search;
 
+pub use commands::{commands_for, Intent, CORNER_RADIUS};
 pub use proof::{after_token_target, after_token_target_with, prove, ProofStatus, TargetOrder};
 pub use search::{astar, distances, nearest_frontier, nearest_where, passable, DistanceMap};
 
