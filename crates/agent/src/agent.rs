@@ -28,7 +28,7 @@ use crate::ir_model::Pose;
 use crate::map::{to_path_text, tour, GridMap};
 use crate::mission::{Mission, MissionOptions, State};
 use crate::perception::perceive;
-use crate::plan::commands_for;
+use crate::plan::{commands_for, Intent};
 
 /// Commands run at most in one cycle (a done command hands over to the next within the cycle).
 const COMMANDS_PER_TICK: usize = 4;
@@ -202,7 +202,7 @@ impl Agent {
             self.token_found_cycle = Some(measures.time);
         }
         if let Some(intent) = self.decider.react(&update, estimate.pose) {
-            self.commands = commands_for(&intent);
+            self.plan(&intent);
         }
         let wheels = self.drive(&estimate);
         self.actions(wheels)
@@ -217,7 +217,7 @@ impl Agent {
         for _ in 0..COMMANDS_PER_TICK {
             if self.commands.is_empty() {
                 if let Some(intent) = self.decider.next(&self.map, pose, self.time) {
-                    self.commands = commands_for(&intent);
+                    self.plan(&intent);
                 }
             }
             let Some(command) = self.commands.first().copied() else {
@@ -241,7 +241,7 @@ impl Agent {
                         .decider
                         .ahead(&self.map, target, heading, pose, self.time);
                     if let Some(intent) = ahead {
-                        self.commands = commands_for(&intent);
+                        self.plan(&intent);
                     }
                 }
             }
@@ -258,6 +258,11 @@ impl Agent {
             }
         }
         Wheels::STOP
+    }
+
+    /// The plan stage, the only writer of the commands: `intent` replaces the commands in force.
+    fn plan(&mut self, intent: &Intent) {
+        self.commands = commands_for(intent);
     }
 
     /// The control parameters for this cycle: where no wall has been measured for a while (an

@@ -44,16 +44,16 @@ pub const GRID_COLS: i32 = 2 * MAX_COL_OFFSET + 1;
 pub const GRID_ROWS: i32 = 2 * MAX_ROW_OFFSET + 1;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-struct WallRecord {
+pub(super) struct WallRecord {
     observed: Wall,
     evidence: Evidence,
     /// Net readings (+ Closed, − Open) while the wall is Unknown: see [`super::reading`].
-    undecided: i32,
+    pub(super) undecided: i32,
 }
 
 /// Where a wall's record lives, and whether it is on the edge of the node grid.
 #[derive(Debug, Clone, Copy)]
-struct WallKey {
+pub(super) struct WallKey {
     horizontal: bool,
     index: usize,
     grid_edge: bool,
@@ -134,20 +134,6 @@ impl GridMap {
         self.key(cell, dir)
             .map(|key| self.record(key).evidence)
             .unwrap_or_default()
-    }
-
-    /// The net readings (+ Closed, − Open) of the wall on side `dir` of `cell` not yet enough to
-    /// decide it (zero outside the grid); see [`super::reading`].
-    pub fn undecided(&self, cell: Cell, dir: Dir) -> i32 {
-        self.key(cell, dir)
-            .map(|key| self.record(key).undecided)
-            .unwrap_or_default()
-    }
-
-    /// The tally of [`GridMap::undecided`], to count on (`None` outside the grid).
-    pub(super) fn undecided_mut(&mut self, cell: Cell, dir: Dir) -> Option<&mut i32> {
-        let key = self.key(cell, dir)?;
-        Some(&mut self.record_mut(key).undecided)
     }
 
     /// Records an observation of the wall on side `dir` of `cell` (the neighbour sees the same
@@ -305,7 +291,7 @@ impl GridMap {
         node_index(cell)
     }
 
-    fn key(&self, cell: Cell, dir: Dir) -> Option<WallKey> {
+    pub(super) fn key(&self, cell: Cell, dir: Dir) -> Option<WallKey> {
         if !self.contains(cell) {
             return None;
         }
@@ -331,7 +317,7 @@ impl GridMap {
         })
     }
 
-    fn record(&self, key: WallKey) -> &WallRecord {
+    pub(super) fn record(&self, key: WallKey) -> &WallRecord {
         if key.horizontal {
             &self.horizontal[key.index]
         } else {
@@ -339,7 +325,7 @@ impl GridMap {
         }
     }
 
-    fn record_mut(&mut self, key: WallKey) -> &mut WallRecord {
+    pub(super) fn record_mut(&mut self, key: WallKey) -> &mut WallRecord {
         if key.horizontal {
             &mut self.horizontal[key.index]
         } else {

@@ -31,6 +31,14 @@ pub struct WallReading {
 }
 
 impl GridMap {
+    /// The net readings (+ Closed, − Open) of the wall on side `dir` of `cell` not yet enough to
+    /// decide it (zero outside the grid).
+    pub fn undecided(&self, cell: Cell, dir: Dir) -> i32 {
+        self.key(cell, dir)
+            .map(|key| self.record(key).undecided)
+            .unwrap_or_default()
+    }
+
     /// Counts `reading` as `weight` readings of its wall: see the module documentation.
     pub fn read(&mut self, reading: WallReading, weight: u32) {
         let WallReading { cell, dir, wall } = reading;
@@ -45,10 +53,11 @@ impl GridMap {
             }
             return;
         }
-        // An Unknown wall is always inside the grid, so it has a tally.
-        let Some(tally) = self.undecided_mut(cell, dir) else {
+        // An Unknown wall is always inside the grid, so it has a record.
+        let Some(key) = self.key(cell, dir) else {
             return;
         };
+        let tally = &mut self.record_mut(key).undecided;
         let weight = i32::try_from(weight).unwrap_or(i32::MAX);
         *tally = if wall == Wall::Closed {
             tally.saturating_add(weight)
