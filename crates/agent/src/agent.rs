@@ -1,38 +1,37 @@
 //! The agent's cycle, one pure function: [`Agent::tick`] takes the Measures of a cycle and
 //! returns the Actions for the next one. No sockets, no clock, no access to the simulator.
 //!
+//! `tick` is the pipeline of the stages, each handing the next a typed value:
+//!
 //! ```text
-//! Measures → estimate (motor-model predict · compass / IR-wall update) → Pose
-//!          → map (IR → wall observations, never overwriting a known wall) → GridMap
-//!          → mission (the four states of the design) → path
-//!          → plan (the path's first straight run as Rotate / Move commands)
-//!          → control (P loops on heading and distance) → Actions
+//! Measures → estimate   (estimate/)        Estimator::estimate → Estimate (the pose)
+//!          → perception (perception.rs)    perceive            → Sighting (wall readings)
+//!          → map        (map/update.rs)    GridMap::update     → MapUpdate
+//!          → mission    (decision.rs)      Decider::react/next → Intent (Mission::decide inside)
+//!          → plan       (plan/commands.rs) commands_for        → Vec<Command>
+//!          → control    (control.rs)       control             → Wheels → Actions
 //! ```
+//!
+//! The last three run in a loop within the cycle ([`Agent::tick`]'s `drive`): when a command is
+//! done the next one runs, and when none is left the decision stage is asked again, so that a
+//! cycle's powers always come from the command in force.
 //!
 //! Timing (`physics.md` §2): the Actions sent after Measures t are applied in cycle t+1, so at
 //! each tick the filter first predicts one cycle (or as many as the Time advanced, when Measures
-//! were missed) with the command sent before, then fuses this cycle's readings.
+//! were missed) with the powers sent before, then fuses this cycle's readings.
 use ciberpath_proto::{Actions, Measures};
 
-use crate::control::{control, Command, ControlParams};
-use crate::estimate::{FilterParams, PoseFilter};
-use crate::ir_model::{predict, Pose};
-use crate::map::{to_path_text, tour, Cell, Dir, GridMap, Observation, Wall};
-use crate::mission::{Decision, Led, Mission, MissionOptions, State};
-use crate::perception::{classify, near_centre_aligned, nearest_dir, scene, Unknowns};
+use crate::control::{control, Command, ControlParams, Wheels};
+use crate::decision::Decider;
+use crate::estimate::{is_running, Estimate, Estimator, FilterParams};
+use crate::ir_model::Pose;
+use crate::map::{to_path_text, tour, GridMap};
+use crate::mission::{Mission, MissionOptions, State};
+use crate::perception::perceive;
+use crate::plan::{commands_for, Intent};
 
-/// A reading is used by the filter only when the predicted distance is below this (the 1/d
-/// noise makes farther ones nearly uninformative).
-const IR_USEFUL_DISTANCE: f64 = 1.6;
-/// Radius of the arcs on which corners are taken (the distance from a cell centre to its wall
-/// faces, so the arc is centred on the inner corner).
-const CORNER_RADIUS: f64 = 0.9;
-/// Readings over which the GPS offset is averaged.
-const GPS_WINDOW: u32 = 400;
-/// Readings needed (net, one state over the other) before a wall goes on the map.
-const VOTES_TO_DECIDE: i32 = 3;
-/// How far before the end of a run (lab units) the next decision is taken.
-const DECIDE_AHEAD: f64 = 0.45;
+/// Commands run at most in one cycle (a done command hands over to the next within the cycle).
+const COMMANDS_PER_TICK: usize = 4;
 
 /// Everything tunable about the agent, in one place.
 #[derive(Debug, Clone, PartialEq)]
@@ -77,7 +76,8 @@ impl Default for AgentConfig {
 pub struct Status {
     /// Mission state.
     pub state: State,
-    /// The estimated pose (agent frame), once initialised.
+    /// The estimated pose (agent frame) of the last cycle whose IR readings were fused (a
+    /// collision cycle keeps the one before), once initialised.
     pub pose: Option<Pose>,
     /// Cycle of the last Measures.
     pub time: u32,
@@ -99,58 +99,38 @@ pub struct Status {
 #[derive(Debug, Clone)]
 pub struct Agent {
     config: AgentConfig,
+    /// The IR sensors' rim angles in radians, by id.
     angles: [f64; 4],
-    filter: Option<PoseFilter>,
+    estimator: Estimator,
     map: GridMap,
-    /// The GPS offset estimate (x, y) and the number of readings behind it.
-    gps_origin: Option<(f64, f64, u32)>,
-    mission: Mission,
-    last_time: Option<u32>,
-    /// The last command sent, (left, right), clamped.
-    sent: (f64, f64),
+    decider: Decider,
+    /// The commands in force, the first one running.
     commands: Vec<Command>,
-    /// Wall readings not yet on the map: + for Closed, − for Open (keyed by the north or east
-    /// side of a cell).
-    votes: std::collections::BTreeMap<(Cell, Dir), i32>,
-    /// A decision taken on the approach to a cell, to apply on arrival.
-    pending: Option<(Cell, Decision)>,
-    /// How often the robot turned to look at an unknown side of a cell.
-    looks: std::collections::BTreeMap<(Cell, Dir), u32>,
-    leds: ciberpath_proto::Leds,
-    status: Status,
+    /// The last powers sent, clamped.
+    sent: Wheels,
+    /// Cycle of the last Measures.
+    time: u32,
+    /// See [`Status::pose`].
+    pose: Option<Pose>,
+    token_found_cycle: Option<u32>,
 }
 
 impl Agent {
     /// A fresh agent, at the start cell, knowing nothing.
     pub fn new(config: AgentConfig) -> Agent {
         let angles = config.ir_angles_deg.map(f64::to_radians);
-        let mission = Mission::new(config.mission);
-        let map = config.known_map.clone().unwrap_or_default();
+        let gps_sigma = config.use_gps.then_some(config.gps_sigma);
         Agent {
-            config,
             angles,
-            filter: None,
-            map,
-            gps_origin: None,
-            mission,
-            last_time: None,
-            sent: (0.0, 0.0),
+            estimator: Estimator::new(config.filter.clone(), angles, gps_sigma),
+            map: config.known_map.clone().unwrap_or_default(),
+            decider: Decider::new(config.mission),
             commands: Vec::new(),
-            votes: std::collections::BTreeMap::new(),
-            pending: None,
-            looks: std::collections::BTreeMap::new(),
-            leds: ciberpath_proto::Leds::default(),
-            status: Status {
-                state: State::Exploring,
-                pose: None,
-                time: 0,
-                token_found_cycle: None,
-                proven_cycle: None,
-                returning_cycle: None,
-                end_cycle: None,
-                looks: 0,
-                decisions: 0,
-            },
+            sent: Wheels::STOP,
+            time: 0,
+            pose: None,
+            token_found_cycle: None,
+            config,
         }
     }
 
@@ -161,269 +141,128 @@ impl Agent {
 
     /// The mission.
     pub fn mission(&self) -> &Mission {
-        &self.mission
+        self.decider.mission()
     }
 
     /// Progress figures.
     pub fn status(&self) -> Status {
-        self.status
+        let progress = self.decider.progress();
+        Status {
+            state: progress.state,
+            pose: self.pose,
+            time: self.time,
+            token_found_cycle: self.token_found_cycle,
+            proven_cycle: progress.proven_cycle,
+            returning_cycle: progress.returning_cycle,
+            end_cycle: progress.end_cycle,
+            looks: progress.looks,
+            decisions: progress.decisions,
+        }
     }
 
     /// Whether the mission is over (EndLed asked for).
     pub fn finished(&self) -> bool {
-        self.status.state == State::Done
+        self.decider.progress().state == State::Done
     }
 
     /// The map file text (27 × 55, `protocol.md` §4.3) with the return path marked.
     pub fn map_text(&self) -> String {
-        self.map.to_map_text(self.mission.return_path())
+        self.map.to_map_text(self.mission().return_path())
     }
 
     /// The path file text (`protocol.md` §4.5): start → token → start along the return path.
     pub fn path_text(&self) -> String {
-        to_path_text(&tour(self.mission.return_path()))
+        to_path_text(&tour(self.mission().return_path()))
     }
 
-    /// One cycle: Measures in, Actions out.
+    /// One cycle: Measures in, Actions out. See the module documentation.
     pub fn tick(&mut self, measures: &Measures) -> Actions {
-        self.status.time = measures.time;
-        let readings = self.readings(measures);
-        if self.filter.is_none() {
-            self.initialise(measures);
+        self.time = measures.time;
+        let readings = ir_readings(measures);
+        let estimate = self
+            .estimator
+            .estimate(measures, &readings, self.sent, &self.map);
+        if estimate.walls_fused {
+            self.pose = Some(estimate.pose);
         }
-        let running = measures.buttons.start && !measures.leds.end;
-        if running {
-            self.predict(measures);
+        if !is_running(measures) || self.finished() {
+            return self.actions(Wheels::STOP);
         }
-        self.last_time = Some(measures.time);
-        self.update(measures, &readings);
-        if !running || self.finished() {
-            return self.actions(0.0, 0.0);
+        let learn_walls = self.config.known_map.is_none();
+        let sighting = perceive(
+            &self.map,
+            estimate.pose,
+            &self.angles,
+            &readings,
+            measures,
+            learn_walls,
+        );
+        let update = self.map.update(&sighting);
+        if update.token_found.is_some() {
+            self.token_found_cycle = Some(measures.time);
         }
-        let Some(pose) = self.filter.as_ref().map(PoseFilter::pose) else {
-            return self.actions(0.0, 0.0);
-        };
-        self.perceive(pose, &readings, measures);
-        let (left, right) = self.drive(pose, measures);
-        self.actions(left, right)
+        if let Some(intent) = self.decider.react(&update, estimate.pose) {
+            self.plan(&intent);
+        }
+        let wheels = self.drive(&estimate);
+        self.actions(wheels)
     }
 
-    fn readings(&self, measures: &Measures) -> [Option<f64>; 4] {
-        let mut out = [None; 4];
-        for ir in &measures.ir {
-            if let Some(slot) = out.get_mut(ir.id as usize) {
-                *slot = Some(ir.value);
-            }
-        }
-        out
-    }
-
-    /// The start pose: the start cell's centre, heading from the compass snapped to the nearest
-    /// quarter turn (the robot starts facing 0°, 90°, 180° or −90°).
-    fn initialise(&mut self, measures: &Measures) {
-        let heading = measures
-            .compass
-            .map(|c| nearest_dir(c.to_radians()).heading_deg().to_radians())
-            .unwrap_or(0.0);
-        self.filter = Some(PoseFilter::new(
-            Pose {
-                x: 0.0,
-                y: 0.0,
-                theta: heading,
-            },
-            0.01,
-            1f64.to_radians(),
-            self.config.filter.clone(),
-        ));
-    }
-
-    fn predict(&mut self, measures: &Measures) {
-        let Some(filter) = self.filter.as_mut() else {
-            return;
-        };
-        let elapsed = match self.last_time {
-            Some(last) => measures.time.saturating_sub(last),
-            None => 0,
-        };
-        let collided = measures.collision == Some(true);
-        for k in 0..elapsed {
-            filter.predict(self.sent.1, self.sent.0, collided && k + 1 == elapsed);
-        }
-        filter.normalise();
-    }
-
-    fn update(&mut self, measures: &Measures, readings: &[Option<f64>; 4]) {
-        let Some(filter) = self.filter.as_mut() else {
-            return;
-        };
-        if let Some(compass) = measures.compass {
-            filter.update_compass(compass);
-        }
-        if let (true, Some(gps)) = (self.config.use_gps, measures.gps) {
-            // The GPS reports position + a constant unknown offset + noise (physics.md §9). The
-            // offset is estimated as the running mean of (GPS − estimate), over a window of
-            // GPS_WINDOW readings, and the fix is what remains.
-            let pose = filter.pose();
-            let (ox, oy, n) = self
-                .gps_origin
-                .get_or_insert((gps.x - pose.x, gps.y - pose.y, 0));
-            *n += 1;
-            let alpha = 1.0 / f64::from((*n).min(GPS_WINDOW));
-            *ox += alpha * (gps.x - pose.x - *ox);
-            *oy += alpha * (gps.y - pose.y - *oy);
-            let (ox, oy) = (*ox, *oy);
-            filter.update_position(gps.x - ox, gps.y - oy, self.config.gps_sigma);
-        }
-        if measures.collision == Some(true) {
-            return;
-        }
-        let Some(cell) = Cell::containing(filter.pose().x, filter.pose().y) else {
-            return;
-        };
-        let believed = scene(&self.map, cell, Unknowns::Uncertain, None);
-        for (phi, reading) in self.angles.iter().zip(readings) {
-            let Some(z) = *reading else { continue };
-            if !(0.0..50.0).contains(&z) {
-                continue;
-            }
-            if let Some(prediction) = predict(&believed, filter.pose(), *phi) {
-                if prediction.d < IR_USEFUL_DISTANCE {
-                    filter.update_ir(z, &prediction);
-                }
-            }
-        }
-        self.status.pose = Some(filter.pose());
-    }
-
-    fn perceive(&mut self, pose: Pose, readings: &[Option<f64>; 4], measures: &Measures) {
-        if self.config.known_map.is_none() {
-            for reading in classify(&self.map, pose, &self.angles, readings) {
-                self.vote(reading.cell, reading.dir, reading.wall, 1);
-            }
-        }
-        if measures.collision == Some(true) {
-            self.collided(pose);
-        }
-        if let Some(cell) = near_centre_aligned(pose) {
-            self.map.mark_visited(cell);
-            if measures.ground.is_some_and(|g| g >= 0)
-                && cell != Cell::START
-                && self.map.token().is_none()
-            {
-                self.map.set_token(cell);
-                self.status.token_found_cycle = Some(measures.time);
-                // Stop here so the visit is registered on the target.
-                let (x, y) = cell.centre();
-                self.commands = vec![Command::Move {
-                    target: [x, y],
-                    heading: nearest_dir(pose.theta).heading_deg().to_radians(),
-                    stop_at_target: true,
-                }];
-            }
-        }
-    }
-
-    /// Counts one reading of a wall. A wall reaches the map only after [`VOTES_TO_DECIDE`]
-    /// readings more for one state than for the other, so a single noisy reading (1/d noise is
-    /// gaussian: a 3σ reading happens every few hundred) cannot send the robot through a wall.
-    /// Once on the map, readings go on as evidence there, and a contradicting majority flips it.
-    fn vote(&mut self, cell: Cell, dir: Dir, wall: Wall, weight: i32) {
-        let key = if matches!(dir, Dir::North | Dir::East) {
-            (cell, dir)
-        } else {
-            (cell.step(dir), dir.opposite())
-        };
-        if self.map.wall(cell, dir) != Wall::Unknown {
-            for _ in 0..weight {
-                if let Observation::Conflict { .. } = self.map.observe(cell, dir, wall) {
-                    self.map.resolve_by_majority(cell, dir);
-                }
-            }
-            return;
-        }
-        let tally = self.votes.entry(key).or_insert(0);
-        *tally += if wall == Wall::Closed {
-            weight
-        } else {
-            -weight
-        };
-        if tally.abs() >= VOTES_TO_DECIDE {
-            let decided = if *tally > 0 { Wall::Closed } else { Wall::Open };
-            self.votes.remove(&key);
-            self.map.observe(cell, dir, decided);
-        }
-    }
-
-    /// The simulator cancelled a move (a wall the map got wrong, or a control error): count the
-    /// wall ahead as closed, strongly, and back off to the cell centre before deciding again.
-    fn collided(&mut self, pose: Pose) {
-        let Some(cell) = Cell::containing(pose.x, pose.y) else {
-            return;
-        };
-        let ahead = nearest_dir(pose.theta);
-        let (cx, cy) = cell.centre();
-        let (s, c) = pose.theta.sin_cos();
-        // The wall touched is the one the robot is pushing towards: ahead if past the centre.
-        if (pose.x - cx) * c + (pose.y - cy) * s > 0.0 {
-            self.vote(cell, ahead, Wall::Closed, VOTES_TO_DECIDE * 3);
-        }
-        self.pending = None;
-        self.commands = vec![Command::Move {
-            target: [cx, cy],
-            heading: dir_heading(ahead),
-            stop_at_target: true,
-        }];
-    }
-
-    /// Runs the current command; when it is done, the next; when none is left, asks the mission.
-    fn drive(&mut self, pose: Pose, measures: &Measures) -> (f64, f64) {
-        let outputs = self
-            .filter
-            .as_ref()
-            .map(PoseFilter::motor_outputs)
-            .unwrap_or((0.0, 0.0));
-        for _ in 0..4 {
+    /// Decision → commands → control, within one cycle: runs the current command; when it is
+    /// done, the next; when none is left, takes the decision stage's next intent. On the last run
+    /// of the commands, the decision stage may take the next decision ahead.
+    fn drive(&mut self, estimate: &Estimate) -> Wheels {
+        let pose = estimate.pose;
+        let params = self.cautious_control(estimate.sigma_across);
+        for _ in 0..COMMANDS_PER_TICK {
             if self.commands.is_empty() {
-                let here = Cell::containing(pose.x, pose.y);
-                match self.pending.take() {
-                    Some((cell, decision)) if Some(cell) == here => {
-                        self.apply(decision, measures.time)
-                    }
-                    _ => self.decide(pose, measures),
+                if let Some(intent) = self.decider.next(&self.map, pose, self.time) {
+                    self.plan(&intent);
                 }
             }
             let Some(command) = self.commands.first().copied() else {
-                return (0.0, 0.0);
+                return Wheels::STOP;
             };
             if command == Command::Stop {
                 // A hold lasts one whole cycle, so what was decided with it (an LED) is sent
                 // while the robot stands still.
                 self.commands.remove(0);
-                return (0.0, 0.0);
+                return Wheels::STOP;
             }
+            // The last run of the commands, to a stop: the next decision may be taken ahead.
             if let Command::Move {
                 target,
                 heading,
                 stop_at_target: true,
             } = command
             {
-                if self.commands.len() == 1 && self.pending.is_none() {
-                    self.decide_ahead(target, heading, pose, measures);
+                if self.commands.len() == 1 {
+                    let ahead = self
+                        .decider
+                        .ahead(&self.map, target, heading, pose, self.time);
+                    if let Some(intent) = ahead {
+                        self.plan(&intent);
+                    }
                 }
             }
             let Some(command) = self.commands.first().copied() else {
-                return (0.0, 0.0);
+                return Wheels::STOP;
             };
-            let out = control(&command, pose, outputs, &self.cautious_control());
+            let out = control(&command, pose, estimate.motor_outputs, &params);
             if !out.done {
-                return (out.left, out.right);
+                return out.wheels();
             }
             self.commands.remove(0);
             if self.commands.is_empty() && self.finished() {
-                return (0.0, 0.0);
+                return Wheels::STOP;
             }
         }
-        (0.0, 0.0)
+        Wheels::STOP
+    }
+
+    /// The plan stage, the only writer of the commands: `intent` replaces the commands in force.
+    fn plan(&mut self, intent: &Intent) {
+        self.commands = commands_for(intent);
     }
 
     /// The control parameters for this cycle: where no wall has been measured for a while (an
@@ -431,187 +270,104 @@ impl Agent {
     /// drift from the heading error then grows with the speed (the motor noise that perturbs the
     /// heading is proportional to the output, physics.md §3.2, while the compass corrects it at
     /// a fixed rate per cycle).
-    fn cautious_control(&self) -> ControlParams {
+    ///
+    /// Only the lateral uncertainty `sigma_across` counts: along the run it does not steer the
+    /// robot into a wall.
+    fn cautious_control(&self, sigma_across: f64) -> ControlParams {
         let mut params = self.config.control.clone();
-        if let Some(filter) = &self.filter {
-            // Only the lateral uncertainty: along the run it does not steer the robot into a
-            // wall.
-            let sigma = filter.sigma_across();
-            let (calm, wary) = (self.config.caution_from, 2.0 * self.config.caution_from);
-            if sigma > calm {
-                let t = ((sigma - calm) / (wary - calm)).min(1.0);
-                params.max_power *= 1.0 - 0.5 * t;
-            }
+        let (calm, wary) = (self.config.caution_from, 2.0 * self.config.caution_from);
+        if sigma_across > calm {
+            let t = ((sigma_across - calm) / (wary - calm)).min(1.0);
+            params.max_power *= 1.0 - 0.5 * t;
         }
         params
     }
 
-    /// On the approach to the end of a run, once that cell's sides are all known, asks the
-    /// mission what comes next. When the answer goes straight on (and switches no LED), the run
-    /// is extended so the robot does not stop; otherwise the decision waits for the arrival.
-    fn decide_ahead(&mut self, target: [f64; 2], heading: f64, pose: Pose, measures: &Measures) {
-        let Some(end) = Cell::containing(target[0], target[1]) else {
-            return;
-        };
-        if Cell::containing(pose.x, pose.y) != Some(end) {
-            return;
-        }
-        let (s, c) = heading.sin_cos();
-        let remaining = (target[0] - pose.x) * c + (target[1] - pose.y) * s;
-        if remaining > DECIDE_AHEAD || !self.map.unknown_sides(end).is_empty() {
-            return;
-        }
-        let dir = nearest_dir(heading);
-        let token_seen = self.map.token() == Some(end);
-        let decision = self.mission.decide(&self.map, end, dir, token_seen);
-        let straight_on = decision.leds.is_empty()
-            && decision.path.len() >= 2
-            && end.dir_to(decision.path[1]) == Some(dir);
-        if straight_on {
-            self.apply(decision, measures.time);
-        } else {
-            self.pending = Some((end, decision));
-        }
-    }
-
-    fn decide(&mut self, pose: Pose, measures: &Measures) {
-        let Some(robot) = Cell::containing(pose.x, pose.y) else {
-            return;
-        };
-        let heading = nearest_dir(pose.theta);
-        // Every side of the cell must be known before the mission can choose: turn to face an
-        // unknown side (the front sensor tells a wall from a passage best) and look for a few
-        // cycles. A side that stays unknown after two looks is left to the mission.
-        if let Some(&side) = self.map.unknown_sides(robot).first() {
-            let looks = self.looks.entry((robot, side)).or_insert(0);
-            if *looks < 2 {
-                *looks += 1;
-                self.status.looks += 1;
-                self.commands = vec![
-                    Command::Rotate {
-                        heading: dir_heading(side),
-                    },
-                    Command::Stop,
-                    Command::Stop,
-                ];
-                return;
-            }
-        }
-        let token_seen = self.map.token() == Some(robot);
-        let decision = self.mission.decide(&self.map, robot, heading, token_seen);
-        self.apply(decision, measures.time);
-    }
-
-    /// Takes a mission decision: LEDs, progress figures, and the commands of its first run.
-    fn apply(&mut self, decision: Decision, time: u32) {
-        self.status.decisions += 1;
-        if matches!(
-            decision.state,
-            State::ReturningToToken | State::ReturningHome | State::Done
-        ) && self.status.proven_cycle.is_none()
-        {
-            self.status.proven_cycle = Some(time);
-        }
-        self.status.state = decision.state;
-        for change in &decision.leds {
-            match change.led {
-                Led::Visiting => self.leds.visiting = change.on,
-                Led::Returning => {
-                    self.leds.returning = change.on;
-                    if change.on {
-                        self.status.returning_cycle.get_or_insert(time);
-                    }
-                }
-                Led::End => {
-                    self.leds.end = change.on;
-                    if change.on {
-                        self.status.end_cycle.get_or_insert(time);
-                    }
-                }
-            }
-        }
-        self.commands = plan_commands(&decision.path);
-        if self.commands.is_empty() {
-            // "Stay": hold for this cycle and ask again next time.
-            self.commands.push(Command::Stop);
-        }
-    }
-
-    fn actions(&mut self, left: f64, right: f64) -> Actions {
+    /// The Actions: the powers clamped to the limit (and kept for the next prediction), and the
+    /// LEDs the decisions have switched.
+    fn actions(&mut self, wheels: Wheels) -> Actions {
         let max = self.config.control.max_power;
-        let (left, right) = (left.clamp(-max, max), right.clamp(-max, max));
-        self.sent = (left, right);
+        let (left, right) = (wheels.left.clamp(-max, max), wheels.right.clamp(-max, max));
+        self.sent = Wheels { left, right };
+        let leds = self.decider.leds();
         Actions {
             left_motor: Some(left),
             right_motor: Some(right),
-            end_led: Some(self.leds.end),
-            returning_led: Some(self.leds.returning),
-            visiting_led: Some(self.leds.visiting),
+            end_led: Some(leds.end),
+            returning_led: Some(leds.returning),
+            visiting_led: Some(leds.visiting),
             sensor_requests: Vec::new(),
             say: None,
         }
     }
 }
 
-/// The whole of `path` (which starts at the robot's cell) as commands: one Move per straight
-/// run, the last one stopping on the path's last cell. A quarter turn inside the path is taken as
-/// an [`Command::Arc`] of radius [`CORNER_RADIUS`] around the corner of the turning cell, so the
-/// robot does not stop there; any other change of direction stops and turns in place.
-///
-/// The arc is safe in any cell: its centre is the inner corner of the turn (0.9 from the cell
-/// centre along both axes, where the wall faces meet), so the robot's centre stays 0.9 from that
-/// corner and farther from every other wall face of the cell (`physics.md` §1.3, §1.6).
-fn plan_commands(path: &[Cell]) -> Vec<Command> {
-    let mut commands = Vec::new();
-    let mut i = 0;
-    while i + 1 < path.len() {
-        let Some(dir) = path[i].dir_to(path[i + 1]) else {
-            return commands;
-        };
-        let mut end = i + 1;
-        while end + 1 < path.len() && path[end].dir_to(path[end + 1]) == Some(dir) {
-            end += 1;
+/// This cycle's IR readings by sensor id (`None` for a sensor not reported).
+fn ir_readings(measures: &Measures) -> [Option<f64>; 4] {
+    let mut out = [None; 4];
+    for ir in &measures.ir {
+        if let Some(slot) = out.get_mut(ir.id as usize) {
+            *slot = Some(ir.value);
         }
-        let heading = dir_heading(dir);
-        let (cx, cy) = path[end].centre();
-        let turn = path
-            .get(end + 1)
-            .and_then(|next| path[end].dir_to(*next))
-            .filter(|next| *next == dir.left() || *next == dir.right());
-        match turn {
-            Some(next) => {
-                let (dx, dy) = delta(dir);
-                let (nx, ny) = delta(next);
-                let r = CORNER_RADIUS;
-                commands.push(Command::Move {
-                    target: [cx - r * dx, cy - r * dy],
-                    heading,
-                    stop_at_target: false,
-                });
-                commands.push(Command::Arc {
-                    centre: [cx - r * dx + r * nx, cy - r * dy + r * ny],
-                    radius: r,
-                    left: next == dir.left(),
-                    to_heading: dir_heading(next),
-                });
-            }
-            None => commands.push(Command::Move {
-                target: [cx, cy],
-                heading,
-                stop_at_target: true,
-            }),
-        }
-        i = end;
     }
-    commands
+    out
 }
 
-/// The unit vector (x, y) of a direction.
-fn delta(dir: Dir) -> (f64, f64) {
-    let (dr, dc) = dir.delta();
-    (f64::from(dc), f64::from(dr))
-}
+#[cfg(test)]
+mod tests {
+    use ciberpath_proto::{Buttons, IrReading};
 
-fn dir_heading(dir: Dir) -> f64 {
-    dir.heading_deg().to_radians()
+    use super::*;
+
+    fn measures(time: u32, start: bool) -> Measures {
+        Measures {
+            time,
+            compass: Some(0.0),
+            collision: Some(false),
+            buttons: Buttons { start, stop: false },
+            ..Measures::default()
+        }
+    }
+
+    #[test]
+    fn readings_are_placed_by_sensor_id_and_unknown_ids_ignored() {
+        let m = Measures {
+            ir: vec![
+                IrReading { id: 3, value: 1.5 },
+                IrReading { id: 0, value: 2.5 },
+                IrReading { id: 7, value: 9.0 },
+            ],
+            ..Measures::default()
+        };
+        assert_eq!(ir_readings(&m), [Some(2.5), None, None, Some(1.5)]);
+    }
+
+    #[test]
+    fn before_start_the_agent_stands_still_and_only_estimates() {
+        let mut agent = Agent::new(AgentConfig::default());
+        let actions = agent.tick(&measures(0, false));
+        assert_eq!(
+            (actions.left_motor, actions.right_motor),
+            (Some(0.0), Some(0.0))
+        );
+        assert_eq!(actions.end_led, Some(false));
+        let status = agent.status();
+        assert_eq!((status.time, status.decisions), (0, 0));
+        assert!(status.pose.is_some());
+    }
+
+    #[test]
+    fn once_started_the_agent_looks_at_the_unknown_sides_of_the_start_then_moves() {
+        let mut agent = Agent::new(AgentConfig::default());
+        agent.tick(&measures(0, false));
+        // Nothing seen: the first side looked at is North, a quarter turn left.
+        let turn = agent.tick(&measures(1, true));
+        let (left, right) = (
+            turn.left_motor.unwrap_or_default(),
+            turn.right_motor.unwrap_or_default(),
+        );
+        assert!(right > 0.0 && left < 0.0, "{turn:?}");
+        assert!(left.abs() <= 0.15 && right.abs() <= 0.15, "clamped");
+        assert_eq!(agent.status().looks, 1);
+    }
 }

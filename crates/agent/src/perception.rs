@@ -1,27 +1,23 @@
-//! From IR readings to walls, and from the map to the geometry the filter measures against.
+//! The perception stage: from this cycle's readings, at the estimated pose, to what they say
+//! about the maze ([`perceive`] → [`Sighting`], the map update's input).
 //!
-//! * [`scene`] turns the believed walls around the robot into faces and corners in the agent's
-//!   frame, exactly as the simulator builds Row-pattern walls (`physics.md` §1.3, §1.5): inner
-//!   walls are 0.2-thick rectangles centred on the cell boundary, vertical pieces one cell long
-//!   with four corners, horizontal walls merged into runs whose corners exist only at the run's
-//!   ends; the outer border has no thickness. Whether a Closed wall is the border depends on the
-//!   maze's extent: it is the border when the cell beyond is impossible, an inner wall when the
-//!   cell beyond is inside the known extent (the maze is a full rectangle), and of unknown
-//!   thickness otherwise.
 //! * [`classify`] decides Open / Closed for the sides of the robot's cell with a *dynamic
 //!   threshold*: for each sensor, the lowest reading the simulator could give if the wall is
 //!   there (other unknown walls absent) and the highest it could give if it is not (other unknown
 //!   walls present) are computed for the current pose estimate; only when they are far apart is
 //!   the reading compared with their midpoint. It runs only while the robot is aligned with an
 //!   axis and near the cell's centre.
-use crate::estimate::wrap;
-use crate::ir_model::{ideal_reading, Face, Pose, Scene};
-use crate::map::{Cell, Dir, GridMap, Wall};
+//! * A collision is a [`Bump`]: the robot's cell and the direction it faces, and whether it was
+//!   past the centre, so that the wall it touched is the one ahead.
+//! * The cell whose centre the robot is at ([`near_centre_aligned`]) is where it has been, and
+//!   where the ground sensor's target is.
+use ciberpath_proto::Measures;
 
-/// Half the wall thickness.
-const HALF_THICKNESS: f64 = 0.1;
-/// Cells around the robot's cell included in a scene.
-const SCENE_RADIUS: i32 = 2;
+use crate::estimate::wrap;
+use crate::ir_model::{ideal_reading, Pose};
+use crate::map::{Bump, Cell, Dir, GridMap, Sighting, Wall, WallReading};
+use crate::scene::{scene_within, Unknowns};
+
 /// A wall reading needs the two hypotheses this far apart (on the 1/d scale: 6σ of the noise, so
 /// the midpoint is 3σ from each).
 const MIN_SEPARATION: f64 = 0.6;
@@ -33,220 +29,48 @@ pub const ALIGNED: f64 = 0.2;
 const NEAR_CENTRE_ALONG: f64 = 0.45;
 const NEAR_CENTRE_ACROSS: f64 = 0.3;
 
-/// How unknown things enter a scene.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Unknowns {
-    /// As uncertain elements (the filter's view: don't measure against them).
-    Uncertain,
-    /// Left out (a lower bound on readings).
-    Absent,
-    /// Taken as present at their nearest possible place (an upper bound on readings).
-    Present,
-}
-
-/// Whether the cell beyond a wall is in the maze: `Some(true)` inside the known extent,
-/// `Some(false)` impossible, `None` not known yet.
-fn in_maze(map: &GridMap, cell: Cell) -> Option<bool> {
-    if !map.is_possible(cell) {
-        return Some(false);
-    }
-    let e = map.extent();
-    let inside =
-        (e.min_row..=e.max_row).contains(&cell.row) && (e.min_col..=e.max_col).contains(&cell.col);
-    inside.then_some(true)
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Certainty {
-    Exact,
-    Uncertain,
-}
-
-struct Builder {
-    scene: Scene,
-    unknowns: Unknowns,
-}
-
-impl Builder {
-    fn face(&mut self, face: Face, certainty: Certainty) {
-        match (certainty, self.unknowns) {
-            (Certainty::Exact, _) | (Certainty::Uncertain, Unknowns::Present) => {
-                self.scene.faces.push(face)
-            }
-            (Certainty::Uncertain, Unknowns::Uncertain) => self.scene.uncertain_faces.push(face),
-            (Certainty::Uncertain, Unknowns::Absent) => {}
-        }
-    }
-
-    fn corner(&mut self, corner: [f64; 2], certainty: Certainty) {
-        match (certainty, self.unknowns) {
-            (Certainty::Exact, _) | (Certainty::Uncertain, Unknowns::Present) => {
-                self.scene.corners.push(corner)
-            }
-            (Certainty::Uncertain, Unknowns::Uncertain) => {
-                self.scene.uncertain_corners.push(corner)
-            }
-            (Certainty::Uncertain, Unknowns::Absent) => {}
-        }
-    }
-}
-
-/// The state of a wall, with an optional override (for hypotheses).
-fn wall_state(map: &GridMap, cell: Cell, dir: Dir, assume: Option<(Cell, Dir, Wall)>) -> Wall {
-    if let Some((c, d, w)) = assume {
-        if (c == cell && d == dir) || (c.step(d) == cell && d.opposite() == dir) {
-            return w;
-        }
-    }
-    map.wall(cell, dir)
-}
-
-/// Adds the faces and corners of the wall on side `dir` of `cell`.
-fn add_wall(
-    b: &mut Builder,
+/// The perception stage. `angles`: the IR sensors' rim angles (radians) by id, `readings` this
+/// cycle's IR readings by id; with `classify_walls` false (a map known in advance) the walls are
+/// not read.
+pub fn perceive(
     map: &GridMap,
-    cell: Cell,
-    dir: Dir,
-    assume: Option<(Cell, Dir, Wall)>,
-) {
-    let state = wall_state(map, cell, dir, assume);
-    if state == Wall::Open {
-        return;
+    pose: Pose,
+    angles: &[f64; 4],
+    readings: &[Option<f64>; 4],
+    measures: &Measures,
+    classify_walls: bool,
+) -> Sighting {
+    Sighting {
+        walls: if classify_walls {
+            classify(map, pose, angles, readings)
+        } else {
+            Vec::new()
+        },
+        bump: if measures.collision == Some(true) {
+            bump(pose)
+        } else {
+            None
+        },
+        centred: near_centre_aligned(pose),
+        on_target: measures.ground.is_some_and(|g| g >= 0),
     }
+}
+
+/// The collision at `pose` (`None` outside any cell).
+fn bump(pose: Pose) -> Option<Bump> {
+    let cell = Cell::containing(pose.x, pose.y)?;
     let (cx, cy) = cell.centre();
-    let beyond = in_maze(map, cell.step(dir));
-    let here = in_maze(map, cell);
-    // Border: the maze ends on this side.
-    let border = beyond == Some(false) || here == Some(false);
-    let thickness_known = beyond.is_some() && here.is_some();
-    let h = HALF_THICKNESS;
-    // Closed but possibly the border: under the lower-bound view take the farther placement (the
-    // zero-thickness border line), under the upper-bound view the nearer one (an inner wall).
-    let (border, certainty) = match (state, thickness_known, b.unknowns) {
-        (Wall::Closed, true, _) => (border, Certainty::Exact),
-        (Wall::Closed, false, Unknowns::Absent) => (true, Certainty::Exact),
-        (Wall::Closed, false, Unknowns::Present) => (false, Certainty::Exact),
-        _ => (false, Certainty::Uncertain),
-    };
-    match dir {
-        Dir::East | Dir::West => {
-            let x = if dir == Dir::East { cx + 1.0 } else { cx - 1.0 };
-            let (y0, y1) = (cy - 1.0, cy + 1.0);
-            if border {
-                b.face(Face::Vertical { x, y0, y1 }, certainty);
-                return;
-            }
-            for fx in [x - h, x + h] {
-                b.face(Face::Vertical { x: fx, y0, y1 }, certainty);
-            }
-            for fy in [y0, y1] {
-                b.face(
-                    Face::Horizontal {
-                        y: fy,
-                        x0: x - h,
-                        x1: x + h,
-                    },
-                    certainty,
-                );
-                for fx in [x - h, x + h] {
-                    b.corner([fx, fy], certainty);
-                }
-            }
-        }
-        Dir::North | Dir::South => {
-            let y = if dir == Dir::North {
-                cy + 1.0
-            } else {
-                cy - 1.0
-            };
-            let (x0, x1) = (cx - 1.0, cx + 1.0);
-            if border {
-                b.face(Face::Horizontal { y, x0, x1 }, certainty);
-                return;
-            }
-            for fy in [y - h, y + h] {
-                b.face(Face::Horizontal { y: fy, x0, x1 }, certainty);
-            }
-            // Runs merge neighbouring horizontal walls: corners only where the run ends.
-            for (side, fx) in [(Dir::West, x0), (Dir::East, x1)] {
-                let next = wall_state(map, cell.step(side), dir, assume);
-                let end = match next {
-                    Wall::Closed => None,
-                    Wall::Open => Some(certainty),
-                    Wall::Unknown => Some(Certainty::Uncertain),
-                };
-                if let Some(c) = end {
-                    b.face(
-                        Face::Vertical {
-                            x: fx,
-                            y0: y - h,
-                            y1: y + h,
-                        },
-                        c,
-                    );
-                    for fy in [y - h, y + h] {
-                        b.corner([fx, fy], c);
-                    }
-                }
-            }
-        }
-    }
-}
-
-/// The believed geometry around `around` (cells within two of it), with `assume`
-/// overriding one wall.
-pub fn scene(
-    map: &GridMap,
-    around: Cell,
-    unknowns: Unknowns,
-    assume: Option<(Cell, Dir, Wall)>,
-) -> Scene {
-    scene_within(map, around, SCENE_RADIUS, unknowns, assume)
-}
-
-/// [`scene`] over the cells within `radius` of `around`.
-fn scene_within(
-    map: &GridMap,
-    around: Cell,
-    radius: i32,
-    unknowns: Unknowns,
-    assume: Option<(Cell, Dir, Wall)>,
-) -> Scene {
-    let mut b = Builder {
-        scene: Scene::default(),
-        unknowns,
-    };
-    for dr in -radius..=radius {
-        for dc in -radius..=radius {
-            let cell = Cell::new(around.row + dr, around.col + dc);
-            // Each wall once: the north and east sides, plus the region's south and west edges.
-            add_wall(&mut b, map, cell, Dir::North, assume);
-            add_wall(&mut b, map, cell, Dir::East, assume);
-            if dr == -radius {
-                add_wall(&mut b, map, cell, Dir::South, assume);
-            }
-            if dc == -radius {
-                add_wall(&mut b, map, cell, Dir::West, assume);
-            }
-        }
-    }
-    b.scene
+    let (s, c) = pose.theta.sin_cos();
+    Some(Bump {
+        cell,
+        ahead: nearest_dir(pose.theta),
+        pushing_ahead: (pose.x - cx) * c + (pose.y - cy) * s > 0.0,
+    })
 }
 
 /// The axis direction nearest to an angle (radians).
 pub fn nearest_dir(angle: f64) -> Dir {
     Dir::from_heading_deg(wrap(angle).to_degrees())
-}
-
-/// One wall decision.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct WallReading {
-    /// The robot's cell.
-    pub cell: Cell,
-    /// The side.
-    pub dir: Dir,
-    /// What the reading says.
-    pub wall: Wall,
 }
 
 /// Whether the pose is aligned with an axis and near its cell's centre (where walls are
@@ -322,6 +146,8 @@ pub fn classify(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ir_model::Scene;
+    use crate::scene::scene;
 
     const ANGLES: [f64; 4] = [
         0.0,
@@ -410,6 +236,88 @@ mod tests {
         );
     }
 
+    fn at(x: f64, y: f64, theta: f64) -> Pose {
+        Pose { x, y, theta }
+    }
+
+    #[test]
+    fn a_collision_is_a_bump_pushing_ahead_only_past_the_centre() {
+        let map = GridMap::new();
+        let bumped = Measures {
+            collision: Some(true),
+            ..Measures::default()
+        };
+        let sighting = |pose: Pose, measures: &Measures| {
+            perceive(&map, pose, &ANGLES, &[None; 4], measures, true)
+        };
+        let ahead = sighting(at(2.3, 0.1, 0.1), &bumped).bump;
+        assert_eq!(
+            ahead,
+            Some(Bump {
+                cell: Cell::new(0, 1),
+                ahead: Dir::East,
+                pushing_ahead: true
+            })
+        );
+        // Facing West at the same place: short of the centre.
+        let behind = sighting(at(2.3, 0.1, 3.1), &bumped).bump;
+        assert_eq!(
+            behind.map(|b| (b.ahead, b.pushing_ahead)),
+            Some((Dir::West, false))
+        );
+        let calm = Measures {
+            collision: Some(false),
+            ..Measures::default()
+        };
+        assert_eq!(sighting(at(2.3, 0.1, 0.1), &calm).bump, None);
+    }
+
+    #[test]
+    fn the_centred_cell_and_the_ground_sensor_are_handed_on() {
+        let map = GridMap::new();
+        let on_target = Measures {
+            ground: Some(0),
+            ..Measures::default()
+        };
+        let s = perceive(
+            &map,
+            at(-2.1, 4.2, 1.6),
+            &ANGLES,
+            &[None; 4],
+            &on_target,
+            true,
+        );
+        assert_eq!((s.centred, s.on_target), (Some(Cell::new(2, -1)), true));
+        let off_target = Measures {
+            ground: Some(-1),
+            ..Measures::default()
+        };
+        let s = perceive(
+            &map,
+            at(-1.2, 4.2, 1.6),
+            &ANGLES,
+            &[None; 4],
+            &off_target,
+            true,
+        );
+        assert_eq!((s.centred, s.on_target), (None, false), "off centre");
+    }
+
+    #[test]
+    fn walls_are_read_only_when_asked_for() {
+        let truth = corridor_map();
+        let pose = at(0.05, -0.03, 0.02);
+        let ir: Vec<Option<f64>> =
+            simulated(&scene(&truth, Cell::START, Unknowns::Absent, None), pose);
+        let ir = [ir[0], ir[1], ir[2], ir[3]];
+        let calm = Measures::default();
+        let learnt = perceive(&GridMap::new(), pose, &ANGLES, &ir, &calm, true);
+        assert_eq!(learnt.walls, classify(&GridMap::new(), pose, &ANGLES, &ir));
+        assert!(!learnt.walls.is_empty());
+        let known = perceive(&GridMap::new(), pose, &ANGLES, &ir, &calm, false);
+        assert!(known.walls.is_empty());
+    }
+
     #[test]
     fn nothing_is_classified_while_turning_or_off_centre() {
         let map = GridMap::new();
@@ -436,26 +344,5 @@ mod tests {
             &readings
         )
         .is_empty());
-    }
-
-    #[test]
-    fn a_known_inner_wall_is_exact_and_an_unknown_one_uncertain() {
-        let mut map = GridMap::new();
-        map.observe(Cell::START, Dir::East, Wall::Open);
-        map.observe(Cell::START, Dir::North, Wall::Closed);
-        let s = scene(&map, Cell::START, Unknowns::Uncertain, None);
-        // The north wall: inner (the start row... its thickness is known only if the cell beyond
-        // is inside the extent or impossible). Here the extent is two cells wide and one high, so
-        // the cell north may or may not be in the maze: uncertain.
-        assert!(s.uncertain_faces.contains(&Face::Horizontal {
-            y: 0.9,
-            x0: -1.0,
-            x1: 1.0
-        }));
-        assert!(!s.faces.contains(&Face::Horizontal {
-            y: 0.9,
-            x0: -1.0,
-            x1: 1.0
-        }));
     }
 }

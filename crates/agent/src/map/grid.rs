@@ -16,6 +16,9 @@
 //!   state), and says so ([`Resolution`]). Repeated noisy observations thus converge on the
 //!   majority, and nothing is ever overwritten without the caller seeing it.
 //!
+//! The record also holds the tally of readings of a wall still Unknown, not yet enough to decide
+//! it: [`GridMap::read`] (in [`super::reading`]) is that policy, built on the two writers above.
+//!
 //! # Known cells and pruning
 //!
 //! The known-free cells, their extent and the impossible nodes are derived in [`super::extent`].
@@ -41,14 +44,16 @@ pub const GRID_COLS: i32 = 2 * MAX_COL_OFFSET + 1;
 pub const GRID_ROWS: i32 = 2 * MAX_ROW_OFFSET + 1;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-struct WallRecord {
+pub(super) struct WallRecord {
     observed: Wall,
     evidence: Evidence,
+    /// Net readings (+ Closed, − Open) while the wall is Unknown: see [`super::reading`].
+    pub(super) undecided: i32,
 }
 
 /// Where a wall's record lives, and whether it is on the edge of the node grid.
 #[derive(Debug, Clone, Copy)]
-struct WallKey {
+pub(super) struct WallKey {
     horizontal: bool,
     index: usize,
     grid_edge: bool,
@@ -286,7 +291,7 @@ impl GridMap {
         node_index(cell)
     }
 
-    fn key(&self, cell: Cell, dir: Dir) -> Option<WallKey> {
+    pub(super) fn key(&self, cell: Cell, dir: Dir) -> Option<WallKey> {
         if !self.contains(cell) {
             return None;
         }
@@ -312,7 +317,7 @@ impl GridMap {
         })
     }
 
-    fn record(&self, key: WallKey) -> &WallRecord {
+    pub(super) fn record(&self, key: WallKey) -> &WallRecord {
         if key.horizontal {
             &self.horizontal[key.index]
         } else {
@@ -320,7 +325,7 @@ impl GridMap {
         }
     }
 
-    fn record_mut(&mut self, key: WallKey) -> &mut WallRecord {
+    pub(super) fn record_mut(&mut self, key: WallKey) -> &mut WallRecord {
         if key.horizontal {
             &mut self.horizontal[key.index]
         } else {
