@@ -7,7 +7,11 @@
 //! * [`agent_cmd`] is the Pathfinder agent over UDP against any CiberRato simulator;
 //! * [`outcome`] is the JSON the server writes at the end of a run;
 //! * [`gen`] writes random mazes as official Lab + Grid files;
-//! * [`bench`](mod@bench) runs the agent on many cases in parallel, with a lower bound per case.
+//! * [`bench`](mod@bench) runs the agent on many cases in parallel, with a lower bound per case;
+//! * [`run`] and [`render`] are the in-process mission and its pictures;
+//! * [`args`], [`output`], [`out`] and [`human`] are what every command shares: value parsers
+//!   whose errors read as sentences, output paths checked before any work, stdout where a closed
+//!   pipe is quiet, and values printed for people.
 #![deny(missing_docs)]
 
 pub mod agent_cmd;

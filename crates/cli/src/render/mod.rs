@@ -1,6 +1,6 @@
 //! Pictures of a run, drawn from its [`Recording`]: a still picture of the whole run as SVG
 //! ([`svg`], or PNG), the pose and heading errors against the cycle as PNG or SVG ([`plot`]), and
-//! a self-contained HTML page that replays the run cycle by cycle ([`replay`]). [`output`]
+//! a self-contained HTML page that replays the run cycle by cycle ([`replay`]). [`crate::output`]
 //! checks the files asked for before the run.
 //!
 //! Everything here computes text or bytes; the caller (the binary) writes the files. The
@@ -216,7 +216,7 @@ impl Outputs {
             || self.record.is_some()
     }
 
-    /// The files asked for, for [`output::check`]; `render_flag` is the flag that named the
+    /// The files asked for, for [`crate::output::check`]; `render_flag` is the flag that named the
     /// still picture (`--render`, or `render`'s `--out`).
     pub fn requested(&self, render_flag: &'static str) -> Vec<crate::output::Requested<'_>> {
         [
@@ -266,7 +266,7 @@ impl Outputs {
     }
 }
 
-/// A file's extension in lower case (the format it is written in; [`output::check`] has made
+/// A file's extension in lower case (the format it is written in; [`crate::output::check`] has made
 /// sure it is one the file can have).
 fn lower_extension(path: &Path) -> Option<String> {
     path.extension()
