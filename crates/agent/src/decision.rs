@@ -217,26 +217,7 @@ mod tests {
         Pose { x, y, theta }
     }
 
-    /// A straight corridor along row 0 over `cols`, every wall known, every cell visited.
-    fn corridor(cols: std::ops::RangeInclusive<i32>) -> GridMap {
-        let mut map = GridMap::new();
-        for col in cols.clone() {
-            let cell = Cell::new(0, col);
-            map.mark_visited(cell);
-            map.observe(cell, Dir::North, Wall::Closed);
-            map.observe(cell, Dir::South, Wall::Closed);
-            let east = if col < *cols.end() {
-                Wall::Open
-            } else {
-                Wall::Closed
-            };
-            map.observe(cell, Dir::East, east);
-            if col == *cols.start() {
-                map.observe(cell, Dir::West, Wall::Closed);
-            }
-        }
-        map
-    }
+    use crate::map::test_maps::corridor;
 
     fn follow(cells: &[(i32, i32)]) -> Option<Intent> {
         Some(Intent::Follow(

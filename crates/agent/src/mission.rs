@@ -366,26 +366,7 @@ mod tests {
     use super::*;
     use crate::map::Wall;
 
-    /// A fully known straight corridor along row 0 over `cols`, all other walls Closed.
-    fn corridor(cols: std::ops::RangeInclusive<i32>) -> GridMap {
-        let mut map = GridMap::new();
-        for col in cols.clone() {
-            let cell = Cell::new(0, col);
-            map.mark_visited(cell);
-            map.observe(cell, Dir::North, Wall::Closed);
-            map.observe(cell, Dir::South, Wall::Closed);
-            let east = if col < *cols.end() {
-                Wall::Open
-            } else {
-                Wall::Closed
-            };
-            map.observe(cell, Dir::East, east);
-            if col == *cols.start() {
-                map.observe(cell, Dir::West, Wall::Closed);
-            }
-        }
-        map
-    }
+    use crate::map::test_maps::corridor;
 
     fn on(led: Led) -> LedChange {
         LedChange { led, on: true }

@@ -179,6 +179,33 @@ impl Cell {
     }
 }
 
+/// Maps for the tests of the stages that read a map (mission, decision).
+#[cfg(test)]
+pub(crate) mod test_maps {
+    use super::{Cell, Dir, GridMap, Wall};
+
+    /// A fully known straight corridor along row 0 over `cols`, all other walls Closed.
+    pub(crate) fn corridor(cols: std::ops::RangeInclusive<i32>) -> GridMap {
+        let mut map = GridMap::new();
+        for col in cols.clone() {
+            let cell = Cell::new(0, col);
+            map.mark_visited(cell);
+            map.observe(cell, Dir::North, Wall::Closed);
+            map.observe(cell, Dir::South, Wall::Closed);
+            let east = if col < *cols.end() {
+                Wall::Open
+            } else {
+                Wall::Closed
+            };
+            map.observe(cell, Dir::East, east);
+            if col == *cols.start() {
+                map.observe(cell, Dir::West, Wall::Closed);
+            }
+        }
+        map
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
