@@ -290,10 +290,10 @@ struct ServeArgs {
 /// `trace`'s files: as [`FileArgs`], but without `--param` every noise is 0.
 #[derive(Debug, Args)]
 struct TraceArgs {
-    /// Lab file (default: the built-in default maze).
+    /// Lab file, with its grid (as for `run`); without --lab and --grid the built-in default maze.
     #[arg(long, value_name = "FILE")]
     lab: Option<PathBuf>,
-    /// Grid file; the robot starts at its position 1 (default: the built-in grid).
+    /// Grid file of the --lab maze; the robot starts at its position 1.
     #[arg(long, value_name = "FILE")]
     grid: Option<PathBuf>,
     /// Parameters file, noise included (default: the original's defaults with every noise 0).

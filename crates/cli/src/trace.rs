@@ -61,15 +61,6 @@ pub fn run(
     out: &mut impl Write,
 ) -> Result<usize, CliError> {
     let scenario = files.load()?;
-    if scenario.grid.positions.is_empty() {
-        let grid = scenario.params.grid.as_deref().map_or_else(
-            || "the built-in default grid".to_string(),
-            |g| format!("grid {g}"),
-        );
-        return Err(CliError::Usage(format!(
-            "{grid} has no start positions: the trace robot starts at position 1"
-        )));
-    }
     let params = if files.param.is_some() {
         scenario.params
     } else {

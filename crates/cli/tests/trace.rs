@@ -160,6 +160,8 @@ fn a_grid_without_positions_is_refused_naming_it() {
     std::fs::write(&grid, "<Grid>\n</Grid>\n").expect("write grid");
     let output = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
         .arg("trace")
+        .arg("--lab")
+        .arg(shared("labs/rmi-2122/C2-lab.xml"))
         .arg("--grid")
         .arg(&grid)
         .arg("--inputs")
@@ -169,7 +171,7 @@ fn a_grid_without_positions_is_refused_naming_it() {
     assert_eq!(output.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(
-        stderr.contains("empty-grid.xml has no start positions"),
+        stderr.contains("empty-grid.xml: the grid has no start positions"),
         "{stderr}"
     );
 }
