@@ -2,15 +2,16 @@
 //! `cbrobot.cpp:346-358, 402-420`).
 //!
 //! * **Walls:** a robot collides iff `cbLab::wallDistance(nextCenter) < 0.5` (border included);
-//!   see [`crate::spatial::SpatialIndex::collides`].
+//!   see `WallIndex::wall_distance_below`.
 //! * **Robots:** for a pair whose next centres are closer than 1.0, each robot that is
 //!   [`moving_towards`] the other's *current* centre gets the robot-collision flag.
 //! * **Commit:** STOPPED and FINISHED robots keep their pose; a colliding robot keeps x, y and
 //!   takes only the new heading; otherwise the next pose is taken ([`commit`]).
 use ciberpath_proto::Point;
 
-use crate::geometry::{distance, PI};
-use crate::kinematics::{Pose, ROBOT_RADIUS};
+use crate::cmath::PI;
+use crate::geometry::{distance, ROBOT_RADIUS};
+use crate::kinematics::Pose;
 
 /// `d ≥ 2·radius` between next centres: no robot–robot collision.
 #[inline]

@@ -32,7 +32,8 @@
 //! the left-to-right floating-point sums. The original converts d to `float` before dividing
 //! (`distFromInitScoreCompetitive`); that belongs to the caller.
 
-use crate::reference::geometry::{is_convex_corner, FarWalls, PointOps, Walls, ROBOT_RADIUS};
+use crate::geometry::edge::is_convex_corner;
+use crate::geometry::{angle, distance, PointOps, Sight, WallIndex, Walls, ROBOT_RADIUS};
 pub use crate::reference::UNREACHABLE;
 use ciberpath_proto::{Lab, Point};
 use std::cmp::{Ordering, Reverse};
@@ -107,7 +108,7 @@ trait GraphBuild {
 
     /// `cbGraph::linkToCornerNodes`: arcs both ways between `node` and every other node created
     /// on the same corner circle.
-    fn link_to_corner_nodes(&mut self, walls: &Walls<'_>, node: Node) {
+    fn link_to_corner_nodes(&mut self, walls: &Walls, node: Node) {
         for n in self.corner_nodes(node.corner) {
             let other = self.node(n);
             if other.pos.same_as(node.pos) {
@@ -203,9 +204,9 @@ impl GraphBuild for Layered<'_> {
 /// `cbGraph::cornerPathDist`: length of the arc of radius r between two nodes of one corner
 /// circle, going round the outside: the way that does not cross the direction of the corner's
 /// previous neighbour.
-fn corner_path_dist(walls: &Walls<'_>, node1: Node, node2: Node) -> f64 {
+fn corner_path_dist(walls: &Walls, node1: Node, node2: Node) -> f64 {
     let (w, c) = node1.corner;
-    let corners = walls.corners(w);
+    let corners = walls.corners_of(w);
     let (Some(&corner), Some(&prev)) = (
         corners.get(c),
         corners.get(if c == 0 {
@@ -216,9 +217,9 @@ fn corner_path_dist(walls: &Walls<'_>, node1: Node, node2: Node) -> f64 {
     ) else {
         return f64::NAN;
     };
-    let alpha = node1.pos.minus(corner).bearing();
-    let beta = node2.pos.minus(corner).bearing();
-    let gamma = prev.minus(corner).bearing();
+    let alpha = angle(node1.pos.minus(corner));
+    let beta = angle(node2.pos.minus(corner));
+    let gamma = angle(prev.minus(corner));
     let dist = if alpha > beta {
         if gamma < alpha && gamma > beta {
             (2.0 * PI - alpha + beta) * ROBOT_RADIUS
@@ -238,10 +239,10 @@ fn corner_path_dist(walls: &Walls<'_>, node1: Node, node2: Node) -> f64 {
 }
 
 /// The convex corners of all walls, as (wall index, corner index, position), in wall order.
-fn convex_corners(walls: &Walls<'_>) -> Vec<(usize, usize, Point)> {
-    (0..walls.len())
+fn convex_corners(walls: &Walls) -> Vec<(usize, usize, Point)> {
+    (0..walls.walls.len())
         .flat_map(|w| {
-            let corners = walls.corners(w);
+            let corners = walls.corners_of(w);
             (0..corners.len())
                 .filter(move |&c| is_convex_corner(corners, c))
                 .map(move |c| (w, c, corners[c]))
@@ -250,7 +251,7 @@ fn convex_corners(walls: &Walls<'_>) -> Vec<(usize, usize, Point)> {
 }
 
 /// `cbGraph::buildCornerGraph`: tangent links between corner circles, then arcs on each circle.
-fn build_corner_graph(walls: &Walls<'_>, convex: &[(usize, usize, Point)]) -> Graph {
+fn build_corner_graph<S: Sight>(sight: &S, convex: &[(usize, usize, Point)]) -> Graph {
     let mut g = Graph::default();
     let r = ROBOT_RADIUS;
     for &(wi, ci, pi) in convex {
@@ -260,8 +261,8 @@ fn build_corner_graph(walls: &Walls<'_>, convex: &[(usize, usize, Point)]) -> Gr
             }
             let u = pf.minus(pi).normalized();
             let mut try_link = |a: Point, b: Point| {
-                if walls.reachable_robot(a, b) {
-                    let length = a.distance_to(b);
+                if sight.reachable_robot(a, b) {
+                    let length = distance(a, b);
                     g.add_link(
                         Node {
                             pos: a,
@@ -281,8 +282,8 @@ fn build_corner_graph(walls: &Walls<'_>, convex: &[(usize, usize, Point)]) -> Gr
                 try_link(pi.plus(offset), pf.plus(offset));
             }
             // Inner (crossing) tangents.
-            if r < pi.distance_to(pf) / 2.0 {
-                let phi = (r / (pi.distance_to(pf) / 2.0)).acos();
+            if r < distance(pi, pf) / 2.0 {
+                let phi = (r / (distance(pi, pf) / 2.0)).acos();
                 for side in [phi, -phi] {
                     let offset = u.rotated(side).scaled(r);
                     try_link(pi.plus(offset), pf.minus(offset));
@@ -294,7 +295,7 @@ fn build_corner_graph(walls: &Walls<'_>, convex: &[(usize, usize, Point)]) -> Gr
         for n2 in n1 + 1..g.nodes.len() {
             let (a, b) = (g.nodes[n1], g.nodes[n2]);
             if a.corner == b.corner {
-                let arc = corner_path_dist(walls, a, b);
+                let arc = corner_path_dist(sight.walls(), a, b);
                 g.add_link(a, b, arc);
                 g.add_link(b, a, arc);
             }
@@ -306,7 +307,7 @@ fn build_corner_graph(walls: &Walls<'_>, convex: &[(usize, usize, Point)]) -> Gr
 /// The tangent point on corner c's circle seen from p, on side `sign` (`addInitPoint`,
 /// `addFinalPoint`).
 fn tangent_point(p: Point, corner: Point, sign: f64) -> Point {
-    let angle = (ROBOT_RADIUS / p.distance_to(corner)).acos();
+    let angle = (ROBOT_RADIUS / distance(p, corner)).acos();
     corner.plus(
         p.minus(corner)
             .normalized()
@@ -357,38 +358,59 @@ fn relax_all<I: Iterator<Item = Link>>(
 /// documentation for the construction.
 #[derive(Debug, Clone)]
 pub struct DistanceField {
-    lab: Lab,
+    /// The walls and their index, which answers every line of sight.
+    index: WallIndex,
+    /// Whether the lines of sight are asked of the brute-force core instead (only in the tests
+    /// that compare both).
+    brute_force: bool,
     convex: Vec<(usize, usize, Point)>,
     graph: Graph,
     start: Point,
     /// Dijkstra labels of the base graph from the start node.
     label: Vec<f64>,
-    /// The far-wall data of `lab`, prepared once for all queries.
-    far: FarWalls,
-    /// Whether the wall queries may skip far walls (always, except in the tests that compare).
-    skip_far_walls: bool,
 }
 
 impl DistanceField {
     /// The graph of `lab` with the start point `from` (the robot's grid position).
     ///
     /// Cost: about 4·k² body-line-of-sight tests for k convex corners (a few hundred for the
-    /// 28 × 14 mazes), each against every wall edge; build it once per run.
+    /// 28 × 14 mazes); build it once per run.
     pub fn new(lab: &Lab, from: Point) -> Self {
-        Self::build(lab, from, true)
+        Self::build(lab, from, false)
     }
 
-    /// [`DistanceField::new`], with or without the far-wall skip of the wall queries.
-    fn build(lab: &Lab, from: Point, skip_far_walls: bool) -> Self {
-        let far = FarWalls::new(lab);
-        let walls = Self::walls_of(lab, &far, skip_far_walls);
-        let convex = convex_corners(&walls);
-        let mut graph = build_corner_graph(&walls, &convex);
+    /// [`DistanceField::new`], with the lines of sight of the index or of the core.
+    fn build(lab: &Lab, from: Point, brute_force: bool) -> Self {
+        let index = WallIndex::new(lab);
+        let (convex, graph, label) = if brute_force {
+            Self::base_graph(index.walls(), from)
+        } else {
+            Self::base_graph(&index, from)
+        };
+        DistanceField {
+            index,
+            brute_force,
+            convex,
+            graph,
+            start: from,
+            label,
+        }
+    }
+
+    /// The convex corners, the base graph (corner graph and start) and its Dijkstra labels from
+    /// the start.
+    fn base_graph<S: Sight>(
+        sight: &S,
+        from: Point,
+    ) -> (Vec<(usize, usize, Point)>, Graph, Vec<f64>) {
+        let walls = sight.walls();
+        let convex = convex_corners(walls);
+        let mut graph = build_corner_graph(sight, &convex);
         let start_node = graph.find_or_add(from, OFF_CORNER);
         for &(w, c, corner) in &convex {
             for sign in [1.0, -1.0] {
                 let posf = tangent_point(from, corner, sign);
-                if walls.reachable_robot(from, posf) {
+                if sight.reachable_robot(from, posf) {
                     let tangent = Node {
                         pos: posf,
                         corner: (w, c),
@@ -399,9 +421,9 @@ impl DistanceField {
                             corner: OFF_CORNER,
                         },
                         tangent,
-                        from.distance_to(posf),
+                        distance(from, posf),
                     );
-                    graph.link_to_corner_nodes(&walls, tangent);
+                    graph.link_to_corner_nodes(walls, tangent);
                 }
             }
         }
@@ -409,24 +431,7 @@ impl DistanceField {
         label[start_node] = 0.0;
         let heap = BinaryHeap::from([Reverse(Label(0.0, start_node))]);
         relax_all(&mut label, heap, |i| graph.links[i].iter().copied());
-        DistanceField {
-            lab: lab.clone(),
-            convex,
-            graph,
-            start: from,
-            label,
-            far,
-            skip_far_walls,
-        }
-    }
-
-    fn walls_of<'a>(lab: &'a Lab, far: &'a FarWalls, skip_far_walls: bool) -> Walls<'a> {
-        let walls = Walls::prepared(lab, far);
-        if skip_far_walls {
-            walls
-        } else {
-            walls.without_skip()
-        }
+        (convex, graph, label)
     }
 
     /// The start point.
@@ -443,7 +448,16 @@ impl DistanceField {
     /// (`cbGraph::addFinalPoint` + `dist`): 0 if `to` is the start exactly, [`UNREACHABLE`] if
     /// no path exists (e.g. `to` is within 0.4995 of a wall and sees no tangent point).
     pub fn distance(&self, to: Point) -> f64 {
-        let walls = Self::walls_of(&self.lab, &self.far, self.skip_far_walls);
+        if self.brute_force {
+            self.distance_with(self.index.walls(), to)
+        } else {
+            self.distance_with(&self.index, to)
+        }
+    }
+
+    /// [`DistanceField::distance`] with the lines of sight of `sight`.
+    fn distance_with<S: Sight>(&self, sight: &S, to: Point) -> f64 {
+        let walls = sight.walls();
         let mut layered = Layered {
             base: &self.graph,
             top: Graph::default(),
@@ -457,22 +471,22 @@ impl DistanceField {
         for &(w, c, corner) in &self.convex {
             for sign in [1.0, -1.0] {
                 let posi = tangent_point(to, corner, sign);
-                if walls.reachable_robot(posi, to) {
+                if sight.reachable_robot(posi, to) {
                     let tangent = Node {
                         pos: posi,
                         corner: (w, c),
                     };
-                    layered.add_link(tangent, end, to.distance_to(posi));
-                    layered.link_to_corner_nodes(&walls, tangent);
+                    layered.add_link(tangent, end, distance(to, posi));
+                    layered.link_to_corner_nodes(walls, tangent);
                 }
             }
         }
-        if walls.reachable_robot(self.start, to) {
+        if sight.reachable_robot(self.start, to) {
             let start = Node {
                 pos: self.start,
                 corner: OFF_CORNER,
             };
-            layered.add_link(start, end, self.start.distance_to(to));
+            layered.add_link(start, end, distance(self.start, to));
         }
         if to.same_as(self.start) {
             return 0.0;
@@ -643,11 +657,12 @@ mod tests {
         );
     }
 
-    /// Both fields hold the same graph and labels and give the same distances, bit for bit,
-    /// at every cell centre and at points just off the cell lines.
-    fn assert_same_field(l: &Lab, from: Point, name: &str) {
-        let fast = DistanceField::build(l, from, true);
-        let plain = DistanceField::build(l, from, false);
+    /// Both fields, one with the index's lines of sight and one with the core's, hold the same
+    /// graph and labels and give the same distances, bit for bit, at every cell centre and, with
+    /// `off_centre`, at points just off the cell lines.
+    fn assert_same_field(l: &Lab, from: Point, name: &str, off_centre: bool) {
+        let fast = DistanceField::build(l, from, false);
+        let plain = DistanceField::build(l, from, true);
         assert_eq!(fast.node_count(), plain.node_count(), "{name}");
         let bits = |f: &DistanceField| f.label.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&fast), bits(&plain), "{name}: labels");
@@ -655,9 +670,10 @@ mod tests {
         for i in 0..(l.width / 2.0).ceil() as i32 {
             for j in 0..(l.height / 2.0).ceil() as i32 {
                 let (x, y) = (f64::from(2 * i + 1), f64::from(2 * j + 1));
-                for q in [p(x, y), p(x + 0.37, y - 0.21), p(x - 0.5, y + 0.5)] {
-                    let d = fast.distance(q);
-                    assert_eq!(d.to_bits(), plain.distance(q).to_bits(), "{name}: {q:?}");
+                let points = [p(x, y), p(x + 0.37, y - 0.21), p(x - 0.5, y + 0.5)];
+                for q in &points[..if off_centre { 3 } else { 1 }] {
+                    let d = fast.distance(*q);
+                    assert_eq!(d.to_bits(), plain.distance(*q).to_bits(), "{name}: {q:?}");
                     reachable += usize::from(d < UNREACHABLE);
                 }
             }
@@ -665,22 +681,37 @@ mod tests {
         assert!(reachable > 0, "{name}: some point is reachable");
     }
 
+    /// Official labs with a start each (the brute-force field takes seconds per lab).
+    const OFFICIAL_STARTS: [(&str, Point); 7] = [
+        (
+            "pathfinder/pathFinderDefault_lab.xml",
+            Point { x: 5.0, y: 7.0 },
+        ),
+        ("pathfinder/pathFinderEval1.xml", Point { x: 3.0, y: 7.0 }),
+        ("pathfinder/pathFinderEval3.xml", Point { x: 25.0, y: 9.0 }),
+        (
+            "pathfinder/pathFinder_PC_Scenario1_lab.xml",
+            Point { x: 1.0, y: 1.0 },
+        ),
+        ("rmi-2122/C2-lab.xml", Point { x: 5.0, y: 7.0 }),
+        ("rmi-2122/C3-lab.xml", Point { x: 1.0, y: 1.0 }),
+        ("rmi-2122/C4-lab.xml", Point { x: 1.0, y: 3.0 }),
+    ];
+
+    fn official(name: &str) -> Lab {
+        let text = ciberpath_testdata::text(&format!("labs/{name}"));
+        Lab::parse(&text, name).unwrap_or_else(|e| panic!("{name}: {e}"))
+    }
+
     #[test]
-    fn far_wall_skip_changes_no_distance() {
-        let official = [
-            ("pathfinder/pathFinderDefault_lab.xml", p(5.0, 7.0)),
-            ("pathfinder/pathFinderEval1.xml", p(3.0, 7.0)),
-            ("pathfinder/pathFinderEval3.xml", p(25.0, 9.0)),
-            ("pathfinder/pathFinder_PC_Scenario1_lab.xml", p(1.0, 1.0)),
-            ("rmi-2122/C2-lab.xml", p(5.0, 7.0)),
-            ("rmi-2122/C3-lab.xml", p(1.0, 1.0)),
-            ("rmi-2122/C4-lab.xml", p(1.0, 3.0)),
-        ];
-        for (name, from) in official {
-            let text = ciberpath_testdata::text(&format!("labs/{name}"));
-            let l = Lab::parse(&text, name).unwrap_or_else(|e| panic!("{name}: {e}"));
-            assert_same_field(&l, from, name);
-        }
+    fn the_index_changes_no_distance() {
+        // The PathFinder default lab (cell centres) and the small PC scenario (all points); every
+        // official lab with `--ignored`. The lines of sight themselves are compared on all
+        // official labs by `crate::tests::geometry_index`.
+        let (name, from) = OFFICIAL_STARTS[0];
+        assert_same_field(&official(name), from, name, false);
+        let (name, from) = OFFICIAL_STARTS[3];
+        assert_same_field(&official(name), from, name, true);
         // Hand-made: walls touching, overlapping and sharing lines, a start on a wall's line.
         let l = lab(
             28.0,
@@ -693,8 +724,16 @@ mod tests {
                 rect(20.0, 4.0, 22.0, 6.0),
             ],
         );
-        assert_same_field(&l, p(1.0, 1.0), "hand-made");
-        assert_same_field(&l, p(2.0, 6.1), "hand-made, start on a wall line");
+        assert_same_field(&l, p(1.0, 1.0), "hand-made", true);
+        assert_same_field(&l, p(2.0, 6.1), "hand-made, start on a wall line", true);
+    }
+
+    #[test]
+    #[ignore = "about a minute: the brute-force field of every official lab"]
+    fn the_index_changes_no_distance_in_any_official_lab() {
+        for (name, from) in OFFICIAL_STARTS {
+            assert_same_field(&official(name), from, name, true);
+        }
     }
 
     #[test]

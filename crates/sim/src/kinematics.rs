@@ -7,12 +7,10 @@
 //!
 //! The right motor is stepped (and draws its noise) before the left one, as GCC evaluates the
 //! original expression.
-use crate::geometry::wrap1;
+use crate::cmath::wrap1;
+use crate::geometry::ROBOT_RADIUS;
 use crate::motor::Motor;
 use crate::rng::GlibcRand;
-
-/// Robot radius (`ROBOT_RADIUS`); the wheel base is twice it.
-pub const ROBOT_RADIUS: f64 = 0.5;
 
 /// A position and heading (radians, counter-clockwise from +x).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

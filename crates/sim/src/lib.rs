@@ -4,11 +4,11 @@
 //! explicitly seeded glibc-compatible generator ([`rng::GlibcRand`]) drives all noise, in the
 //! original's draw order, so runs are reproducible bit for bit.
 //!
-//! Modules, one concept each: [`rng`], [`geometry`], [`walls`] (brute-force wall queries),
-//! [`spatial`] (the index that answers them faster, with identical results), [`motor`],
-//! [`kinematics`], [`collision`], [`latency`], [`sensors`], [`robot`], [`scoring`],
-//! [`simulator`], [`trace`]; [`graph`] and [`mod@reference`] compute the shortest-path distances and
-//! the scoring references.
+//! Modules, one concept each: [`rng`], `cmath` (the C arithmetic), `geometry` (one
+//! brute-force core of the wall queries and one index that answers them faster, with identical
+//! results), [`motor`], [`kinematics`], [`collision`], [`latency`], `sensors`, [`robot`],
+//! [`scoring`], [`simulator`], [`trace`]; [`graph`] and [`mod@reference`] compute the
+//! shortest-path distances and the scoring references.
 //!
 //! ```
 //! use ciberpath_proto::{Actions, Grid, GridPosition, Lab, Params, Registration, RequestedId,
@@ -38,9 +38,10 @@
 //! ```
 #![deny(missing_docs)]
 
+mod cmath;
 pub mod collision;
 mod error;
-pub mod geometry;
+mod geometry;
 pub mod graph;
 pub mod kinematics;
 pub mod latency;
@@ -49,13 +50,13 @@ pub mod reference;
 pub mod rng;
 pub mod robot;
 pub mod scoring;
-pub mod sensors;
+mod sensors;
 pub mod simulator;
-pub mod spatial;
 #[cfg(test)]
 mod test_labs;
+#[cfg(test)]
+mod tests;
 pub mod trace;
-pub mod walls;
 
 pub use error::{ActionError, Error};
 pub use simulator::{

@@ -17,20 +17,19 @@
 //!   at least as high as the beacon before it (no draw); else `v = wrap1(Δ + N(0, σ_b))`, visible
 //!   iff |v| ≤ aperture, value `rnd(v·180/π)`.
 //!
-//! The IR wall distance is first taken from [`SpatialIndex::ir_walls_estimate`] (within
+//! The IR wall distance is first taken from [`WallIndex::ir_walls_estimate`] (within
 //! [`APPROX_ERROR`] of the exact value); when every distance that close gives the same rounded
 //! reading for the drawn noise, that reading is the original's; otherwise the exact distance is
-//! computed. `tests/spatial_index.rs` compares the readings with the exact path.
+//! computed. `crate::tests::geometry_index` compares the readings with the exact path.
 use ciberpath_proto::{Beacon, Point, Target};
 
+use crate::cmath::{angle_between, degrees, floor, rnd, rnd1, wrap1, PI, PI_3, PI_6};
 use crate::geometry::{
-    angle_to, degrees, distance, floor, rnd, rnd1, wrap1, APPROX_ERROR, PI, PI_3, PI_6, TWO_PI,
+    angle_to, distance, IrScratch, SightLine, WallEstimate, WallIndex, APPROX_ERROR, ROBOT_RADIUS,
 };
-use crate::kinematics::{Pose, Trig, ROBOT_RADIUS};
+use crate::kinematics::{Pose, Trig};
 use crate::latency::Latency;
 use crate::rng::GlibcRand;
-use crate::spatial::{IrScratch, SpatialIndex};
-use crate::walls::LabGeometry;
 
 /// Number of IR sensors.
 pub const NUM_IR_SENSORS: usize = 4;
@@ -76,11 +75,9 @@ pub struct BeaconMeasure {
 
 /// What the sensors read from the world.
 #[derive(Debug, Clone, Copy)]
-pub struct World<'a> {
-    /// The walls.
-    pub geometry: &'a LabGeometry,
-    /// Their spatial index.
-    pub index: &'a SpatialIndex,
+pub(crate) struct World<'a> {
+    /// The walls, indexed.
+    pub walls: &'a WallIndex,
     /// Targets (ground sensor).
     pub targets: &'a [Target],
     /// Beacons.
@@ -187,7 +184,7 @@ impl SensorBank {
     /// `collided` is the robot's collision flag; `others` are the centres of the other robots
     /// that are not REMOVED, in slot order.
     #[allow(clippy::too_many_arguments)]
-    pub fn update(
+    pub(crate) fn update(
         &mut self,
         pose: Pose,
         collided: bool,
@@ -292,9 +289,10 @@ pub fn compass(theta: f64, noise_rad: f64, rng: &mut GlibcRand) -> f64 {
 
 /// The ideal distance of the IR sensor at rim angle `phi` (`cbIRSensor::update`,
 /// `cbsensor.cpp:311-393`), before the 1/d conversion: exact.
+#[cfg(test)]
 pub fn ir_distance(pose: Pose, phi: f64, others: &[Point], world: &World<'_>) -> f64 {
     let (p, psi, axis) = ir_origin(pose, phi);
-    let walls = world.index.ir_walls(world.geometry, p, psi, axis);
+    let walls = world.walls.ir_walls(p, psi, axis);
     with_robots(walls, p, psi, others)
 }
 
@@ -336,7 +334,7 @@ fn with_robots(mut min: f64, p: Point, psi: f64, others: &[Point]) -> f64 {
 }
 
 /// One IR reading: the draw and the value of `cbIRSensor::update`, with the wall distance first
-/// taken from [`SpatialIndex::ir_walls_estimate`]. The exact distance is computed only when the
+/// taken from [`WallIndex::ir_walls_estimate`]. The exact distance is computed only when the
 /// estimate's error bound could change the rounded value; otherwise the value is provably the
 /// one the exact distance gives.
 fn ir_reading(
@@ -360,9 +358,7 @@ fn ir_reading_with_noise(
     scratch: &mut IrScratch,
 ) -> f64 {
     let IrOrigin { p, psi, axis } = *origin;
-    let estimate = world
-        .index
-        .ir_walls_estimate(world.geometry, p, psi, axis, scratch);
+    let estimate = world.walls.ir_walls_estimate(p, psi, axis, scratch);
     finish_reading(origin, others, world, noise, estimate)
 }
 
@@ -373,7 +369,7 @@ fn finish_reading(
     others: &[Point],
     world: &World<'_>,
     noise: f64,
-    estimate: crate::spatial::WallEstimate,
+    estimate: WallEstimate,
 ) -> f64 {
     let IrOrigin { p, psi, axis } = *origin;
     if !estimate.exact {
@@ -385,7 +381,7 @@ fn finish_reading(
     let d = if estimate.exact {
         with_robots(estimate.value, p, psi, others)
     } else {
-        let walls = world.index.ir_walls(world.geometry, p, psi, axis);
+        let walls = world.walls.ir_walls(p, psi, axis);
         with_robots(walls, p, psi, others)
     };
     ir_value_from(d, noise)
@@ -413,9 +409,7 @@ fn ir_reading_rotated(
     };
     let p = rim_point(pose, axis);
     let psi = wrap1(pose.theta + phi);
-    let estimate = world
-        .index
-        .ir_walls_estimate(world.geometry, p, psi, axis, scratch);
+    let estimate = world.walls.ir_walls_estimate(p, psi, axis, scratch);
     let noise = rng.normal(0.0, world.noise.obstacle);
     if estimate.clean && !estimate.exact {
         if let Some(value) = ir_value_if_certain(estimate.value, noise, 2.0 * APPROX_ERROR) {
@@ -456,10 +450,7 @@ fn ir_value_if_certain(d: f64, noise: f64, e: f64) -> Option<f64> {
 /// `other`, or −1 (`cbsensor.cpp:349-392`).
 pub fn robot_in_cone_distance(p: Point, psi: f64, other: Point) -> f64 {
     let phi = angle_to(p, other);
-    let mut delta = (psi - phi).abs();
-    if delta > PI {
-        delta = TWO_PI - delta;
-    }
+    let delta = angle_between(psi, phi);
     let big_d = distance(p, other);
     let margin = (ROBOT_RADIUS / big_d).asin();
     if delta > PI_6 + margin {
@@ -475,6 +466,7 @@ pub fn robot_in_cone_distance(p: Point, psi: f64, other: Point) -> f64 {
 
 /// `cbIRSensor::update(distance)`: 1/d (100 at or below 0.01, or with no hit) plus noise, rounded
 /// to 0.1.
+#[cfg(test)]
 pub fn ir_value(distance: f64, noise: f64, rng: &mut GlibcRand) -> f64 {
     ir_value_from(distance, rng.normal(0.0, noise))
 }
@@ -520,18 +512,11 @@ pub fn beacon_update(
         x: pose.x,
         y: pose.y,
     };
-    // `angle(c → b)` is computed once; `|c − b|` is the norm of the bearing's vector (the squares
+    // `angle(c → b)` is computed once; `|c − b|` is the length of the sight line (the squares
     // of opposite differences are equal).
-    let (bearing, unit, beacon_distance) = SpatialIndex::bearing(center, beacon.position);
-    let delta = wrap1(bearing - pose.theta);
-    let hidden = world.index.ray_blocked(
-        world.geometry,
-        center,
-        bearing,
-        unit,
-        beacon.height,
-        beacon_distance,
-    );
+    let sight = SightLine::new(center, angle_to(center, beacon.position), beacon.position);
+    let delta = wrap1(sight.dir - pose.theta);
+    let hidden = world.walls.ray_blocked(&sight, Some(beacon.height));
     if hidden {
         measure.visible = false;
         return;

@@ -26,11 +26,12 @@ use ciberpath_proto::{
     RequestedId, RobotState, RobotView,
 };
 
+use crate::cmath::{degrees, PI};
 use crate::collision::{commit, moving_towards, next_centres_overlap};
 use crate::error::{ActionError, Error};
-use crate::geometry::{degrees, distance, PI};
+use crate::geometry::{distance, WallIndex, ROBOT_RADIUS};
 use crate::graph::DistanceFieldCache;
-use crate::kinematics::{next_pose, Pose, ROBOT_RADIUS};
+use crate::kinematics::{next_pose, Pose};
 use crate::reference;
 use crate::rng::GlibcRand;
 use crate::robot::{
@@ -41,8 +42,6 @@ use crate::scoring::{
     initial_penalties, update_score_competitive, update_score_control, update_state, ScoreContext,
 };
 use crate::sensors::{Latencies, Noise, SensorBank, World, DEFAULT_IR_ANGLES};
-use crate::spatial::SpatialIndex;
-use crate::walls::LabGeometry;
 
 /// Largest accepted sensor latency, in steps.
 pub const MAX_LATENCY: u32 = 100_000;
@@ -171,8 +170,7 @@ pub struct Simulator {
     grid: Grid,
     params: Params,
     options: SimOptions,
-    geometry: LabGeometry,
-    index: SpatialIndex,
+    walls: WallIndex,
     rng: GlibcRand,
     gps_offset: (f64, f64),
     noise: Noise,
@@ -249,8 +247,7 @@ impl Simulator {
                 reference::planning_out(&lab, start)?;
             }
         }
-        let geometry = LabGeometry::new(&lab);
-        let index = SpatialIndex::new(&geometry);
+        let walls = WallIndex::new(&lab);
         let mut startup = GlibcRand::default();
         let gps_offset = (
             startup.uniform(0.0, GPS_OFFSET_RANGE),
@@ -269,8 +266,7 @@ impl Simulator {
             grid,
             params,
             options,
-            geometry,
-            index,
+            walls,
             rng: GlibcRand::new(options.seed),
             gps_offset,
             noise,
@@ -618,7 +614,7 @@ impl Simulator {
                 x: r.next.x,
                 y: r.next.y,
             };
-            if self.index.collides(&self.geometry, next, ROBOT_RADIUS) {
+            if self.walls.wall_distance_below(next, ROBOT_RADIUS) {
                 r.collision_wall = true;
             }
         }
@@ -683,8 +679,7 @@ impl Simulator {
     fn update_sensors(&mut self) {
         let Simulator {
             lab,
-            geometry,
-            index,
+            walls,
             robots,
             rng,
             others,
@@ -694,8 +689,7 @@ impl Simulator {
             ..
         } = self;
         let world = World {
-            geometry,
-            index,
+            walls,
             targets: &lab.targets,
             beacons: &lab.beacons,
             noise: *noise,

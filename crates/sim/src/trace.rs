@@ -15,8 +15,8 @@ use std::io::Write;
 use ciberpath_proto::cfmt::{d, g};
 use ciberpath_proto::{Actions, Grid, Lab, Params, Registration, RequestedId, RobotRegistration};
 
+use crate::cmath::degrees;
 use crate::error::Error;
-use crate::geometry::degrees;
 use crate::simulator::{RegistrationOutcome, ScoringMode, SimOptions, SimState, Simulator};
 
 /// `params` with every noise set to 0 (the trace default when no parameters file is given).

@@ -12,7 +12,7 @@
 //! starting from the sorted order; the first strictly shorter tour wins, starting from a bound of
 //! `MAXINT` = 2147483647.
 
-use super::geometry::Walls;
+use crate::geometry::{Sight, WallIndex};
 use ciberpath_proto::{Lab, Point};
 use std::collections::VecDeque;
 
@@ -59,7 +59,7 @@ fn centre(col: usize, row: usize) -> Point {
 impl CellGraph {
     /// Builds the links of `lab` (`cbrobot.cpp:1165-1193`).
     pub fn new(lab: &Lab) -> Self {
-        let walls = Walls::new(lab);
+        let walls = WallIndex::new(lab);
         let cols = centres_below(lab.width);
         let rows = centres_below(lab.height);
         let east_cols = centres_below(lab.width - 2.0).min(cols.saturating_sub(1));

@@ -10,7 +10,7 @@
 //! Cells are `(col, row) = ((int)(x/2), (int)(y/2))` with C truncation towards zero
 //! (`physics.md` §1.6).
 
-use super::geometry::Walls;
+use crate::geometry::{Sight, WallIndex};
 use ciberpath_proto::{Lab, Point};
 use std::collections::BTreeSet;
 
@@ -57,7 +57,7 @@ pub fn cell_of(p: Point) -> (i32, i32) {
 /// [`NoLoop`] when the walk hits a dead end, cycles without returning to the start, or grows
 /// past [`MAX_LOOP_CELLS`] cells.
 pub fn control_loop(lab: &Lab, start: Point) -> Result<Vec<(i32, i32)>, NoLoop> {
-    let walls = Walls::new(lab);
+    let walls = WallIndex::new(lab);
     let start_cell = cell_of(start);
     let mut path = vec![start_cell];
     let mut cell = (start_cell.0 + 1, start_cell.1);

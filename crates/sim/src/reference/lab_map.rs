@@ -24,7 +24,7 @@
 
 use super::cells::{best_tour, CellGraph, MAXINT};
 use super::control::cell_of;
-use super::geometry::Walls;
+use crate::geometry::{Sight, WallIndex};
 use ciberpath_proto::{Lab, Point};
 
 /// Most beacons for which [`planning_out`] searches the tour: the original tries all (n−1)!
@@ -103,7 +103,7 @@ fn explored_map(lab: &Lab, start: Point) -> Option<(CharMap, (i64, i64))> {
         h,
         bytes: vec![b' '; usize::try_from(w * h).ok()?],
     };
-    let walls = Walls::new(lab);
+    let walls = WallIndex::new(lab);
     let (ix, iy) = cell_of(start);
     let (ix, iy) = (i64::from(ix), i64::from(iy));
     let centre = |cx: i64, cy: i64| Point {

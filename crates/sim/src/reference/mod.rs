@@ -23,13 +23,13 @@
 
 mod cells;
 mod control;
-pub(crate) mod geometry;
 mod lab_map;
 
 pub use cells::{shortest_cell_path, CellGraph, UNREACHABLE};
 pub use control::{cell_of, control_loop, NoLoop, MAX_LOOP_CELLS};
 pub use lab_map::{mapping_out, planning_out, PlanningError, MAX_TOUR_BEACONS};
 
+use crate::geometry::{Sight, WallIndex};
 use ciberpath_proto::{Lab, Point};
 
 /// Whether the straight line from `a` to `b` is free of walls (`cblab.cpp:214-231`,
@@ -37,5 +37,5 @@ use ciberpath_proto::{Lab, Point};
 /// `b` strictly before `b`. Touching `b` exactly still counts as reachable; a wall behind `b` does
 /// not matter. Not symmetric in degenerate cases (the ray starts at `a`).
 pub fn reachable(lab: &Lab, a: Point, b: Point) -> bool {
-    geometry::Walls::new(lab).reachable(a, b)
+    WallIndex::new(lab).reachable(a, b)
 }

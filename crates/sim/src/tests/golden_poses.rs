@@ -1,12 +1,11 @@
 //! Noise-free sensor values at fixed poses (`../shared/golden/poses-*.txt`, `physics.md` §18),
 //! and the §18 sample table.
-mod common;
-
 use ciberpath_proto::cfmt::{d, f, g};
 use ciberpath_proto::{Params, Registration, RequestedId, RobotRegistration};
-use ciberpath_sim::spatial::SpatialIndex;
-use ciberpath_sim::walls::LabGeometry;
-use ciberpath_sim::{noiseless, RegistrationOutcome, SimOptions, Simulator};
+
+use super::common;
+use crate::geometry::{WallIndex, Walls};
+use crate::{noiseless, RegistrationOutcome, SimOptions, Simulator};
 
 /// A stopped simulator with robot 1 registered, every sensor sent, no noise, GPS offsets 0.
 fn simulator(lab: &str, mut params: Params) -> Simulator {
@@ -46,7 +45,7 @@ fn pose_of(line: &str) -> (f64, f64, f64) {
 }
 
 /// The golden line for the robot at `(x, y, deg)`.
-fn line_at(sim: &mut Simulator, geometry: &LabGeometry, pose: (f64, f64, f64)) -> String {
+fn line_at(sim: &mut Simulator, geometry: &Walls, pose: (f64, f64, f64)) -> String {
     let (x, y, deg) = pose;
     assert!(sim.place_robot(1, x, y, (deg * std::f64::consts::PI) / 180.0));
     sim.begin_step();
@@ -54,9 +53,9 @@ fn line_at(sim: &mut Simulator, geometry: &LabGeometry, pose: (f64, f64, f64)) -
     let r = sim.robot(1).expect("robot 1");
     let s = &r.sensors;
     let p = ciberpath_proto::Point { x, y };
-    let wall = geometry.wall_distance_reference(p);
-    let index = SpatialIndex::new(geometry);
-    assert_eq!(index.wall_distance(geometry, p).to_bits(), wall.to_bits());
+    let wall = geometry.wall_distance(p);
+    let index = WallIndex::new(sim.lab());
+    assert_eq!(index.wall_distance(p).to_bits(), wall.to_bits());
     let ir: Vec<String> = (0..4).map(|i| g(s.ir_value(i))).collect();
     let gps = s.gps_value();
     let mut line = format!(
@@ -84,7 +83,7 @@ fn line_at(sim: &mut Simulator, geometry: &LabGeometry, pose: (f64, f64, f64)) -
 
 fn check_file(lab: &str, golden: &str, params: Params) {
     let mut sim = simulator(lab, params);
-    let geometry = LabGeometry::new(sim.lab());
+    let geometry = Walls::new(sim.lab());
     let text = common::shared(golden);
     let mut n = 0;
     for want in text.lines().filter(|l| !l.trim().is_empty()) {

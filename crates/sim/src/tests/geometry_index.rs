@@ -1,23 +1,32 @@
-//! The spatial index answers every wall query exactly as the original's brute-force loops do,
-//! bit for bit, in all official labs (`physics.md` §4, §5, §8): random poses, and poses snapped to
-//! the lattice of wall faces and headings where the degenerate cases live.
-mod common;
-
+//! The index answers every wall query exactly as the brute-force core does, bit for bit, in all
+//! official labs (`physics.md` §4, §5, §8, §13): random poses, and poses snapped to the lattice of
+//! wall faces and headings where the degenerate cases live. Every query kind: point distance and
+//! the collision test, the IR sensor's walls (and the readings built on its estimate), free rays
+//! above a height, beacon occlusion, and the lines of sight of the distance graph (a free
+//! segment, one ending exactly on a wall corner, the robot's body to a tangent point).
 use std::sync::OnceLock;
 
 use ciberpath_proto::{Lab, Point};
-use ciberpath_sim::geometry::{wrap1, PI};
-use ciberpath_sim::kinematics::Pose;
-use ciberpath_sim::rng::GlibcRand;
-use ciberpath_sim::sensors::{self, Latencies, Noise, SensorBank, World, DEFAULT_IR_ANGLES};
-use ciberpath_sim::spatial::SpatialIndex;
-use ciberpath_sim::walls::LabGeometry;
 use proptest::prelude::*;
+
+use super::common;
+use crate::cmath::{wrap1, PI};
+use crate::geometry::{
+    angle_to, distance, PointOps, Sight, SightLine, WallIndex, Walls, ROBOT_RADIUS,
+};
+use crate::kinematics::Pose;
+use crate::rng::GlibcRand;
+use crate::sensors::{self, Latencies, Noise, SensorBank, World, DEFAULT_IR_ANGLES};
 
 struct Indexed {
     lab: Lab,
-    geometry: LabGeometry,
-    index: SpatialIndex,
+    index: WallIndex,
+}
+
+impl Indexed {
+    fn core(&self) -> &Walls {
+        self.index.walls()
+    }
 }
 
 fn labs() -> &'static Vec<Indexed> {
@@ -27,31 +36,27 @@ fn labs() -> &'static Vec<Indexed> {
             .iter()
             .map(|path| {
                 let lab = common::lab(path);
-                let geometry = LabGeometry::new(&lab);
-                let index = SpatialIndex::new(&geometry);
-                Indexed {
-                    lab,
-                    geometry,
-                    index,
-                }
+                let index = WallIndex::new(&lab);
+                Indexed { lab, index }
             })
             .collect()
     })
 }
 
 /// Every query at robot pose (x, y, θ): collision, wall distance, the four IR sensors (their
-/// rim points and axes as `cbIRSensor::update` computes them), a free ray, and the beacons.
-fn check_pose(lab: &Indexed, x: f64, y: f64, theta: f64, free_dir: f64) {
-    let (g, idx) = (&lab.geometry, &lab.index);
+/// rim points and axes as `cbIRSensor::update` computes them), a free ray, the beacons, and lines
+/// of sight from the centre; `pick` chooses the wall corner a line of sight ends on.
+fn check_pose(lab: &Indexed, x: f64, y: f64, theta: f64, free_dir: f64, pick: usize) {
+    let (g, idx) = (lab.core(), &lab.index);
     let c = Point { x, y };
-    let reference = g.wall_distance_reference(c);
+    let reference = g.wall_distance(c);
     assert_eq!(
-        idx.wall_distance(g, c).to_bits(),
+        idx.wall_distance(c).to_bits(),
         reference.to_bits(),
         "wall distance at {c:?}"
     );
     assert_eq!(
-        idx.collides(g, c, 0.5),
+        idx.wall_distance_below(c, 0.5),
         reference < 0.5,
         "collision at {c:?}"
     );
@@ -66,8 +71,8 @@ fn check_pose(lab: &Indexed, x: f64, y: f64, theta: f64, free_dir: f64) {
             x: rim.cos(),
             y: rim.sin(),
         };
-        let fast = idx.ir_walls(g, p, psi, axis);
-        let slow = g.ir_walls_reference(p, psi);
+        let fast = idx.ir_walls(p, psi, axis);
+        let slow = g.ir_walls(p, psi);
         assert_eq!(
             fast.to_bits(),
             slow.to_bits(),
@@ -79,8 +84,8 @@ fn check_pose(lab: &Indexed, x: f64, y: f64, theta: f64, free_dir: f64) {
         y: free_dir.sin(),
     };
     for h in [None, Some(4.0), Some(5.0)] {
-        let fast = idx.ray_distance(g, c, free_dir, d, h);
-        let slow = g.ray_distance_reference(c, free_dir, h);
+        let fast = idx.ray_distance(c, free_dir, d, h);
+        let slow = g.ray_distance(c, free_dir, h);
         assert_eq!(
             fast.to_bits(),
             slow.to_bits(),
@@ -88,17 +93,71 @@ fn check_pose(lab: &Indexed, x: f64, y: f64, theta: f64, free_dir: f64) {
         );
     }
     for b in &lab.lab.beacons {
-        let (bearing, unit, limit) = SpatialIndex::bearing(c, b.position);
+        let sight = SightLine::new(c, angle_to(c, b.position), b.position);
+        assert_eq!(sight.length.to_bits(), distance(c, b.position).to_bits());
+        let slow = g.ray_distance(c, sight.dir, Some(b.height));
+        let expect = slow != -1.0 && slow < sight.length;
         assert_eq!(
-            limit.to_bits(),
-            ciberpath_sim::geometry::distance(c, b.position).to_bits()
-        );
-        let slow = g.ray_distance_reference(c, bearing, Some(b.height));
-        let expect = slow != -1.0 && slow < limit;
-        assert_eq!(
-            idx.ray_blocked(g, c, bearing, unit, b.height, limit),
+            idx.ray_blocked(&sight, Some(b.height)),
             expect,
             "beacon {b:?} from {c:?}"
+        );
+    }
+    check_lines_of_sight(lab, c, free_dir, pick);
+}
+
+/// The distance graph's queries from `c`: the end clearance, a free segment along `dir`, a
+/// segment ending exactly on a wall corner, and the body's line to a tangent point of that
+/// corner's circle.
+fn check_lines_of_sight(lab: &Indexed, c: Point, dir: f64, pick: usize) {
+    let (g, idx) = (lab.core(), &lab.index);
+    let clearance = ROBOT_RADIUS * 0.999;
+    assert_eq!(
+        idx.wall_distance_below(c, clearance),
+        g.wall_distance_below(c, clearance),
+        "clearance at {c:?}"
+    );
+    let corner = g.corners[pick % g.corners.len()];
+    let free_end = Point {
+        x: c.x + (3.0 + 20.0 * (pick % 7) as f64 / 7.0) * dir.cos(),
+        y: c.y + (3.0 + 20.0 * (pick % 7) as f64 / 7.0) * dir.sin(),
+    };
+    let to_corner = corner.minus(c);
+    let r = ROBOT_RADIUS;
+    let tangent_angle = (r / distance(c, corner)).acos();
+    let tangent = corner.plus(
+        c.minus(corner)
+            .normalized()
+            .rotated(if pick % 2 == 0 {
+                tangent_angle
+            } else {
+                -tangent_angle
+            })
+            .scaled(r),
+    );
+    for end in [free_end, corner, tangent] {
+        assert_eq!(
+            idx.reachable(c, end),
+            g.reachable(c, end),
+            "line of sight {c:?} → {end:?}"
+        );
+        assert_eq!(
+            idx.reachable_robot(c, end),
+            g.reachable_robot(c, end),
+            "body line {c:?} → {end:?}"
+        );
+    }
+    // The corner's own bearing, with limits just short of, at and beyond it.
+    let length = distance(c, corner);
+    for limit in [length * (1.0 - 1e-12), length, length + 1e-9] {
+        let sight = SightLine {
+            length: limit,
+            ..SightLine::new(c, crate::geometry::angle(to_corner), corner)
+        };
+        assert_eq!(
+            idx.ray_blocked(&sight, None),
+            g.ray_blocked(&sight, None),
+            "towards corner {corner:?} from {c:?}, limit {limit}"
         );
     }
 }
@@ -107,8 +166,7 @@ fn check_pose(lab: &Indexed, x: f64, y: f64, theta: f64, free_dir: f64) {
 /// depend on it) equal readings from the exact distances, with the same noise draws.
 fn check_ir_readings(lab: &Indexed, x: f64, y: f64, theta: f64, seed: u32) {
     let world = World {
-        geometry: &lab.geometry,
-        index: &lab.index,
+        walls: &lab.index,
         targets: &lab.lab.targets,
         beacons: &lab.lab.beacons,
         noise: Noise {
@@ -161,7 +219,7 @@ proptest! {
     fn index_equals_brute_force_on_random_poses((k, fx, fy, theta, dir) in lab_and_pose()) {
         let lab = &labs()[k];
         let (x, y) = (fx * lab.lab.width, fy * lab.lab.height);
-        check_pose(lab, x, y, theta, dir);
+        check_pose(lab, x, y, theta, dir, (fy * 1e9) as usize);
         check_ir_readings(lab, x, y, theta, (fx * 1e9) as u32);
     }
 
@@ -181,7 +239,7 @@ proptest! {
         let y = f64::from(iy) * 0.1 * lab.lab.height / 14.0 - jitter;
         let theta = f64::from(heading) * PI / 12.0;
         let dir = f64::from(free) * PI / 12.0;
-        check_pose(lab, x, y, theta, dir);
+        check_pose(lab, x, y, theta, dir, (ix * 141 + iy) as usize);
         check_ir_readings(lab, x, y, theta, ix as u32 * 1000 + iy as u32);
     }
 }
@@ -191,7 +249,7 @@ fn all_official_labs_are_indexed() {
     assert_eq!(labs().len(), common::ALL_LABS.len());
     for lab in labs() {
         assert!(
-            lab.geometry.edges.len() > 4,
+            lab.core().edges.len() > 4,
             "{} has only the border",
             lab.lab.name
         );
