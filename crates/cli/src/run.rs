@@ -7,7 +7,7 @@
 //! sees the simulator's state; only this harness does, to grade the run.
 use ciberpath_agent::{Agent, AgentConfig};
 use ciberpath_proto::{Registration, RequestedId, RobotRegistration};
-use ciberpath_sim::reference::shortest_cell_path;
+use ciberpath_sim::challenge_outputs::shortest_cell_path;
 use ciberpath_sim::{ScoringMode, SimOptions, SimState, Simulator};
 use serde::Serialize;
 

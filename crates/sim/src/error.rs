@@ -1,5 +1,5 @@
 //! The errors of this crate.
-use crate::reference::{NoLoop, PlanningError};
+use crate::challenge_outputs::{NoLoop, PlanningError};
 use crate::simulator::RefusalReason;
 
 /// What can go wrong when building or driving a simulator.

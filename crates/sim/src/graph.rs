@@ -32,9 +32,9 @@
 //! the left-to-right floating-point sums. The original converts d to `float` before dividing
 //! (`distFromInitScoreCompetitive`); that belongs to the caller.
 
+pub use crate::challenge_outputs::UNREACHABLE;
 use crate::geometry::edge::is_convex_corner;
 use crate::geometry::{angle, distance, PointOps, Sight, WallIndex, Walls, ROBOT_RADIUS};
-pub use crate::reference::UNREACHABLE;
 use ciberpath_proto::{Lab, Point};
 use std::cmp::{Ordering, Reverse};
 use std::collections::{BTreeMap, BinaryHeap};

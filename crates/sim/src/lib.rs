@@ -7,8 +7,8 @@
 //! Modules, one concept each: [`rng`], `cmath` (the C arithmetic), `geometry` (one
 //! brute-force core of the wall queries and one index that answers them faster, with identical
 //! results), [`motor`], [`kinematics`], [`collision`], [`latency`], `sensors`, [`robot`],
-//! [`scoring`], [`simulator`], [`trace`]; [`graph`] and [`mod@reference`] compute the
-//! shortest-path distances and the scoring references.
+//! [`scoring`], [`simulator`], [`trace`]; [`graph`] and [`challenge_outputs`] compute the
+//! shortest-path distances and the C1–C5 challenges' scoring files.
 //!
 //! ```
 //! use ciberpath_proto::{Actions, Grid, GridPosition, Lab, Params, Registration, RequestedId,
@@ -38,6 +38,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod challenge_outputs;
 mod cmath;
 pub mod collision;
 mod error;
@@ -46,7 +47,6 @@ pub mod graph;
 pub mod kinematics;
 pub mod latency;
 pub mod motor;
-pub mod reference;
 pub mod rng;
 pub mod robot;
 pub mod scoring;

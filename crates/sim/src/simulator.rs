@@ -26,13 +26,13 @@ use ciberpath_proto::{
     RequestedId, RobotState, RobotView,
 };
 
+use crate::challenge_outputs;
 use crate::cmath::{degrees, PI};
 use crate::collision::{commit, moving_towards, next_centres_overlap};
 use crate::error::{ActionError, Error};
 use crate::geometry::{distance, WallIndex, ROBOT_RADIUS};
 use crate::graph::DistanceFieldCache;
 use crate::kinematics::{next_pose, Pose};
-use crate::reference;
 use crate::rng::GlibcRand;
 use crate::robot::{
     beacon_request, gps_request, ir_request, request_slots, Received, Robot, ScoreState,
@@ -233,7 +233,7 @@ impl Simulator {
         let mut control_loops = Vec::new();
         if options.scoring == ScoringMode::Control {
             for (i, &start) in starts.iter().enumerate() {
-                let path = reference::control_loop(&lab, start).map_err(|source| {
+                let path = challenge_outputs::control_loop(&lab, start).map_err(|source| {
                     Error::NoControlLoop {
                         slot: i + 1,
                         source,
@@ -244,7 +244,7 @@ impl Simulator {
         }
         if options.scoring == ScoringMode::Planning {
             if let Some(&start) = starts.first() {
-                reference::planning_out(&lab, start)?;
+                challenge_outputs::planning_out(&lab, start)?;
             }
         }
         let walls = WallIndex::new(&lab);
@@ -779,12 +779,12 @@ impl Simulator {
                     r.score.control_path = self.control_loops.get(slot).cloned();
                 }
                 ScoringMode::Mapping => {
-                    let text = reference::mapping_out(&self.lab, r.center());
+                    let text = challenge_outputs::mapping_out(&self.lab, r.center());
                     self.reference_files.push(("mapping.out".to_string(), text));
                 }
                 ScoringMode::Planning => {
                     // Checked in `new`: the failure cases do not depend on the start.
-                    if let Ok(text) = reference::planning_out(&self.lab, r.center()) {
+                    if let Ok(text) = challenge_outputs::planning_out(&self.lab, r.center()) {
                         self.reference_files
                             .push(("planning.out".to_string(), text));
                     }

@@ -1,5 +1,5 @@
-//! Test support: small hand-made labs for the unit tests of the geometry, graph and reference
-//! modules.
+//! Test support: small hand-made labs for the unit tests of the geometry, graph and challenge
+//! outputs modules.
 use ciberpath_proto::{Lab, Point, Wall};
 
 /// A point.

@@ -6,8 +6,8 @@
 //! test with the one message of `ciberpath_testdata::Missing`.
 
 use ciberpath_proto::{Grid, Lab, Point};
+use ciberpath_sim::challenge_outputs;
 use ciberpath_sim::graph::{DistanceField, UNREACHABLE};
-use ciberpath_sim::reference;
 
 fn read(relative: &str) -> String {
     ciberpath_testdata::text(relative)
@@ -34,7 +34,7 @@ fn start(challenge: &str) -> Point {
 
 #[test]
 fn c2_mapping_out_is_byte_exact() {
-    let got = reference::mapping_out(&lab("C2"), start("C2"));
+    let got = challenge_outputs::mapping_out(&lab("C2"), start("C2"));
     assert_eq!(start("C2"), Point { x: 3.0, y: 11.0 });
     assert_eq!(got, read("golden/sim-outputs/C2-mapping.out"));
     assert_eq!(got.lines().count(), 27);
@@ -47,14 +47,16 @@ fn c2_mapping_out_is_byte_exact() {
 
 #[test]
 fn c3_planning_out_is_byte_exact() {
-    let got = reference::planning_out(&lab("C3"), start("C3")).expect("C3 beacons are on cells");
+    let got =
+        challenge_outputs::planning_out(&lab("C3"), start("C3")).expect("C3 beacons are on cells");
     assert_eq!(got, read("golden/sim-outputs/C3-planning.out"));
     assert!(got.ends_with("\n 0 1 2 0\n76.000000\n"));
 }
 
 #[test]
 fn c4_planning_out_is_byte_exact() {
-    let got = reference::planning_out(&lab("C4"), start("C4")).expect("C4 beacons are on cells");
+    let got =
+        challenge_outputs::planning_out(&lab("C4"), start("C4")).expect("C4 beacons are on cells");
     assert_eq!(got, read("golden/sim-outputs/C4-planning.out"));
     assert!(got.ends_with("\n 0 1 3 2 0\n116.000000\n"));
 }
@@ -63,8 +65,8 @@ fn c4_planning_out_is_byte_exact() {
 fn c1_control_loop_is_closed_and_steps_between_open_neighbours() {
     let l = lab("C1");
     let s = start("C1");
-    let path = reference::control_loop(&l, s).expect("C1 has a loop");
-    assert_eq!(path[0], reference::cell_of(s));
+    let path = challenge_outputs::control_loop(&l, s).expect("C1 has a loop");
+    assert_eq!(path[0], challenge_outputs::cell_of(s));
     assert_eq!(path[1], (path[0].0 + 1, path[0].1));
     // Consecutive cells (wrapping back to the start) are 4-neighbours with a free passage.
     let centre = |(c, r): (i32, i32)| Point {
@@ -79,7 +81,7 @@ fn c1_control_loop_is_closed_and_steps_between_open_neighbours() {
             "{cell:?} → {next:?}"
         );
         assert!(
-            reference::reachable(&l, centre(cell), centre(next)),
+            challenge_outputs::reachable(&l, centre(cell), centre(next)),
             "{cell:?} → {next:?}"
         );
     }
@@ -110,7 +112,11 @@ fn distance_field_on_c2_is_a_robot_path_no_shorter_than_the_line() {
             assert!(d >= straight - 1e-9, "{q:?}: {d} < {straight}");
             // A robot path between cell centres is never longer than the cell path (cost 2 per
             // cell step).
-            let cells = reference::shortest_cell_path(&l, reference::cell_of(s), (col, row));
+            let cells = challenge_outputs::shortest_cell_path(
+                &l,
+                challenge_outputs::cell_of(s),
+                (col, row),
+            );
             if let Some(steps) = cells {
                 assert!(d <= 2.0 * steps as f64 + 1e-9, "{q:?}: {d} > {steps} steps");
             }
@@ -124,12 +130,12 @@ fn c2_map_from_another_start_is_the_same_map_shifted() {
     // The frame is centred on the start cell, so starting in the far corner cell (12, 0) of the
     // same maze shifts every character by 2 × (cell offset): 10 lines down, 22 columns left.
     let l = lab("C2");
-    let from_start: Vec<Vec<u8>> = reference::mapping_out(&l, start("C2"))
+    let from_start: Vec<Vec<u8>> = challenge_outputs::mapping_out(&l, start("C2"))
         .lines()
         .rev()
         .map(|line| line.replace('I', "X").into_bytes())
         .collect();
-    let from_corner: Vec<Vec<u8>> = reference::mapping_out(&l, Point { x: 25.0, y: 1.0 })
+    let from_corner: Vec<Vec<u8>> = challenge_outputs::mapping_out(&l, Point { x: 25.0, y: 1.0 })
         .lines()
         .rev()
         .map(|line| line.replace('I', "X").into_bytes())

@@ -1,5 +1,6 @@
-//! Reference outputs computed from the lab when a run starts: the control loop (scoring 1),
-//! `mapping.out` (scoring 2) and `planning.out` (scoring 3), `protocol.md` §4.2–4.4.
+//! The challenge outputs: what the original computes from the lab when a run of the C1–C5
+//! challenges starts, for their offline scoring (`protocol.md` §4.2–4.4) — the control loop
+//! (scoring 1), `mapping.out` (scoring 2) and `planning.out` (scoring 3).
 //!
 //! All of them rest on one primitive, [`reachable`]: the line of sight between two points as
 //! `cblab.cpp:214-231` computes it — a ray from `a` towards `b` against every wall edge (the
@@ -9,16 +10,16 @@
 //!
 //! ```
 //! use ciberpath_proto::{Lab, Point};
-//! use ciberpath_sim::reference;
+//! use ciberpath_sim::challenge_outputs;
 //!
 //! // One open 2 × 1-cell room: the loop is impossible, the map shows both cells.
 //! let lab = Lab { name: "room".into(), width: 4.0, height: 2.0,
 //!                 beacons: vec![], targets: vec![], walls: vec![] };
 //! let start = Point { x: 1.0, y: 1.0 };
-//! assert!(reference::reachable(&lab, start, Point { x: 3.0, y: 1.0 }));
-//! assert!(!reference::reachable(&lab, start, Point { x: 1.0, y: 3.0 }));
-//! assert!(reference::control_loop(&lab, start).is_err());
-//! assert_eq!(reference::mapping_out(&lab, start), "   - - \n  |IXX|\n   - - \n");
+//! assert!(challenge_outputs::reachable(&lab, start, Point { x: 3.0, y: 1.0 }));
+//! assert!(!challenge_outputs::reachable(&lab, start, Point { x: 1.0, y: 3.0 }));
+//! assert!(challenge_outputs::control_loop(&lab, start).is_err());
+//! assert_eq!(challenge_outputs::mapping_out(&lab, start), "   - - \n  |IXX|\n   - - \n");
 //! ```
 
 mod cells;
