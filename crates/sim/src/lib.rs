@@ -6,8 +6,8 @@
 //!
 //! Modules, one concept each: [`rng`], `cmath` (the C arithmetic), `geometry` (one
 //! brute-force core of the wall queries and one index that answers them faster, with identical
-//! results), [`motor`], [`kinematics`], [`collision`], [`latency`], `sensors`, [`robot`],
-//! [`scoring`], [`simulator`], [`trace`]; [`graph`] and [`challenge_outputs`] compute the
+//! results), [`motor`], [`kinematics`], [`latency`], `sensors`, [`robot`],
+//! [`scoring`], `simulator` (one stage of `physics.md` §2 per file), [`trace`]; [`graph`] and [`challenge_outputs`] compute the
 //! shortest-path distances and the C1–C5 challenges' scoring files.
 //!
 //! ```
@@ -40,7 +40,6 @@
 
 pub mod challenge_outputs;
 mod cmath;
-pub mod collision;
 mod error;
 mod geometry;
 pub mod graph;
@@ -51,7 +50,7 @@ pub mod rng;
 pub mod robot;
 pub mod scoring;
 mod sensors;
-pub mod simulator;
+mod simulator;
 #[cfg(test)]
 mod test_labs;
 #[cfg(test)]

@@ -25,7 +25,7 @@ use ciberpath_proto::{Lab, Point, RobotState, Target};
 use crate::graph::{DistanceField, DistanceFieldCache};
 use crate::robot::{PendingReturn, Robot, ScoreValue};
 use crate::sensors::target_contains;
-use crate::simulator::{ScoringMode, SimState};
+use crate::simulator::ScoringMode;
 use std::cell::OnceCell;
 use std::sync::Arc;
 
@@ -75,7 +75,8 @@ pub fn target_at_pos(targets: &[Target], center: Point) -> i32 {
         .map_or(-1, |i| i as i32)
 }
 
-fn visited_all(robot: &Robot) -> bool {
+/// Whether the robot has visited every target.
+pub(crate) fn visited_all(robot: &Robot) -> bool {
     robot.score.visited.iter().all(|&v| v)
 }
 
@@ -259,63 +260,4 @@ pub fn update_score_control(robot: &mut Robot, ctx: &ScoreContext<'_>) {
             .penalties
             .wrapping_add(robot.score.control_points as u32)
     });
-}
-
-/// Runs the robot's state machine for `mode` (`updateStateCompetitive`, `updateStateControl`,
-/// `updateStateMapping`, `updateStatePlanning`). Returns true when the robot went from STOPPED
-/// to RUNNING at Time 0 in a non-competitive mode (the moment the reference is computed).
-pub fn update_state(
-    robot: &mut Robot,
-    mode: ScoringMode,
-    sim: SimState,
-    time: u32,
-    targets: &[Target],
-) -> bool {
-    let competitive = mode == ScoringMode::Competitive;
-    match robot.state {
-        RobotState::Running => {
-            if robot.removed {
-                robot.state = RobotState::Removed;
-            } else if sim == SimState::Stopped {
-                robot.unstopped_state = robot.state;
-                robot.state = RobotState::Stopped;
-            } else if robot.leds.end {
-                robot.state = RobotState::Finished;
-            } else if competitive && robot.leds.returning {
-                robot.state = if target_at_pos(targets, robot.center()) != -1 && visited_all(robot)
-                {
-                    RobotState::Returning
-                } else {
-                    RobotState::Finished
-                };
-            }
-            false
-        }
-        RobotState::Returning if competitive => {
-            if robot.removed {
-                robot.state = RobotState::Removed;
-            } else if sim == SimState::Stopped {
-                robot.unstopped_state = robot.state;
-                robot.state = RobotState::Stopped;
-            } else if robot.leds.end {
-                robot.state = RobotState::Finished;
-            }
-            false
-        }
-        RobotState::Stopped => {
-            if robot.removed {
-                robot.state = RobotState::Removed;
-            } else if sim != SimState::Stopped {
-                robot.state = robot.unstopped_state;
-            }
-            !competitive && robot.state == RobotState::Running && time == 0
-        }
-        RobotState::Finished => {
-            if robot.removed {
-                robot.state = RobotState::Removed;
-            }
-            false
-        }
-        _ => false,
-    }
 }

@@ -1,17 +1,69 @@
-//! Collisions and the commit of the next pose (`physics.md` §4, `cbsimulator.cpp:854-953`,
-//! `cbrobot.cpp:346-358, 402-420`).
+//! Stage 5, CheckCollisions (`physics.md` §4; `cbsimulator.cpp:854-936`, `cbrobot.cpp:402-420`).
 //!
-//! * **Walls:** a robot collides iff `cbLab::wallDistance(nextCenter) < 0.5` (border included);
-//!   see `WallIndex::wall_distance_below`.
+//! * **Reset:** every robot that is not REMOVED has both flags cleared.
+//! * **Walls:** a robot collides iff `cbLab::wallDistance(nextCenter) < 0.5` (border included),
+//!   asked of the index (`WallIndex::wall_distance_below`).
 //! * **Robots:** for a pair whose next centres are closer than 1.0, each robot that is
 //!   [`moving_towards`] the other's *current* centre gets the robot-collision flag.
-//! * **Commit:** STOPPED and FINISHED robots keep their pose; a colliding robot keeps x, y and
-//!   takes only the new heading; otherwise the next pose is taken ([`commit`]).
-use ciberpath_proto::Point;
+use ciberpath_proto::{Point, RobotState};
 
+use super::Simulator;
 use crate::cmath::PI;
 use crate::geometry::{distance, ROBOT_RADIUS};
-use crate::kinematics::Pose;
+
+impl Simulator {
+    /// CheckCollisions: reset, walls, then robot pairs.
+    pub(super) fn check_collisions(&mut self) {
+        for r in self.robots.iter_mut().flatten() {
+            if r.state != RobotState::Removed {
+                r.collision_wall = false;
+                r.collision_robot = false;
+            }
+        }
+        for r in self.robots.iter_mut().flatten() {
+            if r.state == RobotState::Removed {
+                continue;
+            }
+            let next = Point {
+                x: r.next.x,
+                y: r.next.y,
+            };
+            if self.walls.wall_distance_below(next, ROBOT_RADIUS) {
+                r.collision_wall = true;
+            }
+        }
+        let n = self.robots.len();
+        for i in 0..n {
+            for j in i + 1..n {
+                let (Some(a), Some(b)) = (&self.robots[i], &self.robots[j]) else {
+                    continue;
+                };
+                if a.state == RobotState::Removed || b.state == RobotState::Removed {
+                    continue;
+                }
+                let a_next = Point {
+                    x: a.next.x,
+                    y: a.next.y,
+                };
+                let b_next = Point {
+                    x: b.next.x,
+                    y: b.next.y,
+                };
+                if !next_centres_overlap(a_next, b_next) {
+                    continue;
+                }
+                let a_hits = moving_towards(a.center(), a.pose.theta, a.vel, b.center());
+                let b_hits = moving_towards(b.center(), b.pose.theta, b.vel, a.center());
+                if let (true, Some(a)) = (a_hits, self.robots[i].as_mut()) {
+                    a.collision_robot = true;
+                }
+                if let (true, Some(b)) = (b_hits, self.robots[j].as_mut()) {
+                    b.collision_robot = true;
+                }
+            }
+        }
+    }
+}
 
 /// `d ≥ 2·radius` between next centres: no robot–robot collision.
 #[inline]
@@ -43,20 +95,6 @@ pub fn moving_towards(center: Point, theta: f64, vel: f64, other: Point) -> bool
     }
 }
 
-/// `cbRobot::commitNextPosition`: the pose after the commit stage.
-pub fn commit(current: Pose, next: Pose, blocked: bool, collided: bool) -> Pose {
-    if blocked {
-        current
-    } else if collided {
-        Pose {
-            theta: next.theta,
-            ..current
-        }
-    } else {
-        next
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -85,30 +123,5 @@ mod tests {
     fn overlap_is_strictly_below_one() {
         assert!(next_centres_overlap(pt(0.0, 0.0), pt(0.999, 0.0)));
         assert!(!next_centres_overlap(pt(0.0, 0.0), pt(1.0, 0.0)));
-    }
-
-    #[test]
-    fn commit_rules() {
-        let cur = Pose {
-            x: 1.0,
-            y: 2.0,
-            theta: 0.0,
-        };
-        let next = Pose {
-            x: 1.1,
-            y: 2.0,
-            theta: 0.2,
-        };
-        assert_eq!(commit(cur, next, true, false), cur);
-        assert_eq!(commit(cur, next, true, true), cur);
-        assert_eq!(
-            commit(cur, next, false, true),
-            Pose {
-                x: 1.0,
-                y: 2.0,
-                theta: 0.2
-            }
-        );
-        assert_eq!(commit(cur, next, false, false), next);
     }
 }

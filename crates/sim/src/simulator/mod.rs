@@ -1,0 +1,418 @@
+//! The simulator: its state, and one cycle as the sequence of `physics.md` §2, one stage per
+//! file (each opening with the section it follows).
+//!
+//! The caller (the server) drives each cycle in the original's order:
+//!
+//! 1. RobotActions ([`robot_actions`]): [`Simulator::begin_step`], then
+//!    [`Simulator::apply_actions`] once per action datagram in arrival order;
+//! 2. the log record ([`log`]): [`Simulator::log_robots`] (only while RUNNING);
+//! 3. CheckIn ([`check_in`]): [`Simulator::register`] per registration;
+//! 4. ViewCommands ([`view_commands`]): [`Simulator::start`], [`Simulator::stop`],
+//!    [`Simulator::remove_robot`];
+//! 5. [`Simulator::step`]: if RUNNING, Time += 1, then NextPositions ([`next_positions`]),
+//!    CheckCollisions ([`check_collisions`]), Commit ([`commit`]), UpdateSensors
+//!    ([`update_sensors`]) and UpdateScores ([`update_scores`]); otherwise UpdateSensors only. It
+//!    then records what stages 6 and 7 send and runs UpdateState ([`update_state`], stage 8:
+//!    time limit, state change, robot state machines);
+//! 6. SendSensors ([`send_sensors`]): [`Simulator::measures`] per robot, and UpdateViews
+//!    ([`update_views`], stage 7): [`Simulator::robot_views`]. Both report the values as they
+//!    were at send time, before stage 8.
+//!
+//! Simulator states INIT → STOPPED → RUNNING ⇄ STOPPED → FINISHED (`physics.md` §13). Start,
+//! Stop and the first registration set the *next* state, which takes effect in stage 8; the
+//! buttons in Measures show that next state.
+//!
+//! Randomness: the two GPS offsets are the first two `rand()` values of an unseeded program
+//! (840.1877…, 394.3829…); the generator is then seeded with [`SimOptions::seed`] (`physics.md`
+//! §9, §12). Every draw happens in the order of `physics.md` §12.
+mod check_collisions;
+mod check_in;
+mod commit;
+mod log;
+mod next_positions;
+mod robot_actions;
+mod send_sensors;
+mod update_scores;
+mod update_sensors;
+mod update_state;
+mod update_views;
+mod view_commands;
+
+use ciberpath_proto::{Buttons, Grid, Lab, LogRobot, Params, Point, RobotState};
+
+pub use check_in::{RefusalReason, RegistrationOutcome};
+
+use crate::challenge_outputs;
+use crate::cmath::{degrees, PI};
+use crate::error::Error;
+use crate::geometry::WallIndex;
+use crate::graph::DistanceFieldCache;
+use crate::kinematics::Pose;
+use crate::rng::GlibcRand;
+use crate::robot::Robot;
+use crate::sensors::{Latencies, Noise};
+
+/// Largest accepted sensor latency, in steps.
+pub const MAX_LATENCY: u32 = 100_000;
+/// Say messages reach robots whose centre is nearer than this (`MESSAGE_DIST_LIMIT`).
+pub const MESSAGE_RANGE: f64 = 8.0;
+/// Range of the GPS offsets drawn at start-up: uniform on [0, 1000).
+const GPS_OFFSET_RANGE: f64 = 1000.0;
+
+/// The scoring mode, `--scoring 0..3` (`protocol.md` §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ScoringMode {
+    /// 0: competitive (visit targets, return home).
+    #[default]
+    Competitive,
+    /// 1: control (follow the reference loop), C1.
+    Control,
+    /// 2: mapping (`mapping.out`), C2.
+    Mapping,
+    /// 3: planning (`planning.out`), C3–C5.
+    Planning,
+}
+
+/// Options that are not part of the original's parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SimOptions {
+    /// Scoring mode.
+    pub scoring: ScoringMode,
+    /// Seed of the noise generator (`srand` after the GPS offsets are drawn).
+    pub seed: u32,
+}
+
+impl Default for SimOptions {
+    /// Competitive scoring, seed 1.
+    fn default() -> SimOptions {
+        SimOptions {
+            scoring: ScoringMode::Competitive,
+            seed: 1,
+        }
+    }
+}
+
+/// Simulator states (`cbsimulator.h:66`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SimState {
+    /// Nobody registered yet ("Ready").
+    Init,
+    /// Waiting for Start.
+    Stopped,
+    /// Moving.
+    Running,
+    /// The time limit was reached; nothing moves any more.
+    Finished,
+}
+
+impl SimState {
+    /// The original's name (`cbsimulator.cpp:606-610`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SimState::Init => "Ready",
+            SimState::Stopped => "Stopped",
+            SimState::Running => "Running",
+            SimState::Finished => "Finished",
+        }
+    }
+}
+
+/// One robot's result at the end of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotOutcome {
+    /// Id (grid slot, 1-based).
+    pub id: u32,
+    /// Name.
+    pub name: String,
+    /// Current state.
+    pub state: RobotState,
+    /// Score (the C `unsigned` read as signed, as the score sensor prints it).
+    pub score: i64,
+    /// Collision edges counted.
+    pub collisions: i64,
+    /// The last cycle in which it could move (for a finished robot: the cycle it finished).
+    pub cycles: u32,
+    /// First cycle with VisitingLed on.
+    pub visiting_led_cycle: Option<u32>,
+    /// First cycle with ReturningLed on.
+    pub returning_led_cycle: Option<u32>,
+    /// First cycle with EndLed on.
+    pub end_led_cycle: Option<u32>,
+    /// Final (x, y, heading in degrees).
+    pub final_pose: (f64, f64, f64),
+    /// Sum of the committed displacement lengths.
+    pub distance: f64,
+}
+
+/// The CiberRato simulator, deterministic and without I/O.
+#[derive(Debug, Clone)]
+pub struct Simulator {
+    lab: Lab,
+    grid: Grid,
+    params: Params,
+    options: SimOptions,
+    walls: WallIndex,
+    rng: GlibcRand,
+    gps_offset: (f64, f64),
+    noise: Noise,
+    latencies: Latencies,
+    state: SimState,
+    next_state: SimState,
+    time: u32,
+    /// One entry per grid position.
+    robots: Vec<Option<Robot>>,
+    /// Control scoring: the reference loop from each grid position.
+    control_loops: Vec<Vec<(i32, i32)>>,
+    /// The challenge outputs made at the start of a scoring 2/3 run, until taken.
+    challenge_files: Vec<(String, String)>,
+    /// The buttons of the last step's Measures.
+    buttons_sent: Buttons,
+    /// The log record written when the time limit ended the run.
+    final_log: Option<Vec<LogRobot>>,
+    /// Scratch list of the other robots' centres (no allocation per step).
+    others: Vec<Point>,
+    /// Distance fields shared with other simulators ([`Simulator::share_distance_fields`]).
+    distance_fields: Option<DistanceFieldCache>,
+}
+
+impl Simulator {
+    /// A simulator for `lab`, `grid` and `params` (`physics.md` §15 defaults are the caller's
+    /// [`Params::default`]).
+    ///
+    /// # Errors
+    /// [`Error::LatencyTooLarge`]; in control scoring [`Error::NoControlLoop`] when a grid
+    /// position has no reference loop; in planning scoring [`Error::Planning`] when
+    /// `planning.out` cannot be computed.
+    pub fn new(
+        lab: Lab,
+        grid: Grid,
+        params: Params,
+        options: SimOptions,
+    ) -> Result<Simulator, Error> {
+        let latency = |sensor: &'static str, latency: u32| -> Result<usize, Error> {
+            if latency > MAX_LATENCY {
+                Err(Error::LatencyTooLarge {
+                    sensor,
+                    latency,
+                    max: MAX_LATENCY,
+                })
+            } else {
+                Ok(latency as usize)
+            }
+        };
+        let latencies = Latencies {
+            collision: latency("collisionLatency", params.collision_latency)?,
+            ground: latency("GroundLatency", params.ground_latency)?,
+            compass: latency("CompassLatency", params.compass_latency)?,
+            obstacle: latency("ObstacleLatency", params.obstacle_latency)?,
+            beacon: latency("BeaconLatency", params.beacon_latency)?,
+        };
+        let starts: Vec<Point> = grid
+            .positions
+            .iter()
+            .map(|p| Point { x: p.x, y: p.y })
+            .collect();
+        let mut control_loops = Vec::new();
+        if options.scoring == ScoringMode::Control {
+            for (i, &start) in starts.iter().enumerate() {
+                let path = challenge_outputs::control_loop(&lab, start).map_err(|source| {
+                    Error::NoControlLoop {
+                        slot: i + 1,
+                        source,
+                    }
+                })?;
+                control_loops.push(path);
+            }
+        }
+        if options.scoring == ScoringMode::Planning {
+            if let Some(&start) = starts.first() {
+                challenge_outputs::planning_out(&lab, start)?;
+            }
+        }
+        let walls = WallIndex::new(&lab);
+        let mut startup = GlibcRand::default();
+        let gps_offset = (
+            startup.uniform(0.0, GPS_OFFSET_RANGE),
+            startup.uniform(0.0, GPS_OFFSET_RANGE),
+        );
+        let noise = Noise {
+            compass: params.compass_noise * PI / 180.0,
+            beacon: params.beacon_noise * PI / 180.0,
+            obstacle: params.obstacle_noise,
+            gps_lin: params.gps_lin_noise,
+            gps_dir: params.gps_dir_noise,
+        };
+        let robots = vec![None; grid.positions.len()];
+        Ok(Simulator {
+            lab,
+            grid,
+            params,
+            options,
+            walls,
+            rng: GlibcRand::new(options.seed),
+            gps_offset,
+            noise,
+            latencies,
+            state: SimState::Init,
+            next_state: SimState::Init,
+            time: 0,
+            robots,
+            control_loops,
+            challenge_files: Vec::new(),
+            buttons_sent: Buttons::default(),
+            final_log: None,
+            others: Vec::new(),
+            distance_fields: None,
+        })
+    }
+
+    /// `srand(seed)` again (the trace seeds just before cycle 1).
+    pub fn reseed(&mut self, seed: u32) {
+        self.rng = GlibcRand::new(seed);
+    }
+
+    /// Share the return score's distance fields (one per lab and start, `physics.md` §13) with
+    /// the other simulators holding a clone of `cache`: the first to need a field builds it.
+    /// Only worth it when several simulators run the same lab, e.g. one maze with several noise
+    /// seeds; the scores are the same either way.
+    pub fn share_distance_fields(&mut self, cache: DistanceFieldCache) {
+        self.distance_fields = Some(cache);
+    }
+
+    /// The lab (with any RobotBeacon beacons added).
+    pub fn lab(&self) -> &Lab {
+        &self.lab
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The options.
+    pub fn options(&self) -> SimOptions {
+        self.options
+    }
+
+    /// The current state.
+    pub fn state(&self) -> SimState {
+        self.state
+    }
+
+    /// The state the next stage 8 will switch to (what the buttons show). A registration in INIT
+    /// sets it to STOPPED at once, while [`Simulator::state`] changes only at the end of the step.
+    pub fn next_state(&self) -> SimState {
+        self.next_state
+    }
+
+    /// The current cycle (`curCycle`): 0 until the first RUNNING step.
+    pub fn time(&self) -> u32 {
+        self.time
+    }
+
+    /// True when the run is over: FINISHED, or at least one robot registered and every robot
+    /// FINISHED or REMOVED.
+    pub fn is_over(&self) -> bool {
+        if self.state == SimState::Finished {
+            return true;
+        }
+        let mut any = false;
+        for r in self.robots.iter().flatten() {
+            any = true;
+            if !matches!(r.state, RobotState::Finished | RobotState::Removed) {
+                return false;
+            }
+        }
+        any
+    }
+
+    fn slot(&self, id: u32) -> Option<&Robot> {
+        let i = usize::try_from(id).ok()?.checked_sub(1)?;
+        self.robots.get(i)?.as_ref()
+    }
+
+    fn slot_mut(&mut self, id: u32) -> Option<&mut Robot> {
+        let i = usize::try_from(id).ok()?.checked_sub(1)?;
+        self.robots.get_mut(i)?.as_mut()
+    }
+
+    /// Test and trace hook: the internal state of robot `id` (ground truth included).
+    #[doc(hidden)]
+    pub fn robot(&self, id: u32) -> Option<&Robot> {
+        self.slot(id)
+    }
+
+    /// Ground truth pose (x, y, heading in radians) of robot `id`. **For tests and benchmarks
+    /// only: never give it to an agent.**
+    pub fn true_pose(&self, id: u32) -> Option<(f64, f64, f64)> {
+        self.slot(id).map(|r| (r.pose.x, r.pose.y, r.pose.theta))
+    }
+
+    /// Test hook: puts robot `id` at a pose (both current and next), as the grid would.
+    #[doc(hidden)]
+    pub fn place_robot(&mut self, id: u32, x: f64, y: f64, theta: f64) -> bool {
+        match self.slot_mut(id) {
+            Some(r) => {
+                r.pose = Pose { x, y, theta };
+                r.next = r.pose;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Test hook: replaces the GPS offsets.
+    #[doc(hidden)]
+    pub fn set_gps_offset(&mut self, x: f64, y: f64) {
+        self.gps_offset = (x, y);
+    }
+
+    /// Stages 5 and 8 of one cycle (`physics.md` §2, `cbsimulator.cpp:612-653`).
+    pub fn step(&mut self) {
+        if self.state == SimState::Running {
+            self.time += 1;
+            self.next_positions();
+            self.check_collisions();
+            self.commit();
+            self.update_sensors();
+            self.update_scores();
+        } else {
+            self.update_sensors();
+        }
+        self.remember_sent();
+        self.update_state();
+    }
+
+    /// The challenge outputs made at the transition to RUNNING at Time 0 in scoring 2/3:
+    /// `("mapping.out" | "planning.out", contents)`, one per robot that started, in slot order
+    /// (the original rewrites the file for each). The caller writes them.
+    pub fn take_reference_files(&mut self) -> Vec<(String, String)> {
+        std::mem::take(&mut self.challenge_files)
+    }
+
+    /// Every registered robot's result so far, in id order.
+    pub fn robot_outcomes(&self) -> Vec<RobotOutcome> {
+        self.robots
+            .iter()
+            .flatten()
+            .map(|r| RobotOutcome {
+                id: r.id,
+                name: r.display_name(),
+                state: r.state,
+                score: i64::from(r.score.score() as i32),
+                collisions: i64::from(r.score.collision_count),
+                cycles: r.stats.last_active_cycle,
+                visiting_led_cycle: r.stats.first_lit[0],
+                returning_led_cycle: r.stats.first_lit[1],
+                end_led_cycle: r.stats.first_lit[2],
+                final_pose: (r.pose.x, r.pose.y, degrees(r.pose.theta)),
+                distance: r.stats.distance,
+            })
+            .collect()
+    }
+}
