@@ -163,9 +163,10 @@ const COS2_IN: f64 = 0.750_000_000_866_025_4;
 /// cos²(π/6 + tolerance): below it a corner is certainly outside the cone.
 const COS2_OUT: f64 = 0.749_999_999_133_974_6;
 
-/// Conservative pre-test of [`corner_in_cone`] with margin π/6, for a direction `dir` in [−π, π]
-/// whose unit vector is `d`. With ψ the angle between `d` and `v = corner − p`,
-/// cos ψ = d·v/|v|, so the comparisons are made on (d·v)² against cos²(π/6 ∓ tolerance)·|v|².
+/// Conservative pre-test of [`corner_in_cone`](crate::geometry::edge::corner_in_cone) with
+/// margin π/6, for a direction `dir` in [−π, π] whose unit vector is `d`. With ψ the angle
+/// between `d` and `v = corner − p`, cos ψ = d·v/|v|, so the comparisons are made on (d·v)²
+/// against cos²(π/6 ∓ tolerance)·|v|².
 #[inline]
 pub(crate) fn classify_corner(p: Point, d: Point, corner: Point) -> Class {
     let v = Point {
