@@ -54,7 +54,7 @@ fn bench_step(c: &mut Criterion) {
     };
     c.bench_function("step", |b| {
         b.iter(|| {
-            let front = sim.robot(1).map_or(0.0, |r| r.sensors.ir_value(0));
+            let front = sim.ir_value(1, 0).unwrap_or(0.0);
             let actions = if front > 1.6 { &turn } else { &forward };
             sim.begin_step();
             let _ = sim.apply_actions(1, actions);

@@ -1,14 +1,22 @@
 //! A deterministic, headless re-implementation of the CiberRato simulator.
 //!
 //! [`Simulator::step`] is the sequence of `physics.md` §2. No I/O, no clock, no global state: one
-//! explicitly seeded glibc-compatible generator ([`rng::GlibcRand`]) drives all noise, in the
-//! original's draw order, so runs are reproducible bit for bit.
+//! explicitly seeded glibc-compatible generator drives all noise, in the original's draw order,
+//! so runs are reproducible bit for bit.
 //!
-//! Modules, one concept each: [`rng`], `cmath` (the C arithmetic), `geometry` (one
-//! brute-force core of the wall queries and one index that answers them faster, with identical
-//! results), [`motor`], [`kinematics`], [`latency`], `sensors`, [`robot`],
-//! [`scoring`], `simulator` (one stage of `physics.md` §2 per file), [`trace`]; [`graph`] and [`challenge_outputs`] compute the
-//! shortest-path distances and the C1–C5 challenges' scoring files.
+//! The public surface is what a server, a batch runner or a test harness needs: the
+//! [`Simulator`] with its options and outcomes, the scripted [`run_trace`], the return score's
+//! [`graph::DistanceField`] and its shared [`graph::DistanceFieldCache`], and the C1–C5
+//! [`challenge_outputs`]. Everything else is internal, one concept per module:
+//!
+//! * `simulator` — the state, and one file per stage of `physics.md` §2 (`robot_actions`, `log`,
+//!   `check_in`, `view_commands`, `next_positions`, `check_collisions`, `commit`,
+//!   `update_sensors`, `update_scores`, `send_sensors`, `update_views`, `update_state`);
+//! * `geometry` — the walls, written once: a brute-force core that follows `physics.md` and one
+//!   index that answers every query (collisions, IR, beacons, lines of sight) with the core's
+//!   results, faster;
+//! * `motor`, `kinematics` (§3), `sensors` (§5–§11), `latency` (§11), `robot`, `scoring` (§13),
+//!   `rng` (§12), `cmath` (the C arithmetic of §0), `trace` (the golden-trace format).
 //!
 //! ```
 //! use ciberpath_proto::{Actions, Grid, GridPosition, Lab, Params, Registration, RequestedId,
@@ -43,19 +51,19 @@ mod cmath;
 mod error;
 mod geometry;
 pub mod graph;
-pub mod kinematics;
-pub mod latency;
-pub mod motor;
-pub mod rng;
-pub mod robot;
-pub mod scoring;
+mod kinematics;
+mod latency;
+mod motor;
+mod rng;
+mod robot;
+mod scoring;
 mod sensors;
 mod simulator;
 #[cfg(test)]
 mod test_labs;
 #[cfg(test)]
 mod tests;
-pub mod trace;
+mod trace;
 
 pub use error::{ActionError, Error};
 pub use simulator::{

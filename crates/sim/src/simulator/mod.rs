@@ -47,10 +47,9 @@ use crate::cmath::{degrees, PI};
 use crate::error::Error;
 use crate::geometry::WallIndex;
 use crate::graph::DistanceFieldCache;
-use crate::kinematics::Pose;
 use crate::rng::GlibcRand;
 use crate::robot::Robot;
-use crate::sensors::{Latencies, Noise};
+use crate::sensors::{Latencies, Noise, NUM_IR_SENSORS};
 
 /// Largest accepted sensor latency, in steps.
 pub const MAX_LATENCY: u32 = 100_000;
@@ -267,7 +266,7 @@ impl Simulator {
     }
 
     /// `srand(seed)` again (the trace seeds just before cycle 1).
-    pub fn reseed(&mut self, seed: u32) {
+    pub(crate) fn reseed(&mut self, seed: u32) {
         self.rng = GlibcRand::new(seed);
     }
 
@@ -341,10 +340,17 @@ impl Simulator {
         self.robots.get_mut(i)?.as_mut()
     }
 
-    /// Test and trace hook: the internal state of robot `id` (ground truth included).
-    #[doc(hidden)]
-    pub fn robot(&self, id: u32) -> Option<&Robot> {
+    /// The internal state of robot `id` (ground truth included), for the trace and the tests.
+    pub(crate) fn robot(&self, id: u32) -> Option<&Robot> {
         self.slot(id)
+    }
+
+    /// The value IR sensor `sensor` (0–3) of robot `id` reports now — what its Measures carry
+    /// when the sensor is sent — without assembling a Measures: a cheap read for in-process
+    /// drivers and benchmarks. `None` for an unknown robot or sensor.
+    pub fn ir_value(&self, id: u32, sensor: usize) -> Option<f64> {
+        let robot = self.slot(id)?;
+        (sensor < NUM_IR_SENSORS).then(|| robot.sensors.ir_value(sensor))
     }
 
     /// Ground truth pose (x, y, heading in radians) of robot `id`. **For tests and benchmarks
@@ -354,11 +360,11 @@ impl Simulator {
     }
 
     /// Test hook: puts robot `id` at a pose (both current and next), as the grid would.
-    #[doc(hidden)]
-    pub fn place_robot(&mut self, id: u32, x: f64, y: f64, theta: f64) -> bool {
+    #[cfg(test)]
+    pub(crate) fn place_robot(&mut self, id: u32, x: f64, y: f64, theta: f64) -> bool {
         match self.slot_mut(id) {
             Some(r) => {
-                r.pose = Pose { x, y, theta };
+                r.pose = crate::kinematics::Pose { x, y, theta };
                 r.next = r.pose;
                 true
             }
@@ -367,8 +373,8 @@ impl Simulator {
     }
 
     /// Test hook: replaces the GPS offsets.
-    #[doc(hidden)]
-    pub fn set_gps_offset(&mut self, x: f64, y: f64) {
+    #[cfg(test)]
+    pub(crate) fn set_gps_offset(&mut self, x: f64, y: f64) {
         self.gps_offset = (x, y);
     }
 

@@ -1,5 +1,6 @@
-//! Tests that look inside the simulator: the index against the core on the official labs, and
-//! the noise-free sensor values of the golden poses. They read the official files of
+//! Tests that look inside the simulator: the index against the core on the official labs, the
+//! noise-free sensor values of the golden poses, and the simulator's behaviour with robots put at
+//! chosen poses. They read the official files of
 //! `../shared/` through the integration tests' helpers (`tests/common/mod.rs`, one list of labs
 //! for both).
 #[path = "../../tests/common/mod.rs"]
@@ -7,3 +8,4 @@ mod common;
 
 mod geometry_index;
 mod golden_poses;
+mod simulator_behaviour;

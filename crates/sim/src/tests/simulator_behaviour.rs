@@ -1,13 +1,12 @@
 //! The simulator's states, registration, step order, sensors delivery and scoring, checked with
-//! the numbers of `physics.md` §2–§13 and `protocol.md` §1.3–1.8, §4.
-mod common;
+//! the numbers of `physics.md` §2–§13 and `protocol.md` §1.3–1.8, §4, through the public API and
+//! the one test hook that puts a robot at a pose.
+use super::common;
 
+use crate::{RefusalReason, RegistrationOutcome, ScoringMode, SimOptions, SimState, Simulator};
 use ciberpath_proto::{
     Actions, BeaconValue, Grid, GridPosition, Lab, Params, Registration, RequestedId,
     RobotBeaconRegistration, RobotRegistration, RobotState, Target,
-};
-use ciberpath_sim::{
-    RefusalReason, RegistrationOutcome, ScoringMode, SimOptions, SimState, Simulator,
 };
 
 fn robot(id: RequestedId) -> Registration {
@@ -82,7 +81,7 @@ fn running(mut sim: Simulator, n: u32) -> Simulator {
 }
 
 fn noiseless() -> Params {
-    ciberpath_sim::noiseless(Params::default())
+    crate::noiseless(Params::default())
 }
 
 #[test]
@@ -730,7 +729,7 @@ fn log_records_exist_only_while_running_and_show_the_received_actions() {
     );
     assert_eq!(
         sim.apply_actions(9, &visiting_only),
-        Err(ciberpath_sim::ActionError::UnknownRobot(9))
+        Err(crate::ActionError::UnknownRobot(9))
     );
 }
 
@@ -775,8 +774,8 @@ fn returning_score_is_penalties_plus_the_shortest_path_ratio_and_fifteen_at_the_
 
 #[test]
 fn return_score_is_the_ratio_at_the_position_of_its_step_whoever_reads_it() {
+    use crate::graph::{DistanceField, DistanceFieldCache};
     use ciberpath_proto::Point;
-    use ciberpath_sim::graph::{DistanceField, DistanceFieldCache};
     let lab = common::lab("rmi-2122/C1-lab.xml");
     let start = common::grid("rmi-2122/C1-grid.xml").positions[0];
     let field = DistanceField::new(
