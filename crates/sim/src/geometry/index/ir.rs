@@ -199,6 +199,9 @@ impl WallIndex {
             return IrScan::Exact(self.walls.ir_walls(p, psi));
         }
         let cone = Cone::new(psi, d);
+        if cone.units.iter().any(|&u| self.along_a_side(p, u)) {
+            return IrScan::Exact(self.walls.ir_walls(p, psi));
+        }
         for (scan, &theta) in scans.iter_mut().zip(&cone.thetas) {
             scan.reset(theta);
         }

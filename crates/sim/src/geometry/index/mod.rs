@@ -29,10 +29,12 @@
 //! The one order-dependent behaviour of the original loops — a NaN distance that becomes sticky
 //! when it arrives first — is handled by falling back to the core whenever a NaN appears, as for
 //! points outside the indexed area, non-finite input, more near-equal hits than a scan keeps, or
-//! a cone direction outside [−π, π]. A NaN needs a ray origin on an edge's line; the sides of
-//! the origin's own cell are always examined, and with axis-parallel walls (all official labs)
-//! no other side can give one. The property tests of `crate::tests::geometry_index` compare
-//! every query with the core bit for bit on random and lattice poses in all official labs.
+//! a cone direction outside [−π, π]. A NaN, or an ill-conditioned "hit" that may lie anywhere
+//! along the ray — even nearer than the true one — needs a ray running (nearly) along a side's
+//! line, wherever that side is; such rays are asked of the core ([`WallIndex::along_a_side`]).
+//! The property tests of `crate::tests::geometry_index` compare every query with the core bit
+//! for bit on random and lattice poses in all official labs; `tests` adds hand-made labs with
+//! slanted walls and rays along far sides.
 mod ir;
 mod point;
 pub(crate) mod pretest;
@@ -40,11 +42,12 @@ mod ray;
 
 use ciberpath_proto::{Lab, Point};
 
+use super::edge::Edge;
 use super::sight::{Sight, SightLine};
 use super::walls::Walls;
 pub(crate) use ir::{IrScratch, WallEstimate};
 pub(crate) use pretest::APPROX_ERROR;
-use pretest::{RaySide, MAX_APPROX_COORD};
+use pretest::{RaySide, ANGLE_TOLERANCE, MAX_APPROX_COORD};
 
 /// Side length of a grid cell, in lab units (half a maze cell; measured fastest on the official
 /// mazes against 0.5, 0.75, 1.5 and 2).
@@ -87,6 +90,13 @@ pub(crate) struct WallIndex {
     corner_start: Vec<u32>,
     /// The corners of each cell, copied inline in CSR order.
     corner_points: Vec<Point>,
+    /// The y of every horizontal side and the x of every vertical one, sorted, and how near a
+    /// ray's origin must be to one of them for [`WallIndex::along_a_side`].
+    horizontal_ys: Vec<f64>,
+    vertical_xs: Vec<f64>,
+    axis_line_tol: f64,
+    /// The sides that are neither horizontal nor vertical (none in Row-pattern labs).
+    slanted: Vec<RaySide>,
     /// False when the geometry is not finite: every query then uses the core.
     usable: bool,
 }
@@ -201,6 +211,10 @@ impl WallIndex {
             near_corner_points: Vec::new(),
             corner_start: Vec::new(),
             corner_points: Vec::new(),
+            horizontal_ys: Vec::new(),
+            vertical_xs: Vec::new(),
+            axis_line_tol: 0.0,
+            slanted: Vec::new(),
             usable: true,
         };
         let margin = REGISTRATION_MARGIN
@@ -222,6 +236,7 @@ impl WallIndex {
             })
             .collect();
         index.edge_ids = ids;
+        index.sort_side_lines(reach);
         let (s, ids) = index.bucket(&corner_boxes, margin);
         index.corner_start = s;
         index.corner_points = ids
@@ -232,6 +247,32 @@ impl WallIndex {
         index.near_corner_start = s;
         index.sort_near_corners(&ids);
         index
+    }
+
+    /// Fills the side lines of [`WallIndex::along_a_side`]. A ray whose end-point tolerance
+    /// (`ANGLE_TOLERANCE · reach`) and drift over the lab (`ANGLE_TOLERANCE · reach`) keep it off
+    /// a side's line meets that side clearly, or clearly not (`pretest`).
+    fn sort_side_lines(&mut self, reach: f64) {
+        let edges = &self.walls.edges;
+        let sorted = |mut v: Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v.dedup();
+            v
+        };
+        let (point, horizontal, vertical) = (
+            |e: &&Edge| e.a.x == e.b.x && e.a.y == e.b.y,
+            |e: &&Edge| e.a.y == e.b.y,
+            |e: &&Edge| e.a.x == e.b.x,
+        );
+        self.horizontal_ys = sorted(edges.iter().filter(horizontal).map(|e| e.a.y).collect());
+        self.vertical_xs = sorted(edges.iter().filter(vertical).map(|e| e.a.x).collect());
+        self.axis_line_tol = 2.0 * ANGLE_TOLERANCE * reach;
+        // A zero-length side gives α == β for every origin: a plain distance, never NaN.
+        self.slanted = edges
+            .iter()
+            .filter(|e| !(horizontal(e) || vertical(e) || point(e)))
+            .map(|e| RaySide::new(e, reach))
+            .collect();
     }
 
     /// The brute-force core the index answers for.
@@ -293,6 +334,10 @@ impl WallIndex {
             near_corner_points: Vec::new(),
             corner_start: vec![0],
             corner_points: Vec::new(),
+            horizontal_ys: Vec::new(),
+            vertical_xs: Vec::new(),
+            axis_line_tol: 0.0,
+            slanted: Vec::new(),
             usable: false,
         }
     }
@@ -373,6 +418,22 @@ impl WallIndex {
             && p.y > self.y0
             && p.x < self.x0 + self.nx as f64 * self.cell
             && p.y < self.y0 + self.ny as f64 * self.cell
+    }
+
+    /// Whether the ray from `p` along `d` may run (nearly) along the line of some side: the
+    /// original then intersects that side wherever it lies, with a NaN or an ill-conditioned
+    /// "hit" anywhere along the ray, and only the core can answer. For a horizontal (vertical)
+    /// side that takes a ray within [`ANGLE_TOLERANCE`] of horizontal (vertical) from within
+    /// `axis_line_tol` of the side's line; for a slanted side, `p` (nearly) on its line.
+    #[inline]
+    fn along_a_side(&self, p: Point, d: Point) -> bool {
+        let near = |lines: &[f64], v: f64| {
+            let i = lines.partition_point(|&s| s < v - self.axis_line_tol);
+            lines.get(i).is_some_and(|&s| s <= v + self.axis_line_tol)
+        };
+        (d.y.abs() <= ANGLE_TOLERANCE && near(&self.horizontal_ys, p.y))
+            || (d.x.abs() <= ANGLE_TOLERANCE && near(&self.vertical_xs, p.x))
+            || self.slanted.iter().any(|side| side.near_line(p))
     }
 
     /// The cell of `p` and its boundaries, shared by every ray from `p`; `None` when `p` is not

@@ -94,6 +94,17 @@ impl RaySide {
         ]
     }
 
+    /// Whether `p` is within the tolerance of this side's line, where the original's
+    /// intersection can be NaN or ill conditioned for a ray along the line.
+    #[inline]
+    pub(crate) fn near_line(&self, p: Point) -> bool {
+        let ap = Point {
+            x: self.a.x - p.x,
+            y: self.a.y - p.y,
+        };
+        (ap.x * self.e.y - ap.y * self.e.x).abs() <= self.line_tol
+    }
+
     /// [`RaySide::test`] given `ap = a − p`.
     #[inline]
     fn test_from(&self, ap: Point, d: Point) -> RayTest {

@@ -176,14 +176,15 @@ impl WallIndex {
         let mut scan = Scan::new(normalize_loops(dir));
         match self.origin(p) {
             Some(o)
-                if self.walk(
-                    &o,
-                    &RayDir::new(d),
-                    min_height,
-                    Bound::None,
-                    &mut scan,
-                    false,
-                ) =>
+                if !self.along_a_side(p, d)
+                    && self.walk(
+                        &o,
+                        &RayDir::new(d),
+                        min_height,
+                        Bound::None,
+                        &mut scan,
+                        false,
+                    ) =>
             {
                 scan.resolve(&self.walls, p)
             }
@@ -199,14 +200,15 @@ impl WallIndex {
         let (p, limit) = (sight.origin, sight.length);
         let mut scan = Scan::new(normalize_loops(sight.dir));
         let walked = self.origin(p).is_some_and(|o| {
-            self.walk(
-                &o,
-                &RayDir::new(sight.unit),
-                min_height,
-                Bound::Below(limit),
-                &mut scan,
-                false,
-            )
+            !self.along_a_side(p, sight.unit)
+                && self.walk(
+                    &o,
+                    &RayDir::new(sight.unit),
+                    min_height,
+                    Bound::Below(limit),
+                    &mut scan,
+                    false,
+                )
         });
         let hit = if walked {
             if !scan.hit() {

@@ -241,3 +241,94 @@ fn lines_of_sight_in_random_mazes_agree_with_the_core() {
     }
     assert_eq!(total, 12 * 1500 * 12);
 }
+
+#[test]
+fn a_ray_along_a_far_slanted_side_is_asked_of_the_core() {
+    // Origins on the line of the triangle's side (20, 5.3) → (24.1, 7.7), rays within a few ulps
+    // of its bearing. The original intersects that nearly collinear side wherever it lies and may
+    // report a "hit" nearer than the true one on the wall in between (x = 15): the index, which
+    // would stop at that wall, must give the core's answer.
+    let triangle = Wall {
+        height: 4.0,
+        corners: vec![p(20.0, 5.3), p(24.1, 7.7), p(19.0, 9.0)],
+    };
+    let wall = rect(14.9, 0.0, 15.1, 6.0);
+    let l = lab(28.0, 14.0, vec![triangle, wall.clone()]);
+    let index = WallIndex::new(&l);
+    let core = index.walls();
+    let without_triangle = Walls::new(&lab(28.0, 14.0, vec![wall]));
+    let (a, b) = (p(20.0, 5.3), p(24.1, 7.7));
+    let mut spurious = 0;
+    for i in 0..2000 {
+        let t = -0.3 - 1.5 * f64::from(i) / 2000.0;
+        let q = p(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
+        let bearing = angle_to(q, a);
+        for k in -4i64..=4 {
+            let theta = f64::from_bits(bearing.to_bits().wrapping_add_signed(k));
+            let d = p(theta.cos(), theta.sin());
+            let slow = core.ray_distance(q, theta, None);
+            assert_eq!(
+                index.ray_distance(q, theta, d, None).to_bits(),
+                slow.to_bits(),
+                "{q:?} θ={theta}"
+            );
+            let sight = SightLine::along(q, theta, 1.9);
+            assert_eq!(
+                index.ray_blocked(&sight, None),
+                core.ray_blocked(&sight, None)
+            );
+            let true_hit = without_triangle.ray_distance(q, theta, None);
+            spurious += usize::from(slow < true_hit);
+        }
+    }
+    assert!(
+        spurious > 0,
+        "some rays meet the far side's spurious hit first"
+    );
+}
+
+#[test]
+fn a_ray_along_a_far_axis_parallel_face_is_asked_of_the_core() {
+    // Origins an ulp or a few off the line of the faces y = 5.9 and y = 6.1 of the wall at
+    // x ∈ [16, 24], rays within the angle its ends subtend (about 1e-16 from horizontal): the
+    // original's tan formulation may then put a "hit" on that face nearer than the true one on
+    // the wall in between (x = 10.9).
+    let face = rect(16.0, 5.9, 24.0, 6.1);
+    let wall = rect(10.9, 4.0, 11.1, 8.0);
+    let index = WallIndex::new(&lab(28.0, 14.0, vec![face, wall.clone()]));
+    let core = index.walls();
+    let without_face = Walls::new(&lab(28.0, 14.0, vec![wall]));
+    let mut spurious = 0;
+    for i in 0..100 {
+        let x = 2.0 + 8.0 * f64::from(i) / 100.0;
+        for k in -3i64..=3 {
+            for (line, ends) in [
+                (5.9f64, [p(24.0, 5.9), p(16.0, 5.9)]),
+                (6.1, [p(16.0, 6.1), p(24.0, 6.1)]),
+            ] {
+                let q = p(x, f64::from_bits(line.to_bits().wrapping_add_signed(k)));
+                let (alpha, beta) = (angle_to(q, ends[0]), angle_to(q, ends[1]));
+                for s in 0..=20 {
+                    let theta = alpha + (beta - alpha) * f64::from(s) / 20.0;
+                    let d = p(theta.cos(), theta.sin());
+                    let slow = core.ray_distance(q, theta, None);
+                    assert_eq!(
+                        index.ray_distance(q, theta, d, None).to_bits(),
+                        slow.to_bits(),
+                        "{q:?} θ={theta:e}"
+                    );
+                    assert_eq!(
+                        index.ir_walls(q, theta, d).to_bits(),
+                        core.ir_walls(q, theta).to_bits(),
+                        "IR {q:?} θ={theta:e}"
+                    );
+                    spurious += usize::from(slow < without_face.ray_distance(q, theta, None));
+                }
+            }
+        }
+    }
+    assert!(
+        spurious > 0,
+        "some rays meet the far face's spurious hit first"
+    );
+}
