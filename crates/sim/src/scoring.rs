@@ -1,5 +1,5 @@
-//! Robot state machines and scores (`physics.md` §4 "Counting and penalties", §13;
-//! `protocol.md` §4; `cbrobot.cpp:571-1301`).
+//! The scores of stage UpdateScores (`physics.md` §4 "Counting and penalties", §13;
+//! `protocol.md` §4; `cbrobot.cpp:620-728, 1260-1301`).
 //!
 //! * Scores update only in RUNNING simulator steps, and not for REMOVED or FINISHED robots. A
 //!   collision counts once per rising edge; competitive scoring adds CollisionWallPenalty /
@@ -16,10 +16,7 @@
 //!   loop; EndLed leaves only the penalties.
 //! * The C fields are `unsigned int`; arithmetic here wraps the same way.
 //!
-//! The machines run at the end of every step, after the simulator's state change:
-//! competitive RUNNING → REMOVED / STOPPED / FINISHED (EndLed) / RETURNING or FINISHED
-//! (ReturningLed); the other modes only know EndLed → FINISHED and report the STOPPED → RUNNING
-//! transition at Time 0, when the reference loop or files are made.
+//! The robot state machines that these scores feed are stage 8 (`simulator::update_state`).
 use ciberpath_proto::{Lab, Point, RobotState, Target};
 
 use crate::graph::{DistanceField, DistanceFieldCache};

@@ -190,24 +190,31 @@ impl WallIndex {
         }
     }
 
+    /// The core's answer, when the index cannot give it.
+    #[cold]
+    #[inline(never)]
+    fn exact(&self, p: Point, psi: f64) -> IrScan {
+        IrScan::Exact(self.walls.ir_walls(p, psi))
+    }
+
     /// The walks and the corner search of [`WallIndex::ir_walls`].
     fn ir_scan(&self, p: Point, psi: f64, d: Point, scans: &mut [Scan; 3]) -> IrScan {
         let Some(o) = self.origin(p) else {
-            return IrScan::Exact(self.walls.ir_walls(p, psi));
+            return self.exact(p, psi);
         };
         if !(-PI..=PI).contains(&psi) || !d.x.is_finite() || !d.y.is_finite() {
-            return IrScan::Exact(self.walls.ir_walls(p, psi));
+            return self.exact(p, psi);
         }
         let cone = Cone::new(psi, d);
-        if cone.units.iter().any(|&u| self.along_a_side(p, u)) {
-            return IrScan::Exact(self.walls.ir_walls(p, psi));
+        if self.along_a_side(p, &cone.units) {
+            return self.exact(p, psi);
         }
         for (scan, &theta) in scans.iter_mut().zip(&cone.thetas) {
             scan.reset(theta);
         }
         // The three rays start in the same cell: its sides are tested once for all of them.
         if !self.first_cell(&o, &cone, scans) {
-            return IrScan::Exact(self.walls.ir_walls(p, psi));
+            return self.exact(p, psi);
         }
         let mut approx_min = scans.iter().fold(f64::INFINITY, |m, s| m.min(s.best));
         for (scan, &unit) in scans.iter_mut().zip(&cone.units) {
@@ -226,7 +233,7 @@ impl WallIndex {
                 Bound::None
             };
             if !self.walk(&o, ray, None, bound, scan, true) {
-                return IrScan::Exact(self.walls.ir_walls(p, psi));
+                return self.exact(p, psi);
             }
             if scan.best < approx_min {
                 approx_min = scan.best;
@@ -234,7 +241,7 @@ impl WallIndex {
         }
         if approx_min == f64::INFINITY {
             // No ray hit anything (outside the lab): let the core decide.
-            return IrScan::Exact(self.walls.ir_walls(p, psi));
+            return self.exact(p, psi);
         }
         let limit = approx_min + 2.0 * APPROX_ERROR;
         // Tiny limits leave no room for the corner margins: not clean.

@@ -58,6 +58,8 @@ const REGISTRATION_MARGIN: f64 = 1e-6;
 const STOP_MARGIN: f64 = 0.01;
 /// Upper bound on the number of cells (larger labs get larger cells).
 const MAX_CELLS: usize = 1 << 20;
+/// The sign bit of an `f64`.
+const SIGN_BIT: u64 = 1 << 63;
 /// Reach of the per-cell corner neighbourhood lists, in lab units.
 const CORNER_REACH: f64 = 1.5;
 
@@ -249,9 +251,12 @@ impl WallIndex {
         index
     }
 
-    /// Fills the side lines of [`WallIndex::along_a_side`]. A ray whose end-point tolerance
-    /// (`ANGLE_TOLERANCE · reach`) and drift over the lab (`ANGLE_TOLERANCE · reach`) keep it off
-    /// a side's line meets that side clearly, or clearly not (`pretest`).
+    /// Fills the side lines of [`WallIndex::along_a_side`]. Its tolerance is the pre-tests'
+    /// end-point tolerance (`ANGLE_TOLERANCE · reach`) plus as much again, the most a ray within
+    /// `ANGLE_TOLERANCE` of an axis drifts over the lab: from farther off a side's line, both
+    /// ends of the side are clearly off the ray's line. A ray more than `ANGLE_TOLERANCE` off
+    /// the axis crosses an axis-parallel side at an angle whose intersection errs by ≲ 1e-5,
+    /// far below `STOP_MARGIN`.
     fn sort_side_lines(&mut self, reach: f64) {
         let edges = &self.walls.edges;
         let sorted = |mut v: Vec<f64>| {
@@ -420,20 +425,39 @@ impl WallIndex {
             && p.y < self.y0 + self.ny as f64 * self.cell
     }
 
-    /// Whether the ray from `p` along `d` may run (nearly) along the line of some side: the
-    /// original then intersects that side wherever it lies, with a NaN or an ill-conditioned
-    /// "hit" anywhere along the ray, and only the core can answer. For a horizontal (vertical)
-    /// side that takes a ray within [`ANGLE_TOLERANCE`] of horizontal (vertical) from within
-    /// `axis_line_tol` of the side's line; for a slanted side, `p` (nearly) on its line.
+    /// Whether a ray from `p` along one of `units` may run (nearly) along the line of some side:
+    /// the original then intersects that side wherever it lies, with a NaN or an
+    /// ill-conditioned "hit" anywhere along the ray, and only the core can answer. For a
+    /// horizontal (vertical) side that takes a ray within [`ANGLE_TOLERANCE`] of horizontal
+    /// (vertical) from within `axis_line_tol` of the side's line; for a slanted side, `p`
+    /// (nearly) on its line.
     #[inline]
-    fn along_a_side(&self, p: Point, d: Point) -> bool {
+    fn along_a_side(&self, p: Point, units: &[Point]) -> bool {
+        // |component| ≤ ANGLE_TOLERANCE on the bits (NaN is not near an axis).
+        let near_axis = |v: f64| v.to_bits() & !SIGN_BIT <= ANGLE_TOLERANCE.to_bits();
+        let axis_parallel = units
+            .iter()
+            .any(|d| (near_axis(d.x) || near_axis(d.y)) && self.along_an_axis_side(p, *d));
+        axis_parallel || (!self.slanted.is_empty() && self.near_slanted_line(p))
+    }
+
+    /// The axis-parallel half of [`WallIndex::along_a_side`], for a ray near an axis.
+    #[cold]
+    #[inline(never)]
+    fn along_an_axis_side(&self, p: Point, d: Point) -> bool {
         let near = |lines: &[f64], v: f64| {
             let i = lines.partition_point(|&s| s < v - self.axis_line_tol);
             lines.get(i).is_some_and(|&s| s <= v + self.axis_line_tol)
         };
         (d.y.abs() <= ANGLE_TOLERANCE && near(&self.horizontal_ys, p.y))
             || (d.x.abs() <= ANGLE_TOLERANCE && near(&self.vertical_xs, p.x))
-            || self.slanted.iter().any(|side| side.near_line(p))
+    }
+
+    /// The slanted half of [`WallIndex::along_a_side`].
+    #[cold]
+    #[inline(never)]
+    fn near_slanted_line(&self, p: Point) -> bool {
+        self.slanted.iter().any(|side| side.near_line(p))
     }
 
     /// The cell of `p` and its boundaries, shared by every ray from `p`; `None` when `p` is not

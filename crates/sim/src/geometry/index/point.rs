@@ -13,7 +13,7 @@ impl WallIndex {
     /// [`Walls::wall_distance`](crate::geometry::Walls::wall_distance)`(p) < radius`).
     pub(crate) fn wall_distance_below(&self, p: Point, radius: f64) -> bool {
         if !self.covers(p) || !radius.is_finite() {
-            return self.walls.wall_distance(p) < radius;
+            return self.exact_wall_distance(p) < radius;
         }
         if self.walls.width + self.walls.height < radius {
             return true;
@@ -34,6 +34,13 @@ impl WallIndex {
             }
         }
         false
+    }
+
+    /// The core's point distance, when the index cannot give it.
+    #[cold]
+    #[inline(never)]
+    fn exact_wall_distance(&self, p: Point) -> f64 {
+        self.walls.wall_distance(p)
     }
 
     /// `cbLab::wallDistance(p)`: searches rings of cells around `p` until no unvisited side can be

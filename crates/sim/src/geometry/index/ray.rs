@@ -176,7 +176,7 @@ impl WallIndex {
         let mut scan = Scan::new(normalize_loops(dir));
         match self.origin(p) {
             Some(o)
-                if !self.along_a_side(p, d)
+                if !self.along_a_side(p, &[d])
                     && self.walk(
                         &o,
                         &RayDir::new(d),
@@ -200,7 +200,7 @@ impl WallIndex {
         let (p, limit) = (sight.origin, sight.length);
         let mut scan = Scan::new(normalize_loops(sight.dir));
         let walked = self.origin(p).is_some_and(|o| {
-            !self.along_a_side(p, sight.unit)
+            !self.along_a_side(p, &[sight.unit])
                 && self.walk(
                     &o,
                     &RayDir::new(sight.unit),
@@ -223,9 +223,16 @@ impl WallIndex {
             }
             scan.resolve(&self.walls, p)
         } else {
-            self.walls.ray_distance(p, sight.dir, min_height)
+            self.exact_ray_distance(p, sight.dir, min_height)
         };
         hit != -1.0 && hit < limit
+    }
+
+    /// The core's ray distance, when the index cannot give it.
+    #[cold]
+    #[inline(never)]
+    fn exact_ray_distance(&self, p: Point, dir: f64, min_height: Option<f64>) -> f64 {
+        self.walls.ray_distance(p, dir, min_height)
     }
 
     /// Walks the cells crossed by the ray from `o.p` along `d` (the direction `scan.theta`),
