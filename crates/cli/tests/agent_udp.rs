@@ -1,6 +1,6 @@
-//! `ciberpath agent` over real loopback UDP: the real binary against `ciberpath serve` (real time,
-//! lock-step, with faults, killed mid-run), against a scripted fake simulator, against nothing,
-//! and with bad flags (`protocol.md` §1, §4.5).
+//! `ciberpath agent` over real loopback UDP: the real binary against `ciberpath serve` (whole
+//! missions lock-step, also with faults; one short real-time run; killed mid-run), against a
+//! scripted fake simulator, against nothing, and with bad flags (`protocol.md` §1, §4.5).
 mod common;
 
 use std::fs::File;
@@ -105,14 +105,17 @@ fn robot(outcome: &serde_json::Value) -> &serde_json::Value {
     &robots[0]
 }
 
-/// A real-time run on the default maze (CycleTime 50 ms, about two minutes of wall time).
-fn real_time_run(extra_serve_args: &[&str]) {
+/// A whole mission on the default maze over UDP, lock-step (`serve --sync`: each step as soon as
+/// the agent has answered, at the latest after CycleTime), so it waits for nothing but the agent;
+/// `real_time_is_paced_and_the_agent_keeps_up` covers real-time pacing.
+fn lockstep_run(extra_serve_args: &[&str]) {
     let dir = tempfile::tempdir().expect("tmp");
     let params = param_file(dir.path(), r#"SimTime="5000" CycleTime="50""#);
     let server_json = dir.path().join("server.json");
     let params_arg = params.display().to_string();
     let json_arg = server_json.display().to_string();
     let mut serve_args = vec![
+        "--sync",
         "--autostart",
         "1",
         "--exit-on-finish",
@@ -136,7 +139,7 @@ fn real_time_run(extra_serve_args: &[&str]) {
         "{}",
         agent.stdout()
     );
-    eprintln!("real-time run took {:?}", started.elapsed());
+    eprintln!("lock-step run took {:?}", started.elapsed());
 
     let lines = check_files(&dir.path().join("map.out"), &dir.path().join("map.path"));
     assert!(lines > 2, "the path goes somewhere");
@@ -160,13 +163,53 @@ fn real_time_run(extra_serve_args: &[&str]) {
 }
 
 #[test]
-fn real_time_default_maze_finishes_with_files_and_no_collision() {
-    real_time_run(&[]);
+fn the_default_maze_finishes_over_udp_with_files_and_no_collision() {
+    lockstep_run(&[]);
 }
 
 #[test]
-fn real_time_with_lost_and_late_actions_still_finishes_without_collision() {
-    real_time_run(&["--drop-actions", "0.05", "--late-actions", "0.05"]);
+fn lost_and_late_actions_still_finish_without_collision() {
+    lockstep_run(&["--drop-actions", "0.05", "--late-actions", "0.05"]);
+}
+
+/// Real time, briefly: 80 cycles of 50 ms. The server paces the run (it takes at least 4 s), the
+/// agent answers every cycle in time (it drives, without a collision), and at SimTime the agent
+/// reports the run ended without EndLed (exit 1) after writing its files.
+#[test]
+fn real_time_is_paced_and_the_agent_keeps_up() {
+    const CYCLES: u64 = 80;
+    let dir = tempfile::tempdir().expect("tmp");
+    let params = param_file(dir.path(), &format!(r#"SimTime="{CYCLES}" CycleTime="50""#));
+    let server_json = dir.path().join("server.json");
+    let params_arg = params.display().to_string();
+    let json_arg = server_json.display().to_string();
+    let mut server = ServeProcess::start(&[
+        "--autostart",
+        "1",
+        "--exit-on-finish",
+        "--json",
+        &json_arg,
+        "--param",
+        &params_arg,
+    ]);
+    let port = server.addr.port().to_string();
+    let started = Instant::now();
+    let mut agent = AgentProcess::start(dir.path(), &["-h", "127.0.0.1", "--port", &port]);
+    let status = agent.wait(Duration::from_secs(60));
+    let elapsed = started.elapsed();
+    assert_eq!(status.code(), Some(1), "{}", agent.stderr());
+    assert!(
+        elapsed >= Duration::from_millis(CYCLES * 50),
+        "{CYCLES} cycles of 50 ms took only {elapsed:?}"
+    );
+    assert!(dir.path().join("map.out").is_file(), "the map is written");
+    assert!(server.wait_exit(Duration::from_secs(10)).is_some());
+    let outcome = json(&server_json);
+    assert_eq!(outcome["time"].as_u64(), Some(CYCLES), "{outcome}");
+    let robot = robot(&outcome);
+    assert_eq!(robot["collisions"], 0, "{outcome}");
+    let travelled = robot["distance"].as_f64().expect("a distance");
+    assert!(travelled > 1.0, "the agent drove in real time: {outcome}");
 }
 
 /// A port nothing listens on (bound, then released).
