@@ -10,11 +10,6 @@ pub fn cell(cell: [i32; 2]) -> String {
     format!("[{}, {}]", cell[0], cell[1])
 }
 
-/// An optional cell, `–` when absent.
-pub fn maybe_cell(value: Option<[i32; 2]>) -> String {
-    value.map_or_else(|| ABSENT.to_string(), cell)
-}
-
 /// An optional value, `–` when absent.
 pub fn maybe<T: Display>(value: Option<T>) -> String {
     value.map_or_else(|| ABSENT.to_string(), |v| v.to_string())
@@ -33,8 +28,6 @@ mod tests {
     #[test]
     fn values_read_as_words_and_cells() {
         assert_eq!(cell([0, 4]), "[0, 4]");
-        assert_eq!(maybe_cell(None), "–");
-        assert_eq!(maybe_cell(Some([6, 13])), "[6, 13]");
         assert_eq!(maybe(Some(1522)), "1522");
         assert_eq!(maybe::<u32>(None), "–");
         assert_eq!(
