@@ -57,6 +57,7 @@
 #![deny(missing_docs)]
 
 pub mod cfmt;
+mod compat;
 mod error;
 pub mod grid;
 pub mod lab;
@@ -65,6 +66,7 @@ pub mod messages;
 pub mod params;
 mod xml;
 
+pub use compat::{Compat, UnknownCompat};
 pub use error::Error;
 pub use grid::{Grid, GridPosition};
 pub use lab::{Beacon, Lab, LabWarning, Point, Target, Wall};
