@@ -13,11 +13,19 @@
 //!   **discarded** when it has fewer than 3 corners or the sum is not ±2π within 0.001
 //!   (`physics.md` §1.4; module `wall`). A discarded wall is not an error: it is reported as a [`LabWarning`] by
 //!   [`Lab::parse_with_warnings`].
-//! * `<Row Pos Pattern>`: the grid-maze shorthand, every rule of `physics.md` §1.5 and
+//! * `<Row Pos Pattern>`: the grid-maze shorthand, read as the compatibility level asks
+//!   ([`Lab::parse_at`]): at [`Compat::V2022`] every rule of `physics.md` §1.5 and
 //!   `protocol.md` §3.1.2 (characters not bytes, even rows `|`, odd rows runs of `-` at
-//!   `col % 3 == 0`, the column-39 quirk, lost open runs; module `row`).
+//!   `col % 3 == 0`, the column-39 quirk, lost open runs, height 4, a `Height` attribute
+//!   ignored; module `row`); at [`Compat::V2026`] the rewritten parser of `upstream-2026.md`
+//!   §1.2 (`Height`, default 4; `\` and `/` diagonals; `|` in every row; runs in even rows as
+//!   height-0 floor lines; module `row2026`). Both give the same bits for every old lab.
 //! * Other elements are ignored (their contents are still read, as the original's SAX handler
 //!   sees every element), and so is text.
+//!
+//! A wall of height ≤ 0 is a floor **line** (`upstream-2026.md` §1.1): the lab keeps it like any
+//! wall; which walls are physical is the simulator's decision. [`Lab::is_inside`] is the
+//! point-in-wall test of §1.4 (module `inside`).
 //!
 //! Files are read strictly, where the original (`QString::toDouble`) silently reads 0: a number
 //! that does not parse, a `<Row>` without `Pattern`, a `<Corner>` outside a `<Wall>`, and a lab
@@ -29,14 +37,16 @@
 //!
 //! [`Lab::to_xml`] is the text sent for `<LabReq/>` and written in logs (`protocol.md` §3.1.4):
 //! beacons, targets, then every wall (Row walls expanded) as `<Wall>`/`<Corner>`, numbers `%g`.
+mod inside;
 mod row;
+mod row2026;
 mod wall;
 
 use std::fmt::Write as _;
 
 use crate::cfmt::g;
 use crate::xml::{self, escape_attr, Document, Element, Node};
-use crate::Error;
+use crate::{Compat, Error};
 
 /// A point in lab units; x grows to the right, y grows upwards, origin at the bottom-left corner.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -117,20 +127,33 @@ pub const DEFAULT_BEACON_HEIGHT: f64 = 0.0;
 pub const DEFAULT_TARGET_RADIUS: f64 = 2.0;
 
 impl Lab {
-    /// Parses a lab file; discarded walls are dropped silently (see
+    /// Parses a lab file as the 2022 original reads it ([`Lab::parse_at`] at
+    /// [`Compat::V2022`]); discarded walls are dropped silently (see
     /// [`Lab::parse_with_warnings`]).
     pub fn parse(text: &str, source_name: &str) -> Result<Lab, Error> {
-        Lab::parse_with_warnings(text, source_name).map(|(lab, _)| lab)
+        Lab::parse_at(text, source_name, Compat::V2022)
     }
 
-    /// Parses a lab file given as bytes: invalid UTF-8 is replaced by U+FFFD, one character per
-    /// invalid byte, which is harmless (a raw `0xB7` ornament of the old default lab becomes one
-    /// decoration character; `physics.md` §17).
+    /// Parses a lab file as the original at `compat` reads it: the level decides how `<Row>`
+    /// patterns become walls (module documentation); discarded walls are dropped silently.
+    pub fn parse_at(text: &str, source_name: &str, compat: Compat) -> Result<Lab, Error> {
+        Lab::parse_with_warnings_at(text, source_name, compat).map(|(lab, _)| lab)
+    }
+
+    /// Parses a lab file given as bytes, at 2022: invalid UTF-8 is replaced by U+FFFD, one
+    /// character per invalid byte, which is harmless (a raw `0xB7` ornament of the old default
+    /// lab becomes one decoration character; `physics.md` §17).
     pub fn parse_bytes(bytes: &[u8], source_name: &str) -> Result<Lab, Error> {
-        Lab::parse(&String::from_utf8_lossy(bytes), source_name)
+        Lab::parse_bytes_at(bytes, source_name, Compat::V2022)
+    }
+
+    /// [`Lab::parse_bytes`] at `compat`.
+    pub fn parse_bytes_at(bytes: &[u8], source_name: &str, compat: Compat) -> Result<Lab, Error> {
+        Lab::parse_at(&String::from_utf8_lossy(bytes), source_name, compat)
     }
 
     /// Parses the Lab datagram a viewer receives after `<LabReq/>` (the text up to its NUL).
+    /// The original writes only `<Wall>` polygons there, which every level reads alike.
     pub fn from_datagram(bytes: &[u8]) -> Result<Lab, Error> {
         Lab::parse(&xml::datagram_text(bytes), "Lab datagram")
     }
@@ -140,16 +163,34 @@ impl Lab {
         bytes: &[u8],
         source_name: &str,
     ) -> Result<(Lab, Vec<LabWarning>), Error> {
-        Lab::parse_with_warnings(&String::from_utf8_lossy(bytes), source_name)
+        Lab::parse_bytes_with_warnings_at(bytes, source_name, Compat::V2022)
     }
 
-    /// Parses a lab file and reports the `<Wall>` elements that were discarded.
+    /// [`Lab::parse_bytes_with_warnings`] at `compat`.
+    pub fn parse_bytes_with_warnings_at(
+        bytes: &[u8],
+        source_name: &str,
+        compat: Compat,
+    ) -> Result<(Lab, Vec<LabWarning>), Error> {
+        Lab::parse_with_warnings_at(&String::from_utf8_lossy(bytes), source_name, compat)
+    }
+
+    /// Parses a lab file at 2022 and reports the `<Wall>` elements that were discarded.
     pub fn parse_with_warnings(
         text: &str,
         source_name: &str,
     ) -> Result<(Lab, Vec<LabWarning>), Error> {
+        Lab::parse_with_warnings_at(text, source_name, Compat::V2022)
+    }
+
+    /// [`Lab::parse_with_warnings`] at `compat`.
+    pub fn parse_with_warnings_at(
+        text: &str,
+        source_name: &str,
+        compat: Compat,
+    ) -> Result<(Lab, Vec<LabWarning>), Error> {
         let doc = xml::parse(text, source_name)?;
-        LabReader::default().read(&doc)
+        LabReader::new(compat).read(&doc)
     }
 
     /// The Lab XML of LabReq replies and logs (`protocol.md` §3.1.4), without the trailing NUL.
@@ -217,8 +258,10 @@ struct PendingWall {
     corners: Vec<Point>,
 }
 
-#[derive(Debug, Default)]
+#[derive(Debug)]
 struct LabReader {
+    /// How `<Row>` patterns are read.
+    compat: Compat,
     lab: Option<Lab>,
     open: Vec<Open>,
     wall: Option<PendingWall>,
@@ -226,6 +269,16 @@ struct LabReader {
 }
 
 impl LabReader {
+    fn new(compat: Compat) -> LabReader {
+        LabReader {
+            compat,
+            lab: None,
+            open: Vec::new(),
+            wall: None,
+            warnings: Vec::new(),
+        }
+    }
+
     fn read(mut self, doc: &Document) -> Result<(Lab, Vec<LabWarning>), Error> {
         for node in &doc.nodes {
             match node {
@@ -301,7 +354,15 @@ impl LabReader {
                     "Row" => {
                         let pos = doc.i32_attr(element, "Pos")?.unwrap_or(0);
                         let pattern = doc.required(element, "Pattern")?;
-                        lab.walls.extend(row::row_walls(pos, pattern));
+                        match self.compat {
+                            Compat::V2022 => lab.walls.extend(row::row_walls(pos, pattern)),
+                            Compat::V2026 => {
+                                let height = doc
+                                    .f64_attr(element, "Height")?
+                                    .unwrap_or(DEFAULT_WALL_HEIGHT);
+                                lab.walls.extend(row2026::row_walls(pos, height, pattern));
+                            }
+                        }
                         Open::Leaf
                     }
                     _ => {
@@ -464,6 +525,46 @@ mod tests {
         }
         let err = Lab::parse("<Lab>\n<Beacon>", "b").expect_err("unclosed");
         assert!(matches!(err, Error::Xml { line: 2, .. }), "{err}");
+    }
+
+    #[test]
+    fn the_row_parser_is_the_levels() {
+        let text = "<Lab>\n<Row Pos='2' Height='0.0' Pattern='  |  \\  /--- '/>\n</Lab>";
+        // 2022: even rows see only '|', the Height is ignored.
+        let old = Lab::parse_at(text, "t", Compat::V2022).expect("valid");
+        assert_eq!(old, Lab::parse(text, "t").expect("valid"));
+        assert_eq!(old.walls.len(), 1);
+        assert_eq!(old.walls[0].height, 4.0);
+        // 2026: the '|', the two diagonals and the run from col 9 to col 9, all of height 0.
+        let new = Lab::parse_at(text, "t", Compat::V2026).expect("valid");
+        assert_eq!(new.walls.len(), 4);
+        assert!(new.walls.iter().all(|w| w.height == 0.0));
+        assert_eq!(new.walls[0].corners, old.walls[0].corners);
+        // Viewers get lines as ordinary walls of height 0 (`upstream-2026.md` §1.6).
+        assert_eq!(new.to_xml().matches("\t<Wall Height=\"0\">\n").count(), 4);
+        // Without Height a 2026 row is 4 high; an unreadable one is an error, where the original
+        // would silently read 0.
+        let plain = Lab::parse_at(
+            "<Lab><Row Pos='1' Pattern='--+ '/></Lab>",
+            "t",
+            Compat::V2026,
+        );
+        assert_eq!(plain.expect("valid").walls[0].height, 4.0);
+        let bad = "<Lab>\n<Row Pos='1' Height='low' Pattern=''/></Lab>";
+        let err = Lab::parse_at(bad, "b.xml", Compat::V2026).expect_err("bad height");
+        assert_eq!(
+            err.to_string(),
+            Error::InvalidValue {
+                source_name: "b.xml".into(),
+                line: 2,
+                element: "Row".into(),
+                attribute: "Height".into(),
+                value: "low".into(),
+                problem: "expected a finite number",
+            }
+            .to_string()
+        );
+        assert!(Lab::parse_at(bad, "b.xml", Compat::V2022).is_ok());
     }
 
     #[test]

@@ -31,33 +31,46 @@ const LAST_RUN_COLUMN: usize = 39;
 pub(crate) fn row_walls(pos: i32, pattern: &str) -> Vec<Wall> {
     let row = f64::from(pos);
     let mut walls = Vec::new();
-    let mut run_start: Option<usize> = None;
+    let mut runs = Runs::default();
     for (col, unit) in pattern.encode_utf16().take_while(|&u| u != 0).enumerate() {
         if pos % 2 == 0 {
             if unit == u16::from(b'|') {
                 walls.push(vertical(col, row));
             }
-            continue;
-        }
-        if col % 3 != 0 {
-            continue;
-        }
-        let is_dash = unit == u16::from(b'-');
-        let is_space = unit == u16::from(b' ');
-        if is_dash && run_start.is_none() {
-            run_start = Some(col);
-        }
-        if let Some(start) = run_start {
-            let closes_at_space = is_space;
-            let closes_at_last_column = is_dash && col == LAST_RUN_COLUMN;
-            if closes_at_space || closes_at_last_column {
-                let end = if is_dash { col } else { col - 3 };
+        } else if col % 3 == 0 {
+            if let Some((start, end)) = runs.step(col, unit) {
                 walls.push(horizontal(start, end, pos));
-                run_start = None;
             }
         }
     }
     walls
+}
+
+/// The horizontal-run state machine of a pattern, fed the characters at `col % 3 == 0` (the
+/// same in 2022 and 2026).
+#[derive(Debug, Default)]
+pub(super) struct Runs {
+    /// The column where the open run started.
+    start: Option<usize>,
+}
+
+impl Runs {
+    /// Feeds `unit` at run column `col`; returns the run `(start, end)` it finishes, if any.
+    pub(super) fn step(&mut self, col: usize, unit: u16) -> Option<(usize, usize)> {
+        let is_dash = unit == u16::from(b'-');
+        let is_space = unit == u16::from(b' ');
+        if is_dash && self.start.is_none() {
+            self.start = Some(col);
+        }
+        let start = self.start?;
+        let closes_at_last_column = is_dash && col == LAST_RUN_COLUMN;
+        if !is_space && !closes_at_last_column {
+            return None;
+        }
+        self.start = None;
+        let end = if is_dash { col } else { col - 3 };
+        Some((start, end))
+    }
 }
 
 /// A `|` at `col` on an even row.
@@ -67,7 +80,7 @@ fn vertical(col: usize, row: f64) -> Wall {
     let x1 = (c + WALL_WIDTH) * CUBE_SIZE;
     let y0 = (row * 0.5 + WALL_GAP) * CUBE_SIZE;
     let y1 = (row * 0.5 + 1.0 - WALL_GAP) * CUBE_SIZE;
-    rectangle(x0, x1, y0, y1)
+    rectangle(x0, x1, y0, y1, ROW_WALL_HEIGHT)
 }
 
 /// A run of `-` from column `start` to column `end` (both multiples of 3) on odd row `pos`.
@@ -78,13 +91,13 @@ fn horizontal(start: usize, end: usize, pos: i32) -> Wall {
     let boundary = (i64::from(pos) + 1) as f64 * 0.5;
     let y0 = (boundary - WALL_WIDTH) * CUBE_SIZE;
     let y1 = (boundary + WALL_WIDTH) * CUBE_SIZE;
-    rectangle(x0, x1, y0, y1)
+    rectangle(x0, x1, y0, y1, ROW_WALL_HEIGHT)
 }
 
-/// Corners (x0,y0), (x1,y0), (x1,y1), (x0,y1): counter-clockwise.
-fn rectangle(x0: f64, x1: f64, y0: f64, y1: f64) -> Wall {
+/// A wall of `height` with corners (x0,y0), (x1,y0), (x1,y1), (x0,y1): counter-clockwise.
+pub(super) fn rectangle(x0: f64, x1: f64, y0: f64, y1: f64, height: f64) -> Wall {
     Wall {
-        height: ROW_WALL_HEIGHT,
+        height,
         corners: vec![
             Point { x: x0, y: y0 },
             Point { x: x1, y: y0 },

@@ -1,0 +1,190 @@
+//! Every official file loads (issue 12 item 3): each lab, grid and parameters file of every set
+//! under `../shared/labs/` parses at the compatibility level it was made for
+//! (`upstream-2026.md` §13), and the 2026 `Row` parser gives every old lab the 2022 walls bit for
+//! bit (§1.2 "Old labs are unaffected").
+mod common;
+
+use ciberpath_proto::{Compat, Grid, Lab, Params, Wall};
+use common::{shared_bytes, shared_listing};
+
+/// Which kind of file a name is: the official sets name grids `*Grid*`, `*grid*` or `*grd*`,
+/// parameter files `*config*`/`*Config*`, and everything else is a lab.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Lab,
+    Grid,
+    Params,
+}
+
+fn kind_of(name: &str) -> Kind {
+    if name.contains("Grid") || name.contains("grid") || name.contains("grd") {
+        Kind::Grid
+    } else if name.contains("onfig") {
+        Kind::Params
+    } else {
+        Kind::Lab
+    }
+}
+
+/// Every set, the level it was made for, and how many labs, grids and parameter files it has.
+/// The competition labs up to 2014 and the 2020/21–2021/22 sets are 2022's formats; the
+/// sets from 2022/23 on were made for the upstream that reads `Height`, diagonals and floor
+/// lines, and sends the line sensor.
+const SETS: [(&str, Compat, [usize; 3]); 26] = [
+    ("CiberRato2001", Compat::V2022, [2, 1, 0]),
+    ("CiberRato2002", Compat::V2022, [3, 4, 0]),
+    ("CiberRato2003", Compat::V2022, [4, 4, 0]),
+    ("CiberRato2004", Compat::V2022, [4, 4, 0]),
+    ("CiberRato2005", Compat::V2022, [4, 4, 0]),
+    ("CiberRato2006", Compat::V2022, [4, 4, 0]),
+    ("CiberRato2008", Compat::V2022, [3, 3, 0]),
+    ("CiberRato2009", Compat::V2022, [3, 3, 0]),
+    ("CiberRato2010", Compat::V2022, [1, 1, 0]),
+    ("CiberRato2011", Compat::V2022, [3, 3, 0]),
+    ("CiberRato2012", Compat::V2022, [2, 2, 0]),
+    ("CiberRato2013", Compat::V2022, [3, 3, 0]),
+    ("CiberRato2014", Compat::V2022, [2, 2, 0]),
+    ("CiberRTSS2006", Compat::V2022, [3, 3, 0]),
+    ("CiberRTSS2007", Compat::V2022, [3, 3, 0]),
+    ("CiberRTSS2008", Compat::V2022, [3, 3, 0]),
+    ("CyberRescue2009", Compat::V2022, [3, 3, 0]),
+    ("misc", Compat::V2022, [4, 3, 0]),
+    ("pathfinder", Compat::V2022, [7, 4, 3]),
+    ("rmi-2122", Compat::V2022, [8, 5, 7]),
+    ("rmi-2223", Compat::V2026, [6, 6, 6]),
+    ("rmi-2324", Compat::V2026, [7, 4, 6]),
+    ("rmi-2425", Compat::V2026, [4, 4, 4]),
+    ("pc-2324", Compat::V2026, [1, 1, 1]),
+    ("pc-2425", Compat::V2026, [1, 1, 2]),
+    ("ir-mapi-2425", Compat::V2026, [1, 1, 2]),
+];
+
+/// The `.xml` files of a set with their kind, sorted by name.
+fn files_of(set: &str) -> Vec<(String, Kind)> {
+    shared_listing(&format!("labs/{set}"))
+        .into_iter()
+        .filter(|name| name.ends_with(".xml"))
+        .map(|name| {
+            let kind = kind_of(&name);
+            (format!("labs/{set}/{name}"), kind)
+        })
+        .collect()
+}
+
+#[test]
+fn every_file_of_every_set_parses_at_its_level() {
+    let mut totals = [0; 3];
+    for (set, compat, expected) in SETS {
+        let files = files_of(set);
+        let mut counts = [0; 3];
+        for (path, kind) in &files {
+            let bytes = shared_bytes(path);
+            let text = String::from_utf8_lossy(&bytes);
+            match kind {
+                Kind::Lab => {
+                    let (lab, warnings) = Lab::parse_bytes_with_warnings_at(&bytes, path, compat)
+                        .unwrap_or_else(|e| panic!("{e}"));
+                    assert!(warnings.is_empty(), "{path}: {warnings:?}");
+                    assert!(!lab.walls.is_empty(), "{path} has no walls");
+                    counts[0] += 1;
+                }
+                Kind::Grid => {
+                    let grid = Grid::parse(&text, path).unwrap_or_else(|e| panic!("{e}"));
+                    assert!(!grid.positions.is_empty(), "{path} has no positions");
+                    counts[1] += 1;
+                }
+                Kind::Params => {
+                    Params::default()
+                        .parse_over(&text, path)
+                        .unwrap_or_else(|e| panic!("{e}"));
+                    counts[2] += 1;
+                }
+            }
+        }
+        assert_eq!(counts, expected, "{set}: labs, grids, parameter files");
+        for (total, count) in totals.iter_mut().zip(counts) {
+            *total += count;
+        }
+    }
+    assert_eq!(totals, [89, 79, 31], "labs, grids, parameter files");
+}
+
+/// The corners and height of each wall as bits.
+fn wall_bits(walls: &[Wall]) -> Vec<(u64, Vec<(u64, u64)>)> {
+    walls
+        .iter()
+        .map(|wall| {
+            let corners = wall
+                .corners
+                .iter()
+                .map(|p| (p.x.to_bits(), p.y.to_bits()))
+                .collect();
+            (wall.height.to_bits(), corners)
+        })
+        .collect()
+}
+
+#[test]
+fn every_old_lab_gives_the_same_walls_bit_for_bit_at_both_levels() {
+    let mut labs = 0;
+    let mut walls = 0;
+    for (set, compat, _) in SETS {
+        if compat != Compat::V2022 {
+            continue;
+        }
+        for (path, kind) in files_of(set) {
+            if kind != Kind::Lab {
+                continue;
+            }
+            let bytes = shared_bytes(&path);
+            let old =
+                Lab::parse_bytes_at(&bytes, &path, Compat::V2022).unwrap_or_else(|e| panic!("{e}"));
+            let new =
+                Lab::parse_bytes_at(&bytes, &path, Compat::V2026).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(wall_bits(&old.walls), wall_bits(&new.walls), "{path}");
+            assert_eq!(old, new, "{path}");
+            labs += 1;
+            walls += old.walls.len();
+        }
+    }
+    // 69 labs; the 1193 walls are those of the 15 Row labs of pathfinder and rmi-2122 and the
+    // polygons of the competition labs.
+    assert_eq!((labs, walls), (69, 1193));
+}
+
+/// The labs with a construct that 2022 reads differently (`upstream-2026.md` §1.2: diagonals in
+/// rmi-2324, floor lines in pc-2425).
+const NEW_CONSTRUCTS: [&str; 6] = [
+    "labs/rmi-2324/C1-lab.xml",
+    "labs/rmi-2324/C1a-lab.xml",
+    "labs/rmi-2324/C2-lab.xml",
+    "labs/rmi-2324/C3-lab.xml",
+    "labs/rmi-2324/C4-lab.xml",
+    "labs/pc-2425/C1-lab.xml",
+];
+
+#[test]
+fn only_the_diagonal_and_floor_line_labs_get_other_corners_at_2026() {
+    let corner_bits = |lab: &Lab| -> Vec<Vec<(u64, u64)>> {
+        wall_bits(&lab.walls).into_iter().map(|(_, c)| c).collect()
+    };
+    let mut differing = Vec::new();
+    for (set, _, _) in SETS {
+        for (path, kind) in files_of(set) {
+            if kind != Kind::Lab {
+                continue;
+            }
+            let bytes = shared_bytes(&path);
+            let old =
+                Lab::parse_bytes_at(&bytes, &path, Compat::V2022).unwrap_or_else(|e| panic!("{e}"));
+            let new =
+                Lab::parse_bytes_at(&bytes, &path, Compat::V2026).unwrap_or_else(|e| panic!("{e}"));
+            if corner_bits(&old) != corner_bits(&new) {
+                differing.push(path.clone());
+            }
+            // 2022 ignores a Row's Height: every Row wall is 4 high there.
+            assert!(old.walls.iter().all(|w| w.height >= 1.0), "{path}");
+        }
+    }
+    assert_eq!(differing, NEW_CONSTRUCTS);
+}
