@@ -8,12 +8,14 @@
 //! * Other elements are ignored. Numbers are read strictly (a value that does not parse is an
 //!   error, where the original reads 0), and a `<Position>` inside a `<Position>` is an error.
 //!
+//! [`Grid::builtin`] is the original's built-in default grid at a compatibility level.
+//!
 //! [`Grid::to_xml`] writes `<Grid>\n\t<Position X="%g" Y="%g" Dir="%g"/>\n…</Grid>\n`.
 use std::fmt::Write as _;
 
 use crate::cfmt::g;
 use crate::xml::{self, Node};
-use crate::Error;
+use crate::{Compat, Error};
 
 /// One start pose. The robot with Id k starts at position k−1.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,6 +93,25 @@ impl Grid {
     }
 }
 
+impl Grid {
+    /// The grid the original uses when neither the command line nor the parameters name one:
+    /// at 2022 five positions (5,7), (9,11), (7,9), (7,5), (9,3), the copy of
+    /// `Labs/PathFinder/pathGrid0.xml` (`physics.md` §1.8); at 2026 the single position (9,3)
+    /// (`upstream-2026.md` §1.5), so a second robot is refused. All face Dir 0.
+    pub fn builtin(compat: Compat) -> Grid {
+        let starts: &[(f64, f64)] = match compat {
+            Compat::V2022 => &[(5.0, 7.0), (9.0, 11.0), (7.0, 9.0), (7.0, 5.0), (9.0, 3.0)],
+            Compat::V2026 => &[(9.0, 3.0)],
+        };
+        Grid {
+            positions: starts
+                .iter()
+                .map(|&(x, y)| GridPosition { x, y, dir_deg: 0.0 })
+                .collect(),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -134,6 +155,22 @@ mod tests {
         assert!(matches!(err, Error::UnexpectedElement { .. }));
         let err = Grid::parse("<Grid><Position><Position/></Position></Grid>", "g").expect_err("x");
         assert!(matches!(err, Error::UnexpectedElement { .. }));
+    }
+
+    #[test]
+    fn the_builtin_grid_has_five_slots_in_2022_and_one_in_2026() {
+        let old = Grid::builtin(Compat::V2022);
+        assert_eq!(old.positions.len(), 5);
+        assert_eq!((old.positions[0].x, old.positions[0].y), (5.0, 7.0));
+        // The GridReq answer of the 2026 built-in grid [verified]: one Position.
+        assert_eq!(
+            Grid::builtin(Compat::V2026).to_xml(),
+            "<Grid>\n\t<Position X=\"9\" Y=\"3\" Dir=\"0\"/>\n</Grid>\n"
+        );
+        assert_eq!(
+            Grid::builtin(Compat::V2026).positions[..],
+            old.positions[4..]
+        );
     }
 
     #[test]

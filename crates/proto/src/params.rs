@@ -14,7 +14,10 @@
 //! * the collision latency is read **only** from `collisionLatency` (lower-case c); the
 //!   `CollisionLatency` of every shipped file is ignored;
 //! * `RequestsPerCycle` (of `param4.xml`) is not an attribute;
-//! * `Lab` and `Grid` are file names, kept verbatim.
+//! * `Lab` and `Grid` are file names, kept verbatim;
+//! * `LineSensorTrueProb` (`upstream-2026.md` §5; default 0.98) is read from files only: the
+//!   original writes it neither in the Reply nor in the log, so an agent cannot learn it. Only
+//!   the 2026 line sensor uses it; a 2022 simulator ignores it, as the 2022 original does.
 //!
 //! Unlike the original, which reads an unparsable number as 0 (`QString::toUInt`/`toDouble`), a
 //! file number that does not parse as the attribute's type (whole numbers for times, latencies,
@@ -104,7 +107,14 @@ pub struct Params {
     pub lab: Option<String>,
     /// `Grid=` path, written in the Reply only when set.
     pub grid: Option<String>,
+    /// The probability that each line-sensor element reports the truth (`upstream-2026.md` §4.3,
+    /// §5). Default [`DEFAULT_LINE_SENSOR_TRUE_PROB`]; read from files, never written.
+    pub line_sensor_true_prob: f64,
 }
+
+/// The default `LineSensorTrueProb` of the 2026 upstream (`simulator.cpp:100`): the built-in
+/// parameters lack it, and so do the 2021/22 and maze configs, so this value applies there.
+pub const DEFAULT_LINE_SENSOR_TRUE_PROB: f64 = 0.98;
 
 impl Default for Params {
     /// The effective defaults (`physics.md` §15): what the original sends when started without
@@ -145,6 +155,7 @@ impl Default for Params {
             home_reward: 100,
             lab: None,
             grid: None,
+            line_sensor_true_prob: DEFAULT_LINE_SENSOR_TRUE_PROB,
         }
     }
 }
@@ -257,9 +268,12 @@ impl Params {
         if let Some(grid) = element.attr("Grid") {
             self.grid = Some(grid.to_string());
         }
-        if dialect == Dialect::Reply {
-            if let Some(show) = element.attr("ShowActions") {
-                self.show_actions = show == "True";
+        match dialect {
+            Dialect::File => set_f64(&mut self.line_sensor_true_prob, "LineSensorTrueProb")?,
+            Dialect::Reply => {
+                if let Some(show) = element.attr("ShowActions") {
+                    self.show_actions = show == "True";
+                }
             }
         }
         Ok(())
@@ -382,6 +396,26 @@ mod tests {
             .expect("valid");
         assert_eq!((p.collision_latency, p.sim_time), (3, 7));
         assert_eq!(p.cycle_time, 50, "absent attributes keep their value");
+    }
+
+    #[test]
+    fn the_line_sensor_probability_is_read_from_files_and_never_written() {
+        let p = Params::default();
+        assert_eq!(p.line_sensor_true_prob, 0.98);
+        assert!(!p.to_xml(0).contains("LineSensor"));
+        let p = p
+            .parse_over("<Parameters LineSensorTrueProb='0.99'/>", "c.xml")
+            .expect("valid");
+        assert_eq!(p.line_sensor_true_prob, 0.99);
+        assert_eq!(p.to_xml(0), Params::default().to_xml(0));
+        let err = Params::default()
+            .parse_over("<Parameters LineSensorTrueProb='high'/>", "c.xml")
+            .expect_err("not a number");
+        assert!(
+            matches!(&err, Error::InvalidValue { attribute, value, .. }
+                if attribute == "LineSensorTrueProb" && value == "high"),
+            "{err}"
+        );
     }
 
     #[test]

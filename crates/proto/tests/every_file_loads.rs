@@ -188,3 +188,87 @@ fn only_the_diagonal_and_floor_line_labs_get_other_corners_at_2026() {
     }
     assert_eq!(differing, NEW_CONSTRUCTS);
 }
+
+#[test]
+fn line_sensor_probabilities_are_the_spec_table() {
+    // upstream-2026.md §13: the line configs set LineSensorTrueProb; every other config lacks
+    // it, so the default 0.98 applies.
+    let table = [
+        ("rmi-2223/C1-config.xml", 0.98),
+        ("rmi-2223/C2-config.xml", 1.0),
+        ("rmi-2223/C2a-config.xml", 1.0),
+        ("rmi-2223/C3-config.xml", 1.0),
+        ("rmi-2223/C4-config.xml", 1.0),
+        ("rmi-2223/C4XL-config.xml", 0.99),
+        ("rmi-2324/C1-config.xml", 0.98),
+        ("rmi-2324/C2-config.xml", 1.0),
+        ("rmi-2324/C2-config-min.xml", 1.0),
+        ("rmi-2324/C3-config.xml", 1.0),
+        ("rmi-2324/C3-config-min.xml", 1.0),
+        ("rmi-2324/C4-config.xml", 1.0),
+    ];
+    let mut configs = 0;
+    for (set, _, _) in SETS {
+        for (path, kind) in files_of(set) {
+            if kind != Kind::Params {
+                continue;
+            }
+            let text = String::from_utf8_lossy(&shared_bytes(&path)).into_owned();
+            let params = Params::default()
+                .parse_over(&text, &path)
+                .unwrap_or_else(|e| panic!("{e}"));
+            let expected = table
+                .iter()
+                .find(|(name, _)| path == format!("labs/{name}"))
+                .map_or(0.98, |&(_, p)| p);
+            assert_eq!(params.line_sensor_true_prob, expected, "{path}");
+            configs += 1;
+        }
+    }
+    assert_eq!(configs, 31);
+}
+
+#[test]
+fn the_builtin_grid_was_path_grid_0_and_is_its_last_position_at_2026() {
+    let path = "labs/pathfinder/pathGrid0.xml";
+    let text = String::from_utf8_lossy(&shared_bytes(path)).into_owned();
+    let shipped = Grid::parse(&text, path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(Grid::builtin(Compat::V2022), shipped);
+    assert_eq!(
+        Grid::builtin(Compat::V2026).positions,
+        shipped.positions[4..]
+    );
+}
+
+#[test]
+fn line_labs_at_2026_have_lines_and_only_the_border_is_physical() {
+    // upstream-2026.md §1.3: every Row of the rmi-2223/2324 labs is 0 high; pc-2425/C1 is the
+    // rmi-2122 C1 maze plus floor lines in even rows (§13).
+    for set in ["rmi-2223", "rmi-2324"] {
+        for (path, kind) in files_of(set) {
+            if kind == Kind::Lab {
+                let lab = Lab::parse_bytes_at(&shared_bytes(&path), &path, Compat::V2026)
+                    .unwrap_or_else(|e| panic!("{e}"));
+                assert!(lab.walls.iter().all(|w| w.height == 0.0), "{path}");
+            }
+        }
+    }
+    let at = |path: &str, compat| {
+        Lab::parse_bytes_at(&shared_bytes(path), path, compat).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let pc = at("labs/pc-2425/C1-lab.xml", Compat::V2026);
+    let c1 = at("labs/rmi-2122/C1-lab.xml", Compat::V2026);
+    let solid: Vec<&Wall> = pc.walls.iter().filter(|w| w.height > 0.0).collect();
+    let lines = pc.walls.len() - solid.len();
+    assert_eq!(solid, c1.walls.iter().collect::<Vec<_>>());
+    assert!(lines > 0);
+    // 2022 reads the same file without its lines.
+    assert_eq!(at("labs/pc-2425/C1-lab.xml", Compat::V2022).walls, c1.walls);
+    // The 9 `\` and `/` of the rmi-2324 C1 patterns: 2022 drops them.
+    // A Row rectangle's first side is horizontal; a diagonal's is not.
+    let diagonal = |w: &&Wall| w.corners[0].y != w.corners[1].y;
+    let c1_2324 = at("labs/rmi-2324/C1-lab.xml", Compat::V2026);
+    assert_eq!(c1_2324.walls.iter().filter(diagonal).count(), 9);
+    let old = at("labs/rmi-2324/C1-lab.xml", Compat::V2022);
+    assert_eq!(old.walls.iter().filter(diagonal).count(), 0);
+}

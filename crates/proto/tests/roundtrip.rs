@@ -342,6 +342,8 @@ fn params() -> impl Strategy<Value = Params> {
                 home_reward: scores[5],
                 lab,
                 grid,
+                // Never written (upstream-2026.md §5): what a reader gets back is the default.
+                line_sensor_true_prob: Params::default().line_sensor_true_prob,
             }
         },
     )
