@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use ciberpath::scenario::ScenarioFiles;
 use ciberpath::serve::{ServeConfig, Server};
 use ciberpath::CliError;
+use ciberpath_proto::Compat;
 use ciberpath_sim::{ScoringMode, SimOptions};
 use clap::{Args, Parser, Subcommand};
 
@@ -362,6 +363,7 @@ fn serve(args: ServeArgs) -> Result<(), CliError> {
     let options = SimOptions {
         scoring: scoring_mode(args.scoring),
         seed: args.seed,
+        compat: Compat::V2022,
     };
     let config = ServeConfig {
         bind: args.bind,

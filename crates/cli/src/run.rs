@@ -6,7 +6,7 @@
 //! go to [`Agent::tick`], its Actions go back to the simulator, one cycle each. The agent never
 //! sees the simulator's state; only this harness does, to grade the run.
 use ciberpath_agent::{Agent, AgentConfig};
-use ciberpath_proto::{GridPosition, Registration, RequestedId, RobotRegistration};
+use ciberpath_proto::{Compat, GridPosition, Registration, RequestedId, RobotRegistration};
 use ciberpath_sim::challenge_outputs::shortest_cell_path;
 use ciberpath_sim::{ScoringMode, SimOptions, SimState, Simulator};
 use serde::Serialize;
@@ -187,6 +187,7 @@ pub fn run_observed(
     let options = SimOptions {
         scoring: ScoringMode::Competitive,
         seed,
+        compat: Compat::V2022,
     };
     let mut sim = Simulator::new(
         scenario.lab.clone(),

@@ -66,6 +66,7 @@ mod tests;
 mod trace;
 
 pub use error::{ActionError, Error};
+pub use geometry::physical_lab;
 pub use simulator::{
     RefusalReason, RegistrationOutcome, RobotOutcome, ScoringMode, SimOptions, SimState, Simulator,
 };

@@ -13,7 +13,9 @@
 use std::io::Write;
 
 use ciberpath_proto::cfmt::{d, g};
-use ciberpath_proto::{Actions, Grid, Lab, Params, Registration, RequestedId, RobotRegistration};
+use ciberpath_proto::{
+    Actions, Compat, Grid, Lab, Params, Registration, RequestedId, RobotRegistration,
+};
 
 use crate::cmath::degrees;
 use crate::error::Error;
@@ -55,6 +57,7 @@ pub fn run_trace(
     let options = SimOptions {
         scoring: ScoringMode::Competitive,
         seed,
+        compat: Compat::V2022,
     };
     let mut sim = Simulator::new(lab, grid, params, options)?;
     let registration = Registration::Robot(RobotRegistration {

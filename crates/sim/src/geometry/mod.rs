@@ -8,6 +8,8 @@
 //!   the IR sensor's wall minimum and corner distance. These define the results;
 //! * [`sight`]: `reachable` and `reachableRobot`, written once over two primitive queries that
 //!   both the core and the index answer ([`Sight`]);
+//! * [`solid`]: which walls are physical at a compatibility level (floor lines are not, at
+//!   2026): the simulator's geometry is built from [`physical_lab`];
 //! * [`index`]: **the index** ([`WallIndex`]) — a uniform grid that answers every query the
 //!   sensors, the collisions, the distance graph and the challenge outputs need, each fast path
 //!   equal bit for bit to the core (checked by `crate::tests::geometry_index`), falling back to
@@ -16,11 +18,13 @@ pub(crate) mod edge;
 pub(crate) mod index;
 pub(crate) mod plane;
 pub(crate) mod sight;
+pub(crate) mod solid;
 pub(crate) mod walls;
 
 pub(crate) use index::{IrScratch, WallEstimate, WallIndex, APPROX_ERROR};
 pub(crate) use plane::{angle, angle_to, distance, PointOps};
 pub(crate) use sight::{Sight, SightLine};
+pub use solid::physical_lab;
 pub(crate) use walls::Walls;
 
 /// The robot is a disc of this radius (`ROBOT_RADIUS`, `physics.md` §1.2); the wheel base is

@@ -25,6 +25,10 @@
 //! Randomness: the two GPS offsets are the first two `rand()` values of an unseeded program
 //! (840.1877…, 394.3829…); the generator is then seeded with [`SimOptions::seed`] (`physics.md`
 //! §9, §12). Every draw happens in the order of `physics.md` §12.
+//!
+//! Geometry: the lab's physical walls at [`SimOptions::compat`] (`crate::geometry::solid`; at
+//! 2026 floor lines are not obstacles) are what collisions, IR, the control loop, the maze maps
+//! and the return score's distance graph see; viewers and logs get the whole lab.
 mod check_collisions;
 mod check_in;
 mod commit;
@@ -38,14 +42,16 @@ mod update_state;
 mod update_views;
 mod view_commands;
 
-use ciberpath_proto::{Buttons, Grid, Lab, LogRobot, Params, Point, RobotState};
+use std::borrow::Cow;
+
+use ciberpath_proto::{Buttons, Compat, Grid, Lab, LogRobot, Params, Point, RobotState};
 
 pub use check_in::{RefusalReason, RegistrationOutcome};
 
 use crate::challenge_outputs;
 use crate::cmath::{degrees, PI};
 use crate::error::Error;
-use crate::geometry::WallIndex;
+use crate::geometry::{physical_lab, WallIndex};
 use crate::graph::DistanceFieldCache;
 use crate::rng::GlibcRand;
 use crate::robot::Robot;
@@ -79,14 +85,17 @@ pub struct SimOptions {
     pub scoring: ScoringMode,
     /// Seed of the noise generator (`srand` after the GPS offsets are drawn).
     pub seed: u32,
+    /// The version of the original whose behaviour is reproduced.
+    pub compat: Compat,
 }
 
 impl Default for SimOptions {
-    /// Competitive scoring, seed 1.
+    /// Competitive scoring, seed 1, the default level (2026).
     fn default() -> SimOptions {
         SimOptions {
             scoring: ScoringMode::Competitive,
             seed: 1,
+            compat: Compat::default(),
         }
     }
 }
@@ -151,6 +160,9 @@ pub struct Simulator {
     params: Params,
     options: SimOptions,
     walls: WallIndex,
+    /// The lab without the walls that are not physical at the level, when it has any (as it was
+    /// built: the robots' beacons are not added); `None` means the lab itself.
+    physical: Option<Lab>,
     rng: GlibcRand,
     gps_offset: (f64, f64),
     noise: Noise,
@@ -211,10 +223,15 @@ impl Simulator {
             .iter()
             .map(|p| Point { x: p.x, y: p.y })
             .collect();
+        let physical = match physical_lab(&lab, options.compat) {
+            Cow::Owned(physical) => Some(physical),
+            Cow::Borrowed(_) => None,
+        };
+        let solid = physical.as_ref().unwrap_or(&lab);
         let mut control_loops = Vec::new();
         if options.scoring == ScoringMode::Control {
             for (i, &start) in starts.iter().enumerate() {
-                let path = challenge_outputs::control_loop(&lab, start).map_err(|source| {
+                let path = challenge_outputs::control_loop(solid, start).map_err(|source| {
                     Error::NoControlLoop {
                         slot: i + 1,
                         source,
@@ -225,10 +242,10 @@ impl Simulator {
         }
         if options.scoring == ScoringMode::Planning {
             if let Some(&start) = starts.first() {
-                challenge_outputs::planning_out(&lab, start)?;
+                challenge_outputs::planning_out(solid, start)?;
             }
         }
-        let walls = WallIndex::new(&lab);
+        let walls = WallIndex::at(&lab, options.compat);
         let mut startup = GlibcRand::default();
         let gps_offset = (
             startup.uniform(0.0, GPS_OFFSET_RANGE),
@@ -248,6 +265,7 @@ impl Simulator {
             params,
             options,
             walls,
+            physical,
             rng: GlibcRand::new(options.seed),
             gps_offset,
             noise,

@@ -10,7 +10,8 @@ impl Simulator {
         let ctx = ScoreContext {
             time: self.time,
             sim_time: self.params.sim_time,
-            lab: &self.lab,
+            // The distance graph sees the physical walls only (`crate::geometry::solid`).
+            lab: self.physical.as_ref().unwrap_or(&self.lab),
             wall_penalty: self.params.collision_wall_penalty,
             robot_penalty: self.params.collision_robot_penalty,
             fields: self.distance_fields.as_ref(),

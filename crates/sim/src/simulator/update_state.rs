@@ -11,6 +11,7 @@ use ciberpath_proto::{RobotState, Target};
 
 use super::{ScoringMode, SimState, Simulator};
 use crate::challenge_outputs;
+use crate::geometry::physical_lab;
 use crate::robot::Robot;
 use crate::scoring::{target_at_pos, visited_all};
 
@@ -38,12 +39,18 @@ impl Simulator {
                     r.score.control_path = self.control_loops.get(slot).cloned();
                 }
                 ScoringMode::Mapping => {
-                    let text = challenge_outputs::mapping_out(&self.lab, r.center());
+                    let text = challenge_outputs::mapping_out(
+                        &physical_lab(&self.lab, self.options.compat),
+                        r.center(),
+                    );
                     self.challenge_files.push(("mapping.out".to_string(), text));
                 }
                 ScoringMode::Planning => {
                     // Checked in `new`: the failure cases do not depend on the start.
-                    if let Ok(text) = challenge_outputs::planning_out(&self.lab, r.center()) {
+                    if let Ok(text) = challenge_outputs::planning_out(
+                        &physical_lab(&self.lab, self.options.compat),
+                        r.center(),
+                    ) {
                         self.challenge_files
                             .push(("planning.out".to_string(), text));
                     }

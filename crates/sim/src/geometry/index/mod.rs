@@ -40,10 +40,11 @@ mod point;
 pub(crate) mod pretest;
 mod ray;
 
-use ciberpath_proto::{Lab, Point};
+use ciberpath_proto::{Compat, Lab, Point};
 
 use super::edge::Edge;
 use super::sight::{Sight, SightLine};
+use super::solid::{floor_walls, physical_lab};
 use super::walls::Walls;
 pub(crate) use ir::{IrScratch, WallEstimate};
 pub(crate) use pretest::APPROX_ERROR;
@@ -101,6 +102,10 @@ pub(crate) struct WallIndex {
     slanted: Vec<RaySide>,
     /// False when the geometry is not finite: every query then uses the core.
     usable: bool,
+    /// The walls left out because they are not physical (floor lines, `super::solid`), behind
+    /// the border of a core of their own; asked only whether they hide a beacon. `None` when
+    /// there are none.
+    floor: Option<Box<Walls>>,
 }
 
 /// A side as stored in a cell.
@@ -145,9 +150,41 @@ impl Origin {
 }
 
 impl WallIndex {
-    /// The walls of `lab` (border first, [`Walls::new`]) and their index.
+    /// The walls of `lab` (border first, [`Walls::new`]) and their index: every wall is an
+    /// obstacle, as at 2022.
     pub(crate) fn new(lab: &Lab) -> WallIndex {
         WallIndex::of(Walls::new(lab))
+    }
+
+    /// The geometry of `lab` at `compat` (`super::solid`): the index of its physical walls, and
+    /// the others kept aside for beacon occlusion. At 2022, and for a lab without lines, this
+    /// is [`WallIndex::new`].
+    pub(crate) fn at(lab: &Lab, compat: Compat) -> WallIndex {
+        let mut index = WallIndex::new(&physical_lab(lab, compat));
+        let floor = floor_walls(lab, compat);
+        if !floor.is_empty() {
+            let floor_lab = Lab {
+                name: String::new(),
+                width: lab.width,
+                height: lab.height,
+                beacons: Vec::new(),
+                targets: Vec::new(),
+                walls: floor,
+            };
+            index.floor = Some(Box::new(Walls::new(&floor_lab)));
+        }
+        index
+    }
+
+    /// Whether a floor line at least `min_height` high meets the ray before `sight.length`
+    /// (`wallDistanceAboveHeight` keeps walls of height ≥ h: a line hides a beacon of height
+    /// ≤ 0). The floor's core repeats the border, which the index has already answered for,
+    /// so the union is the original's minimum over all walls.
+    fn floor_hides(&self, sight: &SightLine, min_height: Option<f64>) -> bool {
+        match (&self.floor, min_height) {
+            (Some(floor), Some(_)) => Sight::ray_blocked(floor.as_ref(), sight, min_height),
+            _ => false,
+        }
     }
 
     /// The index of `walls`.
@@ -218,6 +255,7 @@ impl WallIndex {
             axis_line_tol: 0.0,
             slanted: Vec::new(),
             usable: true,
+            floor: None,
         };
         let margin = REGISTRATION_MARGIN
             * (1.0 + xmax.abs().max(xmin.abs()).max(ymax.abs()).max(ymin.abs()));
@@ -344,6 +382,7 @@ impl WallIndex {
             axis_line_tol: 0.0,
             slanted: Vec::new(),
             usable: false,
+            floor: None,
         }
     }
 

@@ -197,6 +197,9 @@ impl WallIndex {
     /// line of sight of `cbLab::reachable`. Same answer as
     /// `h = Walls::ray_distance(..); h != −1 && h < length`.
     pub(crate) fn ray_blocked(&self, sight: &SightLine, min_height: Option<f64>) -> bool {
+        if self.floor_hides(sight, min_height) {
+            return true;
+        }
         let (p, limit) = (sight.origin, sight.length);
         let mut scan = Scan::new(normalize_loops(sight.dir));
         let walked = self.origin(p).is_some_and(|o| {
