@@ -2,6 +2,11 @@
 //! under `../shared/labs/` parses at the compatibility level it was made for
 //! (`upstream-2026.md` §13), and the 2026 `Row` parser gives every old lab the 2022 walls bit for
 //! bit (§1.2 "Old labs are unaffected").
+//!
+//! The 199 files: 89 labs, 79 grids, 31 parameter files in 26 sets (counted per set in
+//! [`SETS`]). None of them is a file the original cannot read (no unknown element, no number
+//! that does not parse, no discarded `<Wall>`), so each one must load without error or warning;
+//! a broken copy fails with the file, line, element, attribute and value named.
 mod common;
 
 use ciberpath_proto::{Compat, Grid, Lab, Params, Wall};
@@ -271,4 +276,40 @@ fn line_labs_at_2026_have_lines_and_only_the_border_is_physical() {
     assert_eq!(c1_2324.walls.iter().filter(diagonal).count(), 9);
     let old = at("labs/rmi-2324/C1-lab.xml", Compat::V2022);
     assert_eq!(old.walls.iter().filter(diagonal).count(), 0);
+}
+
+#[test]
+fn rmi_2425_c1_keeps_its_short_row_open_under_the_last_two_cells() {
+    // upstream-2026.md §13: Pos 1 is 38 characters and ends in spaces, so its run ends at
+    // col 33 (x = 24); the decorative `XX` of Pos 10 builds nothing.
+    let path = "labs/rmi-2425/C1-lab.xml";
+    for compat in Compat::ALL {
+        let lab = Lab::parse_bytes_at(&shared_bytes(path), path, compat)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let on_y2: Vec<(f64, f64)> = lab
+            .walls
+            .iter()
+            .filter(|w| w.corners[0].y == 1.9 && w.corners[2].y == 2.1)
+            .map(|w| (w.corners[0].x, w.corners[1].x))
+            .collect();
+        assert_eq!(on_y2, [(0.0, 24.0)], "{compat}");
+    }
+}
+
+#[test]
+fn a_broken_official_file_names_file_line_element_attribute_and_value() {
+    let path = "labs/rmi-2223/C1-lab.xml";
+    let text = String::from_utf8_lossy(&shared_bytes(path)).into_owned();
+    let line = 1 + text
+        .lines()
+        .position(|l| l.contains("Height=\"0.0\""))
+        .expect("a line row");
+    let broken = text.replacen("Height=\"0.0\"", "Height=\"zero\"", 1);
+    let err = Lab::parse_at(&broken, path, Compat::V2026).expect_err("unreadable height");
+    assert_eq!(
+        err.to_string(),
+        format!("{path}:{line}: <Row Height=\"zero\">: expected a finite number"),
+    );
+    // 2022 never reads a Row's Height, as the 2022 original.
+    assert!(Lab::parse_at(&broken, path, Compat::V2022).is_ok());
 }
