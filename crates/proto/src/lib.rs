@@ -9,7 +9,9 @@
 //! * **Files** — [`Lab`] (`<Lab>` with `<Row>` patterns or `<Wall>` polygons), [`Grid`] (start
 //!   positions) and [`Params`] (`<Parameters>`), following `physics.md` §1 and §15 and
 //!   `protocol.md` §3. File parsers are strict: a number that does not parse is an error, where
-//!   the original would silently read 0.
+//!   the original would silently read 0. A lab is read as the original at a [`Compat`] level
+//!   reads it ([`Lab::parse_at`]: the 2026 `Row` parser of `upstream-2026.md` §1.2, or 2022's);
+//!   [`Lab::is_inside`] is the 2026 point-in-wall test, [`Grid::builtin`] the built-in grid.
 //! * **Messages** ([`messages`]) — [`Registration`], the Reply ([`reply_ok`], [`REPLY_REFUSED`],
 //!   [`Reply`]), [`Measures`], [`Actions`], [`ViewCommand`] and [`RobotView`], following
 //!   `protocol.md` §1–2. Datagram parsers take raw bytes, ignore everything from the first NUL,

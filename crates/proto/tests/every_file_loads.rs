@@ -129,6 +129,22 @@ fn wall_bits(walls: &[Wall]) -> Vec<(u64, Vec<(u64, u64)>)> {
         .collect()
 }
 
+/// Every lab of `set`, read at 2022 and at 2026.
+fn labs_at_both_levels(set: &str) -> Vec<(String, Lab, Lab)> {
+    files_of(set)
+        .into_iter()
+        .filter(|(_, kind)| *kind == Kind::Lab)
+        .map(|(path, _)| {
+            let bytes = shared_bytes(&path);
+            let at = |compat| {
+                Lab::parse_bytes_at(&bytes, &path, compat).unwrap_or_else(|e| panic!("{e}"))
+            };
+            let (old, new) = (at(Compat::V2022), at(Compat::V2026));
+            (path, old, new)
+        })
+        .collect()
+}
+
 #[test]
 fn every_old_lab_gives_the_same_walls_bit_for_bit_at_both_levels() {
     let mut labs = 0;
@@ -137,15 +153,7 @@ fn every_old_lab_gives_the_same_walls_bit_for_bit_at_both_levels() {
         if compat != Compat::V2022 {
             continue;
         }
-        for (path, kind) in files_of(set) {
-            if kind != Kind::Lab {
-                continue;
-            }
-            let bytes = shared_bytes(&path);
-            let old =
-                Lab::parse_bytes_at(&bytes, &path, Compat::V2022).unwrap_or_else(|e| panic!("{e}"));
-            let new =
-                Lab::parse_bytes_at(&bytes, &path, Compat::V2026).unwrap_or_else(|e| panic!("{e}"));
+        for (path, old, new) in labs_at_both_levels(set) {
             assert_eq!(wall_bits(&old.walls), wall_bits(&new.walls), "{path}");
             assert_eq!(old, new, "{path}");
             labs += 1;
@@ -175,15 +183,7 @@ fn only_the_diagonal_and_floor_line_labs_get_other_corners_at_2026() {
     };
     let mut differing = Vec::new();
     for (set, _, _) in SETS {
-        for (path, kind) in files_of(set) {
-            if kind != Kind::Lab {
-                continue;
-            }
-            let bytes = shared_bytes(&path);
-            let old =
-                Lab::parse_bytes_at(&bytes, &path, Compat::V2022).unwrap_or_else(|e| panic!("{e}"));
-            let new =
-                Lab::parse_bytes_at(&bytes, &path, Compat::V2026).unwrap_or_else(|e| panic!("{e}"));
+        for (path, old, new) in labs_at_both_levels(set) {
             if corner_bits(&old) != corner_bits(&new) {
                 differing.push(path.clone());
             }

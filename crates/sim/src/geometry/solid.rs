@@ -70,6 +70,19 @@ mod tests {
     use ciberpath_proto::{Actions, Grid, GridPosition, Params, Registration, RequestedId};
     use ciberpath_proto::{Point, RobotRegistration};
 
+    /// One start position facing +x, and the options of `scoring` at `compat`.
+    fn start_at(x: f64, y: f64, scoring: ScoringMode, compat: Compat) -> (Grid, SimOptions) {
+        let grid = Grid {
+            positions: vec![GridPosition { x, y, dir_deg: 0.0 }],
+        };
+        let options = SimOptions {
+            scoring,
+            seed: 1,
+            compat,
+        };
+        (grid, options)
+    }
+
     /// A 0.2-wide floor line across a 6 × 2 corridor at x = 3.
     fn corridor_with_a_line() -> Lab {
         let mut line = rect(2.9, 0.0, 3.1, 2.0);
@@ -131,21 +144,10 @@ mod tests {
 
     /// Drives a robot from (1, 1) straight at the line for 35 steps; its final x and collisions.
     fn drive_at_the_line(compat: Compat) -> (f64, i64) {
-        let grid = Grid {
-            positions: vec![GridPosition {
-                x: 1.0,
-                y: 1.0,
-                dir_deg: 0.0,
-            }],
-        };
+        let (grid, options) = start_at(1.0, 1.0, ScoringMode::Competitive, compat);
         let params = Params {
             motors_noise: 0.0,
             ..Params::default()
-        };
-        let options = SimOptions {
-            scoring: ScoringMode::Competitive,
-            seed: 1,
-            compat,
         };
         let mut sim = match Simulator::new(corridor_with_a_line(), grid, params, options) {
             Ok(sim) => sim,
@@ -230,18 +232,7 @@ mod tests {
             }
         }
         // The simulator itself: control scoring finds its loop on the lab with lines.
-        let grid = Grid {
-            positions: vec![GridPosition {
-                x: 3.0,
-                y: 11.0,
-                dir_deg: 0.0,
-            }],
-        };
-        let options = SimOptions {
-            scoring: ScoringMode::Control,
-            seed: 1,
-            compat: Compat::V2026,
-        };
+        let (grid, options) = start_at(3.0, 11.0, ScoringMode::Control, Compat::V2026);
         assert!(Simulator::new(pc, grid, Params::default(), options).is_ok());
     }
 }
