@@ -7,7 +7,7 @@
 )]
 mod common;
 
-use ciberpath_proto::{frame, Error, Grid, GridPosition, Lab, Params, Point};
+use ciberpath_proto::{frame, Compat, Error, Grid, GridPosition, Lab, Params, Point};
 use common::{probe_section, shared_bytes, shared_listing, shared_text, show};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -187,6 +187,28 @@ fn c1_lab_dump_equals_the_original_byte_for_byte() {
     assert_eq!(theirs.len(), 6364);
     assert_eq!(show(&ours), show(&theirs));
     assert_eq!(ours, theirs);
+}
+
+#[test]
+fn the_lab_dumps_are_the_same_bytes_at_2026() {
+    // upstream-2026.md §1.2: the LabReq dumps of rmi-2122/C1 and of the default lab are
+    // byte-identical between the 2022 and the 2026 builds.
+    for path in [
+        "labs/rmi-2122/C1-lab.xml",
+        "labs/pathfinder/pathFinderDefault_lab.xml",
+    ] {
+        let bytes = shared_bytes(path);
+        let new =
+            Lab::parse_bytes_at(&bytes, path, Compat::V2026).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(frame(&new.to_xml()), frame(&lab(path).to_xml()), "{path}");
+    }
+    let c1 = Lab::parse_bytes_at(
+        &shared_bytes("labs/rmi-2122/C1-lab.xml"),
+        "C1",
+        Compat::V2026,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(frame(&c1.to_xml()), probe_section("LAB"));
 }
 
 #[test]

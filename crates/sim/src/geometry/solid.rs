@@ -62,7 +62,7 @@ pub(crate) fn floor_walls(lab: &Lab, compat: Compat) -> Vec<Wall> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::challenge_outputs::control_loop;
+    use crate::challenge_outputs::{control_loop, mapping_out};
     use crate::geometry::{Sight, SightLine, WallIndex};
     use crate::graph::DistanceField;
     use crate::test_labs::{lab, p, rect};
@@ -206,8 +206,10 @@ mod tests {
         let c1_loop = control_loop(&c1, start).expect("C1 has a loop");
         let physical = physical_lab(&pc, Compat::V2026);
         assert_eq!(control_loop(&physical, start), Ok(c1_loop));
-        // Taken as obstacles, the lines would change the loop.
+        // Taken as obstacles, the lines would change the loop and the map.
         assert_ne!(control_loop(&pc, start), control_loop(&c1, start));
+        assert_eq!(mapping_out(&physical, start), mapping_out(&c1, start));
+        assert_ne!(mapping_out(&pc, start), mapping_out(&c1, start));
         let (ours, theirs) = (
             DistanceField::new(&physical, start),
             DistanceField::new(&c1, start),
