@@ -274,6 +274,13 @@ fn line_labs_at_2026_have_lines_and_only_the_border_is_physical() {
     let diagonal = |w: &&Wall| w.corners[0].y != w.corners[1].y;
     let c1_2324 = at("labs/rmi-2324/C1-lab.xml", Compat::V2026);
     assert_eq!(c1_2324.walls.iter().filter(diagonal).count(), 9);
+    // The `/` at row 10, col 33 as a viewer receives it (§1.6, verified on the original).
+    let dump = "\t<Wall Height=\"0\">\n\
+                \t\t<Corner X=\"21.9293\" Y=\"10.0707\"/>\n\
+                \t\t<Corner X=\"22.0707\" Y=\"9.92929\"/>\n\
+                \t\t<Corner X=\"24.0707\" Y=\"11.9293\"/>\n\
+                \t\t<Corner X=\"23.9293\" Y=\"12.0707\"/>\n";
+    assert!(c1_2324.to_xml().contains(dump));
     let old = at("labs/rmi-2324/C1-lab.xml", Compat::V2022);
     assert_eq!(old.walls.iter().filter(diagonal).count(), 0);
 }
