@@ -4,13 +4,13 @@
 //! A wall separates two neighbouring cells when the midpoint of their centres lies inside one of
 //! the lab's wall polygons' bounding boxes (Row-pattern walls are axis-aligned rectangles,
 //! `physics.md` §1.5); the outer border closes the maze.
-use ciberpath_proto::Lab;
+use ciberpath_proto::{Lab, LabCell};
 
 use crate::map::{Cell, Dir, GridMap, Wall};
 
-/// The map of `lab` seen from `start` (absolute cell, row 0 at the bottom), with the token at
-/// `token` (absolute) when given. Every cell is marked visited, every wall known.
-pub fn from_lab(lab: &Lab, start: Cell, token: Option<Cell>) -> GridMap {
+/// The map of `lab` seen from the lab cell `start`, with the token in the lab cell `token` when
+/// given. Every cell is marked visited, every wall known.
+pub fn from_lab(lab: &Lab, start: LabCell, token: Option<LabCell>) -> GridMap {
     let cols = (lab.width / 2.0).round().max(1.0) as i32;
     let rows = (lab.height / 2.0).round().max(1.0) as i32;
     let blocked = |x: f64, y: f64| {
@@ -30,7 +30,7 @@ pub fn from_lab(lab: &Lab, start: Cell, token: Option<Cell>) -> GridMap {
     for row in 0..rows {
         for col in 0..cols {
             let cell = Cell::new(row, col);
-            let rel = Cell::new(row - start.row, col - start.col);
+            let rel = Cell::relative(LabCell::new(row, col), start);
             map.mark_visited(rel);
             let (x, y) = (f64::from(2 * col + 1), f64::from(2 * row + 1));
             for dir in Dir::ALL {
@@ -46,21 +46,17 @@ pub fn from_lab(lab: &Lab, start: Cell, token: Option<Cell>) -> GridMap {
         }
     }
     if let Some(t) = token {
-        map.set_token(Cell::new(t.row - start.row, t.col - start.col));
+        map.set_token(Cell::relative(t, start));
     }
     map
 }
 
-/// The absolute cell of a lab point.
-pub fn cell_of(x: f64, y: f64) -> Cell {
-    Cell::new((y / 2.0).floor() as i32, (x / 2.0).floor() as i32)
-}
-
-/// The lab's token cell as seen from `start`: the first target not in the start cell.
-pub fn token_of(lab: &Lab, start: Cell) -> Option<Cell> {
+/// The lab's token cell for a robot starting in `start`: the cell of the first target not in
+/// the start cell.
+pub fn token_of(lab: &Lab, start: LabCell) -> Option<LabCell> {
     lab.targets
         .iter()
-        .map(|t| cell_of(t.position.x, t.position.y))
+        .map(|t| Lab::cell_of(t.position))
         .find(|c| *c != start)
 }
 
@@ -75,7 +71,8 @@ mod tests {
         for seed in 0..20 {
             let maze = TestMaze::generate(seed, if seed % 2 == 0 { 0.0 } else { 0.2 });
             let lab = Lab::parse(&maze.to_lab_xml("m"), "m").expect("lab");
-            let map = from_lab(&lab, maze.start(), Some(maze.token()));
+            let lab_cell = |c: Cell| LabCell::new(c.row, c.col);
+            let map = from_lab(&lab, lab_cell(maze.start()), Some(lab_cell(maze.token())));
             for cell in maze.cells() {
                 for dir in Dir::ALL {
                     let truth = if maze.is_open(cell, dir) {

@@ -308,8 +308,10 @@ fn official(name: &str) -> String {
     ciberpath_testdata::text(&format!("labs/pathfinder/{name}"))
 }
 
+/// The lab cell of `(x, y)` as the absolute [`Cell`] a [`TestMaze`] uses.
 fn lab_cell(x: f64, y: f64) -> Cell {
-    Cell::new((y / 2.0).floor() as i32, (x / 2.0).floor() as i32)
+    let cell = ciberpath_proto::Lab::cell_of(ciberpath_proto::Point { x, y });
+    Cell::new(cell.row(), cell.col())
 }
 
 #[test]

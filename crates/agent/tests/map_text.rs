@@ -108,7 +108,8 @@ fn c2_maze() -> TestMaze {
     let grid = ciberpath_proto::Grid::parse(&shared("labs/rmi-2122/C2-grid.xml"), "C2-grid.xml")
         .expect("C2 grid parses");
     let p = grid.positions[0];
-    let start = Cell::new((p.y / 2.0).floor() as i32, (p.x / 2.0).floor() as i32);
+    let start = ciberpath_proto::Lab::cell_of(ciberpath_proto::Point { x: p.x, y: p.y });
+    let start = Cell::new(start.row(), start.col());
     TestMaze::from_lab(&lab, start, start)
 }
 

@@ -109,10 +109,10 @@ struct AgentArgs {
     map: Option<PathBuf>,
     /// Start cell R,C in the -m lab (row 0 at the bottom).
     #[arg(short = 's', long, value_name = "R,C", value_parser = ciberpath::agent_cmd::parse_cell)]
-    start: Option<ciberpath_agent::map::Cell>,
+    start: Option<ciberpath_proto::LabCell>,
     /// Target cell R,C in the -m lab (default: the lab's target outside the start cell).
     #[arg(short = 't', long, value_name = "R,C", value_parser = ciberpath::agent_cmd::parse_cell)]
-    target: Option<ciberpath_agent::map::Cell>,
+    target: Option<ciberpath_proto::LabCell>,
     /// Challenge: 1 map known (-m), 2 unknown map with GPS, 3 no GPS.
     #[arg(short = 'c', long, default_value_t = 3, value_name = "1|2|3",
           value_parser = ciberpath::args::between(1u8, 3))]

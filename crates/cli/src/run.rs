@@ -6,7 +6,9 @@
 //! go to [`Agent::tick`], its Actions go back to the simulator, one cycle each. The agent never
 //! sees the simulator's state; only this harness does, to grade the run.
 use ciberpath_agent::{Agent, AgentConfig};
-use ciberpath_proto::{GridPosition, Registration, RequestedId, RobotRegistration};
+use ciberpath_proto::{
+    GridPosition, Lab, LabCell, Point, Registration, RequestedId, RobotRegistration,
+};
 use ciberpath_sim::challenge_outputs::shortest_cell_path;
 use ciberpath_sim::{ScoringMode, SimOptions, SimState, Simulator};
 use serde::Serialize;
@@ -117,9 +119,14 @@ impl RunReport {
     }
 }
 
-/// The true cell `[row, col]` of a lab point.
-fn cell_of(x: f64, y: f64) -> [i32; 2] {
-    [(y / 2.0).floor() as i32, (x / 2.0).floor() as i32]
+/// The true cell of a lab point `(x, y)`.
+fn cell_of(x: f64, y: f64) -> LabCell {
+    Lab::cell_of(Point { x, y })
+}
+
+/// A cell as the reports write it, `[row, col]`.
+pub fn row_col(cell: LabCell) -> [i32; 2] {
+    [cell.row(), cell.col()]
 }
 
 /// Grid position `position` (1-based, the robot's id) of the scenario; one that does not exist
@@ -210,7 +217,7 @@ pub fn run_observed(
     let mut agent = Agent::new(config);
     let mut started = false;
     let mut errors = ErrorStats::default();
-    let mut trajectory: Vec<(u32, [i32; 2])> = Vec::new();
+    let mut trajectory: Vec<(u32, LabCell)> = Vec::new();
     while let Some(measures) = sim.measures(robot) {
         let actions = agent.tick(&measures);
         observe(&Observation {
@@ -260,14 +267,12 @@ pub fn run_observed(
         .lab
         .targets
         .iter()
-        .map(|t| cell_of(t.position.x, t.position.y))
+        .map(|t| Lab::cell_of(t.position))
         .find(|c| *c != start_cell);
-    let shortest_cells = token_cell.and_then(|t| {
-        shortest_cell_path(&scenario.lab, (t[1], t[0]), (start_cell[1], start_cell[0]))
-    });
-    let return_path_cells: Vec<[i32; 2]> = match status.returning_cycle {
+    let shortest_cells = token_cell.and_then(|t| shortest_cell_path(&scenario.lab, t, start_cell));
+    let return_path_cells: Vec<LabCell> = match status.returning_cycle {
         Some(t0) => {
-            let mut cells: Vec<[i32; 2]> = Vec::new();
+            let mut cells: Vec<LabCell> = Vec::new();
             if let Some(token) = token_cell {
                 cells.push(token);
             }
@@ -304,9 +309,9 @@ pub fn run_observed(
         proven_cycle: status.proven_cycle,
         returning_cycle: status.returning_cycle,
         collisions: outcome.as_ref().map(|o| o.collisions).unwrap_or(0),
-        start_cell,
-        token_cell,
-        return_path_cells,
+        start_cell: row_col(start_cell),
+        token_cell: token_cell.map(row_col),
+        return_path_cells: return_path_cells.into_iter().map(row_col).collect(),
         shortest_cells,
         return_optimal,
         pose_error_rms: errors.rms(),

@@ -16,7 +16,7 @@ use ciberpath_agent::known_map::{from_lab, token_of};
 use ciberpath_agent::map::{Cell, Dir};
 use ciberpath_agent::testmaze::TestMaze;
 use ciberpath_agent::AgentConfig;
-use ciberpath_proto::{Grid, Lab, Params};
+use ciberpath_proto::{Grid, Lab, Params, Point};
 use common::shared;
 
 fn ciberpath(args: &[&str]) -> Output {
@@ -474,10 +474,10 @@ fn official_labs_run_through_case_and_the_bound_is_below_the_known_map_agent() {
     for case in &cases {
         let bound = case.lower_bound().expect("the token is reachable");
         let start = case.scenario.grid.positions[case.position as usize - 1];
-        let start = Cell::new(
-            (start.y / 2.0).floor() as i32,
-            (start.x / 2.0).floor() as i32,
-        );
+        let start = Lab::cell_of(Point {
+            x: start.x,
+            y: start.y,
+        });
         let token = token_of(&case.scenario.lab, start).expect("a token");
         let config = AgentConfig {
             known_map: Some(from_lab(&case.scenario.lab, start, Some(token))),

@@ -6,8 +6,8 @@
 //! most `NRequestsPerCycle` successful requests per step; once the limit is reached every further
 //! request is refused, and unknown ids do not count (`cbrobot.cpp:242-261`).
 use ciberpath_proto::{
-    Actions, BeaconReading, BeaconValue, GpsReading, IrReading, Leds, Point, RobotState, RobotView,
-    ScoreReport,
+    Actions, BeaconReading, BeaconValue, GpsReading, IrReading, LabCell, Leds, Point, RobotState,
+    RobotView, ScoreReport,
 };
 
 use crate::graph::DistanceField;
@@ -62,7 +62,7 @@ pub struct ScoreState {
     /// `collisionPrevCycle`.
     pub collision_prev: bool,
     /// Control scoring: the reference loop (start cell first), if computed.
-    pub control_path: Option<Vec<(i32, i32)>>,
+    pub control_path: Option<Vec<LabCell>>,
     /// `nextPathInd`.
     pub next_path_index: usize,
     /// `scoreControl`: 10 per loop cell reached.

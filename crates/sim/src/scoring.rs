@@ -239,7 +239,10 @@ pub fn update_score_control(robot: &mut Robot, ctx: &ScoreContext<'_>) {
     if robot.state != RobotState::Running {
         return;
     }
-    let cell = ((robot.pose.x / 2.0) as i32, (robot.pose.y / 2.0) as i32);
+    let cell = Lab::cell_of_truncating(Point {
+        x: robot.pose.x,
+        y: robot.pose.y,
+    });
     if let Some(path) = &robot.score.control_path {
         if path.get(robot.score.next_path_index) == Some(&cell) {
             robot.score.next_path_index += 1;

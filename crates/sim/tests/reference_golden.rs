@@ -5,7 +5,7 @@
 //! The official files are read from `../shared/` beside the workspace; a missing file fails the
 //! test with the one message of `ciberpath_testdata::Missing`.
 
-use ciberpath_proto::{Grid, Lab, Point};
+use ciberpath_proto::{Grid, Lab, LabCell, Point};
 use ciberpath_sim::challenge_outputs;
 use ciberpath_sim::graph::{DistanceField, UNREACHABLE};
 
@@ -66,17 +66,17 @@ fn c1_control_loop_is_closed_and_steps_between_open_neighbours() {
     let l = lab("C1");
     let s = start("C1");
     let path = challenge_outputs::control_loop(&l, s).expect("C1 has a loop");
-    assert_eq!(path[0], challenge_outputs::cell_of(s));
-    assert_eq!(path[1], (path[0].0 + 1, path[0].1));
+    assert_eq!(path[0], Lab::cell_of_truncating(s));
+    assert_eq!(path[1], LabCell::new(path[0].row(), path[0].col() + 1));
     // Consecutive cells (wrapping back to the start) are 4-neighbours with a free passage.
-    let centre = |(c, r): (i32, i32)| Point {
-        x: f64::from(2 * c + 1),
-        y: f64::from(2 * r + 1),
+    let centre = |c: LabCell| Point {
+        x: f64::from(2 * c.col() + 1),
+        y: f64::from(2 * c.row() + 1),
     };
     for (k, &cell) in path.iter().enumerate().skip(1) {
         let next = path[(k + 1) % path.len()];
         assert_eq!(
-            (cell.0 - next.0).abs() + (cell.1 - next.1).abs(),
+            (cell.col() - next.col()).abs() + (cell.row() - next.row()).abs(),
             1,
             "{cell:?} → {next:?}"
         );
@@ -114,8 +114,8 @@ fn distance_field_on_c2_is_a_robot_path_no_shorter_than_the_line() {
             // cell step).
             let cells = challenge_outputs::shortest_cell_path(
                 &l,
-                challenge_outputs::cell_of(s),
-                (col, row),
+                Lab::cell_of_truncating(s),
+                LabCell::new(row, col),
             );
             if let Some(steps) = cells {
                 assert!(d <= 2.0 * steps as f64 + 1e-9, "{q:?}: {d} > {steps} steps");

@@ -20,6 +20,8 @@
 //! * [`GridMap::observe`] is the only public writer of walls, and it never silently replaces a
 //!   known wall (see [`grid`]). Noisy readings reach it through one tally, [`GridMap::read`]
 //!   (see [`reading`]).
+use ciberpath_proto::LabCell;
+
 pub mod extent;
 pub mod grid;
 pub mod reading;
@@ -144,6 +146,11 @@ impl Cell {
     /// A cell from its row and column.
     pub const fn new(row: i32, col: i32) -> Cell {
         Cell { row, col }
+    }
+
+    /// The lab cell `cell` as seen from the start's lab cell `start`.
+    pub fn relative(cell: LabCell, start: LabCell) -> Cell {
+        Cell::new(cell.row() - start.row(), cell.col() - start.col())
     }
 
     /// The neighbour one step in `dir`.

@@ -51,9 +51,8 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use ciberpath_agent::known_map::{from_lab, token_of};
-use ciberpath_agent::map::Cell;
 use ciberpath_agent::{Agent, AgentConfig};
-use ciberpath_proto::{Lab, ReplyParams};
+use ciberpath_proto::{Lab, LabCell, ReplyParams};
 use serde::Serialize;
 
 use crate::error::{announce_written, read_file, CliError};
@@ -119,9 +118,9 @@ pub struct AgentOptions {
     /// `-m`: a lab file whose walls are the known map (challenge 1).
     pub map: Option<PathBuf>,
     /// `-s`: the start cell in the lab (row 0 at the bottom).
-    pub start: Option<Cell>,
+    pub start: Option<LabCell>,
     /// `-t`: the token cell in the lab.
-    pub target: Option<Cell>,
+    pub target: Option<LabCell>,
     /// `-c`.
     pub challenge: Challenge,
     /// `-f`: the output name (see the module doc for the two files it names; default `map.out`,
@@ -158,10 +157,10 @@ impl Default for AgentOptions {
 ///
 /// ```
 /// use ciberpath::agent_cmd::parse_cell;
-/// assert_eq!(parse_cell("3, 2").map(|c| (c.row, c.col)), Ok((3, 2)));
+/// assert_eq!(parse_cell("3, 2").map(|c| (c.row(), c.col())), Ok((3, 2)));
 /// assert!(parse_cell("x,y").is_err());
 /// ```
-pub fn parse_cell(text: &str) -> Result<Cell, String> {
+pub fn parse_cell(text: &str) -> Result<LabCell, String> {
     let number = |part: Option<&str>, what: &str| -> Result<i32, String> {
         let part = part.map(str::trim).unwrap_or("");
         part.parse::<u16>()
@@ -174,7 +173,7 @@ pub fn parse_cell(text: &str) -> Result<Cell, String> {
     if parts.next().is_some() {
         return Err(format!("{text:?}: a cell is R,C (two numbers)"));
     }
-    Ok(Cell::new(row, col))
+    Ok(LabCell::new(row, col))
 }
 
 /// The two output files named by `-f` (see the module doc).
@@ -301,13 +300,14 @@ fn prepare(options: &AgentOptions) -> Result<Prepared, CliError> {
             })?;
             let rows = (lab.height / 2.0).round() as i32;
             let cols = (lab.width / 2.0).round() as i32;
-            let check = |cell: Cell, flag: &str| {
-                if (0..rows).contains(&cell.row) && (0..cols).contains(&cell.col) {
+            let check = |cell: LabCell, flag: &str| {
+                if (0..rows).contains(&cell.row()) && (0..cols).contains(&cell.col()) {
                     Ok(cell)
                 } else {
                     Err(CliError::Usage(format!(
                         "{flag} {},{} is outside {name} ({rows} rows × {cols} columns)",
-                        cell.row, cell.col
+                        cell.row(),
+                        cell.col()
                     )))
                 }
             };
@@ -517,9 +517,9 @@ mod tests {
     #[test]
     fn cells_parse_as_row_then_column_and_reject_garbage() {
         let cell = parse_cell("3,2").expect("cell");
-        assert_eq!((cell.row, cell.col), (3, 2));
+        assert_eq!(cell, LabCell::new(3, 2));
         let cell = parse_cell(" 0 , 13 ").expect("cell");
-        assert_eq!((cell.row, cell.col), (0, 13));
+        assert_eq!(cell, LabCell::new(0, 13));
         for bad in ["x,y", "3", "3,", ",2", "-1,2", "1,2,3", ""] {
             let err = parse_cell(bad).expect_err(bad);
             assert!(err.contains("cell") || err.contains("R,C"), "{bad}: {err}");
@@ -562,17 +562,21 @@ mod tests {
         };
         assert!(usage(with_map.clone()).contains("-s"));
         let outside = AgentOptions {
-            start: Some(Cell::new(7, 2)),
+            start: Some(LabCell::new(7, 2)),
             ..with_map.clone()
         };
         assert!(usage(outside).contains("outside"));
         let placed = AgentOptions {
-            start: Some(Cell::new(3, 2)),
+            start: Some(LabCell::new(3, 2)),
             ..with_map.clone()
         };
         let prepared = prepare(&placed).expect("c1 with a lab and a start");
         let known = prepared.config.known_map.expect("a known map");
-        assert_eq!(known.token(), Some(Cell::new(0, 10)), "target at (25, 7)");
+        assert_eq!(
+            known.token(),
+            Some(ciberpath_agent::map::Cell::new(0, 10)),
+            "target at (25, 7)"
+        );
         assert!(prepared.config.use_gps);
         let c3_with_map = AgentOptions {
             challenge: Challenge::NoGps,
@@ -580,7 +584,7 @@ mod tests {
         };
         assert!(usage(c3_with_map).contains("-c 1"));
         let c3_with_start = AgentOptions {
-            start: Some(Cell::new(1, 1)),
+            start: Some(LabCell::new(1, 1)),
             ..AgentOptions::default()
         };
         assert!(usage(c3_with_start).contains("-s"));

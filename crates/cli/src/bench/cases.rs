@@ -45,12 +45,11 @@ impl Case {
     /// The token as [`crate::run`] judges it: the first target outside the start cell.
     pub fn token(&self) -> Option<&Target> {
         let start = self.start()?;
-        let cell = |p: Point| ((p.x / 2.0).floor(), (p.y / 2.0).floor());
         self.scenario
             .lab
             .targets
             .iter()
-            .find(|t| cell(t.position) != cell(start))
+            .find(|t| Lab::cell_of(t.position) != Lab::cell_of(start))
     }
 
     /// [`bound::lower_bound`] of the case, from the grid position to [`Case::token`].

@@ -12,11 +12,11 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use ciberpath_agent::map::{Cell, Dir, Wall};
-use ciberpath_proto::Lab;
+use ciberpath_proto::{Lab, LabCell, Point};
 
 use crate::error::CliError;
 use crate::record::Recording;
-use crate::run::RunReport;
+use crate::run::{row_col, RunReport};
 use crate::scenario::Scenario;
 
 pub mod plot;
@@ -86,12 +86,12 @@ impl Scene {
         let lab = Lab::parse(&rec.lab_xml, "recorded lab")?;
         let rows = (lab.height / 2.0).round().max(1.0) as i32;
         let cols = (lab.width / 2.0).round().max(1.0) as i32;
-        let start = Cell::new(rec.start_cell[0], rec.start_cell[1]);
+        let start = LabCell::new(rec.start_cell[0], rec.start_cell[1]);
         let truth = ciberpath_agent::known_map::from_lab(&lab, start, None);
         let mut closed = Vec::with_capacity((rows * cols) as usize);
         for row in 0..rows {
             for col in 0..cols {
-                let rel = Cell::new(row - start.row, col - start.col);
+                let rel = Cell::relative(LabCell::new(row, col), start);
                 let mut bits = 0u8;
                 for (side, dir) in SIDES.iter().enumerate() {
                     if truth.wall(rel, *dir) != Wall::Open {
@@ -281,13 +281,12 @@ pub fn record_run(
     position: u32,
 ) -> Result<(RunReport, Recording), CliError> {
     let start = crate::run::start_position(scenario, position)?;
-    let start = ciberpath_agent::known_map::cell_of(start.x, start.y);
+    let start = Lab::cell_of(Point {
+        x: start.x,
+        y: start.y,
+    });
     let token = ciberpath_agent::known_map::token_of(&scenario.lab, start);
-    let mut rec = Recording::new(
-        scenario.lab.to_xml(),
-        [start.row, start.col],
-        token.map(|t| [t.row, t.col]),
-    );
+    let mut rec = Recording::new(scenario.lab.to_xml(), row_col(start), token.map(row_col));
     let report = crate::run::run_observed(
         scenario,
         seed,

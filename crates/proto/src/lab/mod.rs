@@ -29,6 +29,7 @@
 //!
 //! [`Lab::to_xml`] is the text sent for `<LabReq/>` and written in logs (`protocol.md` §3.1.4):
 //! beacons, targets, then every wall (Row walls expanded) as `<Wall>`/`<Corner>`, numbers `%g`.
+mod cell;
 mod row;
 mod wall;
 
@@ -37,6 +38,8 @@ use std::fmt::Write as _;
 use crate::cfmt::g;
 use crate::xml::{self, escape_attr, Document, Element, Node};
 use crate::Error;
+
+pub use cell::{LabCell, CELL_SIZE};
 
 /// A point in lab units; x grows to the right, y grows upwards, origin at the bottom-left corner.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -13,7 +13,7 @@
 //! `MAXINT` = 2147483647.
 
 use crate::geometry::{Sight, WallIndex};
-use ciberpath_proto::{Lab, Point};
+use ciberpath_proto::{Lab, LabCell, Point};
 use std::collections::VecDeque;
 
 /// `MAXINT` of the original (`0x7fffffff`): the initial best tour length.
@@ -84,9 +84,9 @@ impl CellGraph {
         }
     }
 
-    fn index(&self, cell: (i32, i32)) -> Option<usize> {
-        let c = usize::try_from(cell.0).ok()?;
-        let r = usize::try_from(cell.1).ok()?;
+    fn index(&self, cell: LabCell) -> Option<usize> {
+        let c = usize::try_from(cell.col()).ok()?;
+        let r = usize::try_from(cell.row()).ok()?;
         (c < self.cols && r < self.rows).then(|| r * self.cols + c)
     }
 
@@ -100,27 +100,27 @@ impl CellGraph {
         [east, west, north, south].into_iter().flatten()
     }
 
-    /// Whether some link touches cell (col, row), i.e. the original's graph has that node.
-    pub fn is_node(&self, cell: (i32, i32)) -> bool {
+    /// Whether some link touches `cell`, i.e. the original's graph has that node.
+    pub fn is_node(&self, cell: LabCell) -> bool {
         self.index(cell)
             .is_some_and(|i| self.neighbours(i).next().is_some())
     }
 
     /// The node at exactly position `p`, if `p` is a linked cell centre.
-    pub fn node_at(&self, p: Point) -> Option<(i32, i32)> {
+    pub fn node_at(&self, p: Point) -> Option<LabCell> {
         let col = ((p.x - 1.0) / 2.0).round();
         let row = ((p.y - 1.0) / 2.0).round();
         if !(col >= 0.0 && row >= 0.0 && col < self.cols as f64 && row < self.rows as f64) {
             return None;
         }
-        let cell = (col as i32, row as i32);
+        let cell = LabCell::new(row as i32, col as i32);
         let exact = centre(col as usize, row as usize);
         (exact.x == p.x && exact.y == p.y && self.is_node(cell)).then_some(cell)
     }
 
     /// Number of moves of a shortest 4-connected path from `from` to `to`; `Some(0)` when they
     /// are the same cell of the range, `None` if either lies outside the range or no path exists.
-    pub fn steps(&self, from: (i32, i32), to: (i32, i32)) -> Option<usize> {
+    pub fn steps(&self, from: LabCell, to: LabCell) -> Option<usize> {
         let (start, goal) = (self.index(from)?, self.index(to)?);
         let mut steps = vec![usize::MAX; self.cols * self.rows];
         steps[start] = 0;
@@ -141,15 +141,15 @@ impl CellGraph {
 
     /// The original's `cbGraph::dist` between two nodes: 2 per step, [`UNREACHABLE`] when not
     /// connected.
-    pub(crate) fn dist(&self, from: (i32, i32), to: (i32, i32)) -> f64 {
+    pub(crate) fn dist(&self, from: LabCell, to: LabCell) -> f64 {
         self.steps(from, to).map_or(UNREACHABLE, |s| 2.0 * s as f64)
     }
 }
 
-/// Number of moves of a shortest path between two cells `(col, row)` of the planning graph
+/// Number of moves of a shortest path between two cells of the planning graph
 /// (4-connected, links between [`reachable`](super::reachable) centres); `None` if unreachable or
 /// outside the lab. Builds a [`CellGraph`] on every call; keep one for repeated queries.
-pub fn shortest_cell_path(lab: &Lab, from_cell: (i32, i32), to_cell: (i32, i32)) -> Option<usize> {
+pub fn shortest_cell_path(lab: &Lab, from_cell: LabCell, to_cell: LabCell) -> Option<usize> {
     CellGraph::new(lab).steps(from_cell, to_cell)
 }
 
@@ -198,6 +198,11 @@ mod tests {
 
     use crate::test_labs::{lab, p, rect};
 
+    /// The cell in column `col`, row `row`, in the `(x, y)` order the comments use.
+    fn c(col: i32, row: i32) -> LabCell {
+        LabCell::new(row, col)
+    }
+
     #[test]
     fn next_permutation_enumerates_lexicographically() {
         let mut a = [1, 2, 3];
@@ -225,22 +230,22 @@ mod tests {
         // 3 × 2 cells; a wall between (0,0) and (1,0): (0,0) → (1,0) goes up, across and down.
         let l = lab(6.0, 4.0, vec![rect(1.9, 0.0, 2.1, 2.0)]);
         let g = CellGraph::new(&l);
-        assert_eq!(g.steps((0, 0), (1, 0)), Some(3));
-        assert_eq!(g.steps((0, 0), (0, 0)), Some(0));
-        assert_eq!(g.steps((0, 0), (2, 1)), Some(3));
-        assert_eq!(g.steps((0, 0), (3, 0)), None);
-        assert_eq!(shortest_cell_path(&l, (2, 0), (0, 0)), Some(4));
+        assert_eq!(g.steps(c(0, 0), c(1, 0)), Some(3));
+        assert_eq!(g.steps(c(0, 0), c(0, 0)), Some(0));
+        assert_eq!(g.steps(c(0, 0), c(2, 1)), Some(3));
+        assert_eq!(g.steps(c(0, 0), c(3, 0)), None);
+        assert_eq!(shortest_cell_path(&l, c(2, 0), c(0, 0)), Some(4));
     }
 
     #[test]
     fn walled_in_cell_is_not_a_node() {
         let l = lab(6.0, 2.0, vec![rect(1.9, 0.0, 2.1, 2.0)]);
         let g = CellGraph::new(&l);
-        assert!(!g.is_node((0, 0)));
-        assert!(g.is_node((1, 0)));
-        assert_eq!(g.dist((0, 0), (2, 0)), UNREACHABLE);
-        assert_eq!(g.dist((1, 0), (2, 0)), 2.0);
-        assert_eq!(g.node_at(p(3.0, 1.0)), Some((1, 0)));
+        assert!(!g.is_node(c(0, 0)));
+        assert!(g.is_node(c(1, 0)));
+        assert_eq!(g.dist(c(0, 0), c(2, 0)), UNREACHABLE);
+        assert_eq!(g.dist(c(1, 0), c(2, 0)), 2.0);
+        assert_eq!(g.node_at(p(3.0, 1.0)), Some(c(1, 0)));
         assert_eq!(g.node_at(p(3.5, 1.0)), None);
         assert_eq!(g.node_at(p(1.0, 1.0)), None);
     }

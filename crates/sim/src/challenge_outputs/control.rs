@@ -7,11 +7,11 @@
 //! back onto the start cell. The loop is the list of cells visited, start first, start not
 //! repeated at the end.
 //!
-//! Cells are `(col, row) = ((int)(x/2), (int)(y/2))` with C truncation towards zero
-//! (`physics.md` §1.6).
+//! Cells are the original's `((int)(x/2), (int)(y/2))`, C truncation towards zero
+//! ([`Lab::cell_of_truncating`], `physics.md` §1.6).
 
 use crate::geometry::{Sight, WallIndex};
-use ciberpath_proto::{Lab, Point};
+use ciberpath_proto::{Lab, LabCell, Point};
 use std::collections::BTreeSet;
 
 /// Capacity of the original's cell array (`controlCellPath[1024]`, `cbrobot.h`).
@@ -45,22 +45,17 @@ pub enum NoLoop {
     TooLong,
 }
 
-/// The cell containing `p`: `((int)(x/2), (int)(y/2))` (`cbrobot.cpp` `getRobotCell`).
-pub fn cell_of(p: Point) -> (i32, i32) {
-    ((p.x / 2.0) as i32, (p.y / 2.0) as i32)
-}
-
-/// The reference loop of `protocol.md` §4.2 for a robot starting at `start`, as cells
-/// `(col, row)`, start cell first.
+/// The reference loop of `protocol.md` §4.2 for a robot starting at `start`, as cells, start
+/// cell first.
 ///
 /// # Errors
 /// [`NoLoop`] when the walk hits a dead end, cycles without returning to the start, or grows
 /// past [`MAX_LOOP_CELLS`] cells.
-pub fn control_loop(lab: &Lab, start: Point) -> Result<Vec<(i32, i32)>, NoLoop> {
+pub fn control_loop(lab: &Lab, start: Point) -> Result<Vec<LabCell>, NoLoop> {
     let walls = WallIndex::new(lab);
-    let start_cell = cell_of(start);
+    let start_cell = Lab::cell_of_truncating(start);
     let mut path = vec![start_cell];
-    let mut cell = (start_cell.0 + 1, start_cell.1);
+    let mut cell = LabCell::new(start_cell.row(), start_cell.col() + 1);
     let mut dir_deg: i32 = 0;
     let mut seen = BTreeSet::new();
     while cell != start_cell {
@@ -69,32 +64,29 @@ pub fn control_loop(lab: &Lab, start: Point) -> Result<Vec<(i32, i32)>, NoLoop> 
         }
         if !seen.insert((cell, dir_deg)) {
             return Err(NoLoop::NeverReturns {
-                col: start_cell.0,
-                row: start_cell.1,
+                col: start_cell.col(),
+                row: start_cell.row(),
             });
         }
         path.push(cell);
-        let centre = Point {
-            x: f64::from(cell.0) * 2.0 + 1.0,
-            y: f64::from(cell.1) * 2.0 + 1.0,
-        };
+        let centre = cell.centre();
         let turn = [-90, 0, 90].into_iter().find_map(|d| {
             let heading = f64::from(d + dir_deg) * std::f64::consts::PI / 180.0;
             let probe = Point {
-                x: f64::from(cell.0 * 2 + 1) + heading.cos() * 2.0,
-                y: f64::from(cell.1 * 2 + 1) + heading.sin() * 2.0,
+                x: centre.x + heading.cos() * 2.0,
+                y: centre.y + heading.sin() * 2.0,
             };
             walls.reachable(centre, probe).then_some((d, heading))
         });
         let Some((d, heading)) = turn else {
             return Err(NoLoop::DeadEnd {
-                col: cell.0,
-                row: cell.1,
+                col: cell.col(),
+                row: cell.row(),
             });
         };
-        cell = (
-            (f64::from(cell.0) + heading.cos()).round() as i32,
-            (f64::from(cell.1) + heading.sin()).round() as i32,
+        cell = LabCell::new(
+            (f64::from(cell.row()) + heading.sin()).round() as i32,
+            (f64::from(cell.col()) + heading.cos()).round() as i32,
         );
         dir_deg = (dir_deg + d + 360) % 360;
     }
@@ -107,11 +99,17 @@ mod tests {
 
     use crate::test_labs::{lab, p, rect};
 
+    /// Cells `(col, row)` as the tests below write them.
+    fn cells(cr: &[(i32, i32)]) -> Vec<LabCell> {
+        cr.iter().map(|&(c, r)| LabCell::new(r, c)).collect()
+    }
+
     #[test]
-    fn cells_truncate_towards_zero() {
-        assert_eq!(cell_of(p(3.0, 11.0)), (1, 5));
-        assert_eq!(cell_of(p(3.99, 1.99)), (1, 0));
-        assert_eq!(cell_of(p(-1.5, 0.5)), (0, 0));
+    fn the_loop_starts_in_the_truncated_start_cell() {
+        // x = −0.5 truncates to column 0 (floor would say −1): the start of the 2 × 2 loop.
+        let l = lab(4.0, 4.0, vec![]);
+        let path = control_loop(&l, p(-0.5, 1.0)).expect("square loop");
+        assert_eq!(path[0], LabCell::new(0, 0));
     }
 
     #[test]
@@ -123,7 +121,7 @@ mod tests {
         // (2,0), then left (up) around the block, back along the top and down the left side.
         assert_eq!(
             path,
-            vec![
+            cells(&[
                 (0, 0),
                 (1, 0),
                 (2, 0),
@@ -132,7 +130,7 @@ mod tests {
                 (1, 2),
                 (0, 2),
                 (0, 1)
-            ]
+            ])
         );
     }
 
@@ -142,7 +140,7 @@ mod tests {
         // left to (1,1); there again only left, to (0,1); and left once more back to (0,0).
         let l = lab(4.0, 4.0, vec![]);
         let path = control_loop(&l, p(1.0, 1.0)).expect("square loop");
-        assert_eq!(path, vec![(0, 0), (1, 0), (1, 1), (0, 1)]);
+        assert_eq!(path, cells(&[(0, 0), (1, 0), (1, 1), (0, 1)]));
     }
 
     #[test]

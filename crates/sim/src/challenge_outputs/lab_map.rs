@@ -23,7 +23,6 @@
 //! the original) is dropped.
 
 use super::cells::{best_tour, CellGraph, MAXINT};
-use super::control::cell_of;
 use crate::geometry::{Sight, WallIndex};
 use ciberpath_proto::{Lab, Point};
 
@@ -104,8 +103,8 @@ fn explored_map(lab: &Lab, start: Point) -> Option<(CharMap, (i64, i64))> {
         bytes: vec![b' '; usize::try_from(w * h).ok()?],
     };
     let walls = WallIndex::new(lab);
-    let (ix, iy) = cell_of(start);
-    let (ix, iy) = (i64::from(ix), i64::from(iy));
+    let start_cell = Lab::cell_of_truncating(start);
+    let (ix, iy) = (i64::from(start_cell.col()), i64::from(start_cell.row()));
     let centre = |cx: i64, cy: i64| Point {
         x: cx as f64 * 2.0 + 1.0,
         y: cy as f64 * 2.0 + 1.0,
@@ -229,7 +228,8 @@ pub fn planning_out(lab: &Lab, start: Point) -> Result<String, PlanningError> {
     // Digits for targets 0..nBeacons (the original reads Target(b) for each beacon index b; a
     // beacon without a matching target is undefined there and skipped here).
     for (b, target) in lab.targets.iter().enumerate().take(n) {
-        let (tx, ty) = cell_of(target.position);
+        let target_cell = Lab::cell_of_truncating(target.position);
+        let (tx, ty) = (target_cell.col(), target_cell.row());
         let digit = b'0'.wrapping_add(b as u8);
         map.set(
             (i64::from(ty) - iy) * 2 + h / 2,

@@ -27,7 +27,7 @@ mod control;
 mod lab_map;
 
 pub use cells::{shortest_cell_path, CellGraph, UNREACHABLE};
-pub use control::{cell_of, control_loop, NoLoop, MAX_LOOP_CELLS};
+pub use control::{control_loop, NoLoop, MAX_LOOP_CELLS};
 pub use lab_map::{mapping_out, planning_out, PlanningError, MAX_TOUR_BEACONS};
 
 use crate::geometry::{Sight, WallIndex};

@@ -38,7 +38,7 @@ mod update_state;
 mod update_views;
 mod view_commands;
 
-use ciberpath_proto::{Buttons, Grid, Lab, LogRobot, Params, Point, RobotState};
+use ciberpath_proto::{Buttons, Grid, Lab, LabCell, LogRobot, Params, Point, RobotState};
 
 pub use check_in::{RefusalReason, RegistrationOutcome};
 
@@ -161,7 +161,7 @@ pub struct Simulator {
     /// One entry per grid position.
     robots: Vec<Option<Robot>>,
     /// Control scoring: the reference loop from each grid position.
-    control_loops: Vec<Vec<(i32, i32)>>,
+    control_loops: Vec<Vec<LabCell>>,
     /// The challenge outputs made at the start of a scoring 2/3 run, until taken.
     challenge_files: Vec<(String, String)>,
     /// The buttons of the last step's Measures.
