@@ -1,10 +1,52 @@
-//! Value parsers for the command line whose errors read like a sentence: `--seeds must be at
-//! least 1`, `--scoring must be from 0 to 3`, instead of clap's `0 is not in 1..=4294967295`.
+//! What the command line parses beyond clap's own types: value parsers whose errors read like a
+//! sentence (`--seeds must be at least 1`, instead of clap's `0 is not in 1..=4294967295`), and
+//! the enum-like flags as [`clap::ValueEnum`]s ([`Scoring`]).
 //!
-//! Each returns a closure clap accepts as `value_parser = …`; clap prefixes the message with the
-//! flag and the value (`invalid value '0' for '--seeds <N>': must be at least 1`).
+//! Each parser returns a closure clap accepts as `value_parser = …`; clap prefixes the message
+//! with the flag and the value (`invalid value '0' for '--seeds <N>': must be at least 1`).
 use std::fmt::Display;
 use std::str::FromStr;
+
+use ciberpath_sim::ScoringMode;
+
+/// `serve --scoring N`: the original's scoring modes by number (`protocol.md` §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Scoring {
+    /// 0: [`ScoringMode::Competitive`].
+    #[value(name = "0", help = "competitive")]
+    Competitive,
+    /// 1: [`ScoringMode::Control`].
+    #[value(name = "1", help = "control (C1)")]
+    Control,
+    /// 2: [`ScoringMode::Mapping`].
+    #[value(name = "2", help = "mapping (C2: mapping.out)")]
+    Mapping,
+    /// 3: [`ScoringMode::Planning`].
+    #[value(name = "3", help = "planning (C3–C5: planning.out)")]
+    Planning,
+}
+
+impl From<Scoring> for ScoringMode {
+    fn from(scoring: Scoring) -> ScoringMode {
+        match scoring {
+            Scoring::Competitive => ScoringMode::Competitive,
+            Scoring::Control => ScoringMode::Control,
+            Scoring::Mapping => ScoringMode::Mapping,
+            Scoring::Planning => ScoringMode::Planning,
+        }
+    }
+}
+
+impl From<ScoringMode> for Scoring {
+    fn from(mode: ScoringMode) -> Scoring {
+        match mode {
+            ScoringMode::Competitive => Scoring::Competitive,
+            ScoringMode::Control => Scoring::Control,
+            ScoringMode::Mapping => Scoring::Mapping,
+            ScoringMode::Planning => Scoring::Planning,
+        }
+    }
+}
 
 /// A number of type `T` no smaller than `min`.
 pub fn at_least<T>(min: T) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static
@@ -59,6 +101,22 @@ fn number<T: FromStr>(text: &str, range: &str) -> Result<T, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn scoring_numbers_are_the_originals_modes_both_ways() {
+        use clap::ValueEnum as _;
+        for (n, mode) in [
+            ("0", ScoringMode::Competitive),
+            ("1", ScoringMode::Control),
+            ("2", ScoringMode::Mapping),
+            ("3", ScoringMode::Planning),
+        ] {
+            let scoring = Scoring::from_str(n, false).expect(n);
+            assert_eq!(ScoringMode::from(scoring), mode);
+            assert_eq!(Scoring::from(mode), scoring);
+        }
+        assert!(Scoring::from_str("4", false).is_err());
+    }
 
     #[test]
     fn at_least_accepts_the_bound_and_refuses_below_it_in_words() {

@@ -36,6 +36,22 @@ pub enum CliError {
     /// went silent.
     #[error("{0}")]
     Mission(String),
+    /// The command ran to its end and printed its outcome, and the outcome is a failure (`run`
+    /// whose mission did not succeed): exit 1.
+    #[error("the mission failed (the summary says how)")]
+    MissionFailed,
+    /// A result could not be encoded (JSON, PNG, a picture's SVG): `what` names it.
+    #[error("cannot encode {what}: {message}")]
+    Encoding {
+        /// What was being encoded, e.g. "the recording".
+        what: String,
+        /// The encoder's error.
+        message: String,
+    },
+    /// Something that cannot happen unless ciberpath has a bug (e.g. the simulator refusing the
+    /// in-process agent's actions); the message says what.
+    #[error("internal error (a bug in ciberpath): {0}")]
+    Internal(String),
     /// An input file (e.g. the trace inputs) has a bad line.
     #[error("{path}:{line}: {message}")]
     Input {
@@ -50,12 +66,26 @@ pub enum CliError {
 
 impl CliError {
     /// The process exit code: 2 for bad input (files, flags), 1 for failures while running.
-    pub fn exit_code(&self) -> i32 {
+    /// `main` maps every command's error through this, in one place.
+    pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Format(_) | CliError::Usage(_) | CliError::Input { .. } => 2,
             CliError::File { action, .. } if *action == READ => 2,
             CliError::Sim(_) => 2,
-            CliError::File { .. } | CliError::Net { .. } | CliError::Mission(_) => 1,
+            CliError::File { .. }
+            | CliError::Net { .. }
+            | CliError::Mission(_)
+            | CliError::MissionFailed
+            | CliError::Encoding { .. }
+            | CliError::Internal(_) => 1,
+        }
+    }
+
+    /// A [`CliError::Encoding`] of `what` (e.g. "the recording") with the encoder's `error`.
+    pub fn encoding(what: impl Into<String>, error: impl std::fmt::Display) -> CliError {
+        CliError::Encoding {
+            what: what.into(),
+            message: error.to_string(),
         }
     }
 }
@@ -95,4 +125,35 @@ pub fn write_output(path: &std::path::Path, contents: &[u8]) -> Result<(), CliEr
     write_file(path, contents)?;
     announce_written(path);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_input_is_two_and_failures_while_running_are_one() {
+        let io = || std::io::Error::other("x");
+        let file = |action| CliError::File {
+            action,
+            path: PathBuf::from("f"),
+            source: io(),
+        };
+        for e in [file(READ), CliError::Usage("u".into())] {
+            assert_eq!(e.exit_code(), 2, "{e}");
+        }
+        for e in [
+            file(WRITE),
+            CliError::Mission("m".into()),
+            CliError::MissionFailed,
+            CliError::encoding("the report", "bad float"),
+            CliError::Internal("i".into()),
+        ] {
+            assert_eq!(e.exit_code(), 1, "{e}");
+        }
+        assert_eq!(
+            CliError::encoding("the report", "bad float").to_string(),
+            "cannot encode the report: bad float"
+        );
+    }
 }

@@ -5,10 +5,13 @@ use std::net::IpAddr;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use ciberpath::agent_cmd::{AgentOptions, Challenge};
+use ciberpath::args::Scoring;
 use ciberpath::scenario::ScenarioFiles;
 use ciberpath::serve::{ServeConfig, Server};
 use ciberpath::CliError;
-use ciberpath_sim::{ScoringMode, SimOptions};
+use ciberpath_proto::LabCell;
+use ciberpath_sim::SimOptions;
 use clap::{Args, Parser, Subcommand};
 
 /// A faithful, fast, headless CiberRato simulator and a Pathfinder agent for it.
@@ -96,34 +99,37 @@ fn render(args: RenderArgs) -> Result<(), CliError> {
 #[derive(Debug, Args)]
 struct AgentArgs {
     /// Simulator host.
-    #[arg(short = 'h', long, default_value = "127.0.0.1")]
+    #[arg(short = 'h', long, default_value_t = AgentOptions::default().host)]
     host: String,
     /// Grid position = robot id (0: the first free one).
-    #[arg(short = 'p', long, default_value_t = 1)]
+    #[arg(short = 'p', long, default_value_t = AgentOptions::default().position)]
     pos: u32,
     /// Robot name.
-    #[arg(short = 'r', long, default_value = "ciberpath")]
+    #[arg(short = 'r', long, default_value_t = AgentOptions::default().name)]
     robname: String,
     /// A known lab file (challenge 1).
     #[arg(short = 'm', long, value_name = "LAB.xml")]
     map: Option<PathBuf>,
     /// Start cell R,C in the -m lab (row 0 at the bottom).
-    #[arg(short = 's', long, value_name = "R,C", value_parser = ciberpath::agent_cmd::parse_cell)]
-    start: Option<ciberpath_proto::LabCell>,
+    #[arg(short = 's', long, value_name = "R,C", requires = "map",
+          value_parser = ciberpath::agent_cmd::parse_cell)]
+    start: Option<LabCell>,
     /// Target cell R,C in the -m lab (default: the lab's target outside the start cell).
-    #[arg(short = 't', long, value_name = "R,C", value_parser = ciberpath::agent_cmd::parse_cell)]
-    target: Option<ciberpath_proto::LabCell>,
+    #[arg(short = 't', long, value_name = "R,C", requires = "map",
+          value_parser = ciberpath::agent_cmd::parse_cell)]
+    target: Option<LabCell>,
     /// Challenge: 1 map known (-m), 2 unknown map with GPS, 3 no GPS.
-    #[arg(short = 'c', long, default_value_t = 3, value_name = "1|2|3",
-          value_parser = ciberpath::args::between(1u8, 3))]
-    challenge: u8,
+    #[arg(short = 'c', long, value_enum, value_name = "1|2|3",
+          default_value_t = AgentOptions::default().challenge)]
+    challenge: Challenge,
     /// Map file (27 × 55), rewritten while running; the path file goes beside it with the
     /// extension .path. A name without extension is a basename: `-f run` writes run.map and
     /// run.path; the default writes map.out and map.path.
-    #[arg(short = 'f', long, default_value = "map.out", value_name = "FILE")]
+    #[arg(short = 'f', long, default_value_os_t = AgentOptions::default().file, value_name = "FILE")]
     file: PathBuf,
     /// Simulator receptionist port.
-    #[arg(long, default_value_t = 6000, value_parser = ciberpath::args::at_least(1u16))]
+    #[arg(long, default_value_t = AgentOptions::default().port,
+          value_parser = ciberpath::args::at_least(1u16))]
     port: u16,
     /// Write a JSON summary of the run to FILE at the end. Its `cycles` is the simulator's cycle
     /// whose Measures showed EndLed (as `serve --json`'s `end_led_cycle`); `end_cycle` and the
@@ -138,7 +144,7 @@ struct AgentArgs {
 
 impl AgentArgs {
     fn run(self) -> Result<(), CliError> {
-        let options = ciberpath::agent_cmd::AgentOptions {
+        let options = AgentOptions {
             host: self.host,
             port: self.port,
             position: self.pos,
@@ -146,7 +152,7 @@ impl AgentArgs {
             map: self.map,
             start: self.start,
             target: self.target,
-            challenge: ciberpath::agent_cmd::Challenge::from_number(self.challenge)?,
+            challenge: self.challenge,
             file: self.file,
             json: self.json,
             ..Default::default()
@@ -234,13 +240,13 @@ struct ServeArgs {
     #[command(flatten)]
     files: FileArgs,
     /// Receptionist UDP port (0 picks a free one; the address is printed on stdout).
-    #[arg(long, default_value_t = 6000)]
+    #[arg(long, default_value_t = ServeConfig::default().port)]
     port: u16,
     /// Address to bind.
-    #[arg(long, default_value = "127.0.0.1", value_name = "ADDR")]
+    #[arg(long, default_value_t = ServeConfig::default().bind, value_name = "ADDR")]
     bind: IpAddr,
     /// Seed of the simulator's glibc-compatible generator.
-    #[arg(long, default_value_t = 1, value_name = "S")]
+    #[arg(long, default_value_t = SimOptions::default().seed, value_name = "S")]
     seed: u32,
     /// Lock-step: step as soon as every running robot answered (at the latest after CycleTime).
     #[arg(long)]
@@ -259,9 +265,9 @@ struct ServeArgs {
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
     /// Scoring: 0 competitive, 1 control, 2 mapping, 3 planning.
-    #[arg(long, default_value_t = 0, value_name = "0|1|2|3",
-          value_parser = ciberpath::args::between(0u8, 3))]
-    scoring: u8,
+    #[arg(long, value_enum, value_name = "0|1|2|3",
+          default_value_t = Scoring::from(SimOptions::default().scoring))]
+    scoring: Scoring,
     /// Force the GPS on (as the original's --gps).
     #[arg(long)]
     gps: bool,
@@ -272,18 +278,18 @@ struct ServeArgs {
     #[arg(long)]
     compass: bool,
     /// Lose this fraction of the robots' action datagrams (fault injection).
-    #[arg(long, default_value_t = 0.0, value_name = "P",
+    #[arg(long, default_value_t = ServeConfig::default().drop_actions, value_name = "P",
           value_parser = ciberpath::args::between(0.0f64, 1.0))]
     drop_actions: f64,
     /// Apply this fraction of the robots' action datagrams one cycle late (fault injection).
-    #[arg(long, default_value_t = 0.0, value_name = "P",
+    #[arg(long, default_value_t = ServeConfig::default().late_actions, value_name = "P",
           value_parser = ciberpath::args::between(0.0f64, 1.0))]
     late_actions: f64,
     /// Seed of the fault-injection generator (separate from the physics generator).
-    #[arg(long, default_value_t = 1, value_name = "S")]
+    #[arg(long, default_value_t = ServeConfig::default().fault_seed, value_name = "S")]
     fault_seed: u64,
     /// Directory for mapping.out / planning.out (scoring 2 and 3).
-    #[arg(long, default_value = ".", value_name = "DIR")]
+    #[arg(long, default_value_os_t = ServeConfig::default().output_dir, value_name = "DIR")]
     output_dir: PathBuf,
 }
 
@@ -330,27 +336,19 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Serve(args) => serve(args),
         Command::Trace(args) => trace(args),
-        Command::Run(args) => return run(args),
+        Command::Run(args) => run(args),
         Command::Agent(args) => args.run(),
         Command::Gen(args) => ciberpath::gen::main(args),
         Command::Bench(args) => ciberpath::bench::main(args),
         Command::Render(args) => render(args),
     };
+    // The one place where an outcome becomes an exit code.
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("ciberpath: {e}");
-            ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(1))
+            ExitCode::from(e.exit_code())
         }
-    }
-}
-
-fn scoring_mode(n: u8) -> ScoringMode {
-    match n {
-        1 => ScoringMode::Control,
-        2 => ScoringMode::Mapping,
-        3 => ScoringMode::Planning,
-        _ => ScoringMode::Competitive,
     }
 }
 
@@ -360,7 +358,7 @@ fn serve(args: ServeArgs) -> Result<(), CliError> {
     scenario.params.beacon_sensor |= args.beacon;
     scenario.params.compass_sensor |= args.compass;
     let options = SimOptions {
-        scoring: scoring_mode(args.scoring),
+        scoring: args.scoring.into(),
         seed: args.seed,
     };
     let config = ServeConfig {
@@ -412,13 +410,9 @@ fn trace(args: TraceArgs) -> Result<(), CliError> {
 }
 
 /// `run`: the outputs checked, the mission run, the summary (or JSON) printed, then the files
-/// written. Exit 0 on success, 1 when the mission failed or a file could not be written after
-/// the run, 2 on bad input (before the run).
-fn run(args: RunArgs) -> ExitCode {
-    let fail = |e: CliError| {
-        eprintln!("ciberpath: {e}");
-        ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(1))
-    };
+/// written. Bad input (before the run) is exit 2; a failed mission, or a file that cannot be
+/// written after the run, exit 1 ([`CliError::MissionFailed`] once the summary is out).
+fn run(args: RunArgs) -> Result<(), CliError> {
     let files = args.files.files();
     let outputs = args.pictures.outputs(args.record.clone());
     let inputs: Vec<&std::path::Path> = [&files.lab, &files.grid, &files.param]
@@ -426,33 +420,26 @@ fn run(args: RunArgs) -> ExitCode {
         .flatten()
         .map(PathBuf::as_path)
         .collect();
-    if let Err(e) = ciberpath::output::check(&args.requested(&outputs), &inputs) {
-        return fail(e);
+    ciberpath::output::check(&args.requested(&outputs), &inputs)?;
+    let mut scenario = files.load()?;
+    if files.param.is_none() {
+        scenario.params = ciberpath::scenario::pathfinder_params(scenario.params);
     }
-    let result = files.load().and_then(|mut scenario| {
-        if files.param.is_none() {
-            scenario.params = ciberpath::scenario::pathfinder_params(scenario.params);
-        }
-        if outputs.any() {
-            let (report, rec) = ciberpath::render::record_run(&scenario, args.seed, args.pos)?;
-            Ok((report, Some(rec)))
-        } else {
-            let report = ciberpath::run::run(&scenario, args.seed, args.pos, Default::default())?;
-            Ok((report, None))
-        }
-    });
-    let (report, rec) = match result {
-        Ok(done) => done,
-        Err(e) => return fail(e),
+    let (report, rec) = if outputs.any() {
+        let (report, rec) = ciberpath::render::record_run(&scenario, args.seed, args.pos)?;
+        (report, Some(rec))
+    } else {
+        let report = ciberpath::run::run(&scenario, args.seed, args.pos, Default::default())?;
+        (report, None)
     };
     let printed = if args.json {
         serde_json::to_string(&report)
-            .map_err(|e| CliError::Usage(format!("cannot encode the report: {e}")))
+            .map_err(|e| CliError::encoding("the report", e))
             .and_then(|text| ciberpath::out::line(&text))
     } else {
         ciberpath::out::line(&report.summary())
     };
-    let written = printed
+    printed
         .and_then(|()| {
             for (file, text) in [
                 (&args.map, &report.map_text),
@@ -464,15 +451,87 @@ fn run(args: RunArgs) -> ExitCode {
             }
             Ok(())
         })
-        .and_then(|()| rec.map_or(Ok(()), |rec| outputs.write(&rec)));
-    if let Err(e) = written {
-        // The run is over: whatever went wrong now is a failure while running.
-        eprintln!("ciberpath: {e}");
-        return ExitCode::from(1);
-    }
+        .and_then(|()| rec.map_or(Ok(()), |rec| outputs.write(&rec)))
+        .map_err(|e| match e.exit_code() {
+            // The run is over: the inputs were good, so what went wrong now is a failure while
+            // running, and a "bad input" here (the recorded lab) can only be our own bug.
+            1 => e,
+            _ => CliError::Internal(e.to_string()),
+        })?;
     if report.success {
-        ExitCode::SUCCESS
+        Ok(())
     } else {
-        ExitCode::from(1)
+        Err(CliError::MissionFailed)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(args: &[&str]) -> Command {
+        let mut full = vec!["ciberpath"];
+        full.extend_from_slice(args);
+        Cli::try_parse_from(full).expect("parses").command
+    }
+
+    #[test]
+    fn the_agent_flags_default_to_agent_options_default() {
+        let Command::Agent(args) = parse(&["agent"]) else {
+            panic!("agent")
+        };
+        let want = AgentOptions::default();
+        assert_eq!(args.host, want.host);
+        assert_eq!(args.port, want.port);
+        assert_eq!(args.pos, want.position);
+        assert_eq!(args.robname, want.name);
+        assert_eq!(args.challenge, want.challenge);
+        assert_eq!(args.file, want.file);
+        assert_eq!((args.map, args.start, args.target), (None, None, None));
+        assert_eq!(args.json, want.json);
+    }
+
+    #[test]
+    fn the_serve_flags_default_to_serve_config_and_sim_options_default() {
+        let Command::Serve(args) = parse(&["serve"]) else {
+            panic!("serve")
+        };
+        let want = ServeConfig::default();
+        assert_eq!(args.bind, want.bind);
+        assert_eq!(args.port, want.port);
+        assert_eq!(args.sync, want.sync);
+        assert_eq!(args.autostart.map(|n| n as usize), want.autostart);
+        assert_eq!(args.exit_on_finish, want.exit_on_finish);
+        assert_eq!((&args.log, &args.json), (&want.log, &want.json));
+        assert_eq!(args.drop_actions.to_bits(), want.drop_actions.to_bits());
+        assert_eq!(args.late_actions.to_bits(), want.late_actions.to_bits());
+        assert_eq!(args.fault_seed, want.fault_seed);
+        assert_eq!(args.output_dir, want.output_dir);
+        let sim = SimOptions::default();
+        assert_eq!(args.seed, sim.seed);
+        assert_eq!(ciberpath_sim::ScoringMode::from(args.scoring), sim.scoring);
+    }
+
+    #[test]
+    fn enum_flags_are_parsed_by_clap_by_number() {
+        let Command::Agent(args) = parse(&["agent", "-c", "1", "-m", "lab.xml", "-s", "3,2"])
+        else {
+            panic!("agent")
+        };
+        assert_eq!(args.challenge, Challenge::KnownMap);
+        assert_eq!(args.start, Some(LabCell::new(3, 2)));
+        let Command::Serve(args) = parse(&["serve", "--scoring", "2"]) else {
+            panic!("serve")
+        };
+        assert_eq!(args.scoring, Scoring::Mapping);
+        for bad in [
+            &["agent", "-c", "4"][..],
+            &["agent", "-s", "1,1"],
+            &["serve", "--scoring", "4"],
+        ] {
+            let mut full = vec!["ciberpath"];
+            full.extend_from_slice(bad);
+            assert!(Cli::try_parse_from(full).is_err(), "{bad:?}");
+        }
     }
 }

@@ -252,7 +252,7 @@ pub fn run_observed(
         // Our own actions are well-formed; a rejection would be a bug worth seeing, and a
         // failure while running (exit 1), not bad input.
         sim.apply_actions(robot, &actions).map_err(|e| {
-            CliError::Mission(format!("the simulator rejected the agent's actions: {e}"))
+            CliError::Internal(format!("the simulator rejected the agent's actions: {e}"))
         })?;
         if !started {
             sim.start();

@@ -134,7 +134,10 @@ fn range_errors_read_like_sentences() {
     let dir = tempfile::tempdir().expect("tmp");
     for (args, needle) in [
         (&["serve", "--autostart", "0"][..], "must be at least 1"),
-        (&["serve", "--scoring", "7"][..], "must be from 0 to 3"),
+        (
+            &["serve", "--scoring", "7"][..],
+            "[possible values: 0, 1, 2, 3]",
+        ),
         (
             &["serve", "--drop-actions", "1.5"][..],
             "must be from 0 to 1",

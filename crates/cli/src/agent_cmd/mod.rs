@@ -74,30 +74,21 @@ pub const SILENCE: Duration = Duration::from_secs(2);
 /// Malformed datagrams logged at `warn` before the rest go to `debug`.
 const WARN_MALFORMED: u64 = 5;
 
-/// Which challenge the agent plays (`-c`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+/// Which challenge the agent plays (`-c 1|2|3`, parsed by clap).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
 pub enum Challenge {
     /// 1: the map is known (`-m`); GPS used when sent.
+    #[value(name = "1", help = "map known (-m LAB.xml -s R,C)")]
     KnownMap,
     /// 2: the map is unknown; GPS used when sent.
+    #[value(name = "2", help = "map unknown, GPS used")]
     Gps,
     /// 3: the map is unknown; no GPS.
+    #[value(name = "3", help = "map unknown, no GPS")]
     NoGps,
 }
 
 impl Challenge {
-    /// The challenge of `-c n` (1, 2 or 3).
-    pub fn from_number(n: u8) -> Result<Challenge, CliError> {
-        match n {
-            1 => Ok(Challenge::KnownMap),
-            2 => Ok(Challenge::Gps),
-            3 => Ok(Challenge::NoGps),
-            other => Err(CliError::Usage(format!(
-                "-c {other}: must be from 1 to 3: 1 (map known), 2 (GPS) or 3 (no GPS)"
-            ))),
-        }
-    }
-
     /// Whether the GPS is fused when the Measures carry it.
     pub fn uses_gps(self) -> bool {
         !matches!(self, Challenge::NoGps)
@@ -494,12 +485,8 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
         files_written: written.is_ok(),
     };
     if let Some(path) = &options.json {
-        let text = serde_json::to_string_pretty(&summary).map_err(|e| {
-            CliError::Mission(format!(
-                "cannot encode the summary for {}: {e}",
-                path.display()
-            ))
-        })?;
+        let text = serde_json::to_string_pretty(&summary)
+            .map_err(|e| CliError::encoding(format!("the summary for {}", path.display()), e))?;
         crate::error::write_output(path, format!("{text}\n").as_bytes())?;
     }
     written?;
@@ -594,7 +581,6 @@ mod tests {
                 .config
                 .use_gps
         );
-        assert!(Challenge::from_number(7).is_err());
     }
 
     #[test]

@@ -128,7 +128,7 @@ impl BenchRun {
         bound: Option<LowerBound>,
     ) -> Result<BenchRun, CliError> {
         let encode = |e: &dyn std::fmt::Display| {
-            CliError::Mission(format!("cannot encode the report of {}: {e}", case.name))
+            CliError::encoding(format!("the report of {}", case.name), e)
         };
         let report = match serde_json::to_value(report).map_err(|e| encode(&e))? {
             Value::Object(map) => map,
@@ -233,9 +233,7 @@ impl BenchReport {
 
     /// The JSON text: the bench and the shard, one run per line, then the summary.
     pub fn to_json(&self) -> Result<String, CliError> {
-        let encode = |e: serde_json::Error| {
-            CliError::Mission(format!("cannot encode the bench report: {e}"))
-        };
+        let encode = |e: serde_json::Error| CliError::encoding("the bench report", e);
         let mut out = String::from("{\"bench\": ");
         out.push_str(&serde_json::to_string(&self.bench).map_err(encode)?);
         out.push_str(",\n\"shard\": ");

@@ -258,8 +258,8 @@ impl Outputs {
             crate::error::write_output(path, replay::render(rec)?.as_bytes())?;
         }
         if let Some(path) = &self.record {
-            let json = serde_json::to_string(rec)
-                .map_err(|e| CliError::Usage(format!("cannot encode the recording: {e}")))?;
+            let json =
+                serde_json::to_string(rec).map_err(|e| CliError::encoding("the recording", e))?;
             crate::error::write_output(path, json.as_bytes())?;
         }
         Ok(())

@@ -362,10 +362,10 @@ pub fn rasterize(svg: &str) -> Result<Vec<u8>, CliError> {
         fonts.set_sans_serif_family(family);
     }
     let tree = resvg::usvg::Tree::from_str(svg, &options)
-        .map_err(|e| CliError::Usage(format!("cannot read the picture's SVG: {e}")))?;
+        .map_err(|e| CliError::encoding("the picture as PNG: its SVG does not parse", e))?;
     let size = tree.size().to_int_size();
     let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height())
-        .ok_or_else(|| CliError::Usage("the picture has no size".into()))?;
+        .ok_or_else(|| CliError::encoding("the picture as PNG", "the picture has no size"))?;
     resvg::render(
         &tree,
         resvg::tiny_skia::Transform::default(),
@@ -373,7 +373,7 @@ pub fn rasterize(svg: &str) -> Result<Vec<u8>, CliError> {
     );
     pixmap
         .encode_png()
-        .map_err(|e| CliError::Usage(format!("cannot encode the PNG: {e}")))
+        .map_err(|e| CliError::encoding("the PNG", e))
 }
 
 #[cfg(test)]

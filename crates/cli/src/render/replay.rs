@@ -79,8 +79,7 @@ pub fn render(rec: &Recording) -> Result<String, CliError> {
                 .map(f64::to_radians),
         },
     };
-    let json = serde_json::to_string(&data)
-        .map_err(|e| CliError::Usage(format!("cannot encode the recording: {e}")))?;
+    let json = serde_json::to_string(&data).map_err(|e| CliError::encoding("the recording", e))?;
     Ok(TEMPLATE.replacen(SLOT, &script_safe(&json), 1))
 }
 

@@ -726,7 +726,7 @@ impl Server {
         }
         if let Some(path) = &self.config.json {
             let text = serde_json::to_string_pretty(&outcome)
-                .map_err(|e| CliError::Usage(format!("cannot encode the outcome as JSON: {e}")))?;
+                .map_err(|e| CliError::encoding("the outcome as JSON", e))?;
             write_output(path, text.as_bytes())?;
         }
         Ok(outcome)
