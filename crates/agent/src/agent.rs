@@ -49,8 +49,6 @@ pub struct AgentConfig {
     /// Use the GPS when the Measures carry it (challenges 1 and 2): position + unknown constant
     /// offset, the offset learnt against the filter's own estimate.
     pub use_gps: bool,
-    /// σ assumed for the GPS, lab units.
-    pub gps_sigma: f64,
     /// Lateral position σ (lab units) above which the robot slows down, to half speed at twice
     /// this.
     pub caution_from: f64,
@@ -65,8 +63,18 @@ impl Default for AgentConfig {
             ir_angles_deg: [0.0, 60.0, -60.0, 180.0],
             known_map: None,
             use_gps: false,
-            gps_sigma: 0.5,
             caution_from: 0.04,
+        }
+    }
+}
+
+impl AgentConfig {
+    /// The default configuration with the filter of a simulator that runs with `params`
+    /// ([`FilterParams::from_params`]): what `run`, `bench` and `agent` (from the Reply) use.
+    pub fn from_params(params: &ciberpath_proto::Params) -> AgentConfig {
+        AgentConfig {
+            filter: FilterParams::from_params(params),
+            ..AgentConfig::default()
         }
     }
 }
@@ -119,10 +127,9 @@ impl Agent {
     /// A fresh agent, at the start cell, knowing nothing.
     pub fn new(config: AgentConfig) -> Agent {
         let angles = config.ir_angles_deg.map(f64::to_radians);
-        let gps_sigma = config.use_gps.then_some(config.gps_sigma);
         Agent {
             angles,
-            estimator: Estimator::new(config.filter.clone(), angles, gps_sigma),
+            estimator: Estimator::new(config.filter.clone(), angles, config.use_gps),
             map: config.known_map.clone().unwrap_or_default(),
             decider: Decider::new(config.mission),
             commands: Vec::new(),

@@ -429,7 +429,8 @@ fn run(args: RunArgs) -> Result<(), CliError> {
         let (report, rec) = ciberpath::render::record_run(&scenario, args.seed, args.pos)?;
         (report, Some(rec))
     } else {
-        let report = ciberpath::run::run(&scenario, args.seed, args.pos, Default::default())?;
+        let config = ciberpath_agent::AgentConfig::from_params(&scenario.params);
+        let report = ciberpath::run::run(&scenario, args.seed, args.pos, config)?;
         (report, None)
     };
     let printed = if args.json {

@@ -20,19 +20,25 @@
 //!
 //! Frame: lab units, origin at the start cell's centre, X east, Y north, Θ counter-clockwise from
 //! east in radians.
+use ciberpath_proto::Params;
 use nalgebra::{Matrix5, RowVector5, SMatrix, Vector5};
 
 use crate::ir_model::{IrPrediction, Pose};
 
-/// The filter's tunable constants, with the official noise as defaults.
+/// The filter's tunable constants: the sensor noises of the parameter file
+/// ([`FilterParams::from_params`]) and the filter's own constants. The default is the official
+/// defaults' noise (`physics.md` §15).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FilterParams {
     /// σ of the motor gain in percent (`MotorsNoise`, 1.5).
     pub motors_noise_pct: f64,
-    /// σ of the compass in degrees (`CompassNoise`, 2).
+    /// σ of the compass in degrees (`CompassNoise`, 2), before its 1° rounding.
     pub compass_sigma_deg: f64,
-    /// σ of the IR noise on the 1/d scale (`ObstacleNoise`, 0.1).
+    /// σ of the IR noise on the 1/d scale (`ObstacleNoise`, 0.1), before its 0.1 rounding.
     pub ir_sigma: f64,
+    /// σ of the GPS per axis in lab units (`GPSLinNoise`, 0.5), before its 0.1 rounding (which
+    /// [`PoseFilter::update_position`] adds, once).
+    pub gps_sigma: f64,
     /// How much a change of command is doubted (fraction of its size as σ).
     pub command_doubt: f64,
     /// Extra σ of the IR model (imperfect geometry), on the 1/d scale.
@@ -41,18 +47,32 @@ pub struct FilterParams {
     pub gate: f64,
 }
 
-impl Default for FilterParams {
-    fn default() -> Self {
+impl FilterParams {
+    /// The filter for a simulator with these parameters: its noises from `MotorsNoise`,
+    /// `CompassNoise`, `ObstacleNoise` and `GPSLinNoise`, the filter's own constants as by
+    /// default.
+    pub fn from_params(params: &Params) -> FilterParams {
         FilterParams {
-            motors_noise_pct: 1.5,
-            compass_sigma_deg: 2.0,
-            ir_sigma: 0.1,
+            motors_noise_pct: params.motors_noise,
+            compass_sigma_deg: params.compass_noise,
+            ir_sigma: params.obstacle_noise,
+            gps_sigma: params.gps_lin_noise,
             command_doubt: 0.15,
             ir_model_sigma: 0.03,
             gate: 9.0,
         }
     }
 }
+
+impl Default for FilterParams {
+    /// [`FilterParams::from_params`] of the official defaults ([`Params::default`]).
+    fn default() -> Self {
+        FilterParams::from_params(&Params::default())
+    }
+}
+
+/// The GPS rounds each coordinate to 0.1 (`physics.md` §9): a uniform error of variance q²/12.
+const GPS_ROUNDING: f64 = 0.1;
 
 /// The filter.
 #[derive(Debug, Clone)]
@@ -245,9 +265,11 @@ impl PoseFilter {
         false
     }
 
-    /// Position update from an absolute fix (the GPS minus its offset), σ per axis.
-    pub fn update_position(&mut self, x: f64, y: f64, sigma: f64) -> [bool; 2] {
-        let r = sigma * sigma + 0.01 / 12.0;
+    /// Position update from an absolute fix (the GPS minus its offset): the variance per axis
+    /// is [`FilterParams::gps_sigma`]² plus the 0.1 rounding's q²/12.
+    pub fn update_position(&mut self, x: f64, y: f64) -> [bool; 2] {
+        let sigma = self.params.gps_sigma;
+        let r = sigma * sigma + GPS_ROUNDING * GPS_ROUNDING / 12.0;
         let hx = RowVector5::new(1.0, 0.0, 0.0, 0.0, 0.0);
         let hy = RowVector5::new(0.0, 1.0, 0.0, 0.0, 0.0);
         let ax = self.update_scalar(x - self.x[X], hx, r);
@@ -282,6 +304,62 @@ impl PoseFilter {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_noises_come_from_the_parameter_file_and_the_defaults_are_the_officials() {
+        let mut params = Params::default();
+        assert_eq!(
+            FilterParams::default(),
+            FilterParams {
+                motors_noise_pct: 1.5,
+                compass_sigma_deg: 2.0,
+                ir_sigma: 0.1,
+                gps_sigma: 0.5,
+                command_doubt: 0.15,
+                ir_model_sigma: 0.03,
+                gate: 9.0,
+            }
+        );
+        params.compass_noise = 5.0;
+        params.motors_noise = 3.0;
+        params.obstacle_noise = 0.2;
+        params.gps_lin_noise = 0.0;
+        let f = FilterParams::from_params(&params);
+        assert_eq!(
+            (
+                f.compass_sigma_deg,
+                f.motors_noise_pct,
+                f.ir_sigma,
+                f.gps_sigma
+            ),
+            (5.0, 3.0, 0.2, 0.0)
+        );
+        assert_eq!((f.command_doubt, f.gate), (0.15, 9.0));
+    }
+
+    #[test]
+    fn a_gps_fix_counts_the_rounding_once() {
+        // Noise-free GPS: the variance of a fix is the rounding's alone, q²/12 with q = 0.1.
+        // With P = diag(1) on X, the gain is 1 / (1 + r): the update moves X by exactly that.
+        let params = FilterParams {
+            gps_sigma: 0.0,
+            gate: f64::INFINITY,
+            ..FilterParams::default()
+        };
+        let start = Pose {
+            x: 0.0,
+            y: 0.0,
+            theta: 0.0,
+        };
+        let mut f = PoseFilter::new(start, 1.0, 0.1, params);
+        f.update_position(1.0, 0.0);
+        let r = 0.01 / 12.0;
+        assert!(
+            (f.pose().x - 1.0 / (1.0 + r)).abs() < 1e-12,
+            "{:?}",
+            f.pose()
+        );
+    }
 
     #[test]
     fn motion_jacobian_matches_finite_differences() {

@@ -63,8 +63,8 @@ pub struct Estimate {
 pub struct Estimator {
     params: FilterParams,
     ir_angles_rad: [f64; 4],
-    /// σ of the GPS (lab units) when it is used.
-    gps_sigma: Option<f64>,
+    /// Whether the GPS is fused when the Measures carry it.
+    use_gps: bool,
     /// Started at the first Measures.
     filter: Option<PoseFilter>,
     gps_offset: GpsOffset,
@@ -73,12 +73,12 @@ pub struct Estimator {
 
 impl Estimator {
     /// An estimator waiting for its first Measures. `ir_angles_rad`: the IR sensors' rim angles
-    /// by id; `gps_sigma`: use the GPS, with this σ, when the Measures carry it.
-    pub fn new(params: FilterParams, ir_angles_rad: [f64; 4], gps_sigma: Option<f64>) -> Self {
+    /// by id; `use_gps`: fuse the GPS (σ [`FilterParams::gps_sigma`]) when the Measures carry it.
+    pub fn new(params: FilterParams, ir_angles_rad: [f64; 4], use_gps: bool) -> Self {
         Estimator {
             params,
             ir_angles_rad,
-            gps_sigma,
+            use_gps,
             filter: None,
             gps_offset: GpsOffset::default(),
             last_time: None,
@@ -113,9 +113,9 @@ impl Estimator {
         if let Some(compass) = measures.compass {
             filter.update_compass(compass);
         }
-        if let (Some(sigma), Some(gps)) = (self.gps_sigma, measures.gps) {
+        if let (true, Some(gps)) = (self.use_gps, measures.gps) {
             let (x, y) = self.gps_offset.fix(gps.x, gps.y, filter.pose());
-            filter.update_position(x, y, sigma);
+            filter.update_position(x, y);
         }
         let walls_fused = !collided && fuse_ir(filter, map, &self.ir_angles_rad, ir);
         Estimate {
@@ -198,7 +198,7 @@ mod tests {
     }
 
     fn estimator() -> Estimator {
-        Estimator::new(FilterParams::default(), ANGLES, None)
+        Estimator::new(FilterParams::default(), ANGLES, false)
     }
 
     const AHEAD: Wheels = Wheels {
@@ -294,7 +294,7 @@ mod tests {
         };
         // The estimate stands still at the start; the GPS, offset by (20, 7), says the same and
         // then 0.5 farther east: the fix pulls the estimate east.
-        let mut used = Estimator::new(FilterParams::default(), ANGLES, Some(0.5));
+        let mut used = Estimator::new(FilterParams::default(), ANGLES, true);
         let mut ignored = estimator();
         for (time, x) in [(0, 20.0), (1, 20.0), (2, 20.5), (3, 20.5)] {
             used.estimate(&with_gps(time, x), &[None; 4], Wheels::STOP, &map);

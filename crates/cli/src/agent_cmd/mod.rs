@@ -50,9 +50,10 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+use ciberpath_agent::estimate::FilterParams;
 use ciberpath_agent::known_map::{from_lab, token_of};
 use ciberpath_agent::{Agent, AgentConfig};
-use ciberpath_proto::{Lab, LabCell, ReplyParams};
+use ciberpath_proto::{Lab, LabCell};
 use serde::Serialize;
 
 use crate::error::{announce_written, read_file, CliError};
@@ -347,13 +348,6 @@ fn prepare(options: &AgentOptions) -> Result<Prepared, CliError> {
     })
 }
 
-/// σ of the GPS as the simulator adds it: its Gaussian noise and the 0.1 rounding (a uniform
-/// error of width q has variance q²/12; `physics.md` §9).
-fn gps_sigma(params: &ReplyParams) -> f64 {
-    const Q: f64 = 0.1;
-    (params.params.gps_lin_noise.powi(2) + Q * Q / 12.0).sqrt()
-}
-
 /// Writes `text` to `path` through a temporary file and a rename.
 fn write_atomically(path: &Path, text: &str) -> Result<(), CliError> {
     let tmp = append_extension(path, "tmp");
@@ -380,7 +374,8 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
     let cycle = Duration::from_millis(u64::from(params.params.cycle_time));
     let silence = options.silence.max(cycle * 4);
     let mut config = prepared.config.clone();
-    config.gps_sigma = gps_sigma(&params);
+    // The filter's noises are the simulator's, from the Reply's parameters.
+    config.filter = FilterParams::from_params(&params.params);
     let mut agent = Agent::new(config);
     let progress = Progress::on_terminal(params.params.sim_time);
 
@@ -581,17 +576,5 @@ mod tests {
                 .config
                 .use_gps
         );
-    }
-
-    #[test]
-    fn gps_sigma_adds_the_rounding_to_the_noise() {
-        let mut params = ReplyParams {
-            params: ciberpath_proto::Params::default(),
-            n_beacons: 1,
-        };
-        params.params.gps_lin_noise = 0.0;
-        assert!((gps_sigma(&params) - 0.1 / 12f64.sqrt()).abs() < 1e-12);
-        params.params.gps_lin_noise = 0.5;
-        assert!((gps_sigma(&params) - (0.25f64 + 0.01 / 12.0).sqrt()).abs() < 1e-12);
     }
 }

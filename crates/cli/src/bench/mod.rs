@@ -284,8 +284,13 @@ pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, 
             jobs.par_iter()
                 .map(|&(c, seed)| {
                     let case = &cases[c];
-                    let result = run(&case.scenario, seed, case.position, AgentConfig::default())
-                        .and_then(|report| BenchRun::new(&report, case, seed, bounds[c]));
+                    let result = run(
+                        &case.scenario,
+                        seed,
+                        case.position,
+                        AgentConfig::from_params(&case.scenario.params),
+                    )
+                    .and_then(|report| BenchRun::new(&report, case, seed, bounds[c]));
                     progress.done(result.as_ref().is_ok_and(|r| r.facts.success));
                     result
                 })

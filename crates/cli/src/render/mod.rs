@@ -291,7 +291,7 @@ pub fn record_run(
         scenario,
         seed,
         position,
-        ciberpath_agent::AgentConfig::default(),
+        ciberpath_agent::AgentConfig::from_params(&scenario.params),
         |o| rec.observe(o),
     )?;
     rec.outcome = Some(crate::record::Outcome::of(&report));
