@@ -22,7 +22,7 @@
 use ciberpath_proto::{Actions, Measures};
 
 use crate::control::{control, Command, ControlParams, Wheels};
-use crate::decision::Decider;
+use crate::decision::{Decider, Progress};
 use crate::estimate::{is_running, Estimate, Estimator, FilterParams};
 use crate::ir_model::Pose;
 use crate::map::{to_path_text, tour, GridMap};
@@ -82,8 +82,6 @@ impl AgentConfig {
 /// What the agent is doing, for reports and tests.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Status {
-    /// Mission state.
-    pub state: State,
     /// The estimated pose (agent frame) of the last cycle whose IR readings were fused (a
     /// collision cycle keeps the one before), once initialised.
     pub pose: Option<Pose>,
@@ -91,16 +89,9 @@ pub struct Status {
     pub time: u32,
     /// The cycle at which the token was first seen.
     pub token_found_cycle: Option<u32>,
-    /// The cycle at which the return path was proven (or accepted).
-    pub proven_cycle: Option<u32>,
-    /// The cycle at which ReturningLed was switched on.
-    pub returning_cycle: Option<u32>,
-    /// The cycle at which EndLed was switched on.
-    pub end_cycle: Option<u32>,
-    /// Turns made to look at a side that could not be told from where the robot was.
-    pub looks: u32,
-    /// Decisions taken by the mission.
-    pub decisions: u32,
+    /// The mission's figures: its state, the proven / returning / end cycles, looks and
+    /// decisions.
+    pub progress: Progress,
 }
 
 /// The agent.
@@ -153,17 +144,11 @@ impl Agent {
 
     /// Progress figures.
     pub fn status(&self) -> Status {
-        let progress = self.decider.progress();
         Status {
-            state: progress.state,
             pose: self.pose,
             time: self.time,
             token_found_cycle: self.token_found_cycle,
-            proven_cycle: progress.proven_cycle,
-            returning_cycle: progress.returning_cycle,
-            end_cycle: progress.end_cycle,
-            looks: progress.looks,
-            decisions: progress.decisions,
+            progress: self.decider.progress(),
         }
     }
 
@@ -359,7 +344,7 @@ mod tests {
         );
         assert_eq!(actions.end_led, Some(false));
         let status = agent.status();
-        assert_eq!((status.time, status.decisions), (0, 0));
+        assert_eq!((status.time, status.progress.decisions), (0, 0));
         assert!(status.pose.is_some());
     }
 
@@ -375,6 +360,6 @@ mod tests {
         );
         assert!(right > 0.0 && left < 0.0, "{turn:?}");
         assert!(left.abs() <= 0.15 && right.abs() <= 0.15, "clamped");
-        assert_eq!(agent.status().looks, 1);
+        assert_eq!(agent.status().progress.looks, 1);
     }
 }

@@ -193,7 +193,7 @@ impl Recording {
             truth: [truth.0, truth.1, truth.2],
             belief,
             ir,
-            state: format!("{:?}", status.state),
+            state: format!("{:?}", status.progress.state),
             leds: [leds.visiting, leds.returning, leds.end],
         });
         let map = o.agent.map();

@@ -231,7 +231,7 @@ pub fn run_observed(
             time = measures.time,
             truth = ?sim.true_pose(robot),
             belief = ?agent.status().pose,
-            state = ?agent.status().state,
+            state = ?agent.status().progress.state,
             left = ?actions.left_motor,
             right = ?actions.right_motor,
             "cycle"
@@ -270,7 +270,7 @@ pub fn run_observed(
         .map(|t| Lab::cell_of(t.position))
         .find(|c| *c != start_cell);
     let shortest_cells = token_cell.and_then(|t| shortest_cell_path(&scenario.lab, t, start_cell));
-    let return_path_cells: Vec<LabCell> = match status.returning_cycle {
+    let return_path_cells: Vec<LabCell> = match status.progress.returning_cycle {
         Some(t0) => {
             let mut cells: Vec<LabCell> = Vec::new();
             if let Some(token) = token_cell {
@@ -296,7 +296,7 @@ pub fn run_observed(
     let success = end_cycle.is_some()
         && final_cell == start_cell
         && status.token_found_cycle.is_some()
-        && status.returning_cycle.is_some();
+        && status.progress.returning_cycle.is_some();
     let return_optimal = success
         && shortest_cells.is_some_and(|n| return_path_cells.len() == n + 1)
         && return_path_cells.last() == Some(&start_cell);
@@ -306,8 +306,8 @@ pub fn run_observed(
         success,
         cycles: end_cycle.unwrap_or(sim.time()),
         token_found_cycle: status.token_found_cycle,
-        proven_cycle: status.proven_cycle,
-        returning_cycle: status.returning_cycle,
+        proven_cycle: status.progress.proven_cycle,
+        returning_cycle: status.progress.returning_cycle,
         collisions: outcome.as_ref().map(|o| o.collisions).unwrap_or(0),
         start_cell: row_col(start_cell),
         token_cell: token_cell.map(row_col),
@@ -318,9 +318,9 @@ pub fn run_observed(
         pose_error_max: errors.max,
         heading_error_max_deg: errors.heading_max_deg,
         score: outcome.as_ref().map(|o| o.score).unwrap_or(0),
-        final_state: format!("{:?}", status.state),
-        looks: status.looks,
-        decisions: status.decisions,
+        final_state: format!("{:?}", status.progress.state),
+        looks: status.progress.looks,
+        decisions: status.progress.decisions,
         map_text: agent.map_text(),
         path_text: agent.path_text(),
     })

@@ -412,9 +412,9 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
         link.send(&actions.to_xml())?;
 
         let status = agent.status();
-        progress.update(measures.time, status.state, agent.map());
+        progress.update(measures.time, status.progress.state, agent.map());
         let due = last_write.is_none_or(|t| measures.time >= t + WRITE_EVERY_CYCLES);
-        if due || last_state != Some(status.state) {
+        if due || last_state != Some(status.progress.state) {
             match write_outputs(&agent, &prepared) {
                 Ok(()) => {}
                 Err(e) if !write_failed => {
@@ -424,7 +424,7 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
                 Err(_) => {}
             }
             last_write = Some(measures.time);
-            last_state = Some(status.state);
+            last_state = Some(status.progress.state);
         }
         if measures.leds.end {
             break Ending::EndLed;
@@ -443,14 +443,14 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
             "mission failed: the simulator at {} ended the run at cycle {time} without EndLed \
              (the agent was {})",
             prepared.simulator,
-            progress::state_words(status.state)
+            progress::state_words(status.progress.state)
         ),
         Ending::SimulatorLost => format!(
             "mission failed: the simulator at {} went silent: no datagram for {:.1} s after \
              cycle {time}; the simulator is lost (the agent was {})",
             prepared.simulator,
             silence.as_secs_f64(),
-            progress::state_words(status.state)
+            progress::state_words(status.progress.state)
         ),
     };
     let written = write_outputs(&agent, &prepared);
@@ -468,10 +468,10 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
         challenge: options.challenge,
         cycles: time,
         token_found_cycle: status.token_found_cycle,
-        proven_cycle: status.proven_cycle,
-        returning_cycle: status.returning_cycle,
-        end_cycle: status.end_cycle,
-        final_state: format!("{:?}", status.state),
+        proven_cycle: status.progress.proven_cycle,
+        returning_cycle: status.progress.returning_cycle,
+        end_cycle: status.progress.end_cycle,
+        final_state: format!("{:?}", status.progress.state),
         measures_received: received,
         measures_skipped: skipped,
         malformed_datagrams: malformed,
