@@ -167,7 +167,7 @@ struct RunArgs {
     #[command(flatten)]
     files: FileArgs,
     /// Seed of the simulator's noise generator.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = SimOptions::default().seed)]
     seed: u32,
     /// Print the outcome as one JSON object on stdout.
     #[arg(long)]
@@ -309,7 +309,7 @@ struct TraceArgs {
     #[arg(long, value_name = "FILE")]
     inputs: PathBuf,
     /// Seed given to the generator just before cycle 1.
-    #[arg(long, default_value_t = 1, value_name = "S")]
+    #[arg(long, default_value_t = SimOptions::default().seed, value_name = "S")]
     seed: u32,
 }
 
@@ -510,6 +510,14 @@ mod tests {
         assert_eq!(args.output_dir, want.output_dir);
         let sim = SimOptions::default();
         assert_eq!(args.seed, sim.seed);
+        let Command::Run(run) = parse(&["run"]) else {
+            panic!("run")
+        };
+        assert_eq!(run.seed, sim.seed);
+        let Command::Trace(trace) = parse(&["trace", "--inputs", "x"]) else {
+            panic!("trace")
+        };
+        assert_eq!(trace.seed, sim.seed);
         assert_eq!(ciberpath_sim::ScoringMode::from(args.scoring), sim.scoring);
     }
 
