@@ -4,10 +4,11 @@
 //! The conversation is `protocol.md` §1:
 //!
 //! 1. **Registration** (§1.4): one `<Robot Id Name>` with the four `<IRSensor Id Angle>` children
-//!    of [`AgentConfig::ir_angles_deg`](ciberpath_agent::AgentConfig::ir_angles_deg) goes to HOST:PORT from a socket bound on an ephemeral
-//!    port (127.0.0.1 for a loopback host, else 0.0.0.0). It is sent once (a second one would be
-//!    refused as a duplicate id); with no Reply within [`AgentOptions::reply_timeout`] the
-//!    command fails naming HOST:PORT. `Refused` fails too.
+//!    of [`AgentConfig::ir_angles_deg`](ciberpath_agent::AgentConfig::ir_angles_deg) goes to
+//!    HOST:PORT from a socket bound on an ephemeral port (127.0.0.1 for a loopback host, else
+//!    0.0.0.0). It is sent once (a second one would be refused as a duplicate id); with no Reply
+//!    within [`AgentOptions::reply_timeout`] the command fails naming HOST:PORT. `Refused` fails
+//!    too. The Reply's parameters give the filter its noises ([`FilterParams::from_params`]).
 //! 2. **The loop** (§1.3, §1.5, §1.6): every later datagram must come from the Reply's source
 //!    address (the per-robot port, §1.1); everything goes back there. Each Measures is given to
 //!    [`Agent::tick`] — the same pure call as the in-process [`crate::run`] loop — and the
