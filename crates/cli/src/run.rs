@@ -6,7 +6,9 @@
 //! go to [`Agent::tick`], its Actions go back to the simulator, one cycle each. The agent never
 //! sees the simulator's state; only this harness does, to grade the run.
 use ciberpath_agent::{Agent, AgentConfig};
-use ciberpath_proto::{Compat, GridPosition, Registration, RequestedId, RobotRegistration};
+use ciberpath_proto::{
+    Compat, GridPosition, Lab, LabCell, Point, Registration, RequestedId, RobotRegistration,
+};
 use ciberpath_sim::challenge_outputs::shortest_cell_path;
 use ciberpath_sim::{ScoringMode, SimOptions, SimState, Simulator};
 use serde::Serialize;
@@ -117,9 +119,14 @@ impl RunReport {
     }
 }
 
-/// The true cell `[row, col]` of a lab point.
-fn cell_of(x: f64, y: f64) -> [i32; 2] {
-    [(y / 2.0).floor() as i32, (x / 2.0).floor() as i32]
+/// The true cell of a lab point `(x, y)`.
+fn cell_of(x: f64, y: f64) -> LabCell {
+    Lab::cell_of(Point { x, y })
+}
+
+/// A cell as the reports write it, `[row, col]`.
+pub fn row_col(cell: LabCell) -> [i32; 2] {
+    [cell.row(), cell.col()]
 }
 
 /// Grid position `position` (1-based, the robot's id) of the scenario; one that does not exist
@@ -211,7 +218,7 @@ pub fn run_observed(
     let mut agent = Agent::new(config);
     let mut started = false;
     let mut errors = ErrorStats::default();
-    let mut trajectory: Vec<(u32, [i32; 2])> = Vec::new();
+    let mut trajectory: Vec<(u32, LabCell)> = Vec::new();
     while let Some(measures) = sim.measures(robot) {
         let actions = agent.tick(&measures);
         observe(&Observation {
@@ -225,7 +232,7 @@ pub fn run_observed(
             time = measures.time,
             truth = ?sim.true_pose(robot),
             belief = ?agent.status().pose,
-            state = ?agent.status().state,
+            state = ?agent.status().progress.state,
             left = ?actions.left_motor,
             right = ?actions.right_motor,
             "cycle"
@@ -246,7 +253,7 @@ pub fn run_observed(
         // Our own actions are well-formed; a rejection would be a bug worth seeing, and a
         // failure while running (exit 1), not bad input.
         sim.apply_actions(robot, &actions).map_err(|e| {
-            CliError::Mission(format!("the simulator rejected the agent's actions: {e}"))
+            CliError::Internal(format!("the simulator rejected the agent's actions: {e}"))
         })?;
         if !started {
             sim.start();
@@ -261,14 +268,12 @@ pub fn run_observed(
         .lab
         .targets
         .iter()
-        .map(|t| cell_of(t.position.x, t.position.y))
+        .map(|t| Lab::cell_of(t.position))
         .find(|c| *c != start_cell);
-    let shortest_cells = token_cell.and_then(|t| {
-        shortest_cell_path(&scenario.lab, (t[1], t[0]), (start_cell[1], start_cell[0]))
-    });
-    let return_path_cells: Vec<[i32; 2]> = match status.returning_cycle {
+    let shortest_cells = token_cell.and_then(|t| shortest_cell_path(&scenario.lab, t, start_cell));
+    let return_path_cells: Vec<LabCell> = match status.progress.returning_cycle {
         Some(t0) => {
-            let mut cells: Vec<[i32; 2]> = Vec::new();
+            let mut cells: Vec<LabCell> = Vec::new();
             if let Some(token) = token_cell {
                 cells.push(token);
             }
@@ -292,7 +297,7 @@ pub fn run_observed(
     let success = end_cycle.is_some()
         && final_cell == start_cell
         && status.token_found_cycle.is_some()
-        && status.returning_cycle.is_some();
+        && status.progress.returning_cycle.is_some();
     let return_optimal = success
         && shortest_cells.is_some_and(|n| return_path_cells.len() == n + 1)
         && return_path_cells.last() == Some(&start_cell);
@@ -302,21 +307,21 @@ pub fn run_observed(
         success,
         cycles: end_cycle.unwrap_or(sim.time()),
         token_found_cycle: status.token_found_cycle,
-        proven_cycle: status.proven_cycle,
-        returning_cycle: status.returning_cycle,
+        proven_cycle: status.progress.proven_cycle,
+        returning_cycle: status.progress.returning_cycle,
         collisions: outcome.as_ref().map(|o| o.collisions).unwrap_or(0),
-        start_cell,
-        token_cell,
-        return_path_cells,
+        start_cell: row_col(start_cell),
+        token_cell: token_cell.map(row_col),
+        return_path_cells: return_path_cells.into_iter().map(row_col).collect(),
         shortest_cells,
         return_optimal,
         pose_error_rms: errors.rms(),
         pose_error_max: errors.max,
         heading_error_max_deg: errors.heading_max_deg,
         score: outcome.as_ref().map(|o| o.score).unwrap_or(0),
-        final_state: format!("{:?}", status.state),
-        looks: status.looks,
-        decisions: status.decisions,
+        final_state: format!("{:?}", status.progress.state),
+        looks: status.progress.looks,
+        decisions: status.progress.decisions,
         map_text: agent.map_text(),
         path_text: agent.path_text(),
     })
