@@ -6,8 +6,8 @@
 //!
 //! The public surface is what a server, a batch runner or a test harness needs: the
 //! [`Simulator`] with its options and outcomes, the scripted [`run_trace`], the return score's
-//! [`graph::DistanceField`] and its shared [`graph::DistanceFieldCache`], and the C1–C5
-//! [`challenge_outputs`]. Everything else is internal, one concept per module:
+//! [`graph::DistanceField`] and its shared [`graph::DistanceFieldCache`], the C1–C5
+//! [`challenge_outputs`], and the cycles lower bound of a known maze ([`bound`]). Everything else is internal, one concept per module:
 //!
 //! * `simulator` — the state, and one file per stage of `physics.md` §2 (`robot_actions`, `log`,
 //!   `check_in`, `view_commands`, `next_positions`, `check_collisions`, `commit`,
@@ -15,6 +15,7 @@
 //! * `geometry` — the walls, written once: a brute-force core that follows `physics.md` and one
 //!   index that answers every query (collisions, IR, beacons, lines of sight) with the core's
 //!   results, faster;
+//! * `dijkstra` — the one shortest-path search, shared by `graph` and `bound`;
 //! * `motor`, `kinematics` (§3), `sensors` (§5–§11), `latency` (§11), `robot`, `scoring` (§13),
 //!   `rng` (§12), `cmath` (the C arithmetic of §0), `trace` (the golden-trace format).
 //!
@@ -46,8 +47,10 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod bound;
 pub mod challenge_outputs;
 mod cmath;
+mod dijkstra;
 mod error;
 mod geometry;
 pub mod graph;

@@ -1,5 +1,12 @@
 //! Graph searches on the map: A*, BFS distance maps, the nearest node satisfying a predicate.
 //!
+//! These are the agent's own, not the simulator's Dijkstra (`sim/src/dijkstra.rs`, which the
+//! return score's distance graph and the bench's lower bound share), because they answer a
+//! different question: unit steps between the cells of the agent's [`GridMap`], each wall
+//! [`Wall::Unknown`] taken as open or closed ([`UnknownAs`], the optimistic / pessimistic
+//! proof), and the path itself, not only its length, chosen by a fixed tie-break. And the agent
+//! never depends on the simulator (ARCHITECTURE.md).
+//!
 //! # Orders (determinism, STYLE habit 3)
 //!
 //! * Neighbours are always expanded in N, E, S, W order ([`Dir::ALL`]).

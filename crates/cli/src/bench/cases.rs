@@ -9,11 +9,11 @@ use std::path::{Path, PathBuf};
 
 use ciberpath_proto::{Grid, Lab, Params, Point, Target};
 
-use super::bound::{self, LowerBound};
 use super::shard::Digest;
 use crate::error::{read_file, CliError};
 use crate::gen;
 use crate::scenario::Scenario;
+use ciberpath_sim::bound::{self, LowerBound};
 
 /// One case: what to run, and its name in the reports.
 #[derive(Debug, Clone)]

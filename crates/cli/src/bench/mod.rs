@@ -22,12 +22,11 @@
 //!   (`case_index`, `noise_seed`) and recomputes the summary, which gives byte for byte the JSON
 //!   of the unsharded run (`"shard": null` included).
 //! * Each run of the JSON has the fields of `ciberpath run --json` plus `case`, `case_index`,
-//!   `noise_seed`, `bound_cycles` ([`bound::lower_bound`]) and `ratio` (`cycles / bound_cycles`).
-//!   The fields are written in alphabetical order, the same whether a run was just measured or
+//!   `noise_seed`, `bound_cycles` ([`ciberpath_sim::bound::lower_bound`]) and `ratio`
+//!   (`cycles / bound_cycles`). The fields are written in alphabetical order, the same whether a run was just measured or
 //!   read back from a shard (floats are read back exactly: serde_json's `float_roundtrip`).
 //!   The file reads `{"bench": {...}, "shard": "I/N" or null, "runs": [...], "summary": {...}}`
 //!   with one run per line.
-pub mod bound;
 pub mod cases;
 pub mod progress;
 pub mod shard;
@@ -48,8 +47,8 @@ use crate::gen::{self, GenOptions, Heading, MAX_DISTANCE};
 use crate::output::Requested;
 use crate::run::{run, RunReport};
 use crate::scenario::pathfinder_params;
-use bound::LowerBound;
 pub use cases::{labs_in, parse_case, Case, CaseSpec};
+use ciberpath_sim::bound::LowerBound;
 use progress::{Progress, ProgressMode};
 pub use shard::{parse_shard, BenchIdentity, Shard};
 pub use summary::Summary;
@@ -110,7 +109,7 @@ pub struct BenchRun {
     pub case_index: usize,
     /// The simulator's noise seed.
     pub noise_seed: u32,
-    /// [`bound::lower_bound`] in cycles; `None` when the token is walled off.
+    /// [`ciberpath_sim::bound::lower_bound`] in cycles; `None` when the token is walled off.
     pub bound_cycles: Option<u32>,
     /// `cycles / bound_cycles`.
     pub ratio: Option<f64>,

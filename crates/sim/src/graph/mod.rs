@@ -21,7 +21,7 @@
 //!   direct link p → q when `reachableRobot(p, q)`.
 //!
 //! Nodes are identified by their exact position (`findNode`): a construction that lands exactly on
-//! an existing node reuses it. d is the Dijkstra distance from p to q; it is 0 when q = p exactly
+//! an existing node reuses it. d is the Dijkstra distance from p to q ([`crate::dijkstra`]); it is 0 when q = p exactly
 //! and [`UNREACHABLE`] (glibc `MAXFLOAT`, the original's initial label) when no path exists.
 //!
 //! **Simplifications, both without effect on d.** The original's graph also holds the start
@@ -35,15 +35,15 @@
 mod visibility;
 
 use ciberpath_proto::{Lab, Point};
-use std::cmp::Reverse;
-use std::collections::{BTreeMap, BinaryHeap};
+use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
 pub use crate::challenge_outputs::UNREACHABLE;
+use crate::dijkstra::Frontier;
 use crate::geometry::{distance, PointOps, Sight, WallIndex};
 use visibility::{
-    build_corner_graph, convex_corners, relax_all, tangent_point, Graph, GraphBuild, Label,
-    Layered, Link, Node, OFF_CORNER,
+    build_corner_graph, convex_corners, tangent_point, Graph, GraphBuild, Layered, Link, Node,
+    OFF_CORNER,
 };
 
 /// Shortest collision-free path lengths from one start point (`physics.md` §13); see the module
@@ -120,9 +120,9 @@ impl DistanceField {
             }
         }
         let mut label = vec![UNREACHABLE; graph.nodes.len()];
-        label[start_node] = 0.0;
-        let heap = BinaryHeap::from([Reverse(Label(0.0, start_node))]);
-        relax_all(&mut label, heap, |i| graph.links[i].iter().copied());
+        let mut frontier = Frontier::new();
+        frontier.lower(&mut label, start_node, 0.0);
+        frontier.settle(&mut label, |i| graph.links[i].iter().map(Link::pair));
         (convex, graph, label)
     }
 
@@ -186,17 +186,14 @@ impl DistanceField {
         // Base labels are final for the base graph; only the query's links can lower them.
         let mut label = self.label.clone();
         label.resize(layered.len(), UNREACHABLE);
-        let mut heap = BinaryHeap::new();
+        let mut frontier = Frontier::new();
         for (&from, links) in &layered.base_extra {
             for &Link { to, length } in links {
                 let via = label[from] + length;
-                if via < label[to] {
-                    label[to] = via;
-                    heap.push(Reverse(Label(via, to)));
-                }
+                frontier.lower(&mut label, to, via);
             }
         }
-        relax_all(&mut label, heap, |i| layered.links_from(i));
+        frontier.settle(&mut label, |i| layered.links_from(i).map(|l| l.pair()));
         label[target]
     }
 }

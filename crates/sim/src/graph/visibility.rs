@@ -1,9 +1,8 @@
 //! The visibility graph of the distance field (`physics.md` §13; `cbgraph.cpp`): nodes on the
 //! circles of radius r round the convex corners, tangent links between them, arcs round each
-//! circle, and the Dijkstra relaxation over it. See [`super`] for the construction.
+//! circle. See [`super`] for the construction; [`crate::dijkstra`] walks it.
 use ciberpath_proto::Point;
-use std::cmp::{Ordering, Reverse};
-use std::collections::{BTreeMap, BinaryHeap};
+use std::collections::BTreeMap;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::geometry::edge::is_convex_corner;
@@ -24,6 +23,13 @@ pub(super) struct Node {
 pub(super) struct Link {
     pub(super) to: usize,
     pub(super) length: f64,
+}
+
+impl Link {
+    /// `(to, length)`, as [`crate::dijkstra`] takes a link.
+    pub(super) fn pair(&self) -> (usize, f64) {
+        (self.to, self.length)
+    }
 }
 
 /// Exact-position key: C `==` on both coordinates, so −0.0 and 0.0 coincide; `None` for `NaN`,
@@ -282,42 +288,4 @@ pub(super) fn tangent_point(p: Point, corner: Point, sign: f64) -> Point {
             .rotated(sign * angle)
             .scaled(ROBOT_RADIUS),
     )
-}
-
-/// A heap entry ordered by label, then node index.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Label(pub(super) f64, pub(super) usize);
-
-impl Eq for Label {}
-impl Ord for Label {
-    fn cmp(&self, other: &Self) -> Ordering {
-        self.0.total_cmp(&other.0).then(self.1.cmp(&other.1))
-    }
-}
-impl PartialOrd for Label {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-/// Dijkstra relaxation from the nodes in `heap` until nothing improves. `links(i)` lists the
-/// links leaving i; a label only changes when `label[u] + length < label[v]` (C semantics: `NaN`
-/// lengths never relax).
-pub(super) fn relax_all<I: Iterator<Item = Link>>(
-    label: &mut [f64],
-    mut heap: BinaryHeap<Reverse<Label>>,
-    links: impl Fn(usize) -> I,
-) {
-    while let Some(Reverse(Label(d, u))) = heap.pop() {
-        if d > label[u] {
-            continue;
-        }
-        for Link { to, length } in links(u) {
-            let via = d + length;
-            if via < label[to] {
-                label[to] = via;
-                heap.push(Reverse(Label(via, to)));
-            }
-        }
-    }
 }
