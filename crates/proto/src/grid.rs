@@ -137,6 +137,25 @@ mod tests {
     }
 
     #[test]
+    fn written_then_parsed_gives_the_same_positions() {
+        let at = |x, y, dir_deg| GridPosition { x, y, dir_deg };
+        for positions in [
+            vec![],
+            vec![at(3.0, 11.0, 0.0)],
+            vec![
+                at(27.0, 13.0, -90.0),
+                at(1.0, 1.0, 180.0),
+                at(5.0, 7.0, 90.0),
+            ],
+            vec![at(2.5, 0.125, 45.5), at(-1.0, 1e-3, 360.0)],
+        ] {
+            let grid = Grid { positions };
+            let back = Grid::parse(&grid.to_xml(), "written").expect("valid");
+            assert_eq!(back, grid);
+        }
+    }
+
+    #[test]
     fn empty_grid_has_no_slots() {
         assert!(Grid::parse("<Grid/>", "g")
             .expect("ok")

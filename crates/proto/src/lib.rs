@@ -69,7 +69,7 @@ mod xml;
 pub use compat::{Compat, UnknownCompat};
 pub use error::Error;
 pub use grid::{Grid, GridPosition};
-pub use lab::{Beacon, Lab, LabWarning, Point, Target, Wall};
+pub use lab::{Beacon, Lab, LabWarning, Point, RowLab, Target, Wall};
 pub use log::LogRobot;
 pub use messages::{
     frame, latin1, reply_ok, Actions, BeaconReading, BeaconValue, Buttons, GpsReading,

@@ -30,9 +30,12 @@
 //! [`Lab::to_xml`] is the text sent for `<LabReq/>` and written in logs (`protocol.md` §3.1.4):
 //! beacons, targets, then every wall (Row walls expanded) as `<Wall>`/`<Corner>`, numbers `%g`.
 mod row;
+mod row_lab;
 mod wall;
 
 use std::fmt::Write as _;
+
+pub use row_lab::RowLab;
 
 use crate::cfmt::g;
 use crate::xml::{self, escape_attr, Document, Element, Node};
