@@ -68,25 +68,34 @@ pub fn token_of(lab: &Lab, start: Cell) -> Option<Cell> {
 mod tests {
     use super::*;
     use crate::plan::{prove, ProofStatus};
-    use crate::testmaze::TestMaze;
+    use ciberpath_maze::Maze;
+
+    /// The agent's cell and direction types for the maze's (both absolute here).
+    fn cell(c: ciberpath_maze::Cell) -> Cell {
+        Cell::new(c.row, c.col)
+    }
 
     #[test]
     fn a_lab_becomes_its_true_walls_and_the_proof_holds_at_once() {
         for seed in 0..20 {
-            let maze = TestMaze::generate(seed, if seed % 2 == 0 { 0.0 } else { 0.2 });
+            let maze = Maze::generate(seed, if seed % 2 == 0 { 0.0 } else { 0.2 });
             let lab = Lab::parse(&maze.to_lab_xml("m"), "m").expect("lab");
-            let map = from_lab(&lab, maze.start(), Some(maze.token()));
-            for cell in maze.cells() {
-                for dir in Dir::ALL {
-                    let truth = if maze.is_open(cell, dir) {
+            let map = from_lab(&lab, cell(maze.start()), Some(cell(maze.token())));
+            let rel = |abs: ciberpath_maze::Cell| {
+                let (abs, start) = (cell(abs), cell(maze.start()));
+                Cell::new(abs.row - start.row, abs.col - start.col)
+            };
+            for abs in maze.cells() {
+                for (dir, maze_dir) in Dir::ALL.into_iter().zip(ciberpath_maze::Dir::ALL) {
+                    let truth = if maze.is_open(abs, maze_dir) {
                         Wall::Open
                     } else {
                         Wall::Closed
                     };
-                    assert_eq!(map.wall(maze.to_rel(cell), dir), truth, "{cell:?} {dir:?}");
+                    assert_eq!(map.wall(rel(abs), dir), truth, "{abs:?} {dir:?}");
                 }
             }
-            let token = maze.token_rel();
+            let token = rel(maze.token());
             assert_eq!(map.token(), Some(token));
             match prove(&map, token, Cell::START) {
                 ProofStatus::Proven { path } => {

@@ -32,5 +32,3 @@ pub mod perception;
 pub mod plan;
 pub mod scene;
 pub use agent::{Agent, AgentConfig, Status};
-#[doc(hidden)]
-pub mod testmaze;

@@ -12,7 +12,10 @@ use ciberpath_agent::mission::{
     Decision, ExploreOrder, Led, LedChange, Mission, MissionOptions, State,
 };
 use ciberpath_agent::plan::{prove, ProofStatus, TargetOrder};
-use ciberpath_agent::testmaze::TestMaze;
+use ciberpath_maze::Maze;
+
+mod support;
+use support::{maze_cell, StartRelative};
 
 /// More decisions than any run needs: each decision moves at least one cell or changes the
 /// state, and a 98-cell maze is explored in well under 1000 moves.
@@ -45,7 +48,7 @@ struct Run {
 }
 
 /// Observes the four true walls of `cell`; perfect perception never conflicts with the map.
-fn observe_cell(map: &mut GridMap, maze: &TestMaze, cell: Cell) {
+fn observe_cell(map: &mut GridMap, maze: &Maze, cell: Cell) {
     map.mark_visited(cell);
     for dir in Dir::ALL {
         let observation = map.observe(cell, dir, maze.wall_rel(cell, dir));
@@ -57,7 +60,7 @@ fn observe_cell(map: &mut GridMap, maze: &TestMaze, cell: Cell) {
     }
 }
 
-fn check_leds(decision: &Decision, robot: Cell, token: Cell, maze: &TestMaze) {
+fn check_leds(decision: &Decision, robot: Cell, token: Cell, maze: &Maze) {
     for &LedChange { led, on } in &decision.leds {
         if !on {
             continue;
@@ -76,7 +79,7 @@ fn check_leds(decision: &Decision, robot: Cell, token: Cell, maze: &TestMaze) {
     }
 }
 
-fn run(maze: &TestMaze, options: MissionOptions, follow: Follow) -> Run {
+fn run(maze: &Maze, options: MissionOptions, follow: Follow) -> Run {
     let token = maze.token_rel();
     let mut map = GridMap::new();
     let mut mission = Mission::new(options);
@@ -149,7 +152,7 @@ fn run(maze: &TestMaze, options: MissionOptions, follow: Follow) -> Run {
 }
 
 /// Checks the claims on one run and returns it.
-fn checked_run(maze: &TestMaze, options: MissionOptions, follow: Follow, label: &str) -> Run {
+fn checked_run(maze: &Maze, options: MissionOptions, follow: Follow, label: &str) -> Run {
     let r = run(maze, options, follow);
     let picture = maze.picture();
     assert!(r.token_found, "{label}: token not found\n{picture}");
@@ -170,7 +173,7 @@ fn checked_run(maze: &TestMaze, options: MissionOptions, follow: Follow, label: 
     r
 }
 
-fn generated_mazes() -> Vec<(String, TestMaze)> {
+fn generated_mazes() -> Vec<(String, Maze)> {
     let loops = [0.05, 0.15, 0.3];
     (0..600u64)
         .map(|seed| {
@@ -181,7 +184,7 @@ fn generated_mazes() -> Vec<(String, TestMaze)> {
             };
             (
                 format!("seed {seed} loops {fraction}"),
-                TestMaze::generate(seed, fraction),
+                Maze::generate(seed, fraction),
             )
         })
         .collect()
@@ -266,7 +269,7 @@ fn following_whole_paths_gives_the_same_guarantees() {
 
 #[test]
 fn runs_are_deterministic() {
-    let maze = TestMaze::generate(4242, 0.15);
+    let maze = Maze::generate(4242, 0.15);
     let a = run(&maze, MissionOptions::default(), Follow::FirstStep);
     let b = run(&maze, MissionOptions::default(), Follow::FirstStep);
     assert_eq!(
@@ -280,7 +283,7 @@ fn a_fully_known_map_is_not_explored_after_the_token() {
     // Give the robot the whole maze up front: once it stands on the token, it must go home at
     // once, along the true shortest path, with no exploration move at all.
     for seed in 0..50 {
-        let maze = TestMaze::generate(seed, 0.2);
+        let maze = Maze::generate(seed, 0.2);
         let mut map = GridMap::new();
         for abs in maze.cells() {
             let cell = maze.to_rel(abs);
@@ -334,7 +337,11 @@ fn the_official_pathfinder_labs_are_solved_with_shortest_returns() {
         let target = lab.targets.first().expect("a token target").position;
         for position in &grid.positions {
             let start = lab_cell(position.x, position.y);
-            let maze = TestMaze::from_lab(&lab, start, lab_cell(target.x, target.y));
+            let maze = Maze::from_lab(
+                &lab,
+                maze_cell(start),
+                maze_cell(lab_cell(target.x, target.y)),
+            );
             let label = format!("{lab_name} from {start:?}");
             if maze.true_shortest_len().is_none() {
                 // A start walled off from the token: the mission must explore what it can reach,

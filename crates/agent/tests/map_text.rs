@@ -8,14 +8,17 @@
 //!   on that oracle map: starts and ends at `0 0`, one cell per step, every step's midpoint `X`.
 use ciberpath_agent::map::{to_path_text, tour, Cell, Dir, GridMap};
 use ciberpath_agent::mission::{Mission, State};
-use ciberpath_agent::testmaze::TestMaze;
+use ciberpath_maze::Maze;
+
+mod support;
+use support::{maze_cell, StartRelative};
 
 fn shared(path: &str) -> String {
     ciberpath_testdata::text(path)
 }
 
 /// The simulator's `mapping.out` for `maze` (§4.3 steps 1–6), from the true walls.
-fn oracle_mapping_out(maze: &TestMaze) -> String {
+fn oracle_mapping_out(maze: &Maze) -> String {
     const H: usize = 27;
     const W: usize = 55;
     let mut l = vec![vec![' '; W]; H];
@@ -28,9 +31,12 @@ fn oracle_mapping_out(maze: &TestMaze) -> String {
     // Step 2: every wall, including the border (cells just outside the lab).
     for row in -1..=maze.rows() {
         for col in -1..=maze.cols() {
-            let cell = Cell::new(row, col);
+            let cell = ciberpath_maze::Cell::new(row, col);
             let (dy, dx) = (2 * (row - start.row), 2 * (col - start.col));
-            for (dir, c, (wy, wx)) in [(Dir::East, '|', (0, 1)), (Dir::North, '-', (1, 0))] {
+            for (dir, c, (wy, wx)) in [
+                (ciberpath_maze::Dir::East, '|', (0, 1)),
+                (ciberpath_maze::Dir::North, '-', (1, 0)),
+            ] {
                 let next = cell.step(dir);
                 let wall = if maze.contains(cell) && maze.contains(next) {
                     !maze.is_open(cell, dir)
@@ -87,7 +93,7 @@ fn oracle_mapping_out(maze: &TestMaze) -> String {
 }
 
 /// The map after visiting every cell reachable from the start, observing its four walls.
-fn fully_explored(maze: &TestMaze) -> GridMap {
+fn fully_explored(maze: &Maze) -> GridMap {
     let mut map = GridMap::new();
     for abs in maze.cells() {
         if maze.distance(maze.start(), abs).is_none() {
@@ -102,14 +108,14 @@ fn fully_explored(maze: &TestMaze) -> GridMap {
     map
 }
 
-fn c2_maze() -> TestMaze {
+fn c2_maze() -> Maze {
     let lab = ciberpath_proto::Lab::parse(&shared("labs/rmi-2122/C2-lab.xml"), "C2-lab.xml")
         .expect("C2 lab parses");
     let grid = ciberpath_proto::Grid::parse(&shared("labs/rmi-2122/C2-grid.xml"), "C2-grid.xml")
         .expect("C2 grid parses");
     let p = grid.positions[0];
     let start = Cell::new((p.y / 2.0).floor() as i32, (p.x / 2.0).floor() as i32);
-    TestMaze::from_lab(&lab, start, start)
+    Maze::from_lab(&lab, maze_cell(start), maze_cell(start))
 }
 
 #[test]
@@ -123,7 +129,7 @@ fn the_fully_explored_c2_lab_is_the_golden_mapping_out() {
 #[test]
 fn fully_explored_generated_mazes_match_the_simulator_rule_wherever_the_start_is() {
     for seed in 0..100 {
-        let maze = TestMaze::generate(seed, [0.0, 0.1, 0.3][seed as usize % 3]);
+        let maze = Maze::generate(seed, [0.0, 0.1, 0.3][seed as usize % 3]);
         assert_eq!(
             fully_explored(&maze).to_map_text(&[]),
             oracle_mapping_out(&maze),
@@ -134,7 +140,7 @@ fn fully_explored_generated_mazes_match_the_simulator_rule_wherever_the_start_is
 }
 
 /// The mission's return path after a perfect-perception run (as in `discrete_mission.rs`).
-fn mission_return_path(maze: &TestMaze) -> (GridMap, Vec<Cell>) {
+fn mission_return_path(maze: &Maze) -> (GridMap, Vec<Cell>) {
     let mut map = GridMap::new();
     let mut mission = Mission::default();
     let (mut robot, mut heading) = (Cell::START, Dir::East);
@@ -202,7 +208,7 @@ fn planning_rules_hold(path_text: &str, reference: &str) -> Result<usize, String
 #[test]
 fn the_path_file_of_the_return_passes_the_planning_score_rules() {
     for seed in 0..60 {
-        let maze = TestMaze::generate(seed, 0.15);
+        let maze = Maze::generate(seed, 0.15);
         let (map, return_path) = mission_return_path(&maze);
         let text = to_path_text(&tour(&return_path));
         let optimum = maze.true_shortest_len().expect("connected");
@@ -228,7 +234,7 @@ fn the_path_file_of_the_return_passes_the_planning_score_rules() {
 
 #[test]
 fn the_return_path_is_drawn_with_stars_on_the_map() {
-    let maze = TestMaze::generate(11, 0.1);
+    let maze = Maze::generate(11, 0.1);
     let (map, return_path) = mission_return_path(&maze);
     let plain = map.to_map_text(&[]);
     let drawn = map.to_map_text(&return_path);

@@ -15,13 +15,16 @@ use ciberpath_agent::plan::{
     after_token_target_with, astar, distances, nearest_frontier, passable, prove, ProofStatus,
     TargetOrder, UnknownAs,
 };
-use ciberpath_agent::testmaze::{SplitMix64, TestMaze};
+use ciberpath_maze::{Maze, SplitMix64};
 use proptest::prelude::*;
+
+mod support;
+use support::StartRelative;
 
 /// A generated maze seen partially: each true wall observed with probability `reveal`; cells
 /// whose four walls were all observed are marked visited. Returns the maze and the map.
-fn partial(seed: u64, loops: f64, reveal: f64) -> (TestMaze, GridMap) {
-    let maze = TestMaze::generate(seed, loops);
+fn partial(seed: u64, loops: f64, reveal: f64) -> (Maze, GridMap) {
+    let maze = Maze::generate(seed, loops);
     let mut rng = SplitMix64::new(seed ^ 0x5EED);
     let mut map = GridMap::new();
     for abs in maze.cells() {

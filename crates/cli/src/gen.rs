@@ -1,19 +1,12 @@
 //! `ciberpath gen`: random 14 × 7 mazes as Lab + Grid files in the official Row-pattern format
 //! (`protocol.md` §3.1.2, `physics.md` §1.5), which our `proto` and the original simulator load.
 //!
-//! Each maze is [`TestMaze::generate_with`]: a random spanning tree (depth-first backtracking),
-//! then each remaining inner wall removed with probability `--loops`, a random start cell and the
-//! token (beacon and target, radius 1, as in the PathFinder labs) in a random cell at least
-//! `--min-distance` steps away. The grid holds one position, the start cell's centre, with the
-//! `--heading`.
-//!
-//! Seeds: maze `i` of `--seed S` is built from the `i`-th output of SplitMix64 seeded with `S`
-//! (so the same `S` gives the same mazes, and a longer `--count` only appends). When that maze
-//! has no two cells `--min-distance` apart, the next candidate seed is the first output of
-//! SplitMix64 seeded with the rejected one, up to [`MAX_ATTEMPTS`] candidates. A random heading is
-//! drawn from SplitMix64 seeded with the maze's seed XOR [`HEADING_SALT`], so it never shifts the
-//! maze's own draws. Files are `NAME-lab.xml` and `NAME-grid.xml`, `NAME = gen-sS-III` (the
-//! index zero-padded to at least 3 digits); the lab's `Name` is `NAME`.
+//! The mazes, their seeds, names and headings are [`ciberpath_maze`]'s ([`ciberpath_maze::generate`]:
+//! a random spanning tree, then each remaining inner wall removed with probability `--loops`, a
+//! random start cell and the token, beacon and target of radius 1 as in the PathFinder labs, in a
+//! random cell at least `--min-distance` steps away; the grid holds the start cell's centre with
+//! the `--heading`). This module is the command around them: flags, files and exit codes. Files
+//! are `NAME-lab.xml` and `NAME-grid.xml`, `NAME = gen-sS-III`; the lab's `Name` is `NAME`.
 //!
 //! The command checks its flags before anything is generated (`--count` at least 1, `--loops`
 //! from 0 to 1, `--min-distance` from 1 to [`MAX_DISTANCE`], `--out` a folder it can create),
@@ -23,31 +16,17 @@
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-use ciberpath_agent::testmaze::{SplitMix64, TestMaze, MIN_TOKEN_DISTANCE};
+use ciberpath_maze::{GenError, MIN_TOKEN_DISTANCE};
+pub use ciberpath_maze::{
+    GenOptions, GeneratedMaze, Heading, DEFAULT_LOOPS, HEADINGS, HEADING_SALT, MAX_ATTEMPTS,
+    MAX_DISTANCE,
+};
 use ciberpath_proto::{Grid, Lab, Params};
 
 use crate::args::{at_least, between};
 use crate::error::{write_file, CliError};
 use crate::human;
 use crate::scenario::Scenario;
-
-/// The largest `--min-distance`: a path through all 14 × 7 = 98 cells takes 97 steps.
-pub const MAX_DISTANCE: usize = 97;
-/// Candidate seeds tried per maze before `--min-distance` is declared out of reach.
-pub const MAX_ATTEMPTS: usize = 64;
-/// Mixed into a maze's seed to draw its random heading ("HEADING!" in ASCII).
-pub const HEADING_SALT: u64 = 0x4845_4144_494E_4721;
-/// The headings a maze can start with, degrees.
-pub const HEADINGS: [f64; 4] = [0.0, 90.0, 180.0, -90.0];
-
-/// The start heading of generated mazes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Heading {
-    /// One of [`HEADINGS`], drawn per maze.
-    Random,
-    /// This one, degrees.
-    Fixed(f64),
-}
 
 /// Parses `random`, `0`, `90`, `180` or `-90` (clap value parser).
 pub fn parse_heading(text: &str) -> Result<Heading, String> {
@@ -63,124 +42,30 @@ pub fn parse_heading(text: &str) -> Result<Heading, String> {
     }
 }
 
-/// What to generate.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GenOptions {
-    /// The set's seed.
-    pub seed: u64,
-    /// How many mazes.
-    pub count: usize,
-    /// Fraction of the spanning tree's remaining inner walls removed (0: perfect mazes).
-    pub loops: f64,
-    /// Least token–start distance, cell steps.
-    pub min_distance: usize,
-    /// Start heading.
-    pub heading: Heading,
+/// The maze as a scenario with the given parameters (parsed back from its own XML, exactly as
+/// the files would load).
+pub fn scenario(maze: &GeneratedMaze, params: Params) -> Result<Scenario, CliError> {
+    Ok(Scenario {
+        lab: Lab::parse(&maze.lab_xml(), &maze.name)?,
+        grid: Grid::parse(&maze.grid_xml(), &maze.name)?,
+        params,
+        lab_source: maze.name.clone(),
+        distance_fields: Default::default(),
+    })
 }
 
-impl Default for GenOptions {
-    fn default() -> Self {
-        GenOptions {
-            seed: 1,
-            count: 1,
-            loops: DEFAULT_LOOPS,
-            min_distance: MIN_TOKEN_DISTANCE,
-            heading: Heading::Random,
-        }
-    }
-}
-
-/// The default `--loops`.
-pub const DEFAULT_LOOPS: f64 = 0.1;
-
-/// One generated maze with its name and start heading.
-#[derive(Debug, Clone, PartialEq)]
-pub struct GeneratedMaze {
-    /// `gen-sS-III`.
-    pub name: String,
-    /// The seed [`TestMaze::generate_with`] was called with.
-    pub maze_seed: u64,
-    /// The maze.
-    pub maze: TestMaze,
-    /// Start heading, degrees.
-    pub heading_deg: f64,
-}
-
-impl GeneratedMaze {
-    /// The Lab file text.
-    pub fn lab_xml(&self) -> String {
-        self.maze.to_lab_xml(&self.name)
-    }
-
-    /// The Grid file text.
-    pub fn grid_xml(&self) -> String {
-        self.maze.to_grid_xml(self.heading_deg)
-    }
-
-    /// The maze as a scenario with the given parameters (parsed back from its own XML, exactly
-    /// as the files would load).
-    pub fn scenario(&self, params: Params) -> Result<Scenario, CliError> {
-        Ok(Scenario {
-            lab: Lab::parse(&self.lab_xml(), &self.name)?,
-            grid: Grid::parse(&self.grid_xml(), &self.name)?,
-            params,
-            lab_source: self.name.clone(),
-            distance_fields: Default::default(),
-        })
-    }
-}
-
-/// The mazes of `options` (module documentation for the seeds and names).
+/// The mazes of `options` ([`ciberpath_maze::generate`]); options that cannot make them are bad
+/// input (exit 2), said in terms of the flags.
 pub fn generate(options: &GenOptions) -> Result<Vec<GeneratedMaze>, CliError> {
-    if !(0.0..=1.0).contains(&options.loops) {
-        return Err(CliError::Usage(format!(
-            "--loops {} is not a fraction from 0 to 1",
-            options.loops
-        )));
-    }
-    if !(1..=MAX_DISTANCE).contains(&options.min_distance) {
-        return Err(CliError::Usage(format!(
-            "--min-distance {} is not from 1 to {MAX_DISTANCE} (the token outside the start cell, at most {MAX_DISTANCE} steps away in 98 cells)",
-            options.min_distance
-        )));
-    }
-    let width = options.count.saturating_sub(1).to_string().len().max(3);
-    let mut seeds = SplitMix64::new(options.seed);
-    (0..options.count)
-        .map(|i| {
-            let first = seeds.next_u64();
-            let name = format!("gen-s{}-{i:0width$}", options.seed);
-            let (maze_seed, maze) = first_that_fits(first, options)
-                .ok_or_else(|| CliError::Usage(format!(
-                    "{name}: none of {MAX_ATTEMPTS} candidate mazes (loops {}) has its start and token {} steps apart; lower --min-distance (or --loops: loops shorten the distances)",
-                    options.loops, options.min_distance
-                )))?;
-            let heading_deg = match options.heading {
-                Heading::Fixed(deg) => deg,
-                Heading::Random => {
-                    HEADINGS[SplitMix64::new(maze_seed ^ HEADING_SALT).below(HEADINGS.len())]
-                }
-            };
-            Ok(GeneratedMaze {
-                name,
-                maze_seed,
-                maze,
-                heading_deg,
-            })
-        })
-        .collect()
-}
-
-/// The first candidate seed from `first` whose maze holds the distance.
-fn first_that_fits(first: u64, options: &GenOptions) -> Option<(u64, TestMaze)> {
-    let mut seed = first;
-    for _ in 0..MAX_ATTEMPTS {
-        if let Some(maze) = TestMaze::generate_with(seed, options.loops, options.min_distance) {
-            return Some((seed, maze));
-        }
-        seed = SplitMix64::new(seed).next_u64();
-    }
-    None
+    ciberpath_maze::generate(options).map_err(|e| CliError::Usage(match e {
+        GenError::Loops(loops) => format!("--loops {loops} is not a fraction from 0 to 1"),
+        GenError::MinDistance(d) => format!(
+            "--min-distance {d} is not from 1 to {MAX_DISTANCE} (the token outside the start cell, at most {MAX_DISTANCE} steps away in 98 cells)"
+        ),
+        out_of_reach @ GenError::OutOfReach { .. } => format!(
+            "{out_of_reach}; lower --min-distance (or --loops: loops shorten the distances)"
+        ),
+    }))
 }
 
 /// Creates the folder `dir` (and its parents) for the files. A path that cannot be made a folder
@@ -213,7 +98,7 @@ pub fn write(dir: &Path, maze: &GeneratedMaze) -> Result<(PathBuf, PathBuf), Cli
 /// passages` (steps: the shortest start–token path; passages: open sides between cells, 97 in
 /// a maze without loops).
 pub fn describe(maze: &GeneratedMaze) -> String {
-    let cell = |c: ciberpath_agent::map::Cell| human::cell([c.row, c.col]);
+    let cell = |c: ciberpath_maze::Cell| human::cell([c.row, c.col]);
     format!(
         "{}: start {} heading {}°, token {}, {} steps, {} passages",
         maze.name,
@@ -316,49 +201,6 @@ pub fn main(args: GenArgs) -> Result<(), CliError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_same_seed_gives_the_same_mazes_and_a_longer_count_appends() {
-        let options = GenOptions {
-            count: 5,
-            ..GenOptions::default()
-        };
-        let a = generate(&options).expect("generates");
-        assert_eq!(a, generate(&options).expect("generates"));
-        let longer = generate(&GenOptions {
-            count: 8,
-            ..options
-        })
-        .expect("generates");
-        assert_eq!(a[..], longer[..5]);
-        let other = generate(&GenOptions { seed: 2, ..options }).expect("generates");
-        assert!(a.iter().zip(&other).all(|(x, y)| x.maze != y.maze));
-        assert_eq!(a[3].name, "gen-s1-003");
-    }
-
-    #[test]
-    fn options_are_honoured() {
-        let options = GenOptions {
-            seed: 9,
-            count: 20,
-            loops: 0.0,
-            min_distance: 25,
-            heading: Heading::Fixed(-90.0),
-        };
-        for m in generate(&options).expect("generates") {
-            assert_eq!(m.maze.passages(), 97, "perfect");
-            assert!(m.maze.true_shortest_len().expect("connected") >= 25);
-            assert_eq!(m.heading_deg, -90.0);
-        }
-        let random = generate(&GenOptions {
-            count: 40,
-            ..GenOptions::default()
-        })
-        .expect("generates");
-        for h in HEADINGS {
-            assert!(random.iter().any(|m| m.heading_deg == h), "{h} drawn");
-        }
-    }
 
     #[test]
     fn impossible_options_are_usage_errors() {

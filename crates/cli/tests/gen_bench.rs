@@ -13,9 +13,9 @@ use ciberpath::bench::{parse_case, BenchReport, Case};
 use ciberpath::gen::{generate, GenOptions, Heading};
 use ciberpath::run::run;
 use ciberpath_agent::known_map::{from_lab, token_of};
-use ciberpath_agent::map::{Cell, Dir};
-use ciberpath_agent::testmaze::TestMaze;
+use ciberpath_agent::map::Cell;
 use ciberpath_agent::AgentConfig;
+use ciberpath_maze::{Cell as MazeCell, Dir, Maze};
 use ciberpath_proto::{Grid, Lab, Params};
 use common::shared;
 
@@ -93,7 +93,7 @@ fn odd_row_as_the_original_reads_it(pattern: &[u8]) -> (Vec<usize>, bool) {
 
 /// Every wall character of `lab_xml` sits where the original looks for it, and what the
 /// original reads is exactly `maze`.
-fn assert_patterns_follow_the_rules(lab_xml: &str, maze: &TestMaze, name: &str) {
+fn assert_patterns_follow_the_rules(lab_xml: &str, maze: &Maze, name: &str) {
     let rows = rows(lab_xml);
     let positions: Vec<i32> = rows.iter().map(|(pos, _)| *pos).collect();
     assert_eq!(
@@ -109,7 +109,7 @@ fn assert_patterns_follow_the_rules(lab_xml: &str, maze: &TestMaze, name: &str) 
             // Vertical walls: `|` only at 3k+2, exactly where (row, k) has an east wall.
             for (col, &ch) in bytes.iter().enumerate() {
                 if col % 3 == 2 {
-                    let closed = !maze.is_open(Cell::new(row, (col / 3) as i32), Dir::East);
+                    let closed = !maze.is_open(MazeCell::new(row, (col / 3) as i32), Dir::East);
                     assert_eq!(ch == b'|', closed, "{name} Pos {pos} col {col}");
                     assert!(ch == b'|' || ch == b' ', "{name} Pos {pos} col {col}");
                 } else {
@@ -129,7 +129,7 @@ fn assert_patterns_follow_the_rules(lab_xml: &str, maze: &TestMaze, name: &str) 
             let (covered, dropped) = odd_row_as_the_original_reads_it(bytes);
             assert!(!dropped, "{name} Pos {pos}: a run left open would be lost");
             let expected: Vec<usize> = (0..14)
-                .filter(|&k| !maze.is_open(Cell::new(row, k as i32), Dir::North))
+                .filter(|&k| !maze.is_open(MazeCell::new(row, k as i32), Dir::North))
                 .collect();
             assert_eq!(
                 covered, expected,
@@ -176,7 +176,7 @@ fn generated_files_load_in_proto_and_follow_the_pattern_rules() {
         assert_eq!(lab.name, m.name);
         assert_eq!((lab.width, lab.height), (28.0, 14.0));
         let token = m.maze.token();
-        let centre = |c: Cell| (f64::from(2 * c.col + 1), f64::from(2 * c.row + 1));
+        let centre = |c: MazeCell| (f64::from(2 * c.col + 1), f64::from(2 * c.row + 1));
         assert_eq!(lab.targets.len(), 1);
         assert_eq!(
             (lab.targets[0].position.x, lab.targets[0].position.y),
@@ -185,7 +185,7 @@ fn generated_files_load_in_proto_and_follow_the_pattern_rules() {
         assert_eq!(lab.targets[0].radius, 1.0);
         assert_eq!(lab.beacons.len(), 1);
         assert_eq!(
-            TestMaze::from_lab(&lab, m.maze.start(), token),
+            Maze::from_lab(&lab, m.maze.start(), token),
             m.maze,
             "{}: the walls read back\n{}",
             m.name,
@@ -466,7 +466,7 @@ fn official_labs_run_through_case_and_the_bound_is_below_the_known_map_agent() {
         cases.push(Case {
             name: m.name.clone(),
             index: cases.len(),
-            scenario: m.scenario(params.clone()).expect("loads"),
+            scenario: ciberpath::gen::scenario(&m, params.clone()).expect("loads"),
             position: 1,
         });
     }

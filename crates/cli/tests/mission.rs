@@ -10,8 +10,8 @@ mod common;
 
 use ciberpath::run::{run, RunReport};
 use ciberpath::scenario::{Scenario, ScenarioFiles};
-use ciberpath_agent::testmaze::TestMaze;
 use ciberpath_agent::AgentConfig;
+use ciberpath_maze::Maze;
 use ciberpath_proto::{Grid, Lab, Params};
 use common::shared;
 
@@ -36,7 +36,7 @@ fn official(lab: &str, grid: &str) -> Scenario {
 /// A generated 14 × 7 maze: even seeds perfect, odd ones with loops; start heading cycling
 /// through 0°, 90°, 180°, −90°.
 fn generated(i: u64) -> Scenario {
-    let maze = TestMaze::generate(1000 + i, if i % 2 == 0 { 0.0 } else { 0.15 });
+    let maze = Maze::generate(1000 + i, if i % 2 == 0 { 0.0 } else { 0.15 });
     let heading = [0.0, 90.0, 180.0, -90.0][(i % 4) as usize];
     let name = format!("generated-{i}");
     Scenario {

@@ -18,8 +18,8 @@ mod common;
 
 use ciberpath::record::{Outcome, Recording};
 use ciberpath::scenario::{pathfinder_params, Scenario, ScenarioFiles};
-use ciberpath_agent::testmaze::TestMaze;
 use ciberpath_agent::AgentConfig;
+use ciberpath_maze::Maze;
 use ciberpath_proto::{Grid, Lab, Params};
 use common::shared;
 
@@ -48,7 +48,7 @@ fn bless() -> bool {
 
 /// A live run on generated maze 3 (10 % loops), noise seed 1, recorded.
 fn record_run() -> Recording {
-    let maze = TestMaze::generate(3, 0.1);
+    let maze = Maze::generate(3, 0.1);
     let name = "generated-3";
     let scenario = Scenario {
         lab: Lab::parse(&maze.to_lab_xml(name), name).expect("generated lab"),

@@ -117,7 +117,7 @@ impl CaseSpec {
                 };
                 (scenario, *position)
             }
-            CaseSpec::Generated(maze) => (maze.scenario(params.clone())?, 1),
+            CaseSpec::Generated(maze) => (gen::scenario(maze, params.clone())?, 1),
         };
         let positions = scenario.grid.positions.len();
         if position == 0 || position as usize > positions {

@@ -313,7 +313,7 @@ pub fn load(path: &Path) -> Result<Recording, CliError> {
 mod tests {
     use super::*;
     use crate::record::WallEvent;
-    use ciberpath_agent::testmaze::TestMaze;
+    use ciberpath_maze::Maze;
 
     fn event(t: u32, row: i32, col: i32, side: u8, wall: u8) -> WallEvent {
         WallEvent {
@@ -327,14 +327,15 @@ mod tests {
 
     #[test]
     fn beliefs_are_judged_against_the_true_maze_from_either_cell() {
-        let maze = TestMaze::generate(5, 0.0);
+        let maze = Maze::generate(5, 0.0);
         let start = maze.start();
         let mut rec = Recording::new(maze.to_lab_xml("t"), [start.row, start.col], None);
         let scene = Scene::new(&rec).expect("scene");
         let origin = Cell::new(0, 0);
         let code = |open: bool| if open { 1 } else { 2 };
-        let east_open = maze.is_open(origin, Dir::East);
-        let north_open = maze.is_open(origin, Dir::North);
+        let maze_origin = ciberpath_maze::Cell::new(origin.row, origin.col);
+        let east_open = maze.is_open(maze_origin, ciberpath_maze::Dir::East);
+        let north_open = maze.is_open(maze_origin, ciberpath_maze::Dir::North);
         // East of (0, 0) believed as it is, from (0, 0); North of (0, 0) believed the other way,
         // from (1, 0)'s South side, at cycle 7; the West border left unknown.
         rec.walls.push(event(3, 0, 0, 1, code(east_open)));
@@ -378,7 +379,7 @@ mod tests {
 
     #[test]
     fn every_wall_segment_is_listed_once() {
-        let maze = TestMaze::generate(1, 0.0);
+        let maze = Maze::generate(1, 0.0);
         let rec = Recording::new(maze.to_lab_xml("t"), [0, 0], None);
         let scene = Scene::new(&rec).expect("scene");
         let segments = scene.segments();
