@@ -66,19 +66,25 @@ impl Maze {
             .then_some(maze)
     }
 
+    /// A `cols × rows` maze with every side closed.
+    fn walled(cols: i32, rows: i32, start: Cell, token: Cell) -> Maze {
+        let n = (cols * rows) as usize;
+        Maze {
+            cols,
+            rows,
+            open_east: vec![false; n],
+            open_north: vec![false; n],
+            start,
+            token,
+        }
+    }
+
     /// The walls: a random spanning tree, then loops. Returns the generator for the next draws.
     fn carve(seed: u64, loop_fraction: f64) -> (Maze, SplitMix64) {
         let mut rng = SplitMix64::new(seed);
         let (cols, rows) = (MAZE_COLS, MAZE_ROWS);
         let n = (cols * rows) as usize;
-        let mut maze = Maze {
-            cols,
-            rows,
-            open_east: vec![false; n],
-            open_north: vec![false; n],
-            start: Cell::new(0, 0),
-            token: Cell::new(0, 0),
-        };
+        let mut maze = Maze::walled(cols, rows, Cell::new(0, 0), Cell::new(0, 0));
         // Spanning tree: depth-first backtracking.
         let mut in_tree = vec![false; n];
         let first = Cell::new(
@@ -168,16 +174,7 @@ impl Maze {
     /// `start` and `token` are absolute cells.
     pub fn from_lab(lab: &Lab, start: Cell, token: Cell) -> Maze {
         let cells = RowLab::from_lab(lab);
-        let (cols, rows) = (cells.cols() as i32, cells.rows() as i32);
-        let n = (cols * rows) as usize;
-        let mut maze = Maze {
-            cols,
-            rows,
-            open_east: vec![false; n],
-            open_north: vec![false; n],
-            start,
-            token,
-        };
+        let mut maze = Maze::walled(cells.cols() as i32, cells.rows() as i32, start, token);
         for cell in maze.cells().collect::<Vec<_>>() {
             let (row, col) = (cell.row as usize, cell.col as usize);
             if maze.contains(cell.step(Dir::East)) && !cells.east_wall(row, col) {

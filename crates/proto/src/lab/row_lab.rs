@@ -200,15 +200,14 @@ mod tests {
                 lab.set_north_wall(row, col, (row * 5 + col * 11) % 7 < 3);
             }
         }
-        let position = Point { x: 3.0, y: 1.0 };
-        lab.beacons.push(Beacon {
-            position,
-            height: 4.0,
-        });
-        lab.targets.push(Target {
-            position,
-            radius: 1.0,
-        });
+        lab.beacons = vec![Beacon {
+            position: Point { x: 3.0, y: 1.0 },
+            height: 2.5,
+        }];
+        lab.targets = vec![Target {
+            position: Point { x: 1.0, y: 3.0 },
+            radius: 1.5,
+        }];
         lab
     }
 
@@ -267,17 +266,18 @@ mod tests {
 
     #[test]
     fn fourteen_columns_keep_the_official_41_characters() {
-        let xml = sample(14, 7).to_xml();
-        let patterns: Vec<&str> = xml
-            .lines()
-            .filter_map(|line| line.split("Pattern=\"").nth(1))
-            .map(|rest| rest.trim_end_matches("\"/>"))
-            .collect();
-        assert_eq!(patterns.len(), 13);
-        assert!(
-            patterns.iter().all(|p| p.chars().count() == 41),
-            "{patterns:?}"
-        );
+        let lab = sample(14, 7);
+        let xml = lab.to_xml();
+        for pos in 0..13 {
+            let pattern = lab.pattern(pos);
+            assert_eq!(pattern.chars().count(), 41, "Pos {pos}: {pattern:?}");
+            assert!(xml.contains(&format!("<Row Pos=\"{pos}\" Pattern=\"{pattern}\"/>")));
+        }
+        // Other widths close a last run that stays open.
+        let narrow = sample(5, 4);
+        assert!(narrow.north_wall(0, 4));
+        assert_eq!(narrow.pattern(1).chars().count(), 16);
+        assert!(narrow.pattern(1).ends_with("--+ "));
     }
 
     #[test]

@@ -4,7 +4,7 @@
 //!
 //! This file holds the time (the motor model) and the search; `sides` holds the distance's
 //! geometry (the cells, their sides and the pieces a side is cut into); the shortest walk is
-//! [`crate::dijkstra`]'s.
+//! the crate's one Dijkstra (`dijkstra.rs`).
 //!
 //! # Time from distance: the motor model (`physics.md` §3)
 //!

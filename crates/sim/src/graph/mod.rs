@@ -21,8 +21,9 @@
 //!   direct link p → q when `reachableRobot(p, q)`.
 //!
 //! Nodes are identified by their exact position (`findNode`): a construction that lands exactly on
-//! an existing node reuses it. d is the Dijkstra distance from p to q ([`crate::dijkstra`]); it is 0 when q = p exactly
-//! and [`UNREACHABLE`] (glibc `MAXFLOAT`, the original's initial label) when no path exists.
+//! an existing node reuses it. d is the Dijkstra distance from p to q (the crate's one Dijkstra,
+//! `dijkstra.rs`); it is 0 when q = p exactly and [`UNREACHABLE`] (glibc `MAXFLOAT`, the
+//! original's initial label) when no path exists.
 //!
 //! **Simplifications, both without effect on d.** The original's graph also holds the start
 //! points of the other grid positions and, within a step, the end points of other robots: they
