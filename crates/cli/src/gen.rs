@@ -1,11 +1,11 @@
 //! `ciberpath gen`: random 14 × 7 mazes as Lab + Grid files in the official Row-pattern format
 //! (`protocol.md` §3.1.2, `physics.md` §1.5), which our `proto` and the original simulator load.
 //!
-//! The mazes, their seeds, names and headings are [`ciberpath_maze`]'s ([`ciberpath_maze::generate`]:
-//! a random spanning tree, then each remaining inner wall removed with probability `--loops`, a
-//! random start cell and the token, beacon and target of radius 1 as in the PathFinder labs, in a
+//! The mazes, their seeds, names and headings are [`ciberpath_maze::generate`]'s: a random
+//! spanning tree, then each remaining inner wall removed with probability `--loops`, a random
+//! start cell and the token (beacon and target of radius 1, as in the PathFinder labs) in a
 //! random cell at least `--min-distance` steps away; the grid holds the start cell's centre with
-//! the `--heading`). This module is the command around them: flags, files and exit codes. Files
+//! the `--heading`. This module is the command around them: flags, files and exit codes. Files
 //! are `NAME-lab.xml` and `NAME-grid.xml`, `NAME = gen-sS-III`; the lab's `Name` is `NAME`.
 //!
 //! The command checks its flags before anything is generated (`--count` at least 1, `--loops`
@@ -17,10 +17,7 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use ciberpath_maze::{GenError, MIN_TOKEN_DISTANCE};
-pub use ciberpath_maze::{
-    GenOptions, GeneratedMaze, Heading, DEFAULT_LOOPS, HEADINGS, HEADING_SALT, MAX_ATTEMPTS,
-    MAX_DISTANCE,
-};
+pub use ciberpath_maze::{GenOptions, GeneratedMaze, Heading, DEFAULT_LOOPS, MAX_DISTANCE};
 use ciberpath_proto::{Grid, Lab, Params};
 
 use crate::args::{at_least, between};
@@ -217,10 +214,30 @@ mod tests {
                 min_distance: 98,
                 ..GenOptions::default()
             },
+            GenOptions {
+                min_distance: 97,
+                ..GenOptions::default()
+            },
         ] {
             let err = generate(&options).expect_err("refused");
             assert_eq!(err.exit_code(), 2, "{err}");
         }
+        // Said in terms of the flags.
+        let message = |options| generate(&options).expect_err("refused").to_string();
+        let d = GenOptions::default();
+        assert!(message(GenOptions { loops: 1.5, ..d }).contains("--loops 1.5 is not a fraction"));
+        assert!(message(GenOptions {
+            min_distance: 0,
+            ..d
+        })
+        .contains("--min-distance 0 is not from 1 to 97"));
+        assert!(message(GenOptions {
+            min_distance: 97,
+            ..d
+        })
+        .ends_with(
+            "97 steps apart; lower --min-distance (or --loops: loops shorten the distances)"
+        ));
     }
 
     #[test]
