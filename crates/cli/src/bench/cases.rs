@@ -9,11 +9,11 @@ use std::path::{Path, PathBuf};
 
 use ciberpath_proto::{Grid, Lab, Params, Point, Target};
 
-use super::bound::{self, LowerBound};
 use super::shard::Digest;
 use crate::error::{read_file, CliError};
 use crate::gen;
 use crate::scenario::Scenario;
+use ciberpath_sim::bound::{self, LowerBound};
 
 /// One case: what to run, and its name in the reports.
 #[derive(Debug, Clone)]
@@ -116,7 +116,7 @@ impl CaseSpec {
                 };
                 (scenario, *position)
             }
-            CaseSpec::Generated(maze) => (maze.scenario(params.clone())?, 1),
+            CaseSpec::Generated(maze) => (gen::scenario(maze, params.clone())?, 1),
         };
         let positions = scenario.grid.positions.len();
         if position == 0 || position as usize > positions {

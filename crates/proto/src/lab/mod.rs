@@ -41,9 +41,12 @@ mod cell;
 mod inside;
 mod row;
 mod row2026;
+mod row_lab;
 mod wall;
 
 use std::fmt::Write as _;
+
+pub use row_lab::RowLab;
 
 use crate::cfmt::g;
 use crate::xml::{self, escape_attr, Document, Element, Node};
