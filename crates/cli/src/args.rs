@@ -1,5 +1,5 @@
 //! Value parsers for the command line whose errors read like a sentence: `--seeds must be at
-//! least 1`, `--scoring must be from 0 to 3`, instead of clap's `0 is not in 1..=4294967295`.
+//! least 1`, `--scoring must be from 0 to 7`, instead of clap's `0 is not in 1..=4294967295`.
 //!
 //! Each returns a closure clap accepts as `value_parser = …`; clap prefixes the message with the
 //! flag and the value (`invalid value '0' for '--seeds <N>': must be at least 1`).

@@ -258,9 +258,10 @@ struct ServeArgs {
     /// Write the per-robot outcome as JSON to FILE when the run ends (or is interrupted).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
-    /// Scoring: 0 competitive, 1 control, 2 mapping, 3 planning.
-    #[arg(long, default_value_t = 0, value_name = "0|1|2|3",
-          value_parser = ciberpath::args::between(0u8, 3))]
+    /// Scoring: 0 competitive, 1 control, 2 mapping, 3 planning; at --compat 2026 also the line
+    /// challenges 4 line control, 5 line mapping, 6 line planning, 7 line control with 45° lines.
+    #[arg(long, default_value_t = 0, value_name = "0..7",
+          value_parser = ciberpath::args::between(0u8, 7))]
     scoring: u8,
     /// Force the GPS on (as the original's --gps).
     #[arg(long)]
@@ -282,7 +283,7 @@ struct ServeArgs {
     /// Seed of the fault-injection generator (separate from the physics generator).
     #[arg(long, default_value_t = 1, value_name = "S")]
     fault_seed: u64,
-    /// Directory for mapping.out / planning.out (scoring 2 and 3).
+    /// Directory for mapping.out / planning.out (scoring 2, 3, 5 and 6).
     #[arg(long, default_value = ".", value_name = "DIR")]
     output_dir: PathBuf,
 }
@@ -345,13 +346,9 @@ fn main() -> ExitCode {
     }
 }
 
+/// The mode of `--scoring n` (the parser keeps n within 0..7).
 fn scoring_mode(n: u8) -> ScoringMode {
-    match n {
-        1 => ScoringMode::Control,
-        2 => ScoringMode::Mapping,
-        3 => ScoringMode::Planning,
-        _ => ScoringMode::Competitive,
-    }
+    ScoringMode::from_number(n).unwrap_or_default()
 }
 
 fn serve(args: ServeArgs) -> Result<(), CliError> {

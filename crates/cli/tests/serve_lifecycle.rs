@@ -134,7 +134,7 @@ fn range_errors_read_like_sentences() {
     let dir = tempfile::tempdir().expect("tmp");
     for (args, needle) in [
         (&["serve", "--autostart", "0"][..], "must be at least 1"),
-        (&["serve", "--scoring", "7"][..], "must be from 0 to 3"),
+        (&["serve", "--scoring", "8"][..], "must be from 0 to 7"),
         (
             &["serve", "--drop-actions", "1.5"][..],
             "must be from 0 to 1",

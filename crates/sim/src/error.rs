@@ -1,5 +1,5 @@
 //! The errors of this crate.
-use crate::challenge_outputs::{NoLoop, PlanningError};
+use crate::challenge_outputs::{LineLoopError, LineMapError, NoLoop, PlanningError};
 use crate::simulator::RefusalReason;
 
 /// What can go wrong when building or driving a simulator.
@@ -27,6 +27,37 @@ pub enum Error {
     /// Planning scoring cannot compute `planning.out` for this lab (the original aborts).
     #[error("planning reference: {0}")]
     Planning(#[from] PlanningError),
+    /// Scoring 4 or 7 needs a line loop from every grid position; the original hangs on a
+    /// dead end (headless) or exits.
+    #[error("grid position {slot}: {source}")]
+    NoLineLoop {
+        /// 1-based grid position.
+        slot: usize,
+        /// Why there is no loop.
+        source: LineLoopError,
+    },
+    /// Scoring 5 or 6 cannot compute its line `mapping.out` / `planning.out` from this grid
+    /// position.
+    #[error("grid position {slot}: line map: {source}")]
+    LineMap {
+        /// 1-based grid position.
+        slot: usize,
+        /// Why.
+        source: LineMapError,
+    },
+    /// The scoring mode does not exist at the chosen compatibility level.
+    #[error(
+        "scoring {mode} exists only from --compat {since} on (the line challenges); \
+         it cannot run at --compat {compat}"
+    )]
+    ScoringNeedsCompat {
+        /// The mode asked for.
+        mode: crate::ScoringMode,
+        /// The oldest level that has it.
+        since: ciberpath_proto::Compat,
+        /// The level asked for.
+        compat: ciberpath_proto::Compat,
+    },
     /// The trace's robot was refused.
     #[error("the trace robot was refused: {0:?}")]
     TraceRefused(RefusalReason),

@@ -1,5 +1,6 @@
 //! The scores of stage UpdateScores (`physics.md` §4 "Counting and penalties", §13;
-//! `protocol.md` §4; `cbrobot.cpp:620-728, 1260-1301`).
+//! `protocol.md` §4; `upstream-2026.md` §8; `cbrobot.cpp:620-728, 1260-1301`), and the scoring
+//! modes themselves ([`ScoringMode`]).
 //!
 //! * Scores update only in RUNNING simulator steps, and not for REMOVED or FINISHED robots. A
 //!   collision counts once per rising edge; competitive scoring adds CollisionWallPenalty /
@@ -14,6 +15,7 @@
 //!   every cycle nobody looks at.
 //! * **Control** (scoring 1): +10 each time the robot's cell is the next cell of the reference
 //!   loop; EndLed leaves only the penalties.
+//! * **Line modes** (scoring 4–7, 2026 only): see [`lines`].
 //! * The C fields are `unsigned int`; arithmetic here wraps the same way.
 //!
 //! The robot state machines that these scores feed are stage 8 (`simulator::update_state`).
@@ -22,9 +24,102 @@ use ciberpath_proto::{Lab, Point, RobotState, Target};
 use crate::graph::{DistanceField, DistanceFieldCache};
 use crate::robot::{PendingReturn, Robot, ScoreValue};
 use crate::sensors::target_contains;
-use crate::simulator::ScoringMode;
+use ciberpath_proto::Compat;
 use std::cell::OnceCell;
+use std::fmt;
 use std::sync::Arc;
+
+pub(crate) mod lines;
+
+/// The scoring mode, `--scoring 0..7` (`protocol.md` §4, `upstream-2026.md` §8.1): which score
+/// update and which robot state machine run, and which reference the run start computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ScoringMode {
+    /// 0: competitive (visit targets, return home).
+    #[default]
+    Competitive,
+    /// 1: control (follow the reference loop), C1.
+    Control,
+    /// 2: mapping (`mapping.out`), C2.
+    Mapping,
+    /// 3: planning (`planning.out`), C3–C5.
+    Planning,
+    /// 4: LineControl2022, follow the loop of floor lines on 1 × 1 cells (2026 only).
+    LineControl2022,
+    /// 5: LineMapping, map the floor lines (`mapping.out` 21 × 49); +10 per cycle off the
+    /// lines (2026 only).
+    LineMapping,
+    /// 6: LinePlanning, the best tour over the line graph (`planning.out`); +10 per cycle off
+    /// the lines (2026 only).
+    LinePlanning,
+    /// 7: LineControl2023, follow the loop of 45° lines on half-unit nodes (2026 only).
+    LineControl2023,
+}
+
+impl ScoringMode {
+    /// Every mode, in `--scoring` order.
+    pub const ALL: [ScoringMode; 8] = [
+        ScoringMode::Competitive,
+        ScoringMode::Control,
+        ScoringMode::Mapping,
+        ScoringMode::Planning,
+        ScoringMode::LineControl2022,
+        ScoringMode::LineMapping,
+        ScoringMode::LinePlanning,
+        ScoringMode::LineControl2023,
+    ];
+
+    /// The `--scoring` number.
+    pub fn number(self) -> u8 {
+        match self {
+            ScoringMode::Competitive => 0,
+            ScoringMode::Control => 1,
+            ScoringMode::Mapping => 2,
+            ScoringMode::Planning => 3,
+            ScoringMode::LineControl2022 => 4,
+            ScoringMode::LineMapping => 5,
+            ScoringMode::LinePlanning => 6,
+            ScoringMode::LineControl2023 => 7,
+        }
+    }
+
+    /// The mode of a `--scoring` number, `None` beyond 7.
+    pub fn from_number(n: u8) -> Option<ScoringMode> {
+        ScoringMode::ALL.get(usize::from(n)).copied()
+    }
+
+    /// The oldest compatibility level that has this mode: modes 4–7 appeared after 2022.
+    pub fn since(self) -> Compat {
+        match self {
+            ScoringMode::Competitive
+            | ScoringMode::Control
+            | ScoringMode::Mapping
+            | ScoringMode::Planning => Compat::V2022,
+            _ => Compat::V2026,
+        }
+    }
+
+    /// The original's name of the mode (`cbsimulator.cpp`'s update functions).
+    pub fn name(self) -> &'static str {
+        match self {
+            ScoringMode::Competitive => "Competitive",
+            ScoringMode::Control => "Control",
+            ScoringMode::Mapping => "Mapping",
+            ScoringMode::Planning => "Planning",
+            ScoringMode::LineControl2022 => "LineControl2022",
+            ScoringMode::LineMapping => "LineMapping",
+            ScoringMode::LinePlanning => "LinePlanning",
+            ScoringMode::LineControl2023 => "LineControl2023",
+        }
+    }
+}
+
+impl fmt::Display for ScoringMode {
+    /// `4 (LineControl2022)`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} ({})", self.number(), self.name())
+    }
+}
 
 /// `BASESCORE` of the visiting rule.
 const BASE_SCORE: u32 = 100;
@@ -136,7 +231,7 @@ pub(crate) fn return_score(d: f64, dist_at_arrival: f64) -> u32 {
 }
 
 /// The rising-edge collision count; `sign` is +1 (competitive) or −1 (control).
-fn count_collision(robot: &mut Robot, ctx: &ScoreContext<'_>, sign: i32) {
+pub(crate) fn count_collision(robot: &mut Robot, ctx: &ScoreContext<'_>, sign: i32) {
     if robot.collided() && !robot.score.collision_prev {
         let amount = ctx
             .wall_penalty

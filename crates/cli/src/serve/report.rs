@@ -141,6 +141,18 @@ pub fn score_words(scoring: ScoringMode, score: i64) -> String {
         ScoringMode::Planning => format!(
             "score {score} (penalties only, lower is better; the plan is graded against planning.out)"
         ),
+        ScoringMode::LineControl2022 | ScoringMode::LineControl2023 => format!(
+            "score {score} (line control: 10 points per point of the reference loop, less 10 per \
+             cycle off it and the collision penalties; higher is better)"
+        ),
+        ScoringMode::LineMapping | ScoringMode::LinePlanning => format!(
+            "score {score} (10 per cycle off the lines, lower is better; graded against {})",
+            if scoring == ScoringMode::LineMapping {
+                "mapping.out"
+            } else {
+                "planning.out"
+            }
+        ),
     }
 }
 

@@ -1,12 +1,14 @@
 //! The challenge outputs: what the original computes from the lab when a run of the C1–C5
 //! challenges starts, for their offline scoring (`protocol.md` §4.2–4.4) — the control loop
-//! (scoring 1), `mapping.out` (scoring 2) and `planning.out` (scoring 3).
+//! (scoring 1), `mapping.out` (scoring 2) and `planning.out` (scoring 3) — and the same for the
+//! line challenges of 2026 (`upstream-2026.md` §8.4–8.8): the line loops (scoring 4 and 7),
+//! the line `mapping.out` (5) and `planning.out` (6).
 //!
-//! All of them rest on one primitive, [`reachable`]: the line of sight between two points as
-//! `cblab.cpp:214-231` computes it — a ray from `a` towards `b` against every wall edge (the
+//! The maze outputs rest on one primitive, [`reachable`]: the line of sight between two points
+//! as `cblab.cpp:214-231` computes it — a ray from `a` towards `b` against every wall edge (the
 //! zero-thickness border is wall 0, `physics.md` §1.3), blocked iff the nearest hit is strictly
-//! closer than `b`. The functions here are pure: they return the file contents, and the caller
-//! decides where to write them.
+//! closer than `b`. The line outputs rest on [`inside_wall`]. The functions here are pure: they
+//! return the file contents, and the caller decides where to write them.
 //!
 //! ```
 //! use ciberpath_proto::{Lab, Point};
@@ -25,10 +27,19 @@
 mod cells;
 mod control;
 mod lab_map;
+mod line_loop;
+mod line_map;
+#[cfg(test)]
+mod tests;
 
 pub use cells::{shortest_cell_path, CellGraph, UNREACHABLE};
 pub use control::{cell_of, control_loop, NoLoop, MAX_LOOP_CELLS};
 pub use lab_map::{mapping_out, planning_out, PlanningError, MAX_TOUR_BEACONS};
+pub use line_loop::{
+    line_cell, line_loop_2022, line_loop_2023, line_node, LineLoopError, MAX_LINE_LOOP_2022,
+    MAX_LINE_LOOP_2023,
+};
+pub use line_map::{line_mapping_out, line_planning_out, LineGraph, LineMapError};
 
 use crate::geometry::{Sight, WallIndex};
 use ciberpath_proto::{Lab, Point};
@@ -39,4 +50,29 @@ use ciberpath_proto::{Lab, Point};
 /// not matter. Not symmetric in degenerate cases (the ray starts at `a`).
 pub fn reachable(lab: &Lab, a: Point, b: Point) -> bool {
     WallIndex::new(lab).reachable(a, b)
+}
+
+/// Whether `p` is inside one of the lab's walls, lines included (`cbLab::isInside`,
+/// `cblab.cpp:124-134`; `upstream-2026.md` §1.4): the OR over the walls of the even–odd
+/// crossing test of `cbWall::isInside`, heights ignored, the border (wall 0) excluded. For an
+/// axis-aligned rectangle the inside is [xmin, xmax) × [ymin, ymax).
+pub fn inside_wall(lab: &Lab, p: Point) -> bool {
+    lab.walls.iter().any(|w| polygon_contains(&w.corners, p))
+}
+
+/// `cbWall::isInside` (`cbwall.cpp:285-301`): an edge from corner j = i−1 to corner i counts
+/// when exactly one of its ends is above `p` and `p` is left of where it crosses `p`'s height.
+fn polygon_contains(corners: &[Point], p: Point) -> bool {
+    let Some(&last) = corners.last() else {
+        return false;
+    };
+    let mut inside = false;
+    let mut j = last;
+    for &i in corners {
+        if (i.y > p.y) != (j.y > p.y) && p.x < (j.x - i.x) * (p.y - i.y) / (j.y - i.y) + i.x {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
 }

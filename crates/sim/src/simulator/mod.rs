@@ -41,6 +41,7 @@ mod view_commands;
 use ciberpath_proto::{Buttons, Grid, Lab, LogRobot, Params, Point, RobotState};
 
 pub use check_in::{RefusalReason, RegistrationOutcome};
+pub use crate::scoring::ScoringMode;
 
 use crate::challenge_outputs;
 use crate::cmath::{degrees, PI};
@@ -57,20 +58,6 @@ pub const MAX_LATENCY: u32 = 100_000;
 pub const MESSAGE_RANGE: f64 = 8.0;
 /// Range of the GPS offsets drawn at start-up: uniform on [0, 1000).
 const GPS_OFFSET_RANGE: f64 = 1000.0;
-
-/// The scoring mode, `--scoring 0..3` (`protocol.md` §4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum ScoringMode {
-    /// 0: competitive (visit targets, return home).
-    #[default]
-    Competitive,
-    /// 1: control (follow the reference loop), C1.
-    Control,
-    /// 2: mapping (`mapping.out`), C2.
-    Mapping,
-    /// 3: planning (`planning.out`), C3–C5.
-    Planning,
-}
 
 /// Options that are not part of the original's parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -181,7 +168,8 @@ impl Simulator {
     /// # Errors
     /// [`Error::LatencyTooLarge`]; in control scoring [`Error::NoControlLoop`] when a grid
     /// position has no reference loop; in planning scoring [`Error::Planning`] when
-    /// `planning.out` cannot be computed.
+    /// `planning.out` cannot be computed; in the line modes [`Error::NoLineLoop`] /
+    /// [`Error::LineMap`] when a grid position has no line loop, map or plan.
     pub fn new(
         lab: Lab,
         grid: Grid,
@@ -211,23 +199,8 @@ impl Simulator {
             .iter()
             .map(|p| Point { x: p.x, y: p.y })
             .collect();
-        let mut control_loops = Vec::new();
-        if options.scoring == ScoringMode::Control {
-            for (i, &start) in starts.iter().enumerate() {
-                let path = challenge_outputs::control_loop(&lab, start).map_err(|source| {
-                    Error::NoControlLoop {
-                        slot: i + 1,
-                        source,
-                    }
-                })?;
-                control_loops.push(path);
-            }
-        }
-        if options.scoring == ScoringMode::Planning {
-            if let Some(&start) = starts.first() {
-                challenge_outputs::planning_out(&lab, start)?;
-            }
-        }
+        let control_loops = reference_loops(&lab, &starts, options.scoring)?;
+        check_reference_files(&lab, &starts, options.scoring)?;
         let walls = WallIndex::new(&lab);
         let mut startup = GlibcRand::default();
         let gps_offset = (
@@ -421,4 +394,65 @@ impl Simulator {
             })
             .collect()
     }
+}
+
+/// The reference loop from every grid position in scoring 1, 4 and 7 (none otherwise).
+fn reference_loops(
+    lab: &Lab,
+    starts: &[Point],
+    scoring: ScoringMode,
+) -> Result<Vec<Vec<(i32, i32)>>, Error> {
+    let line_loop = match scoring {
+        ScoringMode::Control => {
+            return starts
+                .iter()
+                .enumerate()
+                .map(|(i, &start)| {
+                    challenge_outputs::control_loop(lab, start).map_err(|source| {
+                        Error::NoControlLoop {
+                            slot: i + 1,
+                            source,
+                        }
+                    })
+                })
+                .collect();
+        }
+        ScoringMode::LineControl2022 => challenge_outputs::line_loop_2022,
+        ScoringMode::LineControl2023 => challenge_outputs::line_loop_2023,
+        _ => return Ok(Vec::new()),
+    };
+    starts
+        .iter()
+        .enumerate()
+        .map(|(i, &start)| {
+            line_loop(lab, start).map_err(|source| Error::NoLineLoop {
+                slot: i + 1,
+                source,
+            })
+        })
+        .collect()
+}
+
+/// Fails when the run start could not write its reference file: `planning.out` in scoring 3
+/// (the failure does not depend on the start), the line `mapping.out` / `planning.out` of
+/// scoring 5 / 6 from any grid position.
+fn check_reference_files(lab: &Lab, starts: &[Point], scoring: ScoringMode) -> Result<(), Error> {
+    let line_file = match scoring {
+        ScoringMode::Planning => {
+            if let Some(&start) = starts.first() {
+                challenge_outputs::planning_out(lab, start)?;
+            }
+            return Ok(());
+        }
+        ScoringMode::LineMapping => challenge_outputs::line_mapping_out,
+        ScoringMode::LinePlanning => challenge_outputs::line_planning_out,
+        _ => return Ok(()),
+    };
+    for (i, &start) in starts.iter().enumerate() {
+        line_file(lab, start).map_err(|source| Error::LineMap {
+            slot: i + 1,
+            source,
+        })?;
+    }
+    Ok(())
 }

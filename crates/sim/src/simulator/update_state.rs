@@ -1,12 +1,12 @@
 //! Stage 8, UpdateState (`physics.md` §2.8, §13; `cbsimulator.cpp:1036-1074`,
 //! `cbrobot.cpp:571-616, 739-1253`): the time limit, the simulator's state change, then every
-//! robot's state machine; in scoring 1–3 the STOPPED → RUNNING transition at Time 0 makes the
-//! challenge outputs.
+//! robot's state machine; in scoring 1–7 the STOPPED → RUNNING transition at Time 0 makes the
+//! challenge outputs (`upstream-2026.md` §8.1 for modes 4–7).
 //!
 //! Competitive machine, in priority order: RUNNING → REMOVED / STOPPED / FINISHED (EndLed) /
 //! RETURNING or FINISHED (ReturningLed); RETURNING → REMOVED / STOPPED / FINISHED (EndLed);
 //! STOPPED → the remembered state once the simulator is no longer STOPPED; FINISHED → REMOVED.
-//! The other modes only know EndLed → FINISHED.
+//! The other modes (1–7) only know EndLed → FINISHED.
 use ciberpath_proto::{RobotState, Target};
 
 use super::{ScoringMode, SimState, Simulator};
@@ -34,8 +34,23 @@ impl Simulator {
                 continue;
             }
             match mode {
-                ScoringMode::Control => {
+                ScoringMode::Control
+                | ScoringMode::LineControl2022
+                | ScoringMode::LineControl2023 => {
                     r.score.control_path = self.control_loops.get(slot).cloned();
+                }
+                ScoringMode::LineMapping => {
+                    // Checked in `new` for every grid position.
+                    if let Ok(text) = challenge_outputs::line_mapping_out(&self.lab, r.center()) {
+                        self.challenge_files.push(("mapping.out".to_string(), text));
+                    }
+                }
+                ScoringMode::LinePlanning => {
+                    // Checked in `new` for every grid position.
+                    if let Ok(text) = challenge_outputs::line_planning_out(&self.lab, r.center()) {
+                        self.challenge_files
+                            .push(("planning.out".to_string(), text));
+                    }
                 }
                 ScoringMode::Mapping => {
                     let text = challenge_outputs::mapping_out(&self.lab, r.center());
@@ -55,7 +70,8 @@ impl Simulator {
 }
 
 /// Runs the robot's state machine for `mode` (`updateStateCompetitive`, `updateStateControl`,
-/// `updateStateMapping`, `updateStatePlanning`). Returns true when the robot went from STOPPED
+/// `updateStateMapping`, `updateStatePlanning`, and the line modes' `updateStateLine…`, which
+/// behave as mapping and planning do). Returns true when the robot went from STOPPED
 /// to RUNNING at Time 0 in a non-competitive mode (the moment the reference is computed).
 fn robot_machine(
     robot: &mut Robot,
