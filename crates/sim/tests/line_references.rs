@@ -6,8 +6,14 @@
 
 mod common;
 
-use ciberpath_proto::{Lab, Point};
+use ciberpath_proto::{Compat, Lab, Point};
 use ciberpath_sim::challenge_outputs::{self, LineGraph};
+
+/// A line lab of `../shared/labs/`, read by the 2026 Row parser.
+fn line_lab(path: &str) -> Lab {
+    let text = common::shared(&format!("labs/{path}"));
+    Lab::parse_at(&text, path, Compat::V2026).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
 
 /// Grid position 1 of a grid file of `../shared/labs/`.
 fn start(grid: &str) -> Point {
@@ -49,7 +55,7 @@ const RMI_2324_C4_PLANNING: &str = concat!(
 
 #[test]
 fn rmi_2324_c4_planning_out_is_the_verified_file() {
-    let lab = common::lab("rmi-2324/C4-lab.xml");
+    let lab = line_lab("rmi-2324/C4-lab.xml");
     let got = challenge_outputs::line_planning_out(&lab, start("rmi-2324/C4-grid.xml"))
         .expect("the C4 beacons sit on nodes");
     assert_eq!(got, RMI_2324_C4_PLANNING);
@@ -57,7 +63,7 @@ fn rmi_2324_c4_planning_out_is_the_verified_file() {
 
 #[test]
 fn rmi_2223_c3_tour_is_0_1_2_0_of_length_84() {
-    let lab = common::lab("rmi-2223/C3-lab.xml");
+    let lab = line_lab("rmi-2223/C3-lab.xml");
     let got = challenge_outputs::line_planning_out(&lab, start("rmi-2223/C3-grid.xml"))
         .expect("the C3 beacons sit on nodes");
     assert!(got.ends_with("\n 0 1 2 0\n84.000000\n"), "{got}");
@@ -77,7 +83,7 @@ fn line_mapping_out_is_21_by_49_with_the_start_in_the_middle() {
         ("rmi-2223/C2a-lab.xml", "rmi-2223/C2a-grid.xml"),
         ("rmi-2324/C2-lab.xml", "rmi-2324/C2-grid.xml"),
     ] {
-        let got = challenge_outputs::line_mapping_out(&common::lab(lab), start(grid))
+        let got = challenge_outputs::line_mapping_out(&line_lab(lab), start(grid))
             .unwrap_or_else(|e| panic!("{lab}: {e}"));
         let lines: Vec<&str> = got.lines().collect();
         assert_eq!(lines.len(), 21, "{lab}");
@@ -94,9 +100,9 @@ fn line_mapping_out_is_21_by_49_with_the_start_in_the_middle() {
 
 #[test]
 fn the_c4_map_is_the_planning_map_with_i_instead_of_target_0() {
-    let lab = common::lab("rmi-2324/C4-lab.xml");
-    let map = challenge_outputs::line_mapping_out(&lab, start("rmi-2324/C4-grid.xml"))
-        .expect("a map");
+    let lab = line_lab("rmi-2324/C4-lab.xml");
+    let map =
+        challenge_outputs::line_mapping_out(&lab, start("rmi-2324/C4-grid.xml")).expect("a map");
     let expected: String = RMI_2324_C4_PLANNING
         .lines()
         .take(21)
@@ -108,7 +114,7 @@ fn the_c4_map_is_the_planning_map_with_i_instead_of_target_0() {
 
 #[test]
 fn the_line_graph_of_rmi_2223_c3_links_nodes_two_apart() {
-    let lab: Lab = common::lab("rmi-2223/C3-lab.xml");
+    let lab = line_lab("rmi-2223/C3-lab.xml");
     let graph = LineGraph::new(&lab);
     let at = |x: f64, y: f64| graph.find(Point { x, y }).expect("a node");
     // The start (4,10) and its neighbour (6,10) along the line of row 9.
@@ -123,11 +129,22 @@ fn the_line_graph_of_rmi_2223_c3_links_nodes_two_apart() {
 
 #[test]
 fn rmi_2223_c1_loop_runs_along_the_line_from_the_start() {
-    let lab = common::lab("rmi-2223/C1-lab.xml");
+    let lab = line_lab("rmi-2223/C1-lab.xml");
     let path = challenge_outputs::line_loop_2022(&lab, start("rmi-2223/C1-grid.xml"))
         .expect("C1 has a loop");
     // From (5,10) east along y = 10 to x = 10, where the line turns up.
-    assert_eq!(&path[..7], &[(5, 10), (6, 10), (7, 10), (8, 10), (9, 10), (10, 10), (10, 11)]);
+    assert_eq!(
+        &path[..7],
+        &[
+            (5, 10),
+            (6, 10),
+            (7, 10),
+            (8, 10),
+            (9, 10),
+            (10, 10),
+            (10, 11)
+        ]
+    );
     assert!(!path.contains(&(11, 10)));
     // A closed walk: each cell one unit from the next, the last one from the first.
     for (a, b) in path.iter().zip(path.iter().cycle().skip(1)) {
@@ -138,13 +155,16 @@ fn rmi_2223_c1_loop_runs_along_the_line_from_the_start() {
 #[test]
 fn rmi_2324_c1_loops_close_in_half_units() {
     for lab in ["rmi-2324/C1-lab.xml", "rmi-2324/C1a-lab.xml"] {
-        let path = challenge_outputs::line_loop_2023(&common::lab(lab), start("rmi-2324/C1-grid.xml"))
+        let path = challenge_outputs::line_loop_2023(&line_lab(lab), start("rmi-2324/C1-grid.xml"))
             .unwrap_or_else(|e| panic!("{lab}: {e}"));
         assert_eq!(path[0], (8, 20), "{lab}");
         assert_eq!(path[1], (9, 20), "{lab}");
         for (a, b) in path.iter().zip(path.iter().cycle().skip(1)) {
             let step = ((a.0 - b.0).abs(), (a.1 - b.1).abs());
-            assert!(matches!(step, (1, 0) | (0, 1) | (1, 1)), "{lab}: {a:?} → {b:?}");
+            assert!(
+                matches!(step, (1, 0) | (0, 1) | (1, 1)),
+                "{lab}: {a:?} → {b:?}"
+            );
         }
         // Some step is diagonal: the lab has 45° lines.
         assert!(

@@ -4,7 +4,7 @@
 //!
 //! Both walk the floor lines from the robot's start, heading 0°, with a blind first step of one
 //! unit of their grid to +x. At every point they try the relative turns in a fixed order, testing
-//! a probe point just ahead with [`inside_wall`](super::inside_wall), and take the first one that
+//! a probe point just ahead with `Lab::is_inside`, and take the first one that
 //! lies on a line; the walk ends when it steps back onto the start point. The loop is the list of
 //! points visited, start first, start not repeated at the end.
 //!
@@ -17,7 +17,6 @@
 //! unit on both axes. Where the original hangs (a dead end shows a modal box that a headless run
 //! never dismisses), walks forever or writes past its array, these functions return an error.
 
-use super::inside_wall;
 use ciberpath_proto::{Lab, Point};
 use std::collections::BTreeSet;
 use std::f64::consts::PI;
@@ -141,7 +140,7 @@ impl Walk {
                     x: px + heading.cos() * self.probe,
                     y: py + heading.sin() * self.probe,
                 };
-                inside_wall(lab, probe).then_some((d, heading))
+                lab.is_inside(probe).then_some((d, heading))
             });
             let Some((d, heading)) = turn else {
                 return Err(LineLoopError::DeadEnd { x: px, y: py });

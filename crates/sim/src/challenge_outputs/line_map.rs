@@ -7,7 +7,7 @@
 //! bottom (written last). The floor lines join the nodes (2cx, 2cy); node (2cx, 2cy) sits at
 //! L[(cy−iy)·2 + mh/2][(cx−ix)·2 + mw/2], (ix, iy) being the start's cell
 //! ((int)(X₀/2), (int)(Y₀/2)). A mark is drawn where its probe point is
-//! [inside a wall](super::inside_wall):
+//! inside a wall (`Lab::is_inside`):
 //!
 //! | mark | cy | cx | probe | at (line, column) |
 //! |---|---|---|---|---|
@@ -27,7 +27,7 @@
 
 use super::cells::{best_tour, MAXINT, UNREACHABLE};
 use super::control::cell_of;
-use super::{inside_wall, MAX_TOUR_BEACONS};
+use super::MAX_TOUR_BEACONS;
 use ciberpath_proto::{Lab, Point};
 use std::f64::consts::SQRT_2;
 
@@ -150,29 +150,65 @@ impl LineMap {
     }
 }
 
+/// One row of the module doc's table of marks.
+struct MarkKind {
+    mark: u8,
+    /// The node rows cy.
+    cy: std::ops::Range<i64>,
+    /// The node columns are 1..cx_end.
+    cx_end: i64,
+    /// The probe point's offset from the node (2cx, 2cy), in lab units.
+    probe: (f64, f64),
+    /// The mark's (line, column) offset from the node's.
+    at: (i64, i64),
+}
+
 /// Steps of the map (module doc): the four kinds of marks, then `I`.
 fn line_map(lab: &Lab, start: Point) -> Result<LineMap, LineMapError> {
     let mut map = LineMap::new(lab, start)?;
     let cells_w = i64::from(lab.width as i32) / 2;
     let cells_h = i64::from(lab.height as i32) / 2;
     let map_w = map.width;
-    // (mark, cy range, cx end, probe offset from the node, map offset from the node).
-    let kinds: [(u8, i64, i64, i64, (f64, f64), (i64, i64)); 4] = [
-        (b'|', 1, cells_h - 1, cells_w, (0.0, 0.5), (1, 0)),
-        (b'-', 1, cells_h, map_w - 1, (0.5, 0.0), (0, 1)),
-        (b'/', 1, cells_h - 1, map_w - 1, (0.5, 0.5), (1, 1)),
-        (b'\\', 2, cells_h, map_w - 1, (0.5, -0.5), (-1, 1)),
+    let kinds = [
+        MarkKind {
+            mark: b'|',
+            cy: 1..cells_h - 1,
+            cx_end: cells_w,
+            probe: (0.0, 0.5),
+            at: (1, 0),
+        },
+        MarkKind {
+            mark: b'-',
+            cy: 1..cells_h,
+            cx_end: map_w - 1,
+            probe: (0.5, 0.0),
+            at: (0, 1),
+        },
+        MarkKind {
+            mark: b'/',
+            cy: 1..cells_h - 1,
+            cx_end: map_w - 1,
+            probe: (0.5, 0.5),
+            at: (1, 1),
+        },
+        MarkKind {
+            mark: b'\\',
+            cy: 2..cells_h,
+            cx_end: map_w - 1,
+            probe: (0.5, -0.5),
+            at: (-1, 1),
+        },
     ];
-    for (mark, cy_first, cy_end, cx_end, (px, py), (dl, dc)) in kinds {
-        for cy in cy_first..cy_end {
-            for cx in 1..cx_end {
+    for kind in kinds {
+        for cy in kind.cy {
+            for cx in 1..kind.cx_end {
                 let probe = Point {
-                    x: cx as f64 * 2.0 + px,
-                    y: cy as f64 * 2.0 + py,
+                    x: cx as f64 * 2.0 + kind.probe.0,
+                    y: cy as f64 * 2.0 + kind.probe.1,
                 };
-                if inside_wall(lab, probe) {
+                if lab.is_inside(probe) {
                     let (ly, lx) = map.node(cx, cy);
-                    map.set((ly + dl, lx + dc), mark, probe)?;
+                    map.set((ly + kind.at.0, lx + kind.at.1), kind.mark, probe)?;
                 }
             }
         }
@@ -258,7 +294,7 @@ fn float_steps(first: f32, end: f64) -> impl Iterator<Item = f64> {
 
 impl LineGraph {
     /// The links of `lab`: horizontal and vertical of cost 2, `/` and `\` diagonals of cost
-    /// 2√2, each in both directions where its probe point is [inside a wall](super::inside_wall).
+    /// 2√2, each in both directions where its probe point is inside a wall (`Lab::is_inside`).
     pub fn new(lab: &Lab) -> LineGraph {
         let (w, h) = (lab.width, lab.height);
         let diagonal = 2.0 * SQRT_2;
@@ -277,7 +313,7 @@ impl LineGraph {
                         x: x + px,
                         y: y + py,
                     };
-                    if inside_wall(lab, probe) {
+                    if lab.is_inside(probe) {
                         let from = Point { x, y };
                         let to = Point {
                             x: x + dx,

@@ -7,7 +7,7 @@
 //! The maze outputs rest on one primitive, [`reachable`]: the line of sight between two points
 //! as `cblab.cpp:214-231` computes it — a ray from `a` towards `b` against every wall edge (the
 //! zero-thickness border is wall 0, `physics.md` §1.3), blocked iff the nearest hit is strictly
-//! closer than `b`. The line outputs rest on [`inside_wall`]. The functions here are pure: they
+//! closer than `b`. The line outputs rest on `Lab::is_inside` (`upstream-2026.md` §1.4). The functions here are pure: they
 //! return the file contents, and the caller decides where to write them.
 //!
 //! ```
@@ -50,29 +50,4 @@ use ciberpath_proto::{Lab, Point};
 /// not matter. Not symmetric in degenerate cases (the ray starts at `a`).
 pub fn reachable(lab: &Lab, a: Point, b: Point) -> bool {
     WallIndex::new(lab).reachable(a, b)
-}
-
-/// Whether `p` is inside one of the lab's walls, lines included (`cbLab::isInside`,
-/// `cblab.cpp:124-134`; `upstream-2026.md` §1.4): the OR over the walls of the even–odd
-/// crossing test of `cbWall::isInside`, heights ignored, the border (wall 0) excluded. For an
-/// axis-aligned rectangle the inside is [xmin, xmax) × [ymin, ymax).
-pub fn inside_wall(lab: &Lab, p: Point) -> bool {
-    lab.walls.iter().any(|w| polygon_contains(&w.corners, p))
-}
-
-/// `cbWall::isInside` (`cbwall.cpp:285-301`): an edge from corner j = i−1 to corner i counts
-/// when exactly one of its ends is above `p` and `p` is left of where it crosses `p`'s height.
-fn polygon_contains(corners: &[Point], p: Point) -> bool {
-    let Some(&last) = corners.last() else {
-        return false;
-    };
-    let mut inside = false;
-    let mut j = last;
-    for &i in corners {
-        if (i.y > p.y) != (j.y > p.y) && p.x < (j.x - i.x) * (p.y - i.y) / (j.y - i.y) + i.x {
-            inside = !inside;
-        }
-        j = i;
-    }
-    inside
 }

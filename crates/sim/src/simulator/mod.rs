@@ -40,8 +40,8 @@ mod view_commands;
 
 use ciberpath_proto::{Buttons, Grid, Lab, LogRobot, Params, Point, RobotState};
 
-pub use check_in::{RefusalReason, RegistrationOutcome};
 pub use crate::scoring::ScoringMode;
+pub use check_in::{RefusalReason, RegistrationOutcome};
 
 use crate::challenge_outputs;
 use crate::cmath::{degrees, PI};
