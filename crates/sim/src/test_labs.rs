@@ -1,5 +1,5 @@
 //! Test support: small hand-made labs for the unit tests of the geometry, graph and challenge
-//! outputs modules.
+//! outputs modules, and the line labs of the line scores.
 use ciberpath_proto::{Lab, Point, Wall};
 
 /// A point.
@@ -12,6 +12,22 @@ pub fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Wall {
     Wall {
         height: 4.0,
         corners: vec![p(x0, y0), p(x1, y0), p(x1, y1), p(x0, y1)],
+    }
+}
+
+/// A 0.2-wide floor line (height 0) from `a` to `b`, its ends cut square at `a` and `b`, as the
+/// 2026 Row parser makes them (`upstream-2026.md` §1.2).
+pub fn line(a: Point, b: Point) -> Wall {
+    let len = ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt();
+    let (nx, ny) = (-(b.y - a.y) / len * 0.1, (b.x - a.x) / len * 0.1);
+    Wall {
+        height: 0.0,
+        corners: vec![
+            p(a.x - nx, a.y - ny),
+            p(b.x - nx, b.y - ny),
+            p(b.x + nx, b.y + ny),
+            p(a.x + nx, a.y + ny),
+        ],
     }
 }
 

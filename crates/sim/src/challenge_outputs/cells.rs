@@ -192,6 +192,29 @@ pub(crate) fn best_tour(dist: &[Vec<f64>]) -> (Vec<usize>, f64) {
     (best_path, best_dist)
 }
 
+/// The tour lines of `planning.out` (`cbrobot.cpp:1196-1245`): ` 0 i j … 0` and the length
+/// (`%f`), each ended by `\n`. `nodes` are the beacons' graph nodes in beacon order and `dist`
+/// the graph distance between two of them, computed once per pair (bi < bf) into the
+/// original's symmetric matrix, unset entries `MAXINT`; then [`best_tour`].
+pub(crate) fn tour_text<N>(nodes: &[N], dist: impl Fn(&N, &N) -> f64) -> String {
+    let n = nodes.len();
+    let mut matrix = vec![vec![MAXINT; n]; n];
+    for bi in 0..n {
+        for bf in bi + 1..n {
+            let d = dist(&nodes[bi], &nodes[bf]);
+            matrix[bi][bf] = d;
+            matrix[bf][bi] = d;
+        }
+    }
+    let (tour, length) = best_tour(&matrix);
+    let mut out = String::new();
+    for b in tour {
+        out.push_str(&format!(" {b}"));
+    }
+    out.push_str(&format!("\n{length:.6}\n"));
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

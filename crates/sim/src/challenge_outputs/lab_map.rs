@@ -22,7 +22,7 @@
 //! are reproduced with a flat row-major buffer; a write outside the whole buffer (undefined in
 //! the original) is dropped.
 
-use super::cells::{best_tour, CellGraph, MAXINT};
+use super::cells::{tour_text, CellGraph};
 use super::control::cell_of;
 use crate::geometry::{Sight, WallIndex};
 use ciberpath_proto::{Lab, Point};
@@ -250,19 +250,7 @@ pub fn planning_out(lab: &Lab, start: Point) -> Result<String, PlanningError> {
             })?;
             nodes.push(node);
         }
-        let mut dist = vec![vec![MAXINT; n]; n];
-        for bi in 0..n {
-            for bf in bi + 1..n {
-                let d = graph.dist(nodes[bi], nodes[bf]);
-                dist[bi][bf] = d;
-                dist[bf][bi] = d;
-            }
-        }
-        let (tour, length) = best_tour(&dist);
-        for b in tour {
-            out.push_str(&format!(" {b}"));
-        }
-        out.push_str(&format!("\n{length:.6}\n"));
+        out.push_str(&tour_text(&nodes, |&a, &b| graph.dist(a, b)));
     }
     Ok(out)
 }

@@ -158,36 +158,7 @@ impl Walk {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::test_labs::{lab, p, rect};
-
-    /// A 0.2-wide line from (x0, y) to (x1, y).
-    fn hline(x0: f64, x1: f64, y: f64) -> ciberpath_proto::Wall {
-        let mut w = rect(x0 - 0.1, y - 0.1, x1 + 0.1, y + 0.1);
-        w.height = 0.0;
-        w
-    }
-
-    /// A 0.2-wide line from (x, y0) to (x, y1).
-    fn vline(x: f64, y0: f64, y1: f64) -> ciberpath_proto::Wall {
-        let mut w = rect(x - 0.1, y0 - 0.1, x + 0.1, y1 + 0.1);
-        w.height = 0.0;
-        w
-    }
-
-    /// A 0.2-wide diagonal line from `a` to `b`, ends cut square (as the 2026 Row parser).
-    fn dline(a: Point, b: Point) -> ciberpath_proto::Wall {
-        let len = ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt();
-        let (nx, ny) = (-(b.y - a.y) / len * 0.1, (b.x - a.x) / len * 0.1);
-        ciberpath_proto::Wall {
-            height: 0.0,
-            corners: vec![
-                p(a.x - nx, a.y - ny),
-                p(b.x - nx, b.y - ny),
-                p(b.x + nx, b.y + ny),
-                p(a.x + nx, a.y + ny),
-            ],
-        }
-    }
+    use crate::test_labs::{lab, line, p};
 
     /// The square of lines (2,2)–(6,2)–(6,6)–(2,6).
     fn square() -> Lab {
@@ -195,10 +166,10 @@ mod tests {
             8.0,
             8.0,
             vec![
-                hline(2.0, 6.0, 2.0),
-                hline(2.0, 6.0, 6.0),
-                vline(2.0, 2.0, 6.0),
-                vline(6.0, 2.0, 6.0),
+                line(p(2.0, 2.0), p(6.0, 2.0)),
+                line(p(2.0, 6.0), p(6.0, 6.0)),
+                line(p(2.0, 2.0), p(2.0, 6.0)),
+                line(p(6.0, 2.0), p(6.0, 6.0)),
             ],
         )
     }
@@ -231,7 +202,7 @@ mod tests {
         // A T junction at (4,2) with a short line down to (4,1): the right turn (down) is
         // taken before straight on, and the line's end is a dead end.
         let mut l = square();
-        l.walls.push(vline(4.0, 1.0, 2.0));
+        l.walls.push(line(p(4.0, 1.0), p(4.0, 2.0)));
         assert_eq!(
             line_loop_2022(&l, p(2.0, 2.0)),
             Err(LineLoopError::DeadEnd { x: 4.0, y: 1.0 })
@@ -240,7 +211,7 @@ mod tests {
 
     #[test]
     fn mode_4_line_that_ends_is_a_dead_end() {
-        let l = lab(8.0, 4.0, vec![hline(1.0, 4.0, 2.0)]);
+        let l = lab(8.0, 4.0, vec![line(p(1.0, 2.0), p(4.0, 2.0))]);
         assert_eq!(
             line_loop_2022(&l, p(1.0, 2.0)),
             Err(LineLoopError::DeadEnd { x: 4.0, y: 2.0 })
@@ -264,9 +235,9 @@ mod tests {
             8.0,
             8.0,
             vec![
-                hline(2.0, 6.0, 2.0),
-                vline(6.0, 2.0, 6.0),
-                dline(p(2.0, 2.0), p(6.0, 6.0)),
+                line(p(2.0, 2.0), p(6.0, 2.0)),
+                line(p(6.0, 2.0), p(6.0, 6.0)),
+                line(p(2.0, 2.0), p(6.0, 6.0)),
             ],
         );
         let path = line_loop_2023(&l, p(2.0, 2.0)).expect("a loop");
@@ -284,10 +255,10 @@ mod tests {
             70.0,
             70.0,
             vec![
-                hline(2.0, 68.0, 2.0),
-                hline(2.0, 68.0, 68.0),
-                vline(2.0, 2.0, 68.0),
-                vline(68.0, 2.0, 68.0),
+                line(p(2.0, 2.0), p(68.0, 2.0)),
+                line(p(2.0, 68.0), p(68.0, 68.0)),
+                line(p(2.0, 2.0), p(2.0, 68.0)),
+                line(p(68.0, 2.0), p(68.0, 68.0)),
             ],
         );
         assert_eq!(

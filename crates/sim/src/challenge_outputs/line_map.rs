@@ -25,7 +25,7 @@
 //! cell or two of the lab's edge, or a target far from it) is written outside the original's
 //! array: undefined behaviour there, [`LineMapError::OutsideMap`] here.
 
-use super::cells::{best_tour, MAXINT, UNREACHABLE};
+use super::cells::{tour_text, UNREACHABLE};
 use super::control::cell_of;
 use super::MAX_TOUR_BEACONS;
 use ciberpath_proto::{Lab, Point};
@@ -259,19 +259,7 @@ pub fn line_planning_out(lab: &Lab, start: Point) -> Result<String, LineMapError
             })?;
             nodes.push(node);
         }
-        let mut dist = vec![vec![MAXINT; n]; n];
-        for bi in 0..n {
-            for bf in bi + 1..n {
-                let d = graph.dist(nodes[bi], nodes[bf]);
-                dist[bi][bf] = d;
-                dist[bf][bi] = d;
-            }
-        }
-        let (tour, length) = best_tour(&dist);
-        for b in tour {
-            out.push_str(&format!(" {b}"));
-        }
-        out.push_str(&format!("\n{length:.6}\n"));
+        out.push_str(&tour_text(&nodes, |&a, &b| graph.dist(a, b)));
     }
     Ok(out)
 }

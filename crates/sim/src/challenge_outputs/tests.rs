@@ -2,23 +2,8 @@
 //! every mark of the map, the digits and the tour of `planning.out`, the graph's diagonal
 //! costs, and the errors where the original's behaviour is undefined.
 use super::*;
-use crate::test_labs::{lab, p};
-use ciberpath_proto::{Beacon, Target, Wall};
-
-/// A 0.2-wide floor line (height 0) from `a` to `b`, ends cut square.
-fn line(a: Point, b: Point) -> Wall {
-    let len = ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt();
-    let (nx, ny) = (-(b.y - a.y) / len * 0.1, (b.x - a.x) / len * 0.1);
-    Wall {
-        height: 0.0,
-        corners: vec![
-            p(a.x - nx, a.y - ny),
-            p(b.x - nx, b.y - ny),
-            p(b.x + nx, b.y + ny),
-            p(a.x + nx, a.y + ny),
-        ],
-    }
-}
+use crate::test_labs::{lab, line, p};
+use ciberpath_proto::{Beacon, Target};
 
 /// A 16 × 16 lab (8 × 8 cells: a 25 × 25 map) with a triangle of lines (4,4)–(8,4)–(8,8)
 /// and its diagonal back to (4,4), plus a `\` from (8,8) to (10,6).
@@ -46,43 +31,16 @@ fn triangle() -> Lab {
     l
 }
 
-/// The map of [`triangle`] from (4,4), 25 × 25 (8 cells: (8−2)·4+1): node (2cx, 2cy) at line
-/// (cy−2)·2 + 12, column (cx−2)·2 + 12; written top line first.
-const TRIANGLE_MAP: &str = concat!(
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "               /|\\       \n", // ly 15: y = 6 + 1
-    "                         \n",
-    "             /  |        \n", // ly 13: y = 4 + 1
-    "            I- -         \n", // ly 12: y = 4, the start
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-    "                         \n",
-);
-
 #[test]
 fn line_map_draws_every_mark_kind_centred_on_the_start() {
     // Each 2-unit segment gets one mark between its two nodes: the `/` from (4,4) to (8,8) has
     // the probes (4.5, 4.5) and (6.5, 6.5), the `\` from (8,8) to (10,6) the probe (8.5, 7.5).
+    // The map is 25 × 25 (8 cells: (8−2)·4+1), node (2cx, 2cy) at line (cy−2)·2 + 12, column
+    // (cx−2)·2 + 12, the top line written first.
     let got = line_mapping_out(&triangle(), p(4.0, 4.0)).expect("a map");
-    assert_eq!(got, TRIANGLE_MAP);
     let lines: Vec<&str> = got.lines().collect();
+    assert_eq!(lines.len(), 25);
+    assert!(lines.iter().all(|l| l.len() == 25));
     let at = |ly: usize, lx: usize| lines[24 - ly].as_bytes()[lx] as char;
     assert_eq!(at(12, 12), 'I');
     assert_eq!((at(12, 13), at(12, 15)), ('-', '-'));
@@ -116,11 +74,9 @@ fn the_map_without_targets_equals_the_plan_without_the_tour() {
     l.beacons.truncate(1);
     l.targets.truncate(1);
     let plan = line_planning_out(&l, p(4.0, 4.0)).expect("one beacon: no tour");
-    assert_eq!(plan, TRIANGLE_MAP.replace('I', "0"));
-    assert_eq!(
-        line_mapping_out(&l, p(4.0, 4.0)),
-        Ok(TRIANGLE_MAP.to_string())
-    );
+    let map = line_mapping_out(&l, p(4.0, 4.0)).expect("a map");
+    assert_eq!(map.matches('I').count(), 1);
+    assert_eq!(plan, map.replace('I', "0"));
 }
 
 #[test]

@@ -2,33 +2,16 @@
 //! the robot put at chosen poses on hand-made line labs: the loop points in order, −10 per cycle
 //! off the loop, the tight-curve rule of mode 7, +10 per cycle off the lines in modes 5 and 6,
 //! EndLed, and the reference files written at the start.
+use super::common;
 use crate::challenge_outputs::{
     line_loop_2022, line_loop_2023, line_mapping_out, line_planning_out,
 };
+use crate::test_labs::{line, p};
 use crate::{RegistrationOutcome, ScoringMode, SimOptions, SimState, Simulator};
 use ciberpath_proto::{
-    Actions, Beacon, Grid, GridPosition, Lab, Params, Point, Registration, RequestedId,
+    Actions, Beacon, Compat, Grid, GridPosition, Lab, Params, Point, Registration, RequestedId,
     RobotRegistration, RobotState, Target, Wall,
 };
-
-fn p(x: f64, y: f64) -> Point {
-    Point { x, y }
-}
-
-/// A 0.2-wide floor line (height 0) from `a` to `b`, ends cut square.
-fn line(a: Point, b: Point) -> Wall {
-    let len = ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt();
-    let (nx, ny) = (-(b.y - a.y) / len * 0.1, (b.x - a.x) / len * 0.1);
-    Wall {
-        height: 0.0,
-        corners: vec![
-            p(a.x - nx, a.y - ny),
-            p(b.x - nx, b.y - ny),
-            p(b.x + nx, b.y + ny),
-            p(a.x + nx, a.y + ny),
-        ],
-    }
-}
 
 fn lab(walls: Vec<Wall>) -> Lab {
     Lab {
@@ -41,7 +24,8 @@ fn lab(walls: Vec<Wall>) -> Lab {
     }
 }
 
-/// A robot registered at `start`, the run started: Time 0, RUNNING, the reference made.
+/// A robot registered at `start`, the run started: Time 0, RUNNING, the reference made. No
+/// noise, the score sensor on, no collision penalty.
 fn running(lab: Lab, start: Point, scoring: ScoringMode) -> Simulator {
     let grid = Grid {
         positions: vec![GridPosition {
@@ -51,8 +35,13 @@ fn running(lab: Lab, start: Point, scoring: ScoringMode) -> Simulator {
         }],
     };
     let mut params = crate::noiseless(Params::default());
-    params.score_sensor = true;
     params.collision_wall_penalty = 0;
+    running_with(lab, grid, params, scoring)
+}
+
+/// Robot 1 registered on `grid`, the run started, with `params` (the score sensor forced on).
+fn running_with(lab: Lab, grid: Grid, mut params: Params, scoring: ScoringMode) -> Simulator {
+    params.score_sensor = true;
     let options = SimOptions {
         scoring,
         ..SimOptions::default()
@@ -283,4 +272,39 @@ fn line_modes_refuse_labs_without_their_reference() {
                 .into()
         )
     );
+}
+
+#[test]
+fn rmi_2223_c1_straight_drive_scores_50_then_0_then_minus_50() {
+    // The spec's verified run (`upstream-2026.md` §8.4): straight at (0.1, 0.1) from (5,10),
+    // here with the noise off.
+    let path = "rmi-2223/C1-lab.xml";
+    let text = common::shared(&format!("labs/{path}"));
+    let lab = Lab::parse_at(&text, path, Compat::V2026).unwrap_or_else(|e| panic!("{e}"));
+    let grid = common::grid("rmi-2223/C1-grid.xml");
+    let params = crate::noiseless(common::params("rmi-2223/C1-config.xml"));
+    let mut sim = running_with(lab, grid, params, ScoringMode::LineControl2022);
+    let go = Actions {
+        left_motor: Some(0.1),
+        right_motor: Some(0.1),
+        ..Actions::default()
+    };
+    let mut scores = vec![0];
+    for _ in 0..70 {
+        sim.begin_step();
+        assert_eq!(sim.apply_actions(1, &go), Ok(()));
+        sim.step();
+        let score = sim.measures(1).and_then(|m| m.score).expect("score sensor");
+        assert_eq!(score.collisions, 0, "the lines are not obstacles");
+        scores.push(score.score);
+    }
+    // +10 per cell along the line (cells 6..10, entered at x ≥ 5.5, 6.5, …), none lost.
+    assert_eq!(scores[50], 50);
+    assert!(scores[..=55].windows(2).all(|w| w[1] >= w[0]), "{scores:?}");
+    // The line turns up at x = 10; from x ≥ 10.5 (cell 11, no loop cell) −10 per cycle.
+    assert_eq!(scores[55], 50);
+    assert_eq!(scores[60], 0);
+    assert_eq!(scores[65], -50);
+    let (x, y, _) = sim.true_pose(1).expect("robot 1");
+    assert!(x > 11.0 && (y - 10.0).abs() < 1e-9, "({x}, {y})");
 }
