@@ -3,8 +3,31 @@
 //!
 //! Each returns a closure clap accepts as `value_parser = …`; clap prefixes the message with the
 //! flag and the value (`invalid value '0' for '--seeds <N>': must be at least 1`).
+//!
+//! [`CompatArg`] is the `--compat 2022|2026` flag of `serve`, `trace`, `run` and `bench`: the one
+//! place the command line reads the compatibility level (`upstream-2026.md`), which then travels
+//! with the scenario ([`crate::scenario::ScenarioFiles::compat`]).
 use std::fmt::Display;
 use std::str::FromStr;
+
+use ciberpath_proto::Compat;
+
+/// `--compat 2022|2026`, flattened into a command's arguments.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct CompatArg {
+    /// The original simulator to follow: 2026, the maintained upstream (line sensor in every
+    /// Measures, 7 more draws per robot per step, line labs, <Reset/>), or 2022, v2.2.7 (the
+    /// Pathfinder challenge's version).
+    #[arg(long, value_name = "2022|2026", default_value_t = Compat::V2026,
+          value_parser = compat_level)]
+    pub compat: Compat,
+}
+
+/// A compatibility level: `2022` or `2026`.
+fn compat_level(text: &str) -> Result<Compat, String> {
+    text.parse::<Compat>()
+        .map_err(|_| "must be 2022 or 2026".to_string())
+}
 
 /// A number of type `T` no smaller than `min`.
 pub fn at_least<T>(min: T) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static
@@ -59,6 +82,16 @@ fn number<T: FromStr>(text: &str, range: &str) -> Result<T, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn compat_accepts_the_two_years_only() {
+        assert_eq!(compat_level("2022"), Ok(Compat::V2022));
+        assert_eq!(compat_level("2026"), Ok(Compat::V2026));
+        assert_eq!(
+            compat_level("2024"),
+            Err("must be 2022 or 2026".to_string())
+        );
+    }
 
     #[test]
     fn at_least_accepts_the_bound_and_refuses_below_it_in_words() {

@@ -126,6 +126,7 @@ impl GeneratedMaze {
             params,
             lab_source: self.name.clone(),
             distance_fields: Default::default(),
+            compat: Default::default(),
         })
     }
 }

@@ -217,6 +217,8 @@ struct FileArgs {
     /// uses the Pathfinder challenge's SimTime of 5000 cycles and `trace` sets every noise to 0.
     #[arg(long, value_name = "FILE")]
     param: Option<PathBuf>,
+    #[command(flatten)]
+    compat: ciberpath::args::CompatArg,
 }
 
 impl FileArgs {
@@ -225,6 +227,7 @@ impl FileArgs {
             lab: self.lab.clone(),
             grid: self.grid.clone(),
             param: self.param.clone(),
+            compat: self.compat.compat,
         }
     }
 }
@@ -305,6 +308,8 @@ struct TraceArgs {
     /// Seed given to the generator just before cycle 1.
     #[arg(long, default_value_t = 1, value_name = "S")]
     seed: u32,
+    #[command(flatten)]
+    compat: ciberpath::args::CompatArg,
 }
 
 impl TraceArgs {
@@ -313,6 +318,7 @@ impl TraceArgs {
             lab: self.lab.clone(),
             grid: self.grid.clone(),
             param: self.param.clone(),
+            compat: self.compat.compat,
         }
     }
 }
@@ -362,6 +368,7 @@ fn serve(args: ServeArgs) -> Result<(), CliError> {
     let options = SimOptions {
         scoring: scoring_mode(args.scoring),
         seed: args.seed,
+        compat: scenario.compat,
     };
     let config = ServeConfig {
         bind: args.bind,

@@ -187,6 +187,7 @@ pub fn run_observed(
     let options = SimOptions {
         scoring: ScoringMode::Competitive,
         seed,
+        compat: scenario.compat,
     };
     let mut sim = Simulator::new(
         scenario.lab.clone(),

@@ -7,7 +7,7 @@
 //! default maze with its grid (not an official file).
 use std::path::{Path, PathBuf};
 
-use ciberpath_proto::{Grid, Lab, Params};
+use ciberpath_proto::{Compat, Grid, Lab, Params};
 use ciberpath_sim::graph::DistanceFieldCache;
 
 use crate::error::{read_file, CliError};
@@ -55,6 +55,8 @@ pub struct Scenario {
     /// The return score's distance fields, built by the first run that needs one and shared by
     /// every run of this scenario (and of its clones), e.g. the noise seeds of a bench case.
     pub distance_fields: DistanceFieldCache,
+    /// The version of the original the lab was read for and the runs follow (`--compat`).
+    pub compat: Compat,
 }
 
 /// The files named on a command line, and the rule that pairs a lab with its grid.
@@ -81,6 +83,8 @@ pub struct ScenarioFiles {
     pub grid: Option<PathBuf>,
     /// `--param`.
     pub param: Option<PathBuf>,
+    /// `--compat`: how the lab is read and what the simulator does.
+    pub compat: Compat,
 }
 
 /// Where a lab or grid file was named: for the error that says what to add.
@@ -148,6 +152,7 @@ impl ScenarioFiles {
             params,
             lab_source,
             distance_fields: Default::default(),
+            compat: self.compat,
         })
     }
 }

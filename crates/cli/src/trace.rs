@@ -75,6 +75,7 @@ pub fn run(
         params,
         &inputs,
         seed,
+        scenario.compat,
         &mut counted,
     ) {
         Err(ciberpath_sim::Error::Io(e)) if is_closed_pipe(&e) => return Ok(counted.lines),

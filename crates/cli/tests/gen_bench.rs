@@ -16,7 +16,7 @@ use ciberpath_agent::known_map::{from_lab, token_of};
 use ciberpath_agent::map::{Cell, Dir};
 use ciberpath_agent::testmaze::TestMaze;
 use ciberpath_agent::AgentConfig;
-use ciberpath_proto::{Grid, Lab, Params};
+use ciberpath_proto::{Compat, Grid, Lab, Params};
 use common::shared;
 
 fn ciberpath(args: &[&str]) -> Output {
@@ -452,7 +452,7 @@ fn official_labs_run_through_case_and_the_bound_is_below_the_known_map_agent() {
     .map(|(i, (lab, grid, pos))| {
         parse_case(&official(lab, grid, pos))
             .expect("parses")
-            .load(i, &params)
+            .load(i, &params, Compat::V2022)
             .expect("loads")
     })
     .collect();

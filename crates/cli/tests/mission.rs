@@ -12,7 +12,7 @@ use ciberpath::run::{run, RunReport};
 use ciberpath::scenario::{Scenario, ScenarioFiles};
 use ciberpath_agent::testmaze::TestMaze;
 use ciberpath_agent::AgentConfig;
-use ciberpath_proto::{Grid, Lab, Params};
+use ciberpath_proto::{Compat, Grid, Lab, Params};
 use common::shared;
 
 fn official_params() -> Params {
@@ -28,6 +28,7 @@ fn official(lab: &str, grid: &str) -> Scenario {
         lab: Some(shared(&format!("labs/pathfinder/{lab}"))),
         grid: Some(shared(&format!("labs/pathfinder/{grid}"))),
         param: Some(shared("labs/pathfinder/PathFinderDefaultConfig.xml")),
+        compat: Compat::V2022,
     }
     .load()
     .expect("official files load")
@@ -45,6 +46,7 @@ fn generated(i: u64) -> Scenario {
         params: official_params(),
         lab_source: name,
         distance_fields: Default::default(),
+        compat: Compat::V2022,
     }
 }
 

@@ -20,7 +20,7 @@ use ciberpath::record::{Outcome, Recording};
 use ciberpath::scenario::{pathfinder_params, Scenario, ScenarioFiles};
 use ciberpath_agent::testmaze::TestMaze;
 use ciberpath_agent::AgentConfig;
-use ciberpath_proto::{Grid, Lab, Params};
+use ciberpath_proto::{Compat, Grid, Lab, Params};
 use common::shared;
 
 fn golden(name: &str) -> PathBuf {
@@ -56,6 +56,7 @@ fn record_run() -> Recording {
         params: pathfinder_params(Params::default()),
         lab_source: name.into(),
         distance_fields: Default::default(),
+        compat: Compat::V2022,
     };
     let start = [maze.start().row, maze.start().col];
     let token = [maze.token().row, maze.token().col];
@@ -85,6 +86,7 @@ fn failed_recording() -> Recording {
         lab: Some(shared("labs/pathfinder/pathFinder_PC_Scenario1_lab.xml")),
         grid: Some(shared("labs/pathfinder/pathGridPC_Scenario1.xml")),
         param: Some(shared("labs/pathfinder/PathFinderDefaultConfig.xml")),
+        compat: Compat::V2022,
     }
     .load()
     .expect("official files load");

@@ -13,7 +13,9 @@
 use std::io::Write;
 
 use ciberpath_proto::cfmt::{d, g};
-use ciberpath_proto::{Actions, Grid, Lab, Params, Registration, RequestedId, RobotRegistration};
+use ciberpath_proto::{
+    Actions, Compat, Grid, Lab, Params, Registration, RequestedId, RobotRegistration,
+};
 
 use crate::cmath::degrees;
 use crate::error::Error;
@@ -39,7 +41,7 @@ fn fixed(v: f64, decimals: usize) -> String {
     format!("{sign}{:.*}", decimals, v.abs())
 }
 
-/// Runs the trace and writes its lines to `out`.
+/// Runs the trace at the level `compat` and writes its lines to `out`.
 ///
 /// # Errors
 /// [`Error`] from [`Simulator::new`], [`Error::TraceRefused`] if the grid has no position 1, and
@@ -50,11 +52,13 @@ pub fn run_trace(
     params: Params,
     inputs: &[(f64, f64)],
     seed: u32,
+    compat: Compat,
     out: &mut impl Write,
 ) -> Result<(), Error> {
     let options = SimOptions {
         scoring: ScoringMode::Competitive,
         seed,
+        compat,
     };
     let mut sim = Simulator::new(lab, grid, params, options)?;
     let registration = Registration::Robot(RobotRegistration {

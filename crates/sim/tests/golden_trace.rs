@@ -3,6 +3,7 @@
 //! simulator's sources.
 mod common;
 
+use ciberpath_proto::Compat;
 use ciberpath_sim::{noiseless, run_trace};
 
 /// The script of the golden README: (left, right) for cycles 1–200.
@@ -25,6 +26,7 @@ fn trace(params: ciberpath_proto::Params, seed: u32) -> String {
         params,
         &script(),
         seed,
+        Compat::V2022,
         &mut out,
     );
     if let Err(e) = result {

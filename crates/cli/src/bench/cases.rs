@@ -7,7 +7,7 @@
 //! start cell). Errors name the case and the file.
 use std::path::{Path, PathBuf};
 
-use ciberpath_proto::{Grid, Lab, Params, Point, Target};
+use ciberpath_proto::{Compat, Grid, Lab, Params, Point, Target};
 
 use super::bound::{self, LowerBound};
 use super::shard::Digest;
@@ -88,7 +88,7 @@ impl CaseSpec {
 
     /// Loads the case with `params` (their `lab` / `grid` set to the files loaded). Errors name
     /// the case.
-    pub fn load(&self, index: usize, params: &Params) -> Result<Case, CliError> {
+    pub fn load(&self, index: usize, params: &Params, compat: Compat) -> Result<Case, CliError> {
         let in_case = |e: CliError| CliError::Usage(format!("case {}: {e}", self.name()));
         let (scenario, position) = match self {
             CaseSpec::Files {
@@ -114,10 +114,15 @@ impl CaseSpec {
                     params,
                     lab_source: lab_name,
                     distance_fields: Default::default(),
+                    compat,
                 };
                 (scenario, *position)
             }
-            CaseSpec::Generated(maze) => (maze.scenario(params.clone())?, 1),
+            CaseSpec::Generated(maze) => {
+                let mut scenario = maze.scenario(params.clone())?;
+                scenario.compat = compat;
+                (scenario, 1)
+            }
         };
         let positions = scenario.grid.positions.len();
         if position == 0 || position as usize > positions {

@@ -376,6 +376,9 @@ pub struct BenchRunArgs {
     /// are not used, every case names its own.
     #[arg(long, value_name = "FILE")]
     pub param: Option<PathBuf>,
+    /// `--compat`.
+    #[command(flatten)]
+    pub compat: crate::args::CompatArg,
     /// Noise seeds per case (1..=K).
     #[arg(long, value_name = "K", default_value_t = 3, value_parser = at_least(1u32),
           allow_negative_numbers = true)]
@@ -460,7 +463,7 @@ impl BenchRunArgs {
         let mut cases = specs
             .iter()
             .enumerate()
-            .map(|(i, spec)| spec.load(i, &params))
+            .map(|(i, spec)| spec.load(i, &params, self.compat.compat))
             .collect::<Result<Vec<Case>, CliError>>()?;
         let identity = BenchIdentity {
             cases: specs.len(),

@@ -38,7 +38,7 @@ mod update_state;
 mod update_views;
 mod view_commands;
 
-use ciberpath_proto::{Buttons, Grid, Lab, LogRobot, Params, Point, RobotState};
+use ciberpath_proto::{Buttons, Compat, Grid, Lab, LogRobot, Params, Point, RobotState};
 
 pub use check_in::{RefusalReason, RegistrationOutcome};
 
@@ -79,14 +79,18 @@ pub struct SimOptions {
     pub scoring: ScoringMode,
     /// Seed of the noise generator (`srand` after the GPS offsets are drawn).
     pub seed: u32,
+    /// The version of the original to follow (`upstream-2026.md`): at 2026 the line sensor is
+    /// drawn, sent and logged ([`crate::sensors`]).
+    pub compat: Compat,
 }
 
 impl Default for SimOptions {
-    /// Competitive scoring, seed 1.
+    /// Competitive scoring, seed 1, the 2026 level.
     fn default() -> SimOptions {
         SimOptions {
             scoring: ScoringMode::Competitive,
             seed: 1,
+            compat: Compat::default(),
         }
     }
 }

@@ -5,7 +5,7 @@ use super::common;
 
 use crate::{RefusalReason, RegistrationOutcome, ScoringMode, SimOptions, SimState, Simulator};
 use ciberpath_proto::{
-    Actions, BeaconValue, Grid, GridPosition, Lab, Params, Registration, RequestedId,
+    Actions, BeaconValue, Compat, Grid, GridPosition, Lab, Params, Registration, RequestedId,
     RobotBeaconRegistration, RobotRegistration, RobotState, Target,
 };
 
@@ -42,7 +42,16 @@ fn room() -> Lab {
 }
 
 fn new_sim(lab: Lab, grid: Grid, params: Params, scoring: ScoringMode) -> Simulator {
-    match Simulator::new(lab, grid, params, SimOptions { scoring, seed: 7 }) {
+    match Simulator::new(
+        lab,
+        grid,
+        params,
+        SimOptions {
+            scoring,
+            seed: 7,
+            compat: Compat::V2022,
+        },
+    ) {
         Ok(sim) => sim,
         Err(e) => panic!("{e}"),
     }
@@ -247,6 +256,7 @@ fn run_five(seed: u32) -> Vec<(u64, u64, u64)> {
         SimOptions {
             scoring: ScoringMode::Competitive,
             seed,
+            compat: Compat::V2022,
         },
     ) {
         Ok(sim) => sim,
