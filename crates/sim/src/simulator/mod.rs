@@ -173,7 +173,8 @@ impl Simulator {
     /// [`Error::LatencyTooLarge`]; in control scoring [`Error::NoControlLoop`] when a grid
     /// position has no reference loop; in planning scoring [`Error::Planning`] when
     /// `planning.out` cannot be computed; in the line modes [`Error::NoLineLoop`] /
-    /// [`Error::LineMap`] when a grid position has no line loop, map or plan.
+    /// [`Error::LineMap`] when a grid position has no line loop, map or plan;
+    /// [`Error::ScoringNeedsCompat`] for a line mode (4–7) at [`Compat::V2022`].
     pub fn new(
         lab: Lab,
         grid: Grid,
@@ -203,6 +204,13 @@ impl Simulator {
             .iter()
             .map(|p| Point { x: p.x, y: p.y })
             .collect();
+        if options.scoring.since() > options.compat {
+            return Err(Error::ScoringNeedsCompat {
+                mode: options.scoring,
+                since: options.scoring.since(),
+                compat: options.compat,
+            });
+        }
         let control_loops = reference_loops(&lab, &starts, options.scoring)?;
         check_reference_files(&lab, &starts, options.scoring)?;
         let walls = WallIndex::new(&lab);

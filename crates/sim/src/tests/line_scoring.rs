@@ -308,3 +308,52 @@ fn rmi_2223_c1_straight_drive_scores_50_then_0_then_minus_50() {
     let (x, y, _) = sim.true_pose(1).expect("robot 1");
     assert!(x > 11.0 && (y - 10.0).abs() < 1e-9, "({x}, {y})");
 }
+
+#[test]
+fn line_modes_are_refused_at_compat_2022_and_the_maze_modes_are_not() {
+    let grid = Grid {
+        positions: vec![GridPosition {
+            x: 2.0,
+            y: 2.0,
+            dir_deg: 0.0,
+        }],
+    };
+    // Modes 1 and 3 are left out: their maze references (a loop of cells, beacons on cell
+    // centres) do not fit this line lab, which is not what this test is about.
+    let without_maze_references = ScoringMode::ALL
+        .into_iter()
+        .filter(|&m| !matches!(m, ScoringMode::Control | ScoringMode::Planning));
+    for scoring in without_maze_references {
+        let at = |compat| {
+            let options = SimOptions {
+                scoring,
+                compat,
+                ..SimOptions::default()
+            };
+            Simulator::new(mapped_square(), grid.clone(), Params::default(), options)
+                .err()
+                .map(|e| e.to_string())
+        };
+        assert_eq!(at(Compat::V2026), None, "{scoring} at 2026");
+        let expected = (scoring.number() >= 4).then(|| {
+            format!(
+                "scoring {scoring} exists only from --compat 2026 on (the line challenges); it \
+                 cannot run at --compat 2022"
+            )
+        });
+        assert_eq!(at(Compat::V2022), expected, "{scoring} at 2022");
+    }
+    assert_eq!(
+        ScoringMode::ALL.map(ScoringMode::number),
+        [0, 1, 2, 3, 4, 5, 6, 7]
+    );
+    assert_eq!(
+        ScoringMode::from_number(7),
+        Some(ScoringMode::LineControl2023)
+    );
+    assert_eq!(ScoringMode::from_number(8), None);
+    assert_eq!(
+        ScoringMode::LineControl2022.to_string(),
+        "4 (LineControl2022)"
+    );
+}
