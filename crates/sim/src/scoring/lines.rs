@@ -17,7 +17,7 @@
 
 use super::{count_collision, ScoreContext};
 use crate::challenge_outputs::line_cell;
-use crate::geometry::Sight;
+use crate::geometry::Walls;
 use crate::robot::{Robot, ScoreValue};
 use ciberpath_proto::RobotState;
 
@@ -103,17 +103,17 @@ pub(crate) fn update_score_line_control_2023(robot: &mut Robot, ctx: &ScoreConte
     set_control_score(robot);
 }
 
-/// `updateScoreLineMappingPlanning2022` (`cbrobot.cpp:1891-1928`): `walls` answers the
-/// distance to the nearest wall outline, every wall counted whatever its height.
+/// `updateScoreLineMappingPlanning2022` (`cbrobot.cpp:1891-1928`): `walls` are those the
+/// distance to the nearest outline is measured from (the border and every wall above height −1).
 pub(crate) fn update_score_line_mapping_planning(
     robot: &mut Robot,
     ctx: &ScoreContext<'_>,
-    walls: &dyn Sight,
+    walls: &Walls,
 ) {
     if !scored(robot, ctx) {
         return;
     }
-    if walls.walls().wall_distance(robot.center()) > ON_LINE_DISTANCE {
+    if walls.wall_distance(robot.center()) > ON_LINE_DISTANCE {
         robot.score.penalties = robot.score.penalties.wrapping_add(OFF_LINE_PENALTY);
     }
     set_control_score(robot);

@@ -46,7 +46,7 @@ pub use check_in::{RefusalReason, RegistrationOutcome};
 use crate::challenge_outputs;
 use crate::cmath::{degrees, PI};
 use crate::error::Error;
-use crate::geometry::WallIndex;
+use crate::geometry::{WallIndex, Walls};
 use crate::graph::DistanceFieldCache;
 use crate::rng::GlibcRand;
 use crate::robot::Robot;
@@ -56,6 +56,8 @@ use crate::sensors::{Latencies, Noise, NUM_IR_SENSORS};
 pub const MAX_LATENCY: u32 = 100_000;
 /// Say messages reach robots whose centre is nearer than this (`MESSAGE_DIST_LIMIT`).
 pub const MESSAGE_RANGE: f64 = 8.0;
+/// Walls of this height or lower are left out of the off-line penalty's distance (modes 5, 6).
+const OFF_LINE_MIN_HEIGHT: f64 = -1.0;
 /// Range of the GPS offsets drawn at start-up: uniform on [0, 1000).
 const GPS_OFFSET_RANGE: f64 = 1000.0;
 
@@ -142,6 +144,8 @@ pub struct Simulator {
     params: Params,
     options: SimOptions,
     walls: WallIndex,
+    /// Scoring 5 and 6: every wall above height −1, lines included, for the off-line penalty.
+    line_walls: Option<Walls>,
     rng: GlibcRand,
     gps_offset: (f64, f64),
     noise: Noise,
@@ -214,6 +218,11 @@ impl Simulator {
         let control_loops = reference_loops(&lab, &starts, options.scoring)?;
         check_reference_files(&lab, &starts, options.scoring)?;
         let walls = WallIndex::new(&lab);
+        let line_walls = matches!(
+            options.scoring,
+            ScoringMode::LineMapping | ScoringMode::LinePlanning
+        )
+        .then(|| off_line_walls(&lab));
         let mut startup = GlibcRand::default();
         let gps_offset = (
             startup.uniform(0.0, GPS_OFFSET_RANGE),
@@ -233,6 +242,7 @@ impl Simulator {
             params,
             options,
             walls,
+            line_walls,
             rng: GlibcRand::new(options.seed),
             gps_offset,
             noise,
@@ -467,4 +477,20 @@ fn check_reference_files(lab: &Lab, starts: &[Point], scoring: ScoringMode) -> R
         })?;
     }
     Ok(())
+}
+
+/// The walls whose outlines the off-line penalty of scoring 5 and 6 measures from
+/// (`wallDistanceAboveHeight(p, −1.0)`, `upstream-2026.md` §1.1): the border and every wall
+/// higher than −1, floor lines (height 0) included.
+fn off_line_walls(lab: &Lab) -> Walls {
+    let above = Lab {
+        walls: lab
+            .walls
+            .iter()
+            .filter(|w| w.height > OFF_LINE_MIN_HEIGHT)
+            .cloned()
+            .collect(),
+        ..lab.clone()
+    };
+    Walls::new(&above)
 }

@@ -26,7 +26,8 @@ impl Simulator {
                 ScoringMode::LineControl2022 => update_score_line_control_2022(r, &ctx),
                 ScoringMode::LineControl2023 => update_score_line_control_2023(r, &ctx),
                 ScoringMode::LineMapping | ScoringMode::LinePlanning => {
-                    update_score_line_mapping_planning(r, &ctx, &self.walls)
+                    let walls = self.line_walls.as_ref().unwrap_or(self.walls.walls());
+                    update_score_line_mapping_planning(r, &ctx, walls)
                 }
                 ScoringMode::Competitive | ScoringMode::Mapping | ScoringMode::Planning => {
                     update_score_competitive(r, &self.lab.targets, &ctx)
