@@ -25,6 +25,10 @@
 //! Randomness: the two GPS offsets are the first two `rand()` values of an unseeded program
 //! (840.1877…, 394.3829…); the generator is then seeded with [`SimOptions::seed`] (`physics.md`
 //! §9, §12). Every draw happens in the order of `physics.md` §12.
+//!
+//! Geometry: the lab's physical walls at [`SimOptions::compat`] (`crate::geometry::solid`; at
+//! 2026 floor lines are not obstacles) are what collisions, IR, the control loop, the maze maps
+//! and the return score's distance graph see; viewers and logs get the whole lab.
 mod check_collisions;
 mod check_in;
 mod commit;
@@ -38,6 +42,8 @@ mod update_state;
 mod update_views;
 mod view_commands;
 
+use std::borrow::Cow;
+
 use ciberpath_proto::{Buttons, Compat, Grid, Lab, LogRobot, Params, Point, RobotState};
 
 pub use crate::scoring::ScoringMode;
@@ -46,7 +52,7 @@ pub use check_in::{RefusalReason, RegistrationOutcome};
 use crate::challenge_outputs;
 use crate::cmath::{degrees, PI};
 use crate::error::Error;
-use crate::geometry::{WallIndex, Walls};
+use crate::geometry::{physical_lab, WallIndex, Walls};
 use crate::graph::DistanceFieldCache;
 use crate::rng::GlibcRand;
 use crate::robot::Robot;
@@ -146,6 +152,9 @@ pub struct Simulator {
     walls: WallIndex,
     /// Scoring 5 and 6: every wall above height −1, lines included, for the off-line penalty.
     line_walls: Option<Walls>,
+    /// The lab without the walls that are not physical at the level, when it has any (as it was
+    /// built: the robots' beacons are not added); `None` means the lab itself.
+    physical: Option<Lab>,
     rng: GlibcRand,
     gps_offset: (f64, f64),
     noise: Noise,
@@ -215,9 +224,14 @@ impl Simulator {
                 compat: options.compat,
             });
         }
-        let control_loops = reference_loops(&lab, &starts, options.scoring)?;
-        check_reference_files(&lab, &starts, options.scoring)?;
-        let walls = WallIndex::new(&lab);
+        let physical = match physical_lab(&lab, options.compat) {
+            Cow::Owned(physical) => Some(physical),
+            Cow::Borrowed(_) => None,
+        };
+        let solid = physical.as_ref().unwrap_or(&lab);
+        let control_loops = reference_loops(&lab, solid, &starts, options.scoring)?;
+        check_reference_files(&lab, solid, &starts, options.scoring)?;
+        let walls = WallIndex::at(&lab, options.compat);
         let line_walls = matches!(
             options.scoring,
             ScoringMode::LineMapping | ScoringMode::LinePlanning
@@ -243,6 +257,7 @@ impl Simulator {
             options,
             walls,
             line_walls,
+            physical,
             rng: GlibcRand::new(options.seed),
             gps_offset,
             noise,
@@ -418,9 +433,11 @@ impl Simulator {
     }
 }
 
-/// The reference loop from every grid position in scoring 1, 4 and 7 (none otherwise).
+/// The reference loop from every grid position in scoring 1 (in the `solid` walls), 4 and 7
+/// (on the whole lab's lines); none otherwise.
 fn reference_loops(
     lab: &Lab,
+    solid: &Lab,
     starts: &[Point],
     scoring: ScoringMode,
 ) -> Result<Vec<Vec<(i32, i32)>>, Error> {
@@ -430,7 +447,7 @@ fn reference_loops(
                 .iter()
                 .enumerate()
                 .map(|(i, &start)| {
-                    challenge_outputs::control_loop(lab, start).map_err(|source| {
+                    challenge_outputs::control_loop(solid, start).map_err(|source| {
                         Error::NoControlLoop {
                             slot: i + 1,
                             source,
@@ -456,13 +473,18 @@ fn reference_loops(
 }
 
 /// Fails when the run start could not write its reference file: `planning.out` in scoring 3
-/// (the failure does not depend on the start), the line `mapping.out` / `planning.out` of
-/// scoring 5 / 6 from any grid position.
-fn check_reference_files(lab: &Lab, starts: &[Point], scoring: ScoringMode) -> Result<(), Error> {
+/// (in the `solid` walls; the failure does not depend on the start), the line `mapping.out` /
+/// `planning.out` of scoring 5 / 6 (on the whole lab's lines) from any grid position.
+fn check_reference_files(
+    lab: &Lab,
+    solid: &Lab,
+    starts: &[Point],
+    scoring: ScoringMode,
+) -> Result<(), Error> {
     let line_file = match scoring {
         ScoringMode::Planning => {
             if let Some(&start) = starts.first() {
-                challenge_outputs::planning_out(lab, start)?;
+                challenge_outputs::planning_out(solid, start)?;
             }
             return Ok(());
         }
