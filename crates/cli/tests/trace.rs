@@ -54,9 +54,27 @@ fn assert_same_lines(ours: &str, golden: &str) {
 #[test]
 fn noise_free_trace_equals_the_golden_file() {
     let dir = tempfile::tempdir().expect("tmp");
-    let ours = run_trace(&[], dir.path());
+    let ours = run_trace(&["--compat", "2022"], dir.path());
     let golden = std::fs::read_to_string(shared("golden/trace-C2-nonoise.txt")).expect("golden");
     assert_same_lines(&ours, &golden);
+}
+
+/// At 2026 (the default) the noise-free trace is the 2022 one with the line sensor, which reads
+/// nothing in a maze, after the ground sensor: the 7 extra draws per step change no value when
+/// every noise is 0.
+#[test]
+fn noise_free_trace_at_2026_adds_an_empty_line_sensor() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let ours = run_trace(&[], dir.path());
+    let golden = std::fs::read_to_string(shared("golden/trace-C2-nonoise.txt")).expect("golden");
+    let expected: String = golden
+        .lines()
+        .map(|line| {
+            let (before, beacons) = line.split_at(line.find(" b0=").expect("a beacon field"));
+            format!("{before} line=0000000{beacons}\n")
+        })
+        .collect();
+    assert_same_lines(&ours, &expected);
 }
 
 #[test]
@@ -70,7 +88,10 @@ fn seeded_noisy_trace_equals_the_golden_file() {
     )
     .expect("write params");
     let params = params.display().to_string();
-    let ours = run_trace(&["--param", &params, "--seed", "12345"], dir.path());
+    let ours = run_trace(
+        &["--param", &params, "--seed", "12345", "--compat", "2022"],
+        dir.path(),
+    );
     let golden = std::fs::read_to_string(shared("golden/trace-C2-seed12345.txt")).expect("golden");
     assert_same_lines(&ours, &golden);
 }

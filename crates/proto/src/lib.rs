@@ -73,8 +73,8 @@ pub use lab::{Beacon, Lab, LabWarning, Point, Target, Wall};
 pub use log::LogRobot;
 pub use messages::{
     frame, latin1, reply_ok, Actions, BeaconReading, BeaconValue, Buttons, GpsReading,
-    HeardMessage, IrReading, Leds, Measures, Registration, Reply, ReplyParams, RequestedId,
-    RobotBeaconRegistration, RobotRegistration, RobotState, RobotView, ScoreReport, ViewCommand,
-    MAX_SAY_CHARS, REPLY_REFUSED,
+    HeardMessage, IrReading, Leds, LineReading, Measures, Registration, Reply, ReplyParams,
+    RequestedId, RobotBeaconRegistration, RobotRegistration, RobotState, RobotView, ScoreReport,
+    ViewCommand, LINE_ELEMENTS, MAX_SAY_CHARS, REPLY_REFUSED,
 };
 pub use params::Params;

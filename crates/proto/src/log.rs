@@ -28,13 +28,16 @@
 //!   Ground**, all three always present (an absent field writes the value of an empty sensor
 //!   FIFO: compass 0, collision No, ground −1 — the simulator should pass complete values); all IR
 //!   readings given; beacon and GPS lines as given (the simulator gives them when the sensor is
-//!   on); **no** Message and Score elements.
+//!   on), then at the 2026 level `\t\t<LineSensor Value="…" />` (`upstream-2026.md` §10);
+//!   **no** Message and Score elements.
 //!
 //! The original writes Latin-1 text; [`crate::latin1`] converts when the names are not ASCII.
 use std::fmt::Write as _;
 
 use crate::cfmt::{d, g, u};
-use crate::messages::measures::{on_off, true_false, write_beacons, write_gps, write_tail, yes_no};
+use crate::messages::measures::{
+    on_off, true_false, write_beacons, write_gps, write_line_sensor, write_tail, yes_no,
+};
 use crate::xml::escape_attr;
 use crate::{Actions, Grid, Lab, Measures, Params, RobotView};
 
@@ -142,6 +145,9 @@ fn write_log_measures(out: &mut String, m: &Measures) {
     if let Some(gps) = &m.gps {
         write_gps(out, gps);
     }
+    if let Some(line) = &m.line {
+        write_line_sensor(out, line);
+    }
     write_tail(out, m.leds, m.buttons);
 }
 
@@ -203,6 +209,27 @@ mod tests {
              \t</Robot>\n\
              </LogInfo>\n"
         );
+    }
+
+    #[test]
+    fn line_sensor_follows_the_gps_in_the_logged_measures() {
+        let mut logged = robot(None);
+        logged.measures.gps = Some(crate::GpsReading {
+            x: 844.2,
+            y: 404.4,
+            dir: None,
+        });
+        logged.measures.line = Some(crate::LineReading([
+            false, false, true, true, true, false, false,
+        ]));
+        let text = log_info(3, &[logged]);
+        assert!(
+            text.contains(
+                "\t\t<GPS X=\"844.2\" Y=\"404.4\" />\n\t\t<LineSensor Value=\"0011100\" />\n\t</Sensors>\n"
+            ),
+            "{text}"
+        );
+        assert!(!log_info(3, &[robot(None)]).contains("LineSensor"));
     }
 
     #[test]

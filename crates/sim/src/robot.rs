@@ -248,12 +248,15 @@ impl Robot {
         }
     }
 
-    /// `cbRobot::requestSensor`.
+    /// `cbRobot::requestSensor`. A robot with a line sensor (2026) also knows its id, which
+    /// counts and changes nothing else (`crate::sensors::line`).
     pub fn request(&mut self, name: &str, max_requests: u32) {
         if self.n_requested == max_requests {
             return;
         }
-        if let Some(i) = request_index(name, self.requested.len()) {
+        if self.sensors.line.is_some() && name == crate::sensors::line::REQUEST_ID {
+            self.n_requested += 1;
+        } else if let Some(i) = request_index(name, self.requested.len()) {
             self.requested[i] = true;
             self.n_requested += 1;
         }

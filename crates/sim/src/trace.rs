@@ -7,6 +7,9 @@
 //! t=T in=(L,R) out=(outL,outR) pos=(x,y,headingDeg) coll=0|1 compass=C ir=I0,I1,I2,I3 gps=X,Y,Dir ground=G b0=B ...
 //! ```
 //!
+//! At the 2026 level `line=bbbbbbb` (the line sensor, element 0 first) follows `ground`, before
+//! the beacons.
+//!
 //! `in` is the clamped input (`%g`), `out` the filtered motor outputs and `pos` x, y with 9
 //! decimals, the heading in degrees with 6; the sensors are printed as sent (`%g`, `NV` for a
 //! beacon that is not visible). Lines stop early if the time limit ends the run.
@@ -21,8 +24,10 @@ use crate::cmath::degrees;
 use crate::error::Error;
 use crate::simulator::{RegistrationOutcome, ScoringMode, SimOptions, SimState, Simulator};
 
-/// `params` with every noise set to 0 (the trace default when no parameters file is given).
+/// `params` with every noise set to 0 and `LineSensorTrueProb` to 1 (the trace default when no
+/// parameters file is given).
 pub fn noiseless(mut params: Params) -> Params {
+    params.line_sensor_true_prob = 1.0;
     params.compass_noise = 0.0;
     params.beacon_noise = 0.0;
     params.obstacle_noise = 0.0;
@@ -120,6 +125,9 @@ fn trace_line(sim: &Simulator, id: u32) -> Option<String> {
         g(gps.degrees),
         d(i64::from(s.ground_value())),
     );
+    if let Some(reading) = s.line_value() {
+        line.push_str(&format!(" line={}", reading.value_text()));
+    }
     for b in 0..s.beacons.len() {
         let m = s.beacon_value(b);
         let value = if m.visible {

@@ -1,5 +1,5 @@
 //! `<Measures>`: what a robot receives every step (`protocol.md` §1.5;
-//! `cbrobot.cpp:1398-1498`).
+//! `cbrobot.cpp:1398-1498`), with the 2026 line sensor (`upstream-2026.md` §6.2).
 //!
 //! [`Measures::to_xml`] writes exactly the original's text; an item is written when its field is
 //! present, so the simulator decides availability (sensor on, not requestable or requested):
@@ -10,6 +10,7 @@
 //! \t\t<IRSensor Id="%d" Value="%g"/>                 one per reading, in the given order
 //! \t\t<BeaconSensor Id="%d" Value="%g|NotVisible"/>
 //! \t\t<GPS X="%g" Y="%g" />                          (with Dir: X="%g" Y="%g"  Dir="%g" />)
+//! \t\t<LineSensor Value="bbbbbbb" />                 2026 only: 7 × 0|1, element 0 first
 //! \t\t<Message From="%d"><![CDATA[text]]></Message>
 //! \t\t<Score Score="%d" ArrivalTime="%d" ReturningTime="%d" Collisions="%d" Collision="True|False" VisitedMask="…" />
 //! \t</Sensors>
@@ -70,6 +71,43 @@ pub struct GpsReading {
     pub y: f64,
     /// Direction in degrees; never sent by the original.
     pub dir: Option<f64>,
+}
+
+/// Number of elements of the line sensor (`upstream-2026.md` §4.3).
+pub const LINE_ELEMENTS: usize = 7;
+
+/// `<LineSensor Value="bbbbbbb" />` (2026): one bit per floor detector, element 0 (the leftmost)
+/// first; `true` = on a line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct LineReading(pub [bool; LINE_ELEMENTS]);
+
+impl LineReading {
+    /// The `Value` text: `0` or `1` per element, element 0 first.
+    pub fn value_text(&self) -> String {
+        self.0
+            .iter()
+            .map(|&on| if on { '1' } else { '0' })
+            .collect()
+    }
+
+    /// Reads a `Value` text: exactly 7 characters, each `0` or `1`.
+    pub fn from_value_text(text: &str) -> Option<LineReading> {
+        let mut bits = [false; LINE_ELEMENTS];
+        let mut chars = text.chars();
+        for bit in &mut bits {
+            *bit = match chars.next()? {
+                '0' => false,
+                '1' => true,
+                _ => return None,
+            };
+        }
+        chars.next().is_none().then_some(LineReading(bits))
+    }
+}
+
+/// `\t\t<LineSensor Value="…" />\n`, shared with the log writer (note the space before `/>`).
+pub(crate) fn write_line_sensor(out: &mut String, line: &LineReading) {
+    let _ = writeln!(out, "\t\t<LineSensor Value=\"{}\" />", line.value_text());
 }
 
 /// `<Message From>` with its text.
@@ -135,6 +173,8 @@ pub struct Measures {
     pub beacons: Vec<BeaconReading>,
     /// GPS, if on.
     pub gps: Option<GpsReading>,
+    /// The line sensor: always there at the 2026 level, never at 2022.
+    pub line: Option<LineReading>,
     /// Messages heard this step.
     pub messages: Vec<HeardMessage>,
     /// Score sensor, if on.
@@ -237,6 +277,9 @@ impl Measures {
         write_beacons(&mut out, &self.beacons);
         if let Some(gps) = &self.gps {
             write_gps(&mut out, gps);
+        }
+        if let Some(line) = &self.line {
+            write_line_sensor(&mut out, line);
         }
         for message in &self.messages {
             let _ = writeln!(
@@ -363,6 +406,15 @@ fn read_element(doc: &Document, element: &Element, measures: &mut Measures) -> R
                 dir: doc.f64_attr(element, "Dir")?,
             });
         }
+        "LineSensor" => {
+            let value = doc.required(element, "Value")?;
+            measures.line = Some(LineReading::from_value_text(value).ok_or_else(|| {
+                doc.unexpected(
+                    element,
+                    "a LineSensor Value is 7 characters, each 0 or 1 (element 0 first)",
+                )
+            })?);
+        }
         "Score" => {
             measures.score = Some(ScoreReport {
                 score: read_i64(doc, element, "Score")?,
@@ -480,6 +532,48 @@ mod tests {
         let text = m.to_xml();
         assert!(text.contains("\t\t<Message From=\"1\"><![CDATA[hello]]></Message>\n"));
         assert_eq!(Measures::parse(text.as_bytes()), Ok(m));
+    }
+
+    /// The first Measures of the upstream capture of `upstream-2026.md` §6.2 (rmi-2223/C2 with
+    /// GPS and score sensor): GPS → LineSensor → Score.
+    const UPSTREAM_GPS_LINE_SCORE: &str = "<Measures Time=\"1\">\n\t<Sensors Collision=\"No\" Compass=\"0\" Ground=\"0\">\n\t\t<IRSensor Id=\"0\" Value=\"0.1\"/>\n\t\t<IRSensor Id=\"1\" Value=\"0.5\"/>\n\t\t<IRSensor Id=\"2\" Value=\"0\"/>\n\t\t<IRSensor Id=\"3\" Value=\"0.2\"/>\n\t\t<GPS X=\"844.2\" Y=\"404.4\" />\n\t\t<LineSensor Value=\"0011100\" />\n\t\t<Score Score=\"0\" ArrivalTime=\"0\" ReturningTime=\"0\" Collisions=\"0\" Collision=\"False\" VisitedMask=\"0\" />\n\t</Sensors>\n\t<Leds EndLed=\"Off\" ReturningLed=\"Off\" VisitingLed=\"Off\"/>\n\t<Buttons Start=\"On\" Stop=\"Off\"/>\n</Measures>\n";
+
+    #[test]
+    fn line_sensor_sits_between_gps_and_score_byte_for_byte() {
+        let m = Measures::parse(UPSTREAM_GPS_LINE_SCORE.as_bytes()).expect("upstream Measures");
+        assert_eq!(
+            m.line,
+            Some(LineReading([false, false, true, true, true, false, false]))
+        );
+        assert_eq!(m.gps.map(|g| (g.x, g.y)), Some((844.2, 404.4)));
+        assert!(m.score.is_some());
+        assert_eq!(m.to_xml(), UPSTREAM_GPS_LINE_SCORE);
+        let without = Measures { line: None, ..m };
+        assert_eq!(
+            without.to_xml().len() + 33,
+            UPSTREAM_GPS_LINE_SCORE.len(),
+            "the line adds 33 bytes"
+        );
+        assert!(!without.to_xml().contains("LineSensor"));
+    }
+
+    #[test]
+    fn line_sensor_value_is_seven_bits() {
+        let bits = [true, false, false, false, false, false, true];
+        assert_eq!(LineReading(bits).value_text(), "1000001");
+        assert_eq!(
+            LineReading::from_value_text("1000001"),
+            Some(LineReading(bits))
+        );
+        for bad in ["", "000000", "00000000", "0000002", "000 000"] {
+            assert_eq!(LineReading::from_value_text(bad), None, "{bad:?}");
+            let datagram = format!(
+                "<Measures Time='1'><Sensors><LineSensor Value='{bad}'/></Sensors></Measures>"
+            );
+            assert!(Measures::parse(datagram.as_bytes()).is_err(), "{bad:?}");
+        }
+        let no_value = b"<Measures Time='1'><Sensors><LineSensor/></Sensors></Measures>";
+        assert!(Measures::parse(no_value).is_err());
     }
 
     #[test]

@@ -22,8 +22,8 @@ pub mod view;
 
 pub use actions::{Actions, MAX_SAY_CHARS};
 pub use measures::{
-    BeaconReading, BeaconValue, Buttons, GpsReading, HeardMessage, IrReading, Leds, Measures,
-    ScoreReport,
+    BeaconReading, BeaconValue, Buttons, GpsReading, HeardMessage, IrReading, Leds, LineReading,
+    Measures, ScoreReport, LINE_ELEMENTS,
 };
 pub use registration::{Registration, RequestedId, RobotBeaconRegistration, RobotRegistration};
 pub use reply::{reply_ok, Reply, ReplyParams, REPLY_REFUSED};

@@ -1,9 +1,11 @@
 //! The robot's sensors and their update in the fixed order Collision, Ground, Compass,
-//! IRSensor0..3, GPS, Beacon0..B−1 (`physics.md` §5–§11, `cbsensor.cpp`, `cbrobot.cpp:50-89`).
+//! IRSensor0..3, GPS, LineSensor (2026 only), Beacon0..B−1 (`physics.md` §5–§11, `cbsensor.cpp`,
+//! `cbrobot.cpp:50-89`; `upstream-2026.md` §2.1).
 //!
-//! Random draws per update, in this order (`physics.md` §12): compass 1, each IR 1, GPS 3
-//! (x, y, direction), each beacon 1 unless a wall hides it. They happen whether or not the sensor
-//! is enabled, requested or noisy.
+//! Random draws per update, in this order (`physics.md` §12, `upstream-2026.md` §2.2): compass 1,
+//! each IR 1, GPS 3 (x, y, direction), the line sensor 7 uniforms when the robot has one
+//! ([`line`]), each beacon 1 unless a wall hides it. They happen whether or not the sensor is
+//! enabled, requested or noisy.
 //!
 //! Formulas (σ's in the units of [`Noise`]):
 //!
@@ -18,18 +20,20 @@
 //!   iff |v| ≤ aperture, value `rnd(v·180/π)`.
 //!
 //!
-//! The IR sensors are in [`ir`], the beacon sensors in [`beacon`]; the compass, ground and GPS,
-//! a few lines each, are here.
+//! The IR sensors are in [`ir`], the beacon sensors in [`beacon`], the line sensor in [`line`];
+//! the compass, ground and GPS, a few lines each, are here.
 mod beacon;
 mod ir;
+pub(crate) mod line;
 
-use ciberpath_proto::{Beacon, Point, Target};
+use ciberpath_proto::{Beacon, Compat, LineReading, Point, Target};
 
 use beacon::beacon_update;
 pub use beacon::BeaconMeasure;
 #[cfg(test)]
 pub(crate) use ir::{ir_distance, ir_value};
 use ir::{ir_origin, ir_reading, ir_reading_rotated, rim_point, IrOrigin};
+use line::{LineFloor, LineSensor};
 
 use crate::cmath::{degrees, rnd, rnd1, wrap1, PI, PI_3};
 use crate::geometry::{distance, IrScratch, WallIndex, ROBOT_RADIUS};
@@ -55,6 +59,8 @@ pub struct Noise {
     pub gps_lin: f64,
     /// GPS direction σ in degrees.
     pub gps_dir: f64,
+    /// `LineSensorTrueProb`: the probability that a line-sensor element reports the truth.
+    pub line_true_prob: f64,
 }
 
 /// A GPS reading (x, y include the constant offsets; degrees is never sent).
@@ -83,6 +89,8 @@ pub(crate) struct World<'a> {
     pub aperture: f64,
     /// GPS offsets (x, y).
     pub gps_offset: (f64, f64),
+    /// What the line sensor tests against.
+    pub floor: &'a LineFloor,
 }
 
 /// One robot's sensors: their latency FIFOs and the persistent beacon measures.
@@ -98,6 +106,8 @@ pub struct SensorBank {
     pub ir: [Latency<f64>; NUM_IR_SENSORS],
     /// GPS FIFO (latency always 0).
     pub gps: Latency<GpsValue>,
+    /// The line sensor, at the levels that have one ([`LineSensor::at`]).
+    pub line: Option<LineSensor>,
     /// Beacon FIFOs, one per beacon the lab had when the robot registered.
     pub beacons: Vec<Latency<BeaconMeasure>>,
     /// The beacon sensors' persistent measure structs.
@@ -126,14 +136,15 @@ pub struct Latencies {
 }
 
 impl SensorBank {
-    /// Sensors for a robot in a lab with `n_beacons` beacons.
-    pub fn new(latencies: Latencies, n_beacons: usize) -> SensorBank {
+    /// Sensors for a robot in a lab with `n_beacons` beacons, at the level `compat`.
+    pub fn new(latencies: Latencies, n_beacons: usize, compat: Compat) -> SensorBank {
         SensorBank {
             collision: Latency::new(latencies.collision),
             ground: Latency::new(latencies.ground),
             compass: Latency::new(latencies.compass),
             ir: std::array::from_fn(|_| Latency::new(latencies.obstacle)),
             gps: Latency::new(0),
+            line: LineSensor::at(compat),
             beacons: (0..n_beacons)
                 .map(|_| Latency::new(latencies.beacon))
                 .collect(),
@@ -167,6 +178,11 @@ impl SensorBank {
     /// Reported GPS (empty: 0, 0, 0).
     pub fn gps_value(&self) -> GpsValue {
         self.gps.read().unwrap_or_default()
+    }
+
+    /// Reported line sensor, `None` at a level without one.
+    pub fn line_value(&self) -> Option<LineReading> {
+        self.line.as_ref().map(LineSensor::value)
     }
 
     /// Reported beacon `b` (empty: not visible).
@@ -240,6 +256,9 @@ impl SensorBank {
             fifo.push(reading);
         }
         self.gps.push(gps(pose, world, rng));
+        if let Some(line) = &mut self.line {
+            line.update(pose, world.floor, world.noise.line_true_prob, rng);
+        }
         for (b, fifo) in self.beacons.iter_mut().enumerate() {
             if let Some(beacon) = world.beacons.get(b) {
                 beacon_update(&mut self.beacon_state[b], pose, beacon, world, rng);

@@ -136,7 +136,7 @@ impl Simulator {
             state: RobotState::Stopped,
             unstopped_state: RobotState::Running,
             removed: false,
-            sensors: SensorBank::new(self.latencies, n_beacons),
+            sensors: SensorBank::new(self.latencies, n_beacons, self.options.compat),
             score: ScoreState {
                 score: ScoreValue::Known(0),
                 penalties: initial_penalties(self.options.scoring, n_targets),

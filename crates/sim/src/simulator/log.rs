@@ -52,6 +52,7 @@ impl Simulator {
                             Vec::new()
                         },
                         gps: p.gps.then(|| r.gps_reading()),
+                        line: r.sensors.line_value(),
                         messages: Vec::new(),
                         score: None,
                         leds: r.leds,

@@ -49,6 +49,7 @@ use crate::geometry::WallIndex;
 use crate::graph::DistanceFieldCache;
 use crate::rng::GlibcRand;
 use crate::robot::Robot;
+use crate::sensors::line::LineFloor;
 use crate::sensors::{Latencies, Noise, NUM_IR_SENSORS};
 
 /// Largest accepted sensor latency, in steps.
@@ -155,6 +156,8 @@ pub struct Simulator {
     params: Params,
     options: SimOptions,
     walls: WallIndex,
+    /// The line sensor's floor test (`upstream-2026.md` §1.4).
+    floor: LineFloor,
     rng: GlibcRand,
     gps_offset: (f64, f64),
     noise: Noise,
@@ -233,6 +236,7 @@ impl Simulator {
             }
         }
         let walls = WallIndex::new(&lab);
+        let floor = LineFloor::new(&lab);
         let mut startup = GlibcRand::default();
         let gps_offset = (
             startup.uniform(0.0, GPS_OFFSET_RANGE),
@@ -244,6 +248,7 @@ impl Simulator {
             obstacle: params.obstacle_noise,
             gps_lin: params.gps_lin_noise,
             gps_dir: params.gps_dir_noise,
+            line_true_prob: params.line_sensor_true_prob,
         };
         let robots = vec![None; grid.positions.len()];
         Ok(Simulator {
@@ -252,6 +257,7 @@ impl Simulator {
             params,
             options,
             walls,
+            floor,
             rng: GlibcRand::new(options.seed),
             gps_offset,
             noise,

@@ -50,6 +50,7 @@ impl Simulator {
                 Vec::new()
             },
             gps: (p.gps && available(false, gps_request())).then(|| r.gps_reading()),
+            line: r.sensors.line_value(),
             messages: self.heard_by(r),
             score: p.score_sensor.then(|| r.score_report()),
             leds: r.leds,

@@ -1,6 +1,7 @@
 //! Stage 5, UpdateSensors (`physics.md` §2.5, §5–§11; `cbsimulator.cpp:978-988`): for every robot
 //! that is not REMOVED, in slot order, every sensor in the fixed order Collision, Ground, Compass,
-//! IRSensor0..3, GPS, Beacon0..B−1 (`crate::sensors`). Runs in every step, RUNNING or not.
+//! IRSensor0..3, GPS, LineSensor (2026), Beacon0..B−1 (`crate::sensors`; `upstream-2026.md`
+//! §2.1). Runs in every step, RUNNING or not.
 use ciberpath_proto::RobotState;
 
 use super::Simulator;
@@ -18,6 +19,7 @@ impl Simulator {
             noise,
             params,
             gps_offset,
+            floor,
             ..
         } = self;
         let world = World {
@@ -27,6 +29,7 @@ impl Simulator {
             noise: *noise,
             aperture: params.beacon_aperture,
             gps_offset: *gps_offset,
+            floor,
         };
         for i in 0..robots.len() {
             let Some(r) = &robots[i] else { continue };

@@ -6,7 +6,7 @@
 //! segment, one ending exactly on a wall corner, the robot's body to a tangent point).
 use std::sync::OnceLock;
 
-use ciberpath_proto::{Lab, Point};
+use ciberpath_proto::{Compat, Lab, Point};
 use proptest::prelude::*;
 
 use super::common;
@@ -16,6 +16,7 @@ use crate::geometry::{
 };
 use crate::kinematics::Pose;
 use crate::rng::GlibcRand;
+use crate::sensors::line::LineFloor;
 use crate::sensors::{self, Latencies, Noise, SensorBank, World, DEFAULT_IR_ANGLES};
 
 struct Indexed {
@@ -175,9 +176,11 @@ fn check_ir_readings(lab: &Indexed, x: f64, y: f64, theta: f64, seed: u32) {
             obstacle: 0.1,
             gps_lin: 0.0,
             gps_dir: 0.0,
+            line_true_prob: 1.0,
         },
         aperture: PI,
         gps_offset: (0.0, 0.0),
+        floor: &LineFloor::default(),
     };
     let pose = Pose { x, y, theta };
     // The default rim angles, and registration-style custom ones (degrees → radians).
@@ -187,7 +190,7 @@ fn check_ir_readings(lab: &Indexed, x: f64, y: f64, theta: f64, seed: u32) {
     } else {
         custom
     };
-    let mut bank = SensorBank::new(Latencies::default(), lab.lab.beacons.len());
+    let mut bank = SensorBank::new(Latencies::default(), lab.lab.beacons.len(), Compat::V2022);
     let mut rng = GlibcRand::new(seed);
     bank.update(pose, false, &angles, &[], &world, &mut rng);
     let mut exact_rng = GlibcRand::new(seed);

@@ -8,4 +8,5 @@ mod common;
 
 mod geometry_index;
 mod golden_poses;
+mod line_draws;
 mod simulator_behaviour;
