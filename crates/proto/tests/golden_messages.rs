@@ -141,6 +141,7 @@ fn all_sensors_sample_of_section_1_9() {
             y: 405.4,
             dir: None,
         }),
+        line: None,
         messages: vec![],
         score: Some(ScoreReport {
             score: 400,

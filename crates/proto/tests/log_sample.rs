@@ -114,6 +114,7 @@ fn a_running_block_is_regenerated_from_values() {
                 y: 405.4,
                 dir: None,
             }),
+            line: None,
             messages: vec![],
             score: None,
             leds: Leds::default(),

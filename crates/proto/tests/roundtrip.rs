@@ -3,9 +3,9 @@
 //! message and file type.
 use ciberpath_proto::{
     frame, reply_ok, Actions, Beacon, BeaconReading, BeaconValue, Buttons, GpsReading, Grid,
-    GridPosition, HeardMessage, IrReading, Lab, Leds, Measures, Params, Point, Registration, Reply,
-    ReplyParams, RequestedId, RobotBeaconRegistration, RobotRegistration, RobotState, RobotView,
-    ScoreReport, Target, ViewCommand, Wall,
+    GridPosition, HeardMessage, IrReading, Lab, Leds, LineReading, Measures, Params, Point,
+    Registration, Reply, ReplyParams, RequestedId, RobotBeaconRegistration, RobotRegistration,
+    RobotState, RobotView, ScoreReport, Target, ViewCommand, Wall,
 };
 use proptest::prelude::*;
 
@@ -88,6 +88,7 @@ fn measures() -> impl Strategy<Value = Measures> {
         score,
         bools3(),
         any::<(bool, bool)>(),
+        proptest::option::of(any::<[bool; 7]>()),
     )
         .prop_map(
             |(
@@ -99,6 +100,7 @@ fn measures() -> impl Strategy<Value = Measures> {
                 score,
                 leds,
                 buttons,
+                line,
             )| {
                 Measures {
                     time,
@@ -108,6 +110,7 @@ fn measures() -> impl Strategy<Value = Measures> {
                     ir,
                     beacons,
                     gps,
+                    line: line.map(LineReading),
                     messages,
                     score,
                     leds: Leds {
