@@ -113,7 +113,7 @@ impl ScenarioFiles {
         };
         // Each named file is read and checked before the pairing.
         let lab = named(&self.lab, &params.lab)
-            .map(|(path, named)| load_lab(&path).map(|lab| (lab, path, named)))
+            .map(|(path, named)| load_lab(&path, self.compat).map(|lab| (lab, path, named)))
             .transpose()?;
         let grid = named(&self.grid, &params.grid)
             .map(|(path, named)| load_grid(&path).map(|grid| (grid, path, named)))
@@ -171,10 +171,14 @@ pub fn obvious_grid(lab: &Path) -> Option<PathBuf> {
     grid_name_beside(lab).filter(|grid| grid.is_file())
 }
 
-/// Reads and parses a lab file.
-pub fn load_lab(path: &Path) -> Result<Lab, CliError> {
+/// Reads and parses a lab file with the `Row` parser of `compat` (`upstream-2026.md` §1.2).
+pub fn load_lab(path: &Path, compat: Compat) -> Result<Lab, CliError> {
     let bytes = read_file(path)?;
-    Ok(Lab::parse_bytes(&bytes, &path.display().to_string())?)
+    Ok(Lab::parse_bytes_at(
+        &bytes,
+        &path.display().to_string(),
+        compat,
+    )?)
 }
 
 /// Reads and parses a grid file; a grid without any start position is an error naming the file.

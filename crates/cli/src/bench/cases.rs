@@ -99,8 +99,9 @@ impl CaseSpec {
             } => {
                 let lab_name = lab.display().to_string();
                 let grid_name = grid.display().to_string();
-                let lab_value = Lab::parse_bytes(&read_file(lab).map_err(in_case)?, &lab_name)
-                    .map_err(|e| in_case(e.into()))?;
+                let lab_value =
+                    Lab::parse_bytes_at(&read_file(lab).map_err(in_case)?, &lab_name, compat)
+                        .map_err(|e| in_case(e.into()))?;
                 let grid_text =
                     String::from_utf8_lossy(&read_file(grid).map_err(in_case)?).into_owned();
                 let grid_value =
