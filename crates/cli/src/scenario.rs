@@ -171,7 +171,7 @@ pub fn obvious_grid(lab: &Path) -> Option<PathBuf> {
     grid_name_beside(lab).filter(|grid| grid.is_file())
 }
 
-/// Reads and parses a lab file with the Row parser of `compat` (`upstream-2026.md` §1.2).
+/// Reads and parses a lab file with the `Row` parser of `compat` (`upstream-2026.md` §1.2).
 pub fn load_lab(path: &Path, compat: Compat) -> Result<Lab, CliError> {
     let bytes = read_file(path)?;
     Ok(Lab::parse_bytes_at(

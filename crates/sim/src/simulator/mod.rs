@@ -56,6 +56,7 @@ use crate::geometry::{physical_lab, WallIndex, Walls};
 use crate::graph::DistanceFieldCache;
 use crate::rng::GlibcRand;
 use crate::robot::Robot;
+use crate::sensors::line::LineFloor;
 use crate::sensors::{Latencies, Noise, NUM_IR_SENSORS};
 
 /// Largest accepted sensor latency, in steps.
@@ -155,6 +156,8 @@ pub struct Simulator {
     /// The lab without the walls that are not physical at the level, when it has any (as it was
     /// built: the robots' beacons are not added); `None` means the lab itself.
     physical: Option<Lab>,
+    /// The line sensor's floor test (`upstream-2026.md` §1.4).
+    floor: LineFloor,
     rng: GlibcRand,
     gps_offset: (f64, f64),
     noise: Noise,
@@ -237,6 +240,7 @@ impl Simulator {
             ScoringMode::LineMapping | ScoringMode::LinePlanning
         )
         .then(|| off_line_walls(&lab));
+        let floor = LineFloor::new(&lab);
         let mut startup = GlibcRand::default();
         let gps_offset = (
             startup.uniform(0.0, GPS_OFFSET_RANGE),
@@ -248,6 +252,7 @@ impl Simulator {
             obstacle: params.obstacle_noise,
             gps_lin: params.gps_lin_noise,
             gps_dir: params.gps_dir_noise,
+            line_true_prob: params.line_sensor_true_prob,
         };
         let robots = vec![None; grid.positions.len()];
         Ok(Simulator {
@@ -258,6 +263,7 @@ impl Simulator {
             walls,
             line_walls,
             physical,
+            floor,
             rng: GlibcRand::new(options.seed),
             gps_offset,
             noise,
