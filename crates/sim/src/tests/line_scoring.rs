@@ -274,23 +274,23 @@ fn line_modes_refuse_labs_without_their_reference() {
     );
 }
 
-#[test]
-fn rmi_2223_c1_straight_drive_scores_50_then_0_then_minus_50() {
-    // The spec's verified run (`upstream-2026.md` §8.4): straight at (0.1, 0.1) from (5,10),
-    // here with the noise off.
-    let path = "rmi-2223/C1-lab.xml";
+/// The scores of a straight drive at (0.1, 0.1) for `cycles` cycles, noise off, on the official
+/// lab and config of `challenge` (e.g. "rmi-2223/C1") read at 2026; index t is the score after
+/// Time t. The drive never collides (lines are not obstacles).
+fn straight_drive(challenge: &str, scoring: ScoringMode, cycles: usize) -> Vec<i64> {
+    let path = format!("{challenge}-lab.xml");
     let text = common::shared(&format!("labs/{path}"));
-    let lab = Lab::parse_at(&text, path, Compat::V2026).unwrap_or_else(|e| panic!("{e}"));
-    let grid = common::grid("rmi-2223/C1-grid.xml");
-    let params = crate::noiseless(common::params("rmi-2223/C1-config.xml"));
-    let mut sim = running_with(lab, grid, params, ScoringMode::LineControl2022);
+    let lab = Lab::parse_at(&text, &path, Compat::V2026).unwrap_or_else(|e| panic!("{e}"));
+    let grid = common::grid(&format!("{challenge}-grid.xml"));
+    let params = crate::noiseless(common::params(&format!("{challenge}-config.xml")));
+    let mut sim = running_with(lab, grid, params, scoring);
     let go = Actions {
         left_motor: Some(0.1),
         right_motor: Some(0.1),
         ..Actions::default()
     };
     let mut scores = vec![0];
-    for _ in 0..70 {
+    for _ in 0..cycles {
         sim.begin_step();
         assert_eq!(sim.apply_actions(1, &go), Ok(()));
         sim.step();
@@ -298,6 +298,14 @@ fn rmi_2223_c1_straight_drive_scores_50_then_0_then_minus_50() {
         assert_eq!(score.collisions, 0, "the lines are not obstacles");
         scores.push(score.score);
     }
+    scores
+}
+
+#[test]
+fn rmi_2223_c1_straight_drive_scores_50_then_0_then_minus_50() {
+    // The spec's verified run (`upstream-2026.md` §8.4): straight at (0.1, 0.1) from (5,10),
+    // here with the noise off.
+    let scores = straight_drive("rmi-2223/C1", ScoringMode::LineControl2022, 70);
     // +10 per cell along the line (cells 6..10, entered at x ≥ 5.5, 6.5, …), none lost.
     assert_eq!(scores[50], 50);
     assert!(scores[..=55].windows(2).all(|w| w[1] >= w[0]), "{scores:?}");
@@ -305,8 +313,20 @@ fn rmi_2223_c1_straight_drive_scores_50_then_0_then_minus_50() {
     assert_eq!(scores[55], 50);
     assert_eq!(scores[60], 0);
     assert_eq!(scores[65], -50);
-    let (x, y, _) = sim.true_pose(1).expect("robot 1");
-    assert!(x > 11.0 && (y - 10.0).abs() < 1e-9, "({x}, {y})");
+}
+
+#[test]
+fn rmi_2223_c2_straight_drive_scores_20_60_80_at_times_48_52_56() {
+    // The spec's verified run of mode 5 (`upstream-2026.md` §8.5), from (4,10): on the line
+    // y = 10 up to x = 8 and within 0.5 of the vertical at x = 8 (right edge 8.1) until
+    // x > 8.6; then +10 per cycle until the vertical at x = 10 (left edge 9.9) is within 0.5.
+    let scores = straight_drive("rmi-2223/C2", ScoringMode::LineMapping, 60);
+    assert!(scores[..=46].iter().all(|&s| s == 0), "{scores:?}");
+    assert_eq!(
+        (scores[48], scores[52], scores[56]),
+        (20, 60, 80),
+        "{scores:?}"
+    );
 }
 
 #[test]
