@@ -62,13 +62,26 @@ pub(crate) fn floor_walls(lab: &Lab, compat: Compat) -> Vec<Wall> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::challenge_outputs::control_loop;
+    use crate::challenge_outputs::{control_loop, mapping_out};
     use crate::geometry::{Sight, SightLine, WallIndex};
     use crate::graph::DistanceField;
     use crate::test_labs::{lab, p, rect};
     use crate::{ScoringMode, SimOptions, Simulator};
     use ciberpath_proto::{Actions, Grid, GridPosition, Params, Registration, RequestedId};
     use ciberpath_proto::{Point, RobotRegistration};
+
+    /// One start position facing +x, and the options of `scoring` at `compat`.
+    fn start_at(x: f64, y: f64, scoring: ScoringMode, compat: Compat) -> (Grid, SimOptions) {
+        let grid = Grid {
+            positions: vec![GridPosition { x, y, dir_deg: 0.0 }],
+        };
+        let options = SimOptions {
+            scoring,
+            seed: 1,
+            compat,
+        };
+        (grid, options)
+    }
 
     /// A 0.2-wide floor line across a 6 × 2 corridor at x = 3.
     fn corridor_with_a_line() -> Lab {
@@ -131,21 +144,10 @@ mod tests {
 
     /// Drives a robot from (1, 1) straight at the line for 35 steps; its final x and collisions.
     fn drive_at_the_line(compat: Compat) -> (f64, i64) {
-        let grid = Grid {
-            positions: vec![GridPosition {
-                x: 1.0,
-                y: 1.0,
-                dir_deg: 0.0,
-            }],
-        };
+        let (grid, options) = start_at(1.0, 1.0, ScoringMode::Competitive, compat);
         let params = Params {
             motors_noise: 0.0,
             ..Params::default()
-        };
-        let options = SimOptions {
-            scoring: ScoringMode::Competitive,
-            seed: 1,
-            compat,
         };
         let mut sim = match Simulator::new(corridor_with_a_line(), grid, params, options) {
             Ok(sim) => sim,
@@ -204,8 +206,10 @@ mod tests {
         let c1_loop = control_loop(&c1, start).expect("C1 has a loop");
         let physical = physical_lab(&pc, Compat::V2026);
         assert_eq!(control_loop(&physical, start), Ok(c1_loop));
-        // Taken as obstacles, the lines would change the loop.
+        // Taken as obstacles, the lines would change the loop and the map.
         assert_ne!(control_loop(&pc, start), control_loop(&c1, start));
+        assert_eq!(mapping_out(&physical, start), mapping_out(&c1, start));
+        assert_ne!(mapping_out(&pc, start), mapping_out(&c1, start));
         let (ours, theirs) = (
             DistanceField::new(&physical, start),
             DistanceField::new(&c1, start),
@@ -230,18 +234,7 @@ mod tests {
             }
         }
         // The simulator itself: control scoring finds its loop on the lab with lines.
-        let grid = Grid {
-            positions: vec![GridPosition {
-                x: 3.0,
-                y: 11.0,
-                dir_deg: 0.0,
-            }],
-        };
-        let options = SimOptions {
-            scoring: ScoringMode::Control,
-            seed: 1,
-            compat: Compat::V2026,
-        };
+        let (grid, options) = start_at(3.0, 11.0, ScoringMode::Control, Compat::V2026);
         assert!(Simulator::new(pc, grid, Params::default(), options).is_ok());
     }
 }
