@@ -1,6 +1,6 @@
 //! Test support: small hand-made labs for the unit tests of the geometry, graph and challenge
 //! outputs modules, and the line labs of the line scores.
-use ciberpath_proto::{Lab, Point, Wall};
+use ciberpath_proto::{Beacon, Lab, Point, Target, Wall};
 
 /// A point.
 pub fn p(x: f64, y: f64) -> Point {
@@ -41,4 +41,19 @@ pub fn lab(width: f64, height: f64, walls: Vec<Wall>) -> Lab {
         targets: vec![],
         walls,
     }
+}
+
+/// `l` with a beacon (height 4) and a target (radius 1) at each point, in order.
+pub fn with_beacons(mut l: Lab, at: &[(f64, f64)]) -> Lab {
+    for &(x, y) in at {
+        l.beacons.push(Beacon {
+            position: p(x, y),
+            height: 4.0,
+        });
+        l.targets.push(Target {
+            position: p(x, y),
+            radius: 1.0,
+        });
+    }
+    l
 }

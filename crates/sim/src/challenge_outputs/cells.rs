@@ -192,6 +192,19 @@ pub(crate) fn best_tour(dist: &[Vec<f64>]) -> (Vec<usize>, f64) {
     (best_path, best_dist)
 }
 
+/// The graph node of every beacon, in beacon order (`cbGraph::findNode` of each beacon's
+/// centre); the first beacon without one as `Err((beacon, its position))`.
+pub(crate) fn beacon_nodes<N>(
+    lab: &Lab,
+    node_at: impl Fn(Point) -> Option<N>,
+) -> Result<Vec<N>, (usize, Point)> {
+    lab.beacons
+        .iter()
+        .enumerate()
+        .map(|(b, beacon)| node_at(beacon.position).ok_or((b, beacon.position)))
+        .collect()
+}
+
 /// The tour lines of `planning.out` (`cbrobot.cpp:1196-1245`): ` 0 i j … 0` and the length
 /// (`%f`), each ended by `\n`. `nodes` are the beacons' graph nodes in beacon order and `dist`
 /// the graph distance between two of them, computed once per pair (bi < bf) into the

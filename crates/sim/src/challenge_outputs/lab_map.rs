@@ -22,7 +22,7 @@
 //! are reproduced with a flat row-major buffer; a write outside the whole buffer (undefined in
 //! the original) is dropped.
 
-use super::cells::{tour_text, CellGraph};
+use super::cells::{beacon_nodes, tour_text, CellGraph};
 use super::control::cell_of;
 use crate::geometry::{Sight, WallIndex};
 use ciberpath_proto::{Lab, Point};
@@ -240,16 +240,13 @@ pub fn planning_out(lab: &Lab, start: Point) -> Result<String, PlanningError> {
     let mut out = map.render();
     if n >= 2 {
         let graph = CellGraph::new(lab);
-        let mut nodes = Vec::with_capacity(n);
-        for (b, beacon) in lab.beacons.iter().enumerate() {
-            let p = beacon.position;
-            let node = graph.node_at(p).ok_or(PlanningError::BeaconOffGraph {
-                beacon: b,
+        let nodes = beacon_nodes(lab, |p| graph.node_at(p)).map_err(|(beacon, p)| {
+            PlanningError::BeaconOffGraph {
+                beacon,
                 x: p.x,
                 y: p.y,
-            })?;
-            nodes.push(node);
-        }
+            }
+        })?;
         out.push_str(&tour_text(&nodes, |&a, &b| graph.dist(a, b)));
     }
     Ok(out)
@@ -258,23 +255,8 @@ pub fn planning_out(lab: &Lab, start: Point) -> Result<String, PlanningError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ciberpath_proto::{Beacon, Target};
 
-    use crate::test_labs::{lab, p, rect};
-
-    fn with_beacons(mut l: Lab, at: &[(f64, f64)]) -> Lab {
-        for &(x, y) in at {
-            l.beacons.push(Beacon {
-                position: p(x, y),
-                height: 4.0,
-            });
-            l.targets.push(Target {
-                position: p(x, y),
-                radius: 1.0,
-            });
-        }
-        l
-    }
+    use crate::test_labs::{lab, p, rect, with_beacons};
 
     #[test]
     fn two_by_one_lab_map() {

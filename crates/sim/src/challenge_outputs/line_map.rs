@@ -25,7 +25,7 @@
 //! cell or two of the lab's edge, or a target far from it) is written outside the original's
 //! array: undefined behaviour there, [`LineMapError::OutsideMap`] here.
 
-use super::cells::{tour_text, UNREACHABLE};
+use super::cells::{beacon_nodes, tour_text, UNREACHABLE};
 use super::control::cell_of;
 use super::MAX_TOUR_BEACONS;
 use ciberpath_proto::{Lab, Point};
@@ -249,16 +249,13 @@ pub fn line_planning_out(lab: &Lab, start: Point) -> Result<String, LineMapError
     let mut out = map.render();
     if n >= 2 {
         let graph = LineGraph::new(lab);
-        let mut nodes = Vec::with_capacity(n);
-        for (b, beacon) in lab.beacons.iter().enumerate() {
-            let p = beacon.position;
-            let node = graph.find(p).ok_or(LineMapError::BeaconOffNodes {
-                beacon: b,
+        let nodes = beacon_nodes(lab, |p| graph.find(p)).map_err(|(beacon, p)| {
+            LineMapError::BeaconOffNodes {
+                beacon,
                 x: p.x,
                 y: p.y,
-            })?;
-            nodes.push(node);
-        }
+            }
+        })?;
         out.push_str(&tour_text(&nodes, |&a, &b| graph.dist(a, b)));
     }
     Ok(out)

@@ -2,13 +2,12 @@
 //! every mark of the map, the digits and the tour of `planning.out`, the graph's diagonal
 //! costs, and the errors where the original's behaviour is undefined.
 use super::*;
-use crate::test_labs::{lab, line, p};
-use ciberpath_proto::{Beacon, Target};
+use crate::test_labs::{lab, line, p, with_beacons};
 
 /// A 16 × 16 lab (8 × 8 cells: a 25 × 25 map) with a triangle of lines (4,4)–(8,4)–(8,8)
 /// and its diagonal back to (4,4), plus a `\` from (8,8) to (10,6).
 fn triangle() -> Lab {
-    let mut l = lab(
+    let l = lab(
         16.0,
         16.0,
         vec![
@@ -18,17 +17,7 @@ fn triangle() -> Lab {
             line(p(8.0, 8.0), p(10.0, 6.0)),
         ],
     );
-    for (x, y) in [(4.0, 4.0), (8.0, 8.0), (10.0, 6.0)] {
-        l.beacons.push(Beacon {
-            position: p(x, y),
-            height: 4.0,
-        });
-        l.targets.push(Target {
-            position: p(x, y),
-            radius: 1.0,
-        });
-    }
-    l
+    with_beacons(l, &[(4.0, 4.0), (8.0, 8.0), (10.0, 6.0)])
 }
 
 #[test]

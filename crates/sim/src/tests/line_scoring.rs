@@ -6,11 +6,11 @@ use super::common;
 use crate::challenge_outputs::{
     line_loop_2022, line_loop_2023, line_mapping_out, line_planning_out,
 };
-use crate::test_labs::{line, p};
+use crate::test_labs::{line, p, with_beacons};
 use crate::{RegistrationOutcome, ScoringMode, SimOptions, SimState, Simulator};
 use ciberpath_proto::{
-    Actions, Beacon, Compat, Grid, GridPosition, Lab, Params, Point, Registration, RequestedId,
-    RobotRegistration, RobotState, Target, Wall,
+    Actions, Compat, Grid, GridPosition, Lab, Params, Point, Registration, RequestedId,
+    RobotRegistration, RobotState, Wall,
 };
 
 fn lab(walls: Vec<Wall>) -> Lab {
@@ -176,18 +176,7 @@ fn mode_7_tight_curve_may_be_cut_but_an_ordinary_node_may_not() {
 
 /// Lines of the square, beacons (and targets) at two of its corners.
 fn mapped_square() -> Lab {
-    let mut l = square();
-    for (x, y) in [(2.0, 2.0), (6.0, 6.0)] {
-        l.beacons.push(Beacon {
-            position: p(x, y),
-            height: 4.0,
-        });
-        l.targets.push(Target {
-            position: p(x, y),
-            radius: 1.0,
-        });
-    }
-    l
+    with_beacons(square(), &[(2.0, 2.0), (6.0, 6.0)])
 }
 
 #[test]
