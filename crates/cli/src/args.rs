@@ -4,12 +4,18 @@
 //!
 //! Each parser returns a closure clap accepts as `value_parser = …`; clap prefixes the message
 //! with the flag and the value (`invalid value '0' for '--seeds <N>': must be at least 1`).
+//!
+//! [`CompatArg`] is the `--compat 2022|2026` flag of `serve`, `trace`, `run` and `bench`: the one
+//! place the command line reads the compatibility level (`upstream-2026.md`), which then travels
+//! with the scenario ([`crate::scenario::ScenarioFiles::compat`]).
 use std::fmt::Display;
 use std::str::FromStr;
 
+use ciberpath_proto::Compat;
 use ciberpath_sim::ScoringMode;
 
-/// `serve --scoring N`: the original's scoring modes by number (`protocol.md` §4).
+/// `serve --scoring N`: the original's scoring modes by number (`protocol.md` §4,
+/// `upstream-2026.md` §8 for 4–7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Scoring {
     /// 0: [`ScoringMode::Competitive`].
@@ -24,6 +30,18 @@ pub enum Scoring {
     /// 3: [`ScoringMode::Planning`].
     #[value(name = "3", help = "planning (C3–C5: planning.out)")]
     Planning,
+    /// 4: [`ScoringMode::LineControl2022`].
+    #[value(name = "4", help = "line control 2022 (--compat 2026)")]
+    LineControl2022,
+    /// 5: [`ScoringMode::LineMapping`].
+    #[value(name = "5", help = "line mapping (mapping.out 21 × 49; --compat 2026)")]
+    LineMapping,
+    /// 6: [`ScoringMode::LinePlanning`].
+    #[value(name = "6", help = "line planning (planning.out; --compat 2026)")]
+    LinePlanning,
+    /// 7: [`ScoringMode::LineControl2023`].
+    #[value(name = "7", help = "line control 2023, 45° lines (--compat 2026)")]
+    LineControl2023,
 }
 
 impl From<Scoring> for ScoringMode {
@@ -33,6 +51,10 @@ impl From<Scoring> for ScoringMode {
             Scoring::Control => ScoringMode::Control,
             Scoring::Mapping => ScoringMode::Mapping,
             Scoring::Planning => ScoringMode::Planning,
+            Scoring::LineControl2022 => ScoringMode::LineControl2022,
+            Scoring::LineMapping => ScoringMode::LineMapping,
+            Scoring::LinePlanning => ScoringMode::LinePlanning,
+            Scoring::LineControl2023 => ScoringMode::LineControl2023,
         }
     }
 }
@@ -44,8 +66,29 @@ impl From<ScoringMode> for Scoring {
             ScoringMode::Control => Scoring::Control,
             ScoringMode::Mapping => Scoring::Mapping,
             ScoringMode::Planning => Scoring::Planning,
+            ScoringMode::LineControl2022 => Scoring::LineControl2022,
+            ScoringMode::LineMapping => Scoring::LineMapping,
+            ScoringMode::LinePlanning => Scoring::LinePlanning,
+            ScoringMode::LineControl2023 => Scoring::LineControl2023,
         }
     }
+}
+
+/// `--compat 2022|2026`, flattened into a command's arguments.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct CompatArg {
+    /// The original simulator to follow: 2026, the maintained upstream (line sensor in every
+    /// Measures, 7 more draws per robot per step, line labs, `<Reset/>`), or 2022, v2.2.7 (the
+    /// Pathfinder challenge's version).
+    #[arg(long, value_name = "2022|2026", default_value_t = Compat::V2026,
+          value_parser = compat_level)]
+    pub compat: Compat,
+}
+
+/// A compatibility level: `2022` or `2026`.
+fn compat_level(text: &str) -> Result<Compat, String> {
+    text.parse::<Compat>()
+        .map_err(|_| "must be 2022 or 2026".to_string())
 }
 
 /// A number of type `T` no smaller than `min`.
@@ -105,17 +148,25 @@ mod tests {
     #[test]
     fn scoring_numbers_are_the_originals_modes_both_ways() {
         use clap::ValueEnum as _;
-        for (n, mode) in [
-            ("0", ScoringMode::Competitive),
-            ("1", ScoringMode::Control),
-            ("2", ScoringMode::Mapping),
-            ("3", ScoringMode::Planning),
-        ] {
+        for (n, mode) in ["0", "1", "2", "3", "4", "5", "6", "7"]
+            .into_iter()
+            .zip(ScoringMode::ALL)
+        {
             let scoring = Scoring::from_str(n, false).expect(n);
             assert_eq!(ScoringMode::from(scoring), mode);
             assert_eq!(Scoring::from(mode), scoring);
         }
-        assert!(Scoring::from_str("4", false).is_err());
+        assert!(Scoring::from_str("8", false).is_err());
+    }
+
+    #[test]
+    fn compat_accepts_the_two_years_only() {
+        assert_eq!(compat_level("2022"), Ok(Compat::V2022));
+        assert_eq!(compat_level("2026"), Ok(Compat::V2026));
+        assert_eq!(
+            compat_level("2024"),
+            Err("must be 2022 or 2026".to_string())
+        );
     }
 
     #[test]

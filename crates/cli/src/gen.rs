@@ -48,6 +48,7 @@ pub fn scenario(maze: &GeneratedMaze, params: Params) -> Result<Scenario, CliErr
         params,
         lab_source: maze.name.clone(),
         distance_fields: Default::default(),
+        compat: Default::default(),
     })
 }
 

@@ -10,7 +10,7 @@ use ciberpath::args::Scoring;
 use ciberpath::scenario::ScenarioFiles;
 use ciberpath::serve::{ServeConfig, Server};
 use ciberpath::CliError;
-use ciberpath_proto::{Compat, LabCell};
+use ciberpath_proto::LabCell;
 use ciberpath_sim::SimOptions;
 use clap::{Args, Parser, Subcommand};
 
@@ -223,6 +223,8 @@ struct FileArgs {
     /// uses the Pathfinder challenge's SimTime of 5000 cycles and `trace` sets every noise to 0.
     #[arg(long, value_name = "FILE")]
     param: Option<PathBuf>,
+    #[command(flatten)]
+    compat: ciberpath::args::CompatArg,
 }
 
 impl FileArgs {
@@ -231,6 +233,7 @@ impl FileArgs {
             lab: self.lab.clone(),
             grid: self.grid.clone(),
             param: self.param.clone(),
+            compat: self.compat.compat,
         }
     }
 }
@@ -264,8 +267,9 @@ struct ServeArgs {
     /// Write the per-robot outcome as JSON to FILE when the run ends (or is interrupted).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
-    /// Scoring: 0 competitive, 1 control, 2 mapping, 3 planning.
-    #[arg(long, value_enum, value_name = "0|1|2|3",
+    /// Scoring: 0 competitive, 1 control, 2 mapping, 3 planning; at --compat 2026 also the line
+    /// challenges 4 line control, 5 line mapping, 6 line planning, 7 line control with 45° lines.
+    #[arg(long, value_enum, value_name = "0..7",
           default_value_t = Scoring::from(SimOptions::default().scoring))]
     scoring: Scoring,
     /// Force the GPS on (as the original's --gps).
@@ -288,7 +292,7 @@ struct ServeArgs {
     /// Seed of the fault-injection generator (separate from the physics generator).
     #[arg(long, default_value_t = ServeConfig::default().fault_seed, value_name = "S")]
     fault_seed: u64,
-    /// Directory for mapping.out / planning.out (scoring 2 and 3).
+    /// Directory for mapping.out / planning.out (scoring 2, 3, 5 and 6).
     #[arg(long, default_value_os_t = ServeConfig::default().output_dir, value_name = "DIR")]
     output_dir: PathBuf,
 }
@@ -311,6 +315,8 @@ struct TraceArgs {
     /// Seed given to the generator just before cycle 1.
     #[arg(long, default_value_t = SimOptions::default().seed, value_name = "S")]
     seed: u32,
+    #[command(flatten)]
+    compat: ciberpath::args::CompatArg,
 }
 
 impl TraceArgs {
@@ -319,6 +325,7 @@ impl TraceArgs {
             lab: self.lab.clone(),
             grid: self.grid.clone(),
             param: self.param.clone(),
+            compat: self.compat.compat,
         }
     }
 }
@@ -360,7 +367,7 @@ fn serve(args: ServeArgs) -> Result<(), CliError> {
     let options = SimOptions {
         scoring: args.scoring.into(),
         seed: args.seed,
-        compat: Compat::V2022,
+        compat: scenario.compat,
     };
     let config = ServeConfig {
         bind: args.bind,

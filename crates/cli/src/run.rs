@@ -7,7 +7,7 @@
 //! sees the simulator's state; only this harness does, to grade the run.
 use ciberpath_agent::{Agent, AgentConfig};
 use ciberpath_proto::{
-    Compat, GridPosition, Lab, LabCell, Point, Registration, RequestedId, RobotRegistration,
+    GridPosition, Lab, LabCell, Point, Registration, RequestedId, RobotRegistration,
 };
 use ciberpath_sim::challenge_outputs::shortest_cell_path;
 use ciberpath_sim::{ScoringMode, SimOptions, SimState, Simulator};
@@ -194,7 +194,7 @@ pub fn run_observed(
     let options = SimOptions {
         scoring: ScoringMode::Competitive,
         seed,
-        compat: Compat::V2022,
+        compat: scenario.compat,
     };
     let mut sim = Simulator::new(
         scenario.lab.clone(),

@@ -7,7 +7,7 @@
 //! default maze with its grid (not an official file).
 use std::path::{Path, PathBuf};
 
-use ciberpath_proto::{Grid, Lab, Params};
+use ciberpath_proto::{Compat, Grid, Lab, Params};
 use ciberpath_sim::graph::DistanceFieldCache;
 
 use crate::error::{read_file, CliError};
@@ -55,6 +55,8 @@ pub struct Scenario {
     /// The return score's distance fields, built by the first run that needs one and shared by
     /// every run of this scenario (and of its clones), e.g. the noise seeds of a bench case.
     pub distance_fields: DistanceFieldCache,
+    /// The version of the original the lab was read for and the runs follow (`--compat`).
+    pub compat: Compat,
 }
 
 /// The files named on a command line, and the rule that pairs a lab with its grid.
@@ -81,6 +83,8 @@ pub struct ScenarioFiles {
     pub grid: Option<PathBuf>,
     /// `--param`.
     pub param: Option<PathBuf>,
+    /// `--compat`: how the lab is read and what the simulator does.
+    pub compat: Compat,
 }
 
 /// Where a lab or grid file was named: for the error that says what to add.
@@ -109,7 +113,7 @@ impl ScenarioFiles {
         };
         // Each named file is read and checked before the pairing.
         let lab = named(&self.lab, &params.lab)
-            .map(|(path, named)| load_lab(&path).map(|lab| (lab, path, named)))
+            .map(|(path, named)| load_lab(&path, self.compat).map(|lab| (lab, path, named)))
             .transpose()?;
         let grid = named(&self.grid, &params.grid)
             .map(|(path, named)| load_grid(&path).map(|grid| (grid, path, named)))
@@ -148,6 +152,7 @@ impl ScenarioFiles {
             params,
             lab_source,
             distance_fields: Default::default(),
+            compat: self.compat,
         })
     }
 }
@@ -166,10 +171,14 @@ pub fn obvious_grid(lab: &Path) -> Option<PathBuf> {
     grid_name_beside(lab).filter(|grid| grid.is_file())
 }
 
-/// Reads and parses a lab file.
-pub fn load_lab(path: &Path) -> Result<Lab, CliError> {
+/// Reads and parses a lab file with the `Row` parser of `compat` (`upstream-2026.md` §1.2).
+pub fn load_lab(path: &Path, compat: Compat) -> Result<Lab, CliError> {
     let bytes = read_file(path)?;
-    Ok(Lab::parse_bytes(&bytes, &path.display().to_string())?)
+    Ok(Lab::parse_bytes_at(
+        &bytes,
+        &path.display().to_string(),
+        compat,
+    )?)
 }
 
 /// Reads and parses a grid file; a grid without any start position is an error naming the file.

@@ -135,8 +135,8 @@ fn range_errors_read_like_sentences() {
     for (args, needle) in [
         (&["serve", "--autostart", "0"][..], "must be at least 1"),
         (
-            &["serve", "--scoring", "7"][..],
-            "[possible values: 0, 1, 2, 3]",
+            &["serve", "--scoring", "8"][..],
+            "[possible values: 0, 1, 2, 3, 4, 5, 6, 7]",
         ),
         (
             &["serve", "--drop-actions", "1.5"][..],

@@ -61,7 +61,8 @@ pub struct ScoreState {
     pub collision_count: u32,
     /// `collisionPrevCycle`.
     pub collision_prev: bool,
-    /// Control scoring: the reference loop (start cell first), if computed.
+    /// Control scoring: the reference loop (start cell first), if computed; in the line modes 4
+    /// and 7 the loop's lattice indices (1 × 1 cells, half-unit nodes) as row = y, col = x.
     pub control_path: Option<Vec<LabCell>>,
     /// `nextPathInd`.
     pub next_path_index: usize,
@@ -248,12 +249,15 @@ impl Robot {
         }
     }
 
-    /// `cbRobot::requestSensor`.
+    /// `cbRobot::requestSensor`. A robot with a line sensor (2026) also knows its id, which
+    /// counts and changes nothing else (`crate::sensors::line`).
     pub fn request(&mut self, name: &str, max_requests: u32) {
         if self.n_requested == max_requests {
             return;
         }
-        if let Some(i) = request_index(name, self.requested.len()) {
+        if self.sensors.line.is_some() && name == crate::sensors::line::REQUEST_ID {
+            self.n_requested += 1;
+        } else if let Some(i) = request_index(name, self.requested.len()) {
             self.requested[i] = true;
             self.n_requested += 1;
         }

@@ -7,7 +7,7 @@
 //! start cell). Errors name the case and the file.
 use std::path::{Path, PathBuf};
 
-use ciberpath_proto::{Grid, Lab, Params, Point, Target};
+use ciberpath_proto::{Compat, Grid, Lab, Params, Point, Target};
 
 use super::shard::Digest;
 use crate::error::{read_file, CliError};
@@ -87,7 +87,7 @@ impl CaseSpec {
 
     /// Loads the case with `params` (their `lab` / `grid` set to the files loaded). Errors name
     /// the case.
-    pub fn load(&self, index: usize, params: &Params) -> Result<Case, CliError> {
+    pub fn load(&self, index: usize, params: &Params, compat: Compat) -> Result<Case, CliError> {
         let in_case = |e: CliError| CliError::Usage(format!("case {}: {e}", self.name()));
         let (scenario, position) = match self {
             CaseSpec::Files {
@@ -98,8 +98,9 @@ impl CaseSpec {
             } => {
                 let lab_name = lab.display().to_string();
                 let grid_name = grid.display().to_string();
-                let lab_value = Lab::parse_bytes(&read_file(lab).map_err(in_case)?, &lab_name)
-                    .map_err(|e| in_case(e.into()))?;
+                let lab_value =
+                    Lab::parse_bytes_at(&read_file(lab).map_err(in_case)?, &lab_name, compat)
+                        .map_err(|e| in_case(e.into()))?;
                 let grid_text =
                     String::from_utf8_lossy(&read_file(grid).map_err(in_case)?).into_owned();
                 let grid_value =
@@ -113,10 +114,15 @@ impl CaseSpec {
                     params,
                     lab_source: lab_name,
                     distance_fields: Default::default(),
+                    compat,
                 };
                 (scenario, *position)
             }
-            CaseSpec::Generated(maze) => (gen::scenario(maze, params.clone())?, 1),
+            CaseSpec::Generated(maze) => {
+                let mut scenario = gen::scenario(maze, params.clone())?;
+                scenario.compat = compat;
+                (scenario, 1)
+            }
         };
         let positions = scenario.grid.positions.len();
         if position == 0 || position as usize > positions {

@@ -46,37 +46,27 @@ use std::borrow::Cow;
 
 use ciberpath_proto::{Buttons, Compat, Grid, Lab, LabCell, LogRobot, Params, Point, RobotState};
 
+pub use crate::scoring::ScoringMode;
 pub use check_in::{RefusalReason, RegistrationOutcome};
 
 use crate::challenge_outputs;
 use crate::cmath::{degrees, PI};
 use crate::error::Error;
-use crate::geometry::{physical_lab, WallIndex};
+use crate::geometry::{physical_lab, WallIndex, Walls};
 use crate::graph::DistanceFieldCache;
 use crate::rng::GlibcRand;
 use crate::robot::Robot;
+use crate::sensors::line::LineFloor;
 use crate::sensors::{Latencies, Noise, NUM_IR_SENSORS};
 
 /// Largest accepted sensor latency, in steps.
 pub const MAX_LATENCY: u32 = 100_000;
 /// Say messages reach robots whose centre is nearer than this (`MESSAGE_DIST_LIMIT`).
 pub const MESSAGE_RANGE: f64 = 8.0;
+/// Walls of this height or lower are left out of the off-line penalty's distance (modes 5, 6).
+const OFF_LINE_MIN_HEIGHT: f64 = -1.0;
 /// Range of the GPS offsets drawn at start-up: uniform on [0, 1000).
 const GPS_OFFSET_RANGE: f64 = 1000.0;
-
-/// The scoring mode, `--scoring 0..3` (`protocol.md` §4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum ScoringMode {
-    /// 0: competitive (visit targets, return home).
-    #[default]
-    Competitive,
-    /// 1: control (follow the reference loop), C1.
-    Control,
-    /// 2: mapping (`mapping.out`), C2.
-    Mapping,
-    /// 3: planning (`planning.out`), C3–C5.
-    Planning,
-}
 
 /// Options that are not part of the original's parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -85,12 +75,13 @@ pub struct SimOptions {
     pub scoring: ScoringMode,
     /// Seed of the noise generator (`srand` after the GPS offsets are drawn).
     pub seed: u32,
-    /// The version of the original whose behaviour is reproduced.
+    /// The version of the original to follow (`upstream-2026.md`): at 2026 the line sensor is
+    /// drawn, sent and logged (`crate::sensors`).
     pub compat: Compat,
 }
 
 impl Default for SimOptions {
-    /// Competitive scoring, seed 1, the default level (2026).
+    /// Competitive scoring, seed 1, the 2026 level.
     fn default() -> SimOptions {
         SimOptions {
             scoring: ScoringMode::Competitive,
@@ -160,9 +151,13 @@ pub struct Simulator {
     params: Params,
     options: SimOptions,
     walls: WallIndex,
+    /// Scoring 5 and 6: every wall above height −1, lines included, for the off-line penalty.
+    line_walls: Option<Walls>,
     /// The lab without the walls that are not physical at the level, when it has any (as it was
     /// built: the robots' beacons are not added); `None` means the lab itself.
     physical: Option<Lab>,
+    /// The line sensor's floor test (`upstream-2026.md` §1.4).
+    floor: LineFloor,
     rng: GlibcRand,
     gps_offset: (f64, f64),
     noise: Noise,
@@ -193,7 +188,9 @@ impl Simulator {
     /// # Errors
     /// [`Error::LatencyTooLarge`]; in control scoring [`Error::NoControlLoop`] when a grid
     /// position has no reference loop; in planning scoring [`Error::Planning`] when
-    /// `planning.out` cannot be computed.
+    /// `planning.out` cannot be computed; in the line modes [`Error::NoLineLoop`] /
+    /// [`Error::LineMap`] when a grid position has no line loop, map or plan;
+    /// [`Error::ScoringNeedsCompat`] for a line mode (4–7) at [`Compat::V2022`].
     pub fn new(
         lab: Lab,
         grid: Grid,
@@ -223,29 +220,27 @@ impl Simulator {
             .iter()
             .map(|p| Point { x: p.x, y: p.y })
             .collect();
+        if options.scoring.since() > options.compat {
+            return Err(Error::ScoringNeedsCompat {
+                mode: options.scoring,
+                since: options.scoring.since(),
+                compat: options.compat,
+            });
+        }
         let physical = match physical_lab(&lab, options.compat) {
             Cow::Owned(physical) => Some(physical),
             Cow::Borrowed(_) => None,
         };
         let solid = physical.as_ref().unwrap_or(&lab);
-        let mut control_loops = Vec::new();
-        if options.scoring == ScoringMode::Control {
-            for (i, &start) in starts.iter().enumerate() {
-                let path = challenge_outputs::control_loop(solid, start).map_err(|source| {
-                    Error::NoControlLoop {
-                        slot: i + 1,
-                        source,
-                    }
-                })?;
-                control_loops.push(path);
-            }
-        }
-        if options.scoring == ScoringMode::Planning {
-            if let Some(&start) = starts.first() {
-                challenge_outputs::planning_out(solid, start)?;
-            }
-        }
+        let control_loops = reference_loops(&lab, solid, &starts, options.scoring)?;
+        check_reference_files(&lab, solid, &starts, options.scoring)?;
         let walls = WallIndex::at(&lab, options.compat);
+        let line_walls = matches!(
+            options.scoring,
+            ScoringMode::LineMapping | ScoringMode::LinePlanning
+        )
+        .then(|| off_line_walls(&lab));
+        let floor = LineFloor::new(&lab);
         let mut startup = GlibcRand::default();
         let gps_offset = (
             startup.uniform(0.0, GPS_OFFSET_RANGE),
@@ -257,6 +252,7 @@ impl Simulator {
             obstacle: params.obstacle_noise,
             gps_lin: params.gps_lin_noise,
             gps_dir: params.gps_dir_noise,
+            line_true_prob: params.line_sensor_true_prob,
         };
         let robots = vec![None; grid.positions.len()];
         Ok(Simulator {
@@ -265,7 +261,9 @@ impl Simulator {
             params,
             options,
             walls,
+            line_walls,
             physical,
+            floor,
             rng: GlibcRand::new(options.seed),
             gps_offset,
             noise,
@@ -439,4 +437,92 @@ impl Simulator {
             })
             .collect()
     }
+}
+
+/// The reference loop from every grid position in scoring 1 (in the `solid` walls), 4 and 7
+/// (on the whole lab's lines); none otherwise.
+fn reference_loops(
+    lab: &Lab,
+    solid: &Lab,
+    starts: &[Point],
+    scoring: ScoringMode,
+) -> Result<Vec<Vec<LabCell>>, Error> {
+    let line_loop = match scoring {
+        ScoringMode::Control => {
+            return starts
+                .iter()
+                .enumerate()
+                .map(|(i, &start)| {
+                    challenge_outputs::control_loop(solid, start).map_err(|source| {
+                        Error::NoControlLoop {
+                            slot: i + 1,
+                            source,
+                        }
+                    })
+                })
+                .collect();
+        }
+        ScoringMode::LineControl2022 => challenge_outputs::line_loop_2022,
+        ScoringMode::LineControl2023 => challenge_outputs::line_loop_2023,
+        _ => return Ok(Vec::new()),
+    };
+    starts
+        .iter()
+        .enumerate()
+        .map(|(i, &start)| {
+            // A line loop's `(x, y)` lattice indices (1 × 1 cells at mode 4, half-unit nodes at
+            // mode 7) as the robot's `control_path` holds them: row = y, col = x.
+            line_loop(lab, start)
+                .map(|nodes| nodes.iter().map(|&(x, y)| LabCell::new(y, x)).collect())
+                .map_err(|source| Error::NoLineLoop {
+                    slot: i + 1,
+                    source,
+                })
+        })
+        .collect()
+}
+
+/// Fails when the run start could not write its reference file: `planning.out` in scoring 3
+/// (in the `solid` walls; the failure does not depend on the start), the line `mapping.out` /
+/// `planning.out` of scoring 5 / 6 (on the whole lab's lines) from any grid position.
+fn check_reference_files(
+    lab: &Lab,
+    solid: &Lab,
+    starts: &[Point],
+    scoring: ScoringMode,
+) -> Result<(), Error> {
+    let line_file = match scoring {
+        ScoringMode::Planning => {
+            if let Some(&start) = starts.first() {
+                challenge_outputs::planning_out(solid, start)?;
+            }
+            return Ok(());
+        }
+        ScoringMode::LineMapping => challenge_outputs::line_mapping_out,
+        ScoringMode::LinePlanning => challenge_outputs::line_planning_out,
+        _ => return Ok(()),
+    };
+    for (i, &start) in starts.iter().enumerate() {
+        line_file(lab, start).map_err(|source| Error::LineMap {
+            slot: i + 1,
+            source,
+        })?;
+    }
+    Ok(())
+}
+
+/// The walls whose outlines the off-line penalty of scoring 5 and 6 measures from
+/// (`wallDistanceAboveHeight(p, −1.0)`, `upstream-2026.md` §1.1): the border and every wall
+/// higher than −1, floor lines (height 0) included.
+fn off_line_walls(lab: &Lab) -> Walls {
+    let above = Lab {
+        walls: lab
+            .walls
+            .iter()
+            .filter(|w| w.height > OFF_LINE_MIN_HEIGHT)
+            .cloned()
+            .collect(),
+        ..lab.clone()
+    };
+    Walls::new(&above)
 }

@@ -8,4 +8,6 @@ mod common;
 
 mod geometry_index;
 mod golden_poses;
+mod line_draws;
+mod line_scoring;
 mod simulator_behaviour;
