@@ -50,6 +50,7 @@ pub mod challenge_outputs;
 mod cmath;
 mod error;
 mod geometry;
+pub mod grading;
 pub mod graph;
 mod kinematics;
 mod latency;
