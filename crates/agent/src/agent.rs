@@ -165,9 +165,10 @@ impl Agent {
         self.decider.progress().state == State::Done
     }
 
-    /// The map file text (27 × 55, `protocol.md` §4.3) with the return path marked.
+    /// The map file text (27 × 55, `protocol.md` §4.3): the map only, as `mapping_score.awk`
+    /// scores it; the return path is in [`Agent::path_text`].
     pub fn map_text(&self) -> String {
-        self.map.to_map_text(self.mission().return_path())
+        self.map.to_map_text()
     }
 
     /// The path file text (`protocol.md` §4.5): start → token → start along the return path.

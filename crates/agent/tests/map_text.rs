@@ -117,7 +117,7 @@ fn the_fully_explored_c2_lab_is_the_golden_mapping_out() {
     let golden = shared("golden/sim-outputs/C2-mapping.out");
     let maze = c2_maze();
     assert_eq!(oracle_mapping_out(&maze), golden, "the oracle follows §4.3");
-    assert_eq!(fully_explored(&maze).to_map_text(&[]), golden);
+    assert_eq!(fully_explored(&maze).to_map_text(), golden);
 }
 
 #[test]
@@ -125,7 +125,7 @@ fn fully_explored_generated_mazes_match_the_simulator_rule_wherever_the_start_is
     for seed in 0..100 {
         let maze = TestMaze::generate(seed, [0.0, 0.1, 0.3][seed as usize % 3]);
         assert_eq!(
-            fully_explored(&maze).to_map_text(&[]),
+            fully_explored(&maze).to_map_text(),
             oracle_mapping_out(&maze),
             "seed {seed}\n{}",
             maze.picture()
@@ -214,7 +214,7 @@ fn the_path_file_of_the_return_passes_the_planning_score_rules() {
         );
         // The map the agent hands in scores only matches on the explored part: every
         // non-space character it writes is the reference character (mapping_score's +10).
-        let agent = map.to_map_text(&[]);
+        let agent = map.to_map_text();
         for (a, r) in agent.lines().zip(reference.lines()) {
             for (ca, cr) in a.chars().zip(r.chars()) {
                 assert!(
@@ -227,15 +227,12 @@ fn the_path_file_of_the_return_passes_the_planning_score_rules() {
 }
 
 #[test]
-fn the_return_path_is_drawn_with_stars_on_the_map() {
+fn the_map_file_carries_no_path_marks() {
+    // The return path goes to the path file only: the map holds nothing mapping_score.awk
+    // would count against it (only `X`, `|`, `-`, `I` and spaces).
     let maze = TestMaze::generate(11, 0.1);
     let (map, return_path) = mission_return_path(&maze);
-    let plain = map.to_map_text(&[]);
-    let drawn = map.to_map_text(&return_path);
-    let stars = drawn.chars().filter(|&c| c == '*').count();
-    // Every cell but the start, and every passage between two path cells.
-    assert_eq!(stars, 2 * (return_path.len() - 1));
-    for (p, d) in plain.chars().zip(drawn.chars()) {
-        assert!(p == d || (d == '*' && p == 'X'), "{p:?} → {d:?}");
-    }
+    assert!(return_path.len() > 1);
+    let text = map.to_map_text();
+    assert!(text.chars().all(|c| " X|-I\n".contains(c)), "{text}");
 }

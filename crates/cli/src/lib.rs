@@ -9,6 +9,7 @@
 //! * [`gen`] writes random mazes as official Lab + Grid files;
 //! * [`bench`](mod@bench) runs the agent on many cases in parallel, with a lower bound per case;
 //! * [`run`] and [`render`] are the in-process mission and its pictures;
+//! * [`score`] scores an agent's map and path files as the official gawk scripts do;
 //! * [`args`], [`output`], [`out`] and [`human`] are what every command shares: value parsers
 //!   whose errors read as sentences, output paths checked before any work, stdout where a closed
 //!   pipe is quiet, and values printed for people.
@@ -27,6 +28,7 @@ pub mod record;
 pub mod render;
 pub mod run;
 pub mod scenario;
+pub mod score;
 pub mod serve;
 pub mod trace;
 

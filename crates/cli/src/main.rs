@@ -36,6 +36,8 @@ enum Command {
     Bench(ciberpath::bench::BenchArgs),
     /// Draw a run recorded with `run --record`: picture, error plot, replay page.
     Render(RenderArgs),
+    /// Score an agent's map or path file with the official scorers' rules (no gawk needed).
+    Score(ciberpath::score::ScoreArgs),
 }
 
 /// Picture files of a run (`run` and `render`).
@@ -335,6 +337,7 @@ fn main() -> ExitCode {
         Command::Gen(args) => ciberpath::gen::main(args),
         Command::Bench(args) => ciberpath::bench::main(args),
         Command::Render(args) => render(args),
+        Command::Score(args) => ciberpath::score::main(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

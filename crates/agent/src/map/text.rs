@@ -15,11 +15,9 @@
 //!   `mapping.out` character for character.
 //! * Corners (even, even) are always spaces; so is everything unknown.
 //! * `I` at the start cell (the C2 convention).
-//! * **The return path**, when given: its cells, and the passage between each two consecutive
-//!   path cells (unless that wall is Closed), are `*`; the start keeps its `I`. A user reading
-//!   the file sees the route home drawn through the maze. With an empty path the text is exactly
-//!   the C2 `.map` a grader expects: `mapping_score.awk` (§4.6) counts every `*` as a mismatch
-//!   (−5 instead of +10), so hand in a graded C2 map with `&[]`.
+//! * Nothing else: the return path goes to the `.path` file only. `mapping_score.awk` (§4.6)
+//!   compares every non-space character with `mapping.out`, so any other mark (a `*` for the
+//!   route home, say) would cost 5 points instead of earning 10.
 //!
 //! # `.path` ([`to_path_text`])
 //!
@@ -36,9 +34,6 @@ use super::{Cell, Dir, GridMap, Wall, MAX_COL_OFFSET, MAX_ROW_OFFSET};
 pub const MAP_LINES: usize = (4 * MAX_ROW_OFFSET + 3) as usize;
 /// Characters per `.map` line: `4·(28/2) − 1`.
 pub const MAP_COLUMNS: usize = (4 * MAX_COL_OFFSET + 3) as usize;
-
-/// The character that marks the return path in [`GridMap::to_map_text`].
-pub const PATH_MARK: char = '*';
 
 /// `(ly, lx)` of a character-grid position given in half-cells from the start, if inside.
 fn position(twice_row: i32, twice_col: i32) -> Option<(usize, usize)> {
@@ -59,9 +54,9 @@ fn wall_position(cell: Cell, dir: Dir) -> Option<(usize, usize)> {
 }
 
 impl GridMap {
-    /// The `.map` text: 27 lines of 55 characters, each ending in `\n`; the return path (if not
-    /// empty) marked with [`PATH_MARK`]. See the module documentation.
-    pub fn to_map_text(&self, return_path: &[Cell]) -> String {
+    /// The `.map` text: 27 lines of 55 characters, each ending in `\n`. See the module
+    /// documentation.
+    pub fn to_map_text(&self) -> String {
         let mut grid = vec![[' '; MAP_COLUMNS]; MAP_LINES];
         let mut put = |at: Option<(usize, usize)>, c: char| {
             if let Some((ly, lx)) = at {
@@ -78,17 +73,6 @@ impl GridMap {
                     Wall::Unknown => ' ',
                 };
                 put(wall_position(cell, dir), c);
-            }
-        }
-        for (i, &cell) in return_path.iter().enumerate() {
-            put(cell_position(cell), PATH_MARK);
-            let Some(&next) = return_path.get(i + 1) else {
-                continue;
-            };
-            if let Some(dir) = cell.dir_to(next) {
-                if self.wall(cell, dir) != Wall::Closed {
-                    put(wall_position(cell, dir), PATH_MARK);
-                }
             }
         }
         put(cell_position(Cell::START), 'I');
@@ -130,7 +114,7 @@ mod tests {
 
     #[test]
     fn an_empty_map_has_only_the_start_in_a_27_by_55_frame() {
-        let text = GridMap::new().to_map_text(&[]);
+        let text = GridMap::new().to_map_text();
         assert!(text.ends_with('\n'));
         let l = lines(&text);
         assert_eq!(l.len(), 27);
@@ -147,7 +131,7 @@ mod tests {
         map.observe(Cell::START, Dir::East, Wall::Closed);
         map.observe(Cell::START, Dir::South, Wall::Closed);
         map.observe(Cell::new(1, 0), Dir::North, Wall::Closed);
-        let l = lines(&map.to_map_text(&[]));
+        let l = lines(&map.to_map_text());
         // Lines from the top: the start is on index 13, North is up (index 12 and 11).
         assert_eq!(l[12][27], 'X', "open passage");
         assert_eq!(l[11][27], 'X', "the cell beyond is known free");
@@ -156,20 +140,6 @@ mod tests {
         assert_eq!(l[14][27], '-');
         assert_eq!(l[13][26], ' ', "unknown");
         assert_eq!(l[12][28], ' ', "corner");
-    }
-
-    #[test]
-    fn the_return_path_is_starred_except_the_start() {
-        let mut map = GridMap::new();
-        map.observe(Cell::START, Dir::East, Wall::Open);
-        map.observe(Cell::new(0, 1), Dir::East, Wall::Open);
-        let path = [Cell::new(0, 2), Cell::new(0, 1), Cell::START];
-        let l = lines(&map.to_map_text(&path));
-        assert_eq!(l[13][27..32].iter().collect::<String>(), "I****");
-        // A path step through a Closed wall leaves the wall visible.
-        map.observe(Cell::START, Dir::North, Wall::Closed);
-        let l = lines(&map.to_map_text(&[Cell::new(1, 0), Cell::START]));
-        assert_eq!((l[11][27], l[12][27], l[13][27]), ('*', '-', 'I'));
     }
 
     #[test]
