@@ -34,7 +34,7 @@ enum Command {
     Gen(ciberpath::gen::GenArgs),
     /// Run the agent on many cases × noise seeds in parallel and summarise (also `bench merge`).
     Bench(ciberpath::bench::BenchArgs),
-    /// Draw a run recorded with `run --record`: picture, error plot, replay page.
+    /// Draw a recorded run (`run --record`, `serve --record`): picture, error plot, replay page.
     Render(RenderArgs),
     /// Score an agent's map or path file with the official scorers' rules (no gawk needed).
     Score(ciberpath::score::ScoreArgs),
@@ -67,7 +67,7 @@ impl PictureArgs {
 
 #[derive(Debug, Args)]
 struct RenderArgs {
-    /// The recording (`run --record FILE`).
+    /// The recording (`run --record FILE` or `serve --record FILE`).
     #[arg(value_name = "RUN.json")]
     recording: PathBuf,
     /// The picture (.svg or .png): another name for --render (give one of the two).
@@ -287,6 +287,12 @@ struct ServeArgs {
     /// Directory for mapping.out / planning.out (scoring 2 and 3).
     #[arg(long, default_value = ".", value_name = "DIR")]
     output_dir: PathBuf,
+    /// Record the first robot's run (any agent) here, for `ciberpath render`: .json.
+    #[arg(long, value_name = "FILE")]
+    record: Option<PathBuf>,
+    /// The agent's map file (27 × 55): the recording's belief map, read as the agent rewrites it.
+    #[arg(long, value_name = "FILE", requires = "record")]
+    agent_map: Option<PathBuf>,
 }
 
 /// `trace`'s files: as [`FileArgs`], but without `--param` every noise is 0.
@@ -378,6 +384,8 @@ fn serve(args: ServeArgs) -> Result<(), CliError> {
         late_actions: args.late_actions,
         fault_seed: args.fault_seed,
         output_dir: args.output_dir,
+        record: args.record,
+        agent_map: args.agent_map,
     };
     let lab_source = scenario.lab_source.clone();
     let server = Server::new(scenario, options, config)?;

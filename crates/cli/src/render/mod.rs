@@ -236,8 +236,18 @@ impl Outputs {
         .collect()
     }
 
-    /// Draws and writes every file asked for, each named on stderr once written.
+    /// Draws and writes every file asked for, each named on stderr once written. A pose-error
+    /// plot of a recording without an estimate (an external agent's) is refused before anything
+    /// is written.
     pub fn write(&self, rec: &Recording) -> Result<(), CliError> {
+        if self.plot.is_some() && plot::errors(rec).is_empty() {
+            return Err(CliError::Usage(
+                "--plot: this recording has no pose estimate (an agent recorded from the \
+                 simulator's side, e.g. by `serve --record`, keeps only the truth), so there is \
+                 no pose error to plot; --render and --replay draw it"
+                    .into(),
+            ));
+        }
         if let Some(path) = &self.render {
             let svg = svg::render(rec)?;
             let bytes = match lower_extension(path).as_deref() {

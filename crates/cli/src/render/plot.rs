@@ -447,6 +447,9 @@ mod tests {
             ir: [None; 4],
             state: "Exploring".into(),
             leds: [false; 3],
+            ground: None,
+            collision: None,
+            received: None,
         };
         let mut rec = Recording::new(String::new(), [0, 0], None);
         rec.frames = vec![

@@ -4,7 +4,9 @@
 //! estimate, the IR readings (as rays from the true pose, length 1 / reading, and as numbers),
 //! the belief map as it grows (coloured as in the SVG: right, wrong, unknown), the visited cells,
 //! the start cell, the token, the return path from ReturningLed on (when there is one), the
-//! mission state and the LEDs. The title says how the run ended and the cycle counter counts to
+//! mission state, the LEDs, the ground and collision sensors and the actions received (where
+//! the recording has them). A recording without an estimate (an external agent's) shows `—` for
+//! the estimate and its error. The title says how the run ended and the cycle counter counts to
 //! the run's cycles (a run of N cycles has N + 2 frames: see [`crate::record`]).
 //!
 //! Every mark's look is one entry of the page's `STYLE` table or one painter function, used both

@@ -185,7 +185,13 @@ pub fn render(rec: &Recording) -> Result<String, CliError> {
     };
     let returned = rec.returned() && !rec.return_path.is_empty();
     let last = rec.frames.last();
-    let legend = legend_items(returned, rec.token_cell.is_some(), last.is_some());
+    let estimated = rec.frames.iter().any(|fr| fr.belief.is_some());
+    let legend = legend_items(
+        returned,
+        rec.token_cell.is_some(),
+        last.is_some(),
+        estimated,
+    );
     let legend_rows = legend.len().div_ceil(LEGEND_COLUMNS) as f64;
     let width = ROW_NUMBERS + scene.lab.width * SCALE + MARGIN;
     let maze_bottom = f.y(0.0);
@@ -303,17 +309,19 @@ pub fn render(rec: &Recording) -> Result<String, CliError> {
         "<polyline id=\"true-trajectory\" points=\"{truth}\" fill=\"none\" {}/>",
         stroke(TRUTH_PATH, 2.0, "", 1.0)
     );
-    let estimate = polyline(
-        &f,
-        rec.frames
-            .iter()
-            .filter_map(|fr| fr.belief.map(|b| (b[0], b[1]))),
-    );
-    let _ = writeln!(
-        s,
-        "<polyline id=\"estimated-trajectory\" points=\"{estimate}\" fill=\"none\" {}/>",
-        stroke(ESTIMATE_PATH, 1.5, "4 3", 1.0)
-    );
+    if estimated {
+        let estimate = polyline(
+            &f,
+            rec.frames
+                .iter()
+                .filter_map(|fr| fr.belief.map(|b| (b[0], b[1]))),
+        );
+        let _ = writeln!(
+            s,
+            "<polyline id=\"estimated-trajectory\" points=\"{estimate}\" fill=\"none\" {}/>",
+            stroke(ESTIMATE_PATH, 1.5, "4 3", 1.0)
+        );
+    }
 
     // The robot where the run ended (under the marks), the start cell, the token.
     if let Some(fr) = last {
@@ -351,9 +359,15 @@ pub fn render(rec: &Recording) -> Result<String, CliError> {
 
 /// The legend's entries, one per kind of mark drawn, each swatch drawn like its mark (in a box
 /// 30 pixels wide centred on y = 0): the belief kinds always (a kind absent from the picture
-/// is absent from the run, which is worth knowing), the return path, the token and the robot
-/// only when they are drawn.
-fn legend_items(return_path: bool, token: bool, robot_drawn: bool) -> Vec<(String, String)> {
+/// is absent from the run, which is worth knowing), the estimated trajectory, the return path,
+/// the token and the robot only when they are drawn (an external agent's recording has no
+/// estimate).
+fn legend_items(
+    return_path: bool,
+    token: bool,
+    robot_drawn: bool,
+    estimated: bool,
+) -> Vec<(String, String)> {
     let line = |style: String| format!("<line x1=\"0\" y1=\"0\" x2=\"30\" y2=\"0\" {style}/>");
     let mut items: Vec<(String, String)> = vec![
         (
@@ -385,11 +399,13 @@ fn legend_items(return_path: bool, token: bool, robot_drawn: bool) -> Vec<(Strin
             line(stroke(TRUTH_PATH, 2.0, "", 1.0)),
             "true trajectory".into(),
         ),
-        (
+    ];
+    if estimated {
+        items.push((
             line(stroke(ESTIMATE_PATH, 1.5, "4 3", 1.0)),
             "estimated trajectory".into(),
-        ),
-    ];
+        ));
+    }
     if return_path {
         items.push((
             line(format!(

@@ -33,6 +33,7 @@ mod complaints;
 mod faults;
 mod links;
 mod logfile;
+mod recording;
 pub mod report;
 mod stages;
 mod startup;
@@ -90,6 +91,10 @@ pub struct ServeConfig {
     pub fault_seed: u64,
     /// Where `mapping.out` / `planning.out` are written (scoring 2 and 3).
     pub output_dir: PathBuf,
+    /// `--record FILE`: the first robot's run, recorded for `ciberpath render`.
+    pub record: Option<PathBuf>,
+    /// `--agent-map FILE`: the agent's map file, the recording's belief map.
+    pub agent_map: Option<PathBuf>,
 }
 
 impl Default for ServeConfig {
@@ -106,6 +111,8 @@ impl Default for ServeConfig {
             late_actions: 0.0,
             fault_seed: 1,
             output_dir: PathBuf::from("."),
+            record: None,
+            agent_map: None,
         }
     }
 }
@@ -137,6 +144,8 @@ pub struct Server {
     ended: Option<RunOutcome>,
     /// Output files already named on stderr (`mapping.out` is rewritten per robot).
     announced: BTreeSet<PathBuf>,
+    /// `--record`: the recording under way.
+    recording: Option<recording::ServeRecording>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -173,6 +182,10 @@ impl Server {
         })?;
         let stop = StopHandle::new(waker);
         let faults = Faults::new(config.drop_actions, config.late_actions, config.fault_seed);
+        let recording = config
+            .record
+            .clone()
+            .map(|path| recording::ServeRecording::new(path, config.agent_map.clone()));
         Ok(Server {
             sim,
             config,
@@ -195,6 +208,7 @@ impl Server {
             started: false,
             ended: None,
             announced: BTreeSet::new(),
+            recording,
         })
     }
 
@@ -375,6 +389,9 @@ impl Server {
         self.check_in()?;
         self.view_commands();
         self.sim.step();
+        if let Some(recording) = self.recording.as_mut() {
+            recording.stepped(&self.sim);
+        }
         self.tell_start();
         self.write_reference_files()?;
         self.send_sensors();
@@ -399,6 +416,9 @@ impl Server {
             }
         } else if let Some(path) = &self.config.log {
             report::tell(&report::no_log_line(path));
+        }
+        if let Some(recording) = self.recording.as_mut() {
+            recording.finish(&self.sim)?;
         }
         if let Some(path) = &self.config.json {
             let text = serde_json::to_string_pretty(&outcome)

@@ -19,9 +19,17 @@ impl Server {
     pub(super) fn robot_actions(&mut self) {
         for (id, link) in self.robots.iter_mut() {
             for actions in std::mem::take(&mut link.late) {
-                if let Err(e) = self.sim.apply_actions(*id, &actions) {
-                    self.complaints
-                        .record(link.peer, Complaint::RejectedActions, &e.to_string());
+                match self.sim.apply_actions(*id, &actions) {
+                    Ok(()) => {
+                        if let Some(recording) = self.recording.as_mut() {
+                            recording.applied(*id, &actions);
+                        }
+                    }
+                    Err(e) => self.complaints.record(
+                        link.peer,
+                        Complaint::RejectedActions,
+                        &e.to_string(),
+                    ),
                 }
             }
             while let Some(datagram) = link.endpoint.queue.pop_front() {
@@ -51,15 +59,18 @@ impl Server {
                 match self.faults.fate() {
                     Fate::Dropped => continue,
                     Fate::Late => link.late.push(actions),
-                    Fate::OnTime => {
-                        if let Err(e) = self.sim.apply_actions(*id, &actions) {
-                            self.complaints.record(
-                                datagram.from,
-                                Complaint::RejectedActions,
-                                &format!("robot {id}: {e}"),
-                            );
+                    Fate::OnTime => match self.sim.apply_actions(*id, &actions) {
+                        Ok(()) => {
+                            if let Some(recording) = self.recording.as_mut() {
+                                recording.applied(*id, &actions);
+                            }
                         }
-                    }
+                        Err(e) => self.complaints.record(
+                            datagram.from,
+                            Complaint::RejectedActions,
+                            &format!("robot {id}: {e}"),
+                        ),
+                    },
                 }
             }
         }
@@ -149,6 +160,9 @@ impl Server {
         match outcome {
             RegistrationOutcome::Robot(id) => {
                 tracing::info!(%peer, id, "robot registered");
+                if let Some(recording) = self.recording.as_mut() {
+                    recording.registered(&self.sim, id);
+                }
                 self.tokens.insert(token, Owner::Robot(id));
                 self.robots.insert(
                     id,

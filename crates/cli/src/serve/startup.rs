@@ -3,7 +3,8 @@
 //! that waits for ever or fails at the end of the run.
 //!
 //! * `--autostart N` with fewer than N grid positions (the run could never start);
-//! * `--log` / `--json` in a folder that does not exist, `--output-dir` that is not a folder;
+//! * `--log` / `--json` / `--record` in a folder that does not exist (or `--record` not `.json`),
+//!   `--output-dir` that is not a folder;
 //! * `--drop-actions` / `--late-actions` outside 0–1;
 //! * a receptionist port that cannot be bound, with what to do (port in use, address not local).
 use std::net::SocketAddr;
@@ -36,6 +37,16 @@ pub(super) fn check_outputs(config: &ServeConfig) -> Result<(), CliError> {
         if let Some(path) = path {
             crate::output::check_file(flag, path)?;
         }
+    }
+    if let Some(path) = &config.record {
+        crate::output::check(
+            &[crate::output::Requested {
+                flag: "--record",
+                path,
+                extensions: crate::render::RECORD_EXTENSIONS,
+            }],
+            &[],
+        )?;
     }
     if !config.output_dir.is_dir() {
         return Err(CliError::Usage(format!(

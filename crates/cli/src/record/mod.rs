@@ -1,15 +1,29 @@
 //! A run's recording: the true maze, and per cycle the true pose, the agent's estimate, its IR
-//! readings, mission state and LEDs, plus the belief map as it grows (one event per wall that
-//! changes, per cell first visited). Pictures and replays are drawn from it; `run --record FILE`
-//! keeps it as JSON so `ciberpath render` can draw it again later.
+//! readings, ground and collision sensors, mission state, LEDs and the actions received, plus the
+//! belief map as it grows (one event per wall that changes, per cell first visited). Pictures and
+//! replays are drawn from it; `run --record FILE` keeps it as JSON so `ciberpath render` can draw
+//! it again later.
 //!
-//! The frames are every Measures the agent answered: the first two both at cycle 0 (before and
-//! at the Start), then one per cycle up to the run's last. So a run of N cycles has N + 2
-//! frames; the pictures say N, the run's count ([`Outcome::cycles`]).
-use ciberpath_agent::map::{Cell, Dir, Wall};
+//! Our own agent is recorded from inside ([`Recording::observe`]): its estimate, its mission
+//! state, its map. Any other agent is recorded from the simulator's side by a [`Recorder`]
+//! (`serve --record`, and a bench runner per run): no estimate, the robot's state as the
+//! simulator sees it, and the agent's map file, when there is one, as the belief map.
+//!
+//! The frames of our agent are every Measures it answered: the first two both at cycle 0 (before
+//! and at the Start), then one per cycle up to the run's last. So a run of N cycles has N + 2
+//! frames; the pictures say N, the run's count ([`Outcome::cycles`]). A [`Recorder`] keeps one
+//! frame per cycle, the first at cycle 0.
+use ciberpath_agent::map::{Cell, Wall};
 use serde::{Deserialize, Serialize};
 
+use crate::render::SIDES;
 use crate::run::{Observation, RunReport};
+
+mod map_file;
+mod recorder;
+
+pub use map_file::{map_file_walls, MapFileWall};
+pub use recorder::Recorder;
 
 /// One cycle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -26,6 +40,53 @@ pub struct Frame {
     pub state: String,
     /// Visiting, Returning, End LEDs as the agent asked for them.
     pub leds: [bool; 3],
+    /// The ground sensor as received (the target index, −1 off target), when it was sent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground: Option<i32>,
+    /// The collision sensor as received, when it was sent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub collision: Option<bool>,
+    /// What the agent sent for this cycle; `None` when nothing arrived (a missed cycle).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub received: Option<Received>,
+}
+
+/// The actions an agent sent for one cycle, as the simulator applied them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Received {
+    /// The left and right motor powers of the last action message (`None`: not given).
+    pub motors: [Option<f64>; 2],
+    /// Visiting, Returning, End LEDs of the last message that set each (`None`: not given).
+    pub leds: [Option<bool>; 3],
+    /// How many action messages were applied in this cycle.
+    pub messages: u32,
+}
+
+impl Received {
+    /// What `actions` (in the order applied) say, `None` when there are none.
+    pub fn of<'a>(
+        actions: impl IntoIterator<Item = &'a ciberpath_proto::Actions>,
+    ) -> Option<Received> {
+        let mut out = Received {
+            motors: [None; 2],
+            leds: [None; 3],
+            messages: 0,
+        };
+        for a in actions {
+            out.messages += 1;
+            out.motors = [a.left_motor, a.right_motor];
+            for (slot, led) in out
+                .leds
+                .iter_mut()
+                .zip([a.visiting_led, a.returning_led, a.end_led])
+            {
+                if led.is_some() {
+                    *slot = led;
+                }
+            }
+        }
+        (out.messages > 0).then_some(out)
+    }
 }
 
 /// A wall of the belief map that changed, in absolute lab cells.
@@ -57,6 +118,10 @@ pub struct Outcome {
     pub proven_cycle: Option<u32>,
     /// Cycle at which ReturningLed was lit at the token: the return starts.
     pub returning_cycle: Option<u32>,
+    /// Recorded from the simulator's side (any agent, [`Recorder`]): the milestones are what the
+    /// simulator saw (the first cycle in the token cell, the LEDs), and nothing is "proven".
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub external: bool,
 }
 
 impl Outcome {
@@ -68,6 +133,7 @@ impl Outcome {
             token_found_cycle: report.token_found_cycle,
             proven_cycle: report.proven_cycle,
             returning_cycle: report.returning_cycle,
+            external: false,
         }
     }
 }
@@ -81,7 +147,7 @@ impl Outcome {
         }
         let why = if self.token_found_cycle.is_none() {
             "token never found"
-        } else if self.proven_cycle.is_none() {
+        } else if self.proven_cycle.is_none() && !self.external {
             "token found, the way home never proven"
         } else if self.returning_cycle.is_none() {
             "token found, the return never started"
@@ -130,7 +196,6 @@ pub struct Recording {
     visited: Vec<bool>,
 }
 
-const SIDES: [Dir; 4] = [Dir::North, Dir::East, Dir::South, Dir::West];
 const RADIUS_ROWS: i32 = 6;
 const RADIUS_COLS: i32 = 13;
 
@@ -174,6 +239,37 @@ impl Recording {
             || self.frames.iter().any(|f| f.leds[1])
     }
 
+    /// Sets the belief about side `side` of the cell at `index` of the window (absolute cell
+    /// `abs`), with an event at cycle `t` when it changes.
+    fn believe(&mut self, t: u32, index: usize, abs: (i32, i32), side: usize, code: u8) {
+        let slot = &mut self.known[index * 4 + side];
+        if *slot != code {
+            *slot = code;
+            self.walls.push(WallEvent {
+                t,
+                row: abs.0,
+                col: abs.1,
+                side: side as u8,
+                wall: code,
+            });
+        }
+    }
+
+    /// The index of a cell relative to the start in the recorded window, if inside.
+    fn window_index(row: i32, col: i32) -> Option<usize> {
+        ((-RADIUS_ROWS..=RADIUS_ROWS).contains(&row) && (-RADIUS_COLS..=RADIUS_COLS).contains(&col))
+            .then(|| ((row + RADIUS_ROWS) * (2 * RADIUS_COLS + 1) + col + RADIUS_COLS) as usize)
+    }
+
+    /// The cell relative to the start at `index` of the recorded window.
+    fn window_cell(index: usize) -> (i32, i32) {
+        let width = (2 * RADIUS_COLS + 1) as usize;
+        (
+            (index / width) as i32 - RADIUS_ROWS,
+            (index % width) as i32 - RADIUS_COLS,
+        )
+    }
+
     /// Records one cycle.
     pub fn observe(&mut self, o: &Observation<'_>) {
         let Some(truth) = o.truth else { return };
@@ -195,6 +291,9 @@ impl Recording {
             ir,
             state: format!("{:?}", status.state),
             leds: [leds.visiting, leds.returning, leds.end],
+            ground: o.measures.ground,
+            collision: o.measures.collision,
+            received: Received::of([o.actions]),
         });
         let map = o.agent.map();
         let t = o.measures.time;
@@ -208,18 +307,7 @@ impl Recording {
                     self.visits.push([t as i32, abs.0, abs.1]);
                 }
                 for (side, dir) in SIDES.iter().enumerate() {
-                    let code = wall_code(map.wall(cell, *dir));
-                    let slot = &mut self.known[index * 4 + side];
-                    if *slot != code {
-                        *slot = code;
-                        self.walls.push(WallEvent {
-                            t,
-                            row: abs.0,
-                            col: abs.1,
-                            side: side as u8,
-                            wall: code,
-                        });
-                    }
+                    self.believe(t, index, abs, side, wall_code(map.wall(cell, *dir)));
                 }
                 index += 1;
             }
@@ -246,6 +334,7 @@ mod tests {
             token_found_cycle: Some(1522),
             proven_cycle: Some(1527),
             returning_cycle: Some(1527),
+            external: false,
         };
         assert_eq!(outcome.verdict(), "success in 1724 cycles");
         outcome.success = false;
@@ -278,6 +367,9 @@ mod tests {
             ir: [None; 4],
             state: "Exploring".into(),
             leds: [false; 3],
+            ground: None,
+            collision: None,
+            received: None,
         };
         let mut rec = Recording::new(String::new(), [0, 0], None);
         // Two frames at cycle 0 (before and at the Start), then cycles 1..=3.
@@ -290,7 +382,49 @@ mod tests {
             token_found_cycle: Some(1),
             proven_cycle: Some(2),
             returning_cycle: Some(2),
+            external: false,
         });
         assert!(rec.returned());
+    }
+
+    #[test]
+    fn an_external_verdict_never_asks_for_a_proof() {
+        let outcome = Outcome {
+            success: false,
+            cycles: 900,
+            token_found_cycle: Some(400),
+            proven_cycle: None,
+            returning_cycle: None,
+            external: true,
+        };
+        assert_eq!(
+            outcome.verdict(),
+            "FAILED after 900 cycles: token found, the return never started"
+        );
+    }
+
+    #[test]
+    fn received_actions_keep_the_last_motors_and_every_led_set() {
+        use ciberpath_proto::Actions;
+        assert_eq!(Received::of(&[]), None);
+        let first = Actions {
+            left_motor: Some(0.1),
+            right_motor: Some(0.1),
+            returning_led: Some(true),
+            ..Actions::default()
+        };
+        let second = Actions {
+            left_motor: Some(-0.05),
+            end_led: Some(true),
+            ..Actions::default()
+        };
+        assert_eq!(
+            Received::of(&[first, second]),
+            Some(Received {
+                motors: [Some(-0.05), None],
+                leds: [None, Some(true), Some(true)],
+                messages: 2,
+            })
+        );
     }
 }
