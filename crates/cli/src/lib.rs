@@ -8,6 +8,7 @@
 //! * [`outcome`] is the JSON the server writes at the end of a run;
 //! * [`gen`] writes random mazes as official Lab + Grid files;
 //! * [`bench`](mod@bench) runs the agent on many cases in parallel, with a lower bound per case;
+//!   [`compare`] sets two bench results side by side, run by run;
 //! * [`run`] and [`render`] are the in-process mission and its pictures;
 //! * [`score`] scores an agent's map and path files as the official gawk scripts do;
 //! * [`args`], [`output`], [`out`] and [`human`] are what every command shares: value parsers
@@ -18,6 +19,7 @@
 pub mod agent_cmd;
 pub mod args;
 pub mod bench;
+pub mod compare;
 pub mod error;
 pub mod gen;
 pub mod human;

@@ -327,6 +327,8 @@ pub struct BenchArgs {
 pub enum BenchCommand {
     /// Combine the shard files of one bench (every shard once) into the JSON of the whole bench.
     Merge(MergeArgs),
+    /// Compare two bench results run by run (paired by case and noise seed).
+    Compare(crate::compare::CompareArgs),
 }
 
 /// `ciberpath bench merge`.
@@ -484,6 +486,7 @@ impl BenchRunArgs {
 pub fn main(args: BenchArgs) -> Result<(), CliError> {
     match args.command {
         Some(BenchCommand::Merge(merge)) => merge_main(merge),
+        Some(BenchCommand::Compare(compare)) => crate::compare::main(compare),
         None => run_main(args.run),
     }
 }
