@@ -1,18 +1,15 @@
 //! `ciberpath bench compare` (issue 10 item 6) on real bench results: the same 4 generated
 //! mazes × 2 noise seeds run with two parameter sets, and a hand-edited copy of one whose
 //! differences are known, so every count of the comparison is known.
+mod common;
+
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
 use serde_json::Value;
 
 fn ciberpath(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ciberpath"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .output()
-        .expect("ciberpath runs")
+    common::ciberpath_in(dir, args)
 }
 
 fn read_json(path: &Path) -> Value {

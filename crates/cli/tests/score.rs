@@ -9,18 +9,13 @@
 mod common;
 
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
 use ciberpath::scenario::{DEFAULT_GRID_XML, DEFAULT_LAB_XML};
 use common::shared;
 
 fn ciberpath(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ciberpath"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .output()
-        .expect("ciberpath runs")
+    common::ciberpath_in(dir, args)
 }
 
 fn stdout(out: &Output) -> String {

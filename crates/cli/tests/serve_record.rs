@@ -136,14 +136,8 @@ fn an_external_agent_is_recorded_rendered_and_replayed() {
     assert_eq!(got, want);
 
     // `render` draws it: the picture without an estimated trajectory, the replay page.
-    let ciberpath = |args: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_ciberpath"))
-            .args(args)
-            .current_dir(dir.path())
-            .stdin(Stdio::null())
-            .output()
-            .expect("ciberpath runs")
-    };
+    let ciberpath = |args: &[&str]| common::ciberpath_in(dir.path(), args);
+
     let drawn = ciberpath(&[
         "render", "run.json", "--out", "run.svg", "--replay", "run.html",
     ]);
@@ -172,19 +166,12 @@ fn an_external_agent_is_recorded_rendered_and_replayed() {
 #[test]
 fn record_is_checked_before_the_run_and_needs_a_robot() {
     let dir = tempfile::tempdir().expect("tmp");
-    let out = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
-        .args(["serve", "--port", "0", "--record", "run.svg"])
-        .current_dir(dir.path())
-        .stdin(Stdio::null())
-        .output()
-        .expect("runs");
+    let out = common::ciberpath_in(dir.path(), &["serve", "--port", "0", "--record", "run.svg"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--record"));
-    let alone = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
-        .args(["serve", "--port", "0", "--agent-map", "m.map"])
-        .current_dir(dir.path())
-        .stdin(Stdio::null())
-        .output()
-        .expect("runs");
+    let alone = common::ciberpath_in(
+        dir.path(),
+        &["serve", "--port", "0", "--agent-map", "m.map"],
+    );
     assert_eq!(alone.status.code(), Some(2), "--agent-map without --record");
 }

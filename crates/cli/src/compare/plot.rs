@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 use super::{Run, RunKey};
+use crate::render::plot::{n, nice_step};
 
 /// The extensions the plot can be written as.
 pub const EXTENSIONS: &[&str] = &["png", "svg"];
@@ -24,29 +25,14 @@ const KINDS: [(&str, &str); 4] = [
     ("#999999", "neither succeeded"),
 ];
 
-fn n(v: f64) -> String {
-    let s = format!("{v:.1}");
-    if s == "-0.0" {
-        "0.0".into()
-    } else {
-        s
-    }
-}
-
-/// A round axis end and tick step for values up to `max`.
+/// A round axis end and tick step for values up to `max` (about five ticks).
 fn axis(max: f64) -> (f64, f64) {
     let max = if max.is_finite() && max > 0.0 {
         max
     } else {
         1.0
     };
-    let raw = max / 5.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * mag);
+    let step = nice_step(max / 5.0);
     ((max / step).ceil() * step, step)
 }
 

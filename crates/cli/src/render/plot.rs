@@ -30,7 +30,7 @@ const GAP: f64 = 50.0;
 const CHAR_WIDTH: f64 = 6.6;
 
 /// A number for the SVG text: one decimal, never `-0.0`.
-fn n(v: f64) -> String {
+pub(crate) fn n(v: f64) -> String {
     let s = format!("{v:.1}");
     if s == "-0.0" {
         "0.0".to_string()
@@ -51,7 +51,7 @@ fn nice(max: f64) -> (f64, f64) {
 }
 
 /// The smallest round step (1, 2, 2.5 or 5 times a power of ten) no smaller than `raw`.
-fn nice_step(raw: f64) -> f64 {
+pub(crate) fn nice_step(raw: f64) -> f64 {
     let mag = 10f64.powf(raw.log10().floor());
     [1.0, 2.0, 2.5, 5.0, 10.0]
         .iter()

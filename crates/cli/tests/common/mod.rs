@@ -195,3 +195,13 @@ pub fn open_lab(dir: &Path) -> PathBuf {
 pub fn param_file(dir: &Path, attributes: &str) -> PathBuf {
     test_file(dir, "params.xml", &format!("<Parameters {attributes} />\n"))
 }
+
+/// Runs `ciberpath ARGS...` in `dir`, stdin closed, and returns its output.
+pub fn ciberpath_in(dir: &Path, args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::null())
+        .output()
+        .expect("ciberpath runs")
+}
