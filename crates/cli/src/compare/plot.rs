@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 use super::{Run, RunKey};
-use crate::render::plot::{n, nice_step};
+use crate::render::plot::{n, nice_axis};
 
 /// The extensions the plot can be written as.
 pub const EXTENSIONS: &[&str] = &["png", "svg"];
@@ -25,17 +25,6 @@ const KINDS: [(&str, &str); 4] = [
     ("#999999", "neither succeeded"),
 ];
 
-/// A round axis end and tick step for values up to `max` (about five ticks).
-fn axis(max: f64) -> (f64, f64) {
-    let max = if max.is_finite() && max > 0.0 {
-        max
-    } else {
-        1.0
-    };
-    let step = nice_step(max / 5.0);
-    ((max / step).ceil() * step, step)
-}
-
 /// The plot's SVG text.
 pub fn svg(a: &BTreeMap<RunKey, Run>, b: &BTreeMap<RunKey, Run>) -> String {
     let points: Vec<(f64, f64, usize)> = a
@@ -52,7 +41,7 @@ pub fn svg(a: &BTreeMap<RunKey, Run>, b: &BTreeMap<RunKey, Run>) -> String {
         })
         .collect();
     let max = points.iter().map(|p| p.0.max(p.1)).fold(0.0, f64::max);
-    let (end, step) = axis(max);
+    let (end, step) = nice_axis(max, 5.0);
     let x = |v: f64| LEFT + v / end * SIZE;
     let y = |v: f64| TOP + SIZE - v / end * SIZE;
     let (width, height) = (LEFT + SIZE + RIGHT, TOP + SIZE + BOTTOM);

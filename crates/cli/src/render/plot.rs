@@ -41,17 +41,22 @@ pub(crate) fn n(v: f64) -> String {
 
 /// A "nice" upper bound and tick step for an axis from 0 (or symmetric) to `max`.
 fn nice(max: f64) -> (f64, f64) {
+    nice_axis(max, 4.0)
+}
+
+/// A round upper bound and tick step for an axis from 0 to `max`, about `ticks` steps long.
+pub(crate) fn nice_axis(max: f64, ticks: f64) -> (f64, f64) {
     let max = if max.is_finite() && max > 0.0 {
         max
     } else {
         1.0
     };
-    let step = nice_step(max / 4.0);
+    let step = nice_step(max / ticks);
     ((max / step).ceil() * step, step)
 }
 
 /// The smallest round step (1, 2, 2.5 or 5 times a power of ten) no smaller than `raw`.
-pub(crate) fn nice_step(raw: f64) -> f64 {
+fn nice_step(raw: f64) -> f64 {
     let mag = 10f64.powf(raw.log10().floor());
     [1.0, 2.0, 2.5, 5.0, 10.0]
         .iter()
