@@ -25,11 +25,12 @@ pub enum Against {
     Planning,
 }
 
-/// `ciberpath score`'s flags.
+/// `ciberpath score`'s flags (at least one of `--map` and `--path`).
 #[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("file").required(true).multiple(true).args(["map", "path"])))]
 pub struct ScoreArgs {
     /// The agent's map file (27 × 55) to score with mapping_score.awk's rules.
-    #[arg(long, value_name = "FILE", required_unless_present = "path")]
+    #[arg(long, value_name = "FILE")]
     pub map: Option<PathBuf>,
     /// The agent's path file (`x y` per line) to score with planning_score.awk's rules.
     #[arg(long, value_name = "FILE")]
@@ -41,7 +42,7 @@ pub struct ScoreArgs {
     #[arg(long, value_name = "FILE")]
     pub grid: Option<PathBuf>,
     /// The grid position the agent started from.
-    #[arg(long, default_value_t = 1, value_parser = crate::args::at_least(1u32))]
+    #[arg(long, default_value_t = 1, value_name = "N", value_parser = crate::args::at_least(1u32))]
     pub pos: u32,
     /// The map's reference: mapping.out (C2) or planning.out (C4).
     #[arg(long, value_enum, default_value = "mapping", value_name = "REF")]
