@@ -45,7 +45,11 @@ pub struct UnknownCompat(pub String);
 
 impl fmt::Display for UnknownCompat {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "unknown compatibility level {:?}: expected 2022 or 2026", self.0)
+        write!(
+            f,
+            "unknown compatibility level {:?}: expected 2022 or 2026",
+            self.0
+        )
     }
 }
 
