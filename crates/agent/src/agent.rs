@@ -22,7 +22,7 @@
 use ciberpath_proto::{Actions, Measures};
 
 use crate::control::{control, Command, ControlParams, Wheels};
-use crate::decision::Decider;
+use crate::decision::{Decider, Progress};
 use crate::estimate::{is_running, Estimate, Estimator, FilterParams};
 use crate::ir_model::Pose;
 use crate::map::{to_path_text, tour, GridMap};
@@ -49,8 +49,6 @@ pub struct AgentConfig {
     /// Use the GPS when the Measures carry it (challenges 1 and 2): position + unknown constant
     /// offset, the offset learnt against the filter's own estimate.
     pub use_gps: bool,
-    /// σ assumed for the GPS, lab units.
-    pub gps_sigma: f64,
     /// Lateral position σ (lab units) above which the robot slows down, to half speed at twice
     /// this.
     pub caution_from: f64,
@@ -65,8 +63,18 @@ impl Default for AgentConfig {
             ir_angles_deg: [0.0, 60.0, -60.0, 180.0],
             known_map: None,
             use_gps: false,
-            gps_sigma: 0.5,
             caution_from: 0.04,
+        }
+    }
+}
+
+impl AgentConfig {
+    /// The default configuration with the filter of a simulator that runs with `params`
+    /// ([`FilterParams::from_params`]): what `run`, `bench` and `agent` (from the Reply) use.
+    pub fn from_params(params: &ciberpath_proto::Params) -> AgentConfig {
+        AgentConfig {
+            filter: FilterParams::from_params(params),
+            ..AgentConfig::default()
         }
     }
 }
@@ -74,8 +82,6 @@ impl Default for AgentConfig {
 /// What the agent is doing, for reports and tests.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Status {
-    /// Mission state.
-    pub state: State,
     /// The estimated pose (agent frame) of the last cycle whose IR readings were fused (a
     /// collision cycle keeps the one before), once initialised.
     pub pose: Option<Pose>,
@@ -83,16 +89,9 @@ pub struct Status {
     pub time: u32,
     /// The cycle at which the token was first seen.
     pub token_found_cycle: Option<u32>,
-    /// The cycle at which the return path was proven (or accepted).
-    pub proven_cycle: Option<u32>,
-    /// The cycle at which ReturningLed was switched on.
-    pub returning_cycle: Option<u32>,
-    /// The cycle at which EndLed was switched on.
-    pub end_cycle: Option<u32>,
-    /// Turns made to look at a side that could not be told from where the robot was.
-    pub looks: u32,
-    /// Decisions taken by the mission.
-    pub decisions: u32,
+    /// The mission's figures: its state, the proven / returning / end cycles, looks and
+    /// decisions.
+    pub progress: Progress,
 }
 
 /// The agent.
@@ -119,10 +118,9 @@ impl Agent {
     /// A fresh agent, at the start cell, knowing nothing.
     pub fn new(config: AgentConfig) -> Agent {
         let angles = config.ir_angles_deg.map(f64::to_radians);
-        let gps_sigma = config.use_gps.then_some(config.gps_sigma);
         Agent {
             angles,
-            estimator: Estimator::new(config.filter.clone(), angles, gps_sigma),
+            estimator: Estimator::new(config.filter.clone(), angles, config.use_gps),
             map: config.known_map.clone().unwrap_or_default(),
             decider: Decider::new(config.mission),
             commands: Vec::new(),
@@ -146,17 +144,11 @@ impl Agent {
 
     /// Progress figures.
     pub fn status(&self) -> Status {
-        let progress = self.decider.progress();
         Status {
-            state: progress.state,
             pose: self.pose,
             time: self.time,
             token_found_cycle: self.token_found_cycle,
-            proven_cycle: progress.proven_cycle,
-            returning_cycle: progress.returning_cycle,
-            end_cycle: progress.end_cycle,
-            looks: progress.looks,
-            decisions: progress.decisions,
+            progress: self.decider.progress(),
         }
     }
 
@@ -353,7 +345,7 @@ mod tests {
         );
         assert_eq!(actions.end_led, Some(false));
         let status = agent.status();
-        assert_eq!((status.time, status.decisions), (0, 0));
+        assert_eq!((status.time, status.progress.decisions), (0, 0));
         assert!(status.pose.is_some());
     }
 
@@ -369,6 +361,6 @@ mod tests {
         );
         assert!(right > 0.0 && left < 0.0, "{turn:?}");
         assert!(left.abs() <= 0.15 && right.abs() <= 0.15, "clamped");
-        assert_eq!(agent.status().looks, 1);
+        assert_eq!(agent.status().progress.looks, 1);
     }
 }

@@ -22,12 +22,11 @@
 //!   (`case_index`, `noise_seed`) and recomputes the summary, which gives byte for byte the JSON
 //!   of the unsharded run (`"shard": null` included).
 //! * Each run of the JSON has the fields of `ciberpath run --json` plus `case`, `case_index`,
-//!   `noise_seed`, `bound_cycles` ([`bound::lower_bound`]) and `ratio` (`cycles / bound_cycles`).
-//!   The fields are written in alphabetical order, the same whether a run was just measured or
+//!   `noise_seed`, `bound_cycles` ([`ciberpath_sim::bound::lower_bound`]) and `ratio`
+//!   (`cycles / bound_cycles`). The fields are written in alphabetical order, the same whether a run was just measured or
 //!   read back from a shard (floats are read back exactly: serde_json's `float_roundtrip`).
 //!   The file reads `{"bench": {...}, "shard": "I/N" or null, "runs": [...], "summary": {...}}`
 //!   with one run per line.
-pub mod bound;
 pub mod cases;
 pub mod progress;
 pub mod shard;
@@ -48,8 +47,8 @@ use crate::gen::{self, GenOptions, Heading, MAX_DISTANCE};
 use crate::output::Requested;
 use crate::run::{run, RunReport};
 use crate::scenario::pathfinder_params;
-use bound::LowerBound;
 pub use cases::{labs_in, parse_case, Case, CaseSpec};
+use ciberpath_sim::bound::LowerBound;
 use progress::{Progress, ProgressMode};
 pub use shard::{parse_shard, BenchIdentity, Shard};
 pub use summary::Summary;
@@ -110,7 +109,7 @@ pub struct BenchRun {
     pub case_index: usize,
     /// The simulator's noise seed.
     pub noise_seed: u32,
-    /// [`bound::lower_bound`] in cycles; `None` when the token is walled off.
+    /// [`ciberpath_sim::bound::lower_bound`] in cycles; `None` when the token is walled off.
     pub bound_cycles: Option<u32>,
     /// `cycles / bound_cycles`.
     pub ratio: Option<f64>,
@@ -128,7 +127,7 @@ impl BenchRun {
         bound: Option<LowerBound>,
     ) -> Result<BenchRun, CliError> {
         let encode = |e: &dyn std::fmt::Display| {
-            CliError::Mission(format!("cannot encode the report of {}: {e}", case.name))
+            CliError::encoding(format!("the report of {}", case.name), e)
         };
         let report = match serde_json::to_value(report).map_err(|e| encode(&e))? {
             Value::Object(map) => map,
@@ -233,9 +232,7 @@ impl BenchReport {
 
     /// The JSON text: the bench and the shard, one run per line, then the summary.
     pub fn to_json(&self) -> Result<String, CliError> {
-        let encode = |e: serde_json::Error| {
-            CliError::Mission(format!("cannot encode the bench report: {e}"))
-        };
+        let encode = |e: serde_json::Error| CliError::encoding("the bench report", e);
         let mut out = String::from("{\"bench\": ");
         out.push_str(&serde_json::to_string(&self.bench).map_err(encode)?);
         out.push_str(",\n\"shard\": ");
@@ -286,8 +283,13 @@ pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, 
             jobs.par_iter()
                 .map(|&(c, seed)| {
                     let case = &cases[c];
-                    let result = run(&case.scenario, seed, case.position, AgentConfig::default())
-                        .and_then(|report| BenchRun::new(&report, case, seed, bounds[c]));
+                    let result = run(
+                        &case.scenario,
+                        seed,
+                        case.position,
+                        AgentConfig::from_params(&case.scenario.params),
+                    )
+                    .and_then(|report| BenchRun::new(&report, case, seed, bounds[c]));
                     progress.done(result.as_ref().is_ok_and(|r| r.facts.success));
                     result
                 })

@@ -289,7 +289,7 @@ impl Recording {
             truth: [truth.0, truth.1, truth.2],
             belief,
             ir,
-            state: format!("{:?}", status.state),
+            state: format!("{:?}", status.progress.state),
             leds: [leds.visiting, leds.returning, leds.end],
             ground: o.measures.ground,
             collision: o.measures.collision,

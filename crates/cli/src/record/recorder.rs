@@ -31,9 +31,8 @@
 //!   [`Outcome::external`] is set. The return path is the true trajectory's cells after
 //!   ReturningLed, the token cell first. A runner that judges the run itself may overwrite
 //!   [`Recording::outcome`] afterwards.
-use ciberpath_agent::known_map::{cell_of, token_of};
-use ciberpath_agent::map::Cell;
-use ciberpath_proto::Actions;
+use ciberpath_agent::known_map::token_of;
+use ciberpath_proto::{Actions, Lab, LabCell, Point};
 use ciberpath_sim::Simulator;
 
 use super::{map_file_walls, Frame, Outcome, Received, Recording, SIDES};
@@ -43,8 +42,13 @@ use super::{map_file_walls, Frame, Outcome, Received, Recording, SIDES};
 pub struct Recorder {
     rec: Recording,
     robot: u32,
-    start: Cell,
-    token: Option<Cell>,
+    start: LabCell,
+    token: Option<LabCell>,
+}
+
+/// The cell of a true position.
+fn cell_of(x: f64, y: f64) -> LabCell {
+    Lab::cell_of(Point { x, y })
 }
 
 impl Recorder {
@@ -56,8 +60,8 @@ impl Recorder {
         let token = token_of(sim.lab(), start);
         let rec = Recording::new(
             sim.lab().to_xml(),
-            [start.row, start.col],
-            token.map(|t| [t.row, t.col]),
+            [start.row(), start.col()],
+            token.map(|t| [t.row(), t.col()]),
         );
         Some(Recorder {
             rec,
@@ -113,13 +117,13 @@ impl Recorder {
         });
         let cell = cell_of(truth.0, truth.1);
         if let Some(index) =
-            Recording::window_index(cell.row - self.start.row, cell.col - self.start.col)
+            Recording::window_index(cell.row() - self.start.row(), cell.col() - self.start.col())
         {
             if !self.rec.visited[index] {
                 self.rec.visited[index] = true;
                 self.rec
                     .visits
-                    .push([measures.time as i32, cell.row, cell.col]);
+                    .push([measures.time as i32, cell.row(), cell.col()]);
             }
         }
     }
@@ -136,7 +140,7 @@ impl Recorder {
         }
         for index in 0..window {
             let (row, col) = Recording::window_cell(index);
-            let abs = (row + self.start.row, col + self.start.col);
+            let abs = (row + self.start.row(), col + self.start.col());
             for side in 0..SIDES.len() {
                 self.rec
                     .believe(t, index, abs, side, codes[index * SIDES.len() + side]);
@@ -160,14 +164,14 @@ impl Recorder {
             && last.is_some_and(|f| cell(f) == self.start);
         let mut return_path: Vec<[i32; 2]> = Vec::new();
         if let (Some(t0), Some(token)) = (returning_cycle, self.token) {
-            return_path.push([token.row, token.col]);
+            return_path.push([token.row(), token.col()]);
             for f in frames
                 .iter()
                 .filter(|f| f.t > t0 && end_cycle.is_none_or(|e| f.t <= e))
             {
                 let c = cell(f);
-                if return_path.last() != Some(&[c.row, c.col]) {
-                    return_path.push([c.row, c.col]);
+                if return_path.last() != Some(&[c.row(), c.col()]) {
+                    return_path.push([c.row(), c.col()]);
                 }
             }
         }

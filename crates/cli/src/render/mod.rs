@@ -12,11 +12,11 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use ciberpath_agent::map::{Cell, Dir, Wall};
-use ciberpath_proto::Lab;
+use ciberpath_proto::{Lab, LabCell, Point};
 
 use crate::error::CliError;
 use crate::record::Recording;
-use crate::run::RunReport;
+use crate::run::{row_col, RunReport};
 use crate::scenario::Scenario;
 
 pub mod plot;
@@ -86,12 +86,12 @@ impl Scene {
         let lab = Lab::parse(&rec.lab_xml, "recorded lab")?;
         let rows = (lab.height / 2.0).round().max(1.0) as i32;
         let cols = (lab.width / 2.0).round().max(1.0) as i32;
-        let start = Cell::new(rec.start_cell[0], rec.start_cell[1]);
+        let start = LabCell::new(rec.start_cell[0], rec.start_cell[1]);
         let truth = ciberpath_agent::known_map::from_lab(&lab, start, None);
         let mut closed = Vec::with_capacity((rows * cols) as usize);
         for row in 0..rows {
             for col in 0..cols {
-                let rel = Cell::new(row - start.row, col - start.col);
+                let rel = Cell::relative(LabCell::new(row, col), start);
                 let mut bits = 0u8;
                 for (side, dir) in SIDES.iter().enumerate() {
                     if truth.wall(rel, *dir) != Wall::Open {
@@ -268,8 +268,8 @@ impl Outputs {
             crate::error::write_output(path, replay::render(rec)?.as_bytes())?;
         }
         if let Some(path) = &self.record {
-            let json = serde_json::to_string(rec)
-                .map_err(|e| CliError::Usage(format!("cannot encode the recording: {e}")))?;
+            let json =
+                serde_json::to_string(rec).map_err(|e| CliError::encoding("the recording", e))?;
             crate::error::write_output(path, json.as_bytes())?;
         }
         Ok(())
@@ -291,18 +291,17 @@ pub fn record_run(
     position: u32,
 ) -> Result<(RunReport, Recording), CliError> {
     let start = crate::run::start_position(scenario, position)?;
-    let start = ciberpath_agent::known_map::cell_of(start.x, start.y);
+    let start = Lab::cell_of(Point {
+        x: start.x,
+        y: start.y,
+    });
     let token = ciberpath_agent::known_map::token_of(&scenario.lab, start);
-    let mut rec = Recording::new(
-        scenario.lab.to_xml(),
-        [start.row, start.col],
-        token.map(|t| [t.row, t.col]),
-    );
+    let mut rec = Recording::new(scenario.lab.to_xml(), row_col(start), token.map(row_col));
     let report = crate::run::run_observed(
         scenario,
         seed,
         position,
-        ciberpath_agent::AgentConfig::default(),
+        ciberpath_agent::AgentConfig::from_params(&scenario.params),
         |o| rec.observe(o),
     )?;
     rec.outcome = Some(crate::record::Outcome::of(&report));
@@ -323,7 +322,7 @@ pub fn load(path: &Path) -> Result<Recording, CliError> {
 mod tests {
     use super::*;
     use crate::record::WallEvent;
-    use ciberpath_agent::testmaze::TestMaze;
+    use ciberpath_maze::Maze;
 
     fn event(t: u32, row: i32, col: i32, side: u8, wall: u8) -> WallEvent {
         WallEvent {
@@ -337,14 +336,15 @@ mod tests {
 
     #[test]
     fn beliefs_are_judged_against_the_true_maze_from_either_cell() {
-        let maze = TestMaze::generate(5, 0.0);
+        let maze = Maze::generate(5, 0.0);
         let start = maze.start();
         let mut rec = Recording::new(maze.to_lab_xml("t"), [start.row, start.col], None);
         let scene = Scene::new(&rec).expect("scene");
         let origin = Cell::new(0, 0);
         let code = |open: bool| if open { 1 } else { 2 };
-        let east_open = maze.is_open(origin, Dir::East);
-        let north_open = maze.is_open(origin, Dir::North);
+        let maze_origin = ciberpath_maze::Cell::new(origin.row, origin.col);
+        let east_open = maze.is_open(maze_origin, ciberpath_maze::Dir::East);
+        let north_open = maze.is_open(maze_origin, ciberpath_maze::Dir::North);
         // East of (0, 0) believed as it is, from (0, 0); North of (0, 0) believed the other way,
         // from (1, 0)'s South side, at cycle 7; the West border left unknown.
         rec.walls.push(event(3, 0, 0, 1, code(east_open)));
@@ -388,7 +388,7 @@ mod tests {
 
     #[test]
     fn every_wall_segment_is_listed_once() {
-        let maze = TestMaze::generate(1, 0.0);
+        let maze = Maze::generate(1, 0.0);
         let rec = Recording::new(maze.to_lab_xml("t"), [0, 0], None);
         let scene = Scene::new(&rec).expect("scene");
         let segments = scene.segments();
