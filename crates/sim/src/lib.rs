@@ -53,6 +53,7 @@ mod cmath;
 mod dijkstra;
 mod error;
 mod geometry;
+pub mod grading;
 pub mod graph;
 mod kinematics;
 mod latency;

@@ -30,7 +30,7 @@ const GAP: f64 = 50.0;
 const CHAR_WIDTH: f64 = 6.6;
 
 /// A number for the SVG text: one decimal, never `-0.0`.
-fn n(v: f64) -> String {
+pub(crate) fn n(v: f64) -> String {
     let s = format!("{v:.1}");
     if s == "-0.0" {
         "0.0".to_string()
@@ -41,12 +41,17 @@ fn n(v: f64) -> String {
 
 /// A "nice" upper bound and tick step for an axis from 0 (or symmetric) to `max`.
 fn nice(max: f64) -> (f64, f64) {
+    nice_axis(max, 4.0)
+}
+
+/// A round upper bound and tick step for an axis from 0 to `max`, about `ticks` steps long.
+pub(crate) fn nice_axis(max: f64, ticks: f64) -> (f64, f64) {
     let max = if max.is_finite() && max > 0.0 {
         max
     } else {
         1.0
     };
-    let step = nice_step(max / 4.0);
+    let step = nice_step(max / ticks);
     ((max / step).ceil() * step, step)
 }
 
@@ -447,6 +452,9 @@ mod tests {
             ir: [None; 4],
             state: "Exploring".into(),
             leds: [false; 3],
+            ground: None,
+            collision: None,
+            received: None,
         };
         let mut rec = Recording::new(String::new(), [0, 0], None);
         rec.frames = vec![
