@@ -36,6 +36,9 @@ pub enum CliError {
     /// went silent.
     #[error("{0}")]
     Mission(String),
+    /// Ctrl-C (or SIGTERM) stopped the command; exit code 130, as a shell reports SIGINT.
+    #[error("{0}")]
+    Interrupted(String),
     /// An input file (e.g. the trace inputs) has a bad line.
     #[error("{path}:{line}: {message}")]
     Input {
@@ -56,6 +59,7 @@ impl CliError {
             CliError::File { action, .. } if *action == READ => 2,
             CliError::Sim(_) => 2,
             CliError::File { .. } | CliError::Net { .. } | CliError::Mission(_) => 1,
+            CliError::Interrupted(_) => 130,
         }
     }
 }

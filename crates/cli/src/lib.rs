@@ -8,6 +8,8 @@
 //! * [`outcome`] is the JSON the server writes at the end of a run;
 //! * [`gen`] writes random mazes as official Lab + Grid files;
 //! * [`bench`](mod@bench) runs the agent on many cases in parallel, with a lower bound per case;
+//!   [`external`] runs any CiberRato agent there as a process, and [`judge`] measures every
+//!   agent's runs from the simulator's truth;
 //! * [`run`] and [`render`] are the in-process mission and its pictures;
 //! * [`args`], [`output`], [`out`] and [`human`] are what every command shares: value parsers
 //!   whose errors read as sentences, output paths checked before any work, stdout where a closed
@@ -18,8 +20,10 @@ pub mod agent_cmd;
 pub mod args;
 pub mod bench;
 pub mod error;
+pub mod external;
 pub mod gen;
 pub mod human;
+pub mod judge;
 pub mod out;
 pub mod outcome;
 pub mod output;

@@ -375,6 +375,7 @@ fn serve(args: ServeArgs) -> Result<(), CliError> {
         late_actions: args.late_actions,
         fault_seed: args.fault_seed,
         output_dir: args.output_dir,
+        ..ServeConfig::default()
     };
     let lab_source = scenario.lab_source.clone();
     let server = Server::new(scenario, options, config)?;

@@ -7,12 +7,12 @@
 //! sees the simulator's state; only this harness does, to grade the run.
 use ciberpath_agent::{Agent, AgentConfig};
 use ciberpath_proto::{GridPosition, Registration, RequestedId, RobotRegistration};
-use ciberpath_sim::challenge_outputs::shortest_cell_path;
 use ciberpath_sim::{ScoringMode, SimOptions, SimState, Simulator};
 use serde::Serialize;
 
 use crate::error::CliError;
 use crate::human;
+use crate::judge::{cell_of, Efficiency, EndReason, Judge};
 use crate::scenario::Scenario;
 
 /// Everything `run --json` prints (see the README for the meaning of each field).
@@ -59,6 +59,19 @@ pub struct RunReport {
     pub looks: u32,
     /// Mission decisions taken.
     pub decisions: u32,
+    /// First cycle with VisitingLed on (the simulator's).
+    pub visiting_led_cycle: Option<u32>,
+    /// First cycle with EndLed on (the simulator's).
+    pub end_led_cycle: Option<u32>,
+    /// Distance travelled (sum of the committed displacements).
+    pub distance: f64,
+    /// `[x, y, heading_deg]` at the end.
+    pub final_pose: [f64; 3],
+    /// `finished` (EndLed) or `sim_time`.
+    pub end_reason: EndReason,
+    /// Cells moved, to the token, cycles per cell ([`crate::judge`]).
+    #[serde(flatten)]
+    pub efficiency: Efficiency,
     /// The map file text written by the agent.
     #[serde(skip)]
     pub map_text: String,
@@ -115,11 +128,6 @@ impl RunReport {
             human::competitive_score(self.score),
         )
     }
-}
-
-/// The true cell `[row, col]` of a lab point.
-fn cell_of(x: f64, y: f64) -> [i32; 2] {
-    [(y / 2.0).floor() as i32, (x / 2.0).floor() as i32]
 }
 
 /// Grid position `position` (1-based, the robot's id) of the scenario; one that does not exist
@@ -210,7 +218,7 @@ pub fn run_observed(
     let mut agent = Agent::new(config);
     let mut started = false;
     let mut errors = ErrorStats::default();
-    let mut trajectory: Vec<(u32, [i32; 2])> = Vec::new();
+    let mut judge = Judge::new(&scenario.lab, (start.x, start.y));
     while let Some(measures) = sim.measures(robot) {
         let actions = agent.tick(&measures);
         observe(&Observation {
@@ -232,10 +240,7 @@ pub fn run_observed(
         if sim.state() == SimState::Running {
             if let (Some(truth), Some(belief)) = (sim.true_pose(robot), agent.status().pose) {
                 errors.add(truth, (start.x, start.y), belief);
-                let cell = cell_of(truth.0, truth.1);
-                if trajectory.last().map(|(_, c)| *c) != Some(cell) {
-                    trajectory.push((sim.time(), cell));
-                }
+                judge.observe(sim.time(), truth);
             }
         }
         if agent.finished() && measures.leds.end || sim.state() == SimState::Finished {
@@ -255,31 +260,8 @@ pub fn run_observed(
     }
     let status = agent.status();
     let outcome = sim.robot_outcomes().into_iter().find(|r| r.id == robot);
-    let start_cell = cell_of(start.x, start.y);
-    let token_cell = scenario
-        .lab
-        .targets
-        .iter()
-        .map(|t| cell_of(t.position.x, t.position.y))
-        .find(|c| *c != start_cell);
-    let shortest_cells = token_cell.and_then(|t| {
-        shortest_cell_path(&scenario.lab, (t[1], t[0]), (start_cell[1], start_cell[0]))
-    });
-    let return_path_cells: Vec<[i32; 2]> = match status.returning_cycle {
-        Some(t0) => {
-            let mut cells: Vec<[i32; 2]> = Vec::new();
-            if let Some(token) = token_cell {
-                cells.push(token);
-            }
-            for (t, c) in &trajectory {
-                if *t > t0 && cells.last() != Some(c) {
-                    cells.push(*c);
-                }
-            }
-            cells
-        }
-        None => Vec::new(),
-    };
+    let start_cell = judge.start_cell();
+    let return_path_cells = judge.return_path(status.returning_cycle);
     let end_cycle = outcome.as_ref().and_then(|o| o.end_led_cycle);
     let final_cell = sim
         .true_pose(robot)
@@ -292,22 +274,21 @@ pub fn run_observed(
         && final_cell == start_cell
         && status.token_found_cycle.is_some()
         && status.returning_cycle.is_some();
-    let return_optimal = success
-        && shortest_cells.is_some_and(|n| return_path_cells.len() == n + 1)
-        && return_path_cells.last() == Some(&start_cell);
+    let return_optimal = judge.is_optimal(success, &return_path_cells);
+    let cycles = end_cycle.unwrap_or(sim.time());
     Ok(RunReport {
         lab: scenario.lab_source.clone(),
         seed,
         success,
-        cycles: end_cycle.unwrap_or(sim.time()),
+        cycles,
         token_found_cycle: status.token_found_cycle,
         proven_cycle: status.proven_cycle,
         returning_cycle: status.returning_cycle,
         collisions: outcome.as_ref().map(|o| o.collisions).unwrap_or(0),
         start_cell,
-        token_cell,
+        token_cell: judge.token_cell(),
         return_path_cells,
-        shortest_cells,
+        shortest_cells: judge.shortest_cells(),
         return_optimal,
         pose_error_rms: errors.rms(),
         pose_error_max: errors.max,
@@ -316,6 +297,18 @@ pub fn run_observed(
         final_state: format!("{:?}", status.state),
         looks: status.looks,
         decisions: status.decisions,
+        visiting_led_cycle: outcome.as_ref().and_then(|o| o.visiting_led_cycle),
+        end_led_cycle: end_cycle,
+        distance: outcome.as_ref().map_or(0.0, |o| o.distance),
+        final_pose: outcome.as_ref().map_or([0.0; 3], |o| {
+            [o.final_pose.0, o.final_pose.1, o.final_pose.2]
+        }),
+        end_reason: if end_cycle.is_some() {
+            EndReason::Finished
+        } else {
+            EndReason::SimTime
+        },
+        efficiency: judge.efficiency(cycles),
         map_text: agent.map_text(),
         path_text: agent.path_text(),
     })
@@ -383,6 +376,12 @@ mod tests {
             final_state: "Done".into(),
             looks: 0,
             decisions: 10,
+            visiting_led_cycle: None,
+            end_led_cycle: Some(1724),
+            distance: 30.0,
+            final_pose: [21.0, 7.0, 90.0],
+            end_reason: EndReason::Finished,
+            efficiency: Efficiency::default(),
             map_text: String::new(),
             path_text: String::new(),
         }

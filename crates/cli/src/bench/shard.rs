@@ -99,6 +99,9 @@ pub struct BenchIdentity {
     pub param: Option<String>,
     /// Noise seeds 1..=`seeds` per case.
     pub seeds: u32,
+    /// `--agent CMD` as given; absent for our agent in process (so its files read as before).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub agent: Option<String>,
 }
 
 impl BenchIdentity {
@@ -129,6 +132,17 @@ impl BenchIdentity {
             what.push(format!(
                 "seeds 1 to {} against 1 to {}",
                 self.seeds, other.seeds
+            ));
+        }
+        if self.agent != other.agent {
+            let name = |a: &Option<String>| match a {
+                Some(cmd) => format!("--agent {cmd:?}"),
+                None => "our agent in process".to_string(),
+            };
+            what.push(format!(
+                "{} against {}",
+                name(&self.agent),
+                name(&other.agent)
             ));
         }
         (!what.is_empty()).then(|| what.join(", "))
@@ -297,6 +311,7 @@ mod tests {
             case_list: Digest::default().field(b"x").text(),
             param: None,
             seeds: 2,
+            agent: None,
         }
     }
 

@@ -34,6 +34,25 @@ pub struct Summary {
     pub ratio_median: Option<f64>,
     /// Largest `cycles / bound_cycles`.
     pub ratio_max: Option<f64>,
+    /// Median `cells_moved` ([`crate::judge`]).
+    pub cells_moved_median: Option<u32>,
+    /// Median `cells_to_token` over the runs that found the token.
+    pub cells_to_token_median: Option<u32>,
+    /// Median `distinct_cells_to_token` over the runs that found the token.
+    pub distinct_cells_to_token_median: Option<u32>,
+    /// Median `cycles_per_cell` over the runs that moved.
+    pub cycles_per_cell_median: Option<f64>,
+}
+
+/// The sorted values of a whole-number field over the runs that have it.
+fn counts(runs: &[BenchRun], field: &str) -> Vec<u32> {
+    let mut values: Vec<u32> = runs
+        .iter()
+        .filter_map(|r| r.report.get(field)?.as_u64())
+        .filter_map(|v| u32::try_from(v).ok())
+        .collect();
+    values.sort_unstable();
+    values
 }
 
 /// The value at nearest rank ⌈p·n⌉ of sorted `values`.
@@ -52,6 +71,11 @@ impl Summary {
         cycles.sort_unstable();
         let mut ratios: Vec<f64> = runs.iter().filter_map(|r| r.ratio).collect();
         ratios.sort_by(f64::total_cmp);
+        let mut per_cell: Vec<f64> = runs
+            .iter()
+            .filter_map(|r| r.report.get("cycles_per_cell")?.as_f64())
+            .collect();
+        per_cell.sort_by(f64::total_cmp);
         Summary {
             runs: n,
             success_rate: rate(runs.iter().filter(|r| r.facts.success).count()),
@@ -62,14 +86,22 @@ impl Summary {
             cycles_max: cycles.last().copied(),
             pose_error_max: runs
                 .iter()
-                .map(|r| r.facts.pose_error_max)
+                .filter_map(|r| r.facts.pose_error_max)
                 .max_by(f64::total_cmp),
             ratio_median: percentile(&ratios, 0.5),
             ratio_max: ratios.last().copied(),
+            cells_moved_median: percentile(&counts(runs, "cells_moved"), 0.5),
+            cells_to_token_median: percentile(&counts(runs, "cells_to_token"), 0.5),
+            distinct_cells_to_token_median: percentile(
+                &counts(runs, "distinct_cells_to_token"),
+                0.5,
+            ),
+            cycles_per_cell_median: percentile(&per_cell, 0.5),
         }
     }
 
-    /// The summary as a markdown table (header, rule, one row).
+    /// The summary as two markdown tables (header, rule, one row each): the mission figures,
+    /// then the medians of the efficiency figures.
     pub fn table(&self) -> String {
         let pct = |r: Option<f64>| match r {
             Some(r) if (r * 100.0).fract() == 0.0 => format!("{:.0} %", r * 100.0),
@@ -93,6 +125,14 @@ impl Summary {
             fixed(self.ratio_median, 2),
             fixed(self.ratio_max, 2),
             fixed(self.pose_error_max, 3),
+        ) + &format!(
+            "\n| cells moved median | cells to token median | distinct cells to token median | cycles per cell median |\n\
+             |---|---|---|---|\n\
+             | {} | {} | {} | {} |\n",
+            num(self.cells_moved_median),
+            num(self.cells_to_token_median),
+            num(self.distinct_cells_to_token_median),
+            fixed(self.cycles_per_cell_median, 1),
         )
     }
 }
@@ -161,7 +201,7 @@ fn failure(r: &BenchRun) -> String {
 /// The runs as CSV: one header line, one line per run.
 pub fn csv(runs: &[BenchRun]) -> String {
     let mut out = String::from(
-        "case,case_index,noise_seed,success,cycles,bound_cycles,ratio,collisions,return_optimal,shortest_cells,pose_error_max,token_found_cycle,proven_cycle,returning_cycle,score,final_state\n",
+        "case,case_index,noise_seed,success,cycles,bound_cycles,ratio,collisions,return_optimal,shortest_cells,pose_error_max,token_found_cycle,proven_cycle,returning_cycle,score,final_state,cells_moved,cells_to_token,distinct_cells_to_token,cycles_per_cell,distance,end_reason,agent_exit,wall_s\n",
     );
     let opt = |v: Option<&serde_json::Value>| match v {
         None | Some(serde_json::Value::Null) => String::new(),
@@ -173,7 +213,7 @@ pub fn csv(runs: &[BenchRun]) -> String {
         // Writing to a String cannot fail.
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             csv_field(&r.case),
             r.case_index,
             r.noise_seed,
@@ -184,12 +224,22 @@ pub fn csv(runs: &[BenchRun]) -> String {
             r.facts.collisions,
             r.facts.return_optimal,
             field("shortest_cells"),
-            r.facts.pose_error_max,
+            r.facts
+                .pose_error_max
+                .map_or(String::new(), |v| v.to_string()),
             field("token_found_cycle"),
             field("proven_cycle"),
             field("returning_cycle"),
             field("score"),
             field("final_state"),
+            field("cells_moved"),
+            field("cells_to_token"),
+            field("distinct_cells_to_token"),
+            field("cycles_per_cell"),
+            field("distance"),
+            field("end_reason"),
+            field("agent_exit"),
+            field("wall_s"),
         );
     }
     out
@@ -260,12 +310,13 @@ mod tests {
         let summary = Summary::of(&runs[..1]);
         assert!(summary
             .table()
-            .ends_with("| 1 | 100 % | 0 | 100 % | 800 / 800 / 800 | 8.00 / 8.00 | 0.100 |\n"));
+            .contains("| 1 | 100 % | 0 | 100 % | 800 / 800 / 800 | 8.00 / 8.00 | 0.100 |\n"));
         let empty = Summary::of(&[]).table();
         assert!(
-            empty.ends_with("| 0 | – | 0 | – | – / – / – | – / – | – |\n"),
+            empty.contains("| 0 | – | 0 | – | – / – / – | – / – | – |\n"),
             "{empty}"
         );
+        assert!(empty.ends_with("| – | – | – | – |\n"), "{empty}");
     }
 
     #[test]

@@ -93,6 +93,11 @@ pub struct ServeConfig {
     pub fault_seed: u64,
     /// Where `mapping.out` / `planning.out` are written (scoring 2 and 3).
     pub output_dir: PathBuf,
+    /// With `--sync`: the longest wait for the running robots' answers (`None`: CycleTime).
+    pub sync_wait: Option<Duration>,
+    /// Tell nothing on stderr (the start, the end and the outcome lines): for `bench --agent`,
+    /// which runs many servers and reports the runs itself.
+    pub quiet: bool,
 }
 
 impl Default for ServeConfig {
@@ -109,6 +114,8 @@ impl Default for ServeConfig {
             late_actions: 0.0,
             fault_seed: 1,
             output_dir: PathBuf::from("."),
+            sync_wait: None,
+            quiet: false,
         }
     }
 }
@@ -229,8 +236,19 @@ impl Server {
     /// Runs until the run ends (with `--exit-on-finish`) or until [`StopHandle::stop`]. The end
     /// of the run is told on stderr and completes the `--log` and `--json` files; the outcome is
     /// returned.
-    pub fn run(mut self) -> Result<RunOutcome, CliError> {
+    pub fn run(self) -> Result<RunOutcome, CliError> {
+        self.run_observed(|_| true).map(|(outcome, _)| outcome)
+    }
+
+    /// [`Server::run`], calling `observe` with the simulator after every cycle (before the end
+    /// of the run is looked for, so the last cycle is observed too); when it returns `false` the
+    /// run ends as [`EndCause::Interrupted`]. Returns the outcome and why the run ended.
+    pub fn run_observed(
+        mut self,
+        mut observe: impl FnMut(&Simulator) -> bool,
+    ) -> Result<(RunOutcome, EndCause), CliError> {
         let cycle = Duration::from_millis(u64::from(self.sim.params().cycle_time));
+        let sync_wait = self.config.sync_wait.unwrap_or(cycle);
         let mut events = Events::with_capacity(256);
         let mut deadline = Instant::now() + cycle;
         loop {
@@ -238,16 +256,20 @@ impl Server {
             if self.stop.requested() {
                 return match self.ended.take() {
                     Some(outcome) => {
-                        report::tell(&format!("{} stopped (Ctrl-C or kill)", report::PREFIX));
-                        Ok(outcome)
+                        self.tell(&format!("{} stopped (Ctrl-C or kill)", report::PREFIX));
+                        Ok((outcome, EndCause::Interrupted))
                     }
                     None => self.end_run(EndCause::Interrupted),
                 };
             }
             let step_start = Instant::now();
             self.cycle()?;
+            let go_on = observe(&self.sim);
             deadline = if self.config.sync {
-                step_start + cycle
+                // `--sync-wait` bounds the wait for answers; before Start and after the end the
+                // server paces like real time.
+                let running = self.sim.state() == SimState::Running;
+                step_start + if running { sync_wait } else { cycle }
             } else {
                 // Real time: a fixed tick; after a stall, start afresh instead of bursting.
                 let next = deadline + cycle;
@@ -263,16 +285,29 @@ impl Server {
                 } else {
                     EndCause::AllFinished
                 };
-                let outcome = self.end_run(cause)?;
+                let (outcome, cause) = self.end_run(cause)?;
                 if self.config.exit_on_finish {
-                    return Ok(outcome);
+                    return Ok((outcome, cause));
                 }
-                report::tell(&report::still_serving_line(
+                self.tell(&report::still_serving_line(
                     self.local_addr(),
                     std::process::id(),
                 ));
                 self.ended = Some(outcome);
             }
+            if !go_on {
+                return match self.ended.take() {
+                    Some(outcome) => Ok((outcome, EndCause::Interrupted)),
+                    None => self.end_run(EndCause::Interrupted),
+                };
+            }
+        }
+    }
+
+    /// [`report::tell`], unless the server is quiet.
+    fn tell(&self, line: &str) {
+        if !self.config.quiet {
+            report::tell(line);
         }
     }
 
@@ -519,7 +554,11 @@ impl Server {
         }
         match outcome {
             RegistrationOutcome::Robot(id) => {
-                tracing::info!(%peer, id, "robot registered");
+                if self.config.quiet {
+                    tracing::debug!(%peer, id, "robot registered");
+                } else {
+                    tracing::info!(%peer, id, "robot registered");
+                }
                 self.tokens.insert(token, Owner::Robot(id));
                 self.robots.insert(
                     id,
@@ -633,7 +672,7 @@ impl Server {
             .map(|r| (r.id, r.name))
             .collect();
         let cause = self.start_cause.unwrap_or(StartCause::Viewer);
-        report::tell(&report::start_line(cause, &robots));
+        self.tell(&report::start_line(cause, &robots));
     }
 
     /// Writes `mapping.out` / `planning.out` (named on stderr the first time each is written).
@@ -709,10 +748,10 @@ impl Server {
 
     /// Ends the run: tells why and each robot's outcome, completes the log, writes the JSON
     /// outcome (each file named on stderr).
-    fn end_run(&mut self, cause: EndCause) -> Result<RunOutcome, CliError> {
+    fn end_run(&mut self, cause: EndCause) -> Result<(RunOutcome, EndCause), CliError> {
         let outcome = RunOutcome::from_sim(&self.sim, &self.lab_source, self.seed);
         for line in report::end_lines(cause, &outcome, self.sim.options().scoring, self.started) {
-            report::tell(&line);
+            self.tell(&line);
         }
         self.complaints.log_summary();
         if let Some(log) = self.log.take() {
@@ -722,13 +761,13 @@ impl Server {
                 announce_written(path);
             }
         } else if let Some(path) = &self.config.log {
-            report::tell(&report::no_log_line(path));
+            self.tell(&report::no_log_line(path));
         }
         if let Some(path) = &self.config.json {
             let text = serde_json::to_string_pretty(&outcome)
                 .map_err(|e| CliError::Usage(format!("cannot encode the outcome as JSON: {e}")))?;
             write_output(path, text.as_bytes())?;
         }
-        Ok(outcome)
+        Ok((outcome, cause))
     }
 }

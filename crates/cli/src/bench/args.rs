@@ -1,0 +1,224 @@
+//! The command line of `ciberpath bench` and `bench merge`, and the case list and plan it
+//! describes.
+use std::path::PathBuf;
+
+use ciberpath_proto::Params;
+
+use super::cases::{self, labs_in, parse_case, Case, CaseSpec};
+use super::shard::{self, parse_shard, BenchIdentity, Shard};
+use crate::args::{at_least, between};
+use crate::error::{read_file, CliError};
+use crate::gen::{self, GenOptions, Heading, MAX_DISTANCE};
+use crate::scenario::pathfinder_params;
+
+/// `ciberpath bench`.
+#[derive(Debug, clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct BenchArgs {
+    /// `merge`.
+    #[command(subcommand)]
+    pub command: Option<BenchCommand>,
+    /// Running cases.
+    #[command(flatten)]
+    pub run: BenchRunArgs,
+}
+
+/// `ciberpath bench` subcommands.
+#[derive(Debug, clap::Subcommand)]
+pub enum BenchCommand {
+    /// Combine the shard files of one bench (every shard once) into the JSON of the whole bench.
+    Merge(MergeArgs),
+}
+
+/// `ciberpath bench merge`.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// Shard JSON files written by `bench --shard I/N --json FILE`, every I from 0 to N−1 once.
+    #[arg(required = true, value_name = "SHARD.json")]
+    pub shards: Vec<PathBuf>,
+    /// Write the merged JSON here.
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    /// Write the merged runs as CSV here.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+/// Options of `ciberpath bench` (without a subcommand).
+#[derive(Debug, clap::Args)]
+pub struct BenchRunArgs {
+    /// Every NAME-lab.xml of DIR with its NAME-grid.xml.
+    #[arg(long, value_name = "DIR")]
+    pub labs: Option<PathBuf>,
+    /// A case LAB,GRID or LAB,GRID,POS (grid position, default 1); repeatable.
+    #[arg(long = "case", value_name = "LAB,GRID[,POS]", value_parser = parse_case)]
+    pub cases: Vec<CaseSpec>,
+    /// Generate N mazes (as `ciberpath gen --seed S --count N`).
+    #[arg(long, value_name = "N", value_parser = at_least(1usize),
+          allow_negative_numbers = true)]
+    pub generate: Option<usize>,
+    /// With --generate: seed of the set (not a noise seed: those are 1..=--seeds) [default: 1].
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// With --generate: fraction of the spanning tree's remaining inner walls removed, for
+    /// loops, from 0 (perfect mazes) to 1 [default: 0.1].
+    #[arg(long, value_name = "FRACTION", value_parser = between(0.0, 1.0),
+          allow_negative_numbers = true)]
+    pub loops: Option<f64>,
+    /// With --generate: least token–start distance, in cell steps, from 1 to 97 [default: 6].
+    #[arg(long, value_name = "CELLS", value_parser = between(1, MAX_DISTANCE),
+          allow_negative_numbers = true)]
+    pub min_distance: Option<usize>,
+    /// With --generate: start heading, random (one of 0, 90, 180, -90 per maze) or one of them
+    /// for all [default: random].
+    #[arg(long, value_parser = gen::parse_heading, allow_hyphen_values = true)]
+    pub heading: Option<Heading>,
+    /// Parameters file (default: the effective defaults with SimTime 5000); its Lab= and Grid=
+    /// are not used, every case names its own.
+    #[arg(long, value_name = "FILE")]
+    pub param: Option<PathBuf>,
+    /// Noise seeds per case (1..=K).
+    #[arg(long, value_name = "K", default_value_t = 3, value_parser = at_least(1u32),
+          allow_negative_numbers = true)]
+    pub seeds: u32,
+    /// Threads (default: one per core).
+    #[arg(long, value_name = "N", value_parser = at_least(1usize),
+          allow_negative_numbers = true)]
+    pub jobs: Option<usize>,
+    /// Write {"bench": ..., "shard": ..., "runs": [...], "summary": {...}} here.
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    /// Write one CSV line per run here.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Run only the cases whose index is I modulo N (0 ≤ I < N); the JSON records it for
+    /// `bench merge`.
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    pub shard: Option<Shard>,
+    /// The external agent (`--agent` and its options).
+    #[command(flatten)]
+    pub external: crate::external::ExternalArgs,
+    /// Seconds between two progress lines when stderr is not a terminal.
+    #[arg(long, value_name = "SECONDS", hide = true, default_value_t = 5.0,
+          value_parser = between(0.01, 86_400.0))]
+    pub progress_every: f64,
+}
+
+impl BenchRunArgs {
+    /// The `--generate` options; the maze flags without `--generate` are refused (they would
+    /// change nothing).
+    fn generation(&self) -> Result<Option<GenOptions>, CliError> {
+        let Some(count) = self.generate else {
+            let given = [
+                ("--seed", self.seed.is_some()),
+                ("--loops", self.loops.is_some()),
+                ("--min-distance", self.min_distance.is_some()),
+                ("--heading", self.heading.is_some()),
+            ];
+            if let Some((flag, _)) = given.iter().find(|(_, given)| *given) {
+                return Err(CliError::Usage(format!(
+                    "{flag} describes the mazes of --generate N, and no --generate was given (the noise seeds are 1..=--seeds)"
+                )));
+            }
+            return Ok(None);
+        };
+        let defaults = GenOptions::default();
+        Ok(Some(GenOptions {
+            seed: self.seed.unwrap_or(defaults.seed),
+            count,
+            loops: self.loops.unwrap_or(defaults.loops),
+            min_distance: self.min_distance.unwrap_or(defaults.min_distance),
+            heading: self.heading.unwrap_or(defaults.heading),
+        }))
+    }
+
+    /// The case list (unloaded), in case-index order.
+    pub fn specs(&self) -> Result<Vec<CaseSpec>, CliError> {
+        let generation = self.generation()?;
+        let mut specs = Vec::new();
+        if let Some(dir) = &self.labs {
+            specs.extend(labs_in(dir)?);
+        }
+        specs.extend(self.cases.iter().cloned());
+        if let Some(options) = generation {
+            let mazes = gen::generate(&options)?;
+            specs.extend(mazes.into_iter().map(CaseSpec::Generated));
+        }
+        if specs.is_empty() {
+            return Err(CliError::Usage(
+                "nothing to run: give --labs DIR, --case LAB,GRID or --generate N".into(),
+            ));
+        }
+        Ok(specs)
+    }
+
+    /// Loads and checks every case, keeps this shard's, and records the bench's identity.
+    pub fn plan(&self) -> Result<Plan, CliError> {
+        let param_bytes = self.param.as_deref().map(read_file).transpose()?;
+        let params = match (&self.param, &param_bytes) {
+            (Some(path), Some(bytes)) => Params::default()
+                .parse_over(&String::from_utf8_lossy(bytes), &path.display().to_string())?,
+            _ => pathfinder_params(Params::default()),
+        };
+        let specs = self.specs()?;
+        let mut cases = specs
+            .iter()
+            .enumerate()
+            .map(|(i, spec)| spec.load(i, &params))
+            .collect::<Result<Vec<Case>, CliError>>()?;
+        let identity = BenchIdentity {
+            cases: specs.len(),
+            case_list: cases::case_list_digest(&specs)?,
+            param: param_bytes.map(|b| shard::Digest::default().field(&b).text()),
+            seeds: self.seeds,
+            agent: self.external.agent.clone(),
+        };
+        if let Some(shard) = self.shard {
+            cases.retain(|case| shard.holds(case.index));
+        }
+        Ok(Plan {
+            cases,
+            all_cases: specs.len(),
+            identity,
+            shard: self.shard,
+        })
+    }
+}
+
+/// A bench ready to run: this shard's cases, checked, and what the report records.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// The cases of this shard (all of them without `--shard`).
+    pub cases: Vec<Case>,
+    /// The number of cases of the whole bench.
+    pub all_cases: usize,
+    /// The whole bench.
+    pub identity: BenchIdentity,
+    /// `--shard`.
+    pub shard: Option<Shard>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Args as _;
+
+    #[test]
+    fn the_maze_flags_document_the_generator_defaults() {
+        let command = BenchRunArgs::augment_args(clap::Command::new("bench"));
+        let help = |id: &str| {
+            command
+                .get_arguments()
+                .find(|a| a.get_id() == id)
+                .and_then(|a| a.get_help())
+                .map(|h| h.to_string())
+                .unwrap_or_default()
+        };
+        let defaults = GenOptions::default();
+        assert!(help("seed").contains(&format!("[default: {}]", defaults.seed)));
+        assert!(help("loops").contains(&format!("[default: {}]", defaults.loops)));
+        assert!(help("min_distance").contains(&format!("[default: {}]", defaults.min_distance)));
+        assert_eq!(defaults.heading, Heading::Random);
+        assert!(help("heading").contains("[default: random]"));
+    }
+}

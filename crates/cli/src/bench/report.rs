@@ -1,0 +1,262 @@
+//! The bench JSON: one [`BenchRun`] per run (the `run --json` fields of the agent in process,
+//! or the judge's fields of an external agent, and the bench's own), the [`BenchReport`] that
+//! holds them with the summary, and `bench merge`'s combination of shard files.
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+
+use super::bound::LowerBound;
+use super::shard::{self, BenchIdentity, Shard};
+use super::{Case, Summary};
+use crate::error::CliError;
+use crate::external::ExternalRun;
+use crate::run::RunReport;
+
+/// The `run --json` fields only our agent in process can fill (its belief and its mission):
+/// `null` in an external agent's run.
+const AGENT_INTERNALS: [&str; 7] = [
+    "proven_cycle",
+    "pose_error_rms",
+    "pose_error_max",
+    "heading_error_max_deg",
+    "final_state",
+    "looks",
+    "decisions",
+];
+
+/// What a run's success, collisions and the summary are computed from, read from its report.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunFacts {
+    /// `success`.
+    pub success: bool,
+    /// `cycles`.
+    pub cycles: u32,
+    /// `collisions`.
+    pub collisions: i64,
+    /// `return_optimal`.
+    pub return_optimal: bool,
+    /// `pose_error_max` (`None` for an external agent, whose belief is not known).
+    pub pose_error_max: Option<f64>,
+}
+
+impl RunFacts {
+    pub(crate) fn of(report: &Map<String, Value>) -> Result<RunFacts, String> {
+        let field = |name: &str| report.get(name).ok_or(format!("no `{name}`"));
+        let boolean = |name: &str| {
+            field(name)?
+                .as_bool()
+                .ok_or(format!("`{name}` is not true/false"))
+        };
+        let int = |name: &str| {
+            field(name)?
+                .as_i64()
+                .ok_or(format!("`{name}` is not an integer"))
+        };
+        let cycles = field("cycles")?
+            .as_u64()
+            .and_then(|c| u32::try_from(c).ok())
+            .ok_or("`cycles` is not a cycle count")?;
+        Ok(RunFacts {
+            success: boolean("success")?,
+            cycles,
+            collisions: int("collisions")?,
+            return_optimal: boolean("return_optimal")?,
+            pose_error_max: match field("pose_error_max")? {
+                Value::Null => None,
+                value => Some(value.as_f64().ok_or("`pose_error_max` is not a number")?),
+            },
+        })
+    }
+}
+
+/// One run of a bench: the `run --json` fields and the bench's own.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BenchRun {
+    /// The fields of `ciberpath run --json`.
+    #[serde(flatten)]
+    pub report: Map<String, Value>,
+    /// The case's name.
+    pub case: String,
+    /// The case's index in the unsharded case list.
+    pub case_index: usize,
+    /// The simulator's noise seed.
+    pub noise_seed: u32,
+    /// [`bound::lower_bound`] in cycles; `None` when the token is walled off.
+    pub bound_cycles: Option<u32>,
+    /// `cycles / bound_cycles`.
+    pub ratio: Option<f64>,
+    /// The facts the summary uses, read from `report`.
+    #[serde(skip)]
+    pub facts: RunFacts,
+}
+
+impl BenchRun {
+    /// A run from its report.
+    pub fn new(
+        report: &RunReport,
+        case: &Case,
+        noise_seed: u32,
+        bound: Option<LowerBound>,
+    ) -> Result<BenchRun, CliError> {
+        let encode = |e: &dyn std::fmt::Display| {
+            CliError::Mission(format!("cannot encode the report of {}: {e}", case.name))
+        };
+        let report = match serde_json::to_value(report).map_err(|e| encode(&e))? {
+            Value::Object(map) => map,
+            other => return Err(encode(&format!("not an object: {other}"))),
+        };
+        BenchRun::of_report(report, case, noise_seed, bound).map_err(|e| encode(&e))
+    }
+
+    /// An external agent's run, its fields from the judge ([`crate::judge`]).
+    pub fn judged(
+        run: ExternalRun,
+        case: &Case,
+        noise_seed: u32,
+        bound: Option<LowerBound>,
+    ) -> Result<BenchRun, CliError> {
+        let encode = |e: &dyn std::fmt::Display| {
+            CliError::Mission(format!("cannot encode the run of {}: {e}", case.name))
+        };
+        let mut report = match serde_json::to_value(&run.verdict).map_err(|e| encode(&e))? {
+            Value::Object(map) => map,
+            other => return Err(encode(&format!("not an object: {other}"))),
+        };
+        report.insert("lab".into(), case.scenario.lab_source.clone().into());
+        report.insert("seed".into(), noise_seed.into());
+        report.insert("end_reason".into(), run.end_reason.as_str().into());
+        report.insert("agent_exit".into(), run.agent_exit.into());
+        report.insert("wall_s".into(), run.wall_s.into());
+        for only_ours in AGENT_INTERNALS {
+            report.insert(only_ours.into(), Value::Null);
+        }
+        BenchRun::of_report(report, case, noise_seed, bound).map_err(|e| encode(&e))
+    }
+
+    fn of_report(
+        report: Map<String, Value>,
+        case: &Case,
+        noise_seed: u32,
+        bound: Option<LowerBound>,
+    ) -> Result<BenchRun, String> {
+        let facts = RunFacts::of(&report)?;
+        let bound_cycles = bound.map(|b| b.cycles);
+        Ok(BenchRun {
+            report,
+            case: case.name.clone(),
+            case_index: case.index,
+            noise_seed,
+            bound_cycles,
+            ratio: bound_cycles
+                .filter(|&b| b > 0)
+                .map(|b| f64::from(facts.cycles) / f64::from(b)),
+            facts,
+        })
+    }
+
+    /// The order of runs in every report.
+    pub fn order_key(&self) -> (usize, u32) {
+        (self.case_index, self.noise_seed)
+    }
+}
+
+/// The bench JSON: `{"bench": {...}, "shard": ..., "runs": [...], "summary": {...}}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BenchReport {
+    /// The whole bench these runs belong to ([`shard`]).
+    pub bench: BenchIdentity,
+    /// The shard of the bench these runs are; `None` for the whole bench.
+    pub shard: Option<Shard>,
+    /// Every run, in (`case_index`, `noise_seed`) order.
+    pub runs: Vec<BenchRun>,
+    /// Over all runs.
+    pub summary: Summary,
+}
+
+impl BenchReport {
+    /// The report of `runs` (sorted here) of shard `shard` of bench `bench`.
+    pub fn new(bench: BenchIdentity, shard: Option<Shard>, mut runs: Vec<BenchRun>) -> BenchReport {
+        runs.sort_by_key(BenchRun::order_key);
+        let summary = Summary::of(&runs);
+        BenchReport {
+            bench,
+            shard,
+            runs,
+            summary,
+        }
+    }
+
+    /// Reads a bench JSON file (`name` for messages). A file without `bench` and `shard`
+    /// (written before they were recorded) is refused: its shard cannot be known.
+    pub fn parse(text: &str, name: &str) -> Result<BenchReport, CliError> {
+        let not_bench = |why: &dyn std::fmt::Display| {
+            CliError::Usage(format!("{name}: not a bench JSON file: {why}"))
+        };
+        let value: Value = serde_json::from_str(text).map_err(|e| not_bench(&e))?;
+        let Some(object) = value.as_object() else {
+            return Err(not_bench(&"not a JSON object"));
+        };
+        if !(object.contains_key("runs") && object.contains_key("summary")) {
+            return Err(not_bench(&"no `runs` and `summary`"));
+        }
+        if !(object.contains_key("bench") && object.contains_key("shard")) {
+            return Err(CliError::Usage(format!(
+                "{name}: this bench JSON does not say which bench and shard it is (written by an older ciberpath); run the bench (or shard) again"
+            )));
+        }
+        let mut report: BenchReport = serde_json::from_value(value).map_err(|e| not_bench(&e))?;
+        for (i, run) in report.runs.iter_mut().enumerate() {
+            run.facts = RunFacts::of(&run.report)
+                .map_err(|e| CliError::Usage(format!("{name}: run {i}: {e}")))?;
+        }
+        Ok(report)
+    }
+
+    /// Files (with their names) merged into the whole bench: they must be every shard of one
+    /// bench once, each with exactly its runs, or one whole bench ([`shard::check_set`],
+    /// [`shard::check_runs`]); the runs are sorted and the summary recomputed.
+    pub fn merge(files: Vec<(String, BenchReport)>) -> Result<BenchReport, CliError> {
+        let parts: Vec<shard::Part> = files
+            .iter()
+            .map(|(file, report)| shard::Part {
+                file,
+                identity: &report.bench,
+                shard: report.shard,
+            })
+            .collect();
+        shard::check_set(&parts)?;
+        for (part, (_, report)) in parts.iter().zip(&files) {
+            let keys: Vec<(usize, u32)> = report.runs.iter().map(BenchRun::order_key).collect();
+            shard::check_runs(part, &keys)?;
+        }
+        let Some(bench) = files.first().map(|(_, r)| r.bench.clone()) else {
+            return Err(CliError::Usage("bench merge: no files given".into()));
+        };
+        let runs = files.into_iter().flat_map(|(_, r)| r.runs).collect();
+        Ok(BenchReport::new(bench, None, runs))
+    }
+
+    /// The JSON text: the bench and the shard, one run per line, then the summary.
+    pub fn to_json(&self) -> Result<String, CliError> {
+        let encode = |e: serde_json::Error| {
+            CliError::Mission(format!("cannot encode the bench report: {e}"))
+        };
+        let mut out = String::from("{\"bench\": ");
+        out.push_str(&serde_json::to_string(&self.bench).map_err(encode)?);
+        out.push_str(",\n\"shard\": ");
+        out.push_str(&serde_json::to_string(&self.shard).map_err(encode)?);
+        out.push_str(",\n\"runs\": [\n");
+        for (i, run) in self.runs.iter().enumerate() {
+            out.push_str(&serde_json::to_string(run).map_err(encode)?);
+            out.push_str(if i + 1 < self.runs.len() { ",\n" } else { "\n" });
+        }
+        out.push_str("],\n\"summary\": ");
+        out.push_str(&serde_json::to_string(&self.summary).map_err(encode)?);
+        out.push_str("}\n");
+        Ok(out)
+    }
+
+    /// Number of runs that did not succeed.
+    pub fn failures(&self) -> usize {
+        self.runs.iter().filter(|r| !r.facts.success).count()
+    }
+}

@@ -1,0 +1,126 @@
+//! The addresses of concurrent external runs: each run holds its own loopback address
+//! `127.0.0.(k+2)` on the CiberRato port 6000 while it lasts, so stock clients — port 6000
+//! hard-coded, only the host given — run side by side without root (Linux routes all of
+//! 127.0.0.0/8 to the loopback interface). Where such an address cannot be bound (another
+//! system, or port 6000 taken there), the run gets a free port on 127.0.0.1 instead, and the
+//! bench says so once: agents must then take the port from `{port}`.
+use std::net::{IpAddr, Ipv4Addr, SocketAddr, UdpSocket};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+
+/// The CiberRato receptionist port stock clients expect.
+pub const CIBERRATO_PORT: u16 = 6000;
+/// Addresses 127.0.0.2 … 127.0.0.254.
+const MOST_SLOTS: usize = 253;
+
+/// The slots of one bench: `count` addresses, each held by at most one run at a time.
+#[derive(Debug)]
+pub struct Slots {
+    free: Mutex<Vec<usize>>,
+    fallback_told: AtomicBool,
+}
+
+/// A slot held by a run; given back on drop.
+#[derive(Debug)]
+pub struct Slot<'a> {
+    slots: &'a Slots,
+    index: usize,
+}
+
+impl Slots {
+    /// Slots for `count` concurrent runs.
+    pub fn new(count: usize) -> Slots {
+        let count = count.clamp(1, MOST_SLOTS);
+        Slots {
+            free: Mutex::new((0..count).rev().collect()),
+            fallback_told: AtomicBool::new(false),
+        }
+    }
+
+    /// Takes the lowest free slot (a run per thread: there is always one).
+    pub fn take(&self) -> Slot<'_> {
+        let index = self
+            .free
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+            .pop()
+            .unwrap_or(MOST_SLOTS - 1);
+        Slot { slots: self, index }
+    }
+}
+
+impl Slot<'_> {
+    /// The loopback address of this slot, on port 6000.
+    pub fn preferred(&self) -> SocketAddr {
+        let last = u8::try_from(self.index + 2).unwrap_or(254);
+        SocketAddr::new(IpAddr::V4(Ipv4Addr::new(127, 0, 0, last)), CIBERRATO_PORT)
+    }
+
+    /// The address to serve this run on: [`Slot::preferred`] when it can be bound now, else
+    /// 127.0.0.1 port 0 (the server picks a free port), told once per bench on stderr.
+    pub fn address(&self) -> SocketAddr {
+        let preferred = self.preferred();
+        match UdpSocket::bind(preferred) {
+            Ok(probe) => {
+                drop(probe);
+                preferred
+            }
+            Err(e) => {
+                if !self.slots.fallback_told.swap(true, Ordering::SeqCst) {
+                    crate::serve::report::tell(&format!(
+                        "ciberpath bench: cannot bind {preferred} ({e}); runs that cannot have \
+                         their own loopback address on port {CIBERRATO_PORT} get a free port on \
+                         127.0.0.1 instead: the agent must take it from {{port}}"
+                    ));
+                }
+                SocketAddr::new(IpAddr::V4(Ipv4Addr::LOCALHOST), 0)
+            }
+        }
+    }
+}
+
+impl Drop for Slot<'_> {
+    fn drop(&mut self) {
+        let mut free = self
+            .slots
+            .free
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        free.push(self.index);
+        free.sort_unstable_by(|a, b| b.cmp(a));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slots_are_the_lowest_free_addresses_and_come_back() {
+        let slots = Slots::new(2);
+        let a = slots.take();
+        let b = slots.take();
+        assert_eq!(a.preferred().to_string(), "127.0.0.2:6000");
+        assert_eq!(b.preferred().to_string(), "127.0.0.3:6000");
+        drop(a);
+        let c = slots.take();
+        assert_eq!(c.preferred().to_string(), "127.0.0.2:6000");
+    }
+
+    #[test]
+    fn a_taken_address_falls_back_to_a_free_port() {
+        // An address no other test uses.
+        let slots = Slots::new(1);
+        let slot = Slot {
+            slots: &slots,
+            index: 150,
+        };
+        let Ok(_holder) = UdpSocket::bind(slot.preferred()) else {
+            // Port 6000 on 127.0.0.2 is busy already: the fallback is what we would test.
+            assert_eq!(slot.address().port(), 0);
+            return;
+        };
+        assert_eq!(slot.address(), SocketAddr::from(([127, 0, 0, 1], 0)));
+        assert!(slots.fallback_told.load(Ordering::SeqCst));
+    }
+}

@@ -1,0 +1,333 @@
+//! The judge: a run's figures computed from the simulator's truth alone (the true pose cycle by
+//! cycle and the simulator's robot outcome), never from the agent, so that any agent — ours in
+//! process, ours or anyone's over UDP — is measured the same way.
+//!
+//! Definitions (cells are `[row, col]`, row 0 at the bottom, a cell is 2 × 2 units,
+//! `physics.md` §1.6):
+//!
+//! * The **token** is the first target of the lab whose cell is not the start cell (as `run`).
+//!   The robot is **in the target** when its centre is within `Radius − 0.5` of the target's
+//!   centre, the ground sensor's rule (`physics.md` §7); `token_found_cycle` is the first
+//!   observed cycle in it.
+//! * The **trajectory** is the true cell at every observed cycle while the simulator is
+//!   RUNNING. `cells_moved` counts its cell-to-cell transitions; `cells_to_token` those up to
+//!   `token_found_cycle`; `distinct_cells_to_token` the distinct cells occupied up to then, the
+//!   start and the token cell included; `cycles_per_cell` is `cycles / cells_moved`. Without a
+//!   token found the two `_to_token` figures are absent.
+//! * The **return path** is the token cell followed by the cells entered after the cycle at
+//!   which ReturningLed was lit (consecutive repeats removed); it is **optimal** when the run
+//!   succeeded, it ends in the start cell and it has `shortest_cells + 1` cells.
+//! * **Success**: EndLed lit, the robot in its start cell at the end, the token found and
+//!   ReturningLed lit.
+use std::collections::BTreeSet;
+
+use ciberpath_proto::Lab;
+use ciberpath_sim::challenge_outputs::shortest_cell_path;
+use serde::{Deserialize, Serialize};
+
+use crate::outcome::RobotResult;
+
+/// Why a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EndReason {
+    /// The robot lit EndLed (the simulator's robot is FINISHED).
+    Finished,
+    /// SimTime was reached.
+    SimTime,
+    /// The agent's process exited before either.
+    AgentExited,
+    /// `--timeout` wall seconds passed first.
+    TimedOut,
+    /// The run ended (by the agent's exit or the timeout) with no robot registered.
+    NeverRegistered,
+}
+
+impl EndReason {
+    /// The name written in the reports.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EndReason::Finished => "finished",
+            EndReason::SimTime => "sim_time",
+            EndReason::AgentExited => "agent_exited",
+            EndReason::TimedOut => "timed_out",
+            EndReason::NeverRegistered => "never_registered",
+        }
+    }
+}
+
+/// The true cell `[row, col]` of a lab point.
+pub fn cell_of(x: f64, y: f64) -> [i32; 2] {
+    [(y / 2.0).floor() as i32, (x / 2.0).floor() as i32]
+}
+
+/// The efficiency figures of a run (issue 11), the same for every agent.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Efficiency {
+    /// Cell-to-cell transitions of the true pose over the run.
+    pub cells_moved: u32,
+    /// Transitions up to the first cycle in the target.
+    pub cells_to_token: Option<u32>,
+    /// Distinct cells occupied up to the first cycle in the target (start and token included).
+    pub distinct_cells_to_token: Option<u32>,
+    /// `cycles / cells_moved`.
+    pub cycles_per_cell: Option<f64>,
+}
+
+/// Everything the judge says about a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Verdict {
+    /// EndLed lit in the start cell after the token was found and ReturningLed lit.
+    pub success: bool,
+    /// Cycle of EndLed, else the last cycle.
+    pub cycles: u32,
+    /// First cycle in the target.
+    pub token_found_cycle: Option<u32>,
+    /// First cycle with ReturningLed on.
+    pub returning_cycle: Option<u32>,
+    /// First cycle with VisitingLed on.
+    pub visiting_led_cycle: Option<u32>,
+    /// First cycle with EndLed on.
+    pub end_led_cycle: Option<u32>,
+    /// Collision edges counted by the simulator.
+    pub collisions: i64,
+    /// True start cell.
+    pub start_cell: [i32; 2],
+    /// True token cell.
+    pub token_cell: Option<[i32; 2]>,
+    /// The return path, token first.
+    pub return_path_cells: Vec<[i32; 2]>,
+    /// True shortest token–start path length, in cell moves.
+    pub shortest_cells: Option<usize>,
+    /// The way home was a shortest path.
+    pub return_optimal: bool,
+    /// The simulator's competitive score.
+    pub score: i64,
+    /// Distance travelled (sum of the committed displacements).
+    pub distance: f64,
+    /// `[x, y, heading_deg]` at the end.
+    pub final_pose: [f64; 3],
+    /// The efficiency figures.
+    #[serde(flatten)]
+    pub efficiency: Efficiency,
+}
+
+/// Watches one robot's true pose, cycle by cycle.
+#[derive(Debug, Clone)]
+pub struct Judge {
+    start_cell: [i32; 2],
+    token_cell: Option<[i32; 2]>,
+    shortest_cells: Option<usize>,
+    /// Centre and `Radius − 0.5` of the token target.
+    token_circle: Option<(f64, f64, f64)>,
+    /// `(cycle, cell)` at every change of cell, the first observed cell included.
+    trajectory: Vec<(u32, [i32; 2])>,
+    token_found_cycle: Option<u32>,
+    cells_to_token: Option<u32>,
+    distinct_cells_to_token: Option<u32>,
+    visited: BTreeSet<[i32; 2]>,
+}
+
+impl Judge {
+    /// A judge for a robot starting at lab point `start` of `lab`.
+    pub fn new(lab: &Lab, start: (f64, f64)) -> Judge {
+        let start_cell = cell_of(start.0, start.1);
+        let token = lab
+            .targets
+            .iter()
+            .find(|t| cell_of(t.position.x, t.position.y) != start_cell);
+        let token_cell = token.map(|t| cell_of(t.position.x, t.position.y));
+        let shortest_cells = token_cell
+            .and_then(|t| shortest_cell_path(lab, (t[1], t[0]), (start_cell[1], start_cell[0])));
+        Judge {
+            start_cell,
+            token_cell,
+            shortest_cells,
+            token_circle: token.map(|t| (t.position.x, t.position.y, t.radius - 0.5)),
+            trajectory: Vec::new(),
+            token_found_cycle: None,
+            cells_to_token: None,
+            distinct_cells_to_token: None,
+            visited: BTreeSet::new(),
+        }
+    }
+
+    /// The true pose `(x, y, heading_rad)` at cycle `time` of a RUNNING simulator.
+    pub fn observe(&mut self, time: u32, (x, y, _): (f64, f64, f64)) {
+        let cell = cell_of(x, y);
+        if self.trajectory.last().map(|(_, c)| *c) != Some(cell) {
+            self.trajectory.push((time, cell));
+        }
+        if self.token_found_cycle.is_some() {
+            return;
+        }
+        self.visited.insert(cell);
+        if let Some((tx, ty, reach)) = self.token_circle {
+            if (x - tx).hypot(y - ty) <= reach {
+                self.token_found_cycle = Some(time);
+                self.cells_to_token = Some(self.cells_moved());
+                self.distinct_cells_to_token = Some(self.visited.len() as u32);
+            }
+        }
+    }
+
+    /// Cell-to-cell transitions so far.
+    pub fn cells_moved(&self) -> u32 {
+        self.trajectory.len().saturating_sub(1) as u32
+    }
+
+    /// The true start cell.
+    pub fn start_cell(&self) -> [i32; 2] {
+        self.start_cell
+    }
+
+    /// The token cell (`None` when every target is at the start).
+    pub fn token_cell(&self) -> Option<[i32; 2]> {
+        self.token_cell
+    }
+
+    /// The true shortest token–start path length, in cell moves.
+    pub fn shortest_cells(&self) -> Option<usize> {
+        self.shortest_cells
+    }
+
+    /// The token cell, then the cells entered after cycle `returning` (none without it).
+    pub fn return_path(&self, returning: Option<u32>) -> Vec<[i32; 2]> {
+        let Some(t0) = returning else {
+            return Vec::new();
+        };
+        let mut cells: Vec<[i32; 2]> = self.token_cell.into_iter().collect();
+        for (t, c) in &self.trajectory {
+            if *t > t0 && cells.last() != Some(c) {
+                cells.push(*c);
+            }
+        }
+        cells
+    }
+
+    /// Whether `path` is a shortest way home of a successful run.
+    pub fn is_optimal(&self, success: bool, path: &[[i32; 2]]) -> bool {
+        success
+            && self.shortest_cells.is_some_and(|n| path.len() == n + 1)
+            && path.last() == Some(&self.start_cell)
+    }
+
+    /// The efficiency figures of a run of `cycles` cycles.
+    pub fn efficiency(&self, cycles: u32) -> Efficiency {
+        let cells_moved = self.cells_moved();
+        Efficiency {
+            cells_moved,
+            cells_to_token: self.cells_to_token,
+            distinct_cells_to_token: self.distinct_cells_to_token,
+            cycles_per_cell: (cells_moved > 0).then(|| f64::from(cycles) / f64::from(cells_moved)),
+        }
+    }
+
+    /// The verdict, from the robot's outcome at the end (`None`: it never registered) and the
+    /// last cycle simulated.
+    pub fn verdict(&self, outcome: Option<&RobotResult>, last_cycle: u32) -> Verdict {
+        let end_led_cycle = outcome.and_then(|o| o.end_led_cycle);
+        let returning_cycle = outcome.and_then(|o| o.returning_led_cycle);
+        let final_pose = outcome.map_or([0.0; 3], |o| o.final_pose);
+        let final_cell = match outcome {
+            Some(_) => cell_of(final_pose[0], final_pose[1]),
+            None => self.start_cell,
+        };
+        let success = end_led_cycle.is_some()
+            && final_cell == self.start_cell
+            && self.token_found_cycle.is_some()
+            && returning_cycle.is_some();
+        let return_path_cells = self.return_path(returning_cycle);
+        let cycles = end_led_cycle.unwrap_or(last_cycle);
+        Verdict {
+            success,
+            cycles,
+            token_found_cycle: self.token_found_cycle,
+            returning_cycle,
+            visiting_led_cycle: outcome.and_then(|o| o.visiting_led_cycle),
+            end_led_cycle,
+            collisions: outcome.map_or(0, |o| o.collisions),
+            start_cell: self.start_cell,
+            token_cell: self.token_cell,
+            return_optimal: self.is_optimal(success, &return_path_cells),
+            return_path_cells,
+            shortest_cells: self.shortest_cells,
+            score: outcome.map_or(0, |o| o.score),
+            distance: outcome.map_or(0.0, |o| o.distance),
+            final_pose,
+            efficiency: self.efficiency(cycles),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lab() -> Lab {
+        crate::scenario::ScenarioFiles::default()
+            .load()
+            .expect("the built-in maze")
+            .lab
+    }
+
+    /// The centre of cell `[row, col]`.
+    fn centre([row, col]: [i32; 2]) -> (f64, f64, f64) {
+        (f64::from(col) * 2.0 + 1.0, f64::from(row) * 2.0 + 1.0, 0.0)
+    }
+
+    #[test]
+    fn cells_are_counted_at_every_change_and_up_to_the_token() {
+        let lab = lab();
+        let token = lab.targets[0].position;
+        let start = centre([3, 10]);
+        let mut judge = Judge::new(&lab, (start.0, start.1));
+        let token_cell = judge.token_cell().expect("a token");
+        assert_eq!(token_cell, cell_of(token.x, token.y));
+        // Three cycles in the start cell, then a walk [3,10] → [3,9] → [3,10] → [2,10], each
+        // cell held two cycles: 3 transitions, 3 distinct cells, then the token's centre.
+        let walk = [
+            [3, 10],
+            [3, 10],
+            [3, 10],
+            [3, 9],
+            [3, 9],
+            [3, 10],
+            [2, 10],
+            [2, 10],
+        ];
+        for (t, cell) in walk.iter().enumerate() {
+            judge.observe(t as u32, centre(*cell));
+        }
+        assert_eq!(judge.cells_moved(), 3);
+        judge.observe(8, (token.x, token.y, 0.0));
+        // Back out of the token and home: counted in cells_moved, not before the token.
+        judge.observe(9, centre([2, 10]));
+        judge.observe(10, centre([2, 10]));
+        let e = judge.efficiency(44);
+        assert_eq!(e.cells_to_token, Some(4));
+        assert_eq!(e.distinct_cells_to_token, Some(4));
+        assert_eq!(e.cells_moved, 5);
+        assert_eq!(e.cycles_per_cell, Some(44.0 / 5.0));
+        assert_eq!(judge.return_path(Some(8)), vec![token_cell, [2, 10]]);
+        assert_eq!(judge.return_path(None), Vec::<[i32; 2]>::new());
+    }
+
+    #[test]
+    fn the_target_is_entered_at_the_ground_sensors_margin() {
+        let lab = lab();
+        let t = &lab.targets[0];
+        let mut judge = Judge::new(&lab, (21.0, 7.0));
+        let reach = t.radius - 0.5;
+        judge.observe(1, (t.position.x + reach + 1e-9, t.position.y, 0.0));
+        assert_eq!(judge.efficiency(1).cells_to_token, None);
+        judge.observe(2, (t.position.x + reach, t.position.y, 0.0));
+        assert_eq!(judge.token_found_cycle, Some(2));
+        // A run without motion has no cycles per cell.
+        let still = Judge::new(&lab, (21.0, 7.0));
+        assert_eq!(still.efficiency(100).cycles_per_cell, None);
+        let verdict = still.verdict(None, 100);
+        assert!(!verdict.success && !verdict.return_optimal);
+        assert_eq!((verdict.cycles, verdict.collisions), (100, 0));
+    }
+}
