@@ -45,14 +45,15 @@ fn p(path: &Path) -> &str {
     path.to_str().expect("temporary paths are UTF-8")
 }
 
-/// The official parameters with another SimTime.
-fn params(dir: &Path, sim_time: u32) -> PathBuf {
+/// The official parameters with another SimTime and CycleTime (ms).
+fn params(dir: &Path, sim_time: u32, cycle_time: u32) -> PathBuf {
     let text = std::fs::read_to_string(shared("labs/pathfinder/PathFinderDefaultConfig.xml"))
         .expect("the official parameters");
     let path = dir.join(format!("param-{sim_time}.xml"));
     std::fs::write(
         &path,
-        text.replace("SimTime=\"5000\"", &format!("SimTime=\"{sim_time}\"")),
+        text.replace("SimTime=\"5000\"", &format!("SimTime=\"{sim_time}\""))
+            .replace("CycleTime=\"50\"", &format!("CycleTime=\"{cycle_time}\"")),
     )
     .expect("written");
     path
@@ -135,7 +136,7 @@ fn assert_addresses_free(count: u8) {
 fn the_wanderer_runs_two_at_a_time_on_its_own_addresses() {
     let _one_at_a_time = addresses();
     let dir = tempfile::tempdir().expect("dir");
-    let param = params(dir.path(), 400);
+    let param = params(dir.path(), 400, 50);
     let runs = dir.path().join("runs");
     let agent = format!("python3 {} {{host}}", peer("wanderer.py"));
     let lab = shared("labs/pathfinder/pathFinderDefault_lab.xml");
@@ -158,6 +159,8 @@ fn the_wanderer_runs_two_at_a_time_on_its_own_addresses() {
             p(&runs),
             "--timeout",
             "60",
+            "--sync-wait",
+            "1000",
         ],
         &dir.path().join("w.json"),
     );
@@ -214,6 +217,8 @@ fn the_wanderer_runs_two_at_a_time_on_its_own_addresses() {
             p(&runs),
             "--timeout",
             "60",
+            "--sync-wait",
+            "1000",
         ],
         &dir.path().join("w1.json"),
     );
@@ -228,9 +233,10 @@ fn faulty_agents_end_with_their_reason_and_leave_nothing_behind() {
     let _one_at_a_time = addresses();
     let dir = tempfile::tempdir().expect("dir");
     let marker = format!("ciberpath-faulty-{}", std::process::id());
-    // 160 cycles of 50 ms: an agent that never answers would need 8 s, one that answers every
-    // other cycle 4 s; the timeout is between.
-    let param = params(dir.path(), 160);
+    // 40 cycles of 200 ms: an agent that never answers would need 8 s, one that answers every
+    // other cycle 4 s; the timeout is between. (The long cycle is also the wanderer's lock-step
+    // margin on a loaded machine.)
+    let param = params(dir.path(), 40, 200);
     let names = ["crash", "garbage", "hang", "never", "skip", "wander"];
     let labs = labs(dir.path(), &names);
     let agent = format!(
@@ -283,7 +289,7 @@ fn faulty_agents_end_with_their_reason_and_leave_nothing_behind() {
     let crash_cycles = run("crash")["cycles"].as_u64().expect("cycles");
     assert!((9..=14).contains(&crash_cycles), "{crash_cycles}");
     for name in ["garbage", "skip"] {
-        assert_eq!(run(name)["cycles"], 160, "{name}");
+        assert_eq!(run(name)["cycles"], 40, "{name}");
         assert_eq!(run(name)["cells_moved"], 0, "{name}");
     }
     assert_eq!(run("never")["cycles"], 0);

@@ -360,6 +360,16 @@ fn json_output_keeps_its_fields_and_a_closed_pipe_is_quiet() {
         "final_state",
         "looks",
         "decisions",
+        // The judge's figures from the simulator's truth (the same for external agents).
+        "visiting_led_cycle",
+        "end_led_cycle",
+        "distance",
+        "final_pose",
+        "end_reason",
+        "cells_moved",
+        "cells_to_token",
+        "distinct_cells_to_token",
+        "cycles_per_cell",
     ];
     want.sort_unstable();
     assert_eq!(keys, want);

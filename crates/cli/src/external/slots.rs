@@ -1,9 +1,11 @@
 //! The addresses of concurrent external runs: each run holds its own loopback address
 //! `127.0.0.(k+2)` on the CiberRato port 6000 while it lasts, so stock clients — port 6000
 //! hard-coded, only the host given — run side by side without root (Linux routes all of
-//! 127.0.0.0/8 to the loopback interface). Where such an address cannot be bound (another
-//! system, or port 6000 taken there), the run gets a free port on 127.0.0.1 instead, and the
-//! bench says so once: agents must then take the port from `{port}`.
+//! 127.0.0.0/8 to the loopback interface). When a slot's address is busy (another bench on the
+//! same machine, e.g. shards run side by side), the run takes the first free one of
+//! 127.0.0.2 … 127.0.0.254 instead. Where none can be bound (another system), the run gets a
+//! free port on 127.0.0.1, and the bench says so once: agents must then take the port from
+//! `{port}`.
 use std::net::{IpAddr, Ipv4Addr, SocketAddr, UdpSocket};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
@@ -49,26 +51,36 @@ impl Slots {
     }
 }
 
+/// The address of slot `index`: 127.0.0.(index + 2), port 6000.
+fn loopback(index: usize) -> SocketAddr {
+    let last = u8::try_from(index + 2).unwrap_or(254);
+    SocketAddr::new(IpAddr::V4(Ipv4Addr::new(127, 0, 0, last)), CIBERRATO_PORT)
+}
+
 impl Slot<'_> {
     /// The loopback address of this slot, on port 6000.
     pub fn preferred(&self) -> SocketAddr {
-        let last = u8::try_from(self.index + 2).unwrap_or(254);
-        SocketAddr::new(IpAddr::V4(Ipv4Addr::new(127, 0, 0, last)), CIBERRATO_PORT)
+        loopback(self.index)
     }
 
-    /// The address to serve this run on: [`Slot::preferred`] when it can be bound now, else
-    /// 127.0.0.1 port 0 (the server picks a free port), told once per bench on stderr.
+    /// The address to serve this run on: [`Slot::preferred`] when it can be bound now, else the
+    /// first of 127.0.0.2 … 127.0.0.254 that can, else 127.0.0.1 port 0 (the server picks a
+    /// free port), told once per bench on stderr.
     pub fn address(&self) -> SocketAddr {
         let preferred = self.preferred();
-        match UdpSocket::bind(preferred) {
-            Ok(probe) => {
-                drop(probe);
-                preferred
-            }
-            Err(e) => {
+        let error = match UdpSocket::bind(preferred) {
+            Ok(_) => return preferred,
+            Err(e) => e,
+        };
+        let free = (0..MOST_SLOTS)
+            .map(loopback)
+            .find(|addr| UdpSocket::bind(addr).is_ok());
+        match free {
+            Some(addr) => addr,
+            None => {
                 if !self.slots.fallback_told.swap(true, Ordering::SeqCst) {
                     crate::serve::report::tell(&format!(
-                        "ciberpath bench: cannot bind {preferred} ({e}); runs that cannot have \
+                        "ciberpath bench: cannot bind {preferred} ({error}) nor any other 127.0.0.x on port {CIBERRATO_PORT}; runs that cannot have \
                          their own loopback address on port {CIBERRATO_PORT} get a free port on \
                          127.0.0.1 instead: the agent must take it from {{port}}"
                     ));
@@ -108,19 +120,20 @@ mod tests {
     }
 
     #[test]
-    fn a_taken_address_falls_back_to_a_free_port() {
-        // An address no other test uses.
+    fn a_busy_address_gives_way_to_a_free_one() {
+        // Addresses no other test uses.
         let slots = Slots::new(1);
         let slot = Slot {
             slots: &slots,
             index: 150,
         };
         let Ok(_holder) = UdpSocket::bind(slot.preferred()) else {
-            // Port 6000 on 127.0.0.2 is busy already: the fallback is what we would test.
-            assert_eq!(slot.address().port(), 0);
-            return;
+            panic!("127.0.0.152:6000 is busy: this test needs it free");
         };
-        assert_eq!(slot.address(), SocketAddr::from(([127, 0, 0, 1], 0)));
-        assert!(slots.fallback_told.load(Ordering::SeqCst));
+        let instead = slot.address();
+        assert_ne!(instead, slot.preferred());
+        assert_eq!(instead.port(), CIBERRATO_PORT);
+        assert!(UdpSocket::bind(instead).is_ok(), "{instead} is free");
+        assert!(!slots.fallback_told.load(Ordering::SeqCst));
     }
 }
