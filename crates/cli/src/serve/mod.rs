@@ -169,7 +169,9 @@ impl Server {
         check_outputs(&config)?;
         let seed = options.seed;
         let lab_source = scenario.lab_source.clone();
-        let sim = Simulator::new(scenario.lab, scenario.grid, scenario.params, options)?;
+        let mut sim = Simulator::new(scenario.lab, scenario.grid, scenario.params, options)?;
+        // The scenario's cache: shared by the servers of one bench case's noise seeds.
+        sim.share_distance_fields(scenario.distance_fields);
         let poll = Poll::new().map_err(|source| CliError::Net {
             action: "cannot create the socket poll".into(),
             source,
