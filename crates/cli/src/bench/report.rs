@@ -80,7 +80,7 @@ pub struct BenchRun {
     pub case_index: usize,
     /// The simulator's noise seed.
     pub noise_seed: u32,
-    /// [`bound::lower_bound`] in cycles; `None` when the token is walled off.
+    /// [`super::bound::lower_bound`] in cycles; `None` when the token is walled off.
     pub bound_cycles: Option<u32>,
     /// `cycles / bound_cycles`.
     pub ratio: Option<f64>,
