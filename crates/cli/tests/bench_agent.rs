@@ -142,28 +142,31 @@ fn the_wanderer_runs_two_at_a_time_on_its_own_addresses() {
     let lab = shared("labs/pathfinder/pathFinderDefault_lab.xml");
     let grid = shared("labs/pathfinder/pathGrid0.xml");
     let case = format!("{lab},{grid}");
+    let wanderers = |jobs: &str, json: &str| {
+        bench(
+            &[
+                "--case",
+                &case,
+                "--seeds",
+                "4",
+                "--jobs",
+                jobs,
+                "--param",
+                p(&param),
+                "--agent",
+                &agent,
+                "--run-dir",
+                p(&runs),
+                "--timeout",
+                "60",
+                "--sync-wait",
+                "1000",
+            ],
+            &dir.path().join(json),
+        )
+    };
     let began = Instant::now();
-    let (code, results) = bench(
-        &[
-            "--case",
-            &case,
-            "--seeds",
-            "4",
-            "--jobs",
-            "2",
-            "--param",
-            p(&param),
-            "--agent",
-            &agent,
-            "--run-dir",
-            p(&runs),
-            "--timeout",
-            "60",
-            "--sync-wait",
-            "1000",
-        ],
-        &dir.path().join("w.json"),
-    );
+    let (code, results) = wanderers("2", "w.json");
     let elapsed = began.elapsed().as_secs_f64();
     assert_eq!(
         code,
@@ -201,27 +204,7 @@ fn the_wanderer_runs_two_at_a_time_on_its_own_addresses() {
         "two at a time: {elapsed:.1} s for {wall:.1} s of runs"
     );
     // Lock-step: the same runs again, one at a time, give the same figures.
-    let (_, again) = bench(
-        &[
-            "--case",
-            &case,
-            "--seeds",
-            "4",
-            "--jobs",
-            "1",
-            "--param",
-            p(&param),
-            "--agent",
-            &agent,
-            "--run-dir",
-            p(&runs),
-            "--timeout",
-            "60",
-            "--sync-wait",
-            "1000",
-        ],
-        &dir.path().join("w1.json"),
-    );
+    let (_, again) = wanderers("1", "w1.json");
     for (key, run) in &results {
         assert_eq!(timeless(run), timeless(&again[key]), "{key:?}");
     }

@@ -89,6 +89,19 @@ pub struct BenchRun {
     pub facts: RunFacts,
 }
 
+/// The error of a run's report that cannot be encoded.
+fn encode(case: &Case, e: &dyn std::fmt::Display) -> CliError {
+    CliError::Mission(format!("cannot encode the report of {}: {e}", case.name))
+}
+
+/// A report as a JSON object.
+fn object_of(report: &impl Serialize, case: &Case) -> Result<Map<String, Value>, CliError> {
+    match serde_json::to_value(report).map_err(|e| encode(case, &e))? {
+        Value::Object(map) => Ok(map),
+        other => Err(encode(case, &format!("not an object: {other}"))),
+    }
+}
+
 impl BenchRun {
     /// A run from its report.
     pub fn new(
@@ -97,14 +110,8 @@ impl BenchRun {
         noise_seed: u32,
         bound: Option<LowerBound>,
     ) -> Result<BenchRun, CliError> {
-        let encode = |e: &dyn std::fmt::Display| {
-            CliError::Mission(format!("cannot encode the report of {}: {e}", case.name))
-        };
-        let report = match serde_json::to_value(report).map_err(|e| encode(&e))? {
-            Value::Object(map) => map,
-            other => return Err(encode(&format!("not an object: {other}"))),
-        };
-        BenchRun::of_report(report, case, noise_seed, bound).map_err(|e| encode(&e))
+        let report = object_of(report, case)?;
+        BenchRun::of_report(report, case, noise_seed, bound).map_err(|e| encode(case, &e))
     }
 
     /// An external agent's run, its fields from the judge ([`crate::judge`]).
@@ -114,13 +121,7 @@ impl BenchRun {
         noise_seed: u32,
         bound: Option<LowerBound>,
     ) -> Result<BenchRun, CliError> {
-        let encode = |e: &dyn std::fmt::Display| {
-            CliError::Mission(format!("cannot encode the run of {}: {e}", case.name))
-        };
-        let mut report = match serde_json::to_value(&run.verdict).map_err(|e| encode(&e))? {
-            Value::Object(map) => map,
-            other => return Err(encode(&format!("not an object: {other}"))),
-        };
+        let mut report = object_of(&run.verdict, case)?;
         report.insert("lab".into(), case.scenario.lab_source.clone().into());
         report.insert("seed".into(), noise_seed.into());
         report.insert("end_reason".into(), run.end_reason.as_str().into());
@@ -129,7 +130,7 @@ impl BenchRun {
         for only_ours in AGENT_INTERNALS {
             report.insert(only_ours.into(), Value::Null);
         }
-        BenchRun::of_report(report, case, noise_seed, bound).map_err(|e| encode(&e))
+        BenchRun::of_report(report, case, noise_seed, bound).map_err(|e| encode(case, &e))
     }
 
     fn of_report(
