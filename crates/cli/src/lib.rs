@@ -11,6 +11,7 @@
 //!   [`external`] runs any CiberRato agent there as a process, and [`judge`] measures every
 //!   agent's runs from the simulator's truth;
 //! * [`run`] and [`render`] are the in-process mission and its pictures;
+//! * [`score`] scores an agent's map and path files as the official gawk scripts do;
 //! * [`args`], [`output`], [`out`] and [`human`] are what every command shares: value parsers
 //!   whose errors read as sentences, output paths checked before any work, stdout where a closed
 //!   pipe is quiet, and values printed for people.
@@ -31,6 +32,7 @@ pub mod record;
 pub mod render;
 pub mod run;
 pub mod scenario;
+pub mod score;
 pub mod serve;
 pub mod trace;
 
