@@ -19,10 +19,15 @@
 //!   succeeded, it ends in the start cell and it has `shortest_cells + 1` cells.
 //! * **Success**: EndLed lit, the robot in its start cell at the end, the token found and
 //!   ReturningLed lit.
+//! * **The agent's files** ([`file_scores`]): `map_score` is the official `mapping_score.awk`
+//!   score of its map file against the lab's `mapping.out`, `path_score` the official
+//!   `planning_score.awk` score of its path file against `planning.out`, both computed by
+//!   [`ciberpath_sim::grading`] for the robot's start; absent without the file (or an empty one).
 use std::collections::BTreeSet;
 
-use ciberpath_proto::Lab;
-use ciberpath_sim::challenge_outputs::shortest_cell_path;
+use ciberpath_proto::{Lab, Point};
+use ciberpath_sim::challenge_outputs::{self, shortest_cell_path};
+use ciberpath_sim::grading;
 use serde::{Deserialize, Serialize};
 
 use crate::outcome::RobotResult;
@@ -59,6 +64,32 @@ impl EndReason {
 /// The true cell `[row, col]` of a lab point.
 pub fn cell_of(x: f64, y: f64) -> [i32; 2] {
     [(y / 2.0).floor() as i32, (x / 2.0).floor() as i32]
+}
+
+/// The official scores of an agent's map and path texts for a robot starting at `start`
+/// (module documentation): `(map_score, path_score)`.
+pub fn file_scores(
+    lab: &Lab,
+    start: (f64, f64),
+    map: Option<&str>,
+    path: Option<&str>,
+) -> (Option<f64>, Option<f64>) {
+    let start = Point {
+        x: start.0,
+        y: start.1,
+    };
+    fn written(text: Option<&str>) -> Option<&str> {
+        text.filter(|t| !t.trim().is_empty())
+    }
+    let map_score = written(map).and_then(|map| {
+        let reference = challenge_outputs::mapping_out(lab, start);
+        (!reference.is_empty()).then(|| grading::mapping_score(&reference, map).score)
+    });
+    let path_score = written(path).and_then(|path| {
+        let reference = challenge_outputs::planning_out(lab, start).ok()?;
+        (!reference.is_empty()).then(|| grading::planning_score(&reference, path).score)
+    });
+    (map_score, path_score)
 }
 
 /// The efficiency figures of a run (issue 11), the same for every agent.
@@ -311,6 +342,22 @@ mod tests {
         assert_eq!(e.cycles_per_cell, Some(44.0 / 5.0));
         assert_eq!(judge.return_path(Some(8)), vec![token_cell, [2, 10]]);
         assert_eq!(judge.return_path(None), Vec::<[i32; 2]>::new());
+    }
+
+    #[test]
+    fn the_reference_files_score_full_marks_and_nothing_scores_nothing() {
+        let lab = lab();
+        let start = (21.0, 7.0);
+        let point = Point { x: 21.0, y: 7.0 };
+        let reference = challenge_outputs::mapping_out(&lab, point);
+        let marks = 10.0 * reference.chars().filter(|c| !c.is_whitespace()).count() as f64;
+        let (map_score, path_score) = file_scores(&lab, start, Some(&reference), None);
+        assert_eq!(map_score, Some(marks));
+        assert_eq!(path_score, None);
+        // A path that does not start at 0 0 breaks the scorer's rules: 0.
+        let (_, path_score) = file_scores(&lab, start, Some(" \n"), Some("2 0\n0 0\n"));
+        assert_eq!(path_score, Some(0.0));
+        assert_eq!(file_scores(&lab, start, Some(""), None), (None, None));
     }
 
     #[test]

@@ -400,6 +400,8 @@ fn our_agent_as_an_external_process_runs_as_in_process() {
             "end_led_cycle",
             "visiting_led_cycle",
             "end_reason",
+            "map_score",
+            "path_score",
         ] {
             assert_eq!(a[field], b[field], "{key:?} {field}");
         }
@@ -410,6 +412,8 @@ fn our_agent_as_an_external_process_runs_as_in_process() {
             "{key:?}"
         );
         assert_eq!(b["agent_exit"], 0);
+        // The map file our agent wrote over UDP scores as the one it keeps in process.
+        assert!(b["map_score"].as_f64().is_some_and(|s| s > 0.0), "{b}");
         let map = runs.join(format!("{}/seed-{}/agent.map", key.0, key.1));
         assert!(
             std::fs::metadata(&map).is_ok_and(|m| m.len() > 0),

@@ -29,8 +29,8 @@ pub struct Case {
 }
 
 impl Case {
-    /// The start position of the case, if the grid has it.
-    fn start(&self) -> Option<Point> {
+    /// The start point of the case, if the grid has its position.
+    pub fn start(&self) -> Option<Point> {
         let start = self
             .scenario
             .grid

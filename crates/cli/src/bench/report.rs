@@ -9,6 +9,7 @@ use super::shard::{self, BenchIdentity, Shard};
 use super::{Case, Summary};
 use crate::error::CliError;
 use crate::external::ExternalRun;
+use crate::judge::file_scores;
 use crate::run::RunReport;
 
 /// The `run --json` fields only our agent in process can fill (its belief and its mission):
@@ -110,8 +111,17 @@ impl BenchRun {
         noise_seed: u32,
         bound: Option<LowerBound>,
     ) -> Result<BenchRun, CliError> {
-        let report = object_of(report, case)?;
-        BenchRun::of_report(report, case, noise_seed, bound).map_err(|e| encode(case, &e))
+        let mut object = object_of(report, case)?;
+        let start = case.start().map_or((0.0, 0.0), |p| (p.x, p.y));
+        let (map_score, path_score) = file_scores(
+            &case.scenario.lab,
+            start,
+            Some(&report.map_text),
+            Some(&report.path_text),
+        );
+        object.insert("map_score".into(), map_score.into());
+        object.insert("path_score".into(), path_score.into());
+        BenchRun::of_report(object, case, noise_seed, bound).map_err(|e| encode(case, &e))
     }
 
     /// An external agent's run, its fields from the judge ([`crate::judge`]).
@@ -127,6 +137,8 @@ impl BenchRun {
         report.insert("end_reason".into(), run.end_reason.as_str().into());
         report.insert("agent_exit".into(), run.agent_exit.into());
         report.insert("wall_s".into(), run.wall_s.into());
+        report.insert("map_score".into(), run.map_score.into());
+        report.insert("path_score".into(), run.path_score.into());
         for only_ours in AGENT_INTERNALS {
             report.insert(only_ours.into(), Value::Null);
         }

@@ -201,7 +201,7 @@ fn failure(r: &BenchRun) -> String {
 /// The runs as CSV: one header line, one line per run.
 pub fn csv(runs: &[BenchRun]) -> String {
     let mut out = String::from(
-        "case,case_index,noise_seed,success,cycles,bound_cycles,ratio,collisions,return_optimal,shortest_cells,pose_error_max,token_found_cycle,proven_cycle,returning_cycle,score,final_state,cells_moved,cells_to_token,distinct_cells_to_token,cycles_per_cell,distance,end_reason,agent_exit,wall_s\n",
+        "case,case_index,noise_seed,success,cycles,bound_cycles,ratio,collisions,return_optimal,shortest_cells,pose_error_max,token_found_cycle,proven_cycle,returning_cycle,score,final_state,cells_moved,cells_to_token,distinct_cells_to_token,cycles_per_cell,distance,end_reason,agent_exit,wall_s,map_score,path_score\n",
     );
     let opt = |v: Option<&serde_json::Value>| match v {
         None | Some(serde_json::Value::Null) => String::new(),
@@ -213,7 +213,7 @@ pub fn csv(runs: &[BenchRun]) -> String {
         // Writing to a String cannot fail.
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             csv_field(&r.case),
             r.case_index,
             r.noise_seed,
@@ -240,6 +240,8 @@ pub fn csv(runs: &[BenchRun]) -> String {
             field("end_reason"),
             field("agent_exit"),
             field("wall_s"),
+            field("map_score"),
+            field("path_score"),
         );
     }
     out

@@ -18,7 +18,8 @@
 //!    `finished` and `sim_time` the agent has half a second to write its files and exit by itself;
 //!    then its group gets TERM, then KILL, and the server's sockets are closed.
 //! 5. The run's figures come from the simulator's truth ([`crate::judge`]), with `end_reason`,
-//!    `agent_exit` (the exit code, or 128 + the signal) and `wall_s`.
+//!    `agent_exit` (the exit code, or 128 + the signal), `wall_s`, and the official `map_score`
+//!    and `path_score` of the files the agent left at `{map}` and `{path}`.
 //!
 //! Ctrl-C (or SIGTERM) ends every run at its next cycle, stops every agent's group and ends the
 //! bench with exit code 130.
@@ -34,7 +35,7 @@ use ciberpath_sim::{ScoringMode, SimOptions, SimState};
 
 use crate::bench::Case;
 use crate::error::{write_file, CliError};
-use crate::judge::{EndReason, Judge, Verdict};
+use crate::judge::{file_scores, EndReason, Judge, Verdict};
 use crate::serve::report::EndCause;
 use crate::serve::{ServeConfig, Server};
 use process::AgentProcess;
@@ -145,6 +146,10 @@ pub struct ExternalRun {
     pub agent_exit: Option<i32>,
     /// Wall seconds of the run, from its folder made to its agent stopped (to the ms).
     pub wall_s: f64,
+    /// The official score of the map file the agent wrote at `{map}` ([`crate::judge::file_scores`]).
+    pub map_score: Option<f64>,
+    /// The official score of the path file the agent wrote at `{path}`.
+    pub path_score: Option<f64>,
 }
 
 /// The files of one run.
@@ -304,11 +309,22 @@ impl ExternalAgent {
             Some(judge) => judge,
             None => Judge::new(&case.scenario.lab, start_of(case, case.position)),
         };
+        let read = |file: &Path| {
+            std::fs::read(file)
+                .ok()
+                .map(|b| String::from_utf8_lossy(&b).into_owned())
+        };
+        let (map, path) = (read(&files.map), read(&files.path));
+        let start = start_of(case, watch.robot.unwrap_or(case.position));
+        let (map_score, path_score) =
+            file_scores(&case.scenario.lab, start, map.as_deref(), path.as_deref());
         Ok(ExternalRun {
             verdict: judge.verdict(robot, outcome.time),
             end_reason: reason,
             agent_exit,
             wall_s: (began.elapsed().as_secs_f64() * 1000.0).round() / 1000.0,
+            map_score,
+            path_score,
         })
     }
 }
