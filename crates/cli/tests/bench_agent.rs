@@ -360,7 +360,10 @@ fn our_agent_as_an_external_process_runs_as_in_process() {
     let cases = [
         "--case", &default, "--case", &eval1, "--seeds", "2", "--jobs", "2",
     ];
-    let (code, ours) = bench(&cases, &dir.path().join("in.json"));
+    let recordings = dir.path().join("recordings");
+    let in_recordings = recordings.join("in");
+    let in_process = [&cases[..], &["--record-dir", p(&in_recordings)]].concat();
+    let (code, ours) = bench(&in_process, &dir.path().join("in.json"));
     assert_eq!(code, Some(0));
     let agent = format!(
         "{} agent -h {{host}} -p {{pos}} -f {{map}}",
@@ -378,6 +381,8 @@ fn our_agent_as_an_external_process_runs_as_in_process() {
         "--sync-wait",
         "1000",
     ]);
+    let external_recordings = recordings.join("ext");
+    external.extend_from_slice(&["--record-dir", p(&external_recordings)]);
     let (code, theirs) = bench(&external, &dir.path().join("ext.json"));
     assert_eq!(code, Some(0));
     assert_eq!(ours.len(), 4);
@@ -420,5 +425,18 @@ fn our_agent_as_an_external_process_runs_as_in_process() {
             "{}",
             map.display()
         );
+        // Both runs were recorded, and `render` draws either.
+        for side in ["in", "ext"] {
+            let recording = recordings.join(format!("{side}/{}/seed-{}.json", key.0, key.1));
+            let picture = dir.path().join(format!("{side}-{}-{}.svg", key.0, key.1));
+            let out = ciberpath(&["render", p(&recording), "--out", p(&picture)]);
+            assert!(
+                out.status.success(),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let svg = std::fs::read_to_string(&picture).expect("the picture");
+            assert!(svg.contains("<svg"), "{}", picture.display());
+        }
     }
 }

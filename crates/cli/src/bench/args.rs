@@ -95,6 +95,10 @@ pub struct BenchRunArgs {
     /// `bench merge`.
     #[arg(long, value_name = "I/N", value_parser = parse_shard)]
     pub shard: Option<Shard>,
+    /// Keep every run's recording (as `run --record` writes it, for `ciberpath render`) as
+    /// DIR/CASE/seed-S.json.
+    #[arg(long, value_name = "DIR")]
+    pub record_dir: Option<PathBuf>,
     /// The external agent (`--agent` and its options).
     #[command(flatten)]
     pub external: crate::external::ExternalArgs,

@@ -39,7 +39,7 @@ pub mod report;
 pub mod shard;
 pub mod summary;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use ciberpath_agent::AgentConfig;
@@ -48,7 +48,7 @@ use rayon::prelude::*;
 use crate::error::{read_file, write_output, CliError};
 use crate::external::{self, ExternalAgent};
 use crate::output::Requested;
-use crate::run::run;
+use crate::run::{run, RunReport};
 pub use args::{BenchArgs, BenchCommand, BenchRunArgs, MergeArgs, Plan};
 use bound::LowerBound;
 pub use cases::{labs_in, parse_case, Case, CaseSpec};
@@ -68,6 +68,37 @@ pub struct RunOptions {
     pub progress: ProgressMode,
     /// `--agent`: the external agent (`None`: ours in process).
     pub agent: Option<ExternalAgent>,
+    /// `--record-dir`: where every run's recording goes.
+    pub record_dir: Option<PathBuf>,
+}
+
+/// The recording file of a run under `--record-dir DIR`: DIR/CASE/seed-S.json.
+pub fn recording_file(dir: &Path, case: &str, seed: u32) -> PathBuf {
+    external::RunFiles::new(dir, case, seed)
+        .dir
+        .with_extension("json")
+}
+
+/// Our agent in process on one run, recorded under `record_dir` when given.
+fn run_ours(case: &Case, seed: u32, record_dir: Option<&Path>) -> Result<RunReport, CliError> {
+    let Some(dir) = record_dir else {
+        return run(&case.scenario, seed, case.position, AgentConfig::default());
+    };
+    let (report, recording) = crate::render::record_run(&case.scenario, seed, case.position)?;
+    let file = recording_file(dir, &case.name, seed);
+    if let Some(folder) = file.parent() {
+        std::fs::create_dir_all(folder).map_err(|source| CliError::File {
+            action: crate::error::WRITE,
+            path: folder.to_path_buf(),
+            source,
+        })?;
+    }
+    let outputs = crate::render::Outputs {
+        record: Some(file),
+        ..Default::default()
+    };
+    outputs.write(&recording)?;
+    Ok(report)
 }
 
 /// Runs every case with every noise seed; the runs come back in (`case_index`, `noise_seed`)
@@ -94,9 +125,9 @@ pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, 
                     let case = &cases[c];
                     let result = match (&options.agent, &slots) {
                         (Some(agent), Some(slots)) => agent
-                            .run(case, seed, slots)
+                            .run(case, seed, slots, options.record_dir.as_deref())
                             .and_then(|run| BenchRun::judged(run, case, seed, bounds[c])),
-                        _ => run(&case.scenario, seed, case.position, AgentConfig::default())
+                        _ => run_ours(case, seed, options.record_dir.as_deref())
                             .and_then(|report| BenchRun::new(&report, case, seed, bounds[c])),
                     };
                     progress.done(result.as_ref().is_ok_and(|r| r.facts.success));
@@ -131,6 +162,7 @@ fn run_main(args: BenchRunArgs) -> Result<(), CliError> {
         jobs: args.jobs,
         progress: ProgressMode::for_stderr(Duration::from_secs_f64(args.progress_every)),
         agent: args.external.agent()?,
+        record_dir: args.record_dir.clone(),
     };
     if options.agent.is_some() {
         external::stop_on_ctrl_c();

@@ -260,7 +260,13 @@ fn interrupted() -> CliError {
 
 impl ExternalAgent {
     /// Runs `case` with noise seed `seed` on a slot of `slots` (module documentation).
-    pub fn run(&self, case: &Case, seed: u32, slots: &Slots) -> Result<ExternalRun, CliError> {
+    pub fn run(
+        &self,
+        case: &Case,
+        seed: u32,
+        slots: &Slots,
+        record_dir: Option<&Path>,
+    ) -> Result<ExternalRun, CliError> {
         if INTERRUPTED.load(Ordering::SeqCst) {
             return Err(interrupted());
         }
@@ -278,8 +284,17 @@ impl ExternalAgent {
             sync_wait: self.sync_wait,
             quiet: true,
             output_dir: files.dir.clone(),
+            record: record_dir.map(|dir| crate::bench::recording_file(dir, &case.name, seed)),
+            agent_map: record_dir.map(|_| files.map.clone()),
             ..ServeConfig::default()
         };
+        if let Some(folder) = config.record.as_deref().and_then(Path::parent) {
+            std::fs::create_dir_all(folder).map_err(|source| CliError::File {
+                action: crate::error::WRITE,
+                path: folder.to_path_buf(),
+                source,
+            })?;
+        }
         let options = SimOptions {
             scoring: ScoringMode::Competitive,
             seed,
