@@ -9,7 +9,8 @@
 //! * [`gen`] writes random mazes as official Lab + Grid files;
 //! * [`bench`](mod@bench) runs the agent on many cases in parallel, with a lower bound per case;
 //!   [`external`] runs any CiberRato agent there as a process, and [`judge`] measures every
-//!   agent's runs from the simulator's truth;
+//!   agent's runs from the simulator's truth; [`compare`] sets two bench results side by side,
+//!   run by run;
 //! * [`run`] and [`render`] are the in-process mission and its pictures;
 //! * [`score`] scores an agent's map and path files as the official gawk scripts do;
 //! * [`args`], [`output`], [`out`] and [`human`] are what every command shares: value parsers
@@ -20,6 +21,7 @@
 pub mod agent_cmd;
 pub mod args;
 pub mod bench;
+pub mod compare;
 pub mod error;
 pub mod external;
 pub mod gen;

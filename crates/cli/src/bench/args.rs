@@ -28,6 +28,8 @@ pub struct BenchArgs {
 pub enum BenchCommand {
     /// Combine the shard files of one bench (every shard once) into the JSON of the whole bench.
     Merge(MergeArgs),
+    /// Compare two bench results run by run (paired by case and noise seed).
+    Compare(crate::compare::CompareArgs),
 }
 
 /// `ciberpath bench merge`.

@@ -143,6 +143,7 @@ pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, 
 pub fn main(args: BenchArgs) -> Result<(), CliError> {
     match args.command {
         Some(BenchCommand::Merge(merge)) => merge_main(merge),
+        Some(BenchCommand::Compare(compare)) => crate::compare::main(compare),
         None => run_main(args.run),
     }
 }
