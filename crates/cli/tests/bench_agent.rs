@@ -382,7 +382,7 @@ fn our_agent_as_an_external_process_runs_as_in_process() {
         "1000",
     ]);
     let external_recordings = recordings.join("ext");
-    external.extend_from_slice(&["--record-dir", p(&external_recordings)]);
+    external.extend_from_slice(&["--record-dir", p(&external_recordings), "--worst", "1"]);
     let (code, theirs) = bench(&external, &dir.path().join("ext.json"));
     assert_eq!(code, Some(0));
     assert_eq!(ours.len(), 4);
@@ -425,7 +425,12 @@ fn our_agent_as_an_external_process_runs_as_in_process() {
             "{}",
             map.display()
         );
-        // Both runs were recorded, and `render` draws either.
+        // Both runs were recorded, and `render` draws either; `--worst 1` drew the worst
+        // external run (Eval1 seed 1, the highest ratio), and only it.
+        let drawn = external_recordings.join(format!("{}/seed-{}.svg", key.0, key.1));
+        let worst = key.0 == "pathFinderEval1" && key.1 == 1;
+        assert_eq!(drawn.exists(), worst, "{}", drawn.display());
+        assert_eq!(drawn.with_extension("html").exists(), worst);
         for side in ["in", "ext"] {
             let recording = recordings.join(format!("{side}/{}/seed-{}.json", key.0, key.1));
             let picture = dir.path().join(format!("{side}-{}-{}.svg", key.0, key.1));

@@ -101,6 +101,11 @@ pub struct BenchRunArgs {
     /// DIR/CASE/seed-S.json.
     #[arg(long, value_name = "DIR")]
     pub record_dir: Option<PathBuf>,
+    /// With --record-dir: draw the K worst runs (failed first, then the highest ratio) there,
+    /// as DIR/CASE/seed-S.svg and .html.
+    #[arg(long, value_name = "K", value_parser = at_least(1usize),
+          allow_negative_numbers = true, requires = "record_dir")]
+    pub worst: Option<usize>,
     /// The external agent (`--agent` and its options).
     #[command(flatten)]
     pub external: crate::external::ExternalArgs,

@@ -173,6 +173,9 @@ fn run_main(args: BenchRunArgs) -> Result<(), CliError> {
     let elapsed = began.elapsed();
     let threads = options.jobs.unwrap_or_else(rayon::current_num_threads);
     finish(&report, args.json.as_deref(), args.csv.as_deref())?;
+    if let (Some(k), Some(dir)) = (args.worst, &args.record_dir) {
+        draw_worst(&report.runs, k, dir)?;
+    }
     let cases = match plan.shard {
         Some(shard) => format!(
             "{} (shard {shard} of {})",
@@ -188,6 +191,22 @@ fn run_main(args: BenchRunArgs) -> Result<(), CliError> {
         plural(threads, "thread")
     ))?;
     verdict(&report)
+}
+
+/// `--worst K`: the picture and the replay page of the `k` worst runs ([`summary::worst`]),
+/// beside their recordings.
+fn draw_worst(runs: &[BenchRun], k: usize, dir: &Path) -> Result<(), CliError> {
+    for run in summary::worst(runs, k) {
+        let recording = recording_file(dir, &run.case, run.noise_seed);
+        let rec = crate::render::load(&recording)?;
+        let outputs = crate::render::Outputs {
+            render: Some(recording.with_extension("svg")),
+            replay: Some(recording.with_extension("html")),
+            ..Default::default()
+        };
+        outputs.write(&rec)?;
+    }
+    Ok(())
 }
 
 fn merge_main(args: MergeArgs) -> Result<(), CliError> {
