@@ -87,11 +87,7 @@ fn run_ours(case: &Case, seed: u32, record_dir: Option<&Path>) -> Result<RunRepo
     let (report, recording) = crate::render::record_run(&case.scenario, seed, case.position)?;
     let file = recording_file(dir, &case.name, seed);
     if let Some(folder) = file.parent() {
-        std::fs::create_dir_all(folder).map_err(|source| CliError::File {
-            action: crate::error::WRITE,
-            path: folder.to_path_buf(),
-            source,
-        })?;
+        external::make_folder(folder)?;
     }
     let outputs = crate::render::Outputs {
         record: Some(file),

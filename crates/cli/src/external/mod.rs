@@ -196,11 +196,7 @@ impl RunFiles {
     /// Makes the folder, writes the run's lab, grid and parameters, removes an earlier run's
     /// agent files.
     fn prepare(&self, case: &Case) -> Result<(), CliError> {
-        std::fs::create_dir_all(&self.dir).map_err(|source| CliError::File {
-            action: crate::error::WRITE,
-            path: self.dir.clone(),
-            source,
-        })?;
+        make_folder(&self.dir)?;
         for stale in [&self.log, &self.map, &self.path] {
             let _ = std::fs::remove_file(stale);
         }
@@ -210,6 +206,15 @@ impl RunFiles {
         let params = scenario.params.to_xml(scenario.lab.beacons.len());
         write_file(&self.param, params.as_bytes())
     }
+}
+
+/// Makes `folder` and the folders above it, with the path in the error.
+pub fn make_folder(folder: &Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(folder).map_err(|source| CliError::File {
+        action: crate::error::WRITE,
+        path: folder.to_path_buf(),
+        source,
+    })
 }
 
 /// A value as one shell word: as it is when it has no special character, else single-quoted.
@@ -289,11 +294,7 @@ impl ExternalAgent {
             ..ServeConfig::default()
         };
         if let Some(folder) = config.record.as_deref().and_then(Path::parent) {
-            std::fs::create_dir_all(folder).map_err(|source| CliError::File {
-                action: crate::error::WRITE,
-                path: folder.to_path_buf(),
-                source,
-            })?;
+            make_folder(folder)?;
         }
         let options = SimOptions {
             scoring: ScoringMode::Competitive,
