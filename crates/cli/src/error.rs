@@ -52,6 +52,9 @@ pub enum CliError {
     /// in-process agent's actions); the message says what.
     #[error("internal error (a bug in ciberpath): {0}")]
     Internal(String),
+    /// Ctrl-C (or SIGTERM) stopped the command; exit code 130, as a shell reports SIGINT.
+    #[error("{0}")]
+    Interrupted(String),
     /// An input file (e.g. the trace inputs) has a bad line.
     #[error("{path}:{line}: {message}")]
     Input {
@@ -78,6 +81,7 @@ impl CliError {
             | CliError::MissionFailed
             | CliError::Encoding { .. }
             | CliError::Internal(_) => 1,
+            CliError::Interrupted(_) => 130,
         }
     }
 

@@ -8,7 +8,9 @@
 //! * [`outcome`] is the JSON the server writes at the end of a run;
 //! * [`gen`] writes random mazes as official Lab + Grid files;
 //! * [`bench`](mod@bench) runs the agent on many cases in parallel, with a lower bound per case;
-//!   [`compare`] sets two bench results side by side, run by run;
+//!   [`external`] runs any CiberRato agent there as a process, and [`judge`] measures every
+//!   agent's runs from the simulator's truth; [`compare`] sets two bench results side by side,
+//!   run by run;
 //! * [`run`] and [`render`] are the in-process mission and its pictures;
 //! * [`score`] scores an agent's map and path files as the official gawk scripts do;
 //! * [`args`], [`output`], [`out`] and [`human`] are what every command shares: value parsers
@@ -21,8 +23,10 @@ pub mod args;
 pub mod bench;
 pub mod compare;
 pub mod error;
+pub mod external;
 pub mod gen;
 pub mod human;
+pub mod judge;
 pub mod out;
 pub mod outcome;
 pub mod output;

@@ -36,7 +36,7 @@ enum Command {
     /// Generate random 14 × 7 mazes as NAME-lab.xml + NAME-grid.xml (official Row format).
     Gen(ciberpath::gen::GenArgs),
     /// Run the agent on many cases × noise seeds in parallel and summarise (also `bench merge`).
-    Bench(ciberpath::bench::BenchArgs),
+    Bench(Box<ciberpath::bench::BenchArgs>),
     /// Draw a recorded run (`run --record`, `serve --record`): picture, error plot, replay page.
     Render(RenderArgs),
     /// Score an agent's map or path file with the official scorers' rules (no gawk needed).
@@ -354,7 +354,7 @@ fn main() -> ExitCode {
         Command::Run(args) => run(args),
         Command::Agent(args) => args.run(),
         Command::Gen(args) => ciberpath::gen::main(args),
-        Command::Bench(args) => ciberpath::bench::main(args),
+        Command::Bench(args) => ciberpath::bench::main(*args),
         Command::Render(args) => render(args),
         Command::Score(args) => ciberpath::score::main(args),
     };
@@ -392,6 +392,7 @@ fn serve(args: ServeArgs) -> Result<(), CliError> {
         output_dir: args.output_dir,
         record: args.record,
         agent_map: args.agent_map,
+        ..ServeConfig::default()
     };
     let lab_source = scenario.lab_source.clone();
     let server = Server::new(scenario, options, config)?;

@@ -159,7 +159,11 @@ impl Server {
         }
         match outcome {
             RegistrationOutcome::Robot(id) => {
-                tracing::info!(%peer, id, "robot registered");
+                if self.config.quiet {
+                    tracing::debug!(%peer, id, "robot registered");
+                } else {
+                    tracing::info!(%peer, id, "robot registered");
+                }
                 if let Some(recording) = self.recording.as_mut() {
                     recording.registered(&self.sim, id);
                 }
@@ -276,7 +280,7 @@ impl Server {
             .map(|r| (r.id, r.name))
             .collect();
         let cause = self.start_cause.unwrap_or(StartCause::Viewer);
-        report::tell(&report::start_line(cause, &robots));
+        self.tell(&report::start_line(cause, &robots));
     }
 
     /// Writes `mapping.out` / `planning.out` (named on stderr the first time each is written).
