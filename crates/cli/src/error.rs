@@ -29,6 +29,17 @@ pub enum CliError {
         /// The OS error.
         source: std::io::Error,
     },
+    /// An address could not be bound for a known reason (in use, not this machine's, needs
+    /// privileges): bad input, exit 2. `advice` says what to do.
+    #[error("cannot bind UDP {addr}: {source}; {advice}")]
+    Bind {
+        /// The address.
+        addr: std::net::SocketAddr,
+        /// The OS error.
+        source: std::io::Error,
+        /// What to do about it.
+        advice: String,
+    },
     /// A command-line value is out of range or inconsistent.
     #[error("{0}")]
     Usage(String),
@@ -73,6 +84,7 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Format(_) | CliError::Usage(_) | CliError::Input { .. } => 2,
+            CliError::Bind { .. } => 2,
             CliError::File { action, .. } if *action == READ => 2,
             CliError::Sim(_) => 2,
             CliError::File { .. }

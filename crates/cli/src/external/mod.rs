@@ -279,29 +279,49 @@ impl ExternalAgent {
         let files = RunFiles::new(&self.run_dir, &case.name, seed);
         files.prepare(case)?;
         let slot = slots.take();
-        let address = slot.address();
-        let config = ServeConfig {
-            bind: address.ip(),
-            port: address.port(),
-            sync: true,
-            autostart: Some(1),
-            exit_on_finish: true,
-            sync_wait: self.sync_wait,
-            quiet: true,
-            output_dir: files.dir.clone(),
-            record: record_dir.map(|dir| crate::bench::recording_file(dir, &case.name, seed)),
-            agent_map: record_dir.map(|_| files.map.clone()),
-            ..ServeConfig::default()
-        };
-        if let Some(folder) = config.record.as_deref().and_then(Path::parent) {
-            make_folder(folder)?;
+        let mut last_error = None;
+        let mut bound = None;
+        for address in slot.candidates() {
+            let config = ServeConfig {
+                bind: address.ip(),
+                port: address.port(),
+                sync: true,
+                autostart: Some(1),
+                exit_on_finish: true,
+                sync_wait: self.sync_wait,
+                quiet: true,
+                output_dir: files.dir.clone(),
+                record: record_dir.map(|dir| crate::bench::recording_file(dir, &case.name, seed)),
+                agent_map: record_dir.map(|_| files.map.clone()),
+                ..ServeConfig::default()
+            };
+            if let Some(folder) = config.record.as_deref().and_then(Path::parent) {
+                make_folder(folder)?;
+            }
+            let options = SimOptions {
+                scoring: ScoringMode::Competitive,
+                seed,
+                compat: case.scenario.compat,
+            };
+            if address.port() == 0 {
+                if let Some(error) = &last_error {
+                    slot.tell_fallback(error);
+                }
+            }
+            match Server::new(case.scenario.clone(), options, config) {
+                Ok(server) => {
+                    bound = Some((server, address));
+                    break;
+                }
+                Err(error) if slots::address_unavailable(&error) => last_error = Some(error),
+                Err(error) => return Err(error),
+            }
         }
-        let options = SimOptions {
-            scoring: ScoringMode::Competitive,
-            seed,
-            compat: case.scenario.compat,
+        let Some((server, address)) = bound else {
+            return Err(last_error.unwrap_or_else(|| {
+                CliError::Internal("no address to serve an external run on".into())
+            }));
         };
-        let server = Server::new(case.scenario.clone(), options, config)?;
         let address = server.local_addr().unwrap_or(address);
         let command = command_for(&self.command, address, case, &files);
         let mut agent = AgentProcess::spawn(&command, &self.dir, &files.log)?;

@@ -6,7 +6,7 @@
 //! 127.0.0.2 … 127.0.0.254 instead. Where none can be bound (another system), the run gets a
 //! free port on 127.0.0.1, and the bench says so once: agents must then take the port from
 //! `{port}`.
-use std::net::{IpAddr, Ipv4Addr, SocketAddr, UdpSocket};
+use std::net::{IpAddr, Ipv4Addr, SocketAddr};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
@@ -63,31 +63,51 @@ impl Slot<'_> {
         loopback(self.index)
     }
 
-    /// The address to serve this run on: [`Slot::preferred`] when it can be bound now, else the
-    /// first of 127.0.0.2 … 127.0.0.254 that can, else 127.0.0.1 port 0 (the server picks a
-    /// free port), told once per bench on stderr.
-    pub fn address(&self) -> SocketAddr {
+    /// The addresses to try serving this run on, in order: [`Slot::preferred`], then the other
+    /// addresses of 127.0.0.2 … 127.0.0.254, then 127.0.0.1 port 0 (the server picks a free
+    /// port). The caller binds each in turn until one binds: probing first and binding later
+    /// would race with another bench binding the same address in between.
+    pub fn candidates(&self) -> impl Iterator<Item = SocketAddr> + '_ {
         let preferred = self.preferred();
-        let error = match UdpSocket::bind(preferred) {
-            Ok(_) => return preferred,
-            Err(e) => e,
-        };
-        let free = (0..MOST_SLOTS)
-            .map(loopback)
-            .find(|addr| UdpSocket::bind(addr).is_ok());
-        match free {
-            Some(addr) => addr,
-            None => {
-                if !self.slots.fallback_told.swap(true, Ordering::SeqCst) {
-                    crate::serve::report::tell(&format!(
-                        "ciberpath bench: cannot bind {preferred} ({error}) nor any other 127.0.0.x on port {CIBERRATO_PORT}; runs that cannot have \
-                         their own loopback address on port {CIBERRATO_PORT} get a free port on \
-                         127.0.0.1 instead: the agent must take it from {{port}}"
-                    ));
-                }
-                SocketAddr::new(IpAddr::V4(Ipv4Addr::LOCALHOST), 0)
-            }
+        std::iter::once(preferred)
+            .chain(
+                (0..MOST_SLOTS)
+                    .map(loopback)
+                    .filter(move |a| *a != preferred),
+            )
+            .chain(std::iter::once(SocketAddr::new(
+                IpAddr::V4(Ipv4Addr::LOCALHOST),
+                0,
+            )))
+    }
+
+    /// Says once per bench that a run fell back to a free port on 127.0.0.1, with the error
+    /// the preferred address gave.
+    pub fn tell_fallback(&self, error: &dyn std::fmt::Display) {
+        if !self.slots.fallback_told.swap(true, Ordering::SeqCst) {
+            crate::serve::report::tell(&format!(
+                "ciberpath bench: cannot bind {} ({error}) nor any other 127.0.0.x on port {CIBERRATO_PORT}; runs that cannot have \
+                 their own loopback address on port {CIBERRATO_PORT} get a free port on \
+                 127.0.0.1 instead: the agent must take it from {{port}}",
+                self.preferred()
+            ));
         }
+    }
+}
+
+/// Whether `error` says the address is taken (or cannot be had here), so that the next
+/// candidate address is worth trying.
+pub fn address_unavailable(error: &crate::error::CliError) -> bool {
+    use std::io::ErrorKind;
+    match error {
+        crate::error::CliError::Bind { source, .. }
+        | crate::error::CliError::Net { source, .. } => {
+            matches!(
+                source.kind(),
+                ErrorKind::AddrInUse | ErrorKind::AddrNotAvailable | ErrorKind::PermissionDenied
+            )
+        }
+        _ => false,
     }
 }
 
@@ -106,6 +126,7 @@ impl Drop for Slot<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::net::UdpSocket;
 
     #[test]
     fn slots_are_the_lowest_free_addresses_and_come_back() {
@@ -130,10 +151,20 @@ mod tests {
         let Ok(_holder) = UdpSocket::bind(slot.preferred()) else {
             panic!("127.0.0.152:6000 is busy: this test needs it free");
         };
-        let instead = slot.address();
+        let instead = slot
+            .candidates()
+            .find(|addr| UdpSocket::bind(addr).is_ok())
+            .expect("a free loopback address");
         assert_ne!(instead, slot.preferred());
         assert_eq!(instead.port(), CIBERRATO_PORT);
-        assert!(UdpSocket::bind(instead).is_ok(), "{instead} is free");
+        let all: Vec<SocketAddr> = slot.candidates().collect();
+        assert_eq!(
+            all.len(),
+            MOST_SLOTS + 1,
+            "each address once, then the fallback"
+        );
+        assert_eq!(all[0], slot.preferred());
+        assert_eq!(all[MOST_SLOTS].to_string(), "127.0.0.1:0");
         assert!(!slots.fallback_told.load(Ordering::SeqCst));
     }
 }

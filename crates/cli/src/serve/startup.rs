@@ -79,7 +79,11 @@ pub(super) fn explain_bind_error(error: CliError, addr: SocketAddr) -> CliError 
         ),
         _ => return CliError::Net { action, source },
     };
-    CliError::Usage(format!("{action}: {source}; {advice}"))
+    CliError::Bind {
+        addr,
+        source,
+        advice,
+    }
 }
 
 /// A fraction of datagrams (`--drop-actions`, `--late-actions`), worded like the command line's
