@@ -21,11 +21,13 @@
 //!   ReturningLed lit.
 //! * **The agent's files** ([`file_scores`]): `map_score` is the official `mapping_score.awk`
 //!   score of its map file against the lab's `mapping.out`, `path_score` the official
-//!   `planning_score.awk` score of its path file against `planning.out`, both computed by
-//!   [`ciberpath_sim::grading`] for the robot's start; absent without the file (or an empty one).
+//!   `planning_score.awk` score of its path file (start → token → start) against the Pathfinder
+//!   planning reference ([`challenge_outputs::pathfinder_planning_out`]: the start and the token
+//!   as targets 0 and 1), both computed by [`ciberpath_sim::grading`] at the run's compatibility
+//!   level for the robot's start; absent without the file (or an empty one).
 use std::collections::BTreeSet;
 
-use ciberpath_proto::{Lab, LabCell, Point};
+use ciberpath_proto::{Compat, Lab, LabCell, Point};
 use ciberpath_sim::challenge_outputs::{self, shortest_cell_path};
 use ciberpath_sim::grading;
 use serde::{Deserialize, Serialize};
@@ -76,6 +78,7 @@ pub fn row_col(cell: LabCell) -> [i32; 2] {
 pub fn file_scores(
     lab: &Lab,
     start: (f64, f64),
+    compat: Compat,
     map: Option<&str>,
     path: Option<&str>,
 ) -> (Option<f64>, Option<f64>) {
@@ -88,11 +91,11 @@ pub fn file_scores(
     }
     let map_score = written(map).and_then(|map| {
         let reference = challenge_outputs::mapping_out(lab, start);
-        (!reference.is_empty()).then(|| grading::mapping_score(&reference, map).score)
+        (!reference.is_empty()).then(|| grading::mapping_score_at(compat, &reference, map).score)
     });
     let path_score = written(path).and_then(|path| {
-        let reference = challenge_outputs::planning_out(lab, start).ok()?;
-        (!reference.is_empty()).then(|| grading::planning_score(&reference, path).score)
+        let reference = challenge_outputs::pathfinder_planning_out(lab, start).ok()??;
+        (!reference.is_empty()).then(|| grading::planning_score_at(compat, &reference, path).score)
     });
     (map_score, path_score)
 }
@@ -358,13 +361,18 @@ mod tests {
         let point = Point { x: 21.0, y: 7.0 };
         let reference = challenge_outputs::mapping_out(&lab, point);
         let marks = 10.0 * reference.chars().filter(|c| !c.is_whitespace()).count() as f64;
-        let (map_score, path_score) = file_scores(&lab, start, Some(&reference), None);
+        let (map_score, path_score) =
+            file_scores(&lab, start, Compat::V2022, Some(&reference), None);
         assert_eq!(map_score, Some(marks));
         assert_eq!(path_score, None);
         // A path that does not start at 0 0 breaks the scorer's rules: 0.
-        let (_, path_score) = file_scores(&lab, start, Some(" \n"), Some("2 0\n0 0\n"));
+        let (_, path_score) =
+            file_scores(&lab, start, Compat::V2022, Some(" \n"), Some("2 0\n0 0\n"));
         assert_eq!(path_score, Some(0.0));
-        assert_eq!(file_scores(&lab, start, Some(""), None), (None, None));
+        assert_eq!(
+            file_scores(&lab, start, Compat::V2022, Some(""), None),
+            (None, None)
+        );
     }
 
     #[test]

@@ -32,7 +32,9 @@ pub struct ScoreArgs {
     /// The agent's map file (27 × 55) to score with mapping_score.awk's rules.
     #[arg(long, value_name = "FILE")]
     pub map: Option<PathBuf>,
-    /// The agent's path file (`x y` per line) to score with planning_score.awk's rules.
+    /// The agent's path file (`x y` per line) to score with planning_score.awk's rules, against
+    /// planning.out (two or more beacons) or, in a Pathfinder lab (one target), against the tour
+    /// start → token → start.
     #[arg(long, value_name = "FILE")]
     pub path: Option<PathBuf>,
     /// The lab the agent ran in.
@@ -73,7 +75,7 @@ pub fn main(args: ScoreArgs) -> Result<(), CliError> {
     }
     if let Some(file) = &args.path {
         let path = text_of(file)?;
-        let reference = planning_reference(&scenario.lab, start)?;
+        let reference = path_reference(&scenario.lab, start)?;
         let scored = grading::planning_score_at(args.compat.compat, &reference, &path);
         crate::out::text(scored.report())?;
     }
@@ -113,6 +115,24 @@ pub fn planning_reference(lab: &Lab, start: Point) -> Result<String, CliError> {
         return Err(no_reference(lab, "planning.out"));
     }
     Ok(reference)
+}
+
+/// The reference a path file is scored against: `planning.out` for a lab of two or more
+/// beacons (C3–C5), else the Pathfinder planning reference, the start and the token as targets
+/// 0 and 1 ([`challenge_outputs::pathfinder_planning_out`]).
+pub fn path_reference(lab: &Lab, start: Point) -> Result<String, CliError> {
+    if lab.beacons.len() >= 2 {
+        return planning_reference(lab, start);
+    }
+    challenge_outputs::pathfinder_planning_out(lab, start)
+        .map_err(|e| CliError::Usage(format!("lab {:?}: no planning reference: {e}", lab.name)))?
+        .filter(|reference| !reference.is_empty())
+        .ok_or_else(|| {
+            CliError::Usage(format!(
+                "lab {:?} has no target outside the start cell: a path file has nothing to be scored against",
+                lab.name
+            ))
+        })
 }
 
 fn no_reference(lab: &Lab, file: &str) -> CliError {

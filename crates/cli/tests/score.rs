@@ -86,21 +86,21 @@ fn our_agents_files_after_a_mission_score_as_the_official_scorers_expect() {
         let text = stdout(&path);
         assert!(text.starts_with("x 0 y 0\n"), "{text}");
         assert!(text.ends_with("x 0 y 0\nPlanning score: 1\n"), "{text}");
+        // The Pathfinder lab itself (one target): scored against the same tour, start and
+        // token as targets 0 and 1, with the same result.
+        let pathfinder = ciberpath(
+            &[
+                "score", "--path", "run.path", "--lab", "lab.xml", "--grid", "grid.xml",
+                "--compat", compat,
+            ],
+            dir.path(),
+        );
+        assert_eq!(pathfinder.status.code(), Some(0));
+        assert_eq!(stdout(&pathfinder), text);
     }
-    // Against the maze's own planning.out (one beacon: no tour line, so no best length), the
-    // scorers read the best length from the last map line's first field, which is not a
-    // number: 0, and the score is 0/length = 0.
-    let one = ciberpath(
-        &[
-            "score", "--path", "run.path", "--lab", "lab.xml", "--grid", "grid.xml",
-        ],
-        dir.path(),
-    );
-    assert!(
-        stdout(&one).ends_with("Planning score: 0\n"),
-        "{}",
-        stdout(&one)
-    );
+    // The original's own planning.out for this lab (one beacon) has no tour line, so
+    // planning_score.awk would read no best length and score every path 0; `score` uses the
+    // Pathfinder reference instead (above), and says what it scored against in its help.
 }
 
 #[test]

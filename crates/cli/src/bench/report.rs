@@ -116,6 +116,7 @@ impl BenchRun {
         let (map_score, path_score) = file_scores(
             &case.scenario.lab,
             start,
+            case.scenario.compat,
             Some(&report.map_text),
             Some(&report.path_text),
         );

@@ -353,8 +353,13 @@ impl ExternalAgent {
         };
         let (map, path) = (read(&files.map), read(&files.path));
         let start = start_of(case, watch.robot.unwrap_or(case.position));
-        let (map_score, path_score) =
-            file_scores(&case.scenario.lab, start, map.as_deref(), path.as_deref());
+        let (map_score, path_score) = file_scores(
+            &case.scenario.lab,
+            start,
+            case.scenario.compat,
+            map.as_deref(),
+            path.as_deref(),
+        );
         Ok(ExternalRun {
             verdict: judge.verdict(robot, outcome.time),
             end_reason: reason,

@@ -29,6 +29,7 @@ mod control;
 mod lab_map;
 mod line_loop;
 mod line_map;
+mod pathfinder;
 #[cfg(test)]
 mod tests;
 
@@ -40,6 +41,7 @@ pub use line_loop::{
     MAX_LINE_LOOP_2023,
 };
 pub use line_map::{line_mapping_out, line_planning_out, LineGraph, LineMapError};
+pub use pathfinder::pathfinder_planning_out;
 
 use crate::geometry::{Sight, WallIndex};
 use ciberpath_proto::{Lab, Point};
