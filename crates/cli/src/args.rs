@@ -31,16 +31,16 @@ pub enum Scoring {
     #[value(name = "3", help = "planning (C3–C5: planning.out)")]
     Planning,
     /// 4: [`ScoringMode::LineControl2022`].
-    #[value(name = "4", help = "line control 2022 (--compat 2026)")]
+    #[value(name = "4", help = "line control 2022 (2026 only)")]
     LineControl2022,
     /// 5: [`ScoringMode::LineMapping`].
-    #[value(name = "5", help = "line mapping (mapping.out 21 × 49; --compat 2026)")]
+    #[value(name = "5", help = "line mapping (mapping.out 21 × 49; 2026 only)")]
     LineMapping,
     /// 6: [`ScoringMode::LinePlanning`].
-    #[value(name = "6", help = "line planning (planning.out; --compat 2026)")]
+    #[value(name = "6", help = "line planning (planning.out; 2026 only)")]
     LinePlanning,
     /// 7: [`ScoringMode::LineControl2023`].
-    #[value(name = "7", help = "line control 2023, 45° lines (--compat 2026)")]
+    #[value(name = "7", help = "line control 2023, 45° lines (2026 only)")]
     LineControl2023,
 }
 
