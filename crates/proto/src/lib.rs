@@ -75,6 +75,6 @@ pub use messages::{
     frame, latin1, reply_ok, Actions, BeaconReading, BeaconValue, Buttons, GpsReading,
     HeardMessage, IrReading, Leds, LineReading, Measures, Registration, Reply, ReplyParams,
     RequestedId, RobotBeaconRegistration, RobotRegistration, RobotState, RobotView, ScoreReport,
-    ViewCommand, LINE_ELEMENTS, MAX_SAY_CHARS, REPLY_REFUSED,
+    ViewCommand, LINE_ELEMENTS, MAX_SAY_CHARS, REPLY_REFUSED, RESTART,
 };
 pub use params::Params;

@@ -52,6 +52,11 @@ impl LogFile {
     /// Writes the closing record and `</Log>`, and flushes.
     pub fn finish(mut self, time: u32, robots: &[LogRobot]) -> Result<(), CliError> {
         self.record(time, robots)?;
+        self.close()
+    }
+
+    /// Writes `</Log>` and flushes (a reset's `closeLog`, without a closing record).
+    pub fn close(mut self) -> Result<(), CliError> {
         self.write(LOG_FOOTER.as_bytes())?;
         self.out.flush().map_err(|source| CliError::File {
             action: WRITE,

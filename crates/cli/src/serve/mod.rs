@@ -43,7 +43,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use ciberpath_proto::{
-    frame, reply_ok, Actions, Registration, RobotState, ViewCommand, REPLY_REFUSED,
+    frame, reply_ok, Actions, Registration, RobotState, ViewCommand, REPLY_REFUSED, RESTART,
 };
 use ciberpath_sim::{RegistrationOutcome, SimOptions, SimState, Simulator};
 use mio::{Events, Poll, Token, Waker};
@@ -376,7 +376,7 @@ impl Server {
         self.robot_actions();
         self.log_record()?;
         self.check_in()?;
-        self.view_commands();
+        self.view_commands()?;
         self.sim.step();
         self.tell_start();
         self.write_reference_files()?;
@@ -546,8 +546,9 @@ impl Server {
         Ok(())
     }
 
-    /// Stage 4: viewer commands (and the automatic start).
-    fn view_commands(&mut self) {
+    /// Stage 4: viewer commands (and the automatic start). A `<Reset/>` the simulator accepts
+    /// ends the stage: the viewers that would send more are gone ([`Server::reset_by_viewer`]).
+    fn view_commands(&mut self) -> Result<(), CliError> {
         if self.autostart_pending {
             self.autostart_pending = false;
             self.autostarted = true;
@@ -607,9 +608,53 @@ impl Server {
                         let bytes = frame(&self.sim.grid().to_xml());
                         self.send_to_viewer(index, &bytes);
                     }
+                    ViewCommand::Reset => {
+                        if self.sim.reset() {
+                            return self.reset_by_viewer();
+                        }
+                        self.complaints.record(
+                            datagram.from,
+                            Complaint::BadViewCommand,
+                            "viewer command <Reset/> exists from --compat 2026 on",
+                        );
+                    }
                 }
             }
         }
+        Ok(())
+    }
+
+    /// The server's part of a viewer's `<Reset/>` (`upstream-2026.md` §7.1), after
+    /// [`Simulator::reset`]: the log closed with `</Log>`, `<Restart/>` to every viewer, then
+    /// every viewer and robot forgotten (their sockets closed) and the run's start and end
+    /// forgotten, so the next registration begins a new run. No new log is opened: the original
+    /// asks for its name in a modal dialog, which headless never answers.
+    fn reset_by_viewer(&mut self) -> Result<(), CliError> {
+        if let Some(log) = self.log.take() {
+            log.close()?;
+            if let Some(path) = self.config.log.take() {
+                announce_written(&path);
+            }
+        }
+        let restart = frame(RESTART);
+        for index in 0..self.viewers.len() {
+            if !self.viewers[index].is_panel {
+                self.send_to_viewer(index, &restart);
+            }
+        }
+        self.viewers.clear();
+        self.robots.clear();
+        self.tokens.clear();
+        self.autostart_pending = false;
+        self.autostarted = false;
+        self.start_cause = None;
+        self.started = false;
+        self.ended = None;
+        report::tell(&format!(
+            "{} reset by a viewer (<Reset/>): robots and viewers dropped, waiting for registrations",
+            report::PREFIX
+        ));
+        Ok(())
     }
 
     fn send_to_viewer(&mut self, index: usize, bytes: &[u8]) {

@@ -27,7 +27,7 @@ pub use measures::{
 };
 pub use registration::{Registration, RequestedId, RobotBeaconRegistration, RobotRegistration};
 pub use reply::{reply_ok, Reply, ReplyParams, REPLY_REFUSED};
-pub use view::{RobotState, RobotView, ViewCommand};
+pub use view::{RobotState, RobotView, ViewCommand, RESTART};
 
 /// The datagram for `text`: its Latin-1 bytes followed by the single trailing NUL.
 ///

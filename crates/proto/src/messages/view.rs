@@ -1,7 +1,9 @@
 //! The viewer protocol (`protocol.md` §2.1; `cbviewhandler.cpp:41-133`, `cbrobot.cpp:1506-1544`).
 //!
 //! Commands a viewer sends to its per-view port, parsed by [`ViewCommand::parse`]: `<Start/>`,
-//! `<Stop/>`, `<LabReq/>`, `<GridReq/>` and `<Robot Id="k" Removed="Yes"/>`. Anything else —
+//! `<Stop/>`, `<LabReq/>`, `<GridReq/>`, `<Robot Id="k" Removed="Yes"/>` and, from the 2026
+//! upstream on, `<Reset/>` (`upstream-2026.md` §7.1; parsed at every level, the simulator decides
+//! whether its level knows it). Anything else —
 //! another element, a child element, a `<Robot>` without `Removed="Yes"` or with an `Id` that is
 //! not a whole number, malformed XML — is an error. (The original keeps the last command type
 //! between datagrams, so a `<Robot Id>` without `Removed` right after a removal is accepted as
@@ -38,7 +40,14 @@ pub enum ViewCommand {
     GridReq,
     /// `<Robot Id="k" Removed="Yes"/>`.
     RemoveRobot(u32),
+    /// `<Reset/>` (2026): robots deleted, the simulator back to INIT, viewers told
+    /// [`RESTART`] and forgotten.
+    Reset,
 }
+
+/// What every viewer receives when a `<Reset/>` resets the simulator (sent with its NUL: 11
+/// bytes, `cbsimulator.cpp:226-229`).
+pub const RESTART: &str = "<Restart/>";
 
 impl ViewCommand {
     /// Parses a viewer command datagram (anything from the first NUL on is ignored).
@@ -54,6 +63,7 @@ impl ViewCommand {
             "Stop" => Ok(ViewCommand::Stop),
             "LabReq" => Ok(ViewCommand::LabReq),
             "GridReq" => Ok(ViewCommand::GridReq),
+            "Reset" => Ok(ViewCommand::Reset),
             "Robot" => {
                 let removed = doc.required(root, "Removed")?;
                 if removed != "Yes" {
@@ -66,7 +76,7 @@ impl ViewCommand {
             }
             _ => Err(doc.unexpected(
                 root,
-                "a viewer command is <Start/>, <Stop/>, <LabReq/>, <GridReq/> or <Robot Id Removed=\"Yes\"/>",
+                "a viewer command is <Start/>, <Stop/>, <LabReq/>, <GridReq/>, <Reset/> or <Robot Id Removed=\"Yes\"/>",
             )),
         }
     }
@@ -79,6 +89,7 @@ impl ViewCommand {
             ViewCommand::LabReq => "<LabReq/>".to_string(),
             ViewCommand::GridReq => "<GridReq/>".to_string(),
             ViewCommand::RemoveRobot(id) => format!("<Robot Id=\"{id}\" Removed=\"Yes\"/>"),
+            ViewCommand::Reset => "<Reset/>".to_string(),
         }
     }
 }
@@ -325,9 +336,20 @@ ReturningTime=\"0\" Collisions=\"0\" Collision=\"False\" VisitedMask=\"000\" Sta
             ViewCommand::LabReq,
             ViewCommand::GridReq,
             ViewCommand::RemoveRobot(3),
+            ViewCommand::Reset,
         ] {
             assert_eq!(ViewCommand::parse(&crate::frame(&c.to_xml())), Ok(c));
         }
+    }
+
+    #[test]
+    fn reset_as_the_qt_viewer_and_the_network_send_it() {
+        // The Qt Viewer's Disconnect: 9 bytes, a newline and no NUL (`upstream-2026.md` §7.2).
+        assert_eq!(ViewCommand::parse(b"<Reset/>\n"), Ok(ViewCommand::Reset));
+        assert_eq!(ViewCommand::parse(b"<Reset/>\0"), Ok(ViewCommand::Reset));
+        assert!(ViewCommand::parse(b"<Reset><Start/></Reset>").is_err());
+        assert_eq!(crate::frame(RESTART), b"<Restart/>\0");
+        assert_eq!(crate::frame(RESTART).len(), 11);
     }
 
     #[test]
