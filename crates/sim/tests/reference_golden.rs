@@ -5,7 +5,7 @@
 //! The official files are read from `../shared/` beside the workspace; a missing file fails the
 //! test with the one message of `ciberpath_testdata::Missing`.
 
-use ciberpath_proto::{Grid, Lab, Point};
+use ciberpath_proto::{Compat, Grid, Lab, Point};
 use ciberpath_sim::challenge_outputs;
 use ciberpath_sim::graph::{DistanceField, UNREACHABLE};
 
@@ -65,7 +65,13 @@ fn c4_planning_out_is_byte_exact() {
 fn c1_control_loop_is_closed_and_steps_between_open_neighbours() {
     let l = lab("C1");
     let s = start("C1");
-    let path = challenge_outputs::control_loop(&l, s).expect("C1 has a loop");
+    let path = challenge_outputs::control_loop(&l, s, Compat::V2022).expect("C1 has a loop");
+    // The 2026 order (straight first, `upstream-2026.md` §8.2) walks the same 40 cells here.
+    assert_eq!(path.len(), 40);
+    assert_eq!(
+        challenge_outputs::control_loop(&l, s, Compat::V2026).as_ref(),
+        Ok(&path)
+    );
     assert_eq!(path[0], challenge_outputs::cell_of(s));
     assert_eq!(path[1], (path[0].0 + 1, path[0].1));
     // Consecutive cells (wrapping back to the start) are 4-neighbours with a free passage.

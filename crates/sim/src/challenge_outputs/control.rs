@@ -1,8 +1,9 @@
 //! The control challenge's reference loop (scoring mode 1, `protocol.md` §4.2;
-//! `cbrobot.cpp:730-798`).
+//! `cbrobot.cpp:730-798`; `upstream-2026.md` §8.2).
 //!
 //! From the start cell the walk steps one cell to +x (without looking), heading 0°. At every cell
-//! it tries a turn of −90° (right), then 0°, then +90° (left) and takes the first direction whose
+//! it tries the relative turns of [`turn_order`] — at 2022 −90° (right), then 0°, then +90°
+//! (left); from 2026 on 0° (straight), then −90°, then +90° — and takes the first direction whose
 //! neighbour centre is [`reachable`](super::reachable) from the cell centre. It stops when it steps
 //! back onto the start cell. The loop is the list of cells visited, start first, start not
 //! repeated at the end.
@@ -11,7 +12,7 @@
 //! (`physics.md` §1.6).
 
 use crate::geometry::{Sight, WallIndex};
-use ciberpath_proto::{Lab, Point};
+use ciberpath_proto::{Compat, Lab, Point};
 use std::collections::BTreeSet;
 
 /// Capacity of the original's cell array (`controlCellPath[1024]`, `cbrobot.h`).
@@ -50,13 +51,22 @@ pub fn cell_of(p: Point) -> (i32, i32) {
     ((p.x / 2.0) as i32, (p.y / 2.0) as i32)
 }
 
+/// The relative turns, in degrees, the walk tries at each cell, in order: right, straight, left
+/// at 2022 (`@e6cdaa7 cbrobot.cpp:771`); straight, right, left from 2026 on (8043a7e).
+pub fn turn_order(compat: Compat) -> [i32; 3] {
+    match compat {
+        Compat::V2022 => [-90, 0, 90],
+        Compat::V2026 => [0, -90, 90],
+    }
+}
+
 /// The reference loop of `protocol.md` §4.2 for a robot starting at `start`, as cells
-/// `(col, row)`, start cell first.
+/// `(col, row)`, start cell first, with the turn order of `compat`.
 ///
 /// # Errors
 /// [`NoLoop`] when the walk hits a dead end, cycles without returning to the start, or grows
 /// past [`MAX_LOOP_CELLS`] cells.
-pub fn control_loop(lab: &Lab, start: Point) -> Result<Vec<(i32, i32)>, NoLoop> {
+pub fn control_loop(lab: &Lab, start: Point, compat: Compat) -> Result<Vec<(i32, i32)>, NoLoop> {
     let walls = WallIndex::new(lab);
     let start_cell = cell_of(start);
     let mut path = vec![start_cell];
@@ -78,7 +88,7 @@ pub fn control_loop(lab: &Lab, start: Point) -> Result<Vec<(i32, i32)>, NoLoop> 
             x: f64::from(cell.0) * 2.0 + 1.0,
             y: f64::from(cell.1) * 2.0 + 1.0,
         };
-        let turn = [-90, 0, 90].into_iter().find_map(|d| {
+        let turn = turn_order(compat).into_iter().find_map(|d| {
             let heading = f64::from(d + dir_deg) * std::f64::consts::PI / 180.0;
             let probe = Point {
                 x: f64::from(cell.0 * 2 + 1) + heading.cos() * 2.0,
@@ -118,7 +128,7 @@ mod tests {
     fn ring_around_a_central_block_is_walked_clockwise() {
         // 3 × 3 cells with the centre cell walled in: the loop is the 8 outer cells.
         let l = lab(6.0, 6.0, vec![rect(1.9, 1.9, 4.1, 4.1)]);
-        let path = control_loop(&l, p(1.0, 1.0)).expect("ring has a loop");
+        let path = control_loop(&l, p(1.0, 1.0), Compat::V2022).expect("ring has a loop");
         // Right-hand rule from (0,0) heading +x: (1,0), right is the border, so straight to
         // (2,0), then left (up) around the block, back along the top and down the left side.
         assert_eq!(
@@ -141,8 +151,34 @@ mod tests {
         // 2 × 2 open cells: from (0,0) step to (1,0); right and straight hit the border, so
         // left to (1,1); there again only left, to (0,1); and left once more back to (0,0).
         let l = lab(4.0, 4.0, vec![]);
-        let path = control_loop(&l, p(1.0, 1.0)).expect("square loop");
+        let path = control_loop(&l, p(1.0, 1.0), Compat::V2022).expect("square loop");
         assert_eq!(path, vec![(0, 0), (1, 0), (1, 1), (0, 1)]);
+    }
+
+    #[test]
+    fn from_2026_on_the_walk_goes_straight_first() {
+        // 3 × 3 open cells from the centre (1,1), first step to (2,1) heading east. At 2022 the
+        // walk turns right at once: (2,0), (1,0) and back to the start. At 2026 it goes straight
+        // where it can: the border stops it at (2,1), it turns right to (2,0), then runs west
+        // past the start cell's column and around the border, never to come back to (1,1).
+        let l = lab(6.0, 6.0, vec![]);
+        let start = p(3.0, 3.0);
+        assert_eq!(
+            control_loop(&l, start, Compat::V2022),
+            Ok(vec![(1, 1), (2, 1), (2, 0), (1, 0)])
+        );
+        assert_eq!(
+            control_loop(&l, start, Compat::V2026),
+            Err(NoLoop::NeverReturns { col: 1, row: 1 })
+        );
+        // Along the border (the right side always blocked) both orders walk the same loop.
+        let corner = p(1.0, 1.0);
+        assert_eq!(
+            control_loop(&l, corner, Compat::V2026),
+            control_loop(&l, corner, Compat::V2022)
+        );
+        assert_eq!(turn_order(Compat::V2022), [-90, 0, 90]);
+        assert_eq!(turn_order(Compat::V2026), [0, -90, 90]);
     }
 
     #[test]
@@ -151,7 +187,7 @@ mod tests {
         let l = lab(6.0, 2.0, vec![]);
         // From (0,0): (1,0) → right/straight/left: straight to (2,0); at (2,0) all blocked.
         assert_eq!(
-            control_loop(&l, p(1.0, 1.0)),
+            control_loop(&l, p(1.0, 1.0), Compat::V2022),
             Err(NoLoop::DeadEnd { col: 2, row: 0 })
         );
     }
@@ -168,7 +204,7 @@ mod tests {
         ];
         let l = lab(8.0, 4.0, walls);
         assert_eq!(
-            control_loop(&l, p(1.0, 3.0)),
+            control_loop(&l, p(1.0, 3.0), Compat::V2022),
             Err(NoLoop::NeverReturns { col: 0, row: 1 })
         );
     }

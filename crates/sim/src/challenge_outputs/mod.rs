@@ -18,7 +18,7 @@
 //! let start = Point { x: 1.0, y: 1.0 };
 //! assert!(challenge_outputs::reachable(&lab, start, Point { x: 3.0, y: 1.0 }));
 //! assert!(!challenge_outputs::reachable(&lab, start, Point { x: 1.0, y: 3.0 }));
-//! assert!(challenge_outputs::control_loop(&lab, start).is_err());
+//! assert!(challenge_outputs::control_loop(&lab, start, ciberpath_proto::Compat::V2026).is_err());
 //! assert_eq!(challenge_outputs::mapping_out(&lab, start), "   - - \n  |IXX|\n   - - \n");
 //! ```
 
@@ -27,7 +27,7 @@ mod control;
 mod lab_map;
 
 pub use cells::{shortest_cell_path, CellGraph, UNREACHABLE};
-pub use control::{cell_of, control_loop, NoLoop, MAX_LOOP_CELLS};
+pub use control::{cell_of, control_loop, turn_order, NoLoop, MAX_LOOP_CELLS};
 pub use lab_map::{mapping_out, planning_out, PlanningError, MAX_TOUR_BEACONS};
 
 use crate::geometry::{Sight, WallIndex};

@@ -221,12 +221,12 @@ impl Simulator {
         let mut control_loops = Vec::new();
         if options.scoring == ScoringMode::Control {
             for (i, &start) in starts.iter().enumerate() {
-                let path = challenge_outputs::control_loop(&lab, start).map_err(|source| {
-                    Error::NoControlLoop {
+                let path = challenge_outputs::control_loop(&lab, start, options.compat).map_err(
+                    |source| Error::NoControlLoop {
                         slot: i + 1,
                         source,
-                    }
-                })?;
+                    },
+                )?;
                 control_loops.push(path);
             }
         }
