@@ -2,6 +2,11 @@
 //! under `../shared/labs/` parses at the compatibility level it was made for
 //! (`upstream-2026.md` §13), and the 2026 `Row` parser gives every old lab the 2022 walls bit for
 //! bit (§1.2 "Old labs are unaffected").
+//!
+//! The 199 files: 89 labs, 79 grids, 31 parameter files in 26 sets (counted per set in
+//! [`SETS`]). None of them is a file the original cannot read (no unknown element, no number
+//! that does not parse, no discarded `<Wall>`), so each one must load without error or warning;
+//! a broken copy fails with the file, line, element, attribute and value named.
 mod common;
 
 use ciberpath_proto::{Compat, Grid, Lab, Params, Wall};
@@ -124,6 +129,22 @@ fn wall_bits(walls: &[Wall]) -> Vec<(u64, Vec<(u64, u64)>)> {
         .collect()
 }
 
+/// Every lab of `set`, read at 2022 and at 2026.
+fn labs_at_both_levels(set: &str) -> Vec<(String, Lab, Lab)> {
+    files_of(set)
+        .into_iter()
+        .filter(|(_, kind)| *kind == Kind::Lab)
+        .map(|(path, _)| {
+            let bytes = shared_bytes(&path);
+            let at = |compat| {
+                Lab::parse_bytes_at(&bytes, &path, compat).unwrap_or_else(|e| panic!("{e}"))
+            };
+            let (old, new) = (at(Compat::V2022), at(Compat::V2026));
+            (path, old, new)
+        })
+        .collect()
+}
+
 #[test]
 fn every_old_lab_gives_the_same_walls_bit_for_bit_at_both_levels() {
     let mut labs = 0;
@@ -132,15 +153,7 @@ fn every_old_lab_gives_the_same_walls_bit_for_bit_at_both_levels() {
         if compat != Compat::V2022 {
             continue;
         }
-        for (path, kind) in files_of(set) {
-            if kind != Kind::Lab {
-                continue;
-            }
-            let bytes = shared_bytes(&path);
-            let old =
-                Lab::parse_bytes_at(&bytes, &path, Compat::V2022).unwrap_or_else(|e| panic!("{e}"));
-            let new =
-                Lab::parse_bytes_at(&bytes, &path, Compat::V2026).unwrap_or_else(|e| panic!("{e}"));
+        for (path, old, new) in labs_at_both_levels(set) {
             assert_eq!(wall_bits(&old.walls), wall_bits(&new.walls), "{path}");
             assert_eq!(old, new, "{path}");
             labs += 1;
@@ -170,15 +183,7 @@ fn only_the_diagonal_and_floor_line_labs_get_other_corners_at_2026() {
     };
     let mut differing = Vec::new();
     for (set, _, _) in SETS {
-        for (path, kind) in files_of(set) {
-            if kind != Kind::Lab {
-                continue;
-            }
-            let bytes = shared_bytes(&path);
-            let old =
-                Lab::parse_bytes_at(&bytes, &path, Compat::V2022).unwrap_or_else(|e| panic!("{e}"));
-            let new =
-                Lab::parse_bytes_at(&bytes, &path, Compat::V2026).unwrap_or_else(|e| panic!("{e}"));
+        for (path, old, new) in labs_at_both_levels(set) {
             if corner_bits(&old) != corner_bits(&new) {
                 differing.push(path.clone());
             }
@@ -269,6 +274,49 @@ fn line_labs_at_2026_have_lines_and_only_the_border_is_physical() {
     let diagonal = |w: &&Wall| w.corners[0].y != w.corners[1].y;
     let c1_2324 = at("labs/rmi-2324/C1-lab.xml", Compat::V2026);
     assert_eq!(c1_2324.walls.iter().filter(diagonal).count(), 9);
+    // The `/` at row 10, col 33 as a viewer receives it (§1.6, verified on the original).
+    let dump = "\t<Wall Height=\"0\">\n\
+                \t\t<Corner X=\"21.9293\" Y=\"10.0707\"/>\n\
+                \t\t<Corner X=\"22.0707\" Y=\"9.92929\"/>\n\
+                \t\t<Corner X=\"24.0707\" Y=\"11.9293\"/>\n\
+                \t\t<Corner X=\"23.9293\" Y=\"12.0707\"/>\n";
+    assert!(c1_2324.to_xml().contains(dump));
     let old = at("labs/rmi-2324/C1-lab.xml", Compat::V2022);
     assert_eq!(old.walls.iter().filter(diagonal).count(), 0);
+}
+
+#[test]
+fn rmi_2425_c1_keeps_its_short_row_open_under_the_last_two_cells() {
+    // upstream-2026.md §13: Pos 1 is 38 characters and ends in spaces, so its run ends at
+    // col 33 (x = 24); the decorative `XX` of Pos 10 builds nothing.
+    let path = "labs/rmi-2425/C1-lab.xml";
+    for compat in Compat::ALL {
+        let lab = Lab::parse_bytes_at(&shared_bytes(path), path, compat)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let on_y2: Vec<(f64, f64)> = lab
+            .walls
+            .iter()
+            .filter(|w| w.corners[0].y == 1.9 && w.corners[2].y == 2.1)
+            .map(|w| (w.corners[0].x, w.corners[1].x))
+            .collect();
+        assert_eq!(on_y2, [(0.0, 24.0)], "{compat}");
+    }
+}
+
+#[test]
+fn a_broken_official_file_names_file_line_element_attribute_and_value() {
+    let path = "labs/rmi-2223/C1-lab.xml";
+    let text = String::from_utf8_lossy(&shared_bytes(path)).into_owned();
+    let line = 1 + text
+        .lines()
+        .position(|l| l.contains("Height=\"0.0\""))
+        .expect("a line row");
+    let broken = text.replacen("Height=\"0.0\"", "Height=\"zero\"", 1);
+    let err = Lab::parse_at(&broken, path, Compat::V2026).expect_err("unreadable height");
+    assert_eq!(
+        err.to_string(),
+        format!("{path}:{line}: <Row Height=\"zero\">: expected a finite number"),
+    );
+    // 2022 never reads a Row's Height, as the 2022 original.
+    assert!(Lab::parse_at(&broken, path, Compat::V2022).is_ok());
 }

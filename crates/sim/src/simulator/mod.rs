@@ -25,6 +25,10 @@
 //! Randomness: the two GPS offsets are the first two `rand()` values of an unseeded program
 //! (840.1877…, 394.3829…); the generator is then seeded with [`SimOptions::seed`] (`physics.md`
 //! §9, §12). Every draw happens in the order of `physics.md` §12.
+//!
+//! Geometry: the lab's physical walls at [`SimOptions::compat`] (`crate::geometry::solid`; at
+//! 2026 floor lines are not obstacles) are what collisions, IR, the control loop, the maze maps
+//! and the return score's distance graph see; viewers and logs get the whole lab.
 mod check_collisions;
 mod check_in;
 mod commit;
@@ -38,6 +42,8 @@ mod update_state;
 mod update_views;
 mod view_commands;
 
+use std::borrow::Cow;
+
 use ciberpath_proto::{Buttons, Compat, Grid, Lab, LogRobot, Params, Point, RobotState};
 
 pub use check_in::{RefusalReason, RegistrationOutcome};
@@ -45,7 +51,7 @@ pub use check_in::{RefusalReason, RegistrationOutcome};
 use crate::challenge_outputs;
 use crate::cmath::{degrees, PI};
 use crate::error::Error;
-use crate::geometry::WallIndex;
+use crate::geometry::{physical_lab, WallIndex};
 use crate::graph::DistanceFieldCache;
 use crate::rng::GlibcRand;
 use crate::robot::Robot;
@@ -158,6 +164,9 @@ pub struct Simulator {
     walls: WallIndex,
     /// The line sensor's floor test (`upstream-2026.md` §1.4).
     floor: LineFloor,
+    /// The lab without the walls that are not physical at the level, when it has any (as it was
+    /// built: the robots' beacons are not added); `None` means the lab itself.
+    physical: Option<Lab>,
     rng: GlibcRand,
     gps_offset: (f64, f64),
     noise: Noise,
@@ -218,10 +227,15 @@ impl Simulator {
             .iter()
             .map(|p| Point { x: p.x, y: p.y })
             .collect();
+        let physical = match physical_lab(&lab, options.compat) {
+            Cow::Owned(physical) => Some(physical),
+            Cow::Borrowed(_) => None,
+        };
+        let solid = physical.as_ref().unwrap_or(&lab);
         let mut control_loops = Vec::new();
         if options.scoring == ScoringMode::Control {
             for (i, &start) in starts.iter().enumerate() {
-                let path = challenge_outputs::control_loop(&lab, start, options.compat).map_err(
+                let path = challenge_outputs::control_loop(solid, start, options.compat).map_err(
                     |source| Error::NoControlLoop {
                         slot: i + 1,
                         source,
@@ -232,10 +246,10 @@ impl Simulator {
         }
         if options.scoring == ScoringMode::Planning {
             if let Some(&start) = starts.first() {
-                challenge_outputs::planning_out(&lab, start)?;
+                challenge_outputs::planning_out(solid, start)?;
             }
         }
-        let walls = WallIndex::new(&lab);
+        let walls = WallIndex::at(&lab, options.compat);
         let floor = LineFloor::new(&lab);
         let mut startup = GlibcRand::default();
         let gps_offset = (
@@ -258,6 +272,7 @@ impl Simulator {
             options,
             walls,
             floor,
+            physical,
             rng: GlibcRand::new(options.seed),
             gps_offset,
             noise,
