@@ -203,11 +203,15 @@ mod tests {
         let c1 = official("rmi-2122/C1-lab.xml", Compat::V2022);
         let start = p(3.0, 11.0);
         assert_eq!(physical_lab(&pc, Compat::V2026).walls, c1.walls);
-        let c1_loop = control_loop(&c1, start).expect("C1 has a loop");
+        let c1_loop = control_loop(&c1, start, Compat::V2022).expect("C1 has a loop");
         let physical = physical_lab(&pc, Compat::V2026);
-        assert_eq!(control_loop(&physical, start), Ok(c1_loop));
+        // The 2026 turn order walks the same loop here (`upstream-2026.md` §8.2).
+        assert_eq!(control_loop(&physical, start, Compat::V2026), Ok(c1_loop));
         // Taken as obstacles, the lines would change the loop and the map.
-        assert_ne!(control_loop(&pc, start), control_loop(&c1, start));
+        assert_ne!(
+            control_loop(&pc, start, Compat::V2026),
+            control_loop(&c1, start, Compat::V2022)
+        );
         assert_eq!(mapping_out(&physical, start), mapping_out(&c1, start));
         assert_ne!(mapping_out(&pc, start), mapping_out(&c1, start));
         let (ours, theirs) = (
