@@ -133,3 +133,42 @@ fn the_seven_uniforms_come_right_after_the_gps_at_2026() {
 fn there_are_no_line_draws_at_2022() {
     check(Compat::V2022);
 }
+
+/// The floor test with its box shortcut answers as [`Lab::is_inside`] everywhere on the official
+/// line labs (diagonals included), and the true reading at (5, 10, 0°) on rmi-2223 C1 is the
+/// upstream's `0011100` (`upstream-2026.md` §6.2).
+#[test]
+fn the_floor_test_is_the_labs_inside_test_on_the_line_labs() {
+    use crate::kinematics::Pose;
+    use crate::sensors::line::LineFloor;
+    for path in [
+        "rmi-2223/C1-lab.xml",
+        "rmi-2324/C1-lab.xml",
+        "pc-2425/C1-lab.xml",
+    ] {
+        let text = super::common::shared(&format!("labs/{path}"));
+        let lab = Lab::parse_at(&text, path, Compat::V2026).expect("a 2026 lab");
+        let floor = LineFloor::new(&lab);
+        let mut inside = 0;
+        for i in 0..=280 * 4 {
+            for j in 0..=140 * 4 {
+                // A 0.025 grid, offset so points also fall on the lines' edges (0.1 multiples).
+                let p = ciberpath_proto::Point {
+                    x: f64::from(i) * 0.025,
+                    y: f64::from(j) * 0.025,
+                };
+                assert_eq!(floor.is_inside(p), lab.is_inside(p), "{path} at {p:?}");
+                inside += usize::from(lab.is_inside(p));
+            }
+        }
+        assert!(inside > 1000, "{path}: the lines cover some of the floor");
+    }
+    let text = super::common::shared("labs/rmi-2223/C1-lab.xml");
+    let lab = Lab::parse_at(&text, "rmi-2223 C1", Compat::V2026).expect("a 2026 lab");
+    let reading = LineFloor::new(&lab).true_reading(Pose {
+        x: 5.0,
+        y: 10.0,
+        theta: 0.0,
+    });
+    assert_eq!(reading.value_text(), "0011100");
+}
