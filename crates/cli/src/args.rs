@@ -16,8 +16,8 @@ use ciberpath_proto::Compat;
 #[derive(Debug, Clone, Copy, clap::Args)]
 pub struct CompatArg {
     /// The original simulator to follow: 2026, the maintained upstream (line sensor in every
-    /// Measures, 7 more draws per robot per step, line labs, <Reset/>), or 2022, v2.2.7 (the
-    /// Pathfinder challenge's version).
+    /// Measures, 7 more draws per robot per step, line labs, the viewers' Reset), or 2022,
+    /// v2.2.7 (the Pathfinder challenge's version).
     #[arg(long, value_name = "2022|2026", default_value_t = Compat::V2026,
           value_parser = compat_level)]
     pub compat: Compat,

@@ -87,7 +87,7 @@ pub struct SimOptions {
     /// Seed of the noise generator (`srand` after the GPS offsets are drawn).
     pub seed: u32,
     /// The version of the original to follow (`upstream-2026.md`): at 2026 the line sensor is
-    /// drawn, sent and logged ([`crate::sensors`]).
+    /// drawn, sent and logged (`upstream-2026.md` §4.3).
     pub compat: Compat,
 }
 
