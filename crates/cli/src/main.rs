@@ -556,7 +556,7 @@ mod tests {
         for bad in [
             &["agent", "-c", "4"][..],
             &["agent", "-s", "1,1"],
-            &["serve", "--scoring", "4"],
+            &["serve", "--scoring", "8"],
         ] {
             let mut full = vec!["ciberpath"];
             full.extend_from_slice(bad);

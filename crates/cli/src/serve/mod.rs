@@ -424,7 +424,7 @@ impl Server {
         self.robot_actions();
         self.log_record()?;
         self.check_in()?;
-        self.view_commands();
+        self.view_commands()?;
         self.sim.step();
         if let Some(recording) = self.recording.as_mut() {
             recording.stepped(&self.sim);

@@ -76,7 +76,7 @@ pub struct SimOptions {
     /// Seed of the noise generator (`srand` after the GPS offsets are drawn).
     pub seed: u32,
     /// The version of the original to follow (`upstream-2026.md`): at 2026 the line sensor is
-    /// drawn, sent and logged (`crate::sensors`).
+    /// drawn, sent and logged (`upstream-2026.md` §4.3).
     pub compat: Compat,
 }
 
@@ -232,7 +232,7 @@ impl Simulator {
             Cow::Borrowed(_) => None,
         };
         let solid = physical.as_ref().unwrap_or(&lab);
-        let control_loops = reference_loops(&lab, solid, &starts, options.scoring)?;
+        let control_loops = reference_loops(&lab, solid, &starts, options.scoring, options.compat)?;
         check_reference_files(&lab, solid, &starts, options.scoring)?;
         let walls = WallIndex::at(&lab, options.compat);
         let line_walls = matches!(
@@ -446,6 +446,7 @@ fn reference_loops(
     solid: &Lab,
     starts: &[Point],
     scoring: ScoringMode,
+    compat: Compat,
 ) -> Result<Vec<Vec<LabCell>>, Error> {
     let line_loop = match scoring {
         ScoringMode::Control => {
@@ -453,7 +454,7 @@ fn reference_loops(
                 .iter()
                 .enumerate()
                 .map(|(i, &start)| {
-                    challenge_outputs::control_loop(solid, start).map_err(|source| {
+                    challenge_outputs::control_loop(solid, start, compat).map_err(|source| {
                         Error::NoControlLoop {
                             slot: i + 1,
                             source,
