@@ -68,7 +68,9 @@ fn merge_takes_every_shard_of_one_bench_once_and_nothing_else() {
         whole.starts_with("{\"bench\": {\"cases\":5,\"case_list\":\"fnv1a64:"),
         "{whole}"
     );
-    assert!(whole.contains("\"param\":null,\"seeds\":1},\n\"shard\": null,\n\"runs\": [\n"));
+    assert!(whole.contains(
+        "\"param\":null,\"seeds\":1,\"compat\":\"2026\"},\n\"shard\": null,\n\"runs\": [\n"
+    ));
     for i in 0..4 {
         let shard = bench(&["--shard", &format!("{i}/4")], &format!("s{i}.json"));
         assert!(

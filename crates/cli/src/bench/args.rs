@@ -186,6 +186,7 @@ impl BenchRunArgs {
             param: param_bytes.map(|b| shard::Digest::default().field(&b).text()),
             seeds: self.seeds,
             agent: self.external.agent.clone(),
+            compat: self.compat.compat.year().to_string(),
         };
         if let Some(shard) = self.shard {
             cases.retain(|case| shard.holds(case.index));

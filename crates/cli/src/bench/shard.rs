@@ -102,6 +102,15 @@ pub struct BenchIdentity {
     /// `--agent CMD` as given; absent for our agent in process (so its files read as before).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub agent: Option<String>,
+    /// `--compat`, the year (`"2022"` or `"2026"`); files written before the level existed
+    /// read as `"2022"`, the only level there was.
+    #[serde(default = "level_before_compat")]
+    pub compat: String,
+}
+
+/// The level of a bench file that does not record one.
+fn level_before_compat() -> String {
+    ciberpath_proto::Compat::V2022.year().to_string()
 }
 
 impl BenchIdentity {
@@ -132,6 +141,12 @@ impl BenchIdentity {
             what.push(format!(
                 "seeds 1 to {} against 1 to {}",
                 self.seeds, other.seeds
+            ));
+        }
+        if self.compat != other.compat {
+            what.push(format!(
+                "--compat {} against --compat {}",
+                self.compat, other.compat
             ));
         }
         if self.agent != other.agent {
@@ -312,6 +327,7 @@ mod tests {
             param: None,
             seeds: 2,
             agent: None,
+            compat: "2026".into(),
         }
     }
 
@@ -427,6 +443,14 @@ mod tests {
         assert_eq!(
             a.difference(&b).as_deref(),
             Some("the built-in parameters against a --param file, seeds 1 to 2 against 1 to 3")
+        );
+        let old = BenchIdentity {
+            compat: "2022".into(),
+            ..a.clone()
+        };
+        assert_eq!(
+            a.difference(&old).as_deref(),
+            Some("--compat 2026 against --compat 2022")
         );
     }
 }
