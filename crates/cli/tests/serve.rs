@@ -241,6 +241,32 @@ fn lockstep_does_not_wait_for_ever_for_a_silent_agent() {
 }
 
 #[test]
+fn lockstep_does_not_pace_the_start_for_an_agent_that_answers() {
+    // CycleTime 1 s: paced like real time, the registration, the Stop and Start steps and the
+    // first running step would take about 3 s. An agent that answers every Measures, also
+    // before the start, gets to Time 3 at once.
+    let dir = tempfile::tempdir().expect("tmp");
+    let params = quiet_params(dir.path(), r#"CycleTime="1000""#);
+    let server = ServeProcess::start(&["--param", &params, "--sync", "--autostart", "1"]);
+    let mut client = Client::new();
+    let began = Instant::now();
+    client.register(server.addr, ROBOT);
+    loop {
+        let text = client.next_text();
+        assert!(text.starts_with("<Measures"), "{text}");
+        client.act(r#"<Actions LeftMotor="0" RightMotor="0"/>"#);
+        if time_of(&text) >= 3 {
+            break;
+        }
+    }
+    let elapsed = began.elapsed();
+    assert!(
+        elapsed < Duration::from_millis(900),
+        "Time 3 after {elapsed:?}: a step waited for its CycleTime"
+    );
+}
+
+#[test]
 fn real_time_mode_paces_steps_at_cycle_time_even_with_an_eager_agent() {
     let dir = tempfile::tempdir().expect("tmp");
     let params = quiet_params(dir.path(), r#"CycleTime="20""#);

@@ -14,8 +14,9 @@
 //!
 //! Pacing: in real time a step runs every CycleTime ms. With `--sync`, while robots are running,
 //! the next step runs as soon as every running robot has answered the last Measures, and at the
-//! latest CycleTime ms after the previous step; before Start and after the end it paces like real
-//! time.
+//! latest CycleTime ms after the previous step (`--sync-wait`); before Start it runs as soon as a
+//! registration is queued or every registered robot has answered, else paced like real time, and
+//! after the end it paces like real time.
 //!
 //! Deliberate differences from the original, each for robustness against bad input: a registration
 //! that fails to parse is dropped without holding back the ones queued behind it; datagrams on a
@@ -352,11 +353,28 @@ impl Server {
         }
     }
 
-    /// True when `--sync`, the simulation is running, and every running robot has answered.
+    /// True when `--sync` and the next step need not wait: while running, every running robot
+    /// has answered; before Start, a registration is queued (nobody registered yet) or every
+    /// registered robot has answered (a robot that does not answer before Start waits for the
+    /// pacing deadline instead, as in real time).
     fn lockstep_ready(&self) -> bool {
-        if !self.config.sync || self.sim.state() != SimState::Running {
+        if !self.config.sync {
             return false;
         }
+        let all_answered =
+            || !self.robots.is_empty() && self.robots.values().all(|link| link.answered);
+        match self.sim.state() {
+            // The step of the Start command runs before the robots do: they start moving at the
+            // next step, so until one runs, the registered robots' answers are waited for.
+            SimState::Running => self.running_robots_answered().unwrap_or_else(all_answered),
+            SimState::Init => !self.receptionist.queue.is_empty(),
+            SimState::Stopped => all_answered(),
+            SimState::Finished => false,
+        }
+    }
+
+    /// Whether every running robot has answered the last Measures; `None` when none runs.
+    fn running_robots_answered(&self) -> Option<bool> {
         let views = self.sim.robot_views();
         let mut any_running = false;
         for view in &views {
@@ -364,11 +382,11 @@ impl Server {
                 any_running = true;
                 match self.robots.get(&view.id) {
                     Some(link) if link.answered => {}
-                    _ => return false,
+                    _ => return Some(false),
                 }
             }
         }
-        any_running
+        any_running.then_some(true)
     }
 
     fn drain(&mut self, token: Token) {
