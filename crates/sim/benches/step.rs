@@ -8,14 +8,16 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
-use ciberpath_proto::{Actions, Grid, Lab, Params, Registration, RequestedId, RobotRegistration};
+use ciberpath_proto::{
+    Actions, Compat, Grid, Lab, Params, Registration, RequestedId, RobotRegistration,
+};
 use ciberpath_sim::{RegistrationOutcome, SimOptions, SimState, Simulator};
 
 fn shared(path: &str) -> String {
     ciberpath_testdata::text(path)
 }
 
-fn running_simulator() -> Simulator {
+fn running_simulator(compat: Compat) -> Simulator {
     let lab = Lab::parse(&shared("labs/rmi-2122/C2-lab.xml"), "C2-lab.xml").expect("C2 lab");
     let grid = Grid::parse(&shared("labs/rmi-2122/C2-grid.xml"), "C2-grid.xml").expect("C2 grid");
     let mut params = Params::default()
@@ -26,7 +28,11 @@ fn running_simulator() -> Simulator {
     params.beacon_sensor = true;
     params.compass_sensor = true;
     params.compass_noise = 2.0;
-    let mut sim = Simulator::new(lab, grid, params, SimOptions::default()).expect("simulator");
+    let options = SimOptions {
+        compat,
+        ..SimOptions::default()
+    };
+    let mut sim = Simulator::new(lab, grid, params, options).expect("simulator");
     let robot = Registration::Robot(RobotRegistration {
         id: RequestedId::Auto,
         name: Some("bench".into()),
@@ -41,7 +47,15 @@ fn running_simulator() -> Simulator {
 }
 
 fn bench_step(c: &mut Criterion) {
-    let mut sim = running_simulator();
+    // `step` at 2022 (the figure the README has always given), `step_2026` with the line
+    // sensor's 7 draws and floor tests.
+    for (name, compat) in [("step", Compat::V2022), ("step_2026", Compat::V2026)] {
+        bench_step_at(c, name, compat);
+    }
+}
+
+fn bench_step_at(c: &mut Criterion, name: &str, compat: Compat) {
+    let mut sim = running_simulator(compat);
     let forward = Actions {
         left_motor: Some(0.15),
         right_motor: Some(0.14),
@@ -52,7 +66,7 @@ fn bench_step(c: &mut Criterion) {
         right_motor: Some(-0.05),
         ..Actions::default()
     };
-    c.bench_function("step", |b| {
+    c.bench_function(name, |b| {
         b.iter(|| {
             let front = sim.ir_value(1, 0).unwrap_or(0.0);
             let actions = if front > 1.6 { &turn } else { &forward };
