@@ -278,6 +278,15 @@ impl ExternalAgent {
         let began = Instant::now();
         let files = RunFiles::new(&self.run_dir, &case.name, seed);
         files.prepare(case)?;
+        let record = record_dir.map(|dir| crate::bench::recording_file(dir, &case.name, seed));
+        if let Some(folder) = record.as_deref().and_then(Path::parent) {
+            make_folder(folder)?;
+        }
+        let options = SimOptions {
+            scoring: ScoringMode::Competitive,
+            seed,
+            compat: case.scenario.compat,
+        };
         let slot = slots.take();
         let mut last_error = None;
         let mut bound = None;
@@ -291,17 +300,9 @@ impl ExternalAgent {
                 sync_wait: self.sync_wait,
                 quiet: true,
                 output_dir: files.dir.clone(),
-                record: record_dir.map(|dir| crate::bench::recording_file(dir, &case.name, seed)),
+                record: record.clone(),
                 agent_map: record_dir.map(|_| files.map.clone()),
                 ..ServeConfig::default()
-            };
-            if let Some(folder) = config.record.as_deref().and_then(Path::parent) {
-                make_folder(folder)?;
-            }
-            let options = SimOptions {
-                scoring: ScoringMode::Competitive,
-                seed,
-                compat: case.scenario.compat,
             };
             if address.port() == 0 {
                 if let Some(error) = &last_error {

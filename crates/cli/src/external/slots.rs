@@ -96,19 +96,12 @@ impl Slot<'_> {
 }
 
 /// Whether `error` says the address is taken (or cannot be had here), so that the next
-/// candidate address is worth trying.
+/// candidate address is worth trying: the server reports those as [`CliError::Bind`]
+/// (`serve::startup::explain_bind_error`), every other socket error as `Net`.
+///
+/// [`CliError::Bind`]: crate::error::CliError::Bind
 pub fn address_unavailable(error: &crate::error::CliError) -> bool {
-    use std::io::ErrorKind;
-    match error {
-        crate::error::CliError::Bind { source, .. }
-        | crate::error::CliError::Net { source, .. } => {
-            matches!(
-                source.kind(),
-                ErrorKind::AddrInUse | ErrorKind::AddrNotAvailable | ErrorKind::PermissionDenied
-            )
-        }
-        _ => false,
-    }
+    matches!(error, crate::error::CliError::Bind { .. })
 }
 
 impl Drop for Slot<'_> {
