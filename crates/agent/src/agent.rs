@@ -152,6 +152,12 @@ impl Agent {
         }
     }
 
+    /// The command in force (the one the last cycle's powers came from, or the next to run),
+    /// for reports.
+    pub fn command(&self) -> Option<&Command> {
+        self.commands.first()
+    }
+
     /// Whether the mission is over (EndLed asked for).
     pub fn finished(&self) -> bool {
         self.decider.progress().state == State::Done
@@ -217,10 +223,10 @@ impl Agent {
                 return Wheels::STOP;
             };
             if command == Command::Stop {
-                // A hold lasts one whole cycle, so what was decided with it (an LED) is sent
-                // while the robot stands still.
+                // A hold lasts one whole cycle, braking to a standstill, so what was decided
+                // with it (an LED) is sent while the robot stands still.
                 self.commands.remove(0);
-                return Wheels::STOP;
+                return control(&command, pose, estimate.motor_outputs, &params).wheels();
             }
             // The last run of the commands, to a stop: the next decision may be taken ahead.
             if let Command::Move {
@@ -255,7 +261,8 @@ impl Agent {
 
     /// The plan stage, the only writer of the commands: `intent` replaces the commands in force.
     fn plan(&mut self, intent: &Intent) {
-        self.commands = commands_for(intent);
+        let map = &self.map;
+        self.commands = commands_for(intent, |cell| map.is_visited(cell));
     }
 
     /// The control parameters for this cycle: where no wall has been measured for a while (an

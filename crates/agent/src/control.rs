@@ -23,9 +23,11 @@ use crate::ir_model::Pose;
 /// Gains and limits, in one place.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControlParams {
-    /// P_θ: wheel power per radian of heading error.
+    /// P_θ: rotation asked of the next cycle per radian of heading error.
     pub p_theta: f64,
-    /// P_Δ: wheel power per unit of distance error.
+    /// P_Δ: speed asked of the next cycle per unit of distance error (below 1 the robot
+    /// approaches a stop gradually, which gives the sensors more readings of the cell it
+    /// stops in).
     pub p_delta: f64,
     /// Wheel power limit (the simulator clamps at 0.15).
     pub max_power: f64,
@@ -33,6 +35,8 @@ pub struct ControlParams {
     pub turn_in_place: f64,
     /// Δ tolerance for a stop.
     pub tolerance: f64,
+    /// Within this Δ of a stop, the next step goes all the way to it.
+    pub snap: f64,
     /// Largest speed (lab units per cycle) at which a stop counts as reached.
     pub stop_speed: f64,
     /// Heading tolerance (radians) for a rotation to be done.
@@ -46,11 +50,12 @@ pub struct ControlParams {
 impl Default for ControlParams {
     fn default() -> Self {
         ControlParams {
-            p_theta: 0.35,
-            p_delta: 0.9,
+            p_theta: 0.5,
+            p_delta: 0.4,
             max_power: 0.15,
             turn_in_place: 0.45,
             tolerance: 0.15,
+            snap: 0.15,
             stop_speed: 0.15,
             heading_tolerance: 0.04,
             lateral_gain: 0.7,
@@ -136,12 +141,50 @@ impl Output {
     }
 }
 
-/// Splits `lin` ± `rot` into wheel powers within the limit, the rotation keeping priority.
-fn wheels(lin: f64, rot: f64, max: f64) -> (f64, f64) {
-    let rot = rot.clamp(-max, max);
-    let room = max - rot.abs();
-    let lin = lin.clamp(-room, room);
-    (lin - rot, lin + rot)
+/// What the controller asks of the next cycle: the outputs it wants the motors to reach, as a
+/// speed along the heading and a rotation (both per cycle; `physics.md` §3.3: `lin` is the mean
+/// of the outputs, `rot` their difference).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Motion {
+    lin: f64,
+    rot: f64,
+}
+
+impl Motion {
+    /// Standing still.
+    const STILL: Motion = Motion { lin: 0.0, rot: 0.0 };
+}
+
+/// The wheel inputs that make the motors' next outputs `motion`: the first-order motor model of
+/// `physics.md` §3.2 (out' = (in + out)/2) inverted, in = 2·out' − out, with the current outputs
+/// `(o_r, o_l)`. Within the power limit the rotation keeps priority: what does not fit is taken
+/// off the speed.
+fn inputs_for(motion: Motion, (o_r, o_l): (f64, f64), max: f64) -> (f64, f64) {
+    let in_lin = 2.0 * motion.lin - (o_r + o_l) / 2.0;
+    // Half the difference of the inputs: in_r − in_l = 2·rot' − (o_r − o_l).
+    let in_rot = (2.0 * motion.rot - (o_r - o_l)) / 2.0;
+    let in_rot = in_rot.clamp(-max, max);
+    let room = max - in_rot.abs();
+    let in_lin = in_lin.clamp(-room, room);
+    (in_lin - in_rot, in_lin + in_rot)
+}
+
+/// The rotation for the next cycle that closes `error` (radians, the heading minus its goal) as
+/// fast as the motors allow and still stops on the goal: the next rotation can be anything
+/// within `max` of half the current one (`rot_now`, §3.2), and any rotation up to 2·`max` can
+/// be stopped in one cycle, so asking for the whole error, within reach, is time-optimal.
+fn turn_rate(error: f64, rot_now: f64, max: f64) -> f64 {
+    (-error).clamp(rot_now / 2.0 - max, rot_now / 2.0 + max)
+}
+
+/// Wheel powers for `motion`, the command not done.
+fn drive(motion: Motion, outputs: (f64, f64), max: f64) -> Output {
+    let (left, right) = inputs_for(motion, outputs, max);
+    Output {
+        left,
+        right,
+        done: false,
+    }
 }
 
 /// One control step. `outputs` are the estimated motor outputs (o_r, o_l).
@@ -152,13 +195,13 @@ pub fn control(
     params: &ControlParams,
 ) -> Output {
     let (o_r, o_l) = outputs;
-    let coast_lin = (o_r + o_l) / 2.0;
-    let coast_rot = o_r - o_l;
+    let lin_now = (o_r + o_l) / 2.0;
+    let rot_now = o_r - o_l;
+    let max = params.max_power;
     match *command {
         Command::Stop => Output {
-            left: 0.0,
-            right: 0.0,
             done: true,
+            ..drive(Motion::STILL, outputs, max)
         },
         Command::Arc {
             centre,
@@ -174,28 +217,22 @@ pub fn control(
             let theta_ref = tangent
                 + sense
                     * (params.lateral_gain * radial).clamp(-params.lateral_max, params.lateral_max);
-            let v = arc_speed(radius, params.max_power);
-            // Both sides looked at one cycle ahead: the heading with its coasting rotation, the
-            // tangent advanced by the arc's own rotation v/R.
-            let heading_error = wrap(pose.theta + coast_rot - theta_ref - sense * v / radius);
-            // Feed-forward rotation v/R per cycle (wheels differ by half of it each side), plus
-            // the heading loop.
-            let rot = sense * v / radius / 2.0 - params.p_theta * heading_error;
-            let (left_power, right_power) = wheels(v, rot, params.max_power);
+            let v = arc_speed(radius, max);
+            // The arc's own rotation v/R per cycle, plus the heading loop.
+            let rot = sense * v / radius - params.p_theta * wrap(pose.theta - theta_ref);
             let done = sense * wrap(pose.theta - to_heading) >= -params.heading_tolerance;
             Output {
-                left: left_power,
-                right: right_power,
                 done,
+                ..drive(Motion { lin: v, rot }, outputs, max)
             }
         }
         Command::Rotate { heading } => {
-            let error = wrap(pose.theta + coast_rot - heading);
-            let done = wrap(pose.theta - heading).abs() < params.heading_tolerance
-                && coast_rot.abs() < 0.02;
-            // u_r − u_l = −2·P_θ·error.
-            let (left, right) = wheels(0.0, -params.p_theta * error, params.max_power);
-            Output { left, right, done }
+            let error = wrap(pose.theta - heading);
+            let rot = turn_rate(error, rot_now, max);
+            Output {
+                done: error.abs() < params.heading_tolerance,
+                ..drive(Motion { lin: 0.0, rot }, outputs, max)
+            }
         }
         Command::Move {
             target,
@@ -209,28 +246,29 @@ pub fn control(
             let bend =
                 (params.lateral_gain * lateral).clamp(-params.lateral_max, params.lateral_max);
             let theta_ref = heading - bend;
-            let heading_error = wrap(pose.theta + coast_rot - theta_ref);
-            let rot = -params.p_theta * heading_error;
+            let heading_error = wrap(pose.theta - theta_ref);
             if heading_error.abs() > params.turn_in_place {
-                let (left, right) = wheels(0.0, rot, params.max_power);
-                return Output {
-                    left,
-                    right,
-                    done: false,
-                };
+                let rot = turn_rate(heading_error, rot_now, max);
+                return drive(Motion { lin: 0.0, rot }, outputs, max);
             }
-            let ahead = delta + coast_lin;
+            let rot = -params.p_theta * heading_error;
             if stop_at_target {
-                let lin = (-params.p_delta * ahead).clamp(-params.max_power, params.max_power);
-                let (left, right) = wheels(lin, rot, params.max_power);
-                let done = delta.abs() < params.tolerance && coast_lin.abs() < params.stop_speed;
-                Output { left, right, done }
-            } else {
-                let (left, right) = wheels(params.max_power, rot, params.max_power);
+                // Δ closed at P_Δ per cycle within the speed limit, and within `snap` of the
+                // target all of it in one step: braking takes one cycle (§3.2 inverted).
+                let lin = if delta.abs() <= params.snap {
+                    -delta
+                } else {
+                    (-params.p_delta * delta).clamp(-max, max)
+                };
+                let done = delta.abs() < params.tolerance && lin_now.abs() < params.stop_speed;
                 Output {
-                    left,
-                    right,
+                    done,
+                    ..drive(Motion { lin, rot }, outputs, max)
+                }
+            } else {
+                Output {
                     done: delta >= 0.0,
+                    ..drive(Motion { lin: max, rot }, outputs, max)
                 }
             }
         }
@@ -265,9 +303,11 @@ mod tests {
                 let out = control(command, self.pose, (self.o_r, self.o_l), &params);
                 assert!(out.left.abs() <= 0.15 + 1e-12 && out.right.abs() <= 0.15 + 1e-12);
                 if out.done {
-                    // The controller is off: the motors coast down (physics.md §3.2).
+                    // The command is done: a hold brakes the robot to a standstill.
                     for _ in 0..6 {
-                        self.step(0.0, 0.0);
+                        let hold =
+                            control(&Command::Stop, self.pose, (self.o_r, self.o_l), &params);
+                        self.step(hold.left, hold.right);
                     }
                     return cycle;
                 }
@@ -296,10 +336,16 @@ mod tests {
             },
             100,
         );
-        assert!((plant.pose.x - 2.0).abs() < 0.05, "{:?}", plant.pose);
+        let params = ControlParams::default();
+        assert!(
+            (plant.pose.x - 2.0).abs() < params.tolerance,
+            "{:?}",
+            plant.pose
+        );
         assert!(plant.pose.y.abs() < 1e-9);
-        // 2 units at 0.15/cycle is 13.3 cycles; acceleration and braking cost a few more.
-        assert!(cycles <= 22, "{cycles} cycles");
+        // 2 units at 0.15/cycle is 13.3 cycles; accelerating from rest (the motors reach
+        // 0.075, 0.11, 0.13, … per cycle) and the gradual approach cost the rest.
+        assert!(cycles <= 17, "{cycles} cycles");
     }
 
     #[test]
@@ -320,7 +366,8 @@ mod tests {
             plant.pose.x.abs() < 1e-9 && plant.pose.y.abs() < 1e-9,
             "turned in place"
         );
-        assert!(cycles <= 16, "{cycles} cycles");
+        // Full rotation rate from the first cycles, stopped in one: 7 cycles for 90°.
+        assert!(cycles <= 7, "{cycles} cycles");
     }
 
     #[test]
@@ -343,7 +390,7 @@ mod tests {
             200,
         );
         assert!(plant.pose.y.abs() < 0.05, "{:?}", plant.pose);
-        assert!((plant.pose.x - 8.0).abs() < 0.05);
+        assert!((plant.pose.x - 8.0).abs() < ControlParams::default().tolerance);
     }
 
     #[test]

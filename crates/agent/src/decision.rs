@@ -2,16 +2,19 @@
 //! ([`crate::plan::commands`]). It holds the [`Mission`] and asks it at three moments:
 //!
 //! * **On the map update** ([`Decider::react`]): after a collision, back off to the centre of
-//!   the cell before deciding again (a decision waiting for an arrival no longer holds); on the
-//!   token just found, stop on its centre so that the simulator registers the visit there.
-//! * **When the commands have run out** ([`Decider::next`]): the decision taken on the approach
-//!   to this cell, if any; else, while a side of the robot's cell is Unknown, turn to look at it
-//!   (the front sensor tells a wall from a passage best), at most [`LOOKS_PER_SIDE`] times per
-//!   side, a side that stays unknown being left to the mission; else the mission's decision.
+//!   the cell before deciding again; on the token just found, stop on its centre so that the
+//!   simulator registers the visit there.
+//! * **When the commands have run out** ([`Decider::next`]): while a side of the robot's cell is
+//!   Unknown, turn to look at it (the front sensor tells a wall from a passage best), at most
+//!   [`LOOKS_PER_SIDE`] times per side, a side that stays unknown being left to the mission;
+//!   else the mission's decision.
 //! * **On the approach to the end of the last run** ([`Decider::ahead`]), within
-//!   [`DECIDE_AHEAD`] of its target and once that cell's sides are all known: the mission's
-//!   decision, taken at once when it goes straight on and switches no LED, so that the robot
-//!   does not stop; otherwise kept for the arrival.
+//!   [`DECIDE_AHEAD`] of its target, near its line, and once that cell's sides are all known:
+//!   the mission's decision *tried* on a copy of the mission, and taken (the copy kept) when it
+//!   switches no LED, leaves the mission's state as it is (a cell not visited yet may still hold
+//!   the token, which the copy could not know), and goes straight on, or turns a quarter with
+//!   room for an arc ([`Intent::Continue`]), so that the robot does not stop. Otherwise the copy
+//!   is dropped and the decision is left for the arrival, once per cell.
 //!
 //! Every mission decision taken switches its LEDs and counts in the [`Progress`] figures.
 use std::collections::BTreeMap;
@@ -22,10 +25,13 @@ use crate::ir_model::Pose;
 use crate::map::{Cell, Dir, GridMap, MapUpdate};
 use crate::mission::{Decision, Led, Mission, MissionOptions, State};
 use crate::perception::nearest_dir;
-use crate::plan::Intent;
+use crate::plan::{Intent, ARC_START_MARGIN, MIN_CORNER_RADIUS, UNVISITED_CORNER_RADIUS};
 
-/// How far before the end of a run (lab units) the next decision is taken.
-pub const DECIDE_AHEAD: f64 = 0.45;
+/// How far before the end of a run (lab units) the next decision may be taken: room for an arc
+/// of the largest radius in a cell not visited yet, and its start margin.
+pub const DECIDE_AHEAD: f64 = UNVISITED_CORNER_RADIUS + ARC_START_MARGIN + 0.6;
+/// Largest offset (lab units) from the run's line at which the decision is taken ahead.
+const ON_LINE: f64 = 0.3;
 /// Turns to look at one unknown side of a cell before it is left to the mission.
 pub const LOOKS_PER_SIDE: u32 = 2;
 
@@ -50,8 +56,8 @@ pub struct Progress {
 #[derive(Debug, Clone)]
 pub struct Decider {
     mission: Mission,
-    /// A decision taken on the approach to a cell, to take on arrival.
-    pending: Option<(Cell, Decision)>,
+    /// The cell whose decision was tried on the approach and left for the arrival.
+    declined: Option<Cell>,
     /// How often the robot turned to look at each unknown side of a cell.
     looks: BTreeMap<(Cell, Dir), u32>,
     leds: Leds,
@@ -63,7 +69,7 @@ impl Decider {
     pub fn new(options: MissionOptions) -> Decider {
         Decider {
             mission: Mission::new(options),
-            pending: None,
+            declined: None,
             looks: BTreeMap::new(),
             leds: Leds::default(),
             progress: Progress {
@@ -97,7 +103,6 @@ impl Decider {
     pub fn react(&mut self, update: &MapUpdate, pose: Pose) -> Option<Intent> {
         let mut intent = None;
         if let Some(bump) = update.bump {
-            self.pending = None;
             intent = Some(Intent::Centre {
                 cell: bump.cell,
                 facing: bump.ahead,
@@ -115,13 +120,8 @@ impl Decider {
     /// The next intent when the commands have run out, at the estimated `pose` in cycle `time`:
     /// see the module documentation. `None` when the pose is outside any cell.
     pub fn next(&mut self, map: &GridMap, pose: Pose, time: u32) -> Option<Intent> {
-        let here = Cell::containing(pose.x, pose.y);
-        if let Some((cell, decision)) = self.pending.take() {
-            if Some(cell) == here {
-                return Some(self.take(decision, time));
-            }
-        }
-        let robot = here?;
+        let robot = Cell::containing(pose.x, pose.y)?;
+        self.declined = None;
         if let Some(&side) = map.unknown_sides(robot).first() {
             let looks = self.looks.entry((robot, side)).or_insert(0);
             if *looks < LOOKS_PER_SIDE {
@@ -139,8 +139,7 @@ impl Decider {
 
     /// On the last run of the commands, a stop at `target` along `heading`, at the estimated
     /// `pose` in cycle `time`: the intent to take at once when the next decision goes straight
-    /// on, else `None` (the decision, if one was taken, waits for the arrival). See the module
-    /// documentation.
+    /// on, or turns a quarter with room for an arc; else `None`. See the module documentation.
     pub fn ahead(
         &mut self,
         map: &GridMap,
@@ -149,28 +148,41 @@ impl Decider {
         pose: Pose,
         time: u32,
     ) -> Option<Intent> {
-        if self.pending.is_some() {
-            return None;
-        }
         let end = Cell::containing(target[0], target[1])?;
-        if Cell::containing(pose.x, pose.y) != Some(end) {
-            return None;
-        }
         let (s, c) = heading.sin_cos();
         let remaining = (target[0] - pose.x) * c + (target[1] - pose.y) * s;
-        if remaining > DECIDE_AHEAD || !map.unknown_sides(end).is_empty() {
+        let across = (pose.y - target[1]) * c - (pose.x - target[0]) * s;
+        if self.declined == Some(end)
+            || remaining > DECIDE_AHEAD
+            || across.abs() > ON_LINE
+            || !map.unknown_sides(end).is_empty()
+        {
             return None;
         }
+        self.declined = Some(end);
         let dir = nearest_dir(heading);
         let token_seen = map.token() == Some(end);
-        let decision = self.mission.decide(map, end, dir, token_seen);
-        let straight_on = decision.leds.is_empty()
-            && decision.path.len() >= 2
-            && end.dir_to(decision.path[1]) == Some(dir);
-        if straight_on {
+        let mut trial = self.mission.clone();
+        let decision = trial.decide(map, end, dir, token_seen);
+        if !decision.leds.is_empty() || decision.state != self.mission.state() {
+            return None;
+        }
+        let next = decision.path.get(1).and_then(|&cell| end.dir_to(cell));
+        let quarter = next.is_some_and(|next| next == dir.left() || next == dir.right());
+        if next == Some(dir) {
+            self.mission = trial;
             Some(self.take(decision, time))
+        } else if quarter && remaining - ARC_START_MARGIN >= MIN_CORNER_RADIUS {
+            self.mission = trial;
+            let Intent::Follow(path) = self.take(decision, time) else {
+                return None;
+            };
+            Some(Intent::Continue {
+                path,
+                arrival: dir,
+                room: remaining,
+            })
         } else {
-            self.pending = Some((end, decision));
             None
         }
     }
@@ -292,7 +304,7 @@ mod tests {
     }
 
     #[test]
-    fn a_straight_continuation_is_taken_ahead_and_a_turn_waits_for_the_arrival() {
+    fn a_straight_continuation_is_taken_ahead_and_an_led_waits_for_the_arrival() {
         // The start and (0, 1) known; East of (0, 1) open into the unvisited (0, 2).
         let mut fresh = GridMap::new();
         for col in 0..=1 {
@@ -304,9 +316,14 @@ mod tests {
         }
         fresh.observe(Cell::START, Dir::West, Wall::Closed);
         let mut decider = Decider::new(MissionOptions::default());
-        // Too far from the target yet: nothing decided.
+        // Too far from the target yet, or off its line: nothing decided.
+        let far = 2.0 - DECIDE_AHEAD - 0.1;
         assert_eq!(
-            decider.ahead(&fresh, [2.0, 0.0], 0.0, pose(1.2, 0.0, 0.0), 3),
+            decider.ahead(&fresh, [2.0, 0.0], 0.0, pose(far, 0.0, 0.0), 3),
+            None
+        );
+        assert_eq!(
+            decider.ahead(&fresh, [2.0, 0.0], 0.0, pose(1.7, 0.5, 0.0), 3),
             None
         );
         assert_eq!(decider.progress().decisions, 0);
@@ -317,24 +334,65 @@ mod tests {
         );
         assert_eq!(decider.progress().decisions, 1);
         // Approaching the token at the corridor's dead end: the decision (VisitingLed on, stay)
-        // switches an LED, so it is kept for the arrival and taken only there.
+        // switches an LED, so it is left for the arrival, tried once, and the mission untouched.
         let mut map = corridor(0..=3);
         map.set_token(Cell::new(0, 3));
         let mut decider = Decider::new(MissionOptions::default());
+        let before = decider.mission().clone();
         assert_eq!(
             decider.ahead(&map, [6.0, 0.0], 0.0, pose(5.7, 0.0, 0.0), 20),
             None
         );
         assert_eq!(decider.progress().decisions, 0);
+        assert_eq!(decider.mission(), &before, "only a copy decided");
         assert_eq!(
             decider.ahead(&map, [6.0, 0.0], 0.0, pose(5.8, 0.0, 0.0), 21),
             None,
-            "one decision waits at a time"
+            "tried once per cell"
         );
         let arrival = decider.next(&map, pose(6.0, 0.0, 0.0), 22);
         assert_eq!(arrival, follow(&[(0, 3)]), "VisitingLed on, stay");
         assert!(decider.leds().visiting);
         assert_eq!(decider.progress().decisions, 1);
+    }
+
+    #[test]
+    fn a_quarter_turn_ahead_is_an_arc_from_the_run_and_a_state_change_waits() {
+        // (0, 0) and (0, 1) known, (0, 1) turning North into the unvisited (1, 1).
+        let mut map = GridMap::new();
+        for col in 0..=1 {
+            let cell = Cell::new(0, col);
+            map.mark_visited(cell);
+            map.observe(cell, Dir::South, Wall::Closed);
+        }
+        map.observe(Cell::START, Dir::North, Wall::Closed);
+        map.observe(Cell::START, Dir::West, Wall::Closed);
+        map.observe(Cell::START, Dir::East, Wall::Open);
+        map.observe(Cell::new(0, 1), Dir::East, Wall::Closed);
+        map.observe(Cell::new(0, 1), Dir::North, Wall::Open);
+        let mut decider = Decider::new(MissionOptions::default());
+        let turn = decider.ahead(&map, [2.0, 0.0], 0.0, pose(1.4, 0.02, 0.0), 7);
+        let Some(Intent::Continue {
+            path,
+            arrival,
+            room,
+        }) = turn
+        else {
+            panic!("{turn:?}");
+        };
+        assert_eq!(path, vec![Cell::new(0, 1), Cell::new(1, 1)]);
+        assert_eq!(arrival, Dir::East);
+        assert!((room - 0.6).abs() < 1e-12);
+        // Nothing left to explore beyond (0, 1) (North closed too): the mission would go home,
+        // a change of state that an unvisited cell (the token may be there) must not see ahead.
+        let mut dead_end = corridor(0..=1);
+        dead_end.mark_visited(Cell::START);
+        let mut decider = Decider::new(MissionOptions::default());
+        assert_eq!(
+            decider.ahead(&dead_end, [2.0, 0.0], 0.0, pose(1.4, 0.0, 0.0), 7),
+            None
+        );
+        assert_eq!(decider.mission().state(), State::Exploring);
     }
 
     #[test]

@@ -9,8 +9,10 @@
 //!   axis and near the cell's centre.
 //! * A collision is a [`Bump`]: the robot's cell and the direction it faces, and whether it was
 //!   past the centre, so that the wall it touched is the one ahead.
-//! * The cell whose centre the robot is at ([`near_centre_aligned`]) is where it has been, and
-//!   where the ground sensor's target is.
+//! * The cell whose centre the robot is within [`VISIT_RADIUS`] of, whatever its heading
+//!   ([`near_centre`]: an arc through the cell passes there), is where it has been, and where
+//!   the ground sensor's target is: a target is seen with the robot's centre within 0.5 of the
+//!   target's (`physics.md` §7), and PathFinder targets sit on cell centres.
 use ciberpath_proto::Measures;
 
 use crate::estimate::wrap;
@@ -51,7 +53,7 @@ pub fn perceive(
         } else {
             None
         },
-        centred: near_centre_aligned(pose),
+        centred: near_centre(pose),
         on_target: measures.ground.is_some_and(|g| g >= 0),
     }
 }
@@ -71,6 +73,18 @@ fn bump(pose: Pose) -> Option<Bump> {
 /// The axis direction nearest to an angle (radians).
 pub fn nearest_dir(angle: f64) -> Dir {
     Dir::from_heading_deg(wrap(angle).to_degrees())
+}
+
+/// Largest distance (lab units) of the estimated pose from its cell's centre for the ground
+/// sensor's reading to count for that cell: the sensor reads a target within 0.5 of it, less a
+/// margin for the estimate's error.
+pub const VISIT_RADIUS: f64 = 0.35;
+
+/// The cell whose centre the pose is within [`VISIT_RADIUS`] of.
+pub fn near_centre(pose: Pose) -> Option<Cell> {
+    let cell = Cell::containing(pose.x, pose.y)?;
+    let (cx, cy) = cell.centre();
+    ((pose.x - cx).hypot(pose.y - cy) <= VISIT_RADIUS).then_some(cell)
 }
 
 /// Whether the pose is aligned with an axis and near its cell's centre (where walls are

@@ -19,7 +19,10 @@ pub mod commands;
 pub mod proof;
 pub mod search;
 
-pub use commands::{commands_for, Intent, CORNER_RADIUS};
+pub use commands::{
+    commands_for, Intent, ARC_START_MARGIN, MAX_CORNER_RADIUS, MIN_CORNER_RADIUS,
+    UNVISITED_CORNER_RADIUS,
+};
 pub use proof::{after_token_target, after_token_target_with, prove, ProofStatus, TargetOrder};
 pub use search::{astar, distances, nearest_frontier, nearest_where, passable, DistanceMap};
 
