@@ -1,6 +1,6 @@
 //! What the command line parses beyond clap's own types: value parsers whose errors read like a
 //! sentence (`--seeds must be at least 1`, instead of clap's `0 is not in 1..=4294967295`), and
-//! the enum-like flags as [`clap::ValueEnum`]s ([`Scoring`]).
+//! the enum-like flags as [`clap::ValueEnum`]s ([`Scoring`], [`Challenge`]).
 //!
 //! Each parser returns a closure clap accepts as `value_parser = …`; clap prefixes the message
 //! with the flag and the value (`invalid value '0' for '--seeds <N>': must be at least 1`).
@@ -72,6 +72,39 @@ impl From<ScoringMode> for Scoring {
             ScoringMode::LineControl2023 => Scoring::LineControl2023,
         }
     }
+}
+
+/// `--challenge c1..c5`: the five challenges of the rmi-2122 assignments (`protocol.md` §3.4,
+/// §4.2–4.5), each with its scoring mode, sensors and noise ([`crate::challenge`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, clap::ValueEnum)]
+pub enum Challenge {
+    /// C1, control: lap the closed loop (scoring 1).
+    #[value(
+        name = "c1",
+        help = "control: lap the loop (scoring 1, no GPS, no compass)"
+    )]
+    C1,
+    /// C2, mapping with GPS (scoring 2).
+    #[value(name = "c2", help = "mapping: the .map (scoring 2, GPS, compass)")]
+    C2,
+    /// C3, planning with GPS (scoring 3).
+    #[value(
+        name = "c3",
+        help = "planning: the .path of the best tour (scoring 3, GPS, compass)"
+    )]
+    C3,
+    /// C4, map and tour without GPS (scoring 3, compass noise 2°).
+    #[value(
+        name = "c4",
+        help = "map and tour (scoring 3, no GPS, compass noise 2°)"
+    )]
+    C4,
+    /// C5, as C4 with the beacon sensor instead of the compass.
+    #[value(
+        name = "c5",
+        help = "map and tour (scoring 3, no GPS, no compass, beacon sensor 90°)"
+    )]
+    C5,
 }
 
 /// `--compat 2022|2026`, flattened into a command's arguments.

@@ -13,6 +13,7 @@
 //!   run by run;
 //! * [`run`] and [`render`] are the in-process mission and its pictures;
 //! * [`score`] scores an agent's map and path files as the official gawk scripts do;
+//!   [`challenge`] holds the rmi-2122 challenges C1–C5 as data (scoring, parameters, scores);
 //! * [`args`], [`output`], [`out`] and [`human`] are what every command shares: value parsers
 //!   whose errors read as sentences, output paths checked before any work, stdout where a closed
 //!   pipe is quiet, and values printed for people.
@@ -21,6 +22,7 @@
 pub mod agent_cmd;
 pub mod args;
 pub mod bench;
+pub mod challenge;
 pub mod compare;
 pub mod error;
 pub mod external;

@@ -7,7 +7,9 @@
 //!   its generation (a random spanning tree, then loops), its shortest paths in cell steps, and
 //!   its files ([`ciberpath_proto::RowLab`], [`ciberpath_proto::Grid`]);
 //! * [`generate`] (module `set`): a numbered set of mazes from one seed, with names and start
-//!   headings.
+//!   headings;
+//! * [`ChallengeLab`] and [`generate_challenge_labs`] (module `challenge`): labs in the style of
+//!   the rmi-2122 challenges, a closed corridor loop (C1) or a maze with several targets (C2–C5).
 //!
 //! It knows nothing of the simulator or the agent: a maze is what a lab file says, and the
 //! agent's tests compare what the agent believes with it.
@@ -28,11 +30,16 @@
 #![deny(missing_docs)]
 
 mod cell;
+mod challenge;
 mod maze;
 mod rng;
 mod set;
 
 pub use cell::{Cell, Dir};
+pub use challenge::{
+    generate_challenge_labs, ChallengeLab, GeneratedChallengeLab, LabPlan, LOOP_CELLS,
+    MAX_BUMP_DRAWS,
+};
 pub use maze::{Maze, MAZE_COLS, MAZE_ROWS, MIN_TOKEN_DISTANCE};
 pub use rng::SplitMix64;
 pub use set::{

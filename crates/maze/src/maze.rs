@@ -67,7 +67,7 @@ impl Maze {
     }
 
     /// A `cols × rows` maze with every side closed.
-    fn walled(cols: i32, rows: i32, start: Cell, token: Cell) -> Maze {
+    pub(crate) fn walled(cols: i32, rows: i32, start: Cell, token: Cell) -> Maze {
         let n = (cols * rows) as usize;
         Maze {
             cols,
@@ -80,7 +80,7 @@ impl Maze {
     }
 
     /// The walls: a random spanning tree, then loops. Returns the generator for the next draws.
-    fn carve(seed: u64, loop_fraction: f64) -> (Maze, SplitMix64) {
+    pub(crate) fn carve(seed: u64, loop_fraction: f64) -> (Maze, SplitMix64) {
         let mut rng = SplitMix64::new(seed);
         let (cols, rows) = (MAZE_COLS, MAZE_ROWS);
         let n = (cols * rows) as usize;
@@ -162,7 +162,7 @@ impl Maze {
     }
 
     /// The cells at least `d` steps from `from`, row by row from the bottom.
-    fn cells_at_least(&self, from: Cell, d: usize) -> Vec<Cell> {
+    pub(crate) fn cells_at_least(&self, from: Cell, d: usize) -> Vec<Cell> {
         let dist = self.bfs(from);
         self.cells()
             .filter(|&cell| dist[self.index(cell)].is_some_and(|steps| steps >= d))
@@ -254,12 +254,7 @@ impl Maze {
     /// The maze as a Row-pattern lab named `name` (module documentation): its walls, and the
     /// beacon and target on the token's centre.
     pub fn row_lab(&self, name: &str) -> RowLab {
-        let mut lab = RowLab::new(name, self.cols as usize, self.rows as usize);
-        for cell in self.cells() {
-            let (row, col) = (cell.row as usize, cell.col as usize);
-            lab.set_east_wall(row, col, !self.is_open(cell, Dir::East));
-            lab.set_north_wall(row, col, !self.is_open(cell, Dir::North));
-        }
+        let mut lab = self.walls_row_lab(name);
         let (x, y) = self.token.centre();
         let position = Point { x, y };
         lab.beacons.push(Beacon {
@@ -270,6 +265,17 @@ impl Maze {
             position,
             radius: 1.0,
         });
+        lab
+    }
+
+    /// The maze's walls as a Row-pattern lab named `name`, without beacons or targets.
+    pub(crate) fn walls_row_lab(&self, name: &str) -> RowLab {
+        let mut lab = RowLab::new(name, self.cols as usize, self.rows as usize);
+        for cell in self.cells() {
+            let (row, col) = (cell.row as usize, cell.col as usize);
+            lab.set_east_wall(row, col, !self.is_open(cell, Dir::East));
+            lab.set_north_wall(row, col, !self.is_open(cell, Dir::North));
+        }
         lab
     }
 
@@ -327,11 +333,17 @@ impl Maze {
         out
     }
 
-    fn index(&self, cell: Cell) -> usize {
+    /// Puts the start and the token on these absolute cells.
+    pub(crate) fn place(&mut self, start: Cell, token: Cell) {
+        self.start = start;
+        self.token = token;
+    }
+
+    pub(crate) fn index(&self, cell: Cell) -> usize {
         (cell.row * self.cols + cell.col) as usize
     }
 
-    fn set_open(&mut self, cell: Cell, dir: Dir) {
+    pub(crate) fn set_open(&mut self, cell: Cell, dir: Dir) {
         let (here, there) = (self.index(cell), self.index(cell.step(dir)));
         match dir {
             Dir::East => self.open_east[here] = true,
@@ -341,7 +353,8 @@ impl Maze {
         }
     }
 
-    fn bfs(&self, from: Cell) -> Vec<Option<usize>> {
+    /// BFS steps from `from` to every cell, indexed row by row from the bottom.
+    pub(crate) fn bfs(&self, from: Cell) -> Vec<Option<usize>> {
         let mut dist = vec![None; (self.cols * self.rows) as usize];
         if !self.contains(from) {
             return dist;

@@ -77,6 +77,18 @@ pub enum GenError {
         /// The least distance asked for.
         min_distance: usize,
     },
+    /// None of [`MAX_ATTEMPTS`] candidates for challenge lab `name` has room for `targets`
+    /// targets `min_distance` steps from the start and from each other.
+    TargetsOutOfReach {
+        /// The lab's name.
+        name: String,
+        /// The loop fraction asked for.
+        loops: f64,
+        /// The targets besides the start's.
+        targets: usize,
+        /// The least distance asked for.
+        min_distance: usize,
+    },
 }
 
 impl fmt::Display for GenError {
@@ -94,6 +106,16 @@ impl fmt::Display for GenError {
                 f,
                 "{name}: none of {MAX_ATTEMPTS} candidate mazes (loops {loops}) has its start and \
                  token {min_distance} steps apart"
+            ),
+            GenError::TargetsOutOfReach {
+                name,
+                loops,
+                targets,
+                min_distance,
+            } => write!(
+                f,
+                "{name}: none of {MAX_ATTEMPTS} candidate mazes (loops {loops}) has {targets} \
+                 targets {min_distance} steps from the start and from each other"
             ),
         }
     }
@@ -128,12 +150,7 @@ impl GeneratedMaze {
 
 /// The mazes of `options` (module documentation for the seeds and names).
 pub fn generate(options: &GenOptions) -> Result<Vec<GeneratedMaze>, GenError> {
-    if !(0.0..=1.0).contains(&options.loops) {
-        return Err(GenError::Loops(options.loops));
-    }
-    if !(1..=MAX_DISTANCE).contains(&options.min_distance) {
-        return Err(GenError::MinDistance(options.min_distance));
-    }
+    check_options(options.loops, options.min_distance)?;
     let width = options.count.saturating_sub(1).to_string().len().max(3);
     let mut seeds = SplitMix64::new(options.seed);
     (0..options.count)
@@ -147,20 +164,34 @@ pub fn generate(options: &GenOptions) -> Result<Vec<GeneratedMaze>, GenError> {
                     min_distance: options.min_distance,
                 });
             };
-            let heading_deg = match options.heading {
-                Heading::Fixed(deg) => deg,
-                Heading::Random => {
-                    HEADINGS[SplitMix64::new(maze_seed ^ HEADING_SALT).below(HEADINGS.len())]
-                }
-            };
             Ok(GeneratedMaze {
                 name,
                 maze_seed,
                 maze,
-                heading_deg,
+                heading_deg: heading_of(options.heading, maze_seed),
             })
         })
         .collect()
+}
+
+/// The loop fraction from 0 to 1 and the least distance from 1 to [`MAX_DISTANCE`].
+pub(crate) fn check_options(loops: f64, min_distance: usize) -> Result<(), GenError> {
+    if !(0.0..=1.0).contains(&loops) {
+        return Err(GenError::Loops(loops));
+    }
+    if !(1..=MAX_DISTANCE).contains(&min_distance) {
+        return Err(GenError::MinDistance(min_distance));
+    }
+    Ok(())
+}
+
+/// The start heading of the maze of `seed`: the fixed one, or one of [`HEADINGS`] drawn from
+/// SplitMix64 seeded with `seed` XOR [`HEADING_SALT`].
+pub(crate) fn heading_of(heading: Heading, seed: u64) -> f64 {
+    match heading {
+        Heading::Fixed(deg) => deg,
+        Heading::Random => HEADINGS[SplitMix64::new(seed ^ HEADING_SALT).below(HEADINGS.len())],
+    }
 }
 
 /// The first candidate seed from `first` whose maze holds the distance.
