@@ -6,7 +6,7 @@ use ciberpath_proto::Params;
 
 use super::cases::{self, labs_in, parse_case, Case, CaseSpec};
 use super::shard::{self, parse_shard, BenchIdentity, Shard};
-use crate::args::{at_least, between};
+use crate::args::{at_least, between, Challenge};
 use crate::error::{read_file, CliError};
 use crate::gen::{self, GenOptions, Heading, MAX_DISTANCE};
 use crate::scenario::pathfinder_params;
@@ -112,6 +112,15 @@ pub struct BenchRunArgs {
     /// The external agent (`--agent` and its options).
     #[command(flatten)]
     pub external: crate::external::ExternalArgs,
+    /// Play this rmi-2122 challenge (needs --agent): its scoring mode, sensors and noise
+    /// (SimTime 5000; a --param file is read over them); without --labs, --case or --generate
+    /// its official lab; --generate N makes `gen --challenge` labs.
+    #[arg(long, value_name = "c1..c5")]
+    pub challenge: Option<Challenge>,
+    /// With --challenge: the rmi-2122 folder of the official labs (Cn-lab.xml, Cn-grid.xml)
+    /// [default: $CIBERPATH_SHARED/labs/rmi-2122, else ../shared/labs/rmi-2122].
+    #[arg(long, value_name = "DIR", requires = "challenge")]
+    pub official_labs: Option<PathBuf>,
     /// Seconds between two progress lines when stderr is not a terminal.
     #[arg(long, value_name = "SECONDS", hide = true, default_value_t = 5.0,
           value_parser = between(0.01, 86_400.0))]
@@ -149,14 +158,27 @@ impl BenchRunArgs {
     /// The case list (unloaded), in case-index order.
     pub fn specs(&self) -> Result<Vec<CaseSpec>, CliError> {
         let generation = self.generation()?;
+        if let Some(challenge) = self.challenge {
+            gen::refuse_loop_flags(challenge, self.loops, self.min_distance)?;
+        }
         let mut specs = Vec::new();
         if let Some(dir) = &self.labs {
             specs.extend(labs_in(dir)?);
         }
         specs.extend(self.cases.iter().cloned());
-        if let Some(options) = generation {
-            let mazes = gen::generate(&options)?;
-            specs.extend(mazes.into_iter().map(CaseSpec::Generated));
+        match (generation, self.challenge) {
+            (Some(options), None) => {
+                let mazes = gen::generate(&options)?;
+                specs.extend(mazes.into_iter().map(CaseSpec::Generated));
+            }
+            (Some(options), Some(challenge)) => {
+                let labs = gen::generate_challenge(challenge, &options)?;
+                specs.extend(labs.into_iter().map(CaseSpec::GeneratedChallenge));
+            }
+            (None, _) => {}
+        }
+        if let (true, Some(challenge)) = (specs.is_empty(), self.challenge) {
+            specs.push(self.official_case(challenge)?);
         }
         if specs.is_empty() {
             return Err(CliError::Usage(
@@ -166,19 +188,54 @@ impl BenchRunArgs {
         Ok(specs)
     }
 
+    /// The official lab of `challenge` as a case named `Cn`, from `--official-labs`
+    /// ([`crate::challenge::official_dir`]); missing files are bad input.
+    fn official_case(&self, challenge: Challenge) -> Result<CaseSpec, CliError> {
+        let dir = crate::challenge::official_dir(self.official_labs.as_deref());
+        let (lab, grid) = challenge.official_files(&dir);
+        if let Some(missing) = [&lab, &grid].into_iter().find(|f| !f.is_file()) {
+            return Err(CliError::Usage(format!(
+                "--challenge {}: the official lab file {} does not exist; name the rmi-2122 folder of the CiberRato labs with --official-labs DIR (or set {}), or give --labs, --case or --generate",
+                challenge.name(),
+                missing.display(),
+                crate::challenge::SHARED_ENV
+            )));
+        }
+        Ok(CaseSpec::Files {
+            name: challenge.official_stem().to_string(),
+            lab,
+            grid,
+            position: 1,
+        })
+    }
+
     /// Loads and checks every case, keeps this shard's, and records the bench's identity.
     pub fn plan(&self) -> Result<Plan, CliError> {
+        if let (Some(challenge), None) = (self.challenge, &self.external.agent) {
+            return Err(CliError::Usage(format!(
+                "--challenge {}: our agent plays only the Pathfinder challenge today; give --agent CMD to evaluate any CiberRato agent at {} (e.g. --agent './run.sh -c {} -h {{host}} -p {{pos}} -r {{name}} -f {{rundir}}/agent')",
+                challenge.name(),
+                challenge.official_stem(),
+                &challenge.name()[1..]
+            )));
+        }
         let param_bytes = self.param.as_deref().map(read_file).transpose()?;
+        let base = match self.challenge {
+            Some(challenge) => challenge.params(),
+            None => Params::default(),
+        };
         let params = match (&self.param, &param_bytes) {
-            (Some(path), Some(bytes)) => Params::default()
-                .parse_over(&String::from_utf8_lossy(bytes), &path.display().to_string())?,
-            _ => pathfinder_params(Params::default()),
+            (Some(path), Some(bytes)) => {
+                base.parse_over(&String::from_utf8_lossy(bytes), &path.display().to_string())?
+            }
+            _ if self.challenge.is_some() => base,
+            _ => pathfinder_params(base),
         };
         let specs = self.specs()?;
         let mut cases = specs
             .iter()
             .enumerate()
-            .map(|(i, spec)| spec.load(i, &params, self.compat.compat))
+            .map(|(i, spec)| spec.load_for(i, &params, self.compat.compat, self.challenge))
             .collect::<Result<Vec<Case>, CliError>>()?;
         let identity = BenchIdentity {
             cases: specs.len(),
@@ -187,6 +244,7 @@ impl BenchRunArgs {
             seeds: self.seeds,
             agent: self.external.agent.clone(),
             compat: self.compat.compat.year().to_string(),
+            challenge: self.challenge.map(|c| c.name().to_string()),
         };
         if let Some(shard) = self.shard {
             cases.retain(|case| shard.holds(case.index));

@@ -1,15 +1,17 @@
 //! The cases of a bench: where they come from (`--labs DIR`, `--case LAB,GRID[,POS]`,
-//! `--generate N`), how they load, and the digest of the case list that tells its shards apart
+//! `--generate N`, the official lab of `--challenge`), how they load, and the digest of the case list that tells its shards apart
 //! from another bench's ([`super::shard`]).
 //!
 //! Loading is strict and complete before anything runs: every lab and grid file must exist and
 //! parse, every position must be in its grid, every lab must have a token (a target outside the
-//! start cell). Errors name the case and the file.
+//! start cell) unless the bench plays a challenge (C2's lab has only the start's target). Errors
+//! name the case and the file.
 use std::path::{Path, PathBuf};
 
 use ciberpath_proto::{Compat, Grid, Lab, Params, Point, Target};
 
 use super::shard::Digest;
+use crate::args::Challenge;
 use crate::error::{read_file, CliError};
 use crate::gen;
 use crate::scenario::Scenario;
@@ -74,6 +76,8 @@ pub enum CaseSpec {
     },
     /// A generated maze (position 1 of its one-position grid).
     Generated(gen::GeneratedMaze),
+    /// A generated challenge lab, `gen --challenge` (position 1 of its one-position grid).
+    GeneratedChallenge(gen::GeneratedChallengeLab),
 }
 
 impl CaseSpec {
@@ -82,12 +86,25 @@ impl CaseSpec {
         match self {
             CaseSpec::Files { name, .. } => name,
             CaseSpec::Generated(maze) => &maze.name,
+            CaseSpec::GeneratedChallenge(lab) => &lab.name,
         }
     }
 
-    /// Loads the case with `params` (their `lab` / `grid` set to the files loaded). Errors name
-    /// the case.
+    /// Loads the case with `params` (their `lab` / `grid` set to the files loaded) for the
+    /// Pathfinder. Errors name the case.
     pub fn load(&self, index: usize, params: &Params, compat: Compat) -> Result<Case, CliError> {
+        self.load_for(index, params, compat, None)
+    }
+
+    /// [`CaseSpec::load`] for a bench of `challenge` (`None`: the Pathfinder, whose lab needs
+    /// a token).
+    pub fn load_for(
+        &self,
+        index: usize,
+        params: &Params,
+        compat: Compat,
+        challenge: Option<Challenge>,
+    ) -> Result<Case, CliError> {
         let in_case = |e: CliError| CliError::Usage(format!("case {}: {e}", self.name()));
         let (scenario, position) = match self {
             CaseSpec::Files {
@@ -123,6 +140,9 @@ impl CaseSpec {
                 scenario.compat = compat;
                 (scenario, 1)
             }
+            CaseSpec::GeneratedChallenge(lab) => {
+                (gen::challenge_scenario(lab, params.clone(), compat)?, 1)
+            }
         };
         let positions = scenario.grid.positions.len();
         if position == 0 || position as usize > positions {
@@ -137,7 +157,7 @@ impl CaseSpec {
             scenario,
             position,
         };
-        if case.token().is_none() {
+        if challenge.is_none() && case.token().is_none() {
             return Err(CliError::Usage(format!(
                 "case {}: the lab has no target outside the start cell, so there is no token to find",
                 case.name
@@ -172,6 +192,16 @@ impl CaseSpec {
                     .field(maze.lab_xml().as_bytes())
                     .field(name)
                     .field(maze.grid_xml().as_bytes())
+                    .field(&1u32.to_le_bytes());
+            }
+            CaseSpec::GeneratedChallenge(lab) => {
+                let name = lab.name.as_bytes();
+                digest
+                    .field(name)
+                    .field(name)
+                    .field(lab.lab_xml().as_bytes())
+                    .field(name)
+                    .field(lab.grid_xml().as_bytes())
                     .field(&1u32.to_le_bytes());
             }
         }

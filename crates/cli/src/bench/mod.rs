@@ -11,6 +11,11 @@
 //!   parameters of `--param` or, without it, [`crate::scenario::pathfinder_params`] of the effective defaults
 //!   (the official noise and the Pathfinder's 5000 cycles). The lab and grid of a parameter file
 //!   are not used: every case names its own.
+//! * `--challenge c1..c5` (with `--agent` only: our agent plays only the Pathfinder) runs the
+//!   rmi-2122 challenge instead: its scoring mode and parameters ([`crate::challenge`]; a
+//!   `--param` file is read over them), its official lab when no case is given, `gen
+//!   --challenge` labs for `--generate`, and per run the challenge's figures (lap points, map and
+//!   path scores, targets, success: [`crate::judge::challenge`]) with a summary of them.
 //! * Every case of the whole list is loaded and checked (files exist and parse, the position is
 //!   in the grid) and every output file is checked writable before the first run, whatever the
 //!   shard: bad input is reported at once with exit 2, not after a long run.
@@ -69,6 +74,10 @@ pub struct RunOptions {
     pub agent: Option<ExternalAgent>,
     /// `--record-dir`: where every run's recording goes.
     pub record_dir: Option<PathBuf>,
+    /// `--challenge`: the rmi-2122 challenge the runs play (`None`: the Pathfinder). Its runs
+    /// have no Pathfinder bound, and the judge adds the challenge's figures
+    /// ([`crate::judge::challenge`]).
+    pub challenge: Option<crate::args::Challenge>,
 }
 
 /// The recording file of a run under `--record-dir DIR`: DIR/CASE/seed-S.json.
@@ -104,7 +113,10 @@ fn run_ours(case: &Case, seed: u32, record_dir: Option<&Path>) -> Result<RunRepo
 /// Runs every case with every noise seed; the runs come back in (`case_index`, `noise_seed`)
 /// order whatever the number of threads. The first error (in that order) stops the bench.
 pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, CliError> {
-    let bounds: Vec<Option<LowerBound>> = cases.iter().map(Case::lower_bound).collect();
+    let bounds: Vec<Option<LowerBound>> = cases
+        .iter()
+        .map(|case| case.lower_bound().filter(|_| options.challenge.is_none()))
+        .collect();
     let jobs: Vec<(usize, u32)> = (0..cases.len())
         .flat_map(|c| (1..=options.seeds).map(move |s| (c, s)))
         .collect();
@@ -126,7 +138,9 @@ pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, 
                     let result = match (&options.agent, &slots) {
                         (Some(agent), Some(slots)) => agent
                             .run(case, seed, slots, options.record_dir.as_deref())
-                            .and_then(|run| BenchRun::judged(run, case, seed, bounds[c])),
+                            .and_then(|run| {
+                                BenchRun::judged(run, case, seed, bounds[c], options.challenge)
+                            }),
                         _ => run_ours(case, seed, options.record_dir.as_deref())
                             .and_then(|report| BenchRun::new(&report, case, seed, bounds[c])),
                     };
@@ -158,12 +172,17 @@ fn run_main(args: BenchRunArgs) -> Result<(), CliError> {
         );
     }
     let began = Instant::now();
+    let agent = args.external.agent()?.map(|agent| ExternalAgent {
+        challenge: args.challenge,
+        ..agent
+    });
     let options = RunOptions {
         seeds: args.seeds,
         jobs: args.jobs,
         progress: ProgressMode::for_stderr(Duration::from_secs_f64(args.progress_every)),
-        agent: args.external.agent()?,
+        agent,
         record_dir: args.record_dir.clone(),
+        challenge: args.challenge,
     };
     if options.agent.is_some() {
         external::stop_on_ctrl_c();

@@ -6,8 +6,10 @@ use serde_json::{Map, Value};
 
 use super::shard::{self, BenchIdentity, Shard};
 use super::{Case, Summary};
+use crate::args::Challenge;
 use crate::error::CliError;
 use crate::external::ExternalRun;
+use crate::judge::challenge::{challenge_scores, challenge_success, ChallengeScores};
 use crate::judge::file_scores;
 use crate::run::RunReport;
 use ciberpath_sim::bound::LowerBound;
@@ -125,14 +127,19 @@ impl BenchRun {
         BenchRun::of_report(object, case, noise_seed, bound).map_err(|e| encode(case, &e))
     }
 
-    /// An external agent's run, its fields from the judge ([`crate::judge`]).
+    /// An external agent's run, its fields from the judge ([`crate::judge`]); at a challenge
+    /// with the challenge's figures ([`challenge_fields`]).
     pub fn judged(
         run: ExternalRun,
         case: &Case,
         noise_seed: u32,
         bound: Option<LowerBound>,
+        challenge: Option<Challenge>,
     ) -> Result<BenchRun, CliError> {
         let mut report = object_of(&run.verdict, case)?;
+        if let Some(challenge) = challenge {
+            report.extend(challenge_fields(challenge, &run, case));
+        }
         report.insert("lab".into(), case.scenario.lab_source.clone().into());
         report.insert("seed".into(), noise_seed.into());
         report.insert("end_reason".into(), run.end_reason.as_str().into());
@@ -171,6 +178,36 @@ impl BenchRun {
     pub fn order_key(&self) -> (usize, u32) {
         (self.case_index, self.noise_seed)
     }
+}
+
+/// The fields a challenge run adds (or, for `success`, replaces): `challenge`, `success` (the
+/// challenge solved in full), `lap_points` (C1: the simulator's mode-1 score), `map_score_max`,
+/// `targets`, `targets_visited` and `all_targets_cycle` ([`crate::judge::challenge`]).
+pub fn challenge_fields(
+    challenge: Challenge,
+    run: &ExternalRun,
+    case: &Case,
+) -> Map<String, Value> {
+    let lab = &case.scenario.lab;
+    let start = case.start().map_or((0.0, 0.0), |p| (p.x, p.y));
+    let reference = challenge_scores(challenge, lab, start, case.scenario.compat, None, None);
+    let scores = ChallengeScores {
+        map_score: run.map_score,
+        path_score: run.path_score,
+        ..reference
+    };
+    let verdict = &run.verdict;
+    let success = challenge_success(challenge, verdict, run.end_reason, &scores);
+    let lap_points = (challenge == Challenge::C1).then_some(verdict.score);
+    let mut fields = Map::new();
+    fields.insert("challenge".into(), challenge.name().into());
+    fields.insert("success".into(), success.into());
+    fields.insert("lap_points".into(), lap_points.into());
+    fields.insert("map_score_max".into(), scores.map_score_max.into());
+    fields.insert("targets".into(), lab.targets.len().into());
+    fields.insert("targets_visited".into(), verdict.targets_visited.into());
+    fields.insert("all_targets_cycle".into(), verdict.all_targets_cycle.into());
+    fields
 }
 
 /// The bench JSON: `{"bench": {...}, "shard": ..., "runs": [...], "summary": {...}}`.

@@ -106,6 +106,9 @@ pub struct BenchIdentity {
     /// read as `"2022"`, the only level there was.
     #[serde(default = "level_before_compat")]
     pub compat: String,
+    /// `--challenge` (`"c1"` … `"c5"`); absent for the Pathfinder (so its files read as before).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub challenge: Option<String>,
 }
 
 /// The level of a bench file that does not record one.
@@ -147,6 +150,17 @@ impl BenchIdentity {
             what.push(format!(
                 "--compat {} against --compat {}",
                 self.compat, other.compat
+            ));
+        }
+        if self.challenge != other.challenge {
+            let name = |c: &Option<String>| match c {
+                Some(c) => format!("--challenge {c}"),
+                None => "the Pathfinder".to_string(),
+            };
+            what.push(format!(
+                "{} against {}",
+                name(&self.challenge),
+                name(&other.challenge)
             ));
         }
         if self.agent != other.agent {
@@ -328,6 +342,7 @@ mod tests {
             seeds: 2,
             agent: None,
             compat: "2026".into(),
+            challenge: None,
         }
     }
 
@@ -451,6 +466,14 @@ mod tests {
         assert_eq!(
             a.difference(&old).as_deref(),
             Some("--compat 2026 against --compat 2022")
+        );
+        let c4 = BenchIdentity {
+            challenge: Some("c4".into()),
+            ..a.clone()
+        };
+        assert_eq!(
+            a.difference(&c4).as_deref(),
+            Some("the Pathfinder against --challenge c4")
         );
     }
 }

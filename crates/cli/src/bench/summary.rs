@@ -4,6 +4,12 @@
 //! counts with its last cycle): the p-th percentile of n sorted values is the value at rank
 //! ⌈p·n⌉, so the median of an even count is the lower middle value. Everything here is computed
 //! from the sorted runs alone, so it never depends on `--jobs` or on how the runs were sharded.
+//!
+//! A bench of a challenge (its runs carry `challenge`) has the challenge's figures instead of the
+//! Pathfinder's in its table: lap points, map and path scores (median and least, over the runs
+//! that have them) and how many maps and paths were perfect (`map_score == map_score_max`,
+//! `path_score == 1`); they are in the summary JSON only then, so a Pathfinder bench's JSON is
+//! as before. The CSV gains the challenge's columns in the same way.
 use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
@@ -42,6 +48,71 @@ pub struct Summary {
     pub distinct_cells_to_token_median: Option<u32>,
     /// Median `cycles_per_cell` over the runs that moved.
     pub cycles_per_cell_median: Option<f64>,
+    /// The challenge of the runs (`--challenge`), absent for the Pathfinder.
+    #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
+    pub challenge: Option<ChallengeSummary>,
+}
+
+/// The challenge figures of a summary (module documentation).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChallengeSummary {
+    /// `c1` … `c5`.
+    pub challenge: String,
+    /// Median `lap_points` (C1).
+    pub lap_points_median: Option<i64>,
+    /// Least `lap_points`.
+    pub lap_points_min: Option<i64>,
+    /// Median `map_score` over the runs with a scored map.
+    pub map_score_median: Option<f64>,
+    /// Least `map_score`.
+    pub map_score_min: Option<f64>,
+    /// Runs whose map scored `map_score_max`.
+    pub perfect_maps: usize,
+    /// Median `path_score` over the runs with a scored path.
+    pub path_score_median: Option<f64>,
+    /// Least `path_score`.
+    pub path_score_min: Option<f64>,
+    /// Runs whose path scored 1.
+    pub perfect_paths: usize,
+}
+
+impl ChallengeSummary {
+    /// The challenge figures of `runs`, `None` when they are not a challenge's.
+    fn of(runs: &[BenchRun]) -> Option<ChallengeSummary> {
+        let challenge = runs.first()?.report.get("challenge")?.as_str()?.to_string();
+        let numbers = |field: &str| {
+            let mut values: Vec<f64> = runs
+                .iter()
+                .filter_map(|r| r.report.get(field)?.as_f64())
+                .collect();
+            values.sort_by(f64::total_cmp);
+            values
+        };
+        let mut laps: Vec<i64> = runs
+            .iter()
+            .filter_map(|r| r.report.get("lap_points")?.as_i64())
+            .collect();
+        laps.sort_unstable();
+        let (maps, paths) = (numbers("map_score"), numbers("path_score"));
+        let perfect_maps = runs
+            .iter()
+            .filter(|r| {
+                let score = r.report.get("map_score").and_then(|v| v.as_f64());
+                score.is_some() && score == r.report.get("map_score_max").and_then(|v| v.as_f64())
+            })
+            .count();
+        Some(ChallengeSummary {
+            challenge,
+            lap_points_median: percentile(&laps, 0.5),
+            lap_points_min: laps.first().copied(),
+            map_score_median: percentile(&maps, 0.5),
+            map_score_min: maps.first().copied(),
+            perfect_maps,
+            path_score_median: percentile(&paths, 0.5),
+            path_score_min: paths.first().copied(),
+            perfect_paths: paths.iter().filter(|&&p| p == 1.0).count(),
+        })
+    }
 }
 
 /// The sorted values of a whole-number field over the runs that have it.
@@ -97,20 +168,39 @@ impl Summary {
                 0.5,
             ),
             cycles_per_cell_median: percentile(&per_cell, 0.5),
+            challenge: ChallengeSummary::of(runs),
         }
     }
 
     /// The summary as two markdown tables (header, rule, one row each): the mission figures,
     /// then the medians of the efficiency figures.
     pub fn table(&self) -> String {
-        let pct = |r: Option<f64>| match r {
-            Some(r) if (r * 100.0).fract() == 0.0 => format!("{:.0} %", r * 100.0),
-            Some(r) => format!("{:.1} %", r * 100.0),
-            None => ABSENT.into(),
-        };
         let num = |v: Option<u32>| human::maybe(v);
         let fixed =
             |v: Option<f64>, digits: usize| v.map_or(ABSENT.into(), |v| format!("{v:.digits$}"));
+        if let Some(c) = &self.challenge {
+            let score = |v: Option<f64>| v.map_or(ABSENT.into(), |v| format!("{v}"));
+            return format!(
+                "| challenge | runs | success | runs with collisions | cycles median / p90 / max | lap points median / min | map score median / min | perfect maps | path score median / min | perfect paths |\n\
+                 |---|---|---|---|---|---|---|---|---|---|\n\
+                 | {} | {} | {} | {} | {} / {} / {} | {} / {} | {} / {} | {} | {} / {} | {} |\n",
+                c.challenge.to_uppercase(),
+                self.runs,
+                pct(self.success_rate),
+                self.collision_runs,
+                num(self.cycles_median),
+                num(self.cycles_p90),
+                num(self.cycles_max),
+                human::maybe(c.lap_points_median),
+                human::maybe(c.lap_points_min),
+                score(c.map_score_median),
+                score(c.map_score_min),
+                c.perfect_maps,
+                score(c.path_score_median),
+                score(c.path_score_min),
+                c.perfect_paths,
+            );
+        }
         format!(
             "| runs | success | runs with collisions | optimal return | cycles median / p90 / max | cycles ÷ bound median / max | pose error max |\n\
              |---|---|---|---|---|---|---|\n\
@@ -134,6 +224,15 @@ impl Summary {
             num(self.distinct_cells_to_token_median),
             fixed(self.cycles_per_cell_median, 1),
         )
+    }
+}
+
+/// A share of all runs: `100 %`, `66.7 %`.
+fn pct(r: Option<f64>) -> String {
+    match r {
+        Some(r) if (r * 100.0).fract() == 0.0 => format!("{:.0} %", r * 100.0),
+        Some(r) => format!("{:.1} %", r * 100.0),
+        None => ABSENT.into(),
     }
 }
 
@@ -167,7 +266,9 @@ pub fn worst_line(runs: &[BenchRun], k: usize) -> String {
     let items: Vec<String> = worst(runs, k)
         .into_iter()
         .map(|r| {
-            let why = if !r.facts.success {
+            let why = if r.report.contains_key("challenge") {
+                challenge_why(r)
+            } else if !r.facts.success {
                 failure(r)
             } else if r.facts.collisions > 0 {
                 format!("{} collisions", r.facts.collisions)
@@ -198,11 +299,60 @@ fn failure(r: &BenchRun) -> String {
     format!("failed: {what}, {} cycles", r.facts.cycles)
 }
 
-/// The runs as CSV: one header line, one line per run.
+/// How a challenge run went, in words: `failed: EndLed lit, the lap points lost, 812 cycles`,
+/// `1250 lap points`, `map 3110 of 3110, path 1, 2400 cycles`.
+fn challenge_why(r: &BenchRun) -> String {
+    let field = |name: &str| r.report.get(name).filter(|v| !v.is_null());
+    let number = |name: &str| field(name).map_or(ABSENT.to_string(), |v| v.to_string());
+    let cycles = r.facts.cycles;
+    if r.report.get("challenge").and_then(|c| c.as_str()) == Some("c1") {
+        let laps = number("lap_points");
+        return match (r.facts.success, field("end_led_cycle").is_some()) {
+            (true, _) => format!("{laps} lap points"),
+            (false, true) => format!("failed: EndLed lit, the lap points lost, {cycles} cycles"),
+            (false, false) => format!("failed: {laps} lap points, ended at cycle {cycles}"),
+        };
+    }
+    let mut parts = Vec::new();
+    if field("map_score_max").is_some() {
+        parts.push(format!(
+            "map {} of {}",
+            number("map_score"),
+            number("map_score_max")
+        ));
+    }
+    if r.report.get("challenge").and_then(|c| c.as_str()) != Some("c2") {
+        parts.push(format!("path {}", number("path_score")));
+        parts.push(format!(
+            "{} of {} targets",
+            number("targets_visited"),
+            number("targets")
+        ));
+    }
+    if field("end_led_cycle").is_none() {
+        parts.push("no EndLed".into());
+    }
+    parts.push(format!("{cycles} cycles"));
+    let what = parts.join(", ");
+    if r.facts.success {
+        what
+    } else {
+        format!("failed: {what}")
+    }
+}
+
+/// The runs as CSV: one header line, one line per run; a challenge bench's runs have the
+/// challenge's columns at the end (module documentation).
 pub fn csv(runs: &[BenchRun]) -> String {
+    let challenge = runs.iter().any(|r| r.report.contains_key("challenge"));
     let mut out = String::from(
-        "case,case_index,noise_seed,success,cycles,bound_cycles,ratio,collisions,return_optimal,shortest_cells,pose_error_max,token_found_cycle,proven_cycle,returning_cycle,score,final_state,cells_moved,cells_to_token,distinct_cells_to_token,cycles_per_cell,distance,end_reason,agent_exit,wall_s,map_score,path_score\n",
+        "case,case_index,noise_seed,success,cycles,bound_cycles,ratio,collisions,return_optimal,shortest_cells,pose_error_max,token_found_cycle,proven_cycle,returning_cycle,score,final_state,cells_moved,cells_to_token,distinct_cells_to_token,cycles_per_cell,distance,end_reason,agent_exit,wall_s,map_score,path_score",
     );
+    if challenge {
+        out.push_str(",");
+        out.push_str(&CHALLENGE_COLUMNS.join(","));
+    }
+    out.push('\n');
     let opt = |v: Option<&serde_json::Value>| match v {
         None | Some(serde_json::Value::Null) => String::new(),
         Some(serde_json::Value::String(s)) => csv_field(s),
@@ -211,7 +361,7 @@ pub fn csv(runs: &[BenchRun]) -> String {
     for r in runs {
         let field = |name: &str| opt(r.report.get(name));
         // Writing to a String cannot fail.
-        let _ = writeln!(
+        let _ = write!(
             out,
             "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             csv_field(&r.case),
@@ -243,9 +393,26 @@ pub fn csv(runs: &[BenchRun]) -> String {
             field("map_score"),
             field("path_score"),
         );
+        if challenge {
+            for column in CHALLENGE_COLUMNS {
+                out.push(',');
+                out.push_str(&field(column));
+            }
+        }
+        out.push('\n');
     }
     out
 }
+
+/// The CSV columns of a challenge bench's runs, after the Pathfinder's.
+const CHALLENGE_COLUMNS: [&str; 6] = [
+    "challenge",
+    "lap_points",
+    "map_score_max",
+    "targets",
+    "targets_visited",
+    "all_targets_cycle",
+];
 
 /// A CSV field, quoted when it holds a comma, a quote or a line break.
 fn csv_field(text: &str) -> String {

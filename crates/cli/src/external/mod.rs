@@ -35,7 +35,7 @@ use ciberpath_sim::{ScoringMode, SimOptions, SimState};
 
 use crate::bench::Case;
 use crate::error::{write_file, CliError};
-use crate::judge::{file_scores, EndReason, Judge, Verdict};
+use crate::judge::{agent_file_scores, EndReason, Judge, Verdict};
 use crate::serve::report::EndCause;
 use crate::serve::{ServeConfig, Server};
 use process::AgentProcess;
@@ -116,6 +116,7 @@ impl ExternalArgs {
             timeout: Duration::from_secs_f64(self.timeout.unwrap_or(600.0)),
             sync_wait: self.sync_wait.map(Duration::from_millis),
             run_dir,
+            challenge: None,
         }))
     }
 }
@@ -133,6 +134,9 @@ pub struct ExternalAgent {
     pub sync_wait: Option<Duration>,
     /// `--run-dir` (absolute).
     pub run_dir: PathBuf,
+    /// `bench --challenge`: its scoring mode and its scores of the agent's files
+    /// ([`crate::judge::agent_file_scores`]); `None`: the Pathfinder's.
+    pub challenge: Option<crate::challenge::Challenge>,
 }
 
 /// What an external run gives, besides the bench's own fields.
@@ -283,7 +287,9 @@ impl ExternalAgent {
             make_folder(folder)?;
         }
         let options = SimOptions {
-            scoring: ScoringMode::Competitive,
+            scoring: self
+                .challenge
+                .map_or(ScoringMode::Competitive, |c| c.scoring()),
             seed,
             compat: case.scenario.compat,
         };
@@ -354,7 +360,8 @@ impl ExternalAgent {
         };
         let (map, path) = (read(&files.map), read(&files.path));
         let start = start_of(case, watch.robot.unwrap_or(case.position));
-        let (map_score, path_score) = file_scores(
+        let (map_score, path_score) = agent_file_scores(
+            self.challenge,
             &case.scenario.lab,
             start,
             case.scenario.compat,

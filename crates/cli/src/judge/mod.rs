@@ -25,6 +25,11 @@
 //!   planning reference ([`challenge_outputs::pathfinder_planning_out`]: the start and the token
 //!   as targets 0 and 1), both computed by [`ciberpath_sim::grading`] at the run's compatibility
 //!   level for the robot's start; absent without the file (or an empty one).
+//! * **Every target** ([`Verdict::targets_visited`], [`Verdict::all_targets_cycle`]): the lab's
+//!   targets the true pose entered (the same margin as the token's; the start's target counts
+//!   at the first observed cycle), for the challenges ([`challenge`]: their scores and success).
+pub mod challenge;
+
 use std::collections::BTreeSet;
 
 use ciberpath_proto::{Compat, Lab, LabCell, Point};
@@ -100,6 +105,26 @@ pub fn file_scores(
     (map_score, path_score)
 }
 
+/// The official scores of an agent's map and path texts, `(map_score, path_score)`: at a
+/// challenge by its rules ([`challenge::challenge_scores`]), else the Pathfinder's
+/// ([`file_scores`]).
+pub fn agent_file_scores(
+    at: Option<crate::challenge::Challenge>,
+    lab: &Lab,
+    start: (f64, f64),
+    compat: Compat,
+    map: Option<&str>,
+    path: Option<&str>,
+) -> (Option<f64>, Option<f64>) {
+    match at {
+        None => file_scores(lab, start, compat, map, path),
+        Some(c) => {
+            let scores = challenge::challenge_scores(c, lab, start, compat, map, path);
+            (scores.map_score, scores.path_score)
+        }
+    }
+}
+
 /// The efficiency figures of a run (issue 11), the same for every agent.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Efficiency {
@@ -149,6 +174,15 @@ pub struct Verdict {
     /// The efficiency figures.
     #[serde(flatten)]
     pub efficiency: Efficiency,
+    /// How many of the lab's targets the robot entered (written only for challenges).
+    #[serde(skip)]
+    pub targets_visited: usize,
+    /// The first cycle at which every target had been entered (written only for challenges).
+    #[serde(skip)]
+    pub all_targets_cycle: Option<u32>,
+    /// Whether the robot ended in its start cell (written only for challenges).
+    #[serde(skip)]
+    pub back_at_start: bool,
 }
 
 /// Watches one robot's true pose, cycle by cycle.
@@ -165,6 +199,10 @@ pub struct Judge {
     cells_to_token: Option<u32>,
     distinct_cells_to_token: Option<u32>,
     visited: BTreeSet<LabCell>,
+    /// Centre and `Radius − 0.5` of every target, in lab order.
+    target_circles: Vec<(f64, f64, f64)>,
+    /// The first cycle in each target.
+    target_cycles: Vec<Option<u32>>,
 }
 
 impl Judge {
@@ -187,6 +225,12 @@ impl Judge {
             cells_to_token: None,
             distinct_cells_to_token: None,
             visited: BTreeSet::new(),
+            target_circles: lab
+                .targets
+                .iter()
+                .map(|t| (t.position.x, t.position.y, t.radius - 0.5))
+                .collect(),
+            target_cycles: vec![None; lab.targets.len()],
         }
     }
 
@@ -195,6 +239,11 @@ impl Judge {
         let cell = cell_of(x, y);
         if self.trajectory.last().map(|(_, c)| *c) != Some(cell) {
             self.trajectory.push((time, cell));
+        }
+        for (&(tx, ty, reach), first) in self.target_circles.iter().zip(&mut self.target_cycles) {
+            if first.is_none() && (x - tx).hypot(y - ty) <= reach {
+                *first = Some(time);
+            }
         }
         if self.token_found_cycle.is_some() {
             return;
@@ -294,6 +343,12 @@ impl Judge {
             distance: outcome.map_or(0.0, |o| o.distance),
             final_pose,
             efficiency: self.efficiency(cycles),
+            targets_visited: self.target_cycles.iter().flatten().count(),
+            all_targets_cycle: self
+                .target_cycles
+                .iter()
+                .try_fold(0, |last, first| first.map(|c| c.max(last))),
+            back_at_start: final_cell == self.start_cell,
         }
     }
 }
@@ -391,5 +446,35 @@ mod tests {
         let verdict = still.verdict(None, 100);
         assert!(!verdict.success && !verdict.return_optimal);
         assert_eq!((verdict.cycles, verdict.collisions), (100, 0));
+        assert_eq!(
+            (verdict.targets_visited, verdict.all_targets_cycle),
+            (0, None)
+        );
+    }
+
+    #[test]
+    fn every_target_is_counted_at_its_first_cycle() {
+        let mut lab = lab();
+        let start = (21.0, 7.0);
+        lab.targets.insert(
+            0,
+            ciberpath_proto::Target {
+                position: Point { x: 21.0, y: 7.0 },
+                radius: 1.0,
+            },
+        );
+        let token = lab.targets[1].position;
+        let mut judge = Judge::new(&lab, start);
+        judge.observe(0, (21.0, 7.0, 0.0));
+        assert_eq!(judge.verdict(None, 0).targets_visited, 1);
+        judge.observe(7, (token.x, token.y, 0.0));
+        judge.observe(9, (21.0, 7.0, 0.0));
+        judge.observe(12, (token.x, token.y, 0.0));
+        let verdict = judge.verdict(None, 12);
+        assert_eq!(
+            (verdict.targets_visited, verdict.all_targets_cycle),
+            (2, Some(7))
+        );
+        assert!(verdict.back_at_start, "no outcome: taken as the start");
     }
 }
