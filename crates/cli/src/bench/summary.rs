@@ -303,7 +303,11 @@ fn failure(r: &BenchRun) -> String {
 /// `1250 lap points`, `map 3110 of 3110, path 1, 2400 cycles`.
 fn challenge_why(r: &BenchRun) -> String {
     let field = |name: &str| r.report.get(name).filter(|v| !v.is_null());
-    let number = |name: &str| field(name).map_or(ABSENT.to_string(), |v| v.to_string());
+    let number = |name: &str| match field(name) {
+        Some(v) if v.is_i64() || v.is_u64() => v.to_string(),
+        Some(v) => v.as_f64().map_or(v.to_string(), |x| x.to_string()),
+        None => ABSENT.to_string(),
+    };
     let cycles = r.facts.cycles;
     if r.report.get("challenge").and_then(|c| c.as_str()) == Some("c1") {
         let laps = number("lap_points");
@@ -486,6 +490,75 @@ mod tests {
             "{empty}"
         );
         assert!(empty.ends_with("| – | – | – | – |\n"), "{empty}");
+    }
+
+    #[test]
+    fn a_challenge_bench_summarises_its_scores_and_says_why_in_words() {
+        let challenge_run = |case: &str, extra: serde_json::Value| {
+            let mut report = serde_json::json!({"success": false, "cycles": 2400, "collisions": 0,
+                "return_optimal": false, "pose_error_max": null, "challenge": "c4",
+                "end_led_cycle": 2400, "map_score_max": 3130.0, "targets": 4,
+                "targets_visited": 4, "lap_points": null});
+            for (k, v) in extra.as_object().expect("an object") {
+                report[k] = v.clone();
+            }
+            run(case, report, None)
+        };
+        let runs = [
+            challenge_run(
+                "best",
+                serde_json::json!({"success": true, "map_score": 3130.0, "path_score": 1.0}),
+            ),
+            challenge_run(
+                "wrong",
+                serde_json::json!({"map_score": 3115.0, "path_score": 0.5, "targets_visited": 3,
+                    "end_led_cycle": null}),
+            ),
+        ];
+        let summary = Summary::of(&runs);
+        let c = summary.challenge.as_ref().expect("a challenge bench");
+        assert_eq!(
+            (c.map_score_median, c.map_score_min),
+            (Some(3115.0), Some(3115.0))
+        );
+        assert_eq!((c.perfect_maps, c.perfect_paths), (1, 1));
+        assert_eq!(
+            (c.path_score_median, c.lap_points_median),
+            (Some(0.5), None)
+        );
+        assert!(summary.table().contains(
+            "| C4 | 2 | 50 % | 0 | 2400 / 2400 / 2400 | – / – | 3115 / 3115 | 1 | 0.5 / 0.5 | 1 |"
+        ));
+        assert_eq!(
+            worst_line(&runs, 2),
+            "worst: wrong seed 1 (failed: map 3115 of 3130, path 0.5, 3 of 4 targets, no EndLed, \
+             2400 cycles); best seed 1 (map 3130 of 3130, path 1, 4 of 4 targets, 2400 cycles)"
+        );
+        let csv = csv(&runs);
+        let header = csv.lines().next().expect("a header");
+        assert!(header.ends_with(",path_score,challenge,lap_points,map_score_max,targets,targets_visited,all_targets_cycle"));
+        assert!(
+            csv.lines()
+                .nth(1)
+                .expect("a run")
+                .ends_with(",3130.0,1.0,c4,,3130.0,4,4,"),
+            "{csv}"
+        );
+        // A Pathfinder bench has neither the figures nor the columns.
+        let plain = [run(
+            "good",
+            serde_json::json!({"success": true, "cycles": 800,
+            "collisions": 0, "return_optimal": true, "pose_error_max": 0.1}),
+            None,
+        )];
+        assert_eq!(Summary::of(&plain).challenge, None);
+        let json = serde_json::to_string(&Summary::of(&plain)).expect("JSON");
+        assert!(json.ends_with("\"cycles_per_cell_median\":null}"), "{json}");
+        assert!(super::csv(&plain)
+            .lines()
+            .next()
+            .expect("header")
+            .ends_with(",path_score"));
     }
 
     #[test]
