@@ -41,6 +41,14 @@ pub const ALL: [Challenge; 5] = [
     Challenge::C5,
 ];
 
+/// `BeaconAperture` of C1–C4's configs: π as the files round it (the simulator reads this number,
+/// not π).
+#[allow(clippy::approx_constant)]
+pub const APERTURE_HALF_TURN: f64 = 3.141593;
+/// `BeaconAperture` of C5's config: π/2 as the file rounds it.
+#[allow(clippy::approx_constant)]
+pub const APERTURE_C5: f64 = 1.5708;
+
 /// The environment variable naming the folder of the official files (as the tests read it).
 pub const SHARED_ENV: &str = "CIBERPATH_SHARED";
 
@@ -113,9 +121,9 @@ impl Challenge {
             compass_sensor: !matches!(self, Challenge::C1 | Challenge::C5),
             score_sensor: false,
             beacon_aperture: if self == Challenge::C5 {
-                1.5708
+                APERTURE_C5
             } else {
-                3.141593
+                APERTURE_HALF_TURN
             },
             collision_wall_penalty: if self == Challenge::C1 { 5 } else { 0 },
             collision_robot_penalty: 0,

@@ -342,7 +342,7 @@ mod tests {
     #[test]
     fn a_loop_is_one_closed_corridor_starting_east() {
         let mut lengths = BTreeSet::new();
-        for seed in 0..300 {
+        for seed in 0..2000 {
             let lab = ChallengeLab::generate(seed, &LabPlan::Loop).expect("a loop always fits");
             let cells = lab.loop_cells();
             let maze = lab.maze();

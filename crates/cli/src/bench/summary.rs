@@ -353,7 +353,7 @@ pub fn csv(runs: &[BenchRun]) -> String {
         "case,case_index,noise_seed,success,cycles,bound_cycles,ratio,collisions,return_optimal,shortest_cells,pose_error_max,token_found_cycle,proven_cycle,returning_cycle,score,final_state,cells_moved,cells_to_token,distinct_cells_to_token,cycles_per_cell,distance,end_reason,agent_exit,wall_s,map_score,path_score",
     );
     if challenge {
-        out.push_str(",");
+        out.push(',');
         out.push_str(&CHALLENGE_COLUMNS.join(","));
     }
     out.push('\n');
