@@ -114,8 +114,40 @@ fn served_c1_score(dir: &Path, lab: &str, grid: &str, param: &Path) -> (i64, i64
     )
 }
 
-/// The run's lap points checked against the simulator's own score of the same run.
-fn assert_laps_are_the_simulators(run: &Value, served: (i64, i64)) {
+/// The one run of a C1 bench of the wanderer (`args` after the agent and the 300-cycle
+/// parameters), checked against the simulator's own score of the same run served with `lab`,
+/// `grid` and `config` cut to 300 cycles: the lap points are that score.
+fn assert_laps_are_the_simulators(
+    dir: &Path,
+    args: &[&str],
+    lab: &str,
+    grid: &str,
+    config: &str,
+) -> Value {
+    let param = short(dir, 300);
+    let agent = format!("python3 {} {{host}}", wanderer());
+    let mut all = vec![
+        "--challenge",
+        "c1",
+        "--agent",
+        &agent,
+        "--seeds",
+        "1",
+        "--param",
+        p(&param),
+    ];
+    all.extend_from_slice(args);
+    let (code, runs) = bench(dir, &all);
+    assert_eq!(runs.len(), 1);
+    let run = runs[0].clone();
+    let config = std::fs::read_to_string(config).expect("the config");
+    let served_param = dir.join("c1-300.xml");
+    std::fs::write(
+        &served_param,
+        config.replace("SimTime=\"5000\"", "SimTime=\"300\""),
+    )
+    .expect("written");
+    let served = served_c1_score(dir, lab, grid, &served_param);
     let laps = run["lap_points"].as_i64().expect("lap points");
     assert_eq!(
         (laps, run["collisions"].as_i64().expect("collisions")),
@@ -134,50 +166,28 @@ fn assert_laps_are_the_simulators(run: &Value, served: (i64, i64)) {
         run["success"], true,
         "SimTime without EndLed, lap points won: {run}"
     );
+    assert_eq!((code, run["challenge"].as_str()), (Some(0), Some("c1")));
+    run
 }
 
 #[test]
 fn lap_points_on_the_official_c1_lab_are_the_simulators_score() {
     let _one = addresses();
     let dir = tempfile::tempdir().expect("dir");
-    let param = short(dir.path(), 300);
-    let agent = format!("python3 {} {{host}}", wanderer());
-    let (code, runs) = bench(
+    let run = assert_laps_are_the_simulators(
         dir.path(),
-        &[
-            "--challenge",
-            "c1",
-            "--agent",
-            &agent,
-            "--seeds",
-            "1",
-            "--param",
-            p(&param),
-            "--official-labs",
-            &shared("labs/rmi-2122"),
-        ],
-    );
-    assert_eq!(runs.len(), 1);
-    let run = &runs[0];
-    assert_eq!(
-        (run["case"].as_str(), run["challenge"].as_str()),
-        (Some("C1"), Some("c1"))
-    );
-    let config = std::fs::read_to_string(shared("labs/rmi-2122/C1-config.xml")).expect("config");
-    let served_param = dir.path().join("c1-300.xml");
-    std::fs::write(
-        &served_param,
-        config.replace("SimTime=\"5000\"", "SimTime=\"300\""),
-    )
-    .expect("written");
-    let served = served_c1_score(
-        dir.path(),
+        &["--official-labs", &shared("labs/rmi-2122")],
         &shared("labs/rmi-2122/C1-lab.xml"),
         &shared("labs/rmi-2122/C1-grid.xml"),
-        &served_param,
+        &shared("labs/rmi-2122/C1-config.xml"),
     );
-    assert_laps_are_the_simulators(run, served);
-    assert_eq!(code, Some(0));
+    assert_eq!(run["case"], "C1");
+    // bench compare reads a challenge bench like any other.
+    let json = dir.path().join("bench.json");
+    let compared = ciberpath(dir.path(), &["bench", "compare", p(&json), p(&json)]);
+    assert_eq!(compared.status.code(), Some(0), "{compared:?}");
+    let table = String::from_utf8_lossy(&compared.stdout);
+    assert!(table.contains("| successes | 1 | 1 |"), "{table}");
 }
 
 #[test]
@@ -206,34 +216,14 @@ fn lap_points_on_a_generated_c1_lab_are_the_simulators_score() {
             .display()
             .to_string()
     };
-    let param = short(dir.path(), 300);
-    let agent = format!("python3 {} {{host}}", wanderer());
-    let (_, runs) = bench(
+    let run = assert_laps_are_the_simulators(
         dir.path(),
-        &[
-            "--challenge",
-            "c1",
-            "--labs",
-            p(&labs),
-            "--agent",
-            &agent,
-            "--seeds",
-            "1",
-            "--param",
-            p(&param),
-        ],
+        &["--labs", p(&labs)],
+        &file("lab"),
+        &file("grid"),
+        &file("config"),
     );
-    let run = &runs[0];
     assert_eq!(run["case"], name);
-    let config = std::fs::read_to_string(file("config")).expect("the generated config");
-    let served_param = dir.path().join("gen-300.xml");
-    std::fs::write(
-        &served_param,
-        config.replace("SimTime=\"5000\"", "SimTime=\"300\""),
-    )
-    .expect("written");
-    let served = served_c1_score(dir.path(), &file("lab"), &file("grid"), &served_param);
-    assert_laps_are_the_simulators(run, served);
 }
 
 /// An agent that leaves `map` and `path` (when given) at `{map}` / `{path}`, then wanders.

@@ -22,7 +22,7 @@ use ciberpath_proto::{Compat, Lab, Point};
 use ciberpath_sim::challenge_outputs::{mapping_out, planning_out};
 use ciberpath_sim::grading::{self, MAP_LINES};
 
-use super::{EndReason, Verdict};
+use super::{written, EndReason, Verdict};
 use crate::challenge::{Challenge, MapReference};
 
 /// The official scores of an agent's files at a challenge.
@@ -35,11 +35,6 @@ pub struct ChallengeScores {
     pub map_score_max: Option<f64>,
     /// `planning_score.awk` of the path file against `planning.out`.
     pub path_score: Option<f64>,
-}
-
-/// A file's text when it holds something.
-fn written(text: Option<&str>) -> Option<&str> {
-    text.filter(|t| !t.trim().is_empty())
 }
 
 /// The scores of `map` and `path` (the files' texts) at `challenge` for a robot starting at

@@ -78,6 +78,11 @@ pub fn row_col(cell: LabCell) -> [i32; 2] {
     [cell.row(), cell.col()]
 }
 
+/// A file's text when it holds something (an empty file is as no file).
+pub(crate) fn written(text: Option<&str>) -> Option<&str> {
+    text.filter(|t| !t.trim().is_empty())
+}
+
 /// The official scores of an agent's map and path texts for a robot starting at `start`
 /// (module documentation): `(map_score, path_score)`.
 pub fn file_scores(
@@ -91,9 +96,6 @@ pub fn file_scores(
         x: start.0,
         y: start.1,
     };
-    fn written(text: Option<&str>) -> Option<&str> {
-        text.filter(|t| !t.trim().is_empty())
-    }
     let map_score = written(map).and_then(|map| {
         let reference = challenge_outputs::mapping_out(lab, start);
         (!reference.is_empty()).then(|| grading::mapping_score_at(compat, &reference, map).score)
