@@ -90,17 +90,21 @@ impl ChallengeLab {
                 let all: Vec<Cell> = maze.cells().collect();
                 let start = all[rng.below(all.len())];
                 let mut targets = vec![start];
+                // Steps from every target placed so far, indexed as the maze's cells.
+                let mut from_targets = vec![maze.bfs(start)];
                 for _ in 0..extra {
-                    let far: Vec<Cell> = maze
-                        .cells_at_least(start, min_distance)
-                        .into_iter()
+                    let far: Vec<Cell> = all
+                        .iter()
+                        .copied()
                         .filter(|&c| {
-                            targets
+                            from_targets
                                 .iter()
-                                .all(|&t| maze.distance(t, c).is_some_and(|d| d >= min_distance))
+                                .all(|d| d[maze.index(c)].is_some_and(|d| d >= min_distance))
                         })
                         .collect();
-                    targets.push(*far.get(rng.below(far.len()))?);
+                    let target = *far.get(rng.below(far.len()))?;
+                    targets.push(target);
+                    from_targets.push(maze.bfs(target));
                 }
                 maze.place(start, targets.get(1).copied().unwrap_or(start));
                 let mut beacon_heights = vec![start_beacon_height];
@@ -422,6 +426,24 @@ mod tests {
                 assert_eq!(grid, g.lab.grid(0.0));
             }
         }
+    }
+
+    /// The labs of existing seeds never change (benches compare runs on them): FNV-1a of the
+    /// Lab and Grid XML of seeds 0..60 of a loop and of a maze with three targets.
+    #[test]
+    fn existing_seeds_keep_their_labs() {
+        let mut h = 0xcbf2_9ce4_8422_2325_u64;
+        for seed in 0..60u64 {
+            for plan in [LabPlan::Loop, targets(3, 6)] {
+                let Some(lab) = ChallengeLab::generate(seed, &plan) else {
+                    continue;
+                };
+                for b in (lab.to_lab_xml("m") + &lab.to_grid_xml(0.0)).bytes() {
+                    h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+                }
+            }
+        }
+        assert_eq!(h, 0xaa17_7e5b_74e1_06f5);
     }
 
     #[test]

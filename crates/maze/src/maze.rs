@@ -162,7 +162,7 @@ impl Maze {
     }
 
     /// The cells at least `d` steps from `from`, row by row from the bottom.
-    pub(crate) fn cells_at_least(&self, from: Cell, d: usize) -> Vec<Cell> {
+    fn cells_at_least(&self, from: Cell, d: usize) -> Vec<Cell> {
         let dist = self.bfs(from);
         self.cells()
             .filter(|&cell| dist[self.index(cell)].is_some_and(|steps| steps >= d))
