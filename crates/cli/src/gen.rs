@@ -404,6 +404,55 @@ mod tests {
     }
 
     #[test]
+    fn the_simulator_has_the_references_of_every_generated_target_lab() {
+        use ciberpath_proto::Point;
+        use ciberpath_sim::challenge_outputs::planning_out;
+        let options = GenOptions {
+            count: 10,
+            ..GenOptions::default()
+        };
+        for challenge in [Challenge::C3, Challenge::C4, Challenge::C5] {
+            for lab in generate_challenge(challenge, &options).expect("generates") {
+                let scenario =
+                    challenge_scenario(&lab, challenge.params(), Compat::V2026).expect("loads");
+                let p = scenario.grid.positions[0];
+                let start = Point { x: p.x, y: p.y };
+                let planning = planning_out(&scenario.lab, start).expect("a planning.out");
+                let tour: Vec<&str> = planning
+                    .lines()
+                    .nth(27)
+                    .expect("a tour")
+                    .split_whitespace()
+                    .collect();
+                // Target 0 at both ends, every other target once.
+                let mut ids: Vec<&str> = tour[1..tour.len() - 1].to_vec();
+                ids.sort_unstable();
+                assert_eq!((tour[0], tour[tour.len() - 1]), ("0", "0"), "{}", lab.name);
+                let expected: Vec<String> = (1..lab.lab.targets().len())
+                    .map(|i| i.to_string())
+                    .collect();
+                assert_eq!(ids, expected, "{}", lab.name);
+                let scores = crate::judge::challenge::challenge_scores(
+                    challenge,
+                    &scenario.lab,
+                    (p.x, p.y),
+                    Compat::V2026,
+                    None,
+                    None,
+                );
+                let marks = planning
+                    .lines()
+                    .take(27)
+                    .flat_map(str::chars)
+                    .filter(|c| !c.is_whitespace())
+                    .count();
+                let expected_max = (challenge != Challenge::C3).then_some(10.0 * marks as f64);
+                assert_eq!(scores.map_score_max, expected_max, "{}", lab.name);
+            }
+        }
+    }
+
+    #[test]
     fn the_written_challenge_files_load_back_as_the_same_lab() {
         let dir = tempfile::tempdir().expect("dir");
         let options = GenOptions {
