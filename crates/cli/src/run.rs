@@ -28,7 +28,8 @@ pub struct RunReport {
     pub success: bool,
     /// Cycle of EndLed, else the last cycle.
     pub cycles: u32,
-    /// Cycle at which the agent first saw the token.
+    /// The first cycle in the token's target, from the true pose (the agent tells it then or
+    /// a cycle later).
     pub token_found_cycle: Option<u32>,
     /// Cycle at which the return path was proven.
     pub proven_cycle: Option<u32>,
@@ -283,7 +284,8 @@ pub fn run_observed(
         seed,
         success,
         cycles,
-        token_found_cycle: status.token_found_cycle,
+        // The truth's, as for any agent: the agent may tell the token a cycle later.
+        token_found_cycle: judge.token_found_cycle(),
         proven_cycle: status.progress.proven_cycle,
         returning_cycle: status.progress.returning_cycle,
         collisions: outcome.as_ref().map(|o| o.collisions).unwrap_or(0),

@@ -270,6 +270,11 @@ impl Judge {
         self.start_cell
     }
 
+    /// The first cycle the robot was in the token's target (the ground sensor's rule).
+    pub fn token_found_cycle(&self) -> Option<u32> {
+        self.token_found_cycle
+    }
+
     /// The token cell (`None` when every target is at the start).
     pub fn token_cell(&self) -> Option<LabCell> {
         self.token_cell
