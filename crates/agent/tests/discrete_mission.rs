@@ -6,7 +6,9 @@
 //! path is the true BFS shortest token–start length and crosses only open walls; EndLed only at
 //! the start, Visiting and ReturningLed only in the token cell; no observation ever conflicts
 //! with the map (the pruning is sound); and exploration after the token never goes on once the
-//! proof holds. The median number of cell moves is printed (`--nocapture`).
+//! proof holds. The median number of cell moves is printed (`--nocapture`). The seed's strategy
+//! and [`ExploreOrder::LeastExpectedMoves`] are compared by the median and 90th percentile of
+//! moves to the token and of total moves (the figures of the README).
 use ciberpath_agent::map::{Cell, Dir, GridMap, Observation, Wall};
 use ciberpath_agent::mission::{
     Decision, ExploreOrder, Led, LedChange, Mission, MissionOptions, State,
@@ -80,7 +82,11 @@ fn check_leds(decision: &Decision, robot: Cell, token: Cell, maze: &Maze) {
 }
 
 fn run(maze: &Maze, options: MissionOptions, follow: Follow) -> Run {
-    let token = maze.token_rel();
+    run_to(maze, maze.token_rel(), options, follow)
+}
+
+/// [`run`] with the token in `token` (start-relative) instead of the maze's own token cell.
+fn run_to(maze: &Maze, token: Cell, options: MissionOptions, follow: Follow) -> Run {
     let mut map = GridMap::new();
     let mut mission = Mission::new(options);
     let mut robot = Cell::START;
@@ -153,15 +159,28 @@ fn run(maze: &Maze, options: MissionOptions, follow: Follow) -> Run {
 
 /// Checks the claims on one run and returns it.
 fn checked_run(maze: &Maze, options: MissionOptions, follow: Follow, label: &str) -> Run {
-    let r = run(maze, options, follow);
+    checked_run_to(maze, maze.token_rel(), options, follow, label)
+}
+
+/// [`checked_run`] with the token in `token` (start-relative).
+fn checked_run_to(
+    maze: &Maze,
+    token: Cell,
+    options: MissionOptions,
+    follow: Follow,
+    label: &str,
+) -> Run {
+    let r = run_to(maze, token, options, follow);
     let picture = maze.picture();
     assert!(r.token_found, "{label}: token not found\n{picture}");
     assert!(r.done, "{label}: did not finish\n{picture}");
     assert!(r.returning_led, "{label}: ReturningLed never on\n{picture}");
-    let optimum = maze.true_shortest_len().expect("token reachable");
+    let optimum = maze
+        .distance(maze.to_abs(token), maze.start())
+        .expect("token reachable");
     assert_eq!(
         r.home_walk.first(),
-        Some(&maze.token_rel()),
+        Some(&token),
         "{label}: the return starts at the token\n{picture}"
     );
     assert_eq!(r.home_walk.last(), Some(&Cell::START), "{label}\n{picture}");
@@ -206,6 +225,11 @@ fn the_mission_returns_along_a_true_shortest_path_in_600_generated_mazes_with_ev
         (ExploreOrder::StraightFirst, TargetOrder::NearestToRobot),
         (ExploreOrder::NorthEastSouthWest, TargetOrder::LowestH),
         (ExploreOrder::StraightFirst, TargetOrder::LowestH),
+        (
+            ExploreOrder::LeastExpectedMoves,
+            TargetOrder::NearestToRobot,
+        ),
+        (ExploreOrder::LeastExpectedMoves, TargetOrder::LowestH),
     ];
     for (explore_order, target_order) in orders {
         let options = MissionOptions {
@@ -374,4 +398,71 @@ fn the_official_pathfinder_labs_are_solved_with_shortest_returns() {
     // in the row of pathGrid0's first position, so the other four cannot reach it.
     assert_eq!(unreachable, 3 + 4, "walled-off grid positions");
     assert_eq!(moves.len(), 5 + 1 + 1 + 1 + 1 + 5 + 1);
+}
+
+/// The nearest-rank `q` quantile (0.9: the 90th percentile) of the values.
+fn quantile(mut v: Vec<usize>, q: f64) -> usize {
+    v.sort_unstable();
+    let rank = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len());
+    v[rank - 1]
+}
+
+/// Median and 90th percentile of moves to the token and of total moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Figures {
+    to_token: (usize, usize),
+    total: (usize, usize),
+}
+
+/// The [`Figures`] of one strategy over the 600 generated mazes (every run checked).
+fn figures(mazes: &[(String, Maze)], explore_order: ExploreOrder) -> Figures {
+    let options = MissionOptions {
+        explore_order,
+        ..MissionOptions::default()
+    };
+    let runs: Vec<Run> = mazes
+        .iter()
+        .map(|(label, maze)| checked_run(maze, options, Follow::FirstStep, label))
+        .collect();
+    let to_token: Vec<usize> = runs.iter().map(|r| r.moves_before_token).collect();
+    let total: Vec<usize> = runs.iter().map(|r| r.moves).collect();
+    let figures = Figures {
+        to_token: (median(to_token.clone()), quantile(to_token, 0.9)),
+        total: (median(total.clone()), quantile(total, 0.9)),
+    };
+    println!("{explore_order:?}: {figures:?}");
+    figures
+}
+
+#[test]
+fn least_expected_moves_reaches_the_token_sooner_than_the_seed_and_costs_more_after_it() {
+    let mazes = generated_mazes();
+    let seed = figures(&mazes, ExploreOrder::NorthEastSouthWest);
+    let expected = figures(&mazes, ExploreOrder::LeastExpectedMoves);
+    // The claim of issue 11 item 4 on moves to the token: a lower median, a p90 no worse.
+    assert!(
+        expected.to_token.0 < seed.to_token.0,
+        "{expected:?} vs {seed:?}"
+    );
+    assert!(
+        expected.to_token.1 <= seed.to_token.1,
+        "{expected:?} vs {seed:?}"
+    );
+    // The figures as measured (README, mission figures). On total moves the claim does NOT hold:
+    // the proof after the token explores what was left near the start, and that costs more than
+    // the earlier token saves.
+    assert_eq!(
+        seed,
+        Figures {
+            to_token: (68, 142),
+            total: (106, 172)
+        }
+    );
+    assert_eq!(
+        expected,
+        Figures {
+            to_token: (64, 140),
+            total: (108, 178)
+        }
+    );
 }

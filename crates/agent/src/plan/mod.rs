@@ -10,16 +10,19 @@
 //! * [`proof`]: "proven shortest" as a computed fact (STYLE habit 7): the shortest token–start
 //!   path with unknown walls Closed has the length of the one with unknown walls Open; and the
 //!   seed's choice of where to explore after the token until that holds.
+//! * [`frontier`]: the next cell to explore before the token by the least expected moves to it.
 //! * [`commands`]: an [`Intent`] (follow a path, look at a side, stop on a cell's centre) as
 //!   Move / Arc / Rotate / Stop commands.
 //!
 //! Every path in this crate is a `Vec<Cell>` that starts at its origin and ends at its
 //! destination, consecutive cells being 4-neighbours; its length in steps is `len() − 1`.
 pub mod commands;
+pub mod frontier;
 pub mod proof;
 pub mod search;
 
 pub use commands::{commands_for, Intent, CORNER_RADIUS};
+pub use frontier::next_target;
 pub use proof::{after_token_target, after_token_target_with, prove, ProofStatus, TargetOrder};
 pub use search::{astar, distances, nearest_frontier, nearest_where, passable, DistanceMap};
 

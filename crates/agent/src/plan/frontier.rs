@@ -1,0 +1,207 @@
+//! Where to explore next before the token by the least expected moves until it is found
+//! ([`ExploreOrder::LeastExpectedMoves`](crate::mission::ExploreOrder::LeastExpectedMoves)).
+//!
+//! # The model
+//!
+//! Every cell the token can still be in (a possible node not yet visited; the map's 14 × 7
+//! bound already rules out the impossible ones) is equally likely. The *targets* are the seed's:
+//! cells reachable through known passages, other than the robot's, unvisited or with an Unknown
+//! side. The expected moves to the token are the mean, over the candidate cells, of the move at
+//! which each is first entered.
+//!
+//! * **Trees: every depth-first order costs the same.** Exploring a branch of `n` cells from its
+//!   junction and coming back takes `2n` moves. Of two sibling branches `A` and `B`, the one
+//!   taken second waits `2|A|` (or `2|B|`) moves, so the two orders cost `|B|·2|A|` and
+//!   `|A|·2|B|`: equal. Leaving a branch unfinished and coming back for the rest adds the walk
+//!   back for every cell still in it, so the best searches are exactly the depth-first ones: an
+//!   unknown neighbour before anything farther (the seed's first rule), else the nearest target
+//!   (the seed's fallback, which in a tree is the deepest junction with a branch left).
+//! * **Pockets left behind.** With loops, the region behind a neighbour may be closed off by
+//!   known walls but for the passage the robot stands at (a *closed pocket*, [`closed_pocket`]):
+//!   taking another neighbour first may lead away through a loop, and coming back costs the
+//!   pocket's size times the detour, while finishing the pocket first delays the rest by exactly
+//!   what it would in a tree. Closed pockets come first.
+//! * **The free choice.** Among the orders the model rates equal, the one that leaves the start
+//!   first: the neighbour farther (Manhattan) from the start, where the token is placed (the
+//!   generated mazes keep it at least 6 steps away, the official labs across the maze), then the
+//!   one straight ahead (the continuous robot goes straight on faster than it turns), then N, E,
+//!   S, W.
+//!
+//! # The rule ([`next_target`])
+//!
+//! 1. Neighbours that are targets, by the key (closed pocket first, farther from the start,
+//!    straight ahead, N-E-S-W): step into the least.
+//! 2. Else the nearest target through known passages, ties by the N, E, S, W order of the path's
+//!    steps ([`DistanceMap::order`](super::DistanceMap::order)), as the seed.
+//!
+//! Every key is a total order: the choice is deterministic. In the discrete model of
+//! `tests/discrete_mission.rs` (600 mazes) this lowers the median moves to the token from 68 to
+//! 64 and its 90th percentile from 142 to 139, and costs more after the token (the proof explores
+//! what was left near the start): see the README's mission figures.
+use super::search::distances;
+use super::UnknownAs;
+use crate::map::{Cell, Dir, GridMap, Wall, GRID_COLS, GRID_ROWS, MAX_COL_OFFSET, MAX_ROW_OFFSET};
+
+/// The known-passage path from `robot` (heading `heading`) to the next cell to explore (see the
+/// module documentation), or `None` when no target is left.
+pub fn next_target(map: &GridMap, robot: Cell, heading: Dir) -> Option<Vec<Cell>> {
+    let neighbour = Dir::ALL
+        .into_iter()
+        .filter(|&dir| map.wall(robot, dir) == Wall::Open && is_target(map, robot.step(dir)))
+        .min_by_key(|&dir| {
+            let next = robot.step(dir);
+            (
+                closed_pocket(map, robot, next).is_none(),
+                u32::MAX - next.manhattan(Cell::START),
+                dir != heading,
+                dir.index(),
+            )
+        });
+    if let Some(dir) = neighbour {
+        return Some(vec![robot, robot.step(dir)]);
+    }
+    let bfs = distances(map, robot, UnknownAs::Closed);
+    let nearest = bfs
+        .order()
+        .iter()
+        .copied()
+        .find(|&c| c != robot && is_target(map, c))?;
+    bfs.path_to(map, nearest)
+}
+
+/// Whether `cell` is worth going to: possible, and unvisited or with an Unknown side.
+fn is_target(map: &GridMap, cell: Cell) -> bool {
+    map.is_possible(cell) && (!map.is_visited(cell) || map.has_unknown_side(cell))
+}
+
+/// Whether `cell` may still hold the token: possible and not visited.
+fn is_candidate(map: &GridMap, cell: Cell) -> bool {
+    map.contains(cell) && map.is_possible(cell) && !map.is_visited(cell)
+}
+
+/// Dense index of a node of the grid.
+fn node(cell: Cell) -> usize {
+    ((cell.row + MAX_ROW_OFFSET) * GRID_COLS + cell.col + MAX_COL_OFFSET) as usize
+}
+
+/// The number of candidate cells behind `entrance`, entered from `from`, when every way out of
+/// them other than that passage is a known Closed wall (walls Unknown or Open towards candidate
+/// cells are followed); `None` when the region has another way out, or `entrance` is no
+/// candidate.
+pub fn closed_pocket(map: &GridMap, from: Cell, entrance: Cell) -> Option<usize> {
+    if !is_candidate(map, entrance) {
+        return None;
+    }
+    let mut inside = vec![false; (GRID_ROWS * GRID_COLS) as usize];
+    inside[node(entrance)] = true;
+    let mut stack = vec![entrance];
+    let mut size = 0;
+    while let Some(cell) = stack.pop() {
+        size += 1;
+        for dir in Dir::ALL {
+            let next = cell.step(dir);
+            if map.wall(cell, dir) == Wall::Closed || (cell == entrance && next == from) {
+                continue;
+            }
+            if !is_candidate(map, next) {
+                return None;
+            }
+            if !inside[node(next)] {
+                inside[node(next)] = true;
+                stack.push(next);
+            }
+        }
+    }
+    Some(size)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Observes every wall of `cell`: Open towards `open`, Closed elsewhere; marks it visited.
+    fn visit(map: &mut GridMap, cell: Cell, open: &[Dir]) {
+        map.mark_visited(cell);
+        for dir in Dir::ALL {
+            let wall = if open.contains(&dir) {
+                Wall::Open
+            } else {
+                Wall::Closed
+            };
+            map.observe(cell, dir, wall);
+        }
+    }
+
+    #[test]
+    fn a_closed_pocket_is_finished_before_an_open_neighbour() {
+        // The start open North, East and West; the far walls of (0, −1) known Closed: it is a
+        // closed pocket, while (1, 0) and (0, 1) open onto unknown walls.
+        let mut map = GridMap::new();
+        visit(&mut map, Cell::START, &[Dir::East, Dir::West, Dir::North]);
+        for dir in [Dir::North, Dir::South, Dir::West] {
+            map.observe(Cell::new(0, -1), dir, Wall::Closed);
+        }
+        assert_eq!(closed_pocket(&map, Cell::START, Cell::new(0, -1)), Some(1));
+        assert_eq!(closed_pocket(&map, Cell::START, Cell::new(0, 1)), None);
+        assert_eq!(closed_pocket(&map, Cell::START, Cell::START), None);
+        // Farther from the start does not apply (all at 1); the pocket beats the heading.
+        assert_eq!(
+            next_target(&map, Cell::START, Dir::East),
+            Some(vec![Cell::START, Cell::new(0, -1)])
+        );
+    }
+
+    #[test]
+    fn the_neighbour_farther_from_the_start_then_straight_ahead_comes_first() {
+        // The robot at (0, 1), come from the start, open all round: its three unvisited
+        // neighbours are 2 from the start, so straight ahead (East) wins. At (1, 1), North
+        // (2, 1) and East (1, 2) are 3 from the start and West (1, 0) is 1: North (straight
+        // ahead, or first in N, E, S, W order).
+        let mut map = GridMap::new();
+        visit(&mut map, Cell::START, &[Dir::East]);
+        visit(
+            &mut map,
+            Cell::new(0, 1),
+            &[Dir::West, Dir::North, Dir::East, Dir::South],
+        );
+        assert_eq!(
+            next_target(&map, Cell::new(0, 1), Dir::East),
+            Some(vec![Cell::new(0, 1), Cell::new(0, 2)])
+        );
+        visit(
+            &mut map,
+            Cell::new(1, 1),
+            &[Dir::South, Dir::North, Dir::East, Dir::West],
+        );
+        assert_eq!(
+            next_target(&map, Cell::new(1, 1), Dir::North),
+            Some(vec![Cell::new(1, 1), Cell::new(2, 1)])
+        );
+        assert_eq!(
+            next_target(&map, Cell::new(1, 1), Dir::West),
+            Some(vec![Cell::new(1, 1), Cell::new(2, 1)]),
+            "farther than West (1, 0) even when heading West"
+        );
+    }
+
+    #[test]
+    fn without_a_neighbour_to_enter_the_nearest_target_is_taken() {
+        // A dead end East of a corridor: the robot at (0, 2) must walk back to the start, whose
+        // West neighbour is unvisited.
+        let mut map = GridMap::new();
+        visit(&mut map, Cell::START, &[Dir::East, Dir::West]);
+        visit(&mut map, Cell::new(0, 1), &[Dir::West, Dir::East]);
+        visit(&mut map, Cell::new(0, 2), &[Dir::West]);
+        assert_eq!(
+            next_target(&map, Cell::new(0, 2), Dir::East),
+            Some(vec![
+                Cell::new(0, 2),
+                Cell::new(0, 1),
+                Cell::START,
+                Cell::new(0, -1)
+            ])
+        );
+        visit(&mut map, Cell::new(0, -1), &[Dir::East]);
+        assert_eq!(next_target(&map, Cell::new(0, -1), Dir::West), None);
+    }
+}
