@@ -1,6 +1,6 @@
 //! What the command line parses beyond clap's own types: value parsers whose errors read like a
 //! sentence (`--seeds must be at least 1`, instead of clap's `0 is not in 1..=4294967295`), and
-//! the enum-like flags as [`clap::ValueEnum`]s ([`Scoring`]).
+//! the enum-like flags as [`clap::ValueEnum`]s ([`Scoring`], [`Strategy`]).
 //!
 //! Each parser returns a closure clap accepts as `value_parser = …`; clap prefixes the message
 //! with the flag and the value (`invalid value '0' for '--seeds <N>': must be at least 1`).
@@ -11,8 +11,10 @@
 use std::fmt::Display;
 use std::str::FromStr;
 
+use ciberpath_agent::mission::{ExploreOrder, MissionOptions};
 use ciberpath_proto::Compat;
 use ciberpath_sim::ScoringMode;
+use serde::Serialize;
 
 /// `serve --scoring N`: the original's scoring modes by number (`protocol.md` §4,
 /// `upstream-2026.md` §8 for 4–7).
@@ -72,6 +74,67 @@ impl From<ScoringMode> for Scoring {
             ScoringMode::LineControl2023 => Scoring::LineControl2023,
         }
     }
+}
+
+/// `--strategy`: how our agent explores before the token ([`ExploreOrder`]), flag of `agent`,
+/// `run` and `bench`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Strategy {
+    /// [`ExploreOrder::NorthEastSouthWest`]: the seed's rule.
+    #[value(help = "the seed's: first unknown neighbour N, E, S, W, else the nearest")]
+    Seed,
+    /// [`ExploreOrder::StraightFirst`].
+    #[value(help = "as seed, the neighbour straight ahead first")]
+    Straight,
+    /// [`ExploreOrder::LeastExpectedMoves`].
+    #[value(help = "the least expected moves to the token (pockets first, fewer turns)")]
+    Expected,
+}
+
+impl Strategy {
+    /// The strategy of the mission's default options: the flags' default.
+    pub fn default_of_mission() -> Strategy {
+        Strategy::from(MissionOptions::default().explore_order)
+    }
+
+    /// The name on the command line and in the bench JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Strategy::Seed => "seed",
+            Strategy::Straight => "straight",
+            Strategy::Expected => "expected",
+        }
+    }
+}
+
+impl From<Strategy> for ExploreOrder {
+    fn from(strategy: Strategy) -> ExploreOrder {
+        match strategy {
+            Strategy::Seed => ExploreOrder::NorthEastSouthWest,
+            Strategy::Straight => ExploreOrder::StraightFirst,
+            Strategy::Expected => ExploreOrder::LeastExpectedMoves,
+        }
+    }
+}
+
+impl From<ExploreOrder> for Strategy {
+    fn from(order: ExploreOrder) -> Strategy {
+        match order {
+            ExploreOrder::NorthEastSouthWest => Strategy::Seed,
+            ExploreOrder::StraightFirst => Strategy::Straight,
+            ExploreOrder::LeastExpectedMoves => Strategy::Expected,
+        }
+    }
+}
+
+/// `--strategy seed|straight|expected`, flattened into a command's arguments.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct StrategyArg {
+    /// How the agent explores before the token is found.
+    #[arg(long, value_enum, value_name = "STRATEGY",
+          default_value_t = Strategy::default_of_mission())]
+    pub strategy: Strategy,
 }
 
 /// `--compat 2022|2026`, flattened into a command's arguments.
@@ -144,6 +207,20 @@ fn number<T: FromStr>(text: &str, range: &str) -> Result<T, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn strategies_are_the_explore_orders_both_ways_and_default_to_the_missions() {
+        use clap::ValueEnum as _;
+        for strategy in Strategy::value_variants() {
+            assert_eq!(Strategy::from(ExploreOrder::from(*strategy)), *strategy);
+            assert_eq!(Strategy::from_str(strategy.name(), false), Ok(*strategy));
+        }
+        assert_eq!(
+            ExploreOrder::from(Strategy::default_of_mission()),
+            MissionOptions::default().explore_order
+        );
+        assert!(Strategy::from_str("nearest", false).is_err());
+    }
 
     #[test]
     fn scoring_numbers_are_the_originals_modes_both_ways() {

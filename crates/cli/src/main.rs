@@ -124,6 +124,8 @@ struct AgentArgs {
     #[arg(short = 'c', long, value_enum, value_name = "1|2|3",
           default_value_t = AgentOptions::default().challenge)]
     challenge: Challenge,
+    #[command(flatten)]
+    strategy: ciberpath::args::StrategyArg,
     /// Map file (27 × 55), rewritten while running; the path file goes beside it with the
     /// extension .path. A name without extension is a basename: `-f run` writes run.map and
     /// run.path; the default writes map.out and map.path.
@@ -155,6 +157,7 @@ impl AgentArgs {
             start: self.start,
             target: self.target,
             challenge: self.challenge,
+            explore_order: self.strategy.strategy.into(),
             file: self.file,
             json: self.json,
             ..Default::default()
@@ -177,6 +180,8 @@ struct RunArgs {
     /// Grid position (robot id) to start from.
     #[arg(long, default_value_t = 1, value_parser = ciberpath::args::at_least(1u32))]
     pos: u32,
+    #[command(flatten)]
+    strategy: ciberpath::args::StrategyArg,
     /// Write the agent's map file (27 × 55) here.
     #[arg(long, value_name = "FILE")]
     map: Option<PathBuf>,
@@ -445,11 +450,13 @@ fn run(args: RunArgs) -> Result<(), CliError> {
     if files.param.is_none() {
         scenario.params = ciberpath::scenario::pathfinder_params(scenario.params);
     }
+    let mut config = ciberpath_agent::AgentConfig::from_params(&scenario.params);
+    config.mission.explore_order = args.strategy.strategy.into();
     let (report, rec) = if outputs.any() {
-        let (report, rec) = ciberpath::render::record_run(&scenario, args.seed, args.pos)?;
+        let (report, rec) =
+            ciberpath::render::record_run_with(&scenario, args.seed, args.pos, config)?;
         (report, Some(rec))
     } else {
-        let config = ciberpath_agent::AgentConfig::from_params(&scenario.params);
         let report = ciberpath::run::run(&scenario, args.seed, args.pos, config)?;
         (report, None)
     };
@@ -510,6 +517,23 @@ mod tests {
         assert_eq!(args.file, want.file);
         assert_eq!((args.map, args.start, args.target), (None, None, None));
         assert_eq!(args.json, want.json);
+        assert_eq!(
+            ciberpath_agent::mission::ExploreOrder::from(args.strategy.strategy),
+            want.explore_order
+        );
+        let Command::Run(run) = parse(&["run"]) else {
+            panic!("run")
+        };
+        assert_eq!(
+            ciberpath_agent::mission::ExploreOrder::from(run.strategy.strategy),
+            ciberpath_agent::AgentConfig::default()
+                .mission
+                .explore_order
+        );
+        let Command::Run(run) = parse(&["run", "--strategy", "expected"]) else {
+            panic!("run")
+        };
+        assert_eq!(run.strategy.strategy, ciberpath::args::Strategy::Expected);
     }
 
     #[test]

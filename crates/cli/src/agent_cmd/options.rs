@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use ciberpath_agent::known_map::{from_lab, token_of};
+use ciberpath_agent::mission::{ExploreOrder, MissionOptions};
 use ciberpath_agent::AgentConfig;
 use ciberpath_proto::{Lab, LabCell};
 use serde::Serialize;
@@ -54,6 +55,8 @@ pub struct AgentOptions {
     pub target: Option<LabCell>,
     /// `-c`.
     pub challenge: Challenge,
+    /// `--strategy`: how the agent explores before the token.
+    pub explore_order: ExploreOrder,
     /// `-f`: the output name (see the parent module's documentation for the two files it names; default `map.out`,
     /// which names `map.out` and `map.path`).
     pub file: PathBuf,
@@ -76,6 +79,7 @@ impl Default for AgentOptions {
             start: None,
             target: None,
             challenge: Challenge::NoGps,
+            explore_order: MissionOptions::default().explore_order,
             file: PathBuf::from("map.out"),
             json: None,
             reply_timeout: REPLY_TIMEOUT,
@@ -141,6 +145,7 @@ pub(super) fn prepare(options: &AgentOptions) -> Result<Prepared, CliError> {
         use_gps: options.challenge.uses_gps(),
         ..AgentConfig::default()
     };
+    config.mission.explore_order = options.explore_order;
     match (&options.map, options.challenge) {
         (Some(path), Challenge::KnownMap) => {
             let bytes = read_file(path)?;

@@ -82,6 +82,9 @@ pub struct BenchRunArgs {
     /// `--compat`.
     #[command(flatten)]
     pub compat: crate::args::CompatArg,
+    /// `--strategy` (our agent only).
+    #[command(flatten)]
+    pub strategy: crate::args::StrategyArg,
     /// Noise seeds per case (1..=K).
     #[arg(long, value_name = "K", default_value_t = 3, value_parser = at_least(1u32),
           allow_negative_numbers = true)]
@@ -187,6 +190,10 @@ impl BenchRunArgs {
             seeds: self.seeds,
             agent: self.external.agent.clone(),
             compat: self.compat.compat.year().to_string(),
+            strategy: match self.external.agent {
+                Some(_) => None,
+                None => Some(self.strategy.strategy.name().to_string()),
+            },
         };
         if let Some(shard) = self.shard {
             cases.retain(|case| shard.holds(case.index));

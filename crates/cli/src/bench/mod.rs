@@ -41,6 +41,7 @@ pub mod summary;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use ciberpath_agent::mission::ExploreOrder;
 use ciberpath_agent::AgentConfig;
 use rayon::prelude::*;
 
@@ -69,6 +70,8 @@ pub struct RunOptions {
     pub agent: Option<ExternalAgent>,
     /// `--record-dir`: where every run's recording goes.
     pub record_dir: Option<PathBuf>,
+    /// `--strategy`: how our agent explores before the token.
+    pub explore_order: ExploreOrder,
 }
 
 /// The recording file of a run under `--record-dir DIR`: DIR/CASE/seed-S.json.
@@ -79,16 +82,19 @@ pub fn recording_file(dir: &Path, case: &str, seed: u32) -> PathBuf {
 }
 
 /// Our agent in process on one run, recorded under `record_dir` when given.
-fn run_ours(case: &Case, seed: u32, record_dir: Option<&Path>) -> Result<RunReport, CliError> {
+fn run_ours(
+    case: &Case,
+    seed: u32,
+    record_dir: Option<&Path>,
+    explore_order: ExploreOrder,
+) -> Result<RunReport, CliError> {
+    let mut config = AgentConfig::from_params(&case.scenario.params);
+    config.mission.explore_order = explore_order;
     let Some(dir) = record_dir else {
-        return run(
-            &case.scenario,
-            seed,
-            case.position,
-            AgentConfig::from_params(&case.scenario.params),
-        );
+        return run(&case.scenario, seed, case.position, config);
     };
-    let (report, recording) = crate::render::record_run(&case.scenario, seed, case.position)?;
+    let (report, recording) =
+        crate::render::record_run_with(&case.scenario, seed, case.position, config)?;
     let file = recording_file(dir, &case.name, seed);
     if let Some(folder) = file.parent() {
         external::make_folder(folder)?;
@@ -127,8 +133,13 @@ pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, 
                         (Some(agent), Some(slots)) => agent
                             .run(case, seed, slots, options.record_dir.as_deref())
                             .and_then(|run| BenchRun::judged(run, case, seed, bounds[c])),
-                        _ => run_ours(case, seed, options.record_dir.as_deref())
-                            .and_then(|report| BenchRun::new(&report, case, seed, bounds[c])),
+                        _ => run_ours(
+                            case,
+                            seed,
+                            options.record_dir.as_deref(),
+                            options.explore_order,
+                        )
+                        .and_then(|report| BenchRun::new(&report, case, seed, bounds[c])),
                     };
                     progress.done(result.as_ref().is_ok_and(|r| r.facts.success));
                     result
@@ -164,6 +175,7 @@ fn run_main(args: BenchRunArgs) -> Result<(), CliError> {
         progress: ProgressMode::for_stderr(Duration::from_secs_f64(args.progress_every)),
         agent: args.external.agent()?,
         record_dir: args.record_dir.clone(),
+        explore_order: args.strategy.strategy.into(),
     };
     if options.agent.is_some() {
         external::stop_on_ctrl_c();

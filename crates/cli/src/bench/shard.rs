@@ -106,6 +106,10 @@ pub struct BenchIdentity {
     /// read as `"2022"`, the only level there was.
     #[serde(default = "level_before_compat")]
     pub compat: String,
+    /// `--strategy` of our agent in process; absent for an external agent (and in files
+    /// written before the flag existed, which all ran the seed's strategy).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strategy: Option<String>,
 }
 
 /// The level of a bench file that does not record one.
@@ -147,6 +151,17 @@ impl BenchIdentity {
             what.push(format!(
                 "--compat {} against --compat {}",
                 self.compat, other.compat
+            ));
+        }
+        if self.strategy != other.strategy {
+            let name = |s: &Option<String>| match s {
+                Some(strategy) => format!("--strategy {strategy}"),
+                None => "no --strategy".to_string(),
+            };
+            what.push(format!(
+                "{} against {}",
+                name(&self.strategy),
+                name(&other.strategy)
             ));
         }
         if self.agent != other.agent {
@@ -328,6 +343,7 @@ mod tests {
             seeds: 2,
             agent: None,
             compat: "2026".into(),
+            strategy: Some("seed".into()),
         }
     }
 
@@ -451,6 +467,14 @@ mod tests {
         assert_eq!(
             a.difference(&old).as_deref(),
             Some("--compat 2026 against --compat 2022")
+        );
+        let expected = BenchIdentity {
+            strategy: Some("expected".into()),
+            ..a.clone()
+        };
+        assert_eq!(
+            a.difference(&expected).as_deref(),
+            Some("--strategy seed against --strategy expected")
         );
     }
 }

@@ -290,6 +290,17 @@ pub fn record_run(
     seed: u32,
     position: u32,
 ) -> Result<(RunReport, Recording), CliError> {
+    let config = ciberpath_agent::AgentConfig::from_params(&scenario.params);
+    record_run_with(scenario, seed, position, config)
+}
+
+/// [`record_run`] with the agent's configuration given.
+pub fn record_run_with(
+    scenario: &Scenario,
+    seed: u32,
+    position: u32,
+    config: ciberpath_agent::AgentConfig,
+) -> Result<(RunReport, Recording), CliError> {
     let start = crate::run::start_position(scenario, position)?;
     let start = Lab::cell_of(Point {
         x: start.x,
@@ -297,13 +308,7 @@ pub fn record_run(
     });
     let token = ciberpath_agent::known_map::token_of(&scenario.lab, start);
     let mut rec = Recording::new(scenario.lab.to_xml(), row_col(start), token.map(row_col));
-    let report = crate::run::run_observed(
-        scenario,
-        seed,
-        position,
-        ciberpath_agent::AgentConfig::from_params(&scenario.params),
-        |o| rec.observe(o),
-    )?;
+    let report = crate::run::run_observed(scenario, seed, position, config, |o| rec.observe(o))?;
     rec.outcome = Some(crate::record::Outcome::of(&report));
     Ok((report, rec))
 }
