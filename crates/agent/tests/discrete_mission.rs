@@ -355,9 +355,23 @@ fn the_official_pathfinder_labs_are_solved_with_shortest_returns() {
         ("pathFinderCorridor.xml", "pathGrid0.xml"),
         ("pathFinderCorridor1.xml", "pathGrid0.xml"),
     ];
+    for explore_order in [
+        ExploreOrder::NorthEastSouthWest,
+        ExploreOrder::LeastExpectedMoves,
+    ] {
+        let options = MissionOptions {
+            explore_order,
+            ..MissionOptions::default()
+        };
+        official_labs_solved(&cases, options);
+    }
+}
+
+/// Runs the mission from every position of every case; see the test above.
+fn official_labs_solved(cases: &[(&str, &str)], options: MissionOptions) {
     let mut moves = Vec::new();
     let mut unreachable = 0;
-    for (lab_name, grid_name) in cases {
+    for &(lab_name, grid_name) in cases {
         let lab = ciberpath_proto::Lab::parse(&official(lab_name), lab_name).expect("lab");
         let grid = ciberpath_proto::Grid::parse(&official(grid_name), grid_name).expect("grid");
         let target = lab.targets.first().expect("a token target").position;
@@ -368,11 +382,11 @@ fn the_official_pathfinder_labs_are_solved_with_shortest_returns() {
                 maze_cell(start),
                 maze_cell(lab_cell(target.x, target.y)),
             );
-            let label = format!("{lab_name} from {start:?}");
+            let label = format!("{lab_name} from {start:?} ({:?})", options.explore_order);
             if maze.true_shortest_len().is_none() {
                 // A start walled off from the token: the mission must explore what it can reach,
                 // give up and finish at home.
-                let r = run(&maze, MissionOptions::default(), Follow::FirstStep);
+                let r = run(&maze, options, Follow::FirstStep);
                 assert!(
                     !r.token_found && r.done,
                     "{label}: walled-off start\n{}",
@@ -385,7 +399,7 @@ fn the_official_pathfinder_labs_are_solved_with_shortest_returns() {
                 unreachable += 1;
                 continue;
             }
-            let r = checked_run(&maze, MissionOptions::default(), Follow::FirstStep, &label);
+            let r = checked_run(&maze, options, Follow::FirstStep, &label);
             println!(
                 "{label}: {} moves, return {}",
                 r.moves,
@@ -465,4 +479,66 @@ fn least_expected_moves_reaches_the_token_sooner_than_the_seed_and_costs_more_af
             total: (108, 178)
         }
     );
+}
+
+/// The move at which each cell is first entered while exploring a maze in which the token is
+/// never seen, in the order entered (the start at move 0). Before the token, a decision does
+/// not depend on where the token is, so with the token in cell `c` the moves to the token are
+/// exactly `c`'s entry here.
+fn first_entries(maze: &Maze, explore_order: ExploreOrder) -> Vec<(Cell, usize)> {
+    let mut map = GridMap::new();
+    let mut mission = Mission::new(MissionOptions {
+        explore_order,
+        ..MissionOptions::default()
+    });
+    let (mut robot, mut heading, mut moves) = (Cell::START, Dir::East, 0);
+    let mut entries = vec![(robot, 0)];
+    observe_cell(&mut map, maze, robot);
+    for _ in 0..MAX_DECISIONS {
+        let decision = mission.decide(&map, robot, heading, false);
+        if decision.state != State::Exploring {
+            break;
+        }
+        let next = decision.path[1];
+        heading = robot.dir_to(next).expect("a path of adjacent cells");
+        robot = next;
+        moves += 1;
+        if !map.is_visited(robot) {
+            entries.push((robot, moves));
+        }
+        observe_cell(&mut map, maze, robot);
+    }
+    entries
+}
+
+#[test]
+fn with_every_cell_equally_likely_depth_first_orders_tie_in_trees_and_pockets_first_gains_with_loops(
+) {
+    // The expected moves to the token, every cell but the start equally likely, as a sum over
+    // the cells of their first entry.
+    let expected_sum = |maze: &Maze, order: ExploreOrder| -> usize {
+        let entries = first_entries(maze, order);
+        assert_eq!(entries.len(), maze.cells().count(), "every cell entered");
+        entries.iter().map(|&(_, moves)| moves).sum()
+    };
+    let (mut loops_seed, mut loops_expected) = (0, 0);
+    for (label, maze) in generated_mazes() {
+        let seed = expected_sum(&maze, ExploreOrder::NorthEastSouthWest);
+        let expected = expected_sum(&maze, ExploreOrder::LeastExpectedMoves);
+        if maze.passages() == 97 {
+            // A perfect maze is a tree: two depth-first searches give the same sum (the exchange
+            // argument of plan/frontier.rs), whatever their branch order.
+            assert_eq!(seed, expected, "{label}\n{}", maze.picture());
+        } else {
+            loops_seed += seed;
+            loops_expected += expected;
+        }
+    }
+    let per_cell = |sum: usize| sum as f64 / (300.0 * 97.0);
+    println!(
+        "with loops, mean moves to a uniformly placed token: seed {:.2}, expected {:.2}",
+        per_cell(loops_seed),
+        per_cell(loops_expected)
+    );
+    assert!(loops_expected < loops_seed);
 }

@@ -34,10 +34,17 @@
 //! 2. Else the nearest target through known passages, ties by the N, E, S, W order of the path's
 //!    steps ([`DistanceMap::order`](super::DistanceMap::order)), as the seed.
 //!
-//! Every key is a total order: the choice is deterministic. In the discrete model of
-//! `tests/discrete_mission.rs` (600 mazes) this lowers the median moves to the token from 68 to
-//! 64 and its 90th percentile from 142 to 139, and costs more after the token (the proof explores
-//! what was left near the start): see the README's mission figures.
+//! Every key is a total order: the choice is deterministic.
+//!
+//! # What it gains (`tests/discrete_mission.rs`, 600 generated mazes, perfect perception)
+//!
+//! * With every cell equally likely: in each of the 300 perfect mazes the expected moves to the
+//!   token equal the seed's exactly (both are depth-first), and with loops they fall from 63.68
+//!   to 62.96 (the pockets).
+//! * With the mazes' own tokens (at least 6 steps from the start): the median moves to the token
+//!   fall from 68 to 64 and their 90th percentile from 142 to 140 — the away-from-start
+//!   tie-break. The total moves rise (median 106 to 108, p90 172 to 178): the proof after the
+//!   token has to explore what was left near the start, and then come back to the token.
 use super::search::distances;
 use super::UnknownAs;
 use crate::map::{Cell, Dir, GridMap, Wall, GRID_COLS, GRID_ROWS, MAX_COL_OFFSET, MAX_ROW_OFFSET};
