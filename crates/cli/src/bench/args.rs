@@ -6,7 +6,7 @@ use ciberpath_proto::Params;
 
 use super::cases::{self, labs_in, parse_case, Case, CaseSpec};
 use super::shard::{self, parse_shard, BenchIdentity, Shard};
-use crate::args::{at_least, between};
+use crate::args::{at_least, between, Strategy};
 use crate::error::{read_file, CliError};
 use crate::gen::{self, GenOptions, Heading, MAX_DISTANCE};
 use crate::scenario::pathfinder_params;
@@ -190,9 +190,9 @@ impl BenchRunArgs {
             seeds: self.seeds,
             agent: self.external.agent.clone(),
             compat: self.compat.compat.year().to_string(),
-            strategy: match self.external.agent {
-                Some(_) => None,
-                None => Some(self.strategy.strategy.name().to_string()),
+            strategy: match (&self.external.agent, self.strategy.strategy) {
+                (None, Strategy::Seed) | (Some(_), _) => None,
+                (None, strategy) => Some(strategy.name().to_string()),
             },
         };
         if let Some(shard) = self.shard {
@@ -224,6 +224,27 @@ pub struct Plan {
 mod tests {
     use super::*;
     use clap::Args as _;
+
+    #[test]
+    fn the_identity_records_a_strategy_other_than_the_seeds() {
+        use clap::FromArgMatches as _;
+        let identity = |args: &[&str]| {
+            let command = BenchRunArgs::augment_args(clap::Command::new("bench"));
+            let matches = command
+                .try_get_matches_from(args)
+                .expect("bench flags parse");
+            let args = BenchRunArgs::from_arg_matches(&matches).expect("bench args");
+            args.plan().expect("a plan").identity
+        };
+        let seed = identity(&["bench", "--generate", "1"]);
+        assert_eq!(seed.strategy, None, "the seed's strategy reads as before");
+        let expected = identity(&["bench", "--generate", "1", "--strategy", "expected"]);
+        assert_eq!(expected.strategy.as_deref(), Some("expected"));
+        assert_eq!(
+            seed.difference(&expected).as_deref(),
+            Some("the seed's strategy against --strategy expected")
+        );
+    }
 
     #[test]
     fn the_maze_flags_document_the_generator_defaults() {

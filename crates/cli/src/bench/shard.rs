@@ -106,8 +106,9 @@ pub struct BenchIdentity {
     /// read as `"2022"`, the only level there was.
     #[serde(default = "level_before_compat")]
     pub compat: String,
-    /// `--strategy` of our agent in process; absent for an external agent (and in files
-    /// written before the flag existed, which all ran the seed's strategy).
+    /// `--strategy` of our agent in process when it is not `seed`; absent for the seed's
+    /// strategy (so its files read as before the flag existed, when it was the only one) and for
+    /// an external agent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub strategy: Option<String>,
 }
@@ -156,7 +157,7 @@ impl BenchIdentity {
         if self.strategy != other.strategy {
             let name = |s: &Option<String>| match s {
                 Some(strategy) => format!("--strategy {strategy}"),
-                None => "no --strategy".to_string(),
+                None => "the seed's strategy".to_string(),
             };
             what.push(format!(
                 "{} against {}",
@@ -343,7 +344,7 @@ mod tests {
             seeds: 2,
             agent: None,
             compat: "2026".into(),
-            strategy: Some("seed".into()),
+            strategy: None,
         }
     }
 
@@ -474,7 +475,7 @@ mod tests {
         };
         assert_eq!(
             a.difference(&expected).as_deref(),
-            Some("--strategy seed against --strategy expected")
+            Some("the seed's strategy against --strategy expected")
         );
     }
 }
