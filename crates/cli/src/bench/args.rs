@@ -6,7 +6,7 @@ use ciberpath_proto::Params;
 
 use super::cases::{self, labs_in, parse_case, Case, CaseSpec};
 use super::shard::{self, parse_shard, BenchIdentity, Shard};
-use crate::args::{at_least, between, Challenge};
+use crate::args::{at_least, between, Challenge, Strategy};
 use crate::error::{read_file, CliError};
 use crate::gen::{self, GenOptions, Heading, MAX_DISTANCE};
 use crate::scenario::pathfinder_params;
@@ -82,6 +82,9 @@ pub struct BenchRunArgs {
     /// `--compat`.
     #[command(flatten)]
     pub compat: crate::args::CompatArg,
+    /// `--strategy` (our agent only).
+    #[command(flatten)]
+    pub strategy: crate::args::StrategyArg,
     /// Noise seeds per case (1..=K).
     #[arg(long, value_name = "K", default_value_t = 3, value_parser = at_least(1u32),
           allow_negative_numbers = true)]
@@ -245,6 +248,10 @@ impl BenchRunArgs {
             agent: self.external.agent.clone(),
             compat: self.compat.compat.year().to_string(),
             challenge: self.challenge.map(|c| c.name().to_string()),
+            strategy: match (&self.external.agent, self.strategy.strategy) {
+                (None, Strategy::Seed) | (Some(_), _) => None,
+                (None, strategy) => Some(strategy.name().to_string()),
+            },
         };
         if let Some(shard) = self.shard {
             cases.retain(|case| shard.holds(case.index));
@@ -275,6 +282,27 @@ pub struct Plan {
 mod tests {
     use super::*;
     use clap::Args as _;
+
+    #[test]
+    fn the_identity_records_a_strategy_other_than_the_seeds() {
+        use clap::FromArgMatches as _;
+        let identity = |args: &[&str]| {
+            let command = BenchRunArgs::augment_args(clap::Command::new("bench"));
+            let matches = command
+                .try_get_matches_from(args)
+                .expect("bench flags parse");
+            let args = BenchRunArgs::from_arg_matches(&matches).expect("bench args");
+            args.plan().expect("a plan").identity
+        };
+        let seed = identity(&["bench", "--generate", "1"]);
+        assert_eq!(seed.strategy, None, "the seed's strategy reads as before");
+        let expected = identity(&["bench", "--generate", "1", "--strategy", "expected"]);
+        assert_eq!(expected.strategy.as_deref(), Some("expected"));
+        assert_eq!(
+            seed.difference(&expected).as_deref(),
+            Some("the seed's strategy against --strategy expected")
+        );
+    }
 
     #[test]
     fn the_maze_flags_document_the_generator_defaults() {

@@ -109,6 +109,11 @@ pub struct BenchIdentity {
     /// `--challenge` (`"c1"` … `"c5"`); absent for the Pathfinder (so its files read as before).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub challenge: Option<String>,
+    /// `--strategy` of our agent in process when it is not `seed`; absent for the seed's
+    /// strategy (so its files read as before the flag existed, when it was the only one) and for
+    /// an external agent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strategy: Option<String>,
 }
 
 /// The level of a bench file that does not record one.
@@ -161,6 +166,17 @@ impl BenchIdentity {
                 "{} against {}",
                 name(&self.challenge),
                 name(&other.challenge)
+            ));
+        }
+        if self.strategy != other.strategy {
+            let name = |s: &Option<String>| match s {
+                Some(strategy) => format!("--strategy {strategy}"),
+                None => "the seed's strategy".to_string(),
+            };
+            what.push(format!(
+                "{} against {}",
+                name(&self.strategy),
+                name(&other.strategy)
             ));
         }
         if self.agent != other.agent {
@@ -343,6 +359,7 @@ mod tests {
             agent: None,
             compat: "2026".into(),
             challenge: None,
+            strategy: None,
         }
     }
 
@@ -474,6 +491,14 @@ mod tests {
         assert_eq!(
             a.difference(&c4).as_deref(),
             Some("the Pathfinder against --challenge c4")
+        );
+        let expected = BenchIdentity {
+            strategy: Some("expected".into()),
+            ..a.clone()
+        };
+        assert_eq!(
+            a.difference(&expected).as_deref(),
+            Some("the seed's strategy against --strategy expected")
         );
     }
 }
