@@ -25,6 +25,7 @@ use crate::control::{control, Command, ControlParams, Wheels};
 use crate::decision::{Decider, Progress};
 use crate::estimate::{is_running, Estimate, Estimator, FilterParams};
 use crate::ir_model::Pose;
+use crate::lap::Lapper;
 use crate::map::{to_path_text, tour, GridMap};
 use crate::mission::{Mission, MissionOptions, State};
 use crate::perception::perceive;
@@ -52,6 +53,19 @@ pub struct AgentConfig {
     /// Lateral position σ (lab units) above which the robot slows down, to half speed at twice
     /// this.
     pub caution_from: f64,
+    /// What the agent plays: the Pathfinder mission, or the control challenge's laps.
+    pub assignment: Assignment,
+}
+
+/// What the agent plays.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Assignment {
+    /// The Pathfinder mission (the mission and decision stages).
+    #[default]
+    Pathfinder,
+    /// The rmi-2122 control challenge C1: learn the closed loop and lap it until the end
+    /// ([`crate::lap`]).
+    Laps,
 }
 
 impl Default for AgentConfig {
@@ -64,6 +78,7 @@ impl Default for AgentConfig {
             known_map: None,
             use_gps: false,
             caution_from: 0.04,
+            assignment: Assignment::Pathfinder,
         }
     }
 }
@@ -112,6 +127,8 @@ pub struct Agent {
     /// See [`Status::pose`].
     pose: Option<Pose>,
     token_found_cycle: Option<u32>,
+    /// The lap driver, when playing [`Assignment::Laps`] (it replaces the decision stage).
+    lap: Option<Lapper>,
 }
 
 impl Agent {
@@ -128,6 +145,7 @@ impl Agent {
             time: 0,
             pose: None,
             token_found_cycle: None,
+            lap: (config.assignment == Assignment::Laps).then(Lapper::new),
             config,
         }
     }
@@ -155,7 +173,15 @@ impl Agent {
     /// The command in force (the one the last cycle's powers came from, or the next to run),
     /// for reports.
     pub fn command(&self) -> Option<&Command> {
-        self.commands.first()
+        match &self.lap {
+            Some(lap) => lap.command(),
+            None => self.commands.first(),
+        }
+    }
+
+    /// The lap driver, when playing [`Assignment::Laps`].
+    pub fn lap(&self) -> Option<&Lapper> {
+        self.lap.as_ref()
     }
 
     /// Whether the mission is over (EndLed asked for).
@@ -199,6 +225,12 @@ impl Agent {
         let update = self.map.update(&sighting);
         if update.token_found.is_some() {
             self.token_found_cycle = Some(measures.time);
+        }
+        if let Some(mut lap) = self.lap.take() {
+            let params = self.cautious_control(estimate.sigma_across);
+            let wheels = lap.drive(&self.map, &update, &estimate, &params);
+            self.lap = Some(lap);
+            return self.actions(wheels);
         }
         if let Some(intent) = self.decider.react(&update, estimate.pose) {
             self.plan(&intent);

@@ -190,12 +190,32 @@ pub fn run_observed(
     seed: u32,
     position: u32,
     config: AgentConfig,
+    observe: impl FnMut(&Observation<'_>),
+) -> Result<RunReport, CliError> {
+    run_scored(
+        scenario,
+        seed,
+        position,
+        config,
+        ScoringMode::Competitive,
+        observe,
+    )
+}
+
+/// [`run_observed`] with the simulator scoring by `scoring` (a challenge's mode: the report's
+/// `score` is then that mode's, e.g. C1's lap points).
+pub fn run_scored(
+    scenario: &Scenario,
+    seed: u32,
+    position: u32,
+    config: AgentConfig,
+    scoring: ScoringMode,
     mut observe: impl FnMut(&Observation<'_>),
 ) -> Result<RunReport, CliError> {
     let robot = position;
     let start = start_position(scenario, position)?;
     let options = SimOptions {
-        scoring: ScoringMode::Competitive,
+        scoring,
         seed,
         compat: scenario.compat,
     };

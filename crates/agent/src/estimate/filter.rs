@@ -285,6 +285,23 @@ impl PoseFilter {
         self.update_scalar(reading - prediction.reading(), h, r)
     }
 
+    /// [`PoseFilter::update_ir`] with the model in doubt by `doubt` more (σ on the 1/d scale):
+    /// a prediction between two placements of a wall.
+    pub fn update_ir_doubtful(
+        &mut self,
+        reading: f64,
+        prediction: &IrPrediction,
+        doubt: f64,
+    ) -> bool {
+        let g = prediction.reading_grad();
+        let h = RowVector5::new(g[0], g[1], g[2], 0.0, 0.0);
+        let r = self.params.ir_sigma.powi(2)
+            + 0.01 / 12.0
+            + self.params.ir_model_sigma.powi(2)
+            + doubt * doubt;
+        self.update_scalar(reading - prediction.reading(), h, r)
+    }
+
     /// Sets the heading (e.g. from the first compass reading) keeping the rest.
     pub fn set_heading(&mut self, theta: f64, sigma_theta: f64) {
         self.x[THETA] = theta;

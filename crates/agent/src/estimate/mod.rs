@@ -14,7 +14,13 @@
 //!   3. **GPS** update with the reading minus its learnt offset, when the GPS is used;
 //!   4. **IR** updates, except on a collision cycle: each reading the believed walls around the
 //!      robot's cell explain ([`crate::scene`] with unknown walls uncertain) and that is near
-//!      enough to be informative.
+//!      enough to be informative. **Without a compass** (Measures with no `Compass`, as in the
+//!      rmi-2122 C1 and C5) the heading has no other source than these walls, so a reading the
+//!      certain walls cannot explain only because a Closed wall may be the border or an inner
+//!      wall (the maze's extent not known yet, 0.1 of thickness in doubt) is fused too: when the
+//!      two bounds of [`Unknowns::Absent`] and [`Unknowns::Present`] agree within
+//!      [`THICKNESS_DOUBT`], at their mean, with half their difference as extra σ
+//!      ([`PoseFilter::update_ir_doubtful`]). With a compass nothing changes.
 //!
 //! Frame: lab units, origin at the start cell's centre, X east, Y north, Θ counter-clockwise from
 //! east in radians.
@@ -27,7 +33,7 @@ pub use filter::{motion_jacobian, motion_model, wrap, FilterParams, PoseFilter};
 pub use gps::{GpsOffset, GPS_WINDOW};
 
 use crate::control::Wheels;
-use crate::ir_model::{predict, Pose};
+use crate::ir_model::{predict, IrPrediction, Pose};
 use crate::map::{Cell, GridMap};
 use crate::perception::nearest_dir;
 use crate::scene::{scene, Unknowns};
@@ -35,6 +41,9 @@ use crate::scene::{scene, Unknowns};
 /// A reading is used by the filter only when the predicted distance is below this (the 1/d
 /// noise makes farther ones nearly uninformative).
 const IR_USEFUL_DISTANCE: f64 = 1.6;
+/// Largest difference of the two bounds' distances (lab units) for a reading to be fused
+/// without a compass (module documentation): one wall's thickness in doubt, at a slant.
+pub const THICKNESS_DOUBT: f64 = 0.25;
 /// σ of the start position (lab units): the robot starts on its cell's centre.
 const START_SIGMA_XY: f64 = 0.01;
 /// σ of the start heading (degrees) once snapped to a quarter turn.
@@ -117,7 +126,8 @@ impl Estimator {
             let (x, y) = self.gps_offset.fix(gps.x, gps.y, filter.pose());
             filter.update_position(x, y);
         }
-        let walls_fused = !collided && fuse_ir(filter, map, &self.ir_angles_rad, ir);
+        let bounds = measures.compass.is_none();
+        let walls_fused = !collided && fuse_ir(filter, map, &self.ir_angles_rad, ir, bounds);
         Estimate {
             pose: filter.pose(),
             motor_outputs: filter.motor_outputs(),
@@ -145,17 +155,26 @@ fn start(measures: &Measures, params: FilterParams) -> PoseFilter {
     )
 }
 
-/// The IR updates (step 4). `false` when the pose is outside any cell (nothing fused).
+/// The IR updates (step 4). `false` when the pose is outside any cell (nothing fused). `bounds`:
+/// also fuse the readings only a wall's thickness keeps from being explained (no compass, module
+/// documentation).
 fn fuse_ir(
     filter: &mut PoseFilter,
     map: &GridMap,
     ir_angles_rad: &[f64; 4],
     ir: &[Option<f64>; 4],
+    bounds: bool,
 ) -> bool {
     let Some(cell) = Cell::containing(filter.pose().x, filter.pose().y) else {
         return false;
     };
     let believed = scene(map, cell, Unknowns::Uncertain, None);
+    let bounding = bounds.then(|| {
+        (
+            scene(map, cell, Unknowns::Absent, None),
+            scene(map, cell, Unknowns::Present, None),
+        )
+    });
     for (phi, reading) in ir_angles_rad.iter().zip(ir) {
         let Some(z) = *reading else { continue };
         if !(0.0..50.0).contains(&z) {
@@ -164,6 +183,21 @@ fn fuse_ir(
         if let Some(prediction) = predict(&believed, filter.pose(), *phi) {
             if prediction.d < IR_USEFUL_DISTANCE {
                 filter.update_ir(z, &prediction);
+            }
+        } else if let Some((farthest, nearest)) = &bounding {
+            let pose = filter.pose();
+            let (Some(far), Some(near)) =
+                (predict(farthest, pose, *phi), predict(nearest, pose, *phi))
+            else {
+                continue;
+            };
+            let mid = IrPrediction {
+                d: (far.d + near.d) / 2.0,
+                grad: [0, 1, 2].map(|i| (far.grad[i] + near.grad[i]) / 2.0),
+            };
+            if (far.d - near.d).abs() <= THICKNESS_DOUBT && mid.d < IR_USEFUL_DISTANCE {
+                let doubt = (near.reading() - far.reading()).abs() / 2.0;
+                filter.update_ir_doubtful(z, &mid, doubt);
             }
         }
     }
