@@ -5,7 +5,7 @@ use std::net::IpAddr;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use ciberpath::agent_cmd::{AgentOptions, Challenge};
+use ciberpath::agent_cmd::{AgentOptions, Assignment, Challenge};
 use ciberpath::args::Scoring;
 use ciberpath::scenario::ScenarioFiles;
 use ciberpath::serve::{ServeConfig, Server};
@@ -120,10 +120,14 @@ struct AgentArgs {
     #[arg(short = 't', long, value_name = "R,C", requires = "map",
           value_parser = ciberpath::agent_cmd::parse_cell)]
     target: Option<LabCell>,
-    /// Challenge: 1 map known (-m), 2 unknown map with GPS, 3 no GPS.
+    /// Challenge: 1 map known (-m), 2 unknown map with GPS, 3 no GPS; with --assignment
+    /// rmi2122: 1 the C1 control loop (C2–C5 not yet).
     #[arg(short = 'c', long, value_enum, value_name = "1|2|3",
           default_value_t = AgentOptions::default().challenge)]
     challenge: Challenge,
+    /// Whose challenges -c numbers: the Pathfinder's, or the rmi-2122 assignment's (-c 1..5).
+    #[arg(long, value_enum, default_value_t = Assignment::Pathfinder)]
+    assignment: Assignment,
     /// Map file (27 × 55), rewritten while running; the path file goes beside it with the
     /// extension .path. A name without extension is a basename: `-f run` writes run.map and
     /// run.path; the default writes map.out and map.path.
@@ -154,7 +158,7 @@ impl AgentArgs {
             map: self.map,
             start: self.start,
             target: self.target,
-            challenge: self.challenge,
+            challenge: Challenge::of(self.assignment, self.challenge)?,
             file: self.file,
             json: self.json,
             ..Default::default()
@@ -188,6 +192,15 @@ struct RunArgs {
     /// Write the run's recording (for `ciberpath render`) here: .json.
     #[arg(long, value_name = "FILE")]
     record: Option<PathBuf>,
+    /// Play this rmi-2122 challenge instead of the Pathfinder (c1 only so far): its scoring mode
+    /// and parameters (a --param file is read over them), its official lab when no --lab is
+    /// given (in --official-labs DIR, else the shared rmi-2122 folder); the agent learns the
+    /// loop and laps it.
+    #[arg(long, value_enum, value_name = "c1..c5")]
+    challenge: Option<ciberpath::args::Challenge>,
+    /// With --challenge: the rmi-2122 folder of the official labs.
+    #[arg(long, value_name = "DIR", requires = "challenge")]
+    official_labs: Option<PathBuf>,
 }
 
 impl RunArgs {
@@ -339,7 +352,16 @@ impl TraceArgs {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            if let Some(message) = rmi2122_refusal(&e, std::env::args()) {
+                eprintln!("ciberpath: {message}");
+                return ExitCode::from(2);
+            }
+            e.exit()
+        }
+    };
     tracing_subscriber::fmt()
         .with_writer(std::io::stderr)
         .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
@@ -366,6 +388,114 @@ fn main() -> ExitCode {
             ExitCode::from(e.exit_code())
         }
     }
+}
+
+/// `run --challenge`: C1 in process (our agent plays no other rmi-2122 challenge yet), the
+/// summary (or JSON with `challenge`, `lap_points` and C1's `success`) printed, then the agent's
+/// files written. Pictures and recordings are not made for a challenge run yet.
+fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result<(), CliError> {
+    use ciberpath::args::Challenge as Rmi;
+    if challenge != Rmi::C1 {
+        return Err(CliError::Usage(format!(
+            "run --challenge {}: our agent plays C1 only so far ({} is not yet played)",
+            challenge.name(),
+            challenge.official_stem()
+        )));
+    }
+    let outputs = args.pictures.outputs(args.record.clone());
+    if outputs.any() {
+        return Err(CliError::Usage(
+            "run --challenge c1: --render and --record are not made for a challenge run yet".into(),
+        ));
+    }
+    let mut files = args.files.files();
+    if files.lab.is_none() && files.grid.is_none() {
+        let dir = ciberpath::challenge::official_dir(args.official_labs.as_deref());
+        let (lab, grid) = challenge.official_files(&dir);
+        if !lab.is_file() {
+            return Err(CliError::Usage(format!(
+                "run --challenge {}: the official lab file {} does not exist; name the rmi-2122 folder with --official-labs DIR (or set {}), or give --lab",
+                challenge.name(),
+                lab.display(),
+                ciberpath::challenge::SHARED_ENV
+            )));
+        }
+        (files.lab, files.grid) = (Some(lab), Some(grid));
+    }
+    let inputs: Vec<&std::path::Path> = [&files.lab, &files.grid, &files.param]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect();
+    ciberpath::output::check(&args.requested(&outputs), &inputs)?;
+    let mut scenario = files.load()?;
+    scenario.params = match &files.param {
+        Some(path) => {
+            let text = String::from_utf8_lossy(&ciberpath::error::read_file(path)?).into_owned();
+            challenge
+                .params()
+                .parse_over(&text, &path.display().to_string())?
+        }
+        None => challenge.params(),
+    };
+    let config = ciberpath_agent::AgentConfig {
+        assignment: ciberpath_agent::Assignment::Laps,
+        ..ciberpath_agent::AgentConfig::from_params(&scenario.params)
+    };
+    let report = ciberpath::run::run_scored(
+        &scenario,
+        args.seed,
+        args.pos,
+        config,
+        challenge.scoring(),
+        |_| {},
+    )?;
+    let success = ciberpath::run::c1_success(&report);
+    if args.json {
+        let mut value =
+            serde_json::to_value(&report).map_err(|e| CliError::encoding("the report", e))?;
+        if let Some(object) = value.as_object_mut() {
+            object.insert("challenge".into(), challenge.name().into());
+            object.insert("lap_points".into(), report.score.into());
+            object.insert("success".into(), success.into());
+        }
+        ciberpath::out::line(&value.to_string())?;
+    } else {
+        ciberpath::out::line(&ciberpath::run::c1_summary(&report))?;
+    }
+    for (file, text) in [
+        (&args.map, &report.map_text),
+        (&args.path, &report.path_text),
+    ] {
+        if let Some(file) = file {
+            ciberpath::error::write_output(file, text.as_bytes())?;
+        }
+    }
+    if success {
+        Ok(())
+    } else {
+        Err(CliError::MissionFailed)
+    }
+}
+
+/// `agent --assignment rmi2122 -c 4|5` (or another number): clap refuses the number, as for the
+/// Pathfinder's `-c 1|2|3`; this says what the rmi-2122 assignment has instead.
+fn rmi2122_refusal(error: &clap::Error, args: impl Iterator<Item = String>) -> Option<String> {
+    if error.kind() != clap::error::ErrorKind::InvalidValue {
+        return None;
+    }
+    let args: Vec<String> = args.collect();
+    let rmi2122 = args
+        .windows(2)
+        .any(|w| w[0] == "--assignment" && w[1] == "rmi2122")
+        || args.iter().any(|a| a == "--assignment=rmi2122");
+    let number = args
+        .windows(2)
+        .find(|w| w[0] == "-c" || w[0] == "--challenge")
+        .and_then(|w| w[1].parse::<u32>().ok())?;
+    (rmi2122 && args.get(1).is_some_and(|a| a == "agent"))
+        .then(|| ciberpath::agent_cmd::rmi2122_not_yet(number))
+        .flatten()
 }
 
 fn serve(args: ServeArgs) -> Result<(), CliError> {
@@ -433,6 +563,9 @@ fn trace(args: TraceArgs) -> Result<(), CliError> {
 /// written. Bad input (before the run) is exit 2; a failed mission, or a file that cannot be
 /// written after the run, exit 1 ([`CliError::MissionFailed`] once the summary is out).
 fn run(args: RunArgs) -> Result<(), CliError> {
+    if let Some(challenge) = args.challenge {
+        return run_challenge(args, challenge);
+    }
     let files = args.files.files();
     let outputs = args.pictures.outputs(args.record.clone());
     let inputs: Vec<&std::path::Path> = [&files.lab, &files.grid, &files.param]

@@ -338,6 +338,29 @@ pub fn run_scored(
     })
 }
 
+/// Whether a run of our agent at the rmi-2122 control challenge C1 solved it: SimTime reached
+/// without EndLed (which would have thrown the lap points away) and a positive score.
+pub fn c1_success(report: &RunReport) -> bool {
+    report.end_reason == EndReason::SimTime && report.end_led_cycle.is_none() && report.score > 0
+}
+
+/// The one line `run --challenge c1` prints for people: the lap points (the simulator's mode-1
+/// score), the collisions, the cycles, and whether EndLed stayed off.
+pub fn c1_summary(report: &RunReport) -> String {
+    format!(
+        "{}: C1 lap points {} (+10 per loop cell entered in order, less the collision penalties), {} collision{}, {} cycles, {}",
+        if c1_success(report) { "done" } else { "failed" },
+        report.score,
+        report.collisions,
+        if report.collisions == 1 { "" } else { "s" },
+        report.cycles,
+        match report.end_led_cycle {
+            Some(cycle) => format!("EndLed lit at cycle {cycle} (the lap points are lost)"),
+            None => "EndLed never lit".to_string(),
+        }
+    )
+}
+
 /// Pose error statistics: the agent's frame has its origin at the start position.
 #[derive(Debug, Default)]
 struct ErrorStats {

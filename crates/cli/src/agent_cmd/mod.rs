@@ -64,7 +64,7 @@ mod options;
 pub mod progress;
 mod summary;
 
-pub use options::{output_files, parse_cell, AgentOptions, Challenge};
+pub use options::{output_files, parse_cell, rmi2122_not_yet, AgentOptions, Assignment, Challenge};
 pub use summary::{AgentSummary, Ending};
 
 /// The map and path files are rewritten at least this often (in simulator cycles).

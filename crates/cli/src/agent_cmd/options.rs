@@ -14,6 +14,32 @@ use super::{REPLY_TIMEOUT, SILENCE};
 use crate::error::{read_file, CliError};
 use crate::output::check_file;
 
+/// Which assignment `-c` numbers the challenges of (`--assignment`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, clap::ValueEnum)]
+pub enum Assignment {
+    /// The Pathfinder challenges 1–3 (the default).
+    #[default]
+    #[value(name = "pathfinder")]
+    Pathfinder,
+    /// The rmi-2122 challenges C1–C5 (`protocol.md` §3.4); this agent plays C1 so far.
+    #[value(name = "rmi2122")]
+    Rmi2122,
+}
+
+/// The message for `-c number` of the rmi-2122 assignment when this agent does not play it yet
+/// (`None` for C1, which it plays).
+pub fn rmi2122_not_yet(number: u32) -> Option<String> {
+    match number {
+        1 => None,
+        2..=5 => Some(format!(
+            "--assignment rmi2122 -c {number}: challenge C{number} is not yet played by this agent; it plays C1 (-c 1, the control loop)"
+        )),
+        _ => Some(format!(
+            "--assignment rmi2122 -c {number}: the rmi-2122 challenges are 1 to 5, and this agent plays C1 (-c 1) so far"
+        )),
+    }
+}
+
 /// Which challenge the agent plays (`-c 1|2|3`, parsed by clap).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
 pub enum Challenge {
@@ -26,12 +52,35 @@ pub enum Challenge {
     /// 3: the map is unknown; no GPS.
     #[value(name = "3", help = "map unknown, no GPS")]
     NoGps,
+    /// rmi-2122 C1 (`--assignment rmi2122 -c 1`): learn the closed loop and lap it until the
+    /// end, never EndLed ([`ciberpath_agent::lap`]).
+    #[value(skip)]
+    Control,
+}
+
+impl Challenge {
+    /// The challenge `-c` names for `assignment`, from what clap parsed (`1|2|3`); the rmi-2122
+    /// challenges this agent does not play yet are bad input ([`rmi2122_not_yet`]).
+    pub fn of(assignment: Assignment, parsed: Challenge) -> Result<Challenge, CliError> {
+        match (assignment, parsed) {
+            (Assignment::Pathfinder, parsed) => Ok(parsed),
+            (Assignment::Rmi2122, Challenge::KnownMap | Challenge::Control) => {
+                Ok(Challenge::Control)
+            }
+            (Assignment::Rmi2122, Challenge::Gps) => Err(not_yet(2)),
+            (Assignment::Rmi2122, Challenge::NoGps) => Err(not_yet(3)),
+        }
+    }
+}
+
+fn not_yet(number: u32) -> CliError {
+    CliError::Usage(rmi2122_not_yet(number).unwrap_or_default())
 }
 
 impl Challenge {
     /// Whether the GPS is fused when the Measures carry it.
     pub fn uses_gps(self) -> bool {
-        !matches!(self, Challenge::NoGps)
+        !matches!(self, Challenge::NoGps | Challenge::Control)
     }
 }
 
@@ -175,6 +224,11 @@ pub(super) fn prepare(options: &AgentOptions) -> Result<Prepared, CliError> {
             };
             config.known_map = Some(from_lab(&lab, start, Some(token)));
         }
+        (Some(_), Challenge::Control) => {
+            return Err(CliError::Usage(
+                "-m LAB.xml is the Pathfinder's known map (--assignment pathfinder -c 1); rmi-2122 C1 learns its loop while driving it".into(),
+            ))
+        }
         (None, Challenge::KnownMap) => {
             return Err(CliError::Usage(
                 "-c 1 (map known) needs -m LAB.xml and -s R,C".into(),
@@ -192,6 +246,9 @@ pub(super) fn prepare(options: &AgentOptions) -> Result<Prepared, CliError> {
                 ));
             }
         }
+    }
+    if options.challenge == Challenge::Control {
+        config.assignment = ciberpath_agent::Assignment::Laps;
     }
     if options.name.is_empty() {
         return Err(CliError::Usage("-r: the robot name is empty".into()));
@@ -238,6 +295,40 @@ mod tests {
         );
         assert_eq!(names("x.path"), ("x.map".into(), "x.path".into()));
         assert_eq!(names("a.map"), ("a.map".into(), "a.path".into()));
+    }
+
+    #[test]
+    fn rmi2122_c1_laps_and_the_other_rmi2122_challenges_are_not_yet_played() {
+        let c1 = Challenge::of(Assignment::Rmi2122, Challenge::KnownMap).expect("c1");
+        assert_eq!(c1, Challenge::Control);
+        let options = AgentOptions {
+            challenge: c1,
+            ..AgentOptions::default()
+        };
+        let prepared = prepare(&options).expect("rmi-2122 c1");
+        assert_eq!(
+            prepared.config.assignment,
+            ciberpath_agent::Assignment::Laps
+        );
+        assert!(!prepared.config.use_gps);
+        for (parsed, number) in [(Challenge::Gps, "-c 2"), (Challenge::NoGps, "-c 3")] {
+            let err = Challenge::of(Assignment::Rmi2122, parsed).expect_err("not yet");
+            assert_eq!(err.exit_code(), 2);
+            assert!(err.to_string().contains(number) && err.to_string().contains("not yet"));
+        }
+        for n in [4, 5] {
+            assert!(rmi2122_not_yet(n).is_some_and(|m| m.contains("not yet")));
+        }
+        assert_eq!(rmi2122_not_yet(1), None);
+        assert_eq!(
+            Challenge::of(Assignment::Pathfinder, Challenge::Gps).expect("pathfinder"),
+            Challenge::Gps
+        );
+        let with_map = AgentOptions {
+            map: Some(PathBuf::from("lab.xml")),
+            ..options
+        };
+        assert!(matches!(prepare(&with_map), Err(CliError::Usage(m)) if m.contains("-m")));
     }
 
     #[test]

@@ -211,9 +211,17 @@ impl BenchRunArgs {
 
     /// Loads and checks every case, keeps this shard's, and records the bench's identity.
     pub fn plan(&self) -> Result<Plan, CliError> {
-        if let (Some(challenge), None) = (self.challenge, &self.external.agent) {
+        let ours = self.external.agent.is_none();
+        if let (Some(challenge), true) = (self.challenge, ours) {
+            if challenge == Challenge::C1 && self.record_dir.is_some() {
+                return Err(CliError::Usage(
+                    "--challenge c1 --record-dir: our agent's C1 runs are not recorded yet; leave out --record-dir (or give --agent CMD)".into(),
+                ));
+            }
+        }
+        if let (Some(challenge), true) = (self.challenge.filter(|&c| c != Challenge::C1), ours) {
             return Err(CliError::Usage(format!(
-                "--challenge {}: our agent plays only the Pathfinder challenge today; give --agent CMD to evaluate any CiberRato agent at {} (e.g. --agent './run.sh -c {} -h {{host}} -p {{pos}} -r {{name}} -f {{rundir}}/agent')",
+                "--challenge {}: our agent plays the Pathfinder challenge and C1 today; give --agent CMD to evaluate any CiberRato agent at {} (e.g. --agent './run.sh -c {} -h {{host}} -p {{pos}} -r {{name}} -f {{rundir}}/agent')",
                 challenge.name(),
                 challenge.official_stem(),
                 &challenge.name()[1..]

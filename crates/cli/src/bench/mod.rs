@@ -11,7 +11,7 @@
 //!   parameters of `--param` or, without it, [`crate::scenario::pathfinder_params`] of the effective defaults
 //!   (the official noise and the Pathfinder's 5000 cycles). The lab and grid of a parameter file
 //!   are not used: every case names its own.
-//! * `--challenge c1..c5` (with `--agent` only: our agent plays only the Pathfinder) runs the
+//! * `--challenge c1..c5` (with `--agent`; our agent in process plays C1 only) runs the
 //!   rmi-2122 challenge instead: its scoring mode and parameters ([`crate::challenge`]; a
 //!   `--param` file is read over them), its official lab when no case is given, `gen
 //!   --challenge` labs for `--generate`, and per run the challenge's figures (lap points, map and
@@ -46,13 +46,13 @@ pub mod summary;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use ciberpath_agent::AgentConfig;
+use ciberpath_agent::{AgentConfig, Assignment};
 use rayon::prelude::*;
 
 use crate::error::{read_file, write_output, CliError};
 use crate::external::{self, ExternalAgent};
 use crate::output::Requested;
-use crate::run::{run, RunReport};
+use crate::run::{run, run_scored, RunReport};
 pub use args::{BenchArgs, BenchCommand, BenchRunArgs, MergeArgs, Plan};
 pub use cases::{labs_in, parse_case, Case, CaseSpec};
 use ciberpath_sim::bound::LowerBound;
@@ -88,7 +88,22 @@ pub fn recording_file(dir: &Path, case: &str, seed: u32) -> PathBuf {
 }
 
 /// Our agent in process on one run, recorded under `record_dir` when given.
-fn run_ours(case: &Case, seed: u32, record_dir: Option<&Path>) -> Result<RunReport, CliError> {
+/// At `challenge` (C1: [`Assignment::Laps`], the challenge's scoring mode) it is never recorded
+/// (the plan refuses `--record-dir` then).
+fn run_ours(
+    case: &Case,
+    seed: u32,
+    record_dir: Option<&Path>,
+    challenge: Option<crate::args::Challenge>,
+) -> Result<RunReport, CliError> {
+    if let Some(challenge) = challenge {
+        let config = AgentConfig {
+            assignment: Assignment::Laps,
+            ..AgentConfig::from_params(&case.scenario.params)
+        };
+        let scoring = challenge.scoring();
+        return run_scored(&case.scenario, seed, case.position, config, scoring, |_| {});
+    }
     let Some(dir) = record_dir else {
         return run(
             &case.scenario,
@@ -141,8 +156,10 @@ pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, 
                             .and_then(|run| {
                                 BenchRun::judged(run, case, seed, bounds[c], options.challenge)
                             }),
-                        _ => run_ours(case, seed, options.record_dir.as_deref())
-                            .and_then(|report| BenchRun::new(&report, case, seed, bounds[c])),
+                        _ => run_ours(case, seed, options.record_dir.as_deref(), options.challenge)
+                            .and_then(|report| {
+                                BenchRun::ours(&report, case, seed, bounds[c], options.challenge)
+                            }),
                     };
                     progress.done(result.as_ref().is_ok_and(|r| r.facts.success));
                     result

@@ -113,7 +113,27 @@ impl BenchRun {
         noise_seed: u32,
         bound: Option<LowerBound>,
     ) -> Result<BenchRun, CliError> {
+        BenchRun::ours(report, case, noise_seed, bound, None)
+    }
+
+    /// A run of our agent from its report, at `challenge` with the challenge's figures
+    /// ([`our_challenge_fields`]).
+    pub fn ours(
+        report: &RunReport,
+        case: &Case,
+        noise_seed: u32,
+        bound: Option<LowerBound>,
+        challenge: Option<Challenge>,
+    ) -> Result<BenchRun, CliError> {
         let mut object = object_of(report, case)?;
+        if let Some(challenge) = challenge {
+            // C1 scores no file: the challenge's fields, and no map or path score.
+            object.extend(our_challenge_fields(challenge, report, case));
+            object.insert("map_score".into(), Value::Null);
+            object.insert("path_score".into(), Value::Null);
+            return BenchRun::of_report(object, case, noise_seed, bound)
+                .map_err(|e| encode(case, &e));
+        }
         let start = case.start().map_or((0.0, 0.0), |p| (p.x, p.y));
         let (map_score, path_score) = file_scores(
             &case.scenario.lab,
@@ -207,6 +227,29 @@ pub fn challenge_fields(
     fields.insert("targets".into(), lab.targets.len().into());
     fields.insert("targets_visited".into(), verdict.targets_visited.into());
     fields.insert("all_targets_cycle".into(), verdict.all_targets_cycle.into());
+    fields
+}
+
+/// The fields [`challenge_fields`] adds, for a run of our agent in process (it plays C1 only,
+/// which scores no file: `map_score` and `path_score` are `null` beside these):
+/// `success` is C1's (SimTime reached without EndLed, a positive score), `lap_points` the
+/// simulator's mode-1 score; what only the judge of an external run records (`targets_visited`,
+/// `all_targets_cycle`) is `null`.
+pub fn our_challenge_fields(
+    challenge: Challenge,
+    report: &RunReport,
+    case: &Case,
+) -> Map<String, Value> {
+    let c1 = challenge == Challenge::C1;
+    let success = c1 && crate::run::c1_success(report);
+    let mut fields = Map::new();
+    fields.insert("challenge".into(), challenge.name().into());
+    fields.insert("success".into(), success.into());
+    fields.insert("lap_points".into(), c1.then_some(report.score).into());
+    fields.insert("map_score_max".into(), Value::Null);
+    fields.insert("targets".into(), case.scenario.lab.targets.len().into());
+    fields.insert("targets_visited".into(), Value::Null);
+    fields.insert("all_targets_cycle".into(), Value::Null);
     fields
 }
 
