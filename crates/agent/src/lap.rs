@@ -278,3 +278,87 @@ impl Lapper {
         None
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The 2 × 2 ring from the start: (0, 0) → (0, 1) → (1, 1) → (1, 0) → back, every wall
+    /// known except `unknown`.
+    fn ring(unknown: Option<(Cell, Dir)>) -> GridMap {
+        let mut map = GridMap::new();
+        let ring = [
+            Cell::new(0, 0),
+            Cell::new(0, 1),
+            Cell::new(1, 1),
+            Cell::new(1, 0),
+        ];
+        for cell in ring {
+            for dir in Dir::ALL {
+                if Some((cell, dir)) == unknown {
+                    continue;
+                }
+                let open = ring.contains(&cell.step(dir));
+                map.observe(cell, dir, if open { Wall::Open } else { Wall::Closed });
+            }
+        }
+        map
+    }
+
+    #[test]
+    fn the_rule_learns_the_ring_and_closes_it_at_the_start() {
+        let mut lapper = Lapper::new();
+        lapper.extend(&ring(None));
+        let expected = [(0, 0), (0, 1), (1, 1), (1, 0)].map(|(r, c)| Cell::new(r, c));
+        assert_eq!(lapper.route(), &expected);
+        assert!(lapper.closed());
+        // Once closed the walk wraps: cell 4 is the start again, 5 the first step East.
+        assert_eq!(lapper.walk(4), Some(Cell::START));
+        assert_eq!(lapper.walk(5), Some(Cell::new(0, 1)));
+        assert_eq!(lapper.arrival(4), Dir::South);
+        assert_eq!(lapper.walk_from(2).len(), 5, "one lap ahead");
+    }
+
+    #[test]
+    fn an_unknown_wall_before_the_first_open_one_stops_the_route_until_looked_at() {
+        // At (0, 1), arriving East, straight on (East) is the first way the rule tries.
+        let blind = (Cell::new(0, 1), Dir::East);
+        let map = ring(Some(blind));
+        let mut lapper = Lapper::new();
+        lapper.extend(&map);
+        assert_eq!(lapper.route(), &[Cell::START, Cell::new(0, 1)]);
+        assert!(!lapper.closed());
+        assert_eq!(lapper.walk(2), None);
+        // Standing there with nothing to drive, it looks at that side, twice, then takes it as
+        // closed and the rule goes on (left, North).
+        lapper.at = 1;
+        for _ in 0..LOOKS_PER_SIDE {
+            lapper.commands.clear();
+            lapper.plan_from_rest(&map);
+            assert_eq!(
+                lapper.commands,
+                commands_for(&Intent::Look(Dir::East), |_| true)
+            );
+        }
+        lapper.commands.clear();
+        lapper.plan_from_rest(&map);
+        assert_eq!(lapper.commands, vec![Command::Stop]);
+        lapper.extend(&map);
+        assert!(lapper.closed());
+        assert_eq!(lapper.route().len(), 4);
+    }
+
+    #[test]
+    fn the_route_is_driven_as_runs_and_arcs_from_the_robot_cell() {
+        let mut lapper = Lapper::new();
+        lapper.extend(&ring(None));
+        lapper.plan_from_rest(&ring(None));
+        assert_eq!(lapper.planned_to, 4, "one lap, back to the start");
+        let arcs = lapper
+            .commands
+            .iter()
+            .filter(|c| matches!(c, Command::Arc { .. }))
+            .count();
+        assert_eq!(arcs, 3, "the three corners inside the lap are arcs");
+    }
+}

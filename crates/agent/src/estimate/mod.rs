@@ -316,6 +316,31 @@ mod tests {
     }
 
     #[test]
+    fn without_a_compass_a_wall_of_unknown_thickness_is_measured_against_with_its_doubt() {
+        // As above, the east wall Closed, its thickness unknown; the front sensor reads 2.7.
+        let fused = |compass: Option<f64>| {
+            let mut map = GridMap::new();
+            map.observe(Cell::START, Dir::East, Wall::Closed);
+            let mut estimator = estimator();
+            let ir = [Some(2.7), None, None, None];
+            let mut pose = None;
+            for time in 0..10 {
+                let mut m = measures(time, 0.0);
+                m.compass = compass;
+                m.buttons.start = false;
+                pose = Some(estimator.estimate(&m, &ir, Wheels::STOP, &map).pose);
+            }
+            pose.map_or(0.0, |p| p.x)
+        };
+        // With a compass nothing changes: the wall is not measured against.
+        assert_eq!(fused(Some(0.0)), 0.0);
+        // Without one, the reading is fused between the wall's two placements (face at 0.9 or
+        // the border at 1.0): it pulls the estimate east, less than a known wall would.
+        let x = fused(None);
+        assert!(x > 0.0 && x < 0.03, "{x}");
+    }
+
+    #[test]
     fn the_gps_is_used_only_when_asked_for_and_net_of_its_offset() {
         let map = GridMap::new();
         let with_gps = |time: u32, x: f64| Measures {

@@ -112,7 +112,8 @@ pub struct BenchRunArgs {
     /// The external agent (`--agent` and its options).
     #[command(flatten)]
     pub external: crate::external::ExternalArgs,
-    /// Play this rmi-2122 challenge (needs --agent): its scoring mode, sensors and noise
+    /// Play this rmi-2122 challenge (with --agent CMD; without it our agent plays c1 only): its
+    /// scoring mode, sensors and noise
     /// (SimTime 5000; a --param file is read over them); without --labs, --case or --generate
     /// its official lab; --generate N makes `gen --challenge` labs.
     #[arg(long, value_name = "c1..c5")]
@@ -221,8 +222,9 @@ impl BenchRunArgs {
         }
         if let (Some(challenge), true) = (self.challenge.filter(|&c| c != Challenge::C1), ours) {
             return Err(CliError::Usage(format!(
-                "--challenge {}: our agent plays the Pathfinder challenge and C1 today; give --agent CMD to evaluate any CiberRato agent at {} (e.g. --agent './run.sh -c {} -h {{host}} -p {{pos}} -r {{name}} -f {{rundir}}/agent')",
+                "--challenge {}: our agent plays only the Pathfinder challenge today (and rmi-2122 C1; {} not yet); give --agent CMD to evaluate any CiberRato agent at {} (e.g. --agent './run.sh -c {} -h {{host}} -p {{pos}} -r {{name}} -f {{rundir}}/agent')",
                 challenge.name(),
+                challenge.official_stem(),
                 challenge.official_stem(),
                 &challenge.name()[1..]
             )));
