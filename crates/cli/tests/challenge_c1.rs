@@ -180,3 +180,82 @@ fn run_and_bench_play_c1_in_process() {
         );
     }
 }
+
+mod common;
+
+/// Over UDP against `serve --sync --exit-on-finish` on the official C1 lab (800 cycles):
+/// `agent --assignment rmi2122 -c 1` laps until the server ends the run, exit 0, never EndLed,
+/// no collision, and the server's mode-1 score counts its cells.
+#[test]
+fn over_udp_the_c1_agent_laps_until_the_server_ends_the_run() {
+    let dir = tempfile::tempdir().expect("dir");
+    let config = std::fs::read_to_string(official("C1-config.xml")).expect("config");
+    let short = dir.path().join("c1-800.xml");
+    std::fs::write(
+        &short,
+        config.replace("SimTime=\"5000\"", "SimTime=\"800\""),
+    )
+    .expect("param");
+    let (lab, grid) = (official("C1-lab.xml"), official("C1-grid.xml"));
+    let server_json = dir.path().join("server.json");
+    let args = [
+        "--lab".to_string(),
+        lab.display().to_string(),
+        "--grid".into(),
+        grid.display().to_string(),
+        "--param".into(),
+        short.display().to_string(),
+        "--scoring".into(),
+        "1".into(),
+        "--sync".into(),
+        "--autostart".into(),
+        "1".into(),
+        "--exit-on-finish".into(),
+        "--json".into(),
+        server_json.display().to_string(),
+    ];
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let mut server = common::ServeProcess::start(&args);
+    let port = server.addr.port().to_string();
+    let mut agent = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+        .args(["agent", "--assignment", "rmi2122", "-c", "1", "-p", "1"])
+        .args(["-r", "c1", "-h", "127.0.0.1", "--port", &port, "-f", "lap"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("agent runs");
+    let end = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    let status = loop {
+        if let Some(status) = agent.try_wait().expect("waits") {
+            break status;
+        }
+        if std::time::Instant::now() > end {
+            let _ = agent.kill();
+            panic!("the agent did not end within 120 s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    let mut stdout = String::new();
+    std::io::Read::read_to_string(&mut agent.stdout.take().expect("stdout"), &mut stdout)
+        .expect("stdout");
+    assert!(status.success(), "{status}: {stdout}");
+    assert!(
+        stdout.contains("C1 lapped") && stdout.contains("EndLed never lit"),
+        "{stdout}"
+    );
+    assert!(server
+        .wait_exit(std::time::Duration::from_secs(10))
+        .is_some());
+    let outcome: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&server_json).expect("server json"))
+            .expect("json");
+    let robot = &outcome["robots"][0];
+    assert_eq!(robot["collisions"], 0, "{outcome}");
+    assert_eq!(robot["end_led_cycle"], serde_json::Value::Null, "{outcome}");
+    // The first lap (40 cells) within about 720 cycles, then on.
+    assert!(
+        robot["score"].as_i64().is_some_and(|s| s >= 400),
+        "{outcome}"
+    );
+}

@@ -47,7 +47,10 @@
 //! start cell, row 0 at the bottom), the token at `-t R,C` or else the lab's first target outside
 //! the start cell, and the GPS is used when the simulator sends it; 2 = map unknown, GPS used;
 //! 3 (default) = map unknown, GPS ignored even if sent. `-m`, `-s` and `-t` belong to
-//! challenge 1 only; anything else is a usage error (exit code 2).
+//! challenge 1 only; anything else is a usage error (exit code 2). With `--assignment rmi2122`,
+//! `-c` numbers the rmi-2122 challenges: 1 = C1, the control loop (learnt and lapped until the
+//! simulator ends the run, which is then the success; EndLed is never lit); 2–5 are not played
+//! yet (exit code 2).
 use std::path::Path;
 use std::time::Duration;
 
@@ -166,7 +169,24 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
     progress.clear();
     let status = agent.status();
     let time = last_time.unwrap_or(0);
+    // rmi-2122 C1 never lights EndLed (it would throw the lap points away): the run ends at
+    // SimTime, lapping; a simulator that goes quiet once SimTime is reached (`serve
+    // --exit-on-finish`) ended it too.
+    let laps = options.challenge == Challenge::Control;
+    let at_sim_time = time + 1 >= params.params.sim_time;
+    let lapped =
+        laps && (ending == Ending::RunEnded || (ending == Ending::SimulatorLost && at_sim_time));
     let message = match ending {
+        _ if lapped => format!(
+            "success: C1 lapped until the simulator ended the run at cycle {time}, EndLed never \
+             lit (the loop of {} cells {})",
+            agent.lap().map_or(0, |lap| lap.route().len()),
+            if agent.lap().is_some_and(|lap| lap.closed()) {
+                "learnt"
+            } else {
+                "not learnt in full"
+            }
+        ),
         Ending::EndLed => format!("EndLed at cycle {time}"),
         Ending::RunEnded => format!(
             "mission failed: the simulator at {} ended the run at cycle {time} without EndLed \
@@ -188,7 +208,11 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
         announce_written(&prepared.path_file);
     }
     let summary = AgentSummary {
-        success: ending == Ending::EndLed,
+        success: if laps {
+            lapped
+        } else {
+            ending == Ending::EndLed
+        },
         ending,
         message,
         simulator: prepared.simulator.clone(),
