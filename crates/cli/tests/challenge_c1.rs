@@ -49,7 +49,7 @@ fn lap_the_official_lab(seed: u32) -> Lapped {
         assignment: Assignment::Laps,
         ..AgentConfig::from_params(&scenario.params)
     };
-    assert_eq!(scenario.params.compass_sensor, false, "C1 has no compass");
+    assert!(!scenario.params.compass_sensor, "C1 has no compass");
     let (mut route, mut closed_at, mut origin) = (Vec::new(), None, (0.0, 0.0));
     let report = run_scored(&scenario, seed, 1, config, Challenge::C1.scoring(), |o| {
         assert!(o.measures.compass.is_none() && o.measures.gps.is_none());
