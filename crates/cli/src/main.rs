@@ -390,6 +390,21 @@ fn main() -> ExitCode {
     }
 }
 
+/// `run`'s output files checked against its input files, then the scenario loaded.
+fn checked_load(
+    args: &RunArgs,
+    outputs: &ciberpath::render::Outputs,
+    files: &ciberpath::scenario::ScenarioFiles,
+) -> Result<ciberpath::scenario::Scenario, CliError> {
+    let inputs: Vec<&std::path::Path> = [&files.lab, &files.grid, &files.param]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect();
+    ciberpath::output::check(&args.requested(outputs), &inputs)?;
+    files.load()
+}
+
 /// `run --challenge`: C1 in process (our agent plays no other rmi-2122 challenge yet), the
 /// summary (or JSON with `challenge`, `lap_points` and C1's `success`) printed, then the agent's
 /// files written. Pictures and recordings are not made for a challenge run yet.
@@ -422,13 +437,7 @@ fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result
         }
         (files.lab, files.grid) = (Some(lab), Some(grid));
     }
-    let inputs: Vec<&std::path::Path> = [&files.lab, &files.grid, &files.param]
-        .into_iter()
-        .flatten()
-        .map(PathBuf::as_path)
-        .collect();
-    ciberpath::output::check(&args.requested(&outputs), &inputs)?;
-    let mut scenario = files.load()?;
+    let mut scenario = checked_load(&args, &outputs, &files)?;
     scenario.params = match &files.param {
         Some(path) => {
             let text = String::from_utf8_lossy(&ciberpath::error::read_file(path)?).into_owned();
@@ -568,13 +577,7 @@ fn run(args: RunArgs) -> Result<(), CliError> {
     }
     let files = args.files.files();
     let outputs = args.pictures.outputs(args.record.clone());
-    let inputs: Vec<&std::path::Path> = [&files.lab, &files.grid, &files.param]
-        .into_iter()
-        .flatten()
-        .map(PathBuf::as_path)
-        .collect();
-    ciberpath::output::check(&args.requested(&outputs), &inputs)?;
-    let mut scenario = files.load()?;
+    let mut scenario = checked_load(&args, &outputs, &files)?;
     if files.param.is_none() {
         scenario.params = ciberpath::scenario::pathfinder_params(scenario.params);
     }
