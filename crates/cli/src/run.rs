@@ -190,12 +190,32 @@ pub fn run_observed(
     seed: u32,
     position: u32,
     config: AgentConfig,
+    observe: impl FnMut(&Observation<'_>),
+) -> Result<RunReport, CliError> {
+    run_scored(
+        scenario,
+        seed,
+        position,
+        config,
+        ScoringMode::Competitive,
+        observe,
+    )
+}
+
+/// [`run_observed`] with the simulator scoring by `scoring` (a challenge's mode: the report's
+/// `score` is then that mode's, e.g. C1's lap points).
+pub fn run_scored(
+    scenario: &Scenario,
+    seed: u32,
+    position: u32,
+    config: AgentConfig,
+    scoring: ScoringMode,
     mut observe: impl FnMut(&Observation<'_>),
 ) -> Result<RunReport, CliError> {
     let robot = position;
     let start = start_position(scenario, position)?;
     let options = SimOptions {
-        scoring: ScoringMode::Competitive,
+        scoring,
         seed,
         compat: scenario.compat,
     };
@@ -316,6 +336,29 @@ pub fn run_observed(
         map_text: agent.map_text(),
         path_text: agent.path_text(),
     })
+}
+
+/// Whether a run of our agent at the rmi-2122 control challenge C1 solved it: SimTime reached
+/// without EndLed (which would have thrown the lap points away) and a positive score.
+pub fn c1_success(report: &RunReport) -> bool {
+    report.end_reason == EndReason::SimTime && report.end_led_cycle.is_none() && report.score > 0
+}
+
+/// The one line `run --challenge c1` prints for people: the lap points (the simulator's mode-1
+/// score), the collisions, the cycles, and whether EndLed stayed off.
+pub fn c1_summary(report: &RunReport) -> String {
+    format!(
+        "{}: C1 lap points {} (+10 per loop cell entered in order, less the collision penalties), {} collision{}, {} cycles, {}",
+        if c1_success(report) { "done" } else { "failed" },
+        report.score,
+        report.collisions,
+        if report.collisions == 1 { "" } else { "s" },
+        report.cycles,
+        match report.end_led_cycle {
+            Some(cycle) => format!("EndLed lit at cycle {cycle} (the lap points are lost)"),
+            None => "EndLed never lit".to_string(),
+        }
+    )
 }
 
 /// Pose error statistics: the agent's frame has its origin at the start position.

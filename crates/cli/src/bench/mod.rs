@@ -11,7 +11,7 @@
 //!   parameters of `--param` or, without it, [`crate::scenario::pathfinder_params`] of the effective defaults
 //!   (the official noise and the Pathfinder's 5000 cycles). The lab and grid of a parameter file
 //!   are not used: every case names its own.
-//! * `--challenge c1..c5` (with `--agent` only: our agent plays only the Pathfinder) runs the
+//! * `--challenge c1..c5` (with `--agent`; our agent in process plays C1 only) runs the
 //!   rmi-2122 challenge instead: its scoring mode and parameters ([`crate::challenge`]; a
 //!   `--param` file is read over them), its official lab when no case is given, `gen
 //!   --challenge` labs for `--generate`, and per run the challenge's figures (lap points, map and
@@ -47,13 +47,13 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use ciberpath_agent::mission::ExploreOrder;
-use ciberpath_agent::AgentConfig;
+use ciberpath_agent::{AgentConfig, Assignment};
 use rayon::prelude::*;
 
 use crate::error::{read_file, write_output, CliError};
 use crate::external::{self, ExternalAgent};
 use crate::output::Requested;
-use crate::run::{run, RunReport};
+use crate::run::{run, run_scored, RunReport};
 pub use args::{BenchArgs, BenchCommand, BenchRunArgs, MergeArgs, Plan};
 pub use cases::{labs_in, parse_case, Case, CaseSpec};
 use ciberpath_sim::bound::LowerBound;
@@ -91,12 +91,23 @@ pub fn recording_file(dir: &Path, case: &str, seed: u32) -> PathBuf {
 }
 
 /// Our agent in process on one run, recorded under `record_dir` when given.
+/// At `challenge` (C1: [`Assignment::Laps`], the challenge's scoring mode) it is never recorded
+/// (the plan refuses `--record-dir` then).
 fn run_ours(
     case: &Case,
     seed: u32,
     record_dir: Option<&Path>,
     explore_order: ExploreOrder,
+    challenge: Option<crate::args::Challenge>,
 ) -> Result<RunReport, CliError> {
+    if let Some(challenge) = challenge {
+        let config = AgentConfig {
+            assignment: Assignment::Laps,
+            ..AgentConfig::from_params(&case.scenario.params)
+        };
+        let scoring = challenge.scoring();
+        return run_scored(&case.scenario, seed, case.position, config, scoring, |_| {});
+    }
     let mut config = AgentConfig::from_params(&case.scenario.params);
     config.mission.explore_order = explore_order;
     let Some(dir) = record_dir else {
@@ -152,8 +163,11 @@ pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, 
                             seed,
                             options.record_dir.as_deref(),
                             options.explore_order,
+                            options.challenge,
                         )
-                        .and_then(|report| BenchRun::new(&report, case, seed, bounds[c])),
+                        .and_then(|report| {
+                            BenchRun::ours(&report, case, seed, bounds[c], options.challenge)
+                        }),
                     };
                     progress.done(result.as_ref().is_ok_and(|r| r.facts.success));
                     result
