@@ -243,8 +243,12 @@ pub fn control(
             let (dx, dy) = (pose.x - target[0], pose.y - target[1]);
             let delta = dx * c + dy * s; // along-track, negative before the target
             let lateral = -dx * s + dy * c; // positive left of the line
-            let bend =
-                (params.lateral_gain * lateral).clamp(-params.lateral_max, params.lateral_max);
+                                            // Backing up to a target behind (after a collision), the bend that steers towards
+                                            // the line is the other way.
+            let backing = stop_at_target && delta > params.tolerance;
+            let bend = (params.lateral_gain * lateral)
+                .clamp(-params.lateral_max, params.lateral_max)
+                * if backing { -1.0 } else { 1.0 };
             let theta_ref = heading - bend;
             let heading_error = wrap(pose.theta - theta_ref);
             if heading_error.abs() > params.turn_in_place {
@@ -391,6 +395,30 @@ mod tests {
         );
         assert!(plant.pose.y.abs() < 0.05, "{:?}", plant.pose);
         assert!((plant.pose.x - 8.0).abs() < ControlParams::default().tolerance);
+    }
+
+    #[test]
+    fn backing_up_to_a_target_behind_converges_to_the_line_too() {
+        let mut plant = Plant {
+            pose: Pose {
+                x: 4.0,
+                y: 0.2,
+                theta: 0.0,
+            },
+            o_r: 0.0,
+            o_l: 0.0,
+        };
+        plant.run(
+            &Command::Move {
+                target: [0.0, 0.0],
+                heading: 0.0,
+                stop_at_target: true,
+            },
+            200,
+        );
+        assert!(plant.pose.y.abs() < 0.05, "{:?}", plant.pose);
+        assert!(plant.pose.x.abs() < ControlParams::default().tolerance);
+        assert!(plant.pose.theta.abs() < 0.2, "still facing East");
     }
 
     #[test]
