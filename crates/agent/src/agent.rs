@@ -27,8 +27,8 @@ use crate::estimate::{is_running, Estimate, Estimator, FilterParams};
 use crate::ir_model::Pose;
 use crate::map::{to_path_text, tour, GridMap};
 use crate::mission::{Mission, MissionOptions, State};
-use crate::perception::perceive;
-use crate::plan::{commands_for, Intent};
+use crate::perception::{nearest_dir, perceive};
+use crate::plan::{cheapest_follow, commands_for, Intent};
 
 /// Commands run at most in one cycle (a done command hands over to the next within the cycle).
 const COMMANDS_PER_TICK: usize = 4;
@@ -201,7 +201,7 @@ impl Agent {
             self.token_found_cycle = Some(measures.time);
         }
         if let Some(intent) = self.decider.react(&update, estimate.pose) {
-            self.plan(&intent);
+            self.plan(&intent, &estimate);
         }
         let wheels = self.drive(&estimate);
         self.actions(wheels)
@@ -216,7 +216,7 @@ impl Agent {
         for _ in 0..COMMANDS_PER_TICK {
             if self.commands.is_empty() {
                 if let Some(intent) = self.decider.next(&self.map, pose, self.time) {
-                    self.plan(&intent);
+                    self.plan(&intent, estimate);
                 }
             }
             let Some(command) = self.commands.first().copied() else {
@@ -240,7 +240,7 @@ impl Agent {
                         .decider
                         .ahead(&self.map, target, heading, pose, self.time);
                     if let Some(intent) = ahead {
-                        self.plan(&intent);
+                        self.plan(&intent, estimate);
                     }
                 }
             }
@@ -260,9 +260,22 @@ impl Agent {
     }
 
     /// The plan stage, the only writer of the commands: `intent` replaces the commands in force.
-    fn plan(&mut self, intent: &Intent) {
+    /// A path out of a dead end is driven by the cheapest manoeuvre from the `estimate`'s pose
+    /// and motor outputs ([`cheapest_follow`]).
+    fn plan(&mut self, intent: &Intent, estimate: &Estimate) {
         let map = &self.map;
-        self.commands = commands_for(intent, |cell| map.is_visited(cell));
+        let visited = |cell| map.is_visited(cell);
+        self.commands = match intent {
+            Intent::Follow(path) => cheapest_follow(
+                path,
+                nearest_dir(estimate.pose.theta),
+                estimate.pose,
+                estimate.motor_outputs,
+                &self.config.control,
+                visited,
+            ),
+            _ => commands_for(intent, &visited),
+        };
     }
 
     /// The control parameters for this cycle: where no wall has been measured for a while (an

@@ -11,8 +11,8 @@
 //! * **On the approach to the end of the last run** ([`Decider::ahead`]), within
 //!   [`DECIDE_AHEAD`] of its target, near its line, and once that cell's sides are all known:
 //!   the mission's decision *tried* on a copy of the mission, and taken (the copy kept) when it
-//!   switches no LED, leaves the mission's state as it is (a cell not visited yet may still hold
-//!   the token, which the copy could not know), and goes straight on, or turns a quarter with
+//!   switches no LED, does not change the mission's state on the strength of a cell not visited
+//!   yet (it may still hold the token, which the copy could not know), and goes straight on, or turns a quarter with
 //!   room for an arc ([`Intent::Continue`]), so that the robot does not stop. Otherwise the copy
 //!   is dropped and the decision is left for the arrival, once per cell.
 //!
@@ -164,7 +164,8 @@ impl Decider {
         let token_seen = map.token() == Some(end);
         let mut trial = self.mission.clone();
         let decision = trial.decide(map, end, dir, token_seen);
-        if !decision.leds.is_empty() || decision.state != self.mission.state() {
+        let blind = !map.is_visited(end) && decision.state != self.mission.state();
+        if !decision.leds.is_empty() || blind {
             return None;
         }
         let next = decision.path.get(1).and_then(|&cell| end.dir_to(cell));

@@ -72,7 +72,7 @@ pub enum Intent {
 
 /// The commands for `intent`: see the module documentation. `visited` tells the cells whose
 /// ground has been read.
-pub fn commands_for(intent: &Intent, visited: impl Fn(Cell) -> bool) -> Vec<Command> {
+pub fn commands_for(intent: &Intent, visited: &impl Fn(Cell) -> bool) -> Vec<Command> {
     match intent {
         Intent::Centre { cell, facing } => {
             let (x, y) = cell.centre();
@@ -252,7 +252,7 @@ fn delta(dir: Dir) -> (f64, f64) {
 }
 
 /// The heading of a direction in radians.
-fn dir_heading(dir: Dir) -> f64 {
+pub(crate) fn dir_heading(dir: Dir) -> f64 {
     dir.heading_deg().to_radians()
 }
 
@@ -266,7 +266,7 @@ mod tests {
 
     /// Commands for a path through cells none of which is visited yet.
     fn follow(cells: &[(i32, i32)]) -> Vec<Command> {
-        commands_for(&Intent::Follow(path(cells)), |_| false)
+        commands_for(&Intent::Follow(path(cells)), &|_| false)
     }
 
     #[test]
@@ -328,7 +328,7 @@ mod tests {
                 (2, 1),
                 (2, 0),
             ])),
-            visited,
+            &visited,
         );
         let radii: Vec<f64> = commands
             .iter()
@@ -342,7 +342,7 @@ mod tests {
         // One cell between two corners: 2 units shared, 1 each.
         let zigzag = commands_for(
             &Intent::Follow(path(&[(0, 0), (0, 1), (1, 1), (1, 2), (1, 3)])),
-            visited,
+            &visited,
         );
         let radii: Vec<f64> = zigzag
             .iter()
@@ -390,7 +390,7 @@ mod tests {
             arrival: Dir::North,
             room,
         };
-        let commands = commands_for(&intent(0.6), |_| false);
+        let commands = commands_for(&intent(0.6), &|_| false);
         let r = 0.6 - ARC_START_MARGIN;
         assert_eq!(
             commands[..2],
@@ -409,7 +409,7 @@ mod tests {
             ]
         );
         // Too little room: stop on the centre, then the run East (a turn in place).
-        let late = commands_for(&intent(0.2), |_| false);
+        let late = commands_for(&intent(0.2), &|_| false);
         assert_eq!(
             late,
             vec![
@@ -452,7 +452,7 @@ mod tests {
     #[test]
     fn a_look_turns_then_holds_and_centre_stops_on_the_centre() {
         assert_eq!(
-            commands_for(&Intent::Look(Dir::West), |_| false),
+            commands_for(&Intent::Look(Dir::West), &|_| false),
             vec![
                 Command::Rotate {
                     heading: dir_heading(Dir::West)
@@ -467,7 +467,7 @@ mod tests {
                     cell: Cell::new(-1, 2),
                     facing: Dir::South,
                 },
-                |_| false
+                &|_| false
             ),
             vec![Command::Move {
                 target: [4.0, -2.0],

@@ -18,6 +18,7 @@
 //! destination, consecutive cells being 4-neighbours; its length in steps is `len() − 1`.
 pub mod commands;
 pub mod frontier;
+pub mod manoeuvre;
 pub mod proof;
 pub mod search;
 
@@ -26,6 +27,7 @@ pub use commands::{
     UNVISITED_CORNER_RADIUS,
 };
 pub use frontier::next_target;
+pub use manoeuvre::{cheapest_follow, nominal_cycles};
 pub use proof::{after_token_target, after_token_target_with, prove, ProofStatus, TargetOrder};
 pub use search::{astar, distances, nearest_frontier, nearest_where, passable, DistanceMap};
 

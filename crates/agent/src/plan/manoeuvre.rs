@@ -1,0 +1,190 @@
+//! The cheapest way out of a dead end, computed: when a path starts back the way the robot
+//! faces, the command planner compares **turning in place** and **backing out** by running the
+//! controller ([`crate::control::control`]) on the noise-free motor and kinematic model
+//! (`physics.md` §3.2–3.3) from the robot's pose and motor outputs, and keeps the one that
+//! completes the path in fewer cycles ([`nominal_cycles`]).
+//!
+//! * Turning in place: the path's commands as [`commands_for`] gives them (the first run's Move
+//!   turns the robot round, then drives).
+//! * Backing out: a Move to the centre of the path's second cell that keeps the robot facing the
+//!   way it faces (it drives backwards, [`crate::control`] steering towards the line the other
+//!   way), then the rest of the path from that cell (which turns there to its next direction).
+//!   It wins when the path turns at that cell: a quarter turn in place instead of a half turn.
+//! * A three-point turn is not a candidate: the heading changes by at most o_r − o_l per cycle,
+//!   and |o_r − o_l| ≤ 2·0.15 is reached only with the two outputs opposite, i.e. with no
+//!   forward motion, so no manoeuvre turns the robot round faster than turning in place does,
+//!   and a three-point turn adds its forward and backward legs to that.
+use crate::control::{control, Command, ControlParams};
+use crate::ir_model::Pose;
+use crate::map::{Cell, Dir};
+
+use super::commands::{commands_for, dir_heading, Intent};
+
+/// Commands run at most in one cycle of the model (as in the agent's cycle).
+const COMMANDS_PER_CYCLE: usize = 4;
+
+/// Cycles the noise-free model takes to complete `commands` from `pose` with motor outputs
+/// `outputs` (o_r, o_l), as the agent runs them (a command done hands over to the next within
+/// the cycle; a Stop holds one cycle); `None` if not done within `limit` cycles.
+pub fn nominal_cycles(
+    commands: &[Command],
+    pose: Pose,
+    outputs: (f64, f64),
+    params: &ControlParams,
+    limit: u32,
+) -> Option<u32> {
+    let max = params.max_power;
+    let (mut pose, mut o_r, mut o_l) = (pose, outputs.0, outputs.1);
+    let mut next = 0;
+    for cycle in 0..limit {
+        let mut wheels = None;
+        for _ in 0..COMMANDS_PER_CYCLE {
+            let Some(command) = commands.get(next) else {
+                return Some(cycle);
+            };
+            let out = control(command, pose, (o_r, o_l), params);
+            if *command == Command::Stop {
+                next += 1;
+                wheels = Some((out.left, out.right));
+                break;
+            }
+            if !out.done {
+                wheels = Some((out.left, out.right));
+                break;
+            }
+            next += 1;
+        }
+        let Some((left, right)) = wheels else {
+            if next >= commands.len() {
+                return Some(cycle);
+            }
+            continue;
+        };
+        // physics.md §3.2 without noise, then §3.3.
+        o_r = 0.5 * right.clamp(-max, max) + 0.5 * o_r;
+        o_l = 0.5 * left.clamp(-max, max) + 0.5 * o_l;
+        let lin = (o_r + o_l) / 2.0;
+        pose.x += lin * pose.theta.cos();
+        pose.y += lin * pose.theta.sin();
+        pose.theta = crate::estimate::wrap(pose.theta + o_r - o_l);
+    }
+    None
+}
+
+/// The commands for `path` (from the robot's cell, the robot facing `facing`): backing out when
+/// the path starts back the way the robot faces and that is cheaper by [`nominal_cycles`], else
+/// those of [`commands_for`]. `visited` as for [`commands_for`].
+pub fn cheapest_follow(
+    path: &[Cell],
+    facing: Dir,
+    pose: Pose,
+    outputs: (f64, f64),
+    params: &ControlParams,
+    visited: impl Fn(Cell) -> bool,
+) -> Vec<Command> {
+    let turning = commands_for(&Intent::Follow(path.to_vec()), &visited);
+    let Some(backing) = backing_out(path, facing, &visited) else {
+        return turning;
+    };
+    // Long enough for any path in a 14 × 7 maze (98 cells at 20 cycles each).
+    const LIMIT: u32 = 2_000;
+    let cost = |commands: &[Command]| nominal_cycles(commands, pose, outputs, params, LIMIT);
+    match (cost(&turning), cost(&backing)) {
+        (Some(turn), Some(back)) if back < turn => backing,
+        (None, Some(_)) => backing,
+        _ => turning,
+    }
+}
+
+/// Backing out along `path`: `None` unless its first step is back the way the robot faces.
+fn backing_out(path: &[Cell], facing: Dir, visited: impl Fn(Cell) -> bool) -> Option<Vec<Command>> {
+    let (&from, &to) = (path.first()?, path.get(1)?);
+    if from.dir_to(to)? != facing.opposite() {
+        return None;
+    }
+    let (x, y) = to.centre();
+    let mut commands = vec![Command::Move {
+        target: [x, y],
+        heading: dir_heading(facing),
+        stop_at_target: true,
+    }];
+    if path.len() > 2 {
+        commands.extend(commands_for(&Intent::Follow(path[1..].to_vec()), &visited));
+    }
+    Some(commands)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn still_at(x: f64, y: f64, theta: f64) -> (Pose, (f64, f64)) {
+        (Pose { x, y, theta }, (0.0, 0.0))
+    }
+
+    fn path(cells: &[(i32, i32)]) -> Vec<Cell> {
+        cells.iter().map(|&(r, c)| Cell::new(r, c)).collect()
+    }
+
+    #[test]
+    fn the_model_counts_a_quarter_turn_and_a_run_like_the_controller_tests() {
+        let params = ControlParams::default();
+        let (pose, outputs) = still_at(0.0, 0.0, 0.0);
+        let turn = [Command::Rotate {
+            heading: std::f64::consts::FRAC_PI_2,
+        }];
+        assert_eq!(nominal_cycles(&turn, pose, outputs, &params, 100), Some(7));
+        let run = [Command::Move {
+            target: [2.0, 0.0],
+            heading: 0.0,
+            stop_at_target: true,
+        }];
+        let cycles = nominal_cycles(&run, pose, outputs, &params, 100).unwrap_or(999);
+        assert!((14..=17).contains(&cycles), "{cycles}");
+        assert_eq!(nominal_cycles(&run, pose, outputs, &params, 5), None);
+        assert_eq!(nominal_cycles(&[], pose, outputs, &params, 5), Some(0));
+    }
+
+    #[test]
+    fn out_of_a_dead_end_into_a_side_turn_the_robot_backs_out() {
+        // In the dead end (0, 1), facing East into it; out West to (0, 0), then North.
+        let (pose, outputs) = still_at(2.0, 0.0, 0.0);
+        let params = ControlParams::default();
+        let out = path(&[(0, 1), (0, 0), (1, 0), (2, 0)]);
+        let chosen = cheapest_follow(&out, Dir::East, pose, outputs, &params, &|_| true);
+        assert_eq!(
+            chosen[0],
+            Command::Move {
+                target: [0.0, 0.0],
+                heading: 0.0,
+                stop_at_target: true,
+            },
+            "backing out, still facing East"
+        );
+        let turning = commands_for(&Intent::Follow(out.clone()), &|_| true);
+        let cost = |c: &[Command]| nominal_cycles(c, pose, outputs, &params, 500);
+        assert!(
+            cost(&chosen) < cost(&turning),
+            "{:?} {:?}",
+            cost(&chosen),
+            cost(&turning)
+        );
+    }
+
+    #[test]
+    fn straight_back_out_of_a_dead_end_the_robot_turns_in_place() {
+        // Out West along a corridor: turning round once beats backing and turning at the next
+        // cell anyway.
+        let (pose, outputs) = still_at(2.0, 0.0, 0.0);
+        let params = ControlParams::default();
+        let out = path(&[(0, 1), (0, 0), (0, -1), (0, -2)]);
+        let chosen = cheapest_follow(&out, Dir::East, pose, outputs, &params, &|_| true);
+        assert_eq!(chosen, commands_for(&Intent::Follow(out), &|_| true));
+        // A path that does not start backwards is left as it is.
+        let ahead = path(&[(0, 1), (0, 2)]);
+        assert_eq!(
+            cheapest_follow(&ahead, Dir::East, pose, outputs, &params, &|_| true),
+            commands_for(&Intent::Follow(ahead), &|_| true)
+        );
+    }
+}
