@@ -151,7 +151,7 @@ mod tests {
         let (pose, outputs) = still_at(2.0, 0.0, 0.0);
         let params = ControlParams::default();
         let out = path(&[(0, 1), (0, 0), (1, 0), (2, 0)]);
-        let chosen = cheapest_follow(&out, Dir::East, pose, outputs, &params, &|_| true);
+        let chosen = cheapest_follow(&out, Dir::East, pose, outputs, &params, |_| true);
         assert_eq!(
             chosen[0],
             Command::Move {
@@ -178,12 +178,12 @@ mod tests {
         let (pose, outputs) = still_at(2.0, 0.0, 0.0);
         let params = ControlParams::default();
         let out = path(&[(0, 1), (0, 0), (0, -1), (0, -2)]);
-        let chosen = cheapest_follow(&out, Dir::East, pose, outputs, &params, &|_| true);
+        let chosen = cheapest_follow(&out, Dir::East, pose, outputs, &params, |_| true);
         assert_eq!(chosen, commands_for(&Intent::Follow(out), &|_| true));
         // A path that does not start backwards is left as it is.
         let ahead = path(&[(0, 1), (0, 2)]);
         assert_eq!(
-            cheapest_follow(&ahead, Dir::East, pose, outputs, &params, &|_| true),
+            cheapest_follow(&ahead, Dir::East, pose, outputs, &params, |_| true),
             commands_for(&Intent::Follow(ahead), &|_| true)
         );
     }
