@@ -86,15 +86,25 @@ pub fn cheapest_follow(
     let Some(backing) = backing_out(path, facing, &visited) else {
         return turning;
     };
-    // Long enough for any path in a 14 × 7 maze (98 cells at 20 cycles each).
-    const LIMIT: u32 = 2_000;
+    // The two differ up to the path's third cell and drive alike past it: compare them there,
+    // stopped on its centre (a bounded cost, whatever the path's length).
+    let head = &path[..path.len().min(COMPARED_CELLS)];
+    let turning_head = commands_for(&Intent::Follow(head.to_vec()), &visited);
+    let Some(backing_head) = backing_out(head, facing, &visited) else {
+        return turning;
+    };
     let cost = |commands: &[Command]| nominal_cycles(commands, pose, outputs, params, LIMIT);
-    match (cost(&turning), cost(&backing)) {
+    match (cost(&turning_head), cost(&backing_head)) {
         (Some(turn), Some(back)) if back < turn => backing,
         (None, Some(_)) => backing,
         _ => turning,
     }
 }
+
+/// Cells of the path the candidates are compared on.
+const COMPARED_CELLS: usize = 3;
+/// More cycles than any candidate over [`COMPARED_CELLS`] cells takes.
+const LIMIT: u32 = 200;
 
 /// Backing out along `path`: `None` unless its first step is back the way the robot faces.
 fn backing_out(path: &[Cell], facing: Dir, visited: impl Fn(Cell) -> bool) -> Option<Vec<Command>> {
