@@ -118,7 +118,7 @@ impl Lapper {
                     cell: bump.cell,
                     facing: bump.ahead,
                 },
-                |_| true,
+                &|_| true,
             );
             self.planned_to = self.at;
         }
@@ -184,7 +184,7 @@ impl Lapper {
                 arrival,
                 room,
             },
-            |_| true,
+            &|_| true,
         );
     }
 
@@ -194,7 +194,7 @@ impl Lapper {
         let path = self.walk_from(self.at);
         if path.len() > 1 {
             self.planned_to = self.at + path.len() - 1;
-            self.commands = commands_for(&Intent::Follow(path), |_| true);
+            self.commands = commands_for(&Intent::Follow(path), &|_| true);
             return;
         }
         let Some(&end) = self.route.last() else {
@@ -217,7 +217,7 @@ impl Lapper {
                 }
             };
             if looks <= LOOKS_PER_SIDE {
-                self.commands = commands_for(&Intent::Look(side), |_| true);
+                self.commands = commands_for(&Intent::Look(side), &|_| true);
                 return;
             }
         }
@@ -337,7 +337,7 @@ mod tests {
             lapper.plan_from_rest(&map);
             assert_eq!(
                 lapper.commands,
-                commands_for(&Intent::Look(Dir::East), |_| true)
+                commands_for(&Intent::Look(Dir::East), &|_| true)
             );
         }
         lapper.commands.clear();
