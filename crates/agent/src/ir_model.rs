@@ -197,6 +197,75 @@ fn nearest(pose: Pose, phi: f64, faces: &[Face], corners: &[[f64; 2]]) -> Option
     best
 }
 
+/// One sensor at one pose, for measuring many elements one at a time (the wall classifier's
+/// hypotheses, [`crate::perception`]): the same rays and cone as [`predict`].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Sensor {
+    /// The sensor's position on the rim.
+    pub(crate) origin: [f64; 2],
+    dp_dtheta: [f64; 2],
+    /// (sin, cos) of the three rays ψ, ψ + π/6, ψ − π/6.
+    rays: [(f64, f64); 3],
+    /// (sin, cos) of the axis ψ.
+    axis: (f64, f64),
+}
+
+impl Sensor {
+    /// The sensor at rim angle `phi` (radians) of a robot at `pose`.
+    pub(crate) fn new(pose: Pose, phi: f64) -> Sensor {
+        let (origin, dp_dtheta) = sensor_origin(pose, phi);
+        let psi = pose.theta + phi;
+        Sensor {
+            origin,
+            dp_dtheta,
+            rays: [psi, psi + FRAC_PI_6, psi - FRAC_PI_6].map(f64::sin_cos),
+            axis: psi.sin_cos(),
+        }
+    }
+
+    /// The distance at which the sensor sees `face` (the nearest of its three rays' hits).
+    pub(crate) fn face(&self, face: &Face) -> Option<f64> {
+        // Every ray hit lies ahead of the sensor along its axis (the rays are within ±30° of
+        // it): a face wholly behind cannot be hit.
+        let ((ax, ay), (bx, by)) = match *face {
+            Face::Vertical { x, y0, y1 } => ((x, y0), (x, y1)),
+            Face::Horizontal { y, x0, x1 } => ((x0, y), (x1, y)),
+        };
+        let ahead = |x: f64, y: f64| {
+            (x - self.origin[0]) * self.axis.1 + (y - self.origin[1]) * self.axis.0 > 0.0
+        };
+        if !ahead(ax, ay) && !ahead(bx, by) {
+            return None;
+        }
+        self.rays
+            .iter()
+            .filter_map(|ray| ray_hit(self.origin, self.dp_dtheta, *ray, face))
+            .map(|hit| hit.d)
+            .reduce(f64::min)
+    }
+
+    /// The distance at which the sensor sees corner `q` (inside its cone).
+    pub(crate) fn corner(&self, q: [f64; 2]) -> Option<f64> {
+        corner_hit(self.origin, self.dp_dtheta, self.axis, q).map(|hit| hit.d)
+    }
+
+    /// The nearest of a scene's exact faces and corners.
+    pub(crate) fn nearest(&self, scene: &Scene) -> Option<f64> {
+        let faces = scene.faces.iter().filter_map(|f| self.face(f));
+        let corners = scene.corners.iter().filter_map(|q| self.corner(*q));
+        faces.chain(corners).reduce(f64::min)
+    }
+}
+
+/// The ideal reading of a distance: 1/d, 100 when d ≤ 0.01 (`physics.md` §5).
+pub fn reading_of(d: f64) -> f64 {
+    if d > 0.01 {
+        1.0 / d
+    } else {
+        100.0
+    }
+}
+
 /// The predicted distance of the sensor at rim angle `phi` (radians), if the scene determines it.
 pub fn predict(scene: &Scene, pose: Pose, phi: f64) -> Option<IrPrediction> {
     let certain = nearest(pose, phi, &scene.faces, &scene.corners)?;
@@ -211,7 +280,7 @@ pub fn predict(scene: &Scene, pose: Pose, phi: f64) -> Option<IrPrediction> {
 /// The ideal reading (1/d, 100 when d ≤ 0.01) the simulator would produce for this scene, or
 /// `None` if the scene cannot say. Used to classify walls.
 pub fn ideal_reading(scene: &Scene, pose: Pose, phi: f64) -> Option<f64> {
-    predict(scene, pose, phi).map(|h| if h.d > 0.01 { 1.0 / h.d } else { 100.0 })
+    predict(scene, pose, phi).map(|h| reading_of(h.d))
 }
 
 #[cfg(test)]

@@ -14,13 +14,22 @@
 use ciberpath_proto::Measures;
 
 use crate::estimate::wrap;
-use crate::ir_model::{ideal_reading, Pose};
+use crate::ir_model::{ideal_reading, reading_of, Pose, Scene, Sensor};
 use crate::map::{Bump, Cell, Dir, GridMap, Sighting, Wall, WallReading};
-use crate::scene::{scene_within, Unknowns};
+use crate::scene::{
+    owned_scene_within, region_walls, scene_within, wall_id, wall_scene, OwnedScene, Unknowns,
+    WallId,
+};
 
 /// A wall reading needs the two hypotheses this far apart (on the 1/d scale: 6σ of the noise, so
 /// the midpoint is 3σ from each).
 const MIN_SEPARATION: f64 = 0.6;
+/// Cells around the robot's whose unknown walls are classified (and whose walls make the
+/// hypotheses' scenes).
+pub const REGION: i32 = 2;
+/// The farthest a wall's centre line can be from a sensor and still be decided: a reading of
+/// [`MIN_SEPARATION`] with a margin for the thickness.
+const REACH: f64 = 1.0 / MIN_SEPARATION + 0.15;
 /// The highest reading from anything outside a scene.
 const FAR_READING: f64 = 0.4;
 /// Largest heading error (radians) at which walls are classified.
@@ -90,9 +99,46 @@ pub fn near_centre_aligned(pose: Pose) -> Option<Cell> {
     (along <= NEAR_CENTRE_ALONG && across <= NEAR_CENTRE_ACROSS).then_some(cell)
 }
 
-/// Classifies the sides of the robot's cell seen by the sensors (`angles` in radians, `readings`
-/// as sent; `None` for a sensor not reported).
+/// Classifies the walls the sensors' readings decide (`angles` in radians, `readings` as sent;
+/// `None` for a sensor not reported): the walls still unknown within [`REGION`] cells of the
+/// robot's ([`classify_unknown`]), and the known sides of the robot's cell, read again near its
+/// centre ([`reread_sides`]). Nothing while the robot is not aligned with an axis.
 pub fn classify(
+    map: &GridMap,
+    pose: Pose,
+    angles: &[f64],
+    readings: &[Option<f64>],
+) -> Vec<WallReading> {
+    let heading = nearest_dir(pose.theta);
+    if wrap(pose.theta - heading.heading_deg().to_radians()).abs() > ALIGNED {
+        return Vec::new();
+    }
+    let Some(cell) = Cell::containing(pose.x, pose.y) else {
+        return Vec::new();
+    };
+    let mut out = reread_sides(map, pose, angles, readings);
+    classify_unknown(map, cell, pose, angles, readings, &mut out);
+    out
+}
+
+/// The reading that tells Closed from Open, given the bounds `r_closed` (the lowest reading with
+/// the wall there) and `r_open` (the highest without it): `None` unless they are
+/// [`MIN_SEPARATION`] apart, else the side of their midpoint `z` is on.
+fn decide(z: f64, r_closed: f64, r_open: f64) -> Option<Wall> {
+    if r_closed - r_open < MIN_SEPARATION {
+        return None;
+    }
+    Some(if z > (r_closed + r_open) / 2.0 {
+        Wall::Closed
+    } else {
+        Wall::Open
+    })
+}
+
+/// The known sides of the robot's cell, read again while it is near the cell's centre (each
+/// reading is evidence of its own, [`GridMap::read`]): the hypotheses built with the side
+/// overridden, the cells one around for the rest.
+fn reread_sides(
     map: &GridMap,
     pose: Pose,
     angles: &[f64],
@@ -106,11 +152,11 @@ pub fn classify(
         let Some(z) = *reading else { continue };
         let dir = nearest_dir(pose.theta + phi);
         // The sensor must look at that side within its cone (±30°) plus alignment slack.
-        if wrap(pose.theta + phi - dir.heading_deg().to_radians()).abs() > 0.6 {
+        if map.wall(cell, dir) == Wall::Unknown
+            || wrap(pose.theta + phi - dir.heading_deg().to_radians()).abs() > 0.6
+        {
             continue;
         }
-        // The robot is within half a cell of its cell's centre: walls one cell around decide
-        // what its sensors can see of that cell's sides.
         let present = scene_within(
             map,
             cell,
@@ -130,17 +176,139 @@ pub fn classify(
         };
         // Nothing within the scene: whatever lies beyond is at least two cells away.
         let r_open = ideal_reading(&absent, pose, *phi).unwrap_or(FAR_READING);
-        if r_closed - r_open < MIN_SEPARATION {
-            continue;
+        if let Some(wall) = decide(z, r_closed, r_open) {
+            out.push(WallReading { cell, dir, wall });
         }
-        let wall = if z > (r_closed + r_open) / 2.0 {
-            Wall::Closed
-        } else {
-            Wall::Open
-        };
-        out.push(WallReading { cell, dir, wall });
     }
     out
+}
+
+/// The nearest exact element of `scene` seen by `sensor` and the nearest one of another wall:
+/// `((d, owner), d_other)`, infinite distances when there is none.
+fn nearest_two(sensor: &Sensor, owned: &OwnedScene) -> ((f64, Option<WallId>), f64) {
+    let mut best = (f64::INFINITY, None);
+    let mut other = f64::INFINITY;
+    let faces = owned
+        .scene
+        .faces
+        .iter()
+        .zip(&owned.face_owners)
+        .filter_map(|(face, owner)| Some((sensor.face(face)?, *owner)));
+    let corners = owned
+        .scene
+        .corners
+        .iter()
+        .zip(&owned.corner_owners)
+        .filter_map(|(q, owner)| Some((sensor.corner(*q)?, *owner)));
+    for (d, owner) in faces.chain(corners) {
+        if best.1 == Some(owner) {
+            best.0 = best.0.min(d);
+        } else if d < best.0 {
+            other = best.0;
+            best = (d, Some(owner));
+        } else {
+            other = other.min(d);
+        }
+    }
+    (best, other)
+}
+
+/// The distance from `p` to the wall `id` (its centre line), for pruning the candidates.
+fn distance_to_wall(p: [f64; 2], (cell, dir): WallId) -> f64 {
+    let (cx, cy) = cell.centre();
+    let (x0, x1, y0, y1) = match dir {
+        Dir::North | Dir::South => (cx - 1.0, cx + 1.0, cy + 1.0, cy + 1.0),
+        Dir::East | Dir::West => (cx + 1.0, cx + 1.0, cy - 1.0, cy + 1.0),
+    };
+    let dx = (x0 - p[0]).max(p[0] - x1).max(0.0);
+    let dy = (y0 - p[1]).max(p[1] - y1).max(0.0);
+    dx.hypot(dy)
+}
+
+/// Classifies the unknown walls within [`REGION`] cells of `cell` (the robot's) that some
+/// sensor's reading decides, appending one reading per sensor and wall to `out`.
+///
+/// For wall W and a sensor, the lowest reading with W there is that of the known walls plus W
+/// (the other unknown walls absent), the highest without it that of the known walls and every
+/// other unknown wall at its nearest possible place, or of anything beyond the region
+/// ([`beyond_region`]), whichever is higher; the reading decides W when these are
+/// [`MIN_SEPARATION`] apart. Both bounds come from one scene each for the whole cycle: the
+/// second leaves out W's own faces and corners, which (W being unknown) are all that change when
+/// W is taken away.
+fn classify_unknown(
+    map: &GridMap,
+    cell: Cell,
+    pose: Pose,
+    angles: &[f64],
+    readings: &[Option<f64>],
+    out: &mut Vec<WallReading>,
+) {
+    let candidates: Vec<WallId> = region_walls(cell, REGION)
+        .filter(|&(c, d)| map.wall(c, d) == Wall::Unknown)
+        .map(|(c, d)| wall_id(c, d))
+        .collect();
+    // The sensors with a reading and some candidate within reach (most cycles, none: the
+    // scenes are built only for those that have one).
+    let sensors: Vec<(Sensor, f64)> = angles
+        .iter()
+        .zip(readings)
+        .filter_map(|(phi, reading)| Some((Sensor::new(pose, *phi), (*reading)?)))
+        .filter(|(sensor, _)| {
+            candidates
+                .iter()
+                .any(|id| distance_to_wall(sensor.origin, *id) <= REACH)
+        })
+        .collect();
+    if sensors.is_empty() {
+        return;
+    }
+    let lower = scene_within(map, cell, REGION, Unknowns::Absent, None);
+    let upper = owned_scene_within(map, cell, REGION, Unknowns::Present);
+    // Each candidate's own elements, as there (the rest absent), built on first need.
+    let mut alone: Vec<Option<Scene>> = vec![None; candidates.len()];
+    for (sensor, z) in sensors {
+        let d_lower = sensor.nearest(&lower).unwrap_or(f64::INFINITY);
+        let ((d_near, near_owner), d_other) = nearest_two(&sensor, &upper);
+        let far = beyond_region(sensor.origin, cell);
+        for (id, built) in candidates.iter().zip(alone.iter_mut()) {
+            // A wall farther than this cannot read above MIN_SEPARATION.
+            if distance_to_wall(sensor.origin, *id) > REACH {
+                continue;
+            }
+            let own = built.get_or_insert_with(|| {
+                wall_scene(map, *id, Unknowns::Absent, Some((id.0, id.1, Wall::Closed)))
+            });
+            let Some(d_wall) = sensor.nearest(own) else {
+                continue;
+            };
+            // Another known wall nearer: W changes nothing the sensor reads.
+            if d_wall >= d_lower {
+                continue;
+            }
+            let d_open = if near_owner == Some(*id) {
+                d_other
+            } else {
+                d_near
+            };
+            let r_open = reading_of(d_open).max(far);
+            if let Some(wall) = decide(z, reading_of(d_wall), r_open) {
+                out.push(WallReading {
+                    cell: id.0,
+                    dir: id.1,
+                    wall,
+                });
+            }
+        }
+    }
+}
+
+/// The highest reading anything outside the region of [`REGION`] cells around `cell` can give a
+/// sensor at `p`: every element there is at least as far as the region's edge.
+fn beyond_region(p: [f64; 2], cell: Cell) -> f64 {
+    let (cx, cy) = cell.centre();
+    let half = 2.0 * f64::from(REGION) + 1.0;
+    let edge = (half - (p[0] - cx).abs()).min(half - (p[1] - cy).abs());
+    reading_of(edge.max(0.0))
 }
 
 #[cfg(test)]

@@ -47,16 +47,51 @@ enum Certainty {
     Uncertain,
 }
 
+/// A wall named once: the side North or East of a cell ([`wall_id`]).
+pub(crate) type WallId = (Cell, Dir);
+
+/// The one name of the wall on side `dir` of `cell`: a South or West side is named from the cell
+/// beyond.
+pub(crate) fn wall_id(cell: Cell, dir: Dir) -> WallId {
+    match dir {
+        Dir::North | Dir::East => (cell, dir),
+        Dir::South | Dir::West => (cell.step(dir), dir.opposite()),
+    }
+}
+
+/// A scene whose exact faces and corners each name the wall they belong to (`face_owners[i]`
+/// owns `scene.faces[i]`, the same for corners).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct OwnedScene {
+    pub(crate) scene: Scene,
+    pub(crate) face_owners: Vec<WallId>,
+    pub(crate) corner_owners: Vec<WallId>,
+}
+
 struct Builder {
     scene: Scene,
     unknowns: Unknowns,
+    /// The wall being added, and the owners recorded so far, when owners are wanted.
+    owners: Option<(WallId, Vec<WallId>, Vec<WallId>)>,
 }
 
 impl Builder {
+    fn new(unknowns: Unknowns, owned: bool) -> Builder {
+        let origin = (Cell::START, Dir::North);
+        Builder {
+            scene: Scene::default(),
+            unknowns,
+            owners: owned.then(|| (origin, Vec::new(), Vec::new())),
+        }
+    }
+
     fn face(&mut self, face: Face, certainty: Certainty) {
         match (certainty, self.unknowns) {
             (Certainty::Exact, _) | (Certainty::Uncertain, Unknowns::Present) => {
-                self.scene.faces.push(face)
+                self.scene.faces.push(face);
+                if let Some((owner, faces, _)) = &mut self.owners {
+                    faces.push(*owner);
+                }
             }
             (Certainty::Uncertain, Unknowns::Uncertain) => self.scene.uncertain_faces.push(face),
             (Certainty::Uncertain, Unknowns::Absent) => {}
@@ -66,7 +101,10 @@ impl Builder {
     fn corner(&mut self, corner: [f64; 2], certainty: Certainty) {
         match (certainty, self.unknowns) {
             (Certainty::Exact, _) | (Certainty::Uncertain, Unknowns::Present) => {
-                self.scene.corners.push(corner)
+                self.scene.corners.push(corner);
+                if let Some((owner, _, corners)) = &mut self.owners {
+                    corners.push(*owner);
+                }
             }
             (Certainty::Uncertain, Unknowns::Uncertain) => {
                 self.scene.uncertain_corners.push(corner)
@@ -97,6 +135,9 @@ fn add_wall(
     let state = wall_state(map, cell, dir, assume);
     if state == Wall::Open {
         return;
+    }
+    if let Some((owner, _, _)) = &mut b.owners {
+        *owner = wall_id(cell, dir);
     }
     let (cx, cy) = cell.centre();
     let beyond = in_maze(map, cell.step(dir));
@@ -197,25 +238,67 @@ pub(crate) fn scene_within(
     unknowns: Unknowns,
     assume: Option<(Cell, Dir, Wall)>,
 ) -> Scene {
-    let mut b = Builder {
-        scene: Scene::default(),
-        unknowns,
-    };
-    for dr in -radius..=radius {
-        for dc in -radius..=radius {
-            let cell = Cell::new(around.row + dr, around.col + dc);
-            // Each wall once: the north and east sides, plus the region's south and west edges.
-            add_wall(&mut b, map, cell, Dir::North, assume);
-            add_wall(&mut b, map, cell, Dir::East, assume);
-            if dr == -radius {
-                add_wall(&mut b, map, cell, Dir::South, assume);
-            }
-            if dc == -radius {
-                add_wall(&mut b, map, cell, Dir::West, assume);
-            }
-        }
+    let mut b = Builder::new(unknowns, false);
+    for (cell, dir) in region_walls(around, radius) {
+        add_wall(&mut b, map, cell, dir, assume);
     }
     b.scene
+}
+
+/// [`scene_within`] with every unknown wall as it is in the map, each exact element naming its
+/// wall.
+pub(crate) fn owned_scene_within(
+    map: &GridMap,
+    around: Cell,
+    radius: i32,
+    unknowns: Unknowns,
+) -> OwnedScene {
+    let mut b = Builder::new(unknowns, true);
+    for (cell, dir) in region_walls(around, radius) {
+        add_wall(&mut b, map, cell, dir, None);
+    }
+    let (face_owners, corner_owners) = b
+        .owners
+        .map(|(_, faces, corners)| (faces, corners))
+        .unwrap_or_default();
+    OwnedScene {
+        scene: b.scene,
+        face_owners,
+        corner_owners,
+    }
+}
+
+/// The faces and corners of the one wall on side `dir` of `cell`, as [`scene_within`] would add
+/// them with `unknowns` and `assume`.
+pub(crate) fn wall_scene(
+    map: &GridMap,
+    (cell, dir): WallId,
+    unknowns: Unknowns,
+    assume: Option<(Cell, Dir, Wall)>,
+) -> Scene {
+    let mut b = Builder::new(unknowns, false);
+    add_wall(&mut b, map, cell, dir, assume);
+    b.scene
+}
+
+/// Every wall of the cells within `radius` of `around`, each once: the north and east sides,
+/// plus the region's south and west edges (as South and West sides of the edge cells).
+pub(crate) fn region_walls(around: Cell, radius: i32) -> impl Iterator<Item = (Cell, Dir)> {
+    (-radius..=radius).flat_map(move |dr| {
+        (-radius..=radius).flat_map(move |dc| {
+            let cell = Cell::new(around.row + dr, around.col + dc);
+            let south = (dr == -radius).then_some((cell, Dir::South));
+            let west = (dc == -radius).then_some((cell, Dir::West));
+            [
+                Some((cell, Dir::North)),
+                Some((cell, Dir::East)),
+                south,
+                west,
+            ]
+            .into_iter()
+            .flatten()
+        })
+    })
 }
 
 #[cfg(test)]

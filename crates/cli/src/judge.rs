@@ -24,7 +24,11 @@
 //!   `planning_score.awk` score of its path file (start → token → start) against the Pathfinder
 //!   planning reference ([`challenge_outputs::pathfinder_planning_out`]: the start and the token
 //!   as targets 0 and 1), both computed by [`ciberpath_sim::grading`] at the run's compatibility
-//!   level for the robot's start; absent without the file (or an empty one).
+//!   level for the robot's start; absent without the file (or an empty one). `wrong_walls`
+//!   ([`wrong_walls`]) counts the walls the map file states (`X` open, `|` or `-` closed) that
+//!   `mapping.out` does not have there, compared in the same frame (no offset): a passage
+//!   believed where the truth has a wall, a wall where it has a passage, or either where no
+//!   reachable cell is.
 use std::collections::BTreeSet;
 
 use ciberpath_proto::{Compat, Lab, LabCell, Point};
@@ -98,6 +102,38 @@ pub fn file_scores(
         (!reference.is_empty()).then(|| grading::planning_score_at(compat, &reference, path).score)
     });
     (map_score, path_score)
+}
+
+/// How many walls the agent's map text gets wrong (module documentation): `None` without a map
+/// (or an empty one) or without a reference.
+pub fn wrong_walls(lab: &Lab, start: (f64, f64), map: Option<&str>) -> Option<u32> {
+    let map = map.filter(|t| !t.trim().is_empty())?;
+    let reference = challenge_outputs::mapping_out(
+        lab,
+        Point {
+            x: start.0,
+            y: start.1,
+        },
+    );
+    (!reference.is_empty()).then(|| count_wrong_walls(&reference, map))
+}
+
+/// [`wrong_walls`] against a `mapping.out` text already made.
+pub fn count_wrong_walls(reference: &str, map: &str) -> u32 {
+    let mut wrong = 0;
+    for (line, (theirs, truth)) in map.lines().zip(reference.lines()).enumerate() {
+        let truth: Vec<char> = truth.chars().collect();
+        for (column, said) in theirs.chars().enumerate() {
+            // Cells and corners have both indices of one parity; walls have one of each.
+            if said == ' ' || line % 2 == column % 2 {
+                continue;
+            }
+            if truth.get(column) != Some(&said) {
+                wrong += 1;
+            }
+        }
+    }
+    wrong
 }
 
 /// The efficiency figures of a run (issue 11), the same for every agent.
@@ -373,6 +409,43 @@ mod tests {
             file_scores(&lab, start, Compat::V2022, Some(""), None),
             (None, None)
         );
+    }
+
+    #[test]
+    fn wrong_walls_count_every_stated_wall_the_truth_lacks() {
+        let lab = lab();
+        let start = (21.0, 7.0);
+        let reference = challenge_outputs::mapping_out(&lab, Point { x: 21.0, y: 7.0 });
+        assert_eq!(wrong_walls(&lab, start, Some(&reference)), Some(0));
+        // Saying nothing is never wrong.
+        let blank: String = reference
+            .lines()
+            .map(|l| " ".repeat(l.len()) + "\n")
+            .collect();
+        assert_eq!(wrong_walls(&lab, start, Some(&blank)), Some(0));
+        // The start cell's walls: one opened, one closed, one stated beside no cell.
+        let mut lines: Vec<Vec<char>> = reference.lines().map(|l| l.chars().collect()).collect();
+        let (ly, lx) = (13, 27);
+        assert_eq!(lines[ly][lx], 'I');
+        let mut flips = 0;
+        for (dy, dx) in [(0i32, 1i32), (0, -1), (1, 0), (-1, 0)] {
+            let (y, x) = ((ly as i32 + dy) as usize, (lx as i32 + dx) as usize);
+            lines[y][x] = match lines[y][x] {
+                'X' => '|',
+                _ => 'X',
+            };
+            flips += 1;
+        }
+        // A corner and a cell position are not walls: changing them counts nothing.
+        lines[12][26] = '-';
+        lines[13][29] = '|';
+        let edited: String = lines
+            .iter()
+            .map(|l| l.iter().collect::<String>() + "\n")
+            .collect();
+        assert_eq!(wrong_walls(&lab, start, Some(&edited)), Some(flips));
+        assert_eq!(wrong_walls(&lab, start, Some(" \n")), None);
+        assert_eq!(wrong_walls(&lab, start, None), None);
     }
 
     #[test]

@@ -8,7 +8,7 @@ use super::shard::{self, BenchIdentity, Shard};
 use super::{Case, Summary};
 use crate::error::CliError;
 use crate::external::ExternalRun;
-use crate::judge::file_scores;
+use crate::judge::{file_scores, wrong_walls};
 use crate::run::RunReport;
 use ciberpath_sim::bound::LowerBound;
 
@@ -122,6 +122,8 @@ impl BenchRun {
         );
         object.insert("map_score".into(), map_score.into());
         object.insert("path_score".into(), path_score.into());
+        let wrong = wrong_walls(&case.scenario.lab, start, Some(&report.map_text));
+        object.insert("wrong_walls".into(), wrong.into());
         BenchRun::of_report(object, case, noise_seed, bound).map_err(|e| encode(case, &e))
     }
 
@@ -143,6 +145,8 @@ impl BenchRun {
         for only_ours in AGENT_INTERNALS {
             report.insert(only_ours.into(), Value::Null);
         }
+        // Counted from the map text of an in-process run only.
+        report.insert("wrong_walls".into(), Value::Null);
         BenchRun::of_report(report, case, noise_seed, bound).map_err(|e| encode(case, &e))
     }
 
