@@ -417,12 +417,17 @@ mod tests {
         let start = (21.0, 7.0);
         let reference = challenge_outputs::mapping_out(&lab, Point { x: 21.0, y: 7.0 });
         assert_eq!(wrong_walls(&lab, start, Some(&reference)), Some(0));
-        // Saying nothing is never wrong.
-        let blank: String = reference
+        // Saying nothing of a wall is never wrong: the start alone.
+        let start_only: String = reference
             .lines()
-            .map(|l| " ".repeat(l.len()) + "\n")
+            .map(|l| {
+                l.chars()
+                    .map(|c| if c == 'I' { c } else { ' ' })
+                    .collect::<String>()
+                    + "\n"
+            })
             .collect();
-        assert_eq!(wrong_walls(&lab, start, Some(&blank)), Some(0));
+        assert_eq!(wrong_walls(&lab, start, Some(&start_only)), Some(0));
         // The start cell's walls: one opened, one closed, one stated beside no cell.
         let mut lines: Vec<Vec<char>> = reference.lines().map(|l| l.chars().collect()).collect();
         let (ly, lx) = (13, 27);
