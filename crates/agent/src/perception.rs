@@ -1,12 +1,15 @@
 //! The perception stage: from this cycle's readings, at the estimated pose, to what they say
 //! about the maze ([`perceive`] → [`Sighting`], the map update's input).
 //!
-//! * [`classify`] decides Open / Closed for the sides of the robot's cell with a *dynamic
-//!   threshold*: for each sensor, the lowest reading the simulator could give if the wall is
-//!   there (other unknown walls absent) and the highest it could give if it is not (other unknown
-//!   walls present) are computed for the current pose estimate; only when they are far apart is
-//!   the reading compared with their midpoint. It runs only while the robot is aligned with an
-//!   axis and near the cell's centre.
+//! * [`classify`] decides Open / Closed for walls with a *dynamic threshold*: for each sensor
+//!   and wall, the lowest reading the simulator could give if the wall is there (other unknown
+//!   walls absent) and the highest it could give if it is not (other unknown walls present) are
+//!   computed for the current pose estimate; only when they are far apart is the reading
+//!   compared with their midpoint. It runs while the robot is aligned with an axis, for every
+//!   unknown wall of the robot's cell and its eight neighbours that some reading decides (issue
+//!   11, "see further": the sides of the cell ahead from the approach, the wall across the end
+//!   of a run, the robot's own sides before its centre), and, near the cell's centre, for the
+//!   known sides of the robot's cell (read again as evidence).
 //! * A collision is a [`Bump`]: the robot's cell and the direction it faces, and whether it was
 //!   past the centre, so that the wall it touched is the one ahead.
 //! * The cell whose centre the robot is at ([`near_centre_aligned`]) is where it has been, and
@@ -24,9 +27,10 @@ use crate::scene::{
 /// A wall reading needs the two hypotheses this far apart (on the 1/d scale: 6σ of the noise, so
 /// the midpoint is 3σ from each).
 const MIN_SEPARATION: f64 = 0.6;
-/// Cells around the robot's whose unknown walls are classified (and whose walls make the
-/// hypotheses' scenes).
-pub const REGION: i32 = 2;
+/// Cells around the robot's whose unknown walls are classified and whose walls make the
+/// hypotheses' scenes: the robot's cell and its eight neighbours (a wall farther than that is
+/// beyond [`REACH`] of every sensor, or the readings' bound from beyond the region rules it out).
+pub const REGION: i32 = 1;
 /// The farthest a wall's centre line can be from a sensor and still be decided: a reading of
 /// [`MIN_SEPARATION`] with a margin for the thickness.
 const REACH: f64 = 1.0 / MIN_SEPARATION + 0.15;
@@ -100,7 +104,7 @@ pub fn near_centre_aligned(pose: Pose) -> Option<Cell> {
 }
 
 /// Classifies the walls the sensors' readings decide (`angles` in radians, `readings` as sent;
-/// `None` for a sensor not reported): the walls still unknown within [`REGION`] cells of the
+/// `None` for a sensor not reported): the walls still unknown within [`REGION`] cell of the
 /// robot's ([`classify_unknown`]), and the known sides of the robot's cell, read again near its
 /// centre ([`reread_sides`]). Nothing while the robot is not aligned with an axis.
 pub fn classify(
@@ -225,7 +229,7 @@ fn distance_to_wall(p: [f64; 2], (cell, dir): WallId) -> f64 {
     dx.hypot(dy)
 }
 
-/// Classifies the unknown walls within [`REGION`] cells of `cell` (the robot's) that some
+/// Classifies the unknown walls within [`REGION`] cell of `cell` (the robot's) that some
 /// sensor's reading decides, appending one reading per sensor and wall to `out`.
 ///
 /// For wall W and a sensor, the lowest reading with W there is that of the known walls plus W
@@ -302,7 +306,7 @@ fn classify_unknown(
     }
 }
 
-/// The highest reading anything outside the region of [`REGION`] cells around `cell` can give a
+/// The highest reading anything outside the region of [`REGION`] cell around `cell` can give a
 /// sensor at `p`: every element there is at least as far as the region's edge.
 fn beyond_region(p: [f64; 2], cell: Cell) -> f64 {
     let (cx, cy) = cell.centre();

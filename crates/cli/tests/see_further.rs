@@ -70,6 +70,9 @@ struct Seen {
     entries: u32,
     /// Of those, how many had all sides known at each of [`CHECKS`].
     known_at: [u32; 3],
+    /// At every look the agent turned for, its cell's unknown sides: ahead, left, right, behind
+    /// (of the true heading), and how many looks were at the start cell.
+    looks: [u32; 5],
     /// Of those, how many had the two sides across the way in known at each of [`CHECKS`].
     sides_known_at: [u32; 3],
     /// For entries whose two sides across the way in became known on the approach, how far
@@ -84,8 +87,11 @@ fn watch(scenario: &Scenario, seed: u32) -> Seen {
     let mut track: Vec<(u32, [f64; 2])> = Vec::new();
     let mut first_known: BTreeMap<(Cell, Dir), u32> = BTreeMap::new();
     let mut reference = None;
+    let mut looks_before = 0;
     let report = run_observed(scenario, seed, 1, AgentConfig::default(), |o| {
-        let Some((x, y, _)) = o.truth else { return };
+        let Some((x, y, heading)) = o.truth else {
+            return;
+        };
         let at = [x - o.origin.0, y - o.origin.1];
         let time = o.measures.time;
         track.push((time, at));
@@ -101,6 +107,18 @@ fn watch(scenario: &Scenario, seed: u32) -> Seen {
         let Some(here) = Cell::containing(at[0], at[1]) else {
             return;
         };
+        let looks_now = o.agent.status().progress.looks;
+        if looks_now > looks_before {
+            looks_before = looks_now;
+            let ahead = Dir::from_heading_deg(heading.to_degrees());
+            for (k, side) in [ahead, ahead.left(), ahead.right(), ahead.opposite()]
+                .into_iter()
+                .enumerate()
+            {
+                seen.looks[k] += u32::from(map.wall(here, side) == Wall::Unknown);
+            }
+            seen.looks[4] += u32::from(here == Cell::START);
+        }
         for dr in -2..=2 {
             for dc in -2..=2 {
                 let cell = Cell::new(here.row + dr, here.col + dc);
@@ -193,6 +211,17 @@ fn figures(seen: &[Seen]) -> ([f64; 3], f64) {
     let mut distances: Vec<f64> = seen.iter().flat_map(|s| s.known_distance.clone()).collect();
     distances.sort_by(f64::total_cmp);
     let median = distances.get(distances.len() / 2).copied().unwrap_or(0.0);
+    let looks = seen.iter().fold([0; 5], |mut a, s| {
+        for (total, n) in a.iter_mut().zip(s.looks) {
+            *total += n;
+        }
+        a
+    });
+    println!(
+        "looks: unknown sides at each look (ahead, left, right, behind) {:?}, at the start {}",
+        &looks[..4],
+        looks[4]
+    );
     println!(
         "{} runs, {entries} first entries; at {CHECKS:?} before the centre: both sides known {sides:.3?}, all four known {all:.3?}; median distance the sides became known on the approach {median:.2} ({} entries)",
         seen.len(),
