@@ -408,6 +408,96 @@ mod tests {
         );
     }
 
+    /// A small maze, every wall known: rows −1..=1, columns −1..=4, a corridor along row 0 from
+    /// column −1 to 3 with a passage north at column 2 and south at column 1.
+    fn small_maze() -> GridMap {
+        let mut truth = GridMap::new();
+        let open = |cell: Cell, dir: Dir| {
+            (cell.row == 0 && dir == Dir::East && (-1..3).contains(&cell.col))
+                || (cell == Cell::new(0, 2) && dir == Dir::North)
+                || (cell == Cell::new(0, 1) && dir == Dir::South)
+        };
+        for row in -1..=1 {
+            for col in -1..=4 {
+                let cell = Cell::new(row, col);
+                for dir in Dir::ALL {
+                    let wall = if open(cell, dir) || open(cell.step(dir), dir.opposite()) {
+                        Wall::Open
+                    } else {
+                        Wall::Closed
+                    };
+                    truth.observe(cell, dir, wall);
+                }
+            }
+        }
+        truth
+    }
+
+    #[test]
+    fn walls_ahead_are_read_from_the_approach_and_every_reading_is_right() {
+        let truth = small_maze();
+        // The robot knows its own cell's sides, nothing else.
+        let mut known = GridMap::new();
+        for dir in Dir::ALL {
+            known.observe(Cell::START, dir, truth.wall(Cell::START, dir));
+        }
+        let mut learnt_at: Vec<(Cell, Dir, f64)> = Vec::new();
+        let mut x = 0.0;
+        while x < 6.0 {
+            let pose = at(x, 0.02, 0.03);
+            let here = Cell::containing(pose.x, pose.y).expect("in a cell");
+            let readings = simulated(&scene(&truth, here, Unknowns::Absent, None), pose);
+            for w in classify(&known, pose, &ANGLES, &readings) {
+                assert_eq!(w.wall, truth.wall(w.cell, w.dir), "at x = {x:.2}: {w:?}");
+                let before = known.wall(w.cell, w.dir);
+                known.read(w, 1);
+                if before == Wall::Unknown && known.wall(w.cell, w.dir) != Wall::Unknown {
+                    learnt_at.push((w.cell, w.dir, x));
+                }
+            }
+            x += 0.15;
+        }
+        let when = |cell: Cell, dir: Dir| {
+            learnt_at
+                .iter()
+                .find(|(c, d, _)| {
+                    (*c, *d) == (cell, dir) || (c.step(*d), d.opposite()) == (cell, dir)
+                })
+                .map(|(_, _, x)| *x)
+        };
+        // The sides of cells 1, 2 and 3 are known before the robot reaches 0.45 before their
+        // centres (x = 2, 4, 6).
+        for col in 1..=3 {
+            let centre = 2.0 * f64::from(col);
+            for dir in [Dir::North, Dir::South] {
+                let x = when(Cell::new(0, col), dir)
+                    .unwrap_or_else(|| panic!("{col} {dir:?} never learnt: {learnt_at:?}"));
+                assert!(x < centre - 0.45, "{col} {dir:?} learnt at {x:.2}");
+            }
+        }
+        // The wall across the end is read only within 0.865 of the front sensor (0.1 less when,
+        // as here, the maze may end there): two readings by the centre (x = 5.85, 6.0), Closed.
+        assert_eq!(known.undecided(Cell::new(0, 3), Dir::East), 2);
+        assert_eq!(known.wall(Cell::new(0, 2), Dir::North), Wall::Open);
+    }
+
+    #[test]
+    fn a_wall_behind_a_known_one_or_out_of_reach_is_not_read() {
+        let truth = small_maze();
+        let mut known = GridMap::new();
+        for dir in Dir::ALL {
+            known.observe(Cell::START, dir, truth.wall(Cell::START, dir));
+        }
+        let pose = at(0.0, 0.0, 0.0);
+        let readings = simulated(&scene(&truth, Cell::START, Unknowns::Absent, None), pose);
+        for w in classify(&known, pose, &ANGLES, &readings) {
+            // Behind the start's closed north and south walls nothing is seen, and from the
+            // centre the cells beyond the next are out of reach.
+            assert_eq!(w.cell.row, 0, "{w:?}");
+            assert!(w.cell.col <= 1, "{w:?}");
+        }
+    }
+
     fn at(x: f64, y: f64, theta: f64) -> Pose {
         Pose { x, y, theta }
     }
