@@ -433,14 +433,19 @@ mod tests {
         truth
     }
 
-    #[test]
-    fn walls_ahead_are_read_from_the_approach_and_every_reading_is_right() {
-        let truth = small_maze();
-        // The robot knows its own cell's sides, nothing else.
+    /// A map knowing the start cell's sides as in `truth`, nothing else.
+    fn start_sides_of(truth: &GridMap) -> GridMap {
         let mut known = GridMap::new();
         for dir in Dir::ALL {
             known.observe(Cell::START, dir, truth.wall(Cell::START, dir));
         }
+        known
+    }
+
+    #[test]
+    fn walls_ahead_are_read_from_the_approach_and_every_reading_is_right() {
+        let truth = small_maze();
+        let mut known = start_sides_of(&truth);
         let mut learnt_at: Vec<(Cell, Dir, f64)> = Vec::new();
         let mut x = 0.0;
         while x < 6.0 {
@@ -484,10 +489,7 @@ mod tests {
     #[test]
     fn a_wall_behind_a_known_one_or_out_of_reach_is_not_read() {
         let truth = small_maze();
-        let mut known = GridMap::new();
-        for dir in Dir::ALL {
-            known.observe(Cell::START, dir, truth.wall(Cell::START, dir));
-        }
+        let known = start_sides_of(&truth);
         let pose = at(0.0, 0.0, 0.0);
         let readings = simulated(&scene(&truth, Cell::START, Unknowns::Absent, None), pose);
         for w in classify(&known, pose, &ANGLES, &readings) {

@@ -386,6 +386,14 @@ fn our_agent_as_an_external_process_runs_as_in_process() {
     let (code, theirs) = bench(&external, &dir.path().join("ext.json"));
     assert_eq!(code, Some(0));
     assert_eq!(ours.len(), 4);
+    // The external run of the highest ratio: the one `--worst 1` draws.
+    let ratio = |run: &Value| run["ratio"].as_f64().expect("a ratio");
+    let worst_key = theirs
+        .iter()
+        .max_by(|a, b| ratio(a.1).total_cmp(&ratio(b.1)))
+        .map(|(key, _)| key.clone())
+        .expect("runs");
+    assert_eq!(worst_key.0, "pathFinderEval1", "Eval1 is the harder lab");
     for (key, a) in &ours {
         let b = &theirs[key];
         for field in [
@@ -426,9 +434,9 @@ fn our_agent_as_an_external_process_runs_as_in_process() {
             map.display()
         );
         // Both runs were recorded, and `render` draws either; `--worst 1` drew the worst
-        // external run (Eval1 seed 1, the highest ratio), and only it.
+        // external run (an Eval1 seed, the highest ratio), and only it.
         let drawn = external_recordings.join(format!("{}/seed-{}.svg", key.0, key.1));
-        let worst = key.0 == "pathFinderEval1" && key.1 == 1;
+        let worst = *key == worst_key;
         assert_eq!(drawn.exists(), worst, "{}", drawn.display());
         assert_eq!(drawn.with_extension("html").exists(), worst);
         for side in ["in", "ext"] {

@@ -9,45 +9,16 @@
 mod common;
 
 use ciberpath::run::{run, RunReport};
-use ciberpath::scenario::{Scenario, ScenarioFiles};
+use ciberpath::scenario::Scenario;
 use ciberpath_agent::AgentConfig;
-use ciberpath_maze::Maze;
-use ciberpath_proto::{Compat, Grid, Lab, Params};
-use common::shared;
-
-fn official_params() -> Params {
-    let path = shared("labs/pathfinder/PathFinderDefaultConfig.xml");
-    let text = std::fs::read_to_string(&path).expect("official config");
-    Params::default()
-        .parse_over(&text, "PathFinderDefaultConfig.xml")
-        .expect("parses")
-}
-
-fn official(lab: &str, grid: &str) -> Scenario {
-    ScenarioFiles {
-        lab: Some(shared(&format!("labs/pathfinder/{lab}"))),
-        grid: Some(shared(&format!("labs/pathfinder/{grid}"))),
-        param: Some(shared("labs/pathfinder/PathFinderDefaultConfig.xml")),
-        compat: Compat::V2022,
-    }
-    .load()
-    .expect("official files load")
-}
+use common::{generated_pathfinder, official_pathfinder as official};
 
 /// A generated 14 × 7 maze: even seeds perfect, odd ones with loops; start heading cycling
 /// through 0°, 90°, 180°, −90°.
 fn generated(i: u64) -> Scenario {
-    let maze = Maze::generate(1000 + i, if i % 2 == 0 { 0.0 } else { 0.15 });
+    let loops = if i % 2 == 0 { 0.0 } else { 0.15 };
     let heading = [0.0, 90.0, 180.0, -90.0][(i % 4) as usize];
-    let name = format!("generated-{i}");
-    Scenario {
-        lab: Lab::parse(&maze.to_lab_xml(&name), &name).expect("generated lab"),
-        grid: Grid::parse(&maze.to_grid_xml(heading), &name).expect("generated grid"),
-        params: official_params(),
-        lab_source: name,
-        distance_fields: Default::default(),
-        compat: Compat::V2022,
-    }
+    generated_pathfinder(1000 + i, loops, heading, &format!("generated-{i}"))
 }
 
 fn assert_mission(name: &str, r: &RunReport) {

@@ -16,49 +16,20 @@ use std::collections::BTreeMap;
 
 use ciberpath::judge::count_wrong_walls;
 use ciberpath::run::run_observed;
-use ciberpath::scenario::{Scenario, ScenarioFiles};
+use ciberpath::scenario::Scenario;
 use ciberpath_agent::map::{Cell, Dir, Wall};
 use ciberpath_agent::AgentConfig;
-use ciberpath_maze::Maze;
-use ciberpath_proto::{Compat, Grid, Lab, Params, Point};
+use ciberpath_proto::Point;
 use ciberpath_sim::challenge_outputs::mapping_out;
-use common::shared;
+use common::{generated_pathfinder, official_pathfinder as official};
 
 /// Distances before a cell's centre at which its sides are checked.
 const CHECKS: [f64; 3] = [1.4, 1.0, 0.45];
 
-fn official_params() -> Params {
-    let path = shared("labs/pathfinder/PathFinderDefaultConfig.xml");
-    let text = std::fs::read_to_string(&path).expect("official config");
-    Params::default()
-        .parse_over(&text, "PathFinderDefaultConfig.xml")
-        .expect("parses")
-}
-
-fn official(lab: &str, grid: &str) -> Scenario {
-    ScenarioFiles {
-        lab: Some(shared(&format!("labs/pathfinder/{lab}"))),
-        grid: Some(shared(&format!("labs/pathfinder/{grid}"))),
-        param: Some(shared("labs/pathfinder/PathFinderDefaultConfig.xml")),
-        compat: Compat::V2022,
-    }
-    .load()
-    .expect("official files load")
-}
-
 /// A generated 14 × 7 maze with loops, start heading cycling through the four axes.
 fn generated(i: u64) -> Scenario {
-    let maze = Maze::generate(2000 + i, 0.1);
     let heading = [0.0, 90.0, 180.0, -90.0][(i % 4) as usize];
-    let name = format!("generated-{i}");
-    Scenario {
-        lab: Lab::parse(&maze.to_lab_xml(&name), &name).expect("generated lab"),
-        grid: Grid::parse(&maze.to_grid_xml(heading), &name).expect("generated grid"),
-        params: official_params(),
-        lab_source: name,
-        distance_fields: Default::default(),
-        compat: Compat::V2022,
-    }
+    generated_pathfinder(2000 + i, 0.1, heading, &format!("generated-{i}"))
 }
 
 /// What one run showed.

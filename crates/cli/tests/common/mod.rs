@@ -205,3 +205,44 @@ pub fn ciberpath_in(dir: &Path, args: &[&str]) -> std::process::Output {
         .output()
         .expect("ciberpath runs")
 }
+
+/// The official PathFinder parameters (`labs/pathfinder/PathFinderDefaultConfig.xml`).
+pub fn official_params() -> ciberpath_proto::Params {
+    let path = shared("labs/pathfinder/PathFinderDefaultConfig.xml");
+    let text = std::fs::read_to_string(&path).expect("official config");
+    ciberpath_proto::Params::default()
+        .parse_over(&text, "PathFinderDefaultConfig.xml")
+        .expect("parses")
+}
+
+/// An official PathFinder lab and grid of `labs/pathfinder/`, with the official parameters.
+pub fn official_pathfinder(lab: &str, grid: &str) -> ciberpath::scenario::Scenario {
+    ciberpath::scenario::ScenarioFiles {
+        lab: Some(shared(&format!("labs/pathfinder/{lab}"))),
+        grid: Some(shared(&format!("labs/pathfinder/{grid}"))),
+        param: Some(shared("labs/pathfinder/PathFinderDefaultConfig.xml")),
+        compat: ciberpath_proto::Compat::V2022,
+    }
+    .load()
+    .expect("official files load")
+}
+
+/// A generated 14 × 7 maze (`Maze::generate(seed, loops)`) with the official parameters, the
+/// start heading `heading` degrees.
+pub fn generated_pathfinder(
+    seed: u64,
+    loops: f64,
+    heading: f64,
+    name: &str,
+) -> ciberpath::scenario::Scenario {
+    let maze = ciberpath_maze::Maze::generate(seed, loops);
+    ciberpath::scenario::Scenario {
+        lab: ciberpath_proto::Lab::parse(&maze.to_lab_xml(name), name).expect("generated lab"),
+        grid: ciberpath_proto::Grid::parse(&maze.to_grid_xml(heading), name)
+            .expect("generated grid"),
+        params: official_params(),
+        lab_source: name.to_string(),
+        distance_fields: Default::default(),
+        compat: ciberpath_proto::Compat::V2022,
+    }
+}
