@@ -29,7 +29,7 @@ use crate::scene::{
 const MIN_SEPARATION: f64 = 0.6;
 /// Cells around the robot's whose unknown walls are classified and whose walls make the
 /// hypotheses' scenes: the robot's cell and its eight neighbours (a wall farther than that is
-/// beyond [`REACH`] of every sensor, or the readings' bound from beyond the region rules it out).
+/// beyond the reach of every sensor, or the readings' bound from beyond the region rules it out).
 pub const REGION: i32 = 1;
 /// The farthest a wall's centre line can be from a sensor and still be decided: a reading of
 /// [`MIN_SEPARATION`] with a margin for the thickness.
@@ -105,8 +105,8 @@ pub fn near_centre_aligned(pose: Pose) -> Option<Cell> {
 
 /// Classifies the walls the sensors' readings decide (`angles` in radians, `readings` as sent;
 /// `None` for a sensor not reported): the walls still unknown within [`REGION`] cell of the
-/// robot's ([`classify_unknown`]), and the known sides of the robot's cell, read again near its
-/// centre ([`reread_sides`]). Nothing while the robot is not aligned with an axis.
+/// robot's, and the known sides of the robot's cell, read again near its centre (see the module
+/// documentation). Nothing while the robot is not aligned with an axis.
 pub fn classify(
     map: &GridMap,
     pose: Pose,
@@ -270,13 +270,15 @@ fn classify_unknown(
     let upper = owned_scene_within(map, cell, REGION, Unknowns::Present);
     // Each candidate's own elements, as there (the rest absent), built on first need.
     let mut alone: Vec<Option<Scene>> = vec![None; candidates.len()];
+    // One reading per wall and cycle: the first sensor's that decides it.
+    let mut read = vec![false; candidates.len()];
     for (sensor, z) in sensors {
         let d_lower = sensor.nearest(&lower).unwrap_or(f64::INFINITY);
         let ((d_near, near_owner), d_other) = nearest_two(&sensor, &upper);
         let far = beyond_region(sensor.origin, cell);
-        for (id, built) in candidates.iter().zip(alone.iter_mut()) {
+        for ((id, built), read) in candidates.iter().zip(alone.iter_mut()).zip(read.iter_mut()) {
             // A wall farther than this cannot read above MIN_SEPARATION.
-            if distance_to_wall(sensor.origin, *id) > REACH {
+            if *read || distance_to_wall(sensor.origin, *id) > REACH {
                 continue;
             }
             let own = built.get_or_insert_with(|| {
@@ -296,6 +298,7 @@ fn classify_unknown(
             };
             let r_open = reading_of(d_open).max(far);
             if let Some(wall) = decide(z, reading_of(d_wall), r_open) {
+                *read = true;
                 out.push(WallReading {
                     cell: id.0,
                     dir: id.1,
