@@ -11,6 +11,11 @@
 //!   parameters of `--param` or, without it, [`crate::scenario::pathfinder_params`] of the effective defaults
 //!   (the official noise and the Pathfinder's 5000 cycles). The lab and grid of a parameter file
 //!   are not used: every case names its own.
+//! * `--challenge c1..c5` (with `--agent` only: our agent plays only the Pathfinder) runs the
+//!   rmi-2122 challenge instead: its scoring mode and parameters ([`crate::challenge`]; a
+//!   `--param` file is read over them), its official lab when no case is given, `gen
+//!   --challenge` labs for `--generate`, and per run the challenge's figures (lap points, map and
+//!   path scores, targets, success: [`crate::judge::challenge`]) with a summary of them.
 //! * Every case of the whole list is loaded and checked (files exist and parse, the position is
 //!   in the grid) and every output file is checked writable before the first run, whatever the
 //!   shard: bad input is reported at once with exit 2, not after a long run.
@@ -41,6 +46,7 @@ pub mod summary;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use ciberpath_agent::mission::ExploreOrder;
 use ciberpath_agent::AgentConfig;
 use rayon::prelude::*;
 
@@ -69,6 +75,12 @@ pub struct RunOptions {
     pub agent: Option<ExternalAgent>,
     /// `--record-dir`: where every run's recording goes.
     pub record_dir: Option<PathBuf>,
+    /// `--challenge`: the rmi-2122 challenge the runs play (`None`: the Pathfinder). Its runs
+    /// have no Pathfinder bound, and the judge adds the challenge's figures
+    /// ([`crate::judge::challenge`]).
+    pub challenge: Option<crate::args::Challenge>,
+    /// `--strategy`: how our agent explores before the token.
+    pub explore_order: ExploreOrder,
 }
 
 /// The recording file of a run under `--record-dir DIR`: DIR/CASE/seed-S.json.
@@ -79,16 +91,19 @@ pub fn recording_file(dir: &Path, case: &str, seed: u32) -> PathBuf {
 }
 
 /// Our agent in process on one run, recorded under `record_dir` when given.
-fn run_ours(case: &Case, seed: u32, record_dir: Option<&Path>) -> Result<RunReport, CliError> {
+fn run_ours(
+    case: &Case,
+    seed: u32,
+    record_dir: Option<&Path>,
+    explore_order: ExploreOrder,
+) -> Result<RunReport, CliError> {
+    let mut config = AgentConfig::from_params(&case.scenario.params);
+    config.mission.explore_order = explore_order;
     let Some(dir) = record_dir else {
-        return run(
-            &case.scenario,
-            seed,
-            case.position,
-            AgentConfig::from_params(&case.scenario.params),
-        );
+        return run(&case.scenario, seed, case.position, config);
     };
-    let (report, recording) = crate::render::record_run(&case.scenario, seed, case.position)?;
+    let (report, recording) =
+        crate::render::record_run_with(&case.scenario, seed, case.position, config)?;
     let file = recording_file(dir, &case.name, seed);
     if let Some(folder) = file.parent() {
         external::make_folder(folder)?;
@@ -104,7 +119,10 @@ fn run_ours(case: &Case, seed: u32, record_dir: Option<&Path>) -> Result<RunRepo
 /// Runs every case with every noise seed; the runs come back in (`case_index`, `noise_seed`)
 /// order whatever the number of threads. The first error (in that order) stops the bench.
 pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, CliError> {
-    let bounds: Vec<Option<LowerBound>> = cases.iter().map(Case::lower_bound).collect();
+    let bounds: Vec<Option<LowerBound>> = cases
+        .iter()
+        .map(|case| case.lower_bound().filter(|_| options.challenge.is_none()))
+        .collect();
     let jobs: Vec<(usize, u32)> = (0..cases.len())
         .flat_map(|c| (1..=options.seeds).map(move |s| (c, s)))
         .collect();
@@ -126,9 +144,16 @@ pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, 
                     let result = match (&options.agent, &slots) {
                         (Some(agent), Some(slots)) => agent
                             .run(case, seed, slots, options.record_dir.as_deref())
-                            .and_then(|run| BenchRun::judged(run, case, seed, bounds[c])),
-                        _ => run_ours(case, seed, options.record_dir.as_deref())
-                            .and_then(|report| BenchRun::new(&report, case, seed, bounds[c])),
+                            .and_then(|run| {
+                                BenchRun::judged(run, case, seed, bounds[c], options.challenge)
+                            }),
+                        _ => run_ours(
+                            case,
+                            seed,
+                            options.record_dir.as_deref(),
+                            options.explore_order,
+                        )
+                        .and_then(|report| BenchRun::new(&report, case, seed, bounds[c])),
                     };
                     progress.done(result.as_ref().is_ok_and(|r| r.facts.success));
                     result
@@ -158,12 +183,18 @@ fn run_main(args: BenchRunArgs) -> Result<(), CliError> {
         );
     }
     let began = Instant::now();
+    let agent = args.external.agent()?.map(|agent| ExternalAgent {
+        challenge: args.challenge,
+        ..agent
+    });
     let options = RunOptions {
         seeds: args.seeds,
         jobs: args.jobs,
         progress: ProgressMode::for_stderr(Duration::from_secs_f64(args.progress_every)),
-        agent: args.external.agent()?,
+        agent,
         record_dir: args.record_dir.clone(),
+        challenge: args.challenge,
+        explore_order: args.strategy.strategy.into(),
     };
     if options.agent.is_some() {
         external::stop_on_ctrl_c();

@@ -106,6 +106,14 @@ pub struct BenchIdentity {
     /// read as `"2022"`, the only level there was.
     #[serde(default = "level_before_compat")]
     pub compat: String,
+    /// `--challenge` (`"c1"` … `"c5"`); absent for the Pathfinder (so its files read as before).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub challenge: Option<String>,
+    /// `--strategy` of our agent in process when it is not `seed`; absent for the seed's
+    /// strategy (so its files read as before the flag existed, when it was the only one) and for
+    /// an external agent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strategy: Option<String>,
 }
 
 /// The level of a bench file that does not record one.
@@ -147,6 +155,28 @@ impl BenchIdentity {
             what.push(format!(
                 "--compat {} against --compat {}",
                 self.compat, other.compat
+            ));
+        }
+        if self.challenge != other.challenge {
+            let name = |c: &Option<String>| match c {
+                Some(c) => format!("--challenge {c}"),
+                None => "the Pathfinder".to_string(),
+            };
+            what.push(format!(
+                "{} against {}",
+                name(&self.challenge),
+                name(&other.challenge)
+            ));
+        }
+        if self.strategy != other.strategy {
+            let name = |s: &Option<String>| match s {
+                Some(strategy) => format!("--strategy {strategy}"),
+                None => "the seed's strategy".to_string(),
+            };
+            what.push(format!(
+                "{} against {}",
+                name(&self.strategy),
+                name(&other.strategy)
             ));
         }
         if self.agent != other.agent {
@@ -328,6 +358,8 @@ mod tests {
             seeds: 2,
             agent: None,
             compat: "2026".into(),
+            challenge: None,
+            strategy: None,
         }
     }
 
@@ -451,6 +483,22 @@ mod tests {
         assert_eq!(
             a.difference(&old).as_deref(),
             Some("--compat 2026 against --compat 2022")
+        );
+        let c4 = BenchIdentity {
+            challenge: Some("c4".into()),
+            ..a.clone()
+        };
+        assert_eq!(
+            a.difference(&c4).as_deref(),
+            Some("the Pathfinder against --challenge c4")
+        );
+        let expected = BenchIdentity {
+            strategy: Some("expected".into()),
+            ..a.clone()
+        };
+        assert_eq!(
+            a.difference(&expected).as_deref(),
+            Some("the seed's strategy against --strategy expected")
         );
     }
 }
