@@ -222,9 +222,9 @@ fn no_wrong_wall_ever_and_the_sides_ahead_known_on_the_approach() {
         all.push(seen);
     }
     let (sides, median) = figures(&all);
-    // Measured: both sides known at 0.45 before the centre on 100 % of first entries, at the
-    // border on 16 %, median 0.82 before the centre (with the sides read only near the centre,
-    // as before: 9.5 %, 9.5 %, 0.13).
+    // Measured: both sides known 0.45 before the centre on 100 % of first entries, at the
+    // border on 12 %, median 0.75 before the centre (with the sides read only near the centre,
+    // as on 5f34f40: 9.5 %, 9.5 %, median 0.13).
     assert!(
         sides[2] >= 0.95,
         "sides known 0.45 before the centre: {sides:?}"
