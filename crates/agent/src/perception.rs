@@ -1,12 +1,15 @@
 //! The perception stage: from this cycle's readings, at the estimated pose, to what they say
 //! about the maze ([`perceive`] → [`Sighting`], the map update's input).
 //!
-//! * [`classify`] decides Open / Closed for the sides of the robot's cell with a *dynamic
-//!   threshold*: for each sensor, the lowest reading the simulator could give if the wall is
-//!   there (other unknown walls absent) and the highest it could give if it is not (other unknown
-//!   walls present) are computed for the current pose estimate; only when they are far apart is
-//!   the reading compared with their midpoint. It runs only while the robot is aligned with an
-//!   axis and near the cell's centre.
+//! * [`classify`] decides Open / Closed for walls with a *dynamic threshold*: for each sensor
+//!   and wall, the lowest reading the simulator could give if the wall is there (other unknown
+//!   walls absent) and the highest it could give if it is not (other unknown walls present) are
+//!   computed for the current pose estimate; only when they are far apart is the reading
+//!   compared with their midpoint. It runs while the robot is aligned with an axis, for every
+//!   unknown wall of the robot's cell and its eight neighbours that some reading decides (issue
+//!   11, "see further": the sides of the cell ahead from the approach, the wall across the end
+//!   of a run, the robot's own sides before its centre), and, near the cell's centre, for the
+//!   known sides of the robot's cell (read again as evidence).
 //! * A collision is a [`Bump`]: the robot's cell and the direction it faces, and whether it was
 //!   past the centre, so that the wall it touched is the one ahead.
 //! * The cell whose centre the robot is within [`VISIT_RADIUS`] of, whatever its heading
@@ -16,13 +19,23 @@
 use ciberpath_proto::Measures;
 
 use crate::estimate::wrap;
-use crate::ir_model::{ideal_reading, Pose};
+use crate::ir_model::{ideal_reading, reading_of, Pose, Scene, Sensor};
 use crate::map::{Bump, Cell, Dir, GridMap, Sighting, Wall, WallReading};
-use crate::scene::{scene_within, Unknowns};
+use crate::scene::{
+    owned_scene_within, region_walls, scene_within, wall_id, wall_scene, OwnedScene, Unknowns,
+    WallId,
+};
 
 /// A wall reading needs the two hypotheses this far apart (on the 1/d scale: 6σ of the noise, so
 /// the midpoint is 3σ from each).
 const MIN_SEPARATION: f64 = 0.6;
+/// Cells around the robot's whose unknown walls are classified and whose walls make the
+/// hypotheses' scenes: the robot's cell and its eight neighbours (a wall farther than that is
+/// beyond the reach of every sensor, or the readings' bound from beyond the region rules it out).
+pub const REGION: i32 = 1;
+/// The farthest a wall's centre line can be from a sensor and still be decided: a reading of
+/// [`MIN_SEPARATION`] with a margin for the thickness.
+const REACH: f64 = 1.0 / MIN_SEPARATION + 0.15;
 /// The highest reading from anything outside a scene.
 const FAR_READING: f64 = 0.4;
 /// Largest heading error (radians) at which walls are classified.
@@ -104,9 +117,46 @@ pub fn near_centre_aligned(pose: Pose) -> Option<Cell> {
     (along <= NEAR_CENTRE_ALONG && across <= NEAR_CENTRE_ACROSS).then_some(cell)
 }
 
-/// Classifies the sides of the robot's cell seen by the sensors (`angles` in radians, `readings`
-/// as sent; `None` for a sensor not reported).
+/// Classifies the walls the sensors' readings decide (`angles` in radians, `readings` as sent;
+/// `None` for a sensor not reported): the walls still unknown within [`REGION`] cell of the
+/// robot's, and the known sides of the robot's cell, read again near its centre (see the module
+/// documentation). Nothing while the robot is not aligned with an axis.
 pub fn classify(
+    map: &GridMap,
+    pose: Pose,
+    angles: &[f64],
+    readings: &[Option<f64>],
+) -> Vec<WallReading> {
+    let heading = nearest_dir(pose.theta);
+    if wrap(pose.theta - heading.heading_deg().to_radians()).abs() > ALIGNED {
+        return Vec::new();
+    }
+    let Some(cell) = Cell::containing(pose.x, pose.y) else {
+        return Vec::new();
+    };
+    let mut out = reread_sides(map, pose, angles, readings);
+    classify_unknown(map, cell, pose, angles, readings, &mut out);
+    out
+}
+
+/// The reading that tells Closed from Open, given the bounds `r_closed` (the lowest reading with
+/// the wall there) and `r_open` (the highest without it): `None` unless they are
+/// [`MIN_SEPARATION`] apart, else the side of their midpoint `z` is on.
+fn decide(z: f64, r_closed: f64, r_open: f64) -> Option<Wall> {
+    if r_closed - r_open < MIN_SEPARATION {
+        return None;
+    }
+    Some(if z > (r_closed + r_open) / 2.0 {
+        Wall::Closed
+    } else {
+        Wall::Open
+    })
+}
+
+/// The known sides of the robot's cell, read again while it is near the cell's centre (each
+/// reading is evidence of its own, [`GridMap::read`]): the hypotheses built with the side
+/// overridden, the cells one around for the rest.
+fn reread_sides(
     map: &GridMap,
     pose: Pose,
     angles: &[f64],
@@ -120,11 +170,11 @@ pub fn classify(
         let Some(z) = *reading else { continue };
         let dir = nearest_dir(pose.theta + phi);
         // The sensor must look at that side within its cone (±30°) plus alignment slack.
-        if wrap(pose.theta + phi - dir.heading_deg().to_radians()).abs() > 0.6 {
+        if map.wall(cell, dir) == Wall::Unknown
+            || wrap(pose.theta + phi - dir.heading_deg().to_radians()).abs() > 0.6
+        {
             continue;
         }
-        // The robot is within half a cell of its cell's centre: walls one cell around decide
-        // what its sensors can see of that cell's sides.
         let present = scene_within(
             map,
             cell,
@@ -144,17 +194,142 @@ pub fn classify(
         };
         // Nothing within the scene: whatever lies beyond is at least two cells away.
         let r_open = ideal_reading(&absent, pose, *phi).unwrap_or(FAR_READING);
-        if r_closed - r_open < MIN_SEPARATION {
-            continue;
+        if let Some(wall) = decide(z, r_closed, r_open) {
+            out.push(WallReading { cell, dir, wall });
         }
-        let wall = if z > (r_closed + r_open) / 2.0 {
-            Wall::Closed
-        } else {
-            Wall::Open
-        };
-        out.push(WallReading { cell, dir, wall });
     }
     out
+}
+
+/// The nearest exact element of `scene` seen by `sensor` and the nearest one of another wall:
+/// `((d, owner), d_other)`, infinite distances when there is none.
+fn nearest_two(sensor: &Sensor, owned: &OwnedScene) -> ((f64, Option<WallId>), f64) {
+    let mut best = (f64::INFINITY, None);
+    let mut other = f64::INFINITY;
+    let faces = owned
+        .scene
+        .faces
+        .iter()
+        .zip(&owned.face_owners)
+        .filter_map(|(face, owner)| Some((sensor.face(face)?, *owner)));
+    let corners = owned
+        .scene
+        .corners
+        .iter()
+        .zip(&owned.corner_owners)
+        .filter_map(|(q, owner)| Some((sensor.corner(*q)?, *owner)));
+    for (d, owner) in faces.chain(corners) {
+        if best.1 == Some(owner) {
+            best.0 = best.0.min(d);
+        } else if d < best.0 {
+            other = best.0;
+            best = (d, Some(owner));
+        } else {
+            other = other.min(d);
+        }
+    }
+    (best, other)
+}
+
+/// The distance from `p` to the wall `id` (its centre line), for pruning the candidates.
+fn distance_to_wall(p: [f64; 2], (cell, dir): WallId) -> f64 {
+    let (cx, cy) = cell.centre();
+    let (x0, x1, y0, y1) = match dir {
+        Dir::North | Dir::South => (cx - 1.0, cx + 1.0, cy + 1.0, cy + 1.0),
+        Dir::East | Dir::West => (cx + 1.0, cx + 1.0, cy - 1.0, cy + 1.0),
+    };
+    let dx = (x0 - p[0]).max(p[0] - x1).max(0.0);
+    let dy = (y0 - p[1]).max(p[1] - y1).max(0.0);
+    dx.hypot(dy)
+}
+
+/// Classifies the unknown walls within [`REGION`] cell of `cell` (the robot's) that some
+/// sensor's reading decides, appending one reading per sensor and wall to `out`.
+///
+/// For wall W and a sensor, the lowest reading with W there is that of the known walls plus W
+/// (the other unknown walls absent), the highest without it that of the known walls and every
+/// other unknown wall at its nearest possible place, or of anything beyond the region
+/// ([`beyond_region`]), whichever is higher; the reading decides W when these are
+/// [`MIN_SEPARATION`] apart. Both bounds come from one scene each for the whole cycle: the
+/// second leaves out W's own faces and corners, which (W being unknown) are all that change when
+/// W is taken away.
+fn classify_unknown(
+    map: &GridMap,
+    cell: Cell,
+    pose: Pose,
+    angles: &[f64],
+    readings: &[Option<f64>],
+    out: &mut Vec<WallReading>,
+) {
+    let candidates: Vec<WallId> = region_walls(cell, REGION)
+        .filter(|&(c, d)| map.wall(c, d) == Wall::Unknown)
+        .map(|(c, d)| wall_id(c, d))
+        .collect();
+    // The sensors with a reading and some candidate within reach (most cycles, none: the
+    // scenes are built only for those that have one).
+    let sensors: Vec<(Sensor, f64)> = angles
+        .iter()
+        .zip(readings)
+        .filter_map(|(phi, reading)| Some((Sensor::new(pose, *phi), (*reading)?)))
+        .filter(|(sensor, _)| {
+            candidates
+                .iter()
+                .any(|id| distance_to_wall(sensor.origin, *id) <= REACH)
+        })
+        .collect();
+    if sensors.is_empty() {
+        return;
+    }
+    let lower = scene_within(map, cell, REGION, Unknowns::Absent, None);
+    let upper = owned_scene_within(map, cell, REGION, Unknowns::Present);
+    // Each candidate's own elements, as there (the rest absent), built on first need.
+    let mut alone: Vec<Option<Scene>> = vec![None; candidates.len()];
+    // One reading per wall and cycle: the first sensor's that decides it.
+    let mut read = vec![false; candidates.len()];
+    for (sensor, z) in sensors {
+        let d_lower = sensor.nearest(&lower).unwrap_or(f64::INFINITY);
+        let ((d_near, near_owner), d_other) = nearest_two(&sensor, &upper);
+        let far = beyond_region(sensor.origin, cell);
+        for ((id, built), read) in candidates.iter().zip(alone.iter_mut()).zip(read.iter_mut()) {
+            // A wall farther than this cannot read above MIN_SEPARATION.
+            if *read || distance_to_wall(sensor.origin, *id) > REACH {
+                continue;
+            }
+            let own = built.get_or_insert_with(|| {
+                wall_scene(map, *id, Unknowns::Absent, Some((id.0, id.1, Wall::Closed)))
+            });
+            let Some(d_wall) = sensor.nearest(own) else {
+                continue;
+            };
+            // Another known wall nearer: W changes nothing the sensor reads.
+            if d_wall >= d_lower {
+                continue;
+            }
+            let d_open = if near_owner == Some(*id) {
+                d_other
+            } else {
+                d_near
+            };
+            let r_open = reading_of(d_open).max(far);
+            if let Some(wall) = decide(z, reading_of(d_wall), r_open) {
+                *read = true;
+                out.push(WallReading {
+                    cell: id.0,
+                    dir: id.1,
+                    wall,
+                });
+            }
+        }
+    }
+}
+
+/// The highest reading anything outside the region of [`REGION`] cell around `cell` can give a
+/// sensor at `p`: every element there is at least as far as the region's edge.
+fn beyond_region(p: [f64; 2], cell: Cell) -> f64 {
+    let (cx, cy) = cell.centre();
+    let half = 2.0 * f64::from(REGION) + 1.0;
+    let edge = (half - (p[0] - cx).abs()).min(half - (p[1] - cy).abs());
+    reading_of(edge.max(0.0))
 }
 
 #[cfg(test)]
@@ -248,6 +423,98 @@ mod tests {
             }),
             "{decided:?}"
         );
+    }
+
+    /// A small maze, every wall known: rows −1..=1, columns −1..=4, a corridor along row 0 from
+    /// column −1 to 3 with a passage north at column 2 and south at column 1.
+    fn small_maze() -> GridMap {
+        let mut truth = GridMap::new();
+        let open = |cell: Cell, dir: Dir| {
+            (cell.row == 0 && dir == Dir::East && (-1..3).contains(&cell.col))
+                || (cell == Cell::new(0, 2) && dir == Dir::North)
+                || (cell == Cell::new(0, 1) && dir == Dir::South)
+        };
+        for row in -1..=1 {
+            for col in -1..=4 {
+                let cell = Cell::new(row, col);
+                for dir in Dir::ALL {
+                    let wall = if open(cell, dir) || open(cell.step(dir), dir.opposite()) {
+                        Wall::Open
+                    } else {
+                        Wall::Closed
+                    };
+                    truth.observe(cell, dir, wall);
+                }
+            }
+        }
+        truth
+    }
+
+    /// A map knowing the start cell's sides as in `truth`, nothing else.
+    fn start_sides_of(truth: &GridMap) -> GridMap {
+        let mut known = GridMap::new();
+        for dir in Dir::ALL {
+            known.observe(Cell::START, dir, truth.wall(Cell::START, dir));
+        }
+        known
+    }
+
+    #[test]
+    fn walls_ahead_are_read_from_the_approach_and_every_reading_is_right() {
+        let truth = small_maze();
+        let mut known = start_sides_of(&truth);
+        let mut learnt_at: Vec<(Cell, Dir, f64)> = Vec::new();
+        let mut x = 0.0;
+        while x < 6.0 {
+            let pose = at(x, 0.02, 0.03);
+            let here = Cell::containing(pose.x, pose.y).expect("in a cell");
+            let readings = simulated(&scene(&truth, here, Unknowns::Absent, None), pose);
+            for w in classify(&known, pose, &ANGLES, &readings) {
+                assert_eq!(w.wall, truth.wall(w.cell, w.dir), "at x = {x:.2}: {w:?}");
+                let before = known.wall(w.cell, w.dir);
+                known.read(w, 1);
+                if before == Wall::Unknown && known.wall(w.cell, w.dir) != Wall::Unknown {
+                    learnt_at.push((w.cell, w.dir, x));
+                }
+            }
+            x += 0.15;
+        }
+        let when = |cell: Cell, dir: Dir| {
+            learnt_at
+                .iter()
+                .find(|(c, d, _)| {
+                    (*c, *d) == (cell, dir) || (c.step(*d), d.opposite()) == (cell, dir)
+                })
+                .map(|(_, _, x)| *x)
+        };
+        // The sides of cells 1, 2 and 3 are known before the robot reaches 0.45 before their
+        // centres (x = 2, 4, 6).
+        for col in 1..=3 {
+            let centre = 2.0 * f64::from(col);
+            for dir in [Dir::North, Dir::South] {
+                let x = when(Cell::new(0, col), dir)
+                    .unwrap_or_else(|| panic!("{col} {dir:?} never learnt: {learnt_at:?}"));
+                assert!(x < centre - 0.45, "{col} {dir:?} learnt at {x:.2}");
+            }
+        }
+        // The wall across the end is read only within 0.865 of the front sensor (0.1 less when,
+        // as here, the maze may end there): two readings by the centre (x = 5.85, 6.0), Closed.
+        assert_eq!(known.undecided(Cell::new(0, 3), Dir::East), 2);
+        assert_eq!(known.wall(Cell::new(0, 2), Dir::North), Wall::Open);
+    }
+
+    #[test]
+    fn a_wall_behind_a_known_one_or_out_of_reach_is_not_read() {
+        let truth = small_maze();
+        let known = start_sides_of(&truth);
+        let pose = at(0.0, 0.0, 0.0);
+        let readings = simulated(&scene(&truth, Cell::START, Unknowns::Absent, None), pose);
+        for w in classify(&known, pose, &ANGLES, &readings) {
+            // Behind the start's closed north and south walls nothing is seen, and from the
+            // centre the cells beyond the next are out of reach.
+            assert_eq!(w.cell.row, 0, "{w:?}");
+            assert!(w.cell.col <= 1, "{w:?}");
+        }
     }
 
     fn at(x: f64, y: f64, theta: f64) -> Pose {

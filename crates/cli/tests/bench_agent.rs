@@ -386,17 +386,14 @@ fn our_agent_as_an_external_process_runs_as_in_process() {
     let (code, theirs) = bench(&external, &dir.path().join("ext.json"));
     assert_eq!(code, Some(0));
     assert_eq!(ours.len(), 4);
-    // Every run succeeded, so the worst is the one of highest ratio.
+    // The external run of the highest ratio: the one `--worst 1` draws.
+    let ratio = |run: &Value| run["ratio"].as_f64().expect("a ratio");
     let worst_key = theirs
         .iter()
-        .max_by(|a, b| {
-            a.1["ratio"]
-                .as_f64()
-                .partial_cmp(&b.1["ratio"].as_f64())
-                .expect("ratios")
-        })
+        .max_by(|a, b| ratio(a.1).total_cmp(&ratio(b.1)))
         .map(|(key, _)| key.clone())
         .expect("runs");
+    assert_eq!(worst_key.0, "pathFinderEval1", "Eval1 is the harder lab");
     for (key, a) in &ours {
         let b = &theirs[key];
         for field in [
@@ -437,7 +434,7 @@ fn our_agent_as_an_external_process_runs_as_in_process() {
             map.display()
         );
         // Both runs were recorded, and `render` draws either; `--worst 1` drew the worst
-        // external run (the highest ratio), and only it.
+        // external run (an Eval1 seed, the highest ratio), and only it.
         let drawn = external_recordings.join(format!("{}/seed-{}.svg", key.0, key.1));
         let worst = *key == worst_key;
         assert_eq!(drawn.exists(), worst, "{}", drawn.display());
