@@ -53,7 +53,8 @@ pub struct AgentConfig {
     /// Lateral position σ (lab units) above which the robot slows down, to half speed at twice
     /// this.
     pub caution_from: f64,
-    /// What the agent plays: the Pathfinder mission, or the control challenge's laps.
+    /// What the agent plays: the Pathfinder mission, the control challenge's laps or the
+    /// mapping challenge's survey.
     pub assignment: Assignment,
 }
 
@@ -66,6 +67,9 @@ pub enum Assignment {
     /// The rmi-2122 control challenge C1: learn the closed loop and lap it until the end
     /// ([`crate::lap`]).
     Laps,
+    /// The rmi-2122 mapping challenge C2: map every reachable cell, back to the start, EndLed
+    /// ([`crate::survey`]).
+    Survey,
 }
 
 impl Default for AgentConfig {
@@ -139,7 +143,11 @@ impl Agent {
             angles,
             estimator: Estimator::new(config.filter.clone(), angles, config.use_gps),
             map: config.known_map.clone().unwrap_or_default(),
-            decider: Decider::new(config.mission),
+            decider: if config.assignment == Assignment::Survey {
+                Decider::surveying(config.mission)
+            } else {
+                Decider::new(config.mission)
+            },
             commands: Vec::new(),
             sent: Wheels::STOP,
             time: 0,

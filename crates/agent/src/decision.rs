@@ -17,6 +17,9 @@
 //!   is dropped and the decision is left for the arrival, once per cell.
 //!
 //! Every mission decision taken switches its LEDs and counts in the [`Progress`] figures.
+//!
+//! [`Decider::surveying`] asks the mapping mission of challenge C2 ([`Survey`]) instead of the
+//! Pathfinder [`Mission`], at the same three moments.
 use std::collections::BTreeMap;
 
 use ciberpath_proto::Leds;
@@ -26,6 +29,7 @@ use crate::map::{Cell, Dir, GridMap, MapUpdate};
 use crate::mission::{Decision, Led, Mission, MissionOptions, State};
 use crate::perception::nearest_dir;
 use crate::plan::{Intent, ARC_START_MARGIN, MIN_CORNER_RADIUS, UNVISITED_CORNER_RADIUS};
+use crate::survey::Survey;
 
 /// How far before the end of a run (lab units) the next decision may be taken: room for an arc
 /// of the largest radius in a cell not visited yet, and its start margin.
@@ -56,6 +60,8 @@ pub struct Progress {
 #[derive(Debug, Clone)]
 pub struct Decider {
     mission: Mission,
+    /// The mapping mission, asked instead of `mission` when present.
+    survey: Option<Survey>,
     /// The cell whose decision was tried on the approach and left for the arrival.
     declined: Option<Cell>,
     /// How often the robot turned to look at each unknown side of a cell.
@@ -69,6 +75,7 @@ impl Decider {
     pub fn new(options: MissionOptions) -> Decider {
         Decider {
             mission: Mission::new(options),
+            survey: None,
             declined: None,
             looks: BTreeMap::new(),
             leds: Leds::default(),
@@ -80,6 +87,15 @@ impl Decider {
                 looks: 0,
                 decisions: 0,
             },
+        }
+    }
+
+    /// At the start, with the mapping mission of challenge C2 ([`Survey`]) instead of the
+    /// Pathfinder mission.
+    pub fn surveying(options: MissionOptions) -> Decider {
+        Decider {
+            survey: Some(Survey::new()),
+            ..Decider::new(options)
         }
     }
 
@@ -131,9 +147,11 @@ impl Decider {
             }
         }
         let token_seen = map.token() == Some(robot);
-        let decision = self
-            .mission
-            .decide(map, robot, nearest_dir(pose.theta), token_seen);
+        let heading = nearest_dir(pose.theta);
+        let decision = match &mut self.survey {
+            Some(survey) => survey.decide(map, robot, heading),
+            None => self.mission.decide(map, robot, heading, token_seen),
+        };
         Some(self.take(decision, time))
     }
 
@@ -162,18 +180,22 @@ impl Decider {
         self.declined = Some(end);
         let dir = nearest_dir(heading);
         let token_seen = map.token() == Some(end);
-        let mut trial = self.mission.clone();
-        let decision = trial.decide(map, end, dir, token_seen);
-        if !decision.leds.is_empty() || decision.state != self.mission.state() {
+        let (mut trial, mut survey) = (self.mission.clone(), self.survey.clone());
+        let state = survey.as_ref().map_or(self.mission.state(), Survey::state);
+        let decision = match &mut survey {
+            Some(survey) => survey.decide(map, end, dir),
+            None => trial.decide(map, end, dir, token_seen),
+        };
+        if !decision.leds.is_empty() || decision.state != state {
             return None;
         }
         let next = decision.path.get(1).and_then(|&cell| end.dir_to(cell));
         let quarter = next.is_some_and(|next| next == dir.left() || next == dir.right());
         if next == Some(dir) {
-            self.mission = trial;
+            (self.mission, self.survey) = (trial, survey);
             Some(self.take(decision, time))
         } else if quarter && remaining - ARC_START_MARGIN >= MIN_CORNER_RADIUS {
-            self.mission = trial;
+            (self.mission, self.survey) = (trial, survey);
             let Intent::Follow(path) = self.take(decision, time) else {
                 return None;
             };

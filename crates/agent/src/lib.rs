@@ -32,4 +32,5 @@ pub mod mission;
 pub mod perception;
 pub mod plan;
 pub mod scene;
+pub mod survey;
 pub use agent::{Agent, AgentConfig, Assignment, Status};

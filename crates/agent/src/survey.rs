@@ -1,0 +1,347 @@
+//! The mapping mission of the rmi-2122 challenge C2 (`protocol.md` §4.3, §4.5): learn every wall
+//! of every cell reachable from the start, go back to the start, light EndLed. The map it leaves
+//! is the `.map` file ([`GridMap::to_map_text`]), scored against the simulator's `mapping.out`.
+//!
+//! # When the map is complete
+//!
+//! `mapping.out` holds every cell reachable from the start and the four walls of each. The
+//! agent's reachable cells are its *known-free* cells (joined to the start by observed Open
+//! walls, [`crate::map::extent`]); the map is complete when none of them has an Unknown side
+//! ([`GridMap::wall`], borders inferred from the maze's maximum size included): then every
+//! Open wall leads to a known-free cell, so no reachable cell is missing, and every character
+//! of the `.map` is decided. A cell need not be entered when its walls are all known from its
+//! neighbours (perception classifies the sides of the cell the robot is in, and a side is shared
+//! with the neighbour).
+//!
+//! # The decision ([`Survey::decide`])
+//!
+//! * **Exploring**: the *targets* are the known-free cells with an Unknown side, other than the
+//!   robot's own and other than those given up on: a cell where a decision is asked while a
+//!   side is still Unknown (the decision stage has already turned to look at it,
+//!   [`crate::decision::LOOKS_PER_SIDE`] times) is not gone back to, so that a wall perception
+//!   cannot tell does not keep the mission from ending. The robot goes
+//!   to the target of least [`cost`] along known passages: cell steps and turns, in cycles of
+//!   the continuous robot ([`STEP_COST`], [`QUARTER_TURN_COST`], [`HALF_TURN_COST`]); ties by
+//!   the cell order (row, then column). No target left: return home.
+//! * **ReturningHome**: the least-cost known path to the start.
+//! * **Done**: at the start, EndLed on; the path is the robot's cell.
+//!
+//! Deterministic: Dijkstra's queue is ordered by cost, then by insertion number, and the
+//! neighbours are expanded in N, E, S, W order.
+use std::cmp::Reverse;
+use std::collections::{BTreeSet, BinaryHeap};
+
+use crate::map::{Cell, Dir, GridMap, GRID_COLS, GRID_ROWS, MAX_COL_OFFSET, MAX_ROW_OFFSET};
+use crate::mission::{Decision, Led, LedChange, State};
+use crate::plan::{passable, UnknownAs};
+
+/// The cost of one cell step straight on: about the cycles of a cell at top speed (2 units at
+/// 0.15 per cycle).
+pub const STEP_COST: u32 = 14;
+/// The extra cost of a quarter turn: an arc in known cells, a stop and a rotation elsewhere.
+pub const QUARTER_TURN_COST: u32 = 8;
+/// The extra cost of turning back: a stop, half a turn on the spot, and the start again.
+pub const HALF_TURN_COST: u32 = 20;
+
+/// The mapping mission's memory: its state, EndLed, the cells given up on.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Survey {
+    state: State,
+    end_led: bool,
+    /// Cells where a decision was asked while a side was Unknown.
+    given_up: BTreeSet<Cell>,
+}
+
+impl Default for Survey {
+    fn default() -> Self {
+        Survey::new()
+    }
+}
+
+impl Survey {
+    /// At the start: exploring, EndLed off.
+    pub fn new() -> Survey {
+        Survey {
+            state: State::Exploring,
+            end_led: false,
+            given_up: BTreeSet::new(),
+        }
+    }
+
+    /// The current state: [`State::Exploring`], [`State::ReturningHome`] or [`State::Done`].
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// Whether `map` is complete: no known-free cell has an Unknown side (module
+    /// documentation).
+    pub fn is_complete(map: &GridMap) -> bool {
+        map.cells()
+            .all(|cell| !map.is_known_free(cell) || !map.has_unknown_side(cell))
+    }
+
+    /// The next path from the robot's cell (heading `heading`) and the LEDs to switch. See the
+    /// module documentation.
+    pub fn decide(&mut self, map: &GridMap, robot: Cell, heading: Dir) -> Decision {
+        let mut leds = Vec::new();
+        if map.has_unknown_side(robot) {
+            self.given_up.insert(robot);
+        }
+        let mut path = vec![robot];
+        if self.state == State::Exploring {
+            let costs = Costs::from(map, robot, heading);
+            let target = map
+                .cells()
+                .filter(|&cell| cell != robot && self.is_target(map, cell))
+                .filter_map(|cell| costs.to(cell).map(|cost| (cost, cell)))
+                .min();
+            match target {
+                Some((_, cell)) => path = costs.path_to(cell),
+                None => self.state = State::ReturningHome,
+            }
+        }
+        if self.state == State::ReturningHome {
+            if robot == Cell::START {
+                self.state = State::Done;
+            } else {
+                path = Costs::from(map, robot, heading).path_to(Cell::START);
+            }
+        }
+        if self.state == State::Done && !self.end_led {
+            self.end_led = true;
+            leds.push(LedChange {
+                led: Led::End,
+                on: true,
+            });
+        }
+        Decision {
+            state: self.state,
+            path,
+            leds,
+        }
+    }
+
+    /// Whether `cell` is still worth going to.
+    fn is_target(&self, map: &GridMap, cell: Cell) -> bool {
+        map.is_known_free(cell) && map.has_unknown_side(cell) && !self.given_up.contains(&cell)
+    }
+}
+
+/// The cost of a turn from heading `from` to `to`.
+pub fn turn_cost(from: Dir, to: Dir) -> u32 {
+    if from == to {
+        0
+    } else if from.opposite() == to {
+        HALF_TURN_COST
+    } else {
+        QUARTER_TURN_COST
+    }
+}
+
+/// The cost of driving `path` from heading `heading`: [`STEP_COST`] a step plus each turn's
+/// [`turn_cost`].
+pub fn cost(path: &[Cell], heading: Dir) -> u32 {
+    let mut facing = heading;
+    let mut total = 0;
+    for pair in path.windows(2) {
+        if let Some(dir) = pair[0].dir_to(pair[1]) {
+            total += STEP_COST + turn_cost(facing, dir);
+            facing = dir;
+        }
+    }
+    total
+}
+
+/// A state of the search: a node of the grid and the heading the robot arrived with.
+fn state_index(cell: Cell, dir: Dir) -> Option<usize> {
+    let (row, col) = (cell.row + MAX_ROW_OFFSET, cell.col + MAX_COL_OFFSET);
+    ((0..GRID_ROWS).contains(&row) && (0..GRID_COLS).contains(&col))
+        .then(|| ((row * GRID_COLS + col) as usize) * 4 + dir.index())
+}
+
+/// Least costs from the robot's cell and heading to every node through known passages
+/// (Dijkstra over cell × heading).
+struct Costs {
+    from: Cell,
+    cost: Vec<u32>,
+    /// The state each state was reached from.
+    parent: Vec<Option<(Cell, Dir)>>,
+}
+
+impl Costs {
+    fn from(map: &GridMap, from: Cell, heading: Dir) -> Costs {
+        let states = (GRID_ROWS * GRID_COLS * 4) as usize;
+        let mut costs = Costs {
+            from,
+            cost: vec![u32::MAX; states],
+            parent: vec![None; states],
+        };
+        let Some(start) = state_index(from, heading) else {
+            return costs;
+        };
+        costs.cost[start] = 0;
+        let mut queue = BinaryHeap::new();
+        let mut inserted: u64 = 0;
+        queue.push(Reverse((0, inserted, from, heading)));
+        while let Some(Reverse((cost, _, cell, facing))) = queue.pop() {
+            let Some(i) = state_index(cell, facing) else {
+                continue;
+            };
+            if cost > costs.cost[i] {
+                continue;
+            }
+            for dir in Dir::ALL {
+                if !passable(map, cell, dir, UnknownAs::Closed) {
+                    continue;
+                }
+                let next = cell.step(dir);
+                let Some(j) = state_index(next, dir) else {
+                    continue;
+                };
+                let next_cost = cost + STEP_COST + turn_cost(facing, dir);
+                if next_cost < costs.cost[j] {
+                    costs.cost[j] = next_cost;
+                    costs.parent[j] = Some((cell, facing));
+                    inserted += 1;
+                    queue.push(Reverse((next_cost, inserted, next, dir)));
+                }
+            }
+        }
+        costs
+    }
+
+    /// The arrival heading of the least cost to `cell` (the first in N, E, S, W order on a tie).
+    fn best(&self, cell: Cell) -> Option<(u32, Dir)> {
+        Dir::ALL
+            .into_iter()
+            .filter_map(|dir| {
+                let cost = self.cost[state_index(cell, dir)?];
+                (cost != u32::MAX).then_some((cost, dir))
+            })
+            .min_by_key(|&(cost, dir)| (cost, dir.index()))
+    }
+
+    /// The least cost to `cell`, `None` when it cannot be reached (0 for the robot's cell).
+    fn to(&self, cell: Cell) -> Option<u32> {
+        if cell == self.from {
+            return Some(0);
+        }
+        self.best(cell).map(|(cost, _)| cost)
+    }
+
+    /// The least-cost path to `cell`; just the robot's cell when it cannot be reached.
+    fn path_to(&self, cell: Cell) -> Vec<Cell> {
+        let Some((_, dir)) = self.best(cell).filter(|_| cell != self.from) else {
+            return vec![self.from];
+        };
+        let mut path = vec![cell];
+        let mut at = state_index(cell, dir);
+        while let Some((prev, facing)) = at.and_then(|i| self.parent[i]) {
+            path.push(prev);
+            at = state_index(prev, facing);
+        }
+        path.reverse();
+        path
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::test_maps::corridor;
+    use crate::map::Wall;
+
+    #[test]
+    fn turns_cost_more_than_a_step_straight_on() {
+        assert_eq!(turn_cost(Dir::East, Dir::East), 0);
+        assert_eq!(turn_cost(Dir::East, Dir::North), QUARTER_TURN_COST);
+        assert_eq!(turn_cost(Dir::East, Dir::West), HALF_TURN_COST);
+        let path = [Cell::START, Cell::new(0, 1), Cell::new(1, 1)];
+        assert_eq!(cost(&path, Dir::East), 2 * STEP_COST + QUARTER_TURN_COST);
+        assert_eq!(
+            cost(&path, Dir::West),
+            2 * STEP_COST + HALF_TURN_COST + QUARTER_TURN_COST
+        );
+    }
+
+    #[test]
+    fn the_target_behind_the_robot_loses_to_one_ahead_at_the_same_distance() {
+        // A corridor (0, −2)..=(0, 2), every cell known but the two ends' far walls: both ends
+        // are targets, two steps away; facing East, the East end costs no turn.
+        let mut map = GridMap::new();
+        for col in -2..=2 {
+            let cell = Cell::new(0, col);
+            map.observe(cell, Dir::North, Wall::Closed);
+            map.observe(cell, Dir::South, Wall::Closed);
+            if col < 2 {
+                map.observe(cell, Dir::East, Wall::Open);
+            }
+        }
+        let mut survey = Survey::new();
+        let d = survey.decide(&map, Cell::START, Dir::East);
+        assert_eq!(d.state, State::Exploring);
+        assert_eq!(d.path, vec![Cell::START, Cell::new(0, 1), Cell::new(0, 2)]);
+        let d = survey.decide(&map, Cell::START, Dir::West);
+        assert_eq!(
+            d.path,
+            vec![Cell::START, Cell::new(0, -1), Cell::new(0, -2)]
+        );
+        assert!(d.leds.is_empty());
+        assert!(!Survey::is_complete(&map));
+    }
+
+    #[test]
+    fn a_complete_map_sends_the_robot_home_and_lights_end_led_there_once() {
+        let map = corridor(0..=3);
+        assert!(Survey::is_complete(&map));
+        let mut survey = Survey::new();
+        let d = survey.decide(&map, Cell::new(0, 3), Dir::East);
+        assert_eq!(d.state, State::ReturningHome);
+        assert_eq!(d.path.len(), 4);
+        assert_eq!(d.path.last(), Some(&Cell::START));
+        assert!(d.leds.is_empty());
+        let d = survey.decide(&map, Cell::START, Dir::West);
+        assert_eq!((d.state, d.path), (State::Done, vec![Cell::START]));
+        assert_eq!(
+            d.leds,
+            vec![LedChange {
+                led: Led::End,
+                on: true
+            }]
+        );
+        let d = survey.decide(&map, Cell::START, Dir::West);
+        assert_eq!(d.state, State::Done);
+        assert!(d.leds.is_empty(), "EndLed switched once");
+    }
+
+    #[test]
+    fn a_side_that_stays_unknown_is_given_up_once_asked_about_there() {
+        // Two dead ends, (0, 3) East and (0, −1) West of the start, each with its North side
+        // unknown: the two targets.
+        let mut map = GridMap::new();
+        for col in -1..=3 {
+            let cell = Cell::new(0, col);
+            map.observe(cell, Dir::South, Wall::Closed);
+            if col < 3 {
+                map.observe(cell, Dir::East, Wall::Open);
+            }
+            if (0..3).contains(&col) {
+                map.observe(cell, Dir::North, Wall::Closed);
+            }
+        }
+        map.observe(Cell::new(0, 3), Dir::East, Wall::Closed);
+        map.observe(Cell::new(0, -1), Dir::West, Wall::Closed);
+        let (east, west) = (Cell::new(0, 3), Cell::new(0, -1));
+        let mut survey = Survey::new();
+        let d = survey.decide(&map, Cell::START, Dir::West);
+        assert_eq!(d.path, vec![Cell::START, west]);
+        // At (0, −1) with its North still unknown: given up, on to the other one.
+        let d = survey.decide(&map, west, Dir::West);
+        assert_eq!(d.path.last(), Some(&east));
+        assert_eq!(d.path.len(), 5);
+        // And that one too: nothing left, home.
+        let d = survey.decide(&map, east, Dir::East);
+        assert_eq!(d.state, State::ReturningHome, "{d:?}");
+        assert_eq!(d.path.last(), Some(&Cell::START));
+    }
+}
