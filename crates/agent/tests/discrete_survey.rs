@@ -1,0 +1,204 @@
+//! The mapping mission of challenge C2 ([`Survey`]) in the discrete world: a robot with perfect
+//! perception (on entering a cell it observes that cell's four true walls) follows the survey's
+//! decisions in 600 generated mazes (perfect and with loops, random starts) and in the official
+//! rmi-2122 C2 lab, whose start cannot reach every cell.
+//!
+//! Checked on every run: the run ends at the start with EndLed (bounded decisions); every path
+//! crosses only open walls; no observation conflicts with the map; the map is complete
+//! ([`Survey::is_complete`]); and its `.map` text equals, character for character, the
+//! `mapping.out` the simulator would write (`protocol.md` §4.3), drawn here from the maze's true
+//! walls by the simulator's rule (every cell reachable from the start, its four walls). For the
+//! official lab that text is also the golden `C2-mapping.out`. The medians of moves, turns, the
+//! survey's cost and the cells entered are printed (`--nocapture`).
+use std::collections::VecDeque;
+
+use ciberpath_agent::map::{Cell, Dir, GridMap, Observation, Wall};
+use ciberpath_agent::mission::{Led, State};
+use ciberpath_agent::survey::{cost, Survey};
+use ciberpath_maze::Maze;
+
+mod support;
+use support::{maze_cell, StartRelative};
+
+/// More decisions than any run needs: each one moves at least a cell or ends the run.
+const MAX_DECISIONS: usize = 2000;
+
+/// What one run did.
+#[derive(Debug, Default)]
+struct Run {
+    moves: usize,
+    turns: usize,
+    cost: u32,
+    entered: usize,
+    reachable: usize,
+    map: String,
+}
+
+/// Observes the four true walls of `cell`.
+fn observe_cell(map: &mut GridMap, maze: &Maze, cell: Cell) {
+    map.mark_visited(cell);
+    for dir in Dir::ALL {
+        let observation = map.observe(cell, dir, maze.wall_rel(cell, dir));
+        assert!(
+            !matches!(observation, Observation::Conflict { .. }),
+            "{cell:?} {dir:?}: {observation:?}\n{}",
+            maze.picture()
+        );
+    }
+}
+
+/// The cells reachable from the start, start-relative.
+fn reachable(maze: &Maze) -> Vec<Cell> {
+    let mut seen = vec![Cell::START];
+    let mut queue = VecDeque::from([Cell::START]);
+    while let Some(cell) = queue.pop_front() {
+        for dir in Dir::ALL {
+            let next = cell.step(dir);
+            if maze.wall_rel(cell, dir) == Wall::Open && !seen.contains(&next) {
+                seen.push(next);
+                queue.push_back(next);
+            }
+        }
+    }
+    seen
+}
+
+/// The simulator's `mapping.out` for the maze and its start (`protocol.md` §4.3): cell
+/// `(row, col)` relative to the start at line `2·row + 13` from the bottom, column `2·col + 27`;
+/// every reachable cell `X` with its four walls (`X` open, `|` / `-` closed), `I` at the start.
+fn mapping_out(maze: &Maze) -> String {
+    let mut grid = vec![[' '; 55]; 27];
+    let mut put = |twice_row: i32, twice_col: i32, c: char| {
+        grid[(twice_row + 13) as usize][(twice_col + 27) as usize] = c;
+    };
+    for cell in reachable(maze) {
+        put(2 * cell.row, 2 * cell.col, 'X');
+        for dir in Dir::ALL {
+            let (d_row, d_col) = dir.delta();
+            let c = match (maze.wall_rel(cell, dir), dir) {
+                (Wall::Open, _) => 'X',
+                (_, Dir::East | Dir::West) => '|',
+                _ => '-',
+            };
+            put(2 * cell.row + d_row, 2 * cell.col + d_col, c);
+        }
+    }
+    put(0, 0, 'I');
+    grid.iter()
+        .rev()
+        .map(|line| line.iter().collect::<String>() + "\n")
+        .collect()
+}
+
+/// Runs the survey from the start, heading East, following each decision's whole path.
+fn run(maze: &Maze, label: &str) -> Run {
+    let mut map = GridMap::new();
+    let mut survey = Survey::new();
+    let (mut robot, mut heading) = (Cell::START, Dir::East);
+    let mut out = Run {
+        reachable: reachable(maze).len(),
+        ..Run::default()
+    };
+    observe_cell(&mut map, maze, robot);
+    let mut done = false;
+    for _ in 0..MAX_DECISIONS {
+        let decision = survey.decide(&map, robot, heading);
+        assert_eq!(decision.path.first(), Some(&robot), "{label}");
+        for change in &decision.leds {
+            assert_eq!((change.led, robot), (Led::End, Cell::START), "{label}");
+        }
+        if decision.state == State::Done {
+            assert_eq!(decision.leds.len(), 1, "{label}: EndLed once, at the end");
+            done = true;
+            break;
+        }
+        assert!(
+            decision.path.len() > 1,
+            "{label}: a decision that does not move"
+        );
+        out.cost += cost(&decision.path, heading);
+        for pair in decision.path.windows(2) {
+            let dir = pair[0].dir_to(pair[1]).expect("a path of adjacent cells");
+            assert_eq!(
+                map.wall(pair[0], dir),
+                Wall::Open,
+                "{label}: a non-open wall"
+            );
+            assert_eq!(
+                maze.wall_rel(pair[0], dir),
+                Wall::Open,
+                "{label}: a true wall"
+            );
+            if dir != heading {
+                out.turns += 1;
+            }
+            (robot, heading) = (pair[1], dir);
+            out.moves += 1;
+            observe_cell(&mut map, maze, robot);
+        }
+    }
+    assert!(done, "{label}: did not finish\n{}", maze.picture());
+    assert!(Survey::is_complete(&map), "{label}: incomplete");
+    out.entered = map.cells().filter(|&c| map.is_visited(c)).count();
+    out.map = map.to_map_text();
+    assert_eq!(
+        out.map,
+        mapping_out(maze),
+        "{label}: the map is not mapping.out\n{}",
+        maze.picture()
+    );
+    out
+}
+
+fn median(mut v: Vec<usize>) -> usize {
+    v.sort_unstable();
+    v[v.len() / 2]
+}
+
+#[test]
+fn every_generated_maze_is_mapped_exactly() {
+    let loops = [0.0, 0.05, 0.15, 0.3];
+    let runs: Vec<Run> = (0..600u64)
+        .map(|seed| {
+            let fraction = loops[seed as usize % 4];
+            let maze = Maze::generate(seed, fraction);
+            run(&maze, &format!("seed {seed} loops {fraction}"))
+        })
+        .collect();
+    let of = |f: fn(&Run) -> usize| median(runs.iter().map(f).collect());
+    println!(
+        "600 generated mazes: median moves {}, turns {}, cost {}, cells entered {} of {}",
+        of(|r| r.moves),
+        of(|r| r.turns),
+        of(|r| r.cost as usize),
+        of(|r| r.entered),
+        of(|r| r.reachable),
+    );
+    // Every cell of a generated maze is reachable, and a cell whose four walls are known from
+    // its neighbours is not entered.
+    assert!(runs.iter().all(|r| r.reachable == 98 && r.entered <= 98));
+    assert!(runs.iter().any(|r| r.entered < 98));
+}
+
+#[test]
+fn the_official_c2_lab_is_mapped_as_its_mapping_out() {
+    let name = "labs/rmi-2122/C2-lab.xml";
+    let lab = ciberpath_proto::Lab::parse(&ciberpath_testdata::text(name), name).expect("lab");
+    // The grid's one position, (3, 11): lab row 5, column 1.
+    let start = ciberpath_proto::Lab::cell_of(ciberpath_proto::Point { x: 3.0, y: 11.0 });
+    let start = maze_cell(Cell::new(start.row(), start.col()));
+    let maze = Maze::from_lab(&lab, start, start);
+    let r = run(&maze, "C2");
+    assert_eq!(
+        r.map,
+        ciberpath_testdata::text("golden/sim-outputs/C2-mapping.out")
+    );
+    assert!(
+        r.reachable < 98,
+        "the C2 lab has cells the start cannot reach"
+    );
+    println!(
+        "C2: {} moves, {} turns, cost {}, {} cells entered of {} reachable",
+        r.moves, r.turns, r.cost, r.entered, r.reachable
+    );
+}
