@@ -38,10 +38,16 @@ use crate::plan::{passable, UnknownAs};
 /// The cost of one cell step straight on: about the cycles of a cell at top speed (2 units at
 /// 0.15 per cycle).
 pub const STEP_COST: u32 = 14;
-/// The extra cost of a quarter turn: an arc in known cells, a stop and a rotation elsewhere.
-pub const QUARTER_TURN_COST: u32 = 8;
-/// The extra cost of turning back: a stop, half a turn on the spot, and the start again.
-pub const HALF_TURN_COST: u32 = 20;
+/// The extra cost of a quarter turn (an arc in known cells, a stop and a rotation elsewhere).
+///
+/// Less than the cycles a turn takes: on the official C2 lab (`tests/survey_c2.rs` of the cli,
+/// 5 seeds) quarter / half turn costs of 4 / 12 take 2551–2563 cycles, 8 / 20 take 2614–2627
+/// and 14 / 30 take 2629–2642 (turns weighed closer to their cycles pick targets that lengthen
+/// the whole tour), while 0 / 0 (steps only) take 2613–2634.
+pub const QUARTER_TURN_COST: u32 = 4;
+/// The extra cost of turning back (a stop, half a turn on the spot, the start again); see
+/// [`QUARTER_TURN_COST`].
+pub const HALF_TURN_COST: u32 = 12;
 
 /// The mapping mission's memory: its state, EndLed, the cells given up on.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -46,8 +46,14 @@ fn the_official_c2_lab_is_mapped_perfectly_on_five_seeds_without_a_collision() {
             None,
         );
         println!(
-            "C2 seed {seed}: {} cycles, map score {:?} of {:?}, collisions {}",
-            report.cycles, scores.map_score, scores.map_score_max, report.collisions
+            "C2 seed {seed}: {} cycles, map score {:?} of {:?}, collisions {}, {} decisions, {} looks, {} cells moved",
+            report.cycles,
+            scores.map_score,
+            scores.map_score_max,
+            report.collisions,
+            report.decisions,
+            report.looks,
+            report.efficiency.cells_moved
         );
         assert_eq!(report.end_reason, EndReason::Finished, "seed {seed}");
         assert_eq!(report.final_state, "Done", "seed {seed}");
