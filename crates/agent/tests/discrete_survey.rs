@@ -167,12 +167,13 @@ fn every_generated_maze_is_mapped_exactly() {
         .collect();
     let of = |f: fn(&Run) -> usize| median(runs.iter().map(f).collect());
     println!(
-        "600 generated mazes: median moves {}, turns {}, cost {}, cells entered {} of {}",
+        "600 generated mazes: median moves {}, turns {}, cost {}, cells entered {} of {}; {} moves in all",
         of(|r| r.moves),
         of(|r| r.turns),
         of(|r| r.cost as usize),
         of(|r| r.entered),
         of(|r| r.reachable),
+        runs.iter().map(|r| r.moves).sum::<usize>(),
     );
     // Every cell of a generated maze is reachable, and a cell whose four walls are known from
     // its neighbours is not entered.
