@@ -1,20 +1,63 @@
-//! The mapping challenge C2 in process (issue 13): our agent playing
-//! [`Assignment::Survey`] with the GPS on the official rmi-2122 C2 lab, grid and config
-//! (`protocol.md` §3.4: GPS with its constant offset, compass, MotorsNoise 1.5, scoring 2),
+//! The mapping challenge C2 in process (issue 13): our agent playing [`Assignment::Survey`] with
+//! the GPS, on the official rmi-2122 C2 lab, grid and config (`protocol.md` §3.4: GPS with its
+//! constant offset, compass, MotorsNoise 1.5, scoring 2) and on labs `gen --challenge c2` makes,
 //! scored by the judge against the `mapping.out` the simulator writes for that lab and start
 //! (`protocol.md` §4.3, §4.6).
 //!
-//! Claimed and checked for every seed: EndLed lit at the start cell, 0 collisions, the `.map`
-//! scoring the maximum, 3110. The cycles are printed (`--nocapture`).
+//! Claimed and checked for every run: EndLed lit in the start cell, 0 collisions, the `.map`
+//! scoring the maximum (3110 on the official lab). The cycles are printed (`--nocapture`).
 use ciberpath::challenge::Challenge;
+use ciberpath::gen::{challenge_scenario, generate_challenge};
 use ciberpath::judge::challenge::challenge_scores;
 use ciberpath::judge::{cell_of, row_col, EndReason};
 use ciberpath::run::run_scored;
-use ciberpath::scenario::ScenarioFiles;
+use ciberpath::scenario::{Scenario, ScenarioFiles};
 use ciberpath_agent::{AgentConfig, Assignment};
+use ciberpath_maze::GenOptions;
 
-/// The noise seeds run here (the issue asks for 5).
-const SEEDS: [u32; 5] = [1, 2, 3, 4, 5];
+/// Runs the survey on `scenario` from its first position with noise `seed`, checks the claims
+/// and returns the cycles and the map score's maximum.
+fn mapped(scenario: &Scenario, seed: u32) -> (u32, f64) {
+    let start = scenario.grid.positions[0];
+    let config = AgentConfig {
+        use_gps: true,
+        assignment: Assignment::Survey,
+        ..AgentConfig::from_params(&scenario.params)
+    };
+    let scoring = Challenge::C2.scoring();
+    let report = run_scored(scenario, seed, 1, config, scoring, |_| {}).expect("runs");
+    let scores = challenge_scores(
+        Challenge::C2,
+        &scenario.lab,
+        (start.x, start.y),
+        scenario.compat,
+        Some(&report.map_text),
+        None,
+    );
+    let label = format!("{} seed {seed}", scenario.lab_source);
+    println!(
+        "{label}: {} cycles, map score {:?} of {:?}, collisions {}, {} decisions, {} looks, {} cells moved",
+        report.cycles,
+        scores.map_score,
+        scores.map_score_max,
+        report.collisions,
+        report.decisions,
+        report.looks,
+        report.efficiency.cells_moved
+    );
+    assert_eq!(report.end_reason, EndReason::Finished, "{label}");
+    assert_eq!(report.final_state, "Done", "{label}");
+    assert_eq!(report.collisions, 0, "{label}");
+    let [x, y, _] = report.final_pose;
+    assert_eq!(
+        row_col(cell_of(x, y)),
+        report.start_cell,
+        "{label}: EndLed away from the start"
+    );
+    let max = scores.map_score_max.expect("C2 scores the map");
+    assert_eq!(scores.map_score, Some(max), "{label}:\n{}", report.map_text);
+    (report.cycles, max)
+}
 
 #[test]
 fn the_official_c2_lab_is_mapped_perfectly_on_five_seeds_without_a_collision() {
@@ -28,49 +71,33 @@ fn the_official_c2_lab_is_mapped_perfectly_on_five_seeds_without_a_collision() {
     .load()
     .expect("the official C2 files load");
     assert!(scenario.params.gps, "C2 runs with the GPS");
-    let start = scenario.grid.positions[0];
-    for seed in SEEDS {
-        let config = AgentConfig {
-            use_gps: true,
-            assignment: Assignment::Survey,
-            ..AgentConfig::from_params(&scenario.params)
-        };
-        let report =
-            run_scored(&scenario, seed, 1, config, Challenge::C2.scoring(), |_| {}).expect("runs");
-        let scores = challenge_scores(
-            Challenge::C2,
-            &scenario.lab,
-            (start.x, start.y),
-            scenario.compat,
-            Some(&report.map_text),
-            None,
-        );
-        println!(
-            "C2 seed {seed}: {} cycles, map score {:?} of {:?}, collisions {}, {} decisions, {} looks, {} cells moved",
-            report.cycles,
-            scores.map_score,
-            scores.map_score_max,
-            report.collisions,
-            report.decisions,
-            report.looks,
-            report.efficiency.cells_moved
-        );
-        assert_eq!(report.end_reason, EndReason::Finished, "seed {seed}");
-        assert_eq!(report.final_state, "Done", "seed {seed}");
-        assert_eq!(report.collisions, 0, "seed {seed}");
-        assert_eq!(scores.map_score_max, Some(3110.0));
-        assert_eq!(
-            scores.map_score,
-            Some(3110.0),
-            "seed {seed}:\n{}",
-            report.map_text
-        );
-        let [x, y, _] = report.final_pose;
-        assert_eq!(
-            row_col(cell_of(x, y)),
-            report.start_cell,
-            "seed {seed}: EndLed away from the start"
-        );
-        assert!(report.cycles < 5000, "seed {seed}");
+    for seed in 1..=5 {
+        let (cycles, max) = mapped(&scenario, seed);
+        assert_eq!(max, 3110.0);
+        assert!(cycles < 5000, "seed {seed}");
     }
+}
+
+#[test]
+fn generated_c2_labs_are_mapped_perfectly_on_three_seeds_without_a_collision() {
+    let options = GenOptions {
+        count: 10,
+        ..GenOptions::default()
+    };
+    let labs = generate_challenge(Challenge::C2, &options).expect("generates");
+    let mut cycles = Vec::new();
+    for lab in &labs {
+        let scenario =
+            challenge_scenario(lab, Challenge::C2.params(), Default::default()).expect("loads");
+        for seed in 1..=3 {
+            cycles.push(mapped(&scenario, seed).0);
+        }
+    }
+    cycles.sort_unstable();
+    println!(
+        "{} generated C2 labs × 3 seeds: median {} cycles, max {}",
+        labs.len(),
+        cycles[cycles.len() / 2],
+        cycles[cycles.len() - 1]
+    );
 }
