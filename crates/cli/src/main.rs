@@ -121,7 +121,7 @@ struct AgentArgs {
           value_parser = ciberpath::agent_cmd::parse_cell)]
     target: Option<LabCell>,
     /// Challenge: 1 map known (-m), 2 unknown map with GPS, 3 no GPS; with --assignment
-    /// rmi2122: 1 the C1 control loop (C2–C5 not yet).
+    /// rmi2122: 1 the C1 control loop, 2 the C2 mapping (C3–C5 not yet).
     #[arg(short = 'c', long, value_enum, value_name = "1|2|3",
           default_value_t = AgentOptions::default().challenge)]
     challenge: Challenge,
@@ -197,10 +197,10 @@ struct RunArgs {
     /// Write the run's recording (for `ciberpath render`) here: .json.
     #[arg(long, value_name = "FILE")]
     record: Option<PathBuf>,
-    /// Play this rmi-2122 challenge instead of the Pathfinder (c1 only so far): its scoring mode
-    /// and parameters (a --param file is read over them), its official lab when no --lab is
-    /// given (in --official-labs DIR, else the shared rmi-2122 folder); the agent learns the
-    /// loop and laps it.
+    /// Play this rmi-2122 challenge instead of the Pathfinder (c1 and c2 so far): its scoring
+    /// mode and parameters (a --param file is read over them), its official lab when no --lab is
+    /// given (in --official-labs DIR, else the shared rmi-2122 folder); at c1 the agent learns
+    /// the loop and laps it, at c2 it maps the maze (GPS on) and lights EndLed at the start.
     #[arg(long, value_enum, value_name = "c1..c5")]
     challenge: Option<ciberpath::args::Challenge>,
     /// With --challenge: the rmi-2122 folder of the official labs.
@@ -395,23 +395,25 @@ fn main() -> ExitCode {
     }
 }
 
-/// `run --challenge`: C1 in process (our agent plays no other rmi-2122 challenge yet), the
-/// summary (or JSON with `challenge`, `lap_points` and C1's `success`) printed, then the agent's
+/// `run --challenge`: C1 or C2 in process (our agent plays no other rmi-2122 challenge yet), the
+/// summary (or JSON with `challenge`, C1's `lap_points` or C2's `map_score` and
+/// `map_score_max`, and the challenge's `success`) printed, then the agent's
 /// files written. Pictures and recordings are not made for a challenge run yet.
 fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result<(), CliError> {
     use ciberpath::args::Challenge as Rmi;
-    if challenge != Rmi::C1 {
+    if !matches!(challenge, Rmi::C1 | Rmi::C2) {
         return Err(CliError::Usage(format!(
-            "run --challenge {}: our agent plays C1 only so far ({} is not yet played)",
+            "run --challenge {}: our agent plays C1 and C2 only so far ({} is not yet played)",
             challenge.name(),
             challenge.official_stem()
         )));
     }
     let outputs = args.pictures.outputs(args.record.clone());
     if outputs.any() {
-        return Err(CliError::Usage(
-            "run --challenge c1: --render and --record are not made for a challenge run yet".into(),
-        ));
+        return Err(CliError::Usage(format!(
+            "run --challenge {}: --render and --record are not made for a challenge run yet",
+            challenge.name()
+        )));
     }
     let mut files = args.files.files();
     if files.lab.is_none() && files.grid.is_none() {
@@ -443,10 +445,8 @@ fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result
         }
         None => challenge.params(),
     };
-    let config = ciberpath_agent::AgentConfig {
-        assignment: ciberpath_agent::Assignment::Laps,
-        ..ciberpath_agent::AgentConfig::from_params(&scenario.params)
-    };
+    let config = ciberpath::run::challenge_config(challenge, &scenario.params)
+        .ok_or_else(|| CliError::Internal("a challenge without a configuration".into()))?;
     let report = ciberpath::run::run_scored(
         &scenario,
         args.seed,
@@ -455,18 +455,35 @@ fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result
         challenge.scoring(),
         |_| {},
     )?;
-    let success = ciberpath::run::c1_success(&report);
+    let mapping =
+        (challenge == Rmi::C2).then(|| ciberpath::run::c2_scores(&scenario, args.pos, &report));
+    let success = match &mapping {
+        Some(scores) => ciberpath::run::c2_success(&report, scores),
+        None => ciberpath::run::c1_success(&report),
+    };
     if args.json {
         let mut value =
             serde_json::to_value(&report).map_err(|e| CliError::encoding("the report", e))?;
         if let Some(object) = value.as_object_mut() {
             object.insert("challenge".into(), challenge.name().into());
-            object.insert("lap_points".into(), report.score.into());
+            match &mapping {
+                Some(scores) => {
+                    object.insert("map_score".into(), scores.map_score.into());
+                    object.insert("map_score_max".into(), scores.map_score_max.into());
+                }
+                None => {
+                    object.insert("lap_points".into(), report.score.into());
+                }
+            }
             object.insert("success".into(), success.into());
         }
         ciberpath::out::line(&value.to_string())?;
     } else {
-        ciberpath::out::line(&ciberpath::run::c1_summary(&report))?;
+        let line = match &mapping {
+            Some(scores) => ciberpath::run::c2_summary(&report, scores),
+            None => ciberpath::run::c1_summary(&report),
+        };
+        ciberpath::out::line(&line)?;
     }
     for (file, text) in [
         (&args.map, &report.map_text),

@@ -5,13 +5,15 @@
 //! The loop is the same conversation as over UDP, without the sockets: the simulator's Measures
 //! go to [`Agent::tick`], its Actions go back to the simulator, one cycle each. The agent never
 //! sees the simulator's state; only this harness does, to grade the run.
-use ciberpath_agent::{Agent, AgentConfig};
-use ciberpath_proto::{GridPosition, Registration, RequestedId, RobotRegistration};
+use ciberpath_agent::{Agent, AgentConfig, Assignment};
+use ciberpath_proto::{GridPosition, Params, Registration, RequestedId, RobotRegistration};
 use ciberpath_sim::{ScoringMode, SimOptions, SimState, Simulator};
 use serde::Serialize;
 
+use crate::challenge::Challenge;
 use crate::error::CliError;
 use crate::human;
+use crate::judge::challenge::{challenge_scores, ChallengeScores};
 pub use crate::judge::row_col;
 use crate::judge::{cell_of, Efficiency, EndReason, Judge};
 use crate::scenario::Scenario;
@@ -356,6 +358,69 @@ pub fn c1_summary(report: &RunReport) -> String {
         report.cycles,
         match report.end_led_cycle {
             Some(cycle) => format!("EndLed lit at cycle {cycle} (the lap points are lost)"),
+            None => "EndLed never lit".to_string(),
+        }
+    )
+}
+
+/// Our agent's configuration for an rmi-2122 challenge run with `params`: C1 laps
+/// ([`Assignment::Laps`]), C2 maps with the GPS ([`Assignment::Survey`]); `None` for a challenge
+/// it does not play yet.
+pub fn challenge_config(challenge: Challenge, params: &Params) -> Option<AgentConfig> {
+    let assignment = match challenge {
+        Challenge::C1 => Assignment::Laps,
+        Challenge::C2 => Assignment::Survey,
+        Challenge::C3 | Challenge::C4 | Challenge::C5 => return None,
+    };
+    Some(AgentConfig {
+        assignment,
+        use_gps: challenge == Challenge::C2,
+        ..AgentConfig::from_params(params)
+    })
+}
+
+/// The judge's map score of a run of our agent at the mapping challenge C2 (its `.map` against
+/// the `mapping.out` of the lab and start, [`challenge_scores`]).
+pub fn c2_scores(scenario: &Scenario, position: u32, report: &RunReport) -> ChallengeScores {
+    let start = start_position(scenario, position).map_or((0.0, 0.0), |p| (p.x, p.y));
+    challenge_scores(
+        Challenge::C2,
+        &scenario.lab,
+        start,
+        scenario.compat,
+        Some(&report.map_text),
+        None,
+    )
+}
+
+/// Whether a run of our agent at C2 solved it: EndLed lit in the start cell and the map scoring
+/// the most any map can.
+pub fn c2_success(report: &RunReport, scores: &ChallengeScores) -> bool {
+    let [x, y, _] = report.final_pose;
+    report.end_reason == EndReason::Finished
+        && row_col(cell_of(x, y)) == report.start_cell
+        && scores.map_score.is_some()
+        && scores.map_score == scores.map_score_max
+}
+
+/// The one line `run --challenge c2` prints for people: the map score of the most, collisions,
+/// cycles, and where EndLed was lit.
+pub fn c2_summary(report: &RunReport, scores: &ChallengeScores) -> String {
+    let score = |s: Option<f64>| s.map_or_else(|| human::ABSENT.to_string(), |s| s.to_string());
+    format!(
+        "{}: C2 map score {} of {}, {} collision{}, {} cycles, {}",
+        if c2_success(report, scores) {
+            "done"
+        } else {
+            "failed"
+        },
+        score(scores.map_score),
+        score(scores.map_score_max),
+        report.collisions,
+        if report.collisions == 1 { "" } else { "s" },
+        report.cycles,
+        match report.end_led_cycle {
+            Some(cycle) => format!("EndLed lit at cycle {cycle}"),
             None => "EndLed never lit".to_string(),
         }
     )

@@ -49,8 +49,9 @@
 //! 3 (default) = map unknown, GPS ignored even if sent. `-m`, `-s` and `-t` belong to
 //! challenge 1 only; anything else is a usage error (exit code 2). With `--assignment rmi2122`,
 //! `-c` numbers the rmi-2122 challenges: 1 = C1, the control loop (learnt and lapped until the
-//! simulator ends the run, which is then the success; EndLed is never lit); 2–5 are not played
-//! yet (exit code 2).
+//! simulator ends the run, which is then the success; EndLed is never lit); 2 = C2, the mapping
+//! (the whole maze mapped with the GPS, back to the start, EndLed: the success); 3–5 are not
+//! played yet (exit code 2).
 use std::path::Path;
 use std::time::Duration;
 
@@ -185,6 +186,14 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
                 "learnt"
             } else {
                 "not learnt in full"
+            }
+        ),
+        Ending::EndLed if options.challenge == Challenge::Mapping => format!(
+            "success: C2 mapped ({}), EndLed at cycle {time}",
+            if ciberpath_agent::survey::Survey::is_complete(agent.map()) {
+                "every reachable cell's walls known"
+            } else {
+                "some walls left unknown"
             }
         ),
         Ending::EndLed => format!("EndLed at cycle {time}"),

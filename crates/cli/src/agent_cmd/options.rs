@@ -22,21 +22,21 @@ pub enum Assignment {
     #[default]
     #[value(name = "pathfinder")]
     Pathfinder,
-    /// The rmi-2122 challenges C1–C5 (`protocol.md` §3.4); this agent plays C1 so far.
+    /// The rmi-2122 challenges C1–C5 (`protocol.md` §3.4); this agent plays C1 and C2 so far.
     #[value(name = "rmi2122")]
     Rmi2122,
 }
 
 /// The message for `-c number` of the rmi-2122 assignment when this agent does not play it yet
-/// (`None` for C1, which it plays).
+/// (`None` for C1 and C2, which it plays).
 pub fn rmi2122_not_yet(number: u32) -> Option<String> {
     match number {
-        1 => None,
-        2..=5 => Some(format!(
-            "--assignment rmi2122 -c {number}: challenge C{number} is not yet played by this agent; it plays C1 (-c 1, the control loop)"
+        1 | 2 => None,
+        3..=5 => Some(format!(
+            "--assignment rmi2122 -c {number}: challenge C{number} is not yet played by this agent; it plays C1 (-c 1, the control loop) and C2 (-c 2, the mapping)"
         )),
         _ => Some(format!(
-            "--assignment rmi2122 -c {number}: the rmi-2122 challenges are 1 to 5, and this agent plays C1 (-c 1) so far"
+            "--assignment rmi2122 -c {number}: the rmi-2122 challenges are 1 to 5, and this agent plays C1 (-c 1) and C2 (-c 2) so far"
         )),
     }
 }
@@ -57,6 +57,10 @@ pub enum Challenge {
     /// end, never EndLed ([`ciberpath_agent::lap`]).
     #[value(skip)]
     Control,
+    /// rmi-2122 C2 (`--assignment rmi2122 -c 2`): map the whole maze with the GPS, back to the
+    /// start, EndLed ([`ciberpath_agent::survey`]).
+    #[value(skip)]
+    Mapping,
 }
 
 impl Challenge {
@@ -68,7 +72,7 @@ impl Challenge {
             (Assignment::Rmi2122, Challenge::KnownMap | Challenge::Control) => {
                 Ok(Challenge::Control)
             }
-            (Assignment::Rmi2122, Challenge::Gps) => Err(not_yet(2)),
+            (Assignment::Rmi2122, Challenge::Gps | Challenge::Mapping) => Ok(Challenge::Mapping),
             (Assignment::Rmi2122, Challenge::NoGps) => Err(not_yet(3)),
         }
     }
@@ -255,6 +259,9 @@ pub(super) fn prepare(options: &AgentOptions) -> Result<Prepared, CliError> {
     if options.challenge == Challenge::Control {
         config.assignment = ciberpath_agent::Assignment::Laps;
     }
+    if options.challenge == Challenge::Mapping {
+        config.assignment = ciberpath_agent::Assignment::Survey;
+    }
     if options.name.is_empty() {
         return Err(CliError::Usage("-r: the robot name is empty".into()));
     }
@@ -303,7 +310,7 @@ mod tests {
     }
 
     #[test]
-    fn rmi2122_c1_laps_and_the_other_rmi2122_challenges_are_not_yet_played() {
+    fn rmi2122_c1_laps_c2_maps_and_the_other_rmi2122_challenges_are_not_yet_played() {
         let c1 = Challenge::of(Assignment::Rmi2122, Challenge::KnownMap).expect("c1");
         assert_eq!(c1, Challenge::Control);
         let options = AgentOptions {
@@ -316,11 +323,23 @@ mod tests {
             ciberpath_agent::Assignment::Laps
         );
         assert!(!prepared.config.use_gps);
-        for (parsed, number) in [(Challenge::Gps, "-c 2"), (Challenge::NoGps, "-c 3")] {
-            let err = Challenge::of(Assignment::Rmi2122, parsed).expect_err("not yet");
-            assert_eq!(err.exit_code(), 2);
-            assert!(err.to_string().contains(number) && err.to_string().contains("not yet"));
-        }
+        // C2 (-c 2) maps with the GPS.
+        let c2 = Challenge::of(Assignment::Rmi2122, Challenge::Gps).expect("c2");
+        assert_eq!(c2, Challenge::Mapping);
+        let options = AgentOptions {
+            challenge: c2,
+            ..AgentOptions::default()
+        };
+        let prepared = prepare(&options).expect("rmi-2122 c2");
+        assert_eq!(
+            prepared.config.assignment,
+            ciberpath_agent::Assignment::Survey
+        );
+        assert!(prepared.config.use_gps);
+        assert_eq!(rmi2122_not_yet(2), None);
+        let err = Challenge::of(Assignment::Rmi2122, Challenge::NoGps).expect_err("not yet");
+        assert_eq!(err.exit_code(), 2);
+        assert!(err.to_string().contains("-c 3") && err.to_string().contains("not yet"));
         for n in [4, 5] {
             assert!(rmi2122_not_yet(n).is_some_and(|m| m.contains("not yet")));
         }

@@ -47,7 +47,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use ciberpath_agent::mission::ExploreOrder;
-use ciberpath_agent::{AgentConfig, Assignment};
+use ciberpath_agent::AgentConfig;
 use rayon::prelude::*;
 
 use crate::error::{read_file, write_output, CliError};
@@ -91,7 +91,7 @@ pub fn recording_file(dir: &Path, case: &str, seed: u32) -> PathBuf {
 }
 
 /// Our agent in process on one run, recorded under `record_dir` when given.
-/// At `challenge` (C1: [`Assignment::Laps`], the challenge's scoring mode) it is never recorded
+/// At `challenge` ([`crate::run::challenge_config`], the challenge's scoring mode) it is never recorded
 /// (the plan refuses `--record-dir` then).
 fn run_ours(
     case: &Case,
@@ -101,10 +101,8 @@ fn run_ours(
     challenge: Option<crate::args::Challenge>,
 ) -> Result<RunReport, CliError> {
     if let Some(challenge) = challenge {
-        let config = AgentConfig {
-            assignment: Assignment::Laps,
-            ..AgentConfig::from_params(&case.scenario.params)
-        };
+        let config = crate::run::challenge_config(challenge, &case.scenario.params)
+            .ok_or_else(|| CliError::Internal("a challenge without a configuration".into()))?;
         let scoring = challenge.scoring();
         return run_scored(&case.scenario, seed, case.position, config, scoring, |_| {});
     }

@@ -127,9 +127,8 @@ impl BenchRun {
     ) -> Result<BenchRun, CliError> {
         let mut object = object_of(report, case)?;
         if let Some(challenge) = challenge {
-            // C1 scores no file: the challenge's fields, and no map or path score.
+            // C1 scores no file; C2 the map ([`crate::run::c2_scores`]); neither the path.
             object.extend(our_challenge_fields(challenge, report, case));
-            object.insert("map_score".into(), Value::Null);
             object.insert("path_score".into(), Value::Null);
             return BenchRun::of_report(object, case, noise_seed, bound)
                 .map_err(|e| encode(case, &e));
@@ -230,10 +229,11 @@ pub fn challenge_fields(
     fields
 }
 
-/// The fields [`challenge_fields`] adds, for a run of our agent in process (it plays C1 only,
-/// which scores no file: `map_score` and `path_score` are `null` beside these):
-/// `success` is C1's (SimTime reached without EndLed, a positive score), `lap_points` the
-/// simulator's mode-1 score; what only the judge of an external run records (`targets_visited`,
+/// The fields [`challenge_fields`] adds, for a run of our agent in process (it plays C1, which
+/// scores no file, and C2, which scores the map; `path_score` is `null` beside these):
+/// `success` is C1's (SimTime reached without EndLed, a positive score) or C2's
+/// ([`crate::run::c2_success`]), `lap_points` the simulator's mode-1 score at C1, `map_score`
+/// and `map_score_max` the judge's at C2; what only the judge of an external run records (`targets_visited`,
 /// `all_targets_cycle`) is `null`.
 pub fn our_challenge_fields(
     challenge: Challenge,
@@ -241,12 +241,21 @@ pub fn our_challenge_fields(
     case: &Case,
 ) -> Map<String, Value> {
     let c1 = challenge == Challenge::C1;
-    let success = c1 && crate::run::c1_success(report);
+    let mapping = (challenge == Challenge::C2)
+        .then(|| crate::run::c2_scores(&case.scenario, case.position, report));
+    let success = match &mapping {
+        Some(scores) => crate::run::c2_success(report, scores),
+        None => c1 && crate::run::c1_success(report),
+    };
     let mut fields = Map::new();
     fields.insert("challenge".into(), challenge.name().into());
     fields.insert("success".into(), success.into());
     fields.insert("lap_points".into(), c1.then_some(report.score).into());
-    fields.insert("map_score_max".into(), Value::Null);
+    fields.insert("map_score".into(), mapping.and_then(|s| s.map_score).into());
+    fields.insert(
+        "map_score_max".into(),
+        mapping.and_then(|s| s.map_score_max).into(),
+    );
     fields.insert("targets".into(), case.scenario.lab.targets.len().into());
     fields.insert("targets_visited".into(), Value::Null);
     fields.insert("all_targets_cycle".into(), Value::Null);
