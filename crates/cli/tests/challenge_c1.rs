@@ -163,13 +163,15 @@ fn run_and_bench_play_c1_in_process() {
         );
         assert_eq!(run["map_score"], serde_json::Value::Null);
     }
-    // The other challenges stay refused for our agent, and so does a C1 recording.
+    // The challenges our agent does not play (C3–C5; C2 is `survey_c2.rs`'s) stay refused, and
+    // so does a C1 or C2 recording.
     for args in [
         &["run", "--challenge", "c3"][..],
-        &["bench", "--challenge", "c2"],
+        &["bench", "--challenge", "c3"],
         &["bench", "--challenge", "c1", "--record-dir", "r"],
+        &["bench", "--challenge", "c2", "--record-dir", "r"],
         &["agent", "--assignment", "rmi2122", "-c", "4"],
-        &["agent", "--assignment", "rmi2122", "-c", "2"],
+        &["agent", "--assignment", "rmi2122", "-c", "3"],
     ] {
         let out = ciberpath(dir.path(), args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");

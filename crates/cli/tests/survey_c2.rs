@@ -5,7 +5,9 @@
 //! (`protocol.md` §4.3, §4.6).
 //!
 //! Claimed and checked for every run: EndLed lit in the start cell, 0 collisions, the `.map`
-//! scoring the maximum (3110 on the official lab). The cycles are printed (`--nocapture`).
+//! scoring the maximum (3110 on the official lab). The cycles are printed (`--nocapture`). The
+//! binary's `run --challenge c2` and `agent --assignment rmi2122 -c 2` (over UDP) are checked on
+//! the official lab.
 use ciberpath::challenge::Challenge;
 use ciberpath::gen::{challenge_scenario, generate_challenge};
 use ciberpath::judge::challenge::challenge_scores;
@@ -14,6 +16,8 @@ use ciberpath::run::run_scored;
 use ciberpath::scenario::{Scenario, ScenarioFiles};
 use ciberpath_agent::{AgentConfig, Assignment};
 use ciberpath_maze::GenOptions;
+
+mod common;
 
 /// Runs the survey on `scenario` from its first position with noise `seed`, checks the claims
 /// and returns the cycles and the map score's maximum.
@@ -100,4 +104,85 @@ fn generated_c2_labs_are_mapped_perfectly_on_three_seeds_without_a_collision() {
         cycles[cycles.len() / 2],
         cycles[cycles.len() - 1]
     );
+}
+
+/// The binary: `run --challenge c2 --json --map FILE` reports the perfect map and writes the
+/// simulator's `mapping.out` (the golden one of the official lab); over UDP against `serve --sync
+/// --exit-on-finish --scoring 2`, `agent --assignment rmi2122 -c 2 -f BASENAME` ends with EndLed
+/// (exit 0, no collision) and leaves the same `BASENAME.map`.
+#[test]
+fn the_binary_plays_c2_in_process_and_over_udp() {
+    let dir = tempfile::tempdir().expect("dir");
+    let golden = ciberpath_testdata::text("golden/sim-outputs/C2-mapping.out");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+        .args(["run", "--challenge", "c2", "--json", "--map", "c2.map"])
+        .current_dir(dir.path())
+        .output()
+        .expect("run");
+    assert!(out.status.success(), "{out:?}");
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(report["challenge"], "c2");
+    assert_eq!(report["success"], true);
+    assert_eq!(report["map_score"], 3110.0);
+    assert_eq!(report["map_score_max"], 3110.0);
+    assert_eq!(report["collisions"], 0);
+    let map = std::fs::read_to_string(dir.path().join("c2.map")).expect("map");
+    assert_eq!(map, golden);
+
+    let official = |name: &str| ciberpath_testdata::path(&format!("labs/rmi-2122/{name}"));
+    let server_json = dir.path().join("server.json");
+    let args = [
+        "--lab".to_string(),
+        official("C2-lab.xml").display().to_string(),
+        "--grid".into(),
+        official("C2-grid.xml").display().to_string(),
+        "--param".into(),
+        official("C2-config.xml").display().to_string(),
+        "--scoring".into(),
+        "2".into(),
+        "--sync".into(),
+        "--autostart".into(),
+        "1".into(),
+        "--exit-on-finish".into(),
+        "--json".into(),
+        server_json.display().to_string(),
+    ];
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let mut server = common::ServeProcess::start(&args);
+    let port = server.addr.port().to_string();
+    let mut agent = std::process::Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+        .args(["agent", "--assignment", "rmi2122", "-c", "2", "-p", "1"])
+        .args(["-r", "c2", "-h", "127.0.0.1", "--port", &port, "-f", "udp"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("agent runs");
+    let end = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    let status = loop {
+        if let Some(status) = agent.try_wait().expect("waits") {
+            break status;
+        }
+        if std::time::Instant::now() > end {
+            let _ = agent.kill();
+            panic!("the agent did not end within 120 s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    let mut stdout = String::new();
+    std::io::Read::read_to_string(&mut agent.stdout.take().expect("stdout"), &mut stdout)
+        .expect("stdout");
+    assert!(status.success(), "{status}: {stdout}");
+    assert!(stdout.contains("success: C2 mapped"), "{stdout}");
+    assert!(server
+        .wait_exit(std::time::Duration::from_secs(10))
+        .is_some());
+    let outcome: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&server_json).expect("server json"))
+            .expect("json");
+    let robot = &outcome["robots"][0];
+    assert_eq!(robot["collisions"], 0, "{outcome}");
+    assert!(robot["end_led_cycle"].is_u64(), "{outcome}");
+    let map = std::fs::read_to_string(dir.path().join("udp.map")).expect("udp.map");
+    assert_eq!(map, golden);
 }
