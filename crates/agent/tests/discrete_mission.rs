@@ -9,7 +9,7 @@
 //! proof holds. The median number of cell moves is printed (`--nocapture`). The seed's strategy
 //! and [`ExploreOrder::LeastExpectedMoves`] are compared by the median and 90th percentile of
 //! moves to the token and of total moves (the figures of the README).
-use ciberpath_agent::map::{Cell, Dir, GridMap, Observation, Wall};
+use ciberpath_agent::map::{Cell, Dir, GridMap, Wall};
 use ciberpath_agent::mission::{
     Decision, ExploreOrder, Led, LedChange, Mission, MissionOptions, State,
 };
@@ -17,7 +17,7 @@ use ciberpath_agent::plan::{prove, ProofStatus, TargetOrder};
 use ciberpath_maze::Maze;
 
 mod support;
-use support::{maze_cell, StartRelative};
+use support::{maze_cell, observe_cell, StartRelative};
 
 /// More decisions than any run needs: each decision moves at least one cell or changes the
 /// state, and a 98-cell maze is explored in well under 1000 moves.
@@ -47,19 +47,6 @@ struct Run {
     done: bool,
     /// ReturningLed was on at the end.
     returning_led: bool,
-}
-
-/// Observes the four true walls of `cell`; perfect perception never conflicts with the map.
-fn observe_cell(map: &mut GridMap, maze: &Maze, cell: Cell) {
-    map.mark_visited(cell);
-    for dir in Dir::ALL {
-        let observation = map.observe(cell, dir, maze.wall_rel(cell, dir));
-        assert!(
-            !matches!(observation, Observation::Conflict { .. }),
-            "{cell:?} {dir:?}: {observation:?}\n{}",
-            maze.picture()
-        );
-    }
 }
 
 fn check_leds(decision: &Decision, robot: Cell, token: Cell, maze: &Maze) {

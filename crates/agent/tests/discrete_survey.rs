@@ -12,13 +12,13 @@
 //! survey's cost and the cells entered are printed (`--nocapture`).
 use std::collections::VecDeque;
 
-use ciberpath_agent::map::{Cell, Dir, GridMap, Observation, Wall};
+use ciberpath_agent::map::{Cell, Dir, GridMap, Wall};
 use ciberpath_agent::mission::{Led, State};
 use ciberpath_agent::survey::{cost, Survey};
 use ciberpath_maze::Maze;
 
 mod support;
-use support::{maze_cell, StartRelative};
+use support::{maze_cell, observe_cell, StartRelative};
 
 /// More decisions than any run needs: each one moves at least a cell or ends the run.
 const MAX_DECISIONS: usize = 2000;
@@ -32,19 +32,6 @@ struct Run {
     entered: usize,
     reachable: usize,
     map: String,
-}
-
-/// Observes the four true walls of `cell`.
-fn observe_cell(map: &mut GridMap, maze: &Maze, cell: Cell) {
-    map.mark_visited(cell);
-    for dir in Dir::ALL {
-        let observation = map.observe(cell, dir, maze.wall_rel(cell, dir));
-        assert!(
-            !matches!(observation, Observation::Conflict { .. }),
-            "{cell:?} {dir:?}: {observation:?}\n{}",
-            maze.picture()
-        );
-    }
 }
 
 /// The cells reachable from the start, start-relative.

@@ -227,20 +227,7 @@ fn over_udp_the_c1_agent_laps_until_the_server_ends_the_run() {
         .stderr(std::process::Stdio::null())
         .spawn()
         .expect("agent runs");
-    let end = std::time::Instant::now() + std::time::Duration::from_secs(120);
-    let status = loop {
-        if let Some(status) = agent.try_wait().expect("waits") {
-            break status;
-        }
-        if std::time::Instant::now() > end {
-            let _ = agent.kill();
-            panic!("the agent did not end within 120 s");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    };
-    let mut stdout = String::new();
-    std::io::Read::read_to_string(&mut agent.stdout.take().expect("stdout"), &mut stdout)
-        .expect("stdout");
+    let (status, stdout) = common::finish_child(&mut agent, std::time::Duration::from_secs(120));
     assert!(status.success(), "{status}: {stdout}");
     assert!(
         stdout.contains("C1 lapped") && stdout.contains("EndLed never lit"),

@@ -158,20 +158,7 @@ fn the_binary_plays_c2_in_process_and_over_udp() {
         .stderr(std::process::Stdio::null())
         .spawn()
         .expect("agent runs");
-    let end = std::time::Instant::now() + std::time::Duration::from_secs(120);
-    let status = loop {
-        if let Some(status) = agent.try_wait().expect("waits") {
-            break status;
-        }
-        if std::time::Instant::now() > end {
-            let _ = agent.kill();
-            panic!("the agent did not end within 120 s");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    };
-    let mut stdout = String::new();
-    std::io::Read::read_to_string(&mut agent.stdout.take().expect("stdout"), &mut stdout)
-        .expect("stdout");
+    let (status, stdout) = common::finish_child(&mut agent, std::time::Duration::from_secs(120));
     assert!(status.success(), "{status}: {stdout}");
     assert!(stdout.contains("success: C2 mapped"), "{stdout}");
     assert!(server

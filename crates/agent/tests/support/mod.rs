@@ -7,7 +7,7 @@
 // Each test binary uses a part of this module.
 #![allow(dead_code)]
 
-use ciberpath_agent::map::{Cell, Dir, Wall};
+use ciberpath_agent::map::{Cell, Dir, GridMap, Observation, Wall};
 use ciberpath_maze::Maze;
 
 /// The maze's direction for the agent's.
@@ -63,6 +63,20 @@ impl StartRelative for Maze {
         } else {
             Wall::Closed
         }
+    }
+}
+
+/// Perfect perception in `cell`: marks it visited and observes its four true walls, asserting
+/// that no observation conflicts with the map.
+pub fn observe_cell(map: &mut GridMap, maze: &Maze, cell: Cell) {
+    map.mark_visited(cell);
+    for dir in Dir::ALL {
+        let observation = map.observe(cell, dir, maze.wall_rel(cell, dir));
+        assert!(
+            !matches!(observation, Observation::Conflict { .. }),
+            "{cell:?} {dir:?}: {observation:?}\n{}",
+            maze.picture()
+        );
     }
 }
 

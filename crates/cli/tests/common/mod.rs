@@ -63,6 +63,30 @@ impl Drop for ServeProcess {
     }
 }
 
+/// Waits at most `limit` for a spawned `child` (its stdout piped) to exit, killing it and
+/// failing the test past that; its exit status and stdout.
+pub fn finish_child(
+    child: &mut std::process::Child,
+    limit: Duration,
+) -> (std::process::ExitStatus, String) {
+    let end = Instant::now() + limit;
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("waits") {
+            break status;
+        }
+        if Instant::now() > end {
+            let _ = child.kill();
+            panic!("the child did not end within {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    let mut stdout = String::new();
+    if let Some(mut pipe) = child.stdout.take() {
+        std::io::Read::read_to_string(&mut pipe, &mut stdout).expect("stdout");
+    }
+    (status, stdout)
+}
+
 /// A client socket.
 pub struct Client {
     pub socket: UdpSocket,
