@@ -163,13 +163,15 @@ fn run_and_bench_play_c1_in_process() {
         );
         assert_eq!(run["map_score"], serde_json::Value::Null);
     }
-    // The other challenges stay refused for our agent, and so does a C1 recording.
+    // The challenges our agent does not play (C3–C5; C2 is `survey_c2.rs`'s) stay refused, and
+    // so does a C1 or C2 recording.
     for args in [
         &["run", "--challenge", "c3"][..],
-        &["bench", "--challenge", "c2"],
+        &["bench", "--challenge", "c3"],
         &["bench", "--challenge", "c1", "--record-dir", "r"],
+        &["bench", "--challenge", "c2", "--record-dir", "r"],
         &["agent", "--assignment", "rmi2122", "-c", "4"],
-        &["agent", "--assignment", "rmi2122", "-c", "2"],
+        &["agent", "--assignment", "rmi2122", "-c", "3"],
     ] {
         let out = ciberpath(dir.path(), args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
@@ -225,20 +227,7 @@ fn over_udp_the_c1_agent_laps_until_the_server_ends_the_run() {
         .stderr(std::process::Stdio::null())
         .spawn()
         .expect("agent runs");
-    let end = std::time::Instant::now() + std::time::Duration::from_secs(120);
-    let status = loop {
-        if let Some(status) = agent.try_wait().expect("waits") {
-            break status;
-        }
-        if std::time::Instant::now() > end {
-            let _ = agent.kill();
-            panic!("the agent did not end within 120 s");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    };
-    let mut stdout = String::new();
-    std::io::Read::read_to_string(&mut agent.stdout.take().expect("stdout"), &mut stdout)
-        .expect("stdout");
+    let (status, stdout) = common::finish_child(&mut agent, std::time::Duration::from_secs(120));
     assert!(status.success(), "{status}: {stdout}");
     assert!(
         stdout.contains("C1 lapped") && stdout.contains("EndLed never lit"),
