@@ -386,11 +386,17 @@ fn our_agent_as_an_external_process_runs_as_in_process() {
     let (code, theirs) = bench(&external, &dir.path().join("ext.json"));
     assert_eq!(code, Some(0));
     assert_eq!(ours.len(), 4);
-    // The external run of the highest ratio: the one `--worst 1` draws.
+    // The external run of the highest ratio, the first in run order on a tie: the one
+    // `--worst 1` draws.
     let ratio = |run: &Value| run["ratio"].as_f64().expect("a ratio");
+    let order = |run: &Value| (run["case_index"].as_u64(), run["noise_seed"].as_u64());
     let worst_key = theirs
         .iter()
-        .max_by(|a, b| ratio(a.1).total_cmp(&ratio(b.1)))
+        .max_by(|a, b| {
+            ratio(a.1)
+                .total_cmp(&ratio(b.1))
+                .then(order(b.1).cmp(&order(a.1)))
+        })
         .map(|(key, _)| key.clone())
         .expect("runs");
     assert_eq!(worst_key.0, "pathFinderEval1", "Eval1 is the harder lab");
