@@ -1,8 +1,17 @@
 //! The agent's UDP link to the simulator (`protocol.md` §1.1–1.6): resolving HOST:PORT, the
 //! registration and its Reply from the per-robot port, then batches of queued datagrams from
 //! that port only, and the Actions sent back.
+//!
+//! Once the Reply names the per-robot port, the socket is connected to it: the system then
+//! drops datagrams from any other address and sends without looking the route up again. A
+//! cycle costs three system calls: the wait for the first datagram (a blocking `recv` whose
+//! timeout is set only when it changes), one `recv` with `MSG_DONTWAIT` that finds the queue
+//! empty (or drains what else is queued), and the `send` of the Actions.
 use std::net::{IpAddr, Ipv4Addr, SocketAddr, ToSocketAddrs, UdpSocket};
 use std::time::{Duration, Instant};
+
+use rustix::io::Errno;
+use rustix::net::RecvFlags;
 
 use ciberpath_agent::AgentConfig;
 use ciberpath_proto::{
@@ -31,12 +40,14 @@ fn resolve(host: &str, port: u16) -> Result<SocketAddr, CliError> {
         .ok_or_else(|| CliError::Usage(format!("-h {host}: no IPv4 address")))
 }
 
-/// The socket, and where the robot's traffic goes.
+/// The socket, connected to where the robot's traffic goes.
 pub(super) struct Link {
     socket: UdpSocket,
     /// The per-robot port: the Reply's source.
     pub(super) robot: SocketAddr,
     buffer: Vec<u8>,
+    /// The receive timeout set on the socket (`None` before the first).
+    timeout: Option<Duration>,
 }
 
 /// Registers and waits for the Reply (`protocol.md` §1.4).
@@ -155,11 +166,15 @@ pub(super) fn register(
         match Reply::parse(bytes) {
             Ok(Reply::Ok(params)) => {
                 tracing::info!(%from, id = options.position, "registered");
+                socket
+                    .connect(from)
+                    .map_err(net(format!("cannot connect the socket to {from}")))?;
                 return Ok((
                     Link {
                         socket,
                         robot: from,
                         buffer,
+                        timeout: None,
                     },
                     params,
                 ));
@@ -198,87 +213,88 @@ pub(super) struct Batch {
     pub(super) malformed: u64,
 }
 
+impl Batch {
+    fn add(&mut self, bytes: &[u8]) {
+        match Measures::parse(bytes) {
+            Ok(m) => {
+                self.measures += 1;
+                self.newest = Some(m);
+            }
+            Err(e) => {
+                self.malformed += 1;
+                tracing::warn!("malformed datagram skipped: {e}");
+            }
+        }
+    }
+}
+
+/// An error that says nothing about the socket: a timeout, an ICMP error about an earlier send
+/// (the port closed: the silence will tell), a signal.
+fn is_transient(e: &std::io::Error) -> bool {
+    is_timeout(e) || is_refused(e) || e.kind() == std::io::ErrorKind::Interrupted
+}
+
 impl Link {
     /// Waits up to `silence` for a datagram from the robot's port, then drains the queue.
     /// `None` when nothing came.
     pub(super) fn next_batch(&mut self, silence: Duration) -> Result<Option<Batch>, CliError> {
         let deadline = Instant::now() + silence;
+        let mut wait = silence;
         let mut batch = Batch::default();
-        let mut got_any = false;
         loop {
-            let now = Instant::now();
-            if !got_any && now >= deadline {
-                return Ok(None);
+            self.set_timeout(wait)?;
+            match self.socket.recv(&mut self.buffer) {
+                Ok(n) => {
+                    batch.add(self.buffer.get(..n).unwrap_or_default());
+                    break;
+                }
+                Err(e) if is_transient(&e) => {
+                    wait = deadline.saturating_duration_since(Instant::now());
+                    if wait.is_zero() {
+                        return Ok(None);
+                    }
+                }
+                Err(source) => return Err(self.receive_error(source)),
             }
-            let result = if got_any {
-                self.socket.recv_from(&mut self.buffer)
-            } else {
-                self.set_timeout(Some(deadline - now))?;
-                self.socket.recv_from(&mut self.buffer)
-            };
-            match result {
-                Ok((n, from)) => {
-                    if from != self.robot {
-                        tracing::debug!(%from, "datagram from another address, ignored");
-                        continue;
+        }
+        loop {
+            match rustix::net::recv(&self.socket, &mut self.buffer[..], RecvFlags::DONTWAIT) {
+                Ok((n, _)) => batch.add(self.buffer.get(..n).unwrap_or_default()),
+                Err(e) if e == Errno::AGAIN => return Ok(Some(batch)),
+                Err(e) => {
+                    let e = std::io::Error::from(e);
+                    if !is_transient(&e) {
+                        return Err(self.receive_error(e));
                     }
-                    if !got_any {
-                        got_any = true;
-                        self.set_nonblocking(true)?;
-                    }
-                    let bytes = self.buffer.get(..n).unwrap_or_default();
-                    match Measures::parse(bytes) {
-                        Ok(m) => {
-                            batch.measures += 1;
-                            batch.newest = Some(m);
-                        }
-                        Err(e) => {
-                            batch.malformed += 1;
-                            tracing::warn!("malformed datagram skipped: {e}");
-                        }
-                    }
-                }
-                Err(e) if got_any && e.kind() == std::io::ErrorKind::WouldBlock => {
-                    self.set_nonblocking(false)?;
-                    return Ok(Some(batch));
-                }
-                Err(e)
-                    if is_timeout(&e)
-                        || is_refused(&e)
-                        || e.kind() == std::io::ErrorKind::Interrupted =>
-                {
-                    continue
-                }
-                Err(source) => {
-                    return Err(CliError::Net {
-                        action: format!("receiving from {}", self.robot),
-                        source,
-                    })
                 }
             }
         }
     }
 
-    pub(super) fn set_timeout(&self, timeout: Option<Duration>) -> Result<(), CliError> {
-        self.socket
-            .set_read_timeout(timeout.map(|t| t.max(Duration::from_millis(1))))
-            .map_err(|source| CliError::Net {
-                action: "cannot set a socket timeout".into(),
-                source,
-            })
+    fn receive_error(&self, source: std::io::Error) -> CliError {
+        CliError::Net {
+            action: format!("receiving from {}", self.robot),
+            source,
+        }
     }
 
-    pub(super) fn set_nonblocking(&self, on: bool) -> Result<(), CliError> {
-        self.socket
-            .set_nonblocking(on)
-            .map_err(|source| CliError::Net {
-                action: "cannot switch the socket mode".into(),
-                source,
-            })
+    /// Sets the receive timeout (at least 1 ms), unless it is already set.
+    fn set_timeout(&mut self, timeout: Duration) -> Result<(), CliError> {
+        let timeout = timeout.max(Duration::from_millis(1));
+        if self.timeout != Some(timeout) {
+            self.socket
+                .set_read_timeout(Some(timeout))
+                .map_err(|source| CliError::Net {
+                    action: "cannot set a socket timeout".into(),
+                    source,
+                })?;
+            self.timeout = Some(timeout);
+        }
+        Ok(())
     }
 
     pub(super) fn send(&self, text: &str) -> Result<(), CliError> {
-        match self.socket.send_to(&latin1(text), self.robot) {
+        match self.socket.send(&latin1(text)) {
             Ok(_) => Ok(()),
             // A refused send means the simulator's port closed: the silence timer will tell.
             Err(e) if is_refused(&e) || is_timeout(&e) => Ok(()),
@@ -287,5 +303,78 @@ impl Link {
                 source,
             }),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn measures(time: u32) -> Vec<u8> {
+        format!(
+            "<Measures Time=\"{time}\"><Sensors Compass=\"0\"/>\
+             <Buttons Start=\"On\" Stop=\"Off\"/></Measures>\0"
+        )
+        .into_bytes()
+    }
+
+    /// A link connected to `simulator`, as after a Reply from it.
+    fn link_to(simulator: &UdpSocket) -> Link {
+        let socket = UdpSocket::bind("127.0.0.1:0").expect("bind");
+        let robot = simulator.local_addr().expect("address");
+        socket.connect(robot).expect("connect");
+        Link {
+            socket,
+            robot,
+            buffer: vec![0; MAX_DATAGRAM],
+            timeout: None,
+        }
+    }
+
+    #[test]
+    fn a_batch_is_everything_queued_and_only_the_newest_measures_is_kept() {
+        let simulator = UdpSocket::bind("127.0.0.1:0").expect("bind");
+        let stranger = UdpSocket::bind("127.0.0.1:0").expect("bind");
+        let mut link = link_to(&simulator);
+        let agent = link.socket.local_addr().expect("address");
+        for datagram in [measures(7), measures(8), b"not xml".to_vec(), measures(9)] {
+            simulator.send_to(&datagram, agent).expect("send");
+        }
+        // From another address: never part of a batch.
+        stranger.send_to(&measures(99), agent).expect("send");
+        std::thread::sleep(Duration::from_millis(50));
+        let batch = link
+            .next_batch(Duration::from_secs(2))
+            .expect("received")
+            .expect("a batch");
+        assert_eq!((batch.measures, batch.malformed), (3, 1));
+        assert_eq!(batch.newest.map(|m| m.time), Some(9));
+        // The queue was drained: the next datagram makes a batch of its own.
+        simulator.send_to(&measures(10), agent).expect("send");
+        let batch = link
+            .next_batch(Duration::from_secs(2))
+            .expect("received")
+            .expect("a batch");
+        assert_eq!(batch.measures, 1);
+        assert_eq!(batch.newest.map(|m| m.time), Some(10));
+    }
+
+    #[test]
+    fn silence_gives_no_batch_after_the_wait() {
+        let simulator = UdpSocket::bind("127.0.0.1:0").expect("bind");
+        let stranger = UdpSocket::bind("127.0.0.1:0").expect("bind");
+        let mut link = link_to(&simulator);
+        let agent = link.socket.local_addr().expect("address");
+        stranger.send_to(&measures(1), agent).expect("send");
+        let began = Instant::now();
+        let batch = link
+            .next_batch(Duration::from_millis(200))
+            .expect("no error");
+        let waited = began.elapsed();
+        assert!(batch.is_none(), "only a stranger spoke: {batch:?}");
+        assert!(
+            waited >= Duration::from_millis(200) && waited < Duration::from_secs(2),
+            "{waited:?}"
+        );
     }
 }

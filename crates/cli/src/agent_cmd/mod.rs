@@ -41,24 +41,26 @@
 //! without extension is a basename, as in the grading scripts: `run` → `run.map` + `run.path`
 //! (and `x.path` → `x.map` + `x.path`, so the two never collide). They are rewritten every
 //! [`WRITE_EVERY_CYCLES`] cycles and whenever the mission state changes, through a temporary
-//! file and a rename so a reader never sees half a file, so a run cut short still leaves files.
+//! file and a rename so a reader never sees half a file, so a run cut short still leaves files;
+//! by a thread of their own, so a slow disk never delays an answer.
 //!
 //! **Challenges** (`-c`): 1 = the map is known from `-m LAB.xml`, placed by `-s R,C` (the
 //! start cell, row 0 at the bottom), the token at `-t R,C` or else the lab's first target outside
 //! the start cell, and the GPS is used when the simulator sends it; 2 = map unknown, GPS used;
 //! 3 (default) = map unknown, GPS ignored even if sent. `-m`, `-s` and `-t` belong to
 //! challenge 1 only; anything else is a usage error (exit code 2).
-use std::path::Path;
 use std::time::Duration;
 
 use ciberpath_agent::estimate::FilterParams;
 use ciberpath_agent::Agent;
 
 use crate::error::{announce_written, CliError};
+use files::{write_outputs, Texts, Writer};
 use link::register;
-use options::{append_extension, prepare, Prepared};
+use options::prepare;
 use progress::Progress;
 
+mod files;
 mod link;
 mod options;
 pub mod progress;
@@ -77,21 +79,12 @@ pub const SILENCE: Duration = Duration::from_secs(2);
 /// Malformed datagrams logged at `warn` before the rest go to `debug`.
 const WARN_MALFORMED: u64 = 5;
 
-/// Writes `text` to `path` through a temporary file and a rename.
-fn write_atomically(path: &Path, text: &str) -> Result<(), CliError> {
-    let tmp = append_extension(path, "tmp");
-    crate::error::write_file(&tmp, text.as_bytes())?;
-    std::fs::rename(&tmp, path).map_err(|source| CliError::File {
-        action: crate::error::WRITE,
-        path: path.to_path_buf(),
-        source,
-    })
-}
-
-/// Writes the map and path files.
-fn write_outputs(agent: &Agent, prepared: &Prepared) -> Result<(), CliError> {
-    write_atomically(&prepared.map_file, &agent.map_text())?;
-    write_atomically(&prepared.path_file, &agent.path_text())
+/// The texts of the map and path files now.
+fn texts(agent: &Agent) -> Texts {
+    Texts {
+        map: agent.map_text(),
+        path: agent.path_text(),
+    }
 }
 
 /// Runs the agent until EndLed, the end of the run, or the simulator's silence. Writes the files
@@ -114,7 +107,7 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
     let mut last_time: Option<u32> = None;
     let mut last_state = None;
     let mut last_write: Option<u32> = None;
-    let mut write_failed = false;
+    let writer = Writer::start(&prepared);
     let ending = loop {
         let Some(batch) = link.next_batch(silence)? else {
             break Ending::SimulatorLost;
@@ -144,14 +137,7 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
         progress.update(measures.time, status.progress.state, agent.map());
         let due = last_write.is_none_or(|t| measures.time >= t + WRITE_EVERY_CYCLES);
         if due || last_state != Some(status.progress.state) {
-            match write_outputs(&agent, &prepared) {
-                Ok(()) => {}
-                Err(e) if !write_failed => {
-                    tracing::warn!("{e} (the run goes on)");
-                    write_failed = true;
-                }
-                Err(_) => {}
-            }
+            writer.write(texts(&agent));
             last_write = Some(measures.time);
             last_state = Some(status.progress.state);
         }
@@ -182,7 +168,8 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
             progress::state_words(status.progress.state)
         ),
     };
-    let written = write_outputs(&agent, &prepared);
+    writer.finish();
+    let written = write_outputs(&prepared, &texts(&agent));
     if written.is_ok() {
         announce_written(&prepared.map_file);
         announce_written(&prepared.path_file);

@@ -1,13 +1,15 @@
 //! The agent's process: `sh -c CMD` in its own process group, stdin closed, stdout and stderr
 //! copied into `{rundir}/agent.log` up to [`LOG_LIMIT`] bytes (the rest is read and dropped, so
 //! a chatty agent never blocks on a full pipe), and stopped as a group: TERM, a grace, then KILL,
-//! so that nothing it started outlives its run.
+//! so that nothing it started outlives its run. A thread of its own waits for the shell, so
+//! the exit is known the moment it happens: asking costs no system call (the server asks after
+//! every cycle) and a wait ends with the exit instead of at the next poll.
 use std::fs::File;
 use std::io::{Read, Write};
 use std::os::unix::process::CommandExt;
 use std::path::Path;
-use std::process::{Child, Command, ExitStatus, Stdio};
-use std::sync::mpsc::{self, Receiver};
+use std::process::{Command, ExitStatus, Stdio};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, TryRecvError};
 use std::sync::{Arc, Mutex};
 use std::thread;
 use std::time::{Duration, Instant};
@@ -23,15 +25,16 @@ pub const LOG_LIMIT: usize = 1 << 20;
 const TERM_GRACE: Duration = Duration::from_millis(500);
 /// How long the log copiers may take to see the end of the pipes after the group is gone.
 const LOG_DRAIN: Duration = Duration::from_secs(1);
-/// How often a wait polls the process.
-const POLL: Duration = Duration::from_millis(5);
 
 /// A running agent.
 #[derive(Debug)]
 pub struct AgentProcess {
-    child: Child,
-    /// Its exit status, once seen.
-    status: Option<ExitStatus>,
+    /// The shell's process id, which is its process group's.
+    group: Pid,
+    /// Whether the shell has exited, and its exit status (`None` when it could not be read).
+    ended: Option<Option<ExitStatus>>,
+    /// The reaper thread's one message: the shell's exit status.
+    exit: Receiver<std::io::Result<ExitStatus>>,
     /// One message per log copier when it is done.
     copiers: Receiver<()>,
 }
@@ -44,7 +47,7 @@ impl AgentProcess {
             path: log.to_path_buf(),
             source,
         })?;
-        let mut child = Command::new("sh")
+        let mut child = Command::new("/bin/sh")
             .arg("-c")
             .arg(command)
             .current_dir(dir)
@@ -85,44 +88,54 @@ impl AgentProcess {
                 let _ = done.send(());
             });
         }
+        let group = Pid::from_raw(i32::try_from(child.id()).unwrap_or(i32::MAX));
+        let (reaped, exit) = mpsc::channel();
+        thread::spawn(move || {
+            let _ = reaped.send(child.wait());
+        });
         Ok(AgentProcess {
-            child,
-            status: None,
+            group,
+            ended: None,
+            exit,
             copiers,
         })
     }
 
     /// Whether the agent (the shell) has exited; never blocks.
     pub fn exited(&mut self) -> bool {
-        if self.status.is_none() {
-            self.status = self.child.try_wait().ok().flatten();
+        if self.ended.is_none() {
+            match self.exit.try_recv() {
+                Ok(status) => self.ended = Some(status.ok()),
+                Err(TryRecvError::Disconnected) => self.ended = Some(None),
+                Err(TryRecvError::Empty) => {}
+            }
         }
-        self.status.is_some()
+        self.ended.is_some()
     }
 
     /// Waits up to `grace` for the agent to exit by itself.
     pub fn wait_for(&mut self, grace: Duration) -> bool {
-        let until = Instant::now() + grace;
-        while !self.exited() {
-            if Instant::now() >= until {
-                return false;
+        if self.ended.is_none() {
+            match self.exit.recv_timeout(grace) {
+                Ok(status) => self.ended = Some(status.ok()),
+                Err(RecvTimeoutError::Disconnected) => self.ended = Some(None),
+                Err(RecvTimeoutError::Timeout) => {}
             }
-            thread::sleep(POLL);
         }
-        true
+        self.ended.is_some()
     }
 
     /// Stops the whole process group (TERM, up to half a second for the shell to exit, KILL:
     /// whatever the agent started goes too), reaps the shell and waits briefly for the log.
     /// Returns the exit status as a shell reports it: the code, or 128 + the signal.
     pub fn stop(mut self) -> Option<i32> {
-        let group = Pid::from_raw(i32::try_from(self.child.id()).unwrap_or(i32::MAX));
         // A group already empty answers ESRCH: nothing to stop.
-        let _ = killpg(group, Signal::SIGTERM);
+        let _ = killpg(self.group, Signal::SIGTERM);
         self.wait_for(TERM_GRACE);
-        let _ = killpg(group, Signal::SIGKILL);
-        if self.status.is_none() {
-            self.status = self.child.wait().ok();
+        let _ = killpg(self.group, Signal::SIGKILL);
+        if self.ended.is_none() {
+            // KILL ends the shell: the reaper's message comes at once.
+            self.ended = Some(self.exit.recv().ok().and_then(Result::ok));
         }
         let until = Instant::now() + LOG_DRAIN;
         for _ in 0..2 {
@@ -131,7 +144,7 @@ impl AgentProcess {
                 break;
             }
         }
-        self.status.and_then(shell_status)
+        self.ended.flatten().and_then(shell_status)
     }
 }
 

@@ -71,9 +71,9 @@ impl Endpoint {
         self.socket.local_addr().ok()
     }
 
-    /// Reads every datagram waiting on the socket into the queue; returns how many.
-    pub fn drain(&mut self, buffer: &mut [u8]) -> usize {
-        let mut count = 0;
+    /// Reads every datagram waiting on the socket into the queue. Returns whether the socket
+    /// was read to its end (`false` when a receive error stopped the reading first).
+    pub fn drain(&mut self, buffer: &mut [u8]) -> bool {
         loop {
             match self.socket.recv_from(buffer) {
                 Ok((n, from)) => {
@@ -81,16 +81,15 @@ impl Endpoint {
                         bytes: buffer[..n].to_vec(),
                         from,
                     });
-                    count += 1;
                 }
-                Err(e) if e.kind() == ErrorKind::WouldBlock => return count,
+                Err(e) if e.kind() == ErrorKind::WouldBlock => return true,
                 // ICMP errors (e.g. a client that went away) surface here on some systems;
                 // they concern an earlier send and say nothing about this socket.
                 Err(e) if e.kind() == ErrorKind::ConnectionRefused => continue,
                 Err(e) if e.kind() == ErrorKind::Interrupted => continue,
                 Err(e) => {
                     tracing::warn!(error = %e, "receive failed");
-                    return count;
+                    return false;
                 }
             }
         }

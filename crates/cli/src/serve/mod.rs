@@ -51,7 +51,7 @@ use mio::{Events, Poll, Token, Waker};
 
 pub use complaints::{Complaint, Complaints};
 pub use faults::{Fate, Faults};
-use links::{Datagram, Endpoint, RobotLink, ViewerLink, RECV_BUFFER};
+use links::{Endpoint, RobotLink, ViewerLink, RECV_BUFFER};
 pub use logfile::{ctime_utc, LogFile};
 use report::{EndCause, StartCause};
 use startup::{check_fraction, check_grid, check_outputs, explain_bind_error};
@@ -154,6 +154,9 @@ pub struct Server {
     announced: BTreeSet<PathBuf>,
     /// `--record`: the recording under way.
     recording: Option<recording::ServeRecording>,
+    /// Every socket was read to its end after the last poll, and nothing else came between
+    /// (`--sync` only): the next step need not read them again ([`Server::wait`]).
+    drained: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -219,6 +222,7 @@ impl Server {
             ended: None,
             announced: BTreeSet::new(),
             recording,
+            drained: false,
         })
     }
 
@@ -327,7 +331,11 @@ impl Server {
 
     /// Waits for the next step: until `deadline`, or in `--sync` until every running robot
     /// answered. Reads what arrives into the queues.
+    ///
+    /// With `--sync` the reading after the last poll counts as the step's own (`drained`): what
+    /// the poll did not report was not there, so the step does not ask every socket again.
     fn wait(&mut self, events: &mut Events, deadline: Instant) -> Result<(), CliError> {
+        self.drained = false;
         loop {
             if self.lockstep_ready() || self.stop.requested() {
                 return Ok(());
@@ -346,10 +354,11 @@ impl Server {
                     })
                 }
             }
-            let tokens: Vec<Token> = events.iter().map(|e| e.token()).collect();
-            for token in tokens {
-                self.drain(token);
+            let mut complete = true;
+            for event in events.iter() {
+                complete &= self.drain(event.token());
             }
+            self.drained = self.config.sync && complete;
         }
     }
 
@@ -361,14 +370,20 @@ impl Server {
         if !self.config.sync {
             return false;
         }
-        let all_answered =
-            || !self.robots.is_empty() && self.robots.values().all(|link| link.answered);
+        let answered = self.robots.values().filter(|link| link.answered).count();
+        let all_answered = !self.robots.is_empty() && answered == self.robots.len();
         match self.sim.state() {
             // The step of the Start command runs before the robots do: they start moving at the
             // next step, so until one runs, the registered robots' answers are waited for.
-            SimState::Running => self.running_robots_answered().unwrap_or_else(all_answered),
+            // When every robot or none has answered, whether each runs changes nothing (every
+            // running robot has answered, or none; with none running the answer is
+            // `all_answered`), so the robots' states are asked only when some have answered
+            // and some not: asking builds every robot's view, score included, which while
+            // returning costs a shortest-path query.
+            SimState::Running if answered == 0 || all_answered => all_answered,
+            SimState::Running => self.running_robots_answered().unwrap_or(all_answered),
             SimState::Init => !self.receptionist.queue.is_empty(),
-            SimState::Stopped => all_answered(),
+            SimState::Stopped => all_answered,
             SimState::Finished => false,
         }
     }
@@ -389,23 +404,24 @@ impl Server {
         any_running.then_some(true)
     }
 
-    fn drain(&mut self, token: Token) {
+    /// Reads the socket of `token` to its end into its queue; `false` when a receive error
+    /// stopped the reading first.
+    fn drain(&mut self, token: Token) -> bool {
         if token == RECEPTIONIST {
-            self.receptionist.drain(&mut self.buffer);
-            return;
+            return self.receptionist.drain(&mut self.buffer);
         }
         match self.tokens.get(&token).copied() {
             Some(Owner::Robot(id)) => {
                 if let Some(link) = self.robots.get_mut(&id) {
-                    let already = link.endpoint.queue.len();
-                    link.endpoint.drain(&mut self.buffer);
-                    let fresh: Vec<Datagram> = link.endpoint.queue.drain(already..).collect();
-                    for datagram in fresh {
-                        // Only datagrams from the registered address are actions (and answers).
+                    let mut next = link.endpoint.queue.len();
+                    let complete = link.endpoint.drain(&mut self.buffer);
+                    let queue = &mut link.endpoint.queue;
+                    // Only datagrams from the registered address are actions (and answers).
+                    while let Some(datagram) = queue.get(next) {
                         if datagram.from == link.peer {
                             link.answered = true;
-                            link.endpoint.queue.push_back(datagram);
-                        } else {
+                            next += 1;
+                        } else if let Some(datagram) = queue.remove(next) {
                             self.complaints.record(
                                 datagram.from,
                                 Complaint::ForeignSender,
@@ -415,14 +431,15 @@ impl Server {
                             );
                         }
                     }
+                    return complete;
                 }
+                true
             }
-            Some(Owner::Viewer(index)) => {
-                if let Some(link) = self.viewers.get_mut(index) {
-                    link.endpoint.drain(&mut self.buffer);
-                }
-            }
-            None => {}
+            Some(Owner::Viewer(index)) => self
+                .viewers
+                .get_mut(index)
+                .is_none_or(|link| link.endpoint.drain(&mut self.buffer)),
+            None => true,
         }
     }
 
@@ -437,7 +454,9 @@ impl Server {
 
     /// One simulation cycle, stages 1–7 around [`Simulator::step`].
     pub fn cycle(&mut self) -> Result<(), CliError> {
-        self.drain_all();
+        if !std::mem::take(&mut self.drained) {
+            self.drain_all();
+        }
         self.sim.begin_step();
         self.robot_actions();
         self.log_record()?;

@@ -1,0 +1,128 @@
+//! The agent's map and path files (`protocol.md` §4.3, §4.5), each written through a temporary
+//! file and a rename so that a reader never sees half a file.
+//!
+//! During the run the rewrites go to a thread of their own ([`Writer`]): a rename can wait for
+//! the disk (on a file system mounted with `discard`, replacing a file waits for the old
+//! blocks' discard, several milliseconds), and the agent's answers must not. The thread writes
+//! the newest texts it was given and skips older ones still queued. The last write, at the end
+//! of the run, is done by the agent itself once the thread has finished ([`write_outputs`]).
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{self, Sender};
+use std::thread::{self, JoinHandle};
+
+use super::options::{append_extension, Prepared};
+use crate::error::CliError;
+
+/// Writes `text` to `path` through a temporary file and a rename.
+fn write_atomically(path: &Path, text: &str) -> Result<(), CliError> {
+    let tmp = append_extension(path, "tmp");
+    crate::error::write_file(&tmp, text.as_bytes())?;
+    std::fs::rename(&tmp, path).map_err(|source| CliError::File {
+        action: crate::error::WRITE,
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// The map text and the path text, to `map_file` and `path_file`.
+fn write_both(map_file: &Path, path_file: &Path, texts: &Texts) -> Result<(), CliError> {
+    write_atomically(map_file, &texts.map)?;
+    write_atomically(path_file, &texts.path)
+}
+
+/// Writes the map and path files now.
+pub(super) fn write_outputs(prepared: &Prepared, texts: &Texts) -> Result<(), CliError> {
+    write_both(&prepared.map_file, &prepared.path_file, texts)
+}
+
+/// The contents of the two files.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(super) struct Texts {
+    /// The map file's text.
+    pub(super) map: String,
+    /// The path file's text.
+    pub(super) path: String,
+}
+
+/// The thread that rewrites the files during the run.
+pub(super) struct Writer {
+    queue: Option<Sender<Texts>>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl Writer {
+    /// Starts the thread for the files of `prepared`. The first failed write is logged as a
+    /// warning (the run goes on), later ones are not.
+    pub(super) fn start(prepared: &Prepared) -> Writer {
+        let (queue, texts) = mpsc::channel::<Texts>();
+        let (map_file, path_file): (PathBuf, PathBuf) =
+            (prepared.map_file.clone(), prepared.path_file.clone());
+        let thread = thread::spawn(move || {
+            let mut failed = false;
+            while let Ok(mut newest) = texts.recv() {
+                while let Ok(newer) = texts.try_recv() {
+                    newest = newer;
+                }
+                if let Err(e) = write_both(&map_file, &path_file, &newest) {
+                    if !failed {
+                        tracing::warn!("{e} (the run goes on)");
+                        failed = true;
+                    }
+                }
+            }
+        });
+        Writer {
+            queue: Some(queue),
+            thread: Some(thread),
+        }
+    }
+
+    /// Queues a rewrite; never waits.
+    pub(super) fn write(&self, texts: Texts) {
+        if let Some(queue) = &self.queue {
+            // The thread only stops when the queue is closed, in `finish`.
+            let _ = queue.send(texts);
+        }
+    }
+
+    /// Waits until the queued rewrites are done.
+    pub(super) fn finish(mut self) {
+        self.queue = None;
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_newest_texts_are_on_disk_after_finish_and_no_temporary_file_is_left() {
+        let dir = tempfile::tempdir().expect("tmp");
+        let prepared = Prepared {
+            config: ciberpath_agent::AgentConfig::default(),
+            simulator: "test".into(),
+            map_file: dir.path().join("run.map"),
+            path_file: dir.path().join("run.path"),
+        };
+        let writer = Writer::start(&prepared);
+        for i in 0..50 {
+            writer.write(Texts {
+                map: format!("map {i}\n"),
+                path: format!("path {i}\n"),
+            });
+        }
+        writer.finish();
+        let read = |p: &Path| std::fs::read_to_string(p).expect("written");
+        assert_eq!(read(&prepared.map_file), "map 49\n");
+        assert_eq!(read(&prepared.path_file), "path 49\n");
+        let mut names: Vec<String> = std::fs::read_dir(dir.path())
+            .expect("dir")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert_eq!(names, ["run.map", "run.path"]);
+    }
+}
