@@ -5,7 +5,8 @@
 //! the disk (on a file system mounted with `discard`, replacing a file waits for the old
 //! blocks' discard, several milliseconds), and the agent's answers must not. The thread writes
 //! the newest texts it was given and skips older ones still queued. The last write, at the end
-//! of the run, is done by the agent itself once the thread has finished ([`write_outputs`]).
+//! of the run, is done by the agent itself once the thread has finished ([`write_outputs`]),
+//! unless the thread's last write already put those very texts on disk.
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, Sender};
 use std::thread::{self, JoinHandle};
@@ -47,7 +48,8 @@ pub(super) struct Texts {
 /// The thread that rewrites the files during the run.
 pub(super) struct Writer {
     queue: Option<Sender<Texts>>,
-    thread: Option<JoinHandle<()>>,
+    /// The thread; it ends with the texts of its last write if that write succeeded.
+    thread: Option<JoinHandle<Option<Texts>>>,
 }
 
 impl Writer {
@@ -59,17 +61,23 @@ impl Writer {
             (prepared.map_file.clone(), prepared.path_file.clone());
         let thread = thread::spawn(move || {
             let mut failed = false;
+            let mut on_disk = None;
             while let Ok(mut newest) = texts.recv() {
                 while let Ok(newer) = texts.try_recv() {
                     newest = newer;
                 }
-                if let Err(e) = write_both(&map_file, &path_file, &newest) {
-                    if !failed {
-                        tracing::warn!("{e} (the run goes on)");
-                        failed = true;
+                on_disk = match write_both(&map_file, &path_file, &newest) {
+                    Ok(()) => Some(newest),
+                    Err(e) => {
+                        if !failed {
+                            tracing::warn!("{e} (the run goes on)");
+                            failed = true;
+                        }
+                        None
                     }
-                }
+                };
             }
+            on_disk
         });
         Writer {
             queue: Some(queue),
@@ -85,12 +93,13 @@ impl Writer {
         }
     }
 
-    /// Waits until the queued rewrites are done.
-    pub(super) fn finish(mut self) {
+    /// Waits until the queued rewrites are done; returns the texts now on disk, if the last
+    /// rewrite succeeded.
+    pub(super) fn finish(mut self) -> Option<Texts> {
         self.queue = None;
-        if let Some(thread) = self.thread.take() {
-            let _ = thread.join();
-        }
+        self.thread
+            .take()
+            .and_then(|thread| thread.join().ok().flatten())
     }
 }
 
@@ -114,7 +123,8 @@ mod tests {
                 path: format!("path {i}\n"),
             });
         }
-        writer.finish();
+        let on_disk = writer.finish().expect("written");
+        assert_eq!(on_disk.map, "map 49\n");
         let read = |p: &Path| std::fs::read_to_string(p).expect("written");
         assert_eq!(read(&prepared.map_file), "map 49\n");
         assert_eq!(read(&prepared.path_file), "path 49\n");

@@ -168,8 +168,13 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
             progress::state_words(status.progress.state)
         ),
     };
-    writer.finish();
-    let written = write_outputs(&prepared, &texts(&agent));
+    let on_disk = writer.finish();
+    let last = texts(&agent);
+    let written = if on_disk.as_ref() == Some(&last) {
+        Ok(())
+    } else {
+        write_outputs(&prepared, &last)
+    };
     if written.is_ok() {
         announce_written(&prepared.map_file);
         announce_written(&prepared.path_file);

@@ -193,18 +193,26 @@ impl RunFiles {
         }
     }
 
-    /// Makes the folder, writes the run's lab, grid and parameters, removes an earlier run's
-    /// agent files.
+    /// Makes the folder, writes the run's lab, grid and parameters (unless an earlier bench
+    /// left them as they are: rewriting a file frees its blocks, which on a file system mounted
+    /// with `discard` waits for the disk), removes an earlier run's agent files.
     fn prepare(&self, case: &Case) -> Result<(), CliError> {
         make_folder(&self.dir)?;
         for stale in [&self.log, &self.map, &self.path] {
             let _ = std::fs::remove_file(stale);
         }
         let scenario = &case.scenario;
-        write_file(&self.lab, scenario.lab.to_xml().as_bytes())?;
-        write_file(&self.grid, scenario.grid.to_xml().as_bytes())?;
         let params = scenario.params.to_xml(scenario.lab.beacons.len());
-        write_file(&self.param, params.as_bytes())
+        for (file, text) in [
+            (&self.lab, scenario.lab.to_xml()),
+            (&self.grid, scenario.grid.to_xml()),
+            (&self.param, params),
+        ] {
+            if std::fs::read(file).ok().as_deref() != Some(text.as_bytes()) {
+                write_file(file, text.as_bytes())?;
+            }
+        }
+        Ok(())
     }
 }
 
