@@ -14,7 +14,7 @@
 //!
 //! Pacing: in real time a step runs every CycleTime ms. With `--sync`, while robots are running,
 //! the next step runs as soon as every running robot has answered the last Measures, and at the
-//! latest CycleTime ms after the previous step (`--sync-wait`); before Start it runs as soon as a
+//! latest CycleTime ms after they were sent (`--sync-wait`); before Start it runs as soon as a
 //! registration is queued or every registered robot has answered, else paced like real time, and
 //! after the end it paces like real time.
 //!
@@ -284,10 +284,14 @@ impl Server {
             self.cycle()?;
             let go_on = observe(&self.sim);
             deadline = if self.config.sync {
-                // `--sync-wait` bounds the wait for answers; before Start and after the end the
-                // server paces like real time.
-                let running = self.sim.state() == SimState::Running;
-                step_start + if running { sync_wait } else { cycle }
+                // `--sync-wait` bounds the wait for answers, counted from the Measures sent (a
+                // slow step, e.g. one that builds the lab's shortest-path field, takes nothing
+                // from it); before Start and after the end the server paces like real time.
+                if self.sim.state() == SimState::Running {
+                    Instant::now() + sync_wait
+                } else {
+                    step_start + cycle
+                }
             } else {
                 // Real time: a fixed tick; after a stall, start afresh instead of bursting.
                 let next = deadline + cycle;
