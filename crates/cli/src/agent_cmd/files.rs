@@ -4,9 +4,10 @@
 //! During the run the rewrites go to a thread of their own ([`Writer`]): a rename can wait for
 //! the disk (on a file system mounted with `discard`, replacing a file waits for the old
 //! blocks' discard, several milliseconds), and the agent's answers must not. The thread writes
-//! the newest texts it was given and skips older ones still queued. The last write, at the end
-//! of the run, is done by the agent itself once the thread has finished ([`write_outputs`]),
-//! unless the thread's last write already put those very texts on disk.
+//! the newest texts it was given, skips older ones still queued, and leaves a file alone when
+//! its text has not changed since it was last written (the path, most of the run). The last
+//! write, at the end of the run, is done by the agent itself once the thread has finished
+//! ([`write_outputs`]), unless the thread's last writes already put those very texts on disk.
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, Sender};
 use std::thread::{self, JoinHandle};
@@ -25,15 +26,30 @@ fn write_atomically(path: &Path, text: &str) -> Result<(), CliError> {
     })
 }
 
-/// The map text and the path text, to `map_file` and `path_file`.
-fn write_both(map_file: &Path, path_file: &Path, texts: &Texts) -> Result<(), CliError> {
-    write_atomically(map_file, &texts.map)?;
-    write_atomically(path_file, &texts.path)
-}
-
 /// Writes the map and path files now.
 pub(super) fn write_outputs(prepared: &Prepared, texts: &Texts) -> Result<(), CliError> {
-    write_both(&prepared.map_file, &prepared.path_file, texts)
+    write_atomically(&prepared.map_file, &texts.map)?;
+    write_atomically(&prepared.path_file, &texts.path)
+}
+
+/// One file as the writer thread keeps it.
+struct File {
+    path: PathBuf,
+    /// The text the file holds, when the thread's last write of it succeeded.
+    on_disk: Option<String>,
+}
+
+impl File {
+    /// Writes `text` unless the file already holds it.
+    fn update(&mut self, text: String) -> Result<(), CliError> {
+        if self.on_disk.as_ref() == Some(&text) {
+            return Ok(());
+        }
+        self.on_disk = None;
+        write_atomically(&self.path, &text)?;
+        self.on_disk = Some(text);
+        Ok(())
+    }
 }
 
 /// The contents of the two files.
@@ -57,27 +73,29 @@ impl Writer {
     /// warning (the run goes on), later ones are not.
     pub(super) fn start(prepared: &Prepared) -> Writer {
         let (queue, texts) = mpsc::channel::<Texts>();
-        let (map_file, path_file): (PathBuf, PathBuf) =
-            (prepared.map_file.clone(), prepared.path_file.clone());
+        let file = |path: &PathBuf| File {
+            path: path.clone(),
+            on_disk: None,
+        };
+        let (mut map, mut path) = (file(&prepared.map_file), file(&prepared.path_file));
         let thread = thread::spawn(move || {
             let mut failed = false;
-            let mut on_disk = None;
             while let Ok(mut newest) = texts.recv() {
                 while let Ok(newer) = texts.try_recv() {
                     newest = newer;
                 }
-                on_disk = match write_both(&map_file, &path_file, &newest) {
-                    Ok(()) => Some(newest),
-                    Err(e) => {
-                        if !failed {
-                            tracing::warn!("{e} (the run goes on)");
-                            failed = true;
-                        }
-                        None
+                let written = map.update(newest.map).and(path.update(newest.path));
+                if let Err(e) = written {
+                    if !failed {
+                        tracing::warn!("{e} (the run goes on)");
+                        failed = true;
                     }
-                };
+                }
             }
-            on_disk
+            Some(Texts {
+                map: map.on_disk?,
+                path: path.on_disk?,
+            })
         });
         Writer {
             queue: Some(queue),
@@ -134,5 +152,36 @@ mod tests {
             .collect();
         names.sort();
         assert_eq!(names, ["run.map", "run.path"]);
+    }
+
+    #[test]
+    fn a_file_whose_text_has_not_changed_is_not_written_again() {
+        let dir = tempfile::tempdir().expect("tmp");
+        let prepared = Prepared {
+            config: ciberpath_agent::AgentConfig::default(),
+            simulator: "test".into(),
+            map_file: dir.path().join("run.map"),
+            path_file: dir.path().join("run.path"),
+        };
+        let texts = |map: &str, path: &str| Texts {
+            map: map.into(),
+            path: path.into(),
+        };
+        let writer = Writer::start(&prepared);
+        writer.write(texts("map 1\n", "path 1\n"));
+        let began = std::time::Instant::now();
+        while !prepared.path_file.exists() {
+            assert!(began.elapsed().as_secs() < 10, "the first write never came");
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        std::fs::remove_file(&prepared.map_file).expect("removed");
+        writer.write(texts("map 1\n", "path 2\n"));
+        assert_eq!(writer.finish(), Some(texts("map 1\n", "path 2\n")));
+        assert!(
+            !prepared.map_file.exists(),
+            "the same map text was written again"
+        );
+        let path = std::fs::read_to_string(&prepared.path_file).expect("written");
+        assert_eq!(path, "path 2\n");
     }
 }
