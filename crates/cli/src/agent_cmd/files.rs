@@ -125,15 +125,20 @@ impl Writer {
 mod tests {
     use super::*;
 
+    /// The options of an agent whose files are `run.map` and `run.path` in `dir`.
+    fn files_in(dir: &Path) -> Prepared {
+        Prepared {
+            config: ciberpath_agent::AgentConfig::default(),
+            simulator: "test".into(),
+            map_file: dir.join("run.map"),
+            path_file: dir.join("run.path"),
+        }
+    }
+
     #[test]
     fn the_newest_texts_are_on_disk_after_finish_and_no_temporary_file_is_left() {
         let dir = tempfile::tempdir().expect("tmp");
-        let prepared = Prepared {
-            config: ciberpath_agent::AgentConfig::default(),
-            simulator: "test".into(),
-            map_file: dir.path().join("run.map"),
-            path_file: dir.path().join("run.path"),
-        };
+        let prepared = files_in(dir.path());
         let writer = Writer::start(&prepared);
         for i in 0..50 {
             writer.write(Texts {
@@ -157,12 +162,7 @@ mod tests {
     #[test]
     fn a_file_whose_text_has_not_changed_is_not_written_again() {
         let dir = tempfile::tempdir().expect("tmp");
-        let prepared = Prepared {
-            config: ciberpath_agent::AgentConfig::default(),
-            simulator: "test".into(),
-            map_file: dir.path().join("run.map"),
-            path_file: dir.path().join("run.path"),
-        };
+        let prepared = files_in(dir.path());
         let texts = |map: &str, path: &str| Texts {
             map: map.into(),
             path: path.into(),

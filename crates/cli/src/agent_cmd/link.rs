@@ -331,12 +331,18 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_batch_is_everything_queued_and_only_the_newest_measures_is_kept() {
+    /// The simulator's socket, a stranger's, the agent's link to the simulator and its address.
+    fn sockets() -> (UdpSocket, UdpSocket, Link, SocketAddr) {
         let simulator = UdpSocket::bind("127.0.0.1:0").expect("bind");
         let stranger = UdpSocket::bind("127.0.0.1:0").expect("bind");
-        let mut link = link_to(&simulator);
+        let link = link_to(&simulator);
         let agent = link.socket.local_addr().expect("address");
+        (simulator, stranger, link, agent)
+    }
+
+    #[test]
+    fn a_batch_is_everything_queued_and_only_the_newest_measures_is_kept() {
+        let (simulator, stranger, mut link, agent) = sockets();
         for datagram in [measures(7), measures(8), b"not xml".to_vec(), measures(9)] {
             simulator.send_to(&datagram, agent).expect("send");
         }
@@ -361,10 +367,7 @@ mod tests {
 
     #[test]
     fn silence_gives_no_batch_after_the_wait() {
-        let simulator = UdpSocket::bind("127.0.0.1:0").expect("bind");
-        let stranger = UdpSocket::bind("127.0.0.1:0").expect("bind");
-        let mut link = link_to(&simulator);
-        let agent = link.socket.local_addr().expect("address");
+        let (_simulator, stranger, mut link, agent) = sockets();
         stranger.send_to(&measures(1), agent).expect("send");
         let began = Instant::now();
         let batch = link
