@@ -21,7 +21,7 @@
 //! were missed) with the powers sent before, then fuses this cycle's readings.
 use ciberpath_proto::{Actions, Measures};
 
-use crate::control::{control, Command, ControlParams, Wheels};
+use crate::control::{control, Command, ControlParams, Wheels, COMMANDS_PER_CYCLE};
 use crate::decision::{Decider, Progress};
 use crate::estimate::{is_running, Estimate, Estimator, FilterParams};
 use crate::ir_model::Pose;
@@ -30,9 +30,6 @@ use crate::map::{to_path_text, tour, GridMap};
 use crate::mission::{Mission, MissionOptions, State};
 use crate::perception::{nearest_dir, perceive};
 use crate::plan::{cheapest_follow, commands_for, Intent};
-
-/// Commands run at most in one cycle (a done command hands over to the next within the cycle).
-const COMMANDS_PER_TICK: usize = 4;
 
 /// Everything tunable about the agent, in one place.
 #[derive(Debug, Clone, PartialEq)]
@@ -253,7 +250,7 @@ impl Agent {
     fn drive(&mut self, estimate: &Estimate) -> Wheels {
         let pose = estimate.pose;
         let params = self.cautious_control(estimate.sigma_across);
-        for _ in 0..COMMANDS_PER_TICK {
+        for _ in 0..COMMANDS_PER_CYCLE {
             if self.commands.is_empty() {
                 if let Some(intent) = self.decider.next(&self.map, pose, self.time) {
                     self.plan(&intent, estimate);

@@ -177,6 +177,30 @@ fn turn_rate(error: f64, rot_now: f64, max: f64) -> f64 {
     (-error).clamp(rot_now / 2.0 - max, rot_now / 2.0 + max)
 }
 
+/// Commands run at most in one cycle: a command done hands over to the next within the cycle
+/// (the agent's cycle, the lap mode's and the manoeuvre model's).
+pub const COMMANDS_PER_CYCLE: usize = 4;
+
+/// One cycle of the noise-free motor and kinematic model (`physics.md` §3.1–3.3): the powers
+/// clamped to `max`, the first-order outputs `(o_r, o_l)` updated, then the pose moved with the
+/// old heading. For planning by simulation and for tests.
+pub fn nominal_step(
+    pose: Pose,
+    (o_r, o_l): (f64, f64),
+    (left, right): (f64, f64),
+    max: f64,
+) -> (Pose, (f64, f64)) {
+    let o_r = 0.5 * right.clamp(-max, max) + 0.5 * o_r;
+    let o_l = 0.5 * left.clamp(-max, max) + 0.5 * o_l;
+    let lin = (o_r + o_l) / 2.0;
+    let pose = Pose {
+        x: pose.x + lin * pose.theta.cos(),
+        y: pose.y + lin * pose.theta.sin(),
+        theta: wrap(pose.theta + o_r - o_l),
+    };
+    (pose, (o_r, o_l))
+}
+
 /// Wheel powers for `motion`, the command not done.
 fn drive(motion: Motion, outputs: (f64, f64), max: f64) -> Output {
     let (left, right) = inputs_for(motion, outputs, max);
@@ -292,13 +316,9 @@ mod tests {
 
     impl Plant {
         fn step(&mut self, left: f64, right: f64) {
-            let (l, r) = (left.clamp(-0.15, 0.15), right.clamp(-0.15, 0.15));
-            self.o_r = 0.5 * r + 0.5 * self.o_r;
-            self.o_l = 0.5 * l + 0.5 * self.o_l;
-            let lin = (self.o_r + self.o_l) / 2.0;
-            self.pose.x += lin * self.pose.theta.cos();
-            self.pose.y += lin * self.pose.theta.sin();
-            self.pose.theta = wrap(self.pose.theta + self.o_r - self.o_l);
+            let (pose, (o_r, o_l)) =
+                nominal_step(self.pose, (self.o_r, self.o_l), (left, right), 0.15);
+            (self.pose, self.o_r, self.o_l) = (pose, o_r, o_l);
         }
 
         fn run(&mut self, command: &Command, limit: usize) -> usize {

@@ -22,13 +22,11 @@
 //! * Where the rule needs a wall nobody has seen, the robot stops and looks at it
 //!   ([`LOOKS_PER_SIDE`] times, then the wall is taken as closed). A collision ([`MapUpdate`]'s
 //!   bump) re-centres the robot in its cell and the route is planned again from there.
-use crate::control::{control, Command, ControlParams, Wheels};
+use crate::control::{control, Command, ControlParams, Wheels, COMMANDS_PER_CYCLE};
 use crate::estimate::Estimate;
 use crate::map::{Cell, Dir, GridMap, MapUpdate, Wall};
 use crate::plan::{commands_for, Intent};
 
-/// Commands run at most in one cycle (a done command hands over to the next within the cycle).
-const COMMANDS_PER_TICK: usize = 4;
 /// How often a side the rule needs is looked at before it is taken as closed.
 pub const LOOKS_PER_SIDE: u32 = 2;
 
@@ -123,7 +121,7 @@ impl Lapper {
             self.planned_to = self.at;
         }
         self.plan_ahead(pose);
-        for _ in 0..COMMANDS_PER_TICK {
+        for _ in 0..COMMANDS_PER_CYCLE {
             if self.commands.is_empty() {
                 self.plan_from_rest(map);
             }

@@ -200,24 +200,7 @@ fn over_udp_the_c1_agent_laps_until_the_server_ends_the_run() {
     .expect("param");
     let (lab, grid) = (official("C1-lab.xml"), official("C1-grid.xml"));
     let server_json = dir.path().join("server.json");
-    let args = [
-        "--lab".to_string(),
-        lab.display().to_string(),
-        "--grid".into(),
-        grid.display().to_string(),
-        "--param".into(),
-        short.display().to_string(),
-        "--scoring".into(),
-        "1".into(),
-        "--sync".into(),
-        "--autostart".into(),
-        "1".into(),
-        "--exit-on-finish".into(),
-        "--json".into(),
-        server_json.display().to_string(),
-    ];
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let mut server = common::ServeProcess::start(&args);
+    let mut server = common::serve_lockstep(&lab, &grid, &short, 1, &server_json);
     let port = server.addr.port().to_string();
     let mut agent = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
         .args(["agent", "--assignment", "rmi2122", "-c", "1", "-p", "1"])

@@ -131,24 +131,13 @@ fn the_binary_plays_c2_in_process_and_over_udp() {
 
     let official = |name: &str| ciberpath_testdata::path(&format!("labs/rmi-2122/{name}"));
     let server_json = dir.path().join("server.json");
-    let args = [
-        "--lab".to_string(),
-        official("C2-lab.xml").display().to_string(),
-        "--grid".into(),
-        official("C2-grid.xml").display().to_string(),
-        "--param".into(),
-        official("C2-config.xml").display().to_string(),
-        "--scoring".into(),
-        "2".into(),
-        "--sync".into(),
-        "--autostart".into(),
-        "1".into(),
-        "--exit-on-finish".into(),
-        "--json".into(),
-        server_json.display().to_string(),
-    ];
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let mut server = common::ServeProcess::start(&args);
+    let mut server = common::serve_lockstep(
+        &official("C2-lab.xml"),
+        &official("C2-grid.xml"),
+        &official("C2-config.xml"),
+        2,
+        &server_json,
+    );
     let port = server.addr.port().to_string();
     let mut agent = std::process::Command::new(env!("CARGO_BIN_EXE_ciberpath"))
         .args(["agent", "--assignment", "rmi2122", "-c", "2", "-p", "1"])

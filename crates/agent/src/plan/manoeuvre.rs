@@ -14,14 +14,11 @@
 //!   and |o_r − o_l| ≤ 2·0.15 is reached only with the two outputs opposite, i.e. with no
 //!   forward motion, so no manoeuvre turns the robot round faster than turning in place does,
 //!   and a three-point turn adds its forward and backward legs to that.
-use crate::control::{control, Command, ControlParams};
+use crate::control::{control, nominal_step, Command, ControlParams, COMMANDS_PER_CYCLE};
 use crate::ir_model::Pose;
 use crate::map::{Cell, Dir};
 
 use super::commands::{commands_for, dir_heading, Intent};
-
-/// Commands run at most in one cycle of the model (as in the agent's cycle).
-const COMMANDS_PER_CYCLE: usize = 4;
 
 /// Cycles the noise-free model takes to complete `commands` from `pose` with motor outputs
 /// `outputs` (o_r, o_l), as the agent runs them (a command done hands over to the next within
@@ -60,13 +57,7 @@ pub fn nominal_cycles(
             }
             continue;
         };
-        // physics.md §3.2 without noise, then §3.3.
-        o_r = 0.5 * right.clamp(-max, max) + 0.5 * o_r;
-        o_l = 0.5 * left.clamp(-max, max) + 0.5 * o_l;
-        let lin = (o_r + o_l) / 2.0;
-        pose.x += lin * pose.theta.cos();
-        pose.y += lin * pose.theta.sin();
-        pose.theta = crate::estimate::wrap(pose.theta + o_r - o_l);
+        (pose, (o_r, o_l)) = nominal_step(pose, (o_r, o_l), (left, right), max);
     }
     None
 }

@@ -63,6 +63,37 @@ impl Drop for ServeProcess {
     }
 }
 
+/// `serve --sync --autostart 1 --exit-on-finish` on `lab`, `grid` and `param` at scoring
+/// `scoring`, its outcome written to `json`.
+pub fn serve_lockstep(
+    lab: &Path,
+    grid: &Path,
+    param: &Path,
+    scoring: u32,
+    json: &Path,
+) -> ServeProcess {
+    let scoring = scoring.to_string();
+    let args = [
+        "--lab",
+        &lab.display().to_string(),
+        "--grid",
+        &grid.display().to_string(),
+        "--param",
+        &param.display().to_string(),
+        "--scoring",
+        &scoring,
+        "--sync",
+        "--autostart",
+        "1",
+        "--exit-on-finish",
+        "--json",
+        &json.display().to_string(),
+    ]
+    .map(str::to_string);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    ServeProcess::start(&args)
+}
+
 /// Waits at most `limit` for a spawned `child` (its stdout piped) to exit, killing it and
 /// failing the test past that; its exit status and stdout.
 pub fn finish_child(
