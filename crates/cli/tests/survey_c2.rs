@@ -116,6 +116,9 @@ fn the_binary_plays_c2_in_process_and_over_udp() {
     let golden = ciberpath_testdata::text("golden/sim-outputs/C2-mapping.out");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_ciberpath"))
         .args(["run", "--challenge", "c2", "--json", "--map", "c2.map"])
+        // The official lab is found as for any user: here through CIBERPATH_SHARED, since the
+        // run's folder is a temporary one with no shared/ beside it.
+        .env("CIBERPATH_SHARED", ciberpath_testdata::shared_dir().0)
         .current_dir(dir.path())
         .output()
         .expect("run");
