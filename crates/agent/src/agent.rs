@@ -215,7 +215,9 @@ impl Agent {
         if estimate.walls_fused {
             self.pose = Some(estimate.pose);
         }
-        if !is_running(measures) || self.finished() {
+        // Without a compass, the start beacon gives the start heading while the robot stands on
+        // it (`estimate/beacons.rs`): no move before.
+        if !is_running(measures) || self.finished() || !self.estimator.heading_settled() {
             return self.actions(Wheels::STOP);
         }
         let learn_walls = self.config.known_map.is_none();
@@ -419,5 +421,30 @@ mod tests {
         assert!(right > 0.0 && left < 0.0, "{turn:?}");
         assert!(left.abs() <= 0.15 && right.abs() <= 0.15, "clamped");
         assert_eq!(agent.status().progress.looks, 1);
+    }
+
+    #[test]
+    fn without_a_compass_the_robot_stands_on_the_start_beacon_until_the_heading_is_settled() {
+        use crate::estimate::beacons::START_READINGS;
+        use ciberpath_proto::{BeaconReading, BeaconValue};
+        let mut agent = Agent::new(AgentConfig::default());
+        let unseen = |time: u32| Measures {
+            compass: None,
+            beacons: vec![BeaconReading {
+                id: 0,
+                value: BeaconValue::NotVisible,
+            }],
+            ..measures(time, time > 0)
+        };
+        let still = |a: &Actions| (a.left_motor, a.right_motor) == (Some(0.0), Some(0.0));
+        for time in 0..START_READINGS - 1 {
+            assert!(still(&agent.tick(&unseen(time))), "cycle {time}");
+            assert_eq!(agent.status().progress.looks, 0, "no decision asked yet");
+        }
+        // The last NotVisible reading settles it (facing 90°): the mission starts, with a look.
+        agent.tick(&unseen(START_READINGS - 1));
+        assert_eq!(agent.status().progress.looks, 1);
+        let theta = agent.status().pose.map(|p| p.theta);
+        assert_eq!(theta, Some(std::f64::consts::FRAC_PI_2));
     }
 }

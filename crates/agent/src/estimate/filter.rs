@@ -13,10 +13,18 @@
 //! the applied input may still be the previous one; the variance added is proportional to the
 //! squared change of command.
 //!
-//! **Update** with the compass (z = Θ + noise, rounded to 1°) and with IR readings predicted by
-//! [`crate::ir_model`] from the believed walls (z = 1/d + noise, rounded to 0.1). The
-//! measurement vector therefore changes from cycle to cycle with what is seen. Each scalar update
-//! is gated by its Mahalanobis distance, so a wrong belief about a wall cannot drag the pose away.
+//! **Update** with the compass (z = Θ + noise, rounded to 1°), with IR readings predicted by
+//! [`crate::ir_model`] from the believed walls (z = 1/d + noise, rounded to 0.1), and with the
+//! bearings of beacons at known points (`physics.md` §8, [`bearing_model`]):
+//!
+//! ```text
+//! h(x) = wrap(atan2(b_y − Y, b_x − X) − Θ)       z = h + noise (BeaconNoise), rounded to 1°
+//! ∂h/∂X = (b_y − Y)/ρ²    ∂h/∂Y = −(b_x − X)/ρ²    ∂h/∂Θ = −1       ρ = |b − (X, Y)|
+//! ```
+//!
+//! The measurement vector therefore changes from cycle to cycle with what is seen. Each scalar
+//! update is gated by its Mahalanobis distance, so a wrong belief about a wall cannot drag the
+//! pose away.
 //!
 //! Frame: lab units, origin at the start cell's centre, X east, Y north, Θ counter-clockwise from
 //! east in radians.
@@ -39,6 +47,11 @@ pub struct FilterParams {
     /// σ of the GPS per axis in lab units (`GPSLinNoise`, 0.5), before its 0.1 rounding (which
     /// [`PoseFilter::update_position`] adds, once).
     pub gps_sigma: f64,
+    /// σ of the beacon sensor in degrees (`BeaconNoise`, 2), before its 1° rounding.
+    pub beacon_sigma_deg: f64,
+    /// Half-angle of the beacon sensor's aperture in radians (`BeaconAperture`, π): the noisy
+    /// bearing is reported only inside it.
+    pub beacon_aperture: f64,
     /// How much a change of command is doubted (fraction of its size as σ).
     pub command_doubt: f64,
     /// Extra σ of the IR model (imperfect geometry), on the 1/d scale.
@@ -49,14 +62,16 @@ pub struct FilterParams {
 
 impl FilterParams {
     /// The filter for a simulator with these parameters: its noises from `MotorsNoise`,
-    /// `CompassNoise`, `ObstacleNoise` and `GPSLinNoise`, the filter's own constants as by
-    /// default.
+    /// `CompassNoise`, `ObstacleNoise`, `GPSLinNoise` and `BeaconNoise`, the beacon sensor's
+    /// `BeaconAperture`, the filter's own constants as by default.
     pub fn from_params(params: &Params) -> FilterParams {
         FilterParams {
             motors_noise_pct: params.motors_noise,
             compass_sigma_deg: params.compass_noise,
             ir_sigma: params.obstacle_noise,
             gps_sigma: params.gps_lin_noise,
+            beacon_sigma_deg: params.beacon_noise,
+            beacon_aperture: params.beacon_aperture,
             command_doubt: 0.15,
             ir_model_sigma: 0.03,
             gate: 9.0,
@@ -131,6 +146,22 @@ pub fn motion_jacobian(x: &Vector5<f64>, u_r: f64, u_l: f64) -> Matrix5<f64> {
     f[(O_R, O_R)] = 0.5;
     f[(O_L, O_L)] = 0.5;
     f
+}
+
+/// The bearing of a beacon at `beacon` (agent frame) seen from the state `x`, relative to the
+/// heading: h(x) of the module documentation, wrapped into (−π, π], and its row Jacobian ∂h/∂x.
+/// `None` when the beacon is at the robot's centre (the bearing is undefined there).
+pub fn bearing_model(x: &Vector5<f64>, beacon: (f64, f64)) -> Option<(f64, RowVector5<f64>)> {
+    let (dx, dy) = (beacon.0 - x[X], beacon.1 - x[Y]);
+    let rho_sq = dx * dx + dy * dy;
+    if rho_sq == 0.0 {
+        return None;
+    }
+    let h = wrap(dy.atan2(dx) - x[THETA]);
+    Some((
+        h,
+        RowVector5::new(dy / rho_sq, -dx / rho_sq, -1.0, 0.0, 0.0),
+    ))
 }
 
 /// ∂f/∂(o_r', o_l'): how noise on the new motor outputs enters the state.
@@ -302,6 +333,20 @@ impl PoseFilter {
         self.update_scalar(reading - prediction.reading(), h, r)
     }
 
+    /// Beacon update with a reading in whole degrees (relative to the heading, positive to the
+    /// left) of a beacon at `beacon` (agent frame): [`bearing_model`], with the variance
+    /// [`FilterParams::beacon_sigma_deg`]² plus the 1° rounding's q²/12. `false` when the
+    /// beacon is at the estimate's centre or the reading fails the gate.
+    pub fn update_beacon(&mut self, bearing_deg: f64, beacon: (f64, f64)) -> bool {
+        let Some((h, h_row)) = bearing_model(&self.x, beacon) else {
+            return false;
+        };
+        let sigma = self.params.beacon_sigma_deg.to_radians();
+        let rounding = 1f64.to_radians();
+        let r = sigma * sigma + rounding * rounding / 12.0;
+        self.update_scalar(wrap(bearing_deg.to_radians() - h), h_row, r)
+    }
+
     /// Sets the heading (e.g. from the first compass reading) keeping the rest.
     pub fn set_heading(&mut self, theta: f64, sigma_theta: f64) {
         self.x[THETA] = theta;
@@ -332,6 +377,8 @@ mod tests {
                 compass_sigma_deg: 2.0,
                 ir_sigma: 0.1,
                 gps_sigma: 0.5,
+                beacon_sigma_deg: 2.0,
+                beacon_aperture: std::f64::consts::PI,
                 command_doubt: 0.15,
                 ir_model_sigma: 0.03,
                 gate: 9.0,
@@ -341,6 +388,8 @@ mod tests {
         params.motors_noise = 3.0;
         params.obstacle_noise = 0.2;
         params.gps_lin_noise = 0.0;
+        params.beacon_noise = 4.0;
+        params.beacon_aperture = 1.25;
         let f = FilterParams::from_params(&params);
         assert_eq!(
             (
@@ -351,6 +400,7 @@ mod tests {
             ),
             (5.0, 3.0, 0.2, 0.0)
         );
+        assert_eq!((f.beacon_sigma_deg, f.beacon_aperture), (4.0, 1.25));
         assert_eq!((f.command_doubt, f.gate), (0.15, 9.0));
     }
 
@@ -534,5 +584,59 @@ mod tests {
         );
         assert!(!filter.update_compass(90.0));
         assert!(filter.pose().theta.abs() < 1e-12);
+    }
+
+    #[test]
+    fn bearing_jacobian_matches_finite_differences() {
+        let eps = 1e-7;
+        for &(x, y, theta, beacon) in &[
+            (1.0, -2.0, 0.3, (0.0, 0.0)),
+            (-3.5, 0.4, -2.0, (2.0, 4.0)),
+            // The bearing near ±π: the finite difference wraps like h does.
+            (2.0, 0.1, 0.0, (0.0, 0.0)),
+        ] {
+            let state = Vector5::new(x, y, theta, 0.05, 0.1);
+            let (_, h_row) = bearing_model(&state, beacon).expect("apart");
+            for j in 0..5 {
+                let mut plus = state;
+                let mut minus = state;
+                plus[j] += eps;
+                minus[j] -= eps;
+                let h = |s: &Vector5<f64>| bearing_model(s, beacon).expect("apart").0;
+                let fd = wrap(h(&plus) - h(&minus)) / (2.0 * eps);
+                assert!(
+                    (fd - h_row[j]).abs() < 1e-6,
+                    "∂h/∂x{j}: fd {fd} vs {}",
+                    h_row[j]
+                );
+            }
+        }
+        let at_beacon = Vector5::new(2.0, 4.0, 0.0, 0.0, 0.0);
+        assert!(bearing_model(&at_beacon, (2.0, 4.0)).is_none());
+    }
+
+    #[test]
+    fn beacon_bearings_pull_the_heading_and_are_gated() {
+        // The robot 4 units east of the beacon, truly facing 90°: the beacon is 90° to its left.
+        // The estimate faces 93°, so the bearing it predicts is 87°.
+        let start = Pose {
+            x: 4.0,
+            y: 0.0,
+            theta: 93f64.to_radians(),
+        };
+        let mut filter = PoseFilter::new(start, 0.01, 0.1, FilterParams::default());
+        let before = filter.sigmas()[2];
+        for _ in 0..20 {
+            assert!(filter.update_beacon(90.0, (0.0, 0.0)));
+        }
+        let theta = filter.pose().theta.to_degrees();
+        assert!((theta - 90.0).abs() < 0.3, "{theta}");
+        assert!(filter.sigmas()[2] < before / 4.0);
+        // A bearing 40° off the confident estimate is an outlier.
+        let pose = filter.pose();
+        assert!(!filter.update_beacon(130.0, (0.0, 0.0)));
+        assert_eq!(filter.pose(), pose);
+        // The beacon at the estimate's centre: no bearing to fuse.
+        assert!(!filter.update_beacon(0.0, (pose.x, pose.y)));
     }
 }

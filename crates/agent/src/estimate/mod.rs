@@ -2,15 +2,19 @@
 //!
 //! * [`filter`]: the extended Kalman filter over (X, Y, Θ, o_r, o_l) and its models.
 //! * [`gps`]: the GPS offset, learnt against the filter's own estimate (challenges 1 and 2).
+//! * [`beacons`]: the beacons' positions and the start heading they give without a compass.
 //! * [`Estimator`]: the stage. At the first Measures it starts the filter at the start cell's
 //!   centre, facing the compass reading snapped to a quarter turn (the robot starts facing 0°,
-//!   90°, 180° or −90°). Then, every cycle (`physics.md` §2: the Actions sent after Measures t
-//!   are applied in cycle t+1):
+//!   90°, 180° or −90°), or without a compass facing 0°, until the start beacon says otherwise
+//!   ([`Beacons::start_heading`]; [`Estimator::heading_settled`] tells when it is settled).
+//!   Then, every cycle (`physics.md` §2: the Actions sent after Measures t are applied in cycle
+//!   t+1):
 //!
 //!   1. **predict**, while the simulator runs, one cycle per step of `Time` since the last
 //!      Measures (more than one when Measures were missed) with the powers sent before; the
 //!      translation of the last one is cancelled when the Measures report a collision;
-//!   2. **compass** update;
+//!   2. **compass** update; **without a compass**, the **beacon** bearings instead
+//!      ([`Beacons::fuse`], as in the rmi-2122 C5; none when the beacon sensor is off);
 //!   3. **GPS** update with the reading minus its learnt offset, when the GPS is used;
 //!   4. **IR** updates, except on a collision cycle: each reading the believed walls around the
 //!      robot's cell explain ([`crate::scene`] with unknown walls uncertain) and that is near
@@ -24,12 +28,14 @@
 //!
 //! Frame: lab units, origin at the start cell's centre, X east, Y north, Θ counter-clockwise from
 //! east in radians.
+pub mod beacons;
 pub mod filter;
 pub mod gps;
 
 use ciberpath_proto::Measures;
 
-pub use filter::{motion_jacobian, motion_model, wrap, FilterParams, PoseFilter};
+pub use beacons::Beacons;
+pub use filter::{bearing_model, motion_jacobian, motion_model, wrap, FilterParams, PoseFilter};
 pub use gps::{GpsOffset, GPS_WINDOW};
 
 use crate::control::Wheels;
@@ -77,6 +83,7 @@ pub struct Estimator {
     /// Started at the first Measures.
     filter: Option<PoseFilter>,
     gps_offset: GpsOffset,
+    beacons: Beacons,
     last_time: Option<u32>,
 }
 
@@ -90,8 +97,17 @@ impl Estimator {
             use_gps,
             filter: None,
             gps_offset: GpsOffset::default(),
+            beacons: Beacons::new(),
             last_time: None,
         }
+    }
+
+    /// Whether the start heading is settled: with a compass from the first Measures; without
+    /// one once the start beacon's readings have given it, or the robot has moved, or at once
+    /// when there are no beacon readings ([`Beacons::start_heading`]). Until then the robot
+    /// should stand still.
+    pub fn heading_settled(&self) -> bool {
+        self.beacons.heading_settled()
     }
 
     /// One cycle: `ir` holds this cycle's IR readings by sensor id, `sent` the powers sent after
@@ -116,11 +132,23 @@ impl Estimator {
             for k in 0..elapsed {
                 filter.predict(sent.right, sent.left, collided && k + 1 == elapsed);
             }
+            if elapsed > 0 && sent != Wheels::STOP {
+                self.beacons.settle();
+            }
             filter.normalise();
         }
         self.last_time = Some(measures.time);
-        if let Some(compass) = measures.compass {
-            filter.update_compass(compass);
+        match measures.compass {
+            Some(compass) => {
+                self.beacons.settle();
+                filter.update_compass(compass);
+            }
+            None => {
+                if let Some(heading) = self.beacons.start_heading(&measures.beacons) {
+                    filter.set_heading(heading, START_SIGMA_THETA_DEG.to_radians());
+                }
+                self.beacons.fuse(filter, params, &measures.beacons);
+            }
         }
         if let (true, Some(gps)) = (self.use_gps, measures.gps) {
             let (x, y) = self.gps_offset.fix(gps.x, gps.y, filter.pose());
@@ -128,6 +156,7 @@ impl Estimator {
         }
         let bounds = measures.compass.is_none();
         let walls_fused = !collided && fuse_ir(filter, map, &self.ir_angles_rad, ir, bounds);
+        self.beacons.learn(measures.ground, filter.pose());
         Estimate {
             pose: filter.pose(),
             motor_outputs: filter.motor_outputs(),
@@ -363,5 +392,88 @@ mod tests {
         let ignored = ignored.estimate(&with_gps(4, 20.5), &[None; 4], Wheels::STOP, &map);
         assert_eq!(ignored.pose.x, 0.0);
         assert!(used.pose.x > 0.0, "{used:?}");
+    }
+
+    #[test]
+    fn without_a_compass_the_start_beacon_settles_the_start_heading() {
+        use ciberpath_proto::{BeaconReading, BeaconValue};
+        let map = GridMap::new();
+        let at_start = |time: u32, value: BeaconValue| Measures {
+            compass: None,
+            beacons: vec![BeaconReading { id: 0, value }],
+            ..measures(time, 0.0)
+        };
+        // Facing 180°, the start beacon reads about +90 when the noise keeps it inside the
+        // aperture: not settled before that reading, the heading then a half turn.
+        let mut facing_west = estimator();
+        facing_west.estimate(
+            &at_start(0, BeaconValue::NotVisible),
+            &[None; 4],
+            Wheels::STOP,
+            &map,
+        );
+        assert!(!facing_west.heading_settled());
+        let e = facing_west.estimate(
+            &at_start(1, BeaconValue::Visible(89.0)),
+            &[None; 4],
+            Wheels::STOP,
+            &map,
+        );
+        assert!(facing_west.heading_settled());
+        assert_eq!(e.pose.theta, std::f64::consts::PI);
+        // With a compass, or without beacon readings (C1), it is settled at once.
+        let mut with_compass = estimator();
+        with_compass.estimate(&measures(0, 0.0), &[None; 4], Wheels::STOP, &map);
+        assert!(with_compass.heading_settled());
+        let mut no_beacons = estimator();
+        let e = no_beacons.estimate(
+            &Measures {
+                compass: None,
+                ..measures(0, 0.0)
+            },
+            &[None; 4],
+            Wheels::STOP,
+            &map,
+        );
+        assert!(no_beacons.heading_settled());
+        assert_eq!(e.pose.theta, 0.0);
+    }
+
+    #[test]
+    fn without_a_compass_a_far_beacon_s_bearing_corrects_the_heading_and_with_one_it_is_unused() {
+        use ciberpath_proto::{BeaconReading, BeaconValue};
+        let map = GridMap::new();
+        // Driven 1.9 east facing east (the start heading settled at 0°), the estimate believes the
+        // robot faces 0°; the start beacon, right behind it, would read 180°, but reads 177°
+        // (seen within the default aperture of π): the robot faces 3° left of where the
+        // estimate says (or sits south of the line).
+        let run = |compass: Option<f64>| {
+            let mut estimator = estimator();
+            let at = |time: u32, value: BeaconValue| Measures {
+                compass,
+                beacons: vec![BeaconReading { id: 0, value }],
+                ..measures(time, 0.0)
+            };
+            estimator.estimate(&at(0, BeaconValue::Visible(-90.0)), &[None; 4], AHEAD, &map);
+            let mut e = None;
+            for time in 1..=20 {
+                e = Some(estimator.estimate(
+                    &at(time, BeaconValue::Visible(177.0)),
+                    &[None; 4],
+                    AHEAD,
+                    &map,
+                ));
+            }
+            e.expect("twenty cycles")
+        };
+        let fused = run(None);
+        let theta_deg = fused.pose.theta.to_degrees();
+        assert!(fused.pose.x > 1.0, "{fused:?}");
+        assert!(theta_deg > 0.5 && theta_deg < 3.0, "{theta_deg}");
+        assert_eq!(
+            run(Some(0.0)).pose.theta,
+            0.0,
+            "with a compass the beacon is unused"
+        );
     }
 }

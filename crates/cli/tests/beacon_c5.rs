@@ -1,0 +1,169 @@
+//! Localisation at the rmi-2122 challenge C5 (issue 13): no GPS, **no compass**, the beacon
+//! sensor on with an aperture of ±90° (`protocol.md` §3.4, `physics.md` §8). Our agent plays the
+//! C2 survey ([`Assignment::Survey`]) with the C5 configuration, so that its pose is kept by the
+//! motor model, the walls and the beacon bearings alone, on the official C5 lab and on labs
+//! `gen --challenge c5` makes; the map is scored against the `mapping.out` of the lab and start
+//! (`protocol.md` §4.3), every wall.
+//!
+//! Claimed and checked for every run: EndLed lit in the start cell, 0 collisions, the `.map`
+//! scoring the maximum (no wall wrong, none missing), and the pose error against the simulator's
+//! truth, over every running cycle, within the bounds below. The figures are printed
+//! (`--nocapture`).
+use ciberpath::challenge::Challenge;
+use ciberpath::gen::{challenge_scenario, generate_challenge};
+use ciberpath::judge::challenge::challenge_scores;
+use ciberpath::judge::{cell_of, row_col, EndReason};
+use ciberpath::run::run_scored;
+use ciberpath::scenario::{Scenario, ScenarioFiles};
+use ciberpath_agent::estimate::{is_running, wrap};
+use ciberpath_agent::{AgentConfig, Assignment};
+use ciberpath_maze::{GenOptions, Heading};
+
+/// The largest pose error allowed in any cycle of a run: position (lab units) and heading
+/// (degrees). Measured on the official lab, 5 seeds: 0.084 and 4.34°.
+const OFFICIAL_MAX_ERRORS: (f64, f64) = (0.12, 6.0);
+/// The same on the generated labs of the test below, 10 labs × 3 seeds: 0.309 and 12.5°
+/// (both in one run, gen-c5-s1-000 seed 3, after a long run west with no beacon known in view;
+/// the other 29 runs stay within 0.13 and 5°).
+const GENERATED_MAX_ERRORS: (f64, f64) = (0.35, 15.0);
+
+/// What one run showed: its cycles and its pose errors, one per cycle from the robot's first
+/// move (before it, without a compass, the start heading may not be settled yet).
+struct Figures {
+    cycles: u32,
+    position_errors: Vec<f64>,
+    heading_errors_deg: Vec<f64>,
+}
+
+/// The median and the maximum of `values`.
+fn median_max(values: &[f64]) -> (f64, f64) {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    (sorted[sorted.len() / 2], sorted[sorted.len() - 1])
+}
+
+/// Runs the survey with the C5 configuration on `scenario` from its first position with noise
+/// `seed`, checks the claims of the module documentation with the pose errors within
+/// `max_errors` (position, heading in degrees) and returns the figures.
+fn surveyed(scenario: &Scenario, seed: u32, max_errors: (f64, f64)) -> Figures {
+    assert!(
+        !scenario.params.gps && !scenario.params.compass_sensor && scenario.params.beacon_sensor,
+        "the C5 sensors"
+    );
+    let start = scenario.grid.positions[0];
+    let config = AgentConfig {
+        assignment: Assignment::Survey,
+        ..AgentConfig::from_params(&scenario.params)
+    };
+    let mut position_errors = Vec::new();
+    let mut heading_errors_deg = Vec::new();
+    let mut moved = false;
+    let report = run_scored(scenario, seed, 1, config, Challenge::C2.scoring(), |seen| {
+        let (Some(truth), Some(belief)) = (seen.truth, seen.agent.status().pose) else {
+            return;
+        };
+        let counted = moved && is_running(seen.measures);
+        moved |= seen.actions.left_motor != Some(0.0) || seen.actions.right_motor != Some(0.0);
+        if !counted {
+            return;
+        }
+        let (x, y) = (truth.0 - seen.origin.0, truth.1 - seen.origin.1);
+        position_errors.push((belief.x - x).hypot(belief.y - y));
+        heading_errors_deg.push(wrap(belief.theta - truth.2).abs().to_degrees());
+    })
+    .expect("runs");
+    let scores = challenge_scores(
+        Challenge::C2,
+        &scenario.lab,
+        (start.x, start.y),
+        scenario.compat,
+        Some(&report.map_text),
+        None,
+    );
+    let label = format!("{} seed {seed}", scenario.lab_source);
+    let (position_median, position_max) = median_max(&position_errors);
+    let (heading_median, heading_max) = median_max(&heading_errors_deg);
+    println!(
+        "{label}: {} cycles, map score {:?} of {:?}, collisions {}, position error median {position_median:.3} max {position_max:.3}, heading error median {heading_median:.2}° max {heading_max:.2}°",
+        report.cycles, scores.map_score, scores.map_score_max, report.collisions,
+    );
+    assert_eq!(report.end_reason, EndReason::Finished, "{label}");
+    assert_eq!(report.final_state, "Done", "{label}");
+    assert_eq!(report.collisions, 0, "{label}");
+    let [x, y, _] = report.final_pose;
+    assert_eq!(
+        row_col(cell_of(x, y)),
+        report.start_cell,
+        "{label}: EndLed away from the start"
+    );
+    let max = scores.map_score_max.expect("the map is scored");
+    assert_eq!(scores.map_score, Some(max), "{label}:\n{}", report.map_text);
+    assert!(position_max <= max_errors.0, "{label}");
+    assert!(heading_max <= max_errors.1, "{label}");
+    Figures {
+        cycles: report.cycles,
+        position_errors,
+        heading_errors_deg,
+    }
+}
+
+/// Prints the figures of a set of runs: cycles, and the pose errors over all their cycles.
+fn summary(what: &str, runs: &[Figures]) {
+    let all = |f: fn(&Figures) -> &Vec<f64>| runs.iter().flat_map(f).copied().collect::<Vec<_>>();
+    let (position_median, position_max) = median_max(&all(|f| &f.position_errors));
+    let (heading_median, heading_max) = median_max(&all(|f| &f.heading_errors_deg));
+    let mut cycles: Vec<u32> = runs.iter().map(|f| f.cycles).collect();
+    cycles.sort_unstable();
+    println!(
+        "{what}: {} runs, cycles median {} max {}; position error median {position_median:.3} max {position_max:.3}; heading error median {heading_median:.2}° max {heading_max:.2}°",
+        runs.len(),
+        cycles[cycles.len() / 2],
+        cycles[cycles.len() - 1],
+    );
+}
+
+#[test]
+fn the_official_c5_lab_is_surveyed_by_the_beacons_on_five_seeds() {
+    let file = |name: &str| Some(ciberpath_testdata::path(&format!("labs/rmi-2122/{name}")));
+    let scenario = ScenarioFiles {
+        lab: file("C5-lab.xml"),
+        grid: file("C5-grid.xml"),
+        param: file("C5-config.xml"),
+        ..ScenarioFiles::default()
+    }
+    .load()
+    .expect("the official C5 files load");
+    let runs: Vec<Figures> = (1..=5)
+        .map(|seed| surveyed(&scenario, seed, OFFICIAL_MAX_ERRORS))
+        .collect();
+    summary("official C5 lab", &runs);
+}
+
+/// The labs of `gen --challenge c5`, with its random start headings (one of the four quarter
+/// turns per lab: the start beacon's first readings give it).
+#[test]
+fn generated_c5_labs_are_surveyed_by_the_beacons_on_three_seeds() {
+    let options = GenOptions {
+        count: 10,
+        heading: Heading::Random,
+        ..GenOptions::default()
+    };
+    let labs = generate_challenge(Challenge::C5, &options).expect("generates");
+    let mut headings: Vec<f64> = labs.iter().map(|lab| lab.heading_deg).collect();
+    headings.sort_by(f64::total_cmp);
+    headings.dedup();
+    assert_eq!(
+        headings,
+        [-90.0, 0.0, 90.0, 180.0],
+        "every start heading is tried"
+    );
+    let mut runs = Vec::new();
+    for lab in &labs {
+        let scenario =
+            challenge_scenario(lab, Challenge::C5.params(), Default::default()).expect("loads");
+        for seed in 1..=3 {
+            runs.push(surveyed(&scenario, seed, GENERATED_MAX_ERRORS));
+        }
+    }
+    summary("generated C5 labs", &runs);
+}
