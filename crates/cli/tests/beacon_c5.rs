@@ -11,9 +11,7 @@
 //! (`--nocapture`).
 use ciberpath::challenge::Challenge;
 use ciberpath::gen::{challenge_scenario, generate_challenge};
-use ciberpath::judge::challenge::challenge_scores;
-use ciberpath::judge::{cell_of, row_col, EndReason};
-use ciberpath::run::run_scored;
+use ciberpath::run::{c2_scores, c2_success, run_scored};
 use ciberpath::scenario::{Scenario, ScenarioFiles};
 use ciberpath_agent::estimate::{is_running, wrap};
 use ciberpath_agent::{AgentConfig, Assignment};
@@ -50,7 +48,6 @@ fn surveyed(scenario: &Scenario, seed: u32, max_errors: (f64, f64)) -> Figures {
         !scenario.params.gps && !scenario.params.compass_sensor && scenario.params.beacon_sensor,
         "the C5 sensors"
     );
-    let start = scenario.grid.positions[0];
     let config = AgentConfig {
         assignment: Assignment::Survey,
         ..AgentConfig::from_params(&scenario.params)
@@ -72,14 +69,8 @@ fn surveyed(scenario: &Scenario, seed: u32, max_errors: (f64, f64)) -> Figures {
         heading_errors_deg.push(wrap(belief.theta - truth.2).abs().to_degrees());
     })
     .expect("runs");
-    let scores = challenge_scores(
-        Challenge::C2,
-        &scenario.lab,
-        (start.x, start.y),
-        scenario.compat,
-        Some(&report.map_text),
-        None,
-    );
+    // The C2 scorer: the map against the lab's `mapping.out`.
+    let scores = c2_scores(scenario, 1, &report);
     let label = format!("{} seed {seed}", scenario.lab_source);
     let (position_median, position_max) = median_max(&position_errors);
     let (heading_median, heading_max) = median_max(&heading_errors_deg);
@@ -87,17 +78,14 @@ fn surveyed(scenario: &Scenario, seed: u32, max_errors: (f64, f64)) -> Figures {
         "{label}: {} cycles, map score {:?} of {:?}, collisions {}, position error median {position_median:.3} max {position_max:.3}, heading error median {heading_median:.2}° max {heading_max:.2}°",
         report.cycles, scores.map_score, scores.map_score_max, report.collisions,
     );
-    assert_eq!(report.end_reason, EndReason::Finished, "{label}");
+    // EndLed in the start cell, the map scoring its maximum.
+    assert!(
+        c2_success(&report, &scores),
+        "{label}:\n{}",
+        report.map_text
+    );
     assert_eq!(report.final_state, "Done", "{label}");
     assert_eq!(report.collisions, 0, "{label}");
-    let [x, y, _] = report.final_pose;
-    assert_eq!(
-        row_col(cell_of(x, y)),
-        report.start_cell,
-        "{label}: EndLed away from the start"
-    );
-    let max = scores.map_score_max.expect("the map is scored");
-    assert_eq!(scores.map_score, Some(max), "{label}:\n{}", report.map_text);
     assert!(position_max <= max_errors.0, "{label}");
     assert!(heading_max <= max_errors.1, "{label}");
     Figures {
@@ -124,15 +112,15 @@ fn summary(what: &str, runs: &[Figures]) {
 
 #[test]
 fn the_official_c5_lab_is_surveyed_by_the_beacons_on_five_seeds() {
-    let file = |name: &str| Some(ciberpath_testdata::path(&format!("labs/rmi-2122/{name}")));
-    let scenario = ScenarioFiles {
-        lab: file("C5-lab.xml"),
-        grid: file("C5-grid.xml"),
-        param: file("C5-config.xml"),
+    let dir = ciberpath_testdata::path("labs/rmi-2122");
+    let (lab, grid) = Challenge::C5.official_files(&dir);
+    let files = ScenarioFiles {
+        lab: Some(lab),
+        grid: Some(grid),
+        param: Some(dir.join("C5-config.xml")),
         ..ScenarioFiles::default()
-    }
-    .load()
-    .expect("the official C5 files load");
+    };
+    let scenario = files.load().expect("the official C5 files load");
     let runs: Vec<Figures> = (1..=5)
         .map(|seed| surveyed(&scenario, seed, OFFICIAL_MAX_ERRORS))
         .collect();
