@@ -17,7 +17,7 @@
 //! CiberRato tools ([`official_dir`]); they are read from there, never copied.
 use std::path::{Path, PathBuf};
 
-use ciberpath_maze::LabPlan;
+use ciberpath_maze::{Heading, LabPlan};
 use ciberpath_proto::Params;
 use ciberpath_sim::ScoringMode;
 
@@ -90,6 +90,18 @@ impl Challenge {
             Challenge::C1 | Challenge::C3 => None,
             Challenge::C2 => Some(MapReference::Mapping),
             Challenge::C4 | Challenge::C5 => Some(MapReference::Planning),
+        }
+    }
+
+    /// The start heading of its generated labs when `--heading` is not given: east (0°) where
+    /// the robot has no compass (C1, C5), as in the official grids (`Dir="0.0"`), since such an
+    /// agent cannot tell which way it faces and its map must be in the lab's frame; random
+    /// (one of 0, 90, 180, −90 per lab) where it has one.
+    pub fn default_heading(self) -> Heading {
+        if self.params().compass_sensor {
+            Heading::Random
+        } else {
+            Heading::Fixed(0.0)
         }
     }
 

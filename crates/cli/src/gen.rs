@@ -242,22 +242,30 @@ pub struct MazeArgs {
     #[arg(long, value_name = "CELLS", value_parser = between(1, MAX_DISTANCE),
           allow_negative_numbers = true)]
     pub min_distance: Option<usize>,
-    /// Start heading: random (one of 0, 90, 180, -90 per maze) or one of them for all.
-    #[arg(long, default_value = "random", value_parser = parse_heading, allow_hyphen_values = true)]
-    pub heading: Heading,
+    /// Start heading: random (one of 0, 90, 180, -90 per maze) or one of them for all
+    /// [default: random; 0 with --challenge c1 or c5, which have no compass].
+    #[arg(long, value_parser = parse_heading, allow_hyphen_values = true)]
+    pub heading: Option<Heading>,
 }
 
 impl MazeArgs {
-    /// The options for `count` mazes of set `seed`.
-    pub fn options(&self, seed: u64, count: usize) -> GenOptions {
+    /// The options for `count` mazes of set `seed`, the labs of `challenge` if one is given
+    /// (its [`Challenge::default_heading`] when `--heading` is not).
+    pub fn options(&self, seed: u64, count: usize, challenge: Option<Challenge>) -> GenOptions {
         GenOptions {
             seed,
             count,
             loops: self.loops.unwrap_or(DEFAULT_LOOPS),
             min_distance: self.min_distance.unwrap_or(MIN_TOKEN_DISTANCE),
-            heading: self.heading,
+            heading: self.heading.unwrap_or(default_heading(challenge)),
         }
     }
+}
+
+/// The start heading when none is given: random, or the challenge's
+/// ([`Challenge::default_heading`]).
+pub fn default_heading(challenge: Option<Challenge>) -> Heading {
+    challenge.map_or(Heading::Random, Challenge::default_heading)
 }
 
 /// `ciberpath gen`.
@@ -285,7 +293,7 @@ pub struct GenArgs {
 /// Runs `ciberpath gen`: writes the files, names both files of each maze on stderr and prints
 /// one line per maze ([`describe`]) on stdout.
 pub fn main(args: GenArgs) -> Result<(), CliError> {
-    let options = args.maze.options(args.seed, args.count);
+    let options = args.maze.options(args.seed, args.count, args.challenge);
     if let Some(challenge) = args.challenge {
         refuse_loop_flags(challenge, args.maze.loops, args.maze.min_distance)?;
     }
@@ -487,5 +495,41 @@ mod tests {
         assert_eq!(parse_heading("random"), Ok(Heading::Random));
         assert_eq!(parse_heading("-90"), Ok(Heading::Fixed(-90.0)));
         assert!(parse_heading("45").is_err());
+    }
+
+    #[test]
+    fn compass_less_challenges_face_east_unless_told() {
+        let args = |heading| MazeArgs {
+            loops: None,
+            min_distance: None,
+            heading,
+        };
+        for challenge in crate::challenge::ALL {
+            let compass = challenge.params().compass_sensor;
+            let expected = if compass {
+                Heading::Random
+            } else {
+                Heading::Fixed(0.0)
+            };
+            let options = args(None).options(1, 3, Some(challenge));
+            assert_eq!(options.heading, expected, "{challenge:?}");
+            assert_eq!(
+                !compass,
+                matches!(challenge, Challenge::C1 | Challenge::C5),
+                "{challenge:?}"
+            );
+            // An explicit heading wins.
+            let told = args(Some(Heading::Fixed(90.0))).options(1, 3, Some(challenge));
+            assert_eq!(told.heading, Heading::Fixed(90.0));
+            // The drawn headings of the labs follow.
+            let labs = generate_challenge(challenge, &options).expect("labs");
+            if !compass {
+                assert!(
+                    labs.iter().all(|lab| lab.heading_deg == 0.0),
+                    "{challenge:?}"
+                );
+            }
+        }
+        assert_eq!(args(None).options(1, 3, None).heading, Heading::Random);
     }
 }

@@ -72,7 +72,7 @@ pub struct BenchRunArgs {
           allow_negative_numbers = true)]
     pub min_distance: Option<usize>,
     /// With --generate: start heading, random (one of 0, 90, 180, -90 per maze) or one of them
-    /// for all [default: random].
+    /// for all [default: random; 0 with --challenge c1 or c5, which have no compass].
     #[arg(long, value_parser = gen::parse_heading, allow_hyphen_values = true)]
     pub heading: Option<Heading>,
     /// Parameters file (default: the effective defaults with SimTime 5000); its Lab= and Grid=
@@ -155,7 +155,7 @@ impl BenchRunArgs {
             count,
             loops: self.loops.unwrap_or(defaults.loops),
             min_distance: self.min_distance.unwrap_or(defaults.min_distance),
-            heading: self.heading.unwrap_or(defaults.heading),
+            heading: self.heading.unwrap_or(gen::default_heading(self.challenge)),
         }))
     }
 
@@ -336,6 +336,6 @@ mod tests {
         assert!(help("loops").contains(&format!("[default: {}]", defaults.loops)));
         assert!(help("min_distance").contains(&format!("[default: {}]", defaults.min_distance)));
         assert_eq!(defaults.heading, Heading::Random);
-        assert!(help("heading").contains("[default: random]"));
+        assert!(help("heading").contains("[default: random; 0 with --challenge c1 or c5"));
     }
 }

@@ -237,7 +237,8 @@ fn pct(r: Option<f64>) -> String {
 }
 
 /// The `k` worst runs: failures first, then runs with collisions, then non-optimal returns,
-/// then the highest `cycles / bound_cycles`; ties in run order.
+/// then, for challenge runs, the least [`challenge_merit`] and the most cycles, else the highest
+/// `cycles / bound_cycles`; ties in run order.
 pub fn worst(runs: &[BenchRun], k: usize) -> Vec<&BenchRun> {
     let mut sorted: Vec<&BenchRun> = runs.iter().collect();
     sorted.sort_by(|a, b| {
@@ -248,8 +249,13 @@ pub fn worst(runs: &[BenchRun], k: usize) -> Vec<&BenchRun> {
                 r.facts.return_optimal,
             )
         };
+        let merit = |r: &BenchRun| challenge_merit(r).unwrap_or(0.0);
+        let challenge_cycles =
+            |r: &BenchRun| r.report.contains_key("challenge").then_some(r.facts.cycles);
         key(a)
             .cmp(&key(b))
+            .then(merit(a).total_cmp(&merit(b)))
+            .then(challenge_cycles(b).cmp(&challenge_cycles(a)))
             .then(
                 b.ratio
                     .unwrap_or(f64::INFINITY)
@@ -259,6 +265,25 @@ pub fn worst(runs: &[BenchRun], k: usize) -> Vec<&BenchRun> {
     });
     sorted.truncate(k);
     sorted
+}
+
+/// How well a challenge run scored, higher is better: C1's lap points; else the map score as a
+/// share of its maximum plus the path score, each where the challenge scores it (a missing
+/// score counts 0). `None` for a Pathfinder run.
+fn challenge_merit(r: &BenchRun) -> Option<f64> {
+    let challenge = r.report.get("challenge")?.as_str()?;
+    let number = |name: &str| r.report.get(name).and_then(|v| v.as_f64());
+    if challenge == "c1" {
+        return Some(number("lap_points").unwrap_or(0.0));
+    }
+    let mut merit = 0.0;
+    if let Some(max) = number("map_score_max").filter(|max| *max > 0.0) {
+        merit += number("map_score").unwrap_or(0.0) / max;
+    }
+    if challenge != "c2" {
+        merit += number("path_score").unwrap_or(0.0);
+    }
+    Some(merit)
 }
 
 /// One line naming the worst runs and why.
@@ -490,6 +515,36 @@ mod tests {
             "{empty}"
         );
         assert!(empty.ends_with("| – | – | – | – |\n"), "{empty}");
+    }
+
+    #[test]
+    fn the_worst_successful_challenge_runs_are_the_lowest_scores_then_the_longest() {
+        let lap = |case: &str, points: i64| {
+            let report = serde_json::json!({"success": true, "cycles": 5000, "collisions": 0,
+                "return_optimal": false, "pose_error_max": null, "challenge": "c1",
+                "lap_points": points});
+            run(case, report, None)
+        };
+        let runs = [lap("a", 3220), lap("b", 3050), lap("c", 3140)];
+        let names = |runs: &[BenchRun]| -> Vec<String> {
+            worst(runs, 3).iter().map(|r| r.case.clone()).collect()
+        };
+        assert_eq!(names(&runs), ["b", "c", "a"]);
+        let map = |case: &str, score: f64, cycles: u32| {
+            let report = serde_json::json!({"success": score == 3110.0, "cycles": cycles,
+                "collisions": 0, "return_optimal": false, "pose_error_max": null, "challenge": "c2",
+                "map_score": score, "map_score_max": 3110.0});
+            run(case, report, None)
+        };
+        let runs = [
+            map("quick", 3110.0, 1500),
+            map("slow", 3110.0, 2500),
+            map("middle", 3110.0, 2000),
+        ];
+        assert_eq!(names(&runs), ["slow", "middle", "quick"]);
+        // A lower score among failures comes first too.
+        let runs = [map("near", 3100.0, 1500), map("far", 2000.0, 1500)];
+        assert_eq!(names(&runs), ["far", "near"]);
     }
 
     #[test]
