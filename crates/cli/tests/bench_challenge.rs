@@ -489,3 +489,42 @@ fn gen_challenge_labs_are_seeded_and_complete() {
     );
     assert_eq!(refused.status.code(), Some(2));
 }
+
+#[test]
+fn a_challenge_bench_does_not_name_each_servers_reference_file() {
+    let _one = addresses();
+    let dir = tempfile::tempdir().expect("dir");
+    let param = short(dir.path(), 40);
+    let json = dir.path().join("bench.json");
+    let out = ciberpath(
+        dir.path(),
+        &[
+            "bench",
+            "--json",
+            p(&json),
+            "--challenge",
+            "c2",
+            "--agent",
+            &copying_agent(None, None),
+            "--seeds",
+            "2",
+            "--param",
+            p(&param),
+            "--official-labs",
+            &shared("labs/rmi-2122"),
+        ],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).expect("a bench JSON")).expect("JSON");
+    // Both runs were scored against the mapping.out their server wrote…
+    let runs = report["runs"].as_array().expect("runs");
+    assert_eq!(runs.len(), 2);
+    assert!(
+        runs.iter().all(|r| r["map_score_max"] == 3110.0),
+        "{report}"
+    );
+    // …and the servers said nothing of it: the bench names only the files asked for.
+    assert!(!stderr.contains("mapping.out"), "{stderr}");
+    assert!(stderr.contains("wrote"), "the JSON is named: {stderr}");
+}

@@ -5,8 +5,8 @@
 //!   JSON); the runs of A and B with the same name are a pair. Runs only one file has are
 //!   counted and listed, never compared. A file that names one run twice is refused.
 //! * **Side by side**: successes, runs with collisions and collisions in all, over the pairs.
-//! * **Per metric** (cycles, cycles ÷ bound, and the official `map_score` / `path_score` and
-//!   `wall_s` when both files have them), over the pairs where both runs succeeded and both
+//! * **Per metric** (cycles, cycles ÷ bound, and the challenges' `lap_points` / `map_score` /
+//!   `path_score` and `wall_s` when both files have them), over the pairs where both runs succeeded and both
 //!   values are there: the median of B/A (the lower middle value of an even count, as the bench
 //!   summary's medians; pairs with A = 0 left out of the ratio), and how many pairs each file
 //!   wins (lower is better, except the scores) and how many are equal.
@@ -62,9 +62,10 @@ pub struct Run {
 pub type RunKey = (String, u64);
 
 /// A metric: its field, its name in the table, and whether higher is better.
-const METRICS: [(&str, &str, bool); 5] = [
+const METRICS: [(&str, &str, bool); 6] = [
     ("cycles", "cycles", false),
     ("ratio", "cycles ÷ bound", false),
+    ("lap_points", "lap points", true),
     ("map_score", "map score", true),
     ("path_score", "path score", true),
     ("wall_s", "wall seconds", false),
@@ -368,4 +369,48 @@ pub fn main(args: CompareArgs) -> Result<(), CliError> {
         crate::error::write_output(path, &bytes)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bench JSON of C1 runs: (case, seed, lap points).
+    fn c1_bench(runs: &[(&str, u64, i64)]) -> String {
+        let runs: Vec<Value> = runs
+            .iter()
+            .map(|(case, seed, points)| {
+                serde_json::json!({"case": case, "noise_seed": seed, "success": true,
+                    "cycles": 5000, "collisions": 0, "challenge": "c1", "lap_points": points})
+            })
+            .collect();
+        serde_json::json!({ "runs": runs }).to_string()
+    }
+
+    #[test]
+    fn lap_points_compare_higher_is_better() {
+        let a = runs_of(
+            &c1_bench(&[("C1", 1, 3150), ("C1", 2, 3180), ("C1", 3, 3200)]),
+            "a",
+        )
+        .expect("a");
+        let b = runs_of(
+            &c1_bench(&[("C1", 1, 3180), ("C1", 2, 3180), ("C1", 3, 3100)]),
+            "b",
+        )
+        .expect("b");
+        let c = compare(&a, &b);
+        let laps = c
+            .metrics
+            .iter()
+            .find(|m| m.metric == "lap_points")
+            .expect("a lap points metric");
+        assert_eq!(
+            (laps.pairs, laps.b_wins, laps.a_wins, laps.ties),
+            (3, 1, 1, 1)
+        );
+        // B/A: 3100/3200, 1, 3180/3150; the middle one is 1.
+        assert_eq!(laps.median_ratio, Some(1.0));
+        assert!(table(&c, "a", "b").contains("| lap points |"));
+    }
 }

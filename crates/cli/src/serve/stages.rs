@@ -330,7 +330,8 @@ impl Server {
         self.tell(&report::start_line(cause, &robots));
     }
 
-    /// Writes `mapping.out` / `planning.out` (named on stderr the first time each is written).
+    /// Writes `mapping.out` / `planning.out` (named on stderr the first time each is written,
+    /// unless the server is quiet: a bench's servers write one per run).
     pub(super) fn write_reference_files(&mut self) -> Result<(), CliError> {
         for (name, contents) in self.sim.take_reference_files() {
             let path = if self.config.output_dir == Path::new(".") {
@@ -339,7 +340,7 @@ impl Server {
                 self.config.output_dir.join(&name)
             };
             write_file(&path, contents.as_bytes())?;
-            if self.announced.insert(path.clone()) {
+            if self.announced.insert(path.clone()) && !self.config.quiet {
                 announce_written(&path);
             }
         }
