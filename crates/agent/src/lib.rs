@@ -33,4 +33,5 @@ pub mod perception;
 pub mod plan;
 pub mod scene;
 pub mod survey;
+pub mod tour;
 pub use agent::{Agent, AgentConfig, Assignment, Status};
