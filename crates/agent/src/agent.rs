@@ -26,10 +26,11 @@ use crate::decision::{Decider, Progress};
 use crate::estimate::{is_running, Estimate, Estimator, FilterParams};
 use crate::ir_model::Pose;
 use crate::lap::Lapper;
-use crate::map::{to_path_text, tour, GridMap};
+use crate::map::{to_path_text, tour, Cell, GridMap};
 use crate::mission::{Mission, MissionOptions, State};
 use crate::perception::{nearest_dir, perceive};
 use crate::plan::{cheapest_follow, commands_for, Intent};
+use crate::planning::Planning;
 
 /// Everything tunable about the agent, in one place.
 #[derive(Debug, Clone, PartialEq)]
@@ -50,9 +51,11 @@ pub struct AgentConfig {
     /// Lateral position σ (lab units) above which the robot slows down, to half speed at twice
     /// this.
     pub caution_from: f64,
-    /// What the agent plays: the Pathfinder mission, the control challenge's laps or the
-    /// mapping challenge's survey.
+    /// What the agent plays: the Pathfinder mission, the control challenge's laps, the
+    /// mapping challenge's survey or a planning challenge's tour.
     pub assignment: Assignment,
+    /// How many targets the lab has (the Reply's `NBeacons`), for the planning challenges.
+    pub targets: usize,
 }
 
 /// What the agent plays.
@@ -67,6 +70,12 @@ pub enum Assignment {
     /// The rmi-2122 mapping challenge C2: map every reachable cell, back to the start, EndLed
     /// ([`crate::survey`]).
     Survey,
+    /// The rmi-2122 planning challenge C3: find every target, prove the shortest closed tour
+    /// through them, back to the start, EndLed ([`crate::planning`], [`Planning::touring`]).
+    Tour,
+    /// The rmi-2122 challenges C4 and C5: C2's survey and C3's tour together
+    /// ([`Planning::surveying`]).
+    SurveyTour,
 }
 
 impl Default for AgentConfig {
@@ -80,6 +89,7 @@ impl Default for AgentConfig {
             use_gps: false,
             caution_from: 0.04,
             assignment: Assignment::Pathfinder,
+            targets: 0,
         }
     }
 }
@@ -140,10 +150,15 @@ impl Agent {
             angles,
             estimator: Estimator::new(config.filter.clone(), angles, config.use_gps),
             map: config.known_map.clone().unwrap_or_default(),
-            decider: if config.assignment == Assignment::Survey {
-                Decider::surveying(config.mission)
-            } else {
-                Decider::new(config.mission)
+            decider: match config.assignment {
+                Assignment::Survey => Decider::surveying(config.mission),
+                Assignment::Tour => {
+                    Decider::planning(config.mission, Planning::touring(config.targets))
+                }
+                Assignment::SurveyTour => {
+                    Decider::planning(config.mission, Planning::surveying(config.targets))
+                }
+                Assignment::Pathfinder | Assignment::Laps => Decider::new(config.mission),
             },
             commands: Vec::new(),
             sent: Wheels::STOP,
@@ -194,15 +209,28 @@ impl Agent {
         self.decider.progress().state == State::Done
     }
 
-    /// The map file text (27 × 55, `protocol.md` §4.3): the map only, as `mapping_score.awk`
-    /// scores it; the return path is in [`Agent::path_text`].
-    pub fn map_text(&self) -> String {
-        self.map.to_map_text()
+    /// The planning mission, when playing [`Assignment::Tour`] or [`Assignment::SurveyTour`].
+    pub fn planning(&self) -> Option<&Planning> {
+        self.decider.planning_mission()
     }
 
-    /// The path file text (`protocol.md` §4.5): start → token → start along the return path.
+    /// The map file text (27 × 55, `protocol.md` §4.3): the map only, as `mapping_score.awk`
+    /// scores it (in `planning.out`'s frame, with the target digits, for a planning
+    /// challenge); the return path is in [`Agent::path_text`].
+    pub fn map_text(&self) -> String {
+        match self.planning() {
+            Some(planning) => planning.map_text(&self.map),
+            None => self.map.to_map_text(),
+        }
+    }
+
+    /// The path file text (`protocol.md` §4.5): start → token → start along the return path,
+    /// or the closed tour through every target for a planning challenge.
     pub fn path_text(&self) -> String {
-        to_path_text(&tour(self.mission().return_path()))
+        match self.planning() {
+            Some(planning) => planning.path_text(&self.map),
+            None => to_path_text(&tour(self.mission().return_path())),
+        }
     }
 
     /// One cycle: Measures in, Actions out. See the module documentation.
@@ -227,9 +255,18 @@ impl Agent {
             measures,
             learn_walls,
         );
-        let update = self.map.update(&sighting);
+        let mut update = self.map.update(&sighting);
         if update.token_found.is_some() {
             self.token_found_cycle = Some(measures.time);
+        }
+        if let Some(planning) = self.decider.planning_mission_mut() {
+            // The ground sensor reads a target within 0.5 of its centre: the robot's cell is
+            // the target's. No stop on a target: the planning scores count no visit.
+            let cell = Cell::containing(estimate.pose.x, estimate.pose.y);
+            if let (Some(id), Some(cell)) = (measures.ground.filter(|&g| g >= 0), cell) {
+                planning.saw_target(id, cell);
+            }
+            update.token_found = None;
         }
         if let Some(mut lap) = self.lap.take() {
             let params = self.cautious_control(estimate.sigma_across);

@@ -19,7 +19,8 @@
 //! Every mission decision taken switches its LEDs and counts in the [`Progress`] figures.
 //!
 //! [`Decider::surveying`] asks the mapping mission of challenge C2 ([`Survey`]) instead of the
-//! Pathfinder [`Mission`], at the same three moments.
+//! Pathfinder [`Mission`], at the same three moments, and [`Decider::planning`] the mission of
+//! the planning challenges C3–C5 ([`Planning`]).
 use std::collections::BTreeMap;
 
 use ciberpath_proto::Leds;
@@ -29,6 +30,7 @@ use crate::map::{Cell, Dir, GridMap, MapUpdate};
 use crate::mission::{Decision, Led, Mission, MissionOptions, State};
 use crate::perception::nearest_dir;
 use crate::plan::{Intent, ARC_START_MARGIN, MIN_CORNER_RADIUS, UNVISITED_CORNER_RADIUS};
+use crate::planning::Planning;
 use crate::survey::Survey;
 
 /// How far before the end of a run (lab units) the next decision may be taken: room for an arc
@@ -62,6 +64,8 @@ pub struct Decider {
     mission: Mission,
     /// The mapping mission, asked instead of `mission` when present.
     survey: Option<Survey>,
+    /// The planning mission, asked instead of `mission` when present.
+    planning: Option<Planning>,
     /// The cell whose decision was tried on the approach and left for the arrival.
     declined: Option<Cell>,
     /// How often the robot turned to look at each unknown side of a cell.
@@ -76,6 +80,7 @@ impl Decider {
         Decider {
             mission: Mission::new(options),
             survey: None,
+            planning: None,
             declined: None,
             looks: BTreeMap::new(),
             leds: Leds::default(),
@@ -99,9 +104,28 @@ impl Decider {
         }
     }
 
+    /// At the start, with the mission of the planning challenges ([`Planning`]) instead of the
+    /// Pathfinder mission.
+    pub fn planning(options: MissionOptions, planning: Planning) -> Decider {
+        Decider {
+            planning: Some(planning),
+            ..Decider::new(options)
+        }
+    }
+
     /// The mission.
     pub fn mission(&self) -> &Mission {
         &self.mission
+    }
+
+    /// The planning mission, when it is the one asked.
+    pub fn planning_mission(&self) -> Option<&Planning> {
+        self.planning.as_ref()
+    }
+
+    /// The planning mission, to tell it the targets seen.
+    pub fn planning_mission_mut(&mut self) -> Option<&mut Planning> {
+        self.planning.as_mut()
     }
 
     /// The LEDs the decisions taken have switched.
@@ -148,9 +172,10 @@ impl Decider {
         }
         let token_seen = map.token() == Some(robot);
         let heading = nearest_dir(pose.theta);
-        let decision = match &mut self.survey {
-            Some(survey) => survey.decide(map, robot, heading),
-            None => self.mission.decide(map, robot, heading, token_seen),
+        let decision = match (&mut self.survey, &mut self.planning) {
+            (Some(survey), _) => survey.decide(map, robot, heading),
+            (None, Some(planning)) => planning.decide(map, robot, heading),
+            (None, None) => self.mission.decide(map, robot, heading, token_seen),
         };
         Some(self.take(decision, time))
     }
@@ -181,10 +206,16 @@ impl Decider {
         let dir = nearest_dir(heading);
         let token_seen = map.token() == Some(end);
         let (mut trial, mut survey) = (self.mission.clone(), self.survey.clone());
-        let state = survey.as_ref().map_or(self.mission.state(), Survey::state);
-        let decision = match &mut survey {
-            Some(survey) => survey.decide(map, end, dir),
-            None => trial.decide(map, end, dir, token_seen),
+        let mut planning = self.planning.clone();
+        let state = match (&survey, &planning) {
+            (Some(survey), _) => survey.state(),
+            (None, Some(planning)) => planning.state(),
+            (None, None) => self.mission.state(),
+        };
+        let decision = match (&mut survey, &mut planning) {
+            (Some(survey), _) => survey.decide(map, end, dir),
+            (None, Some(planning)) => planning.decide(map, end, dir),
+            (None, None) => trial.decide(map, end, dir, token_seen),
         };
         let blind = !map.is_visited(end) && decision.state != state;
         if !decision.leds.is_empty() || blind {
@@ -193,10 +224,10 @@ impl Decider {
         let next = decision.path.get(1).and_then(|&cell| end.dir_to(cell));
         let quarter = next.is_some_and(|next| next == dir.left() || next == dir.right());
         if next == Some(dir) {
-            (self.mission, self.survey) = (trial, survey);
+            (self.mission, self.survey, self.planning) = (trial, survey, planning);
             Some(self.take(decision, time))
         } else if quarter && remaining - ARC_START_MARGIN >= MIN_CORNER_RADIUS {
-            (self.mission, self.survey) = (trial, survey);
+            (self.mission, self.survey, self.planning) = (trial, survey, planning);
             let Intent::Follow(path) = self.take(decision, time) else {
                 return None;
             };

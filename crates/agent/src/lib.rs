@@ -31,6 +31,7 @@ pub mod map;
 pub mod mission;
 pub mod perception;
 pub mod plan;
+pub mod planning;
 pub mod scene;
 pub mod survey;
 pub mod tour;

@@ -121,8 +121,9 @@ struct AgentArgs {
           value_parser = ciberpath::agent_cmd::parse_cell)]
     target: Option<LabCell>,
     /// Challenge: 1 map known (-m), 2 unknown map with GPS, 3 no GPS; with --assignment
-    /// rmi2122: 1 the C1 control loop, 2 the C2 mapping (C3–C5 not yet).
-    #[arg(short = 'c', long, value_enum, value_name = "1|2|3",
+    /// rmi2122: 1 the C1 control loop, 2 the C2 mapping, 3 the C3 tour, 4 the C4 map and tour
+    /// (C5 not yet).
+    #[arg(short = 'c', long, value_enum, value_name = "1|2|3|4",
           default_value_t = AgentOptions::default().challenge)]
     challenge: Challenge,
     #[command(flatten)]
@@ -197,10 +198,12 @@ struct RunArgs {
     /// Write the run's recording (for `ciberpath render`) here: .json.
     #[arg(long, value_name = "FILE")]
     record: Option<PathBuf>,
-    /// Play this rmi-2122 challenge instead of the Pathfinder (c1 and c2 so far): its scoring
+    /// Play this rmi-2122 challenge instead of the Pathfinder (c1 to c4 so far): its scoring
     /// mode and parameters (a --param file is read over them), its official lab when no --lab is
     /// given (in --official-labs DIR, else the shared rmi-2122 folder); at c1 the agent learns
-    /// the loop and laps it, at c2 it maps the maze (GPS on) and lights EndLed at the start.
+    /// the loop and laps it, at c2 it maps the maze (GPS on) and lights EndLed at the start, at
+    /// c3 it finds the targets (GPS on) and proves the shortest closed tour, at c4 it does both
+    /// without the GPS.
     #[arg(long, value_enum, value_name = "c1..c5")]
     challenge: Option<ciberpath::args::Challenge>,
     /// With --challenge: the rmi-2122 folder of the official labs.
@@ -410,15 +413,16 @@ fn checked_load(
     files.load()
 }
 
-/// `run --challenge`: C1 or C2 in process (our agent plays no other rmi-2122 challenge yet), the
-/// summary (or JSON with `challenge`, C1's `lap_points` or C2's `map_score` and
-/// `map_score_max`, and the challenge's `success`) printed, then the agent's
-/// files written. Pictures and recordings are not made for a challenge run yet.
+/// `run --challenge`: C1–C4 in process (our agent plays no other rmi-2122 challenge yet), the
+/// summary (or JSON with `challenge`, C1's `lap_points`, C2's and C4's `map_score` and
+/// `map_score_max`, C3's and C4's `path_score`, `targets` and `targets_visited`, and the
+/// challenge's `success`) printed, then the agent's files written. Pictures and recordings are
+/// not made for a challenge run yet.
 fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result<(), CliError> {
     use ciberpath::args::Challenge as Rmi;
-    if !matches!(challenge, Rmi::C1 | Rmi::C2) {
+    if challenge == Rmi::C5 {
         return Err(CliError::Usage(format!(
-            "run --challenge {}: our agent plays C1 and C2 only so far ({} is not yet played)",
+            "run --challenge {}: our agent plays C1 to C4 only so far ({} is not yet played)",
             challenge.name(),
             challenge.official_stem()
         )));
@@ -454,7 +458,7 @@ fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result
         }
         None => challenge.params(),
     };
-    let config = ciberpath::run::challenge_config(challenge, &scenario.params)
+    let config = ciberpath::run::challenge_config(challenge, &scenario)
         .ok_or_else(|| CliError::Internal("a challenge without a configuration".into()))?;
     let report = ciberpath::run::run_scored(
         &scenario,
@@ -466,21 +470,34 @@ fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result
     )?;
     let mapping =
         (challenge == Rmi::C2).then(|| ciberpath::run::c2_scores(&scenario, args.pos, &report));
-    let success = match &mapping {
-        Some(scores) => ciberpath::run::c2_success(&report, scores),
-        None => ciberpath::run::c1_success(&report),
+    let planning = challenge
+        .scores_path()
+        .then(|| ciberpath::run::planning_scores(challenge, &scenario, args.pos, &report));
+    let success = match (&mapping, &planning) {
+        (Some(scores), _) => ciberpath::run::c2_success(&report, scores),
+        (None, Some(scores)) => ciberpath::run::planning_success(challenge, &report, scores),
+        (None, None) => ciberpath::run::c1_success(&report),
     };
     if args.json {
         let mut value =
             serde_json::to_value(&report).map_err(|e| CliError::encoding("the report", e))?;
         if let Some(object) = value.as_object_mut() {
             object.insert("challenge".into(), challenge.name().into());
-            match &mapping {
-                Some(scores) => {
+            match (&mapping, &planning) {
+                (Some(scores), _) => {
                     object.insert("map_score".into(), scores.map_score.into());
                     object.insert("map_score_max".into(), scores.map_score_max.into());
                 }
-                None => {
+                (None, Some(scores)) => {
+                    object.insert("map_score".into(), scores.map_score.into());
+                    object.insert("map_score_max".into(), scores.map_score_max.into());
+                    object.insert("path_score".into(), scores.path_score.into());
+                    let targets = scenario.lab.targets.len();
+                    object.insert("targets".into(), targets.into());
+                    object.insert("targets_visited".into(), report.targets_visited.into());
+                    object.insert("all_targets_cycle".into(), report.all_targets_cycle.into());
+                }
+                (None, None) => {
                     object.insert("lap_points".into(), report.score.into());
                 }
             }
@@ -488,9 +505,10 @@ fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result
         }
         ciberpath::out::line(&value.to_string())?;
     } else {
-        let line = match &mapping {
-            Some(scores) => ciberpath::run::c2_summary(&report, scores),
-            None => ciberpath::run::c1_summary(&report),
+        let line = match (&mapping, &planning) {
+            (Some(scores), _) => ciberpath::run::c2_summary(&report, scores),
+            (None, Some(scores)) => ciberpath::run::planning_summary(challenge, &report, scores),
+            (None, None) => ciberpath::run::c1_summary(&report),
         };
         ciberpath::out::line(&line)?;
     }

@@ -6,7 +6,7 @@
 //! go to [`Agent::tick`], its Actions go back to the simulator, one cycle each. The agent never
 //! sees the simulator's state; only this harness does, to grade the run.
 use ciberpath_agent::{Agent, AgentConfig, Assignment};
-use ciberpath_proto::{GridPosition, Params, Registration, RequestedId, RobotRegistration};
+use ciberpath_proto::{GridPosition, Registration, RequestedId, RobotRegistration};
 use ciberpath_sim::{ScoringMode, SimOptions, SimState, Simulator};
 use serde::Serialize;
 
@@ -82,6 +82,13 @@ pub struct RunReport {
     /// The path file text written by the agent.
     #[serde(skip)]
     pub path_text: String,
+    /// How many of the lab's targets the true pose entered (the judge's, for the planning
+    /// challenges).
+    #[serde(skip)]
+    pub targets_visited: usize,
+    /// The first cycle at which every target had been entered.
+    #[serde(skip)]
+    pub all_targets_cycle: Option<u32>,
 }
 
 impl RunReport {
@@ -301,6 +308,7 @@ pub fn run_scored(
         && status.progress.returning_cycle.is_some();
     let return_optimal = judge.is_optimal(success, &return_path_cells);
     let cycles = end_cycle.unwrap_or(sim.time());
+    let (targets_visited, all_targets_cycle) = judge.targets_entered();
     Ok(RunReport {
         lab: scenario.lab_source.clone(),
         seed,
@@ -337,6 +345,8 @@ pub fn run_scored(
         efficiency: judge.efficiency(cycles),
         map_text: agent.map_text(),
         path_text: agent.path_text(),
+        targets_visited,
+        all_targets_cycle,
     })
 }
 
@@ -363,20 +373,98 @@ pub fn c1_summary(report: &RunReport) -> String {
     )
 }
 
-/// Our agent's configuration for an rmi-2122 challenge run with `params`: C1 laps
-/// ([`Assignment::Laps`]), C2 maps with the GPS ([`Assignment::Survey`]); `None` for a challenge
-/// it does not play yet.
-pub fn challenge_config(challenge: Challenge, params: &Params) -> Option<AgentConfig> {
+/// Our agent's configuration for an rmi-2122 challenge run of `scenario` (its parameters, and
+/// its number of beacons as the Reply's `NBeacons` would say): C1 laps ([`Assignment::Laps`]),
+/// C2 maps with the GPS ([`Assignment::Survey`]), C3 tours with the GPS ([`Assignment::Tour`]),
+/// C4 maps and tours without ([`Assignment::SurveyTour`]); `None` for a challenge it does not
+/// play yet.
+pub fn challenge_config(challenge: Challenge, scenario: &Scenario) -> Option<AgentConfig> {
     let assignment = match challenge {
         Challenge::C1 => Assignment::Laps,
         Challenge::C2 => Assignment::Survey,
-        Challenge::C3 | Challenge::C4 | Challenge::C5 => return None,
+        Challenge::C3 => Assignment::Tour,
+        Challenge::C4 => Assignment::SurveyTour,
+        Challenge::C5 => return None,
     };
     Some(AgentConfig {
         assignment,
-        use_gps: challenge == Challenge::C2,
-        ..AgentConfig::from_params(params)
+        use_gps: matches!(challenge, Challenge::C2 | Challenge::C3),
+        targets: scenario.lab.beacons.len(),
+        ..AgentConfig::from_params(&scenario.params)
     })
+}
+
+/// The judge's scores of a run of our agent at a planning challenge (C3: the `.path`; C4: the
+/// `.map` and the `.path`, both against the `planning.out` of the lab and start,
+/// [`challenge_scores`]).
+pub fn planning_scores(
+    challenge: Challenge,
+    scenario: &Scenario,
+    position: u32,
+    report: &RunReport,
+) -> ChallengeScores {
+    let start = start_position(scenario, position).map_or((0.0, 0.0), |p| (p.x, p.y));
+    challenge_scores(
+        challenge,
+        &scenario.lab,
+        start,
+        scenario.compat,
+        Some(&report.map_text),
+        Some(&report.path_text),
+    )
+}
+
+/// Whether a run of our agent at a planning challenge solved it in full: EndLed lit in the start
+/// cell, every target entered, the path scoring 1 and (C4, C5) the map its maximum.
+pub fn planning_success(
+    challenge: Challenge,
+    report: &RunReport,
+    scores: &ChallengeScores,
+) -> bool {
+    let [x, y, _] = report.final_pose;
+    let map_perfect = scores.map_score.is_some() && scores.map_score == scores.map_score_max;
+    report.end_reason == EndReason::Finished
+        && row_col(cell_of(x, y)) == report.start_cell
+        && report.all_targets_cycle.is_some()
+        && scores.path_score == Some(1.0)
+        && (challenge.map_reference().is_none() || map_perfect)
+}
+
+/// The one line `run --challenge c3|c4` prints for people: the path score (and C4's map score
+/// of the most), the targets entered, collisions, cycles, and where EndLed was lit.
+pub fn planning_summary(
+    challenge: Challenge,
+    report: &RunReport,
+    scores: &ChallengeScores,
+) -> String {
+    let score = |s: Option<f64>| s.map_or_else(|| human::ABSENT.to_string(), |s| s.to_string());
+    let map = match challenge.map_reference() {
+        Some(_) => format!(
+            "map score {} of {}, ",
+            score(scores.map_score),
+            score(scores.map_score_max)
+        ),
+        None => String::new(),
+    };
+    format!(
+        "{}: {} path score {}, {map}{} target{} entered, {} collision{}, {} cycles, {}",
+        if planning_success(challenge, report, scores) {
+            "done"
+        } else {
+            "failed"
+        },
+        challenge.official_stem(),
+        score(scores.path_score),
+        report.targets_visited,
+        if report.targets_visited == 1 { "" } else { "s" },
+        report.collisions,
+        if report.collisions == 1 { "" } else { "s" },
+        report.cycles,
+        match report.end_led_cycle {
+            Some(cycle) => format!("EndLed lit at cycle {cycle}"),
+            None => "EndLed never lit".to_string(),
+        }
+    )
 }
 
 /// The judge's map score of a run of our agent at the mapping challenge C2 (its `.map` against
@@ -496,6 +584,8 @@ mod tests {
             efficiency: Efficiency::default(),
             map_text: String::new(),
             path_text: String::new(),
+            targets_visited: 0,
+            all_targets_cycle: None,
         }
     }
 

@@ -51,8 +51,10 @@
 //! challenge 1 only; anything else is a usage error (exit code 2). With `--assignment rmi2122`,
 //! `-c` numbers the rmi-2122 challenges: 1 = C1, the control loop (learnt and lapped until the
 //! simulator ends the run, which is then the success; EndLed is never lit); 2 = C2, the mapping
-//! (the whole maze mapped with the GPS, back to the start, EndLed: the success); 3–5 are not
-//! played yet (exit code 2).
+//! (the whole maze mapped with the GPS, back to the start, EndLed: the success); 3 = C3, the tour
+//! (every target found with the GPS, the shortest closed tour proven, back to the start, EndLed:
+//! the success); 4 = C4, C2's map and C3's tour without the GPS (the compass only); 5 is not
+//! played yet (exit code 2). The Reply's `NBeacons` tells C3 and C4 how many targets there are.
 use std::time::Duration;
 
 use ciberpath_agent::estimate::FilterParams;
@@ -100,8 +102,10 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
     let cycle = Duration::from_millis(u64::from(params.params.cycle_time));
     let silence = options.silence.max(cycle * 4);
     let mut config = prepared.config.clone();
-    // The filter's noises are the simulator's, from the Reply's parameters.
+    // The filter's noises are the simulator's, from the Reply's parameters, and so is the number
+    // of targets a planning challenge looks for.
     config.filter = FilterParams::from_params(&params.params);
+    config.targets = params.n_beacons as usize;
     let mut agent = Agent::new(config);
     let progress = Progress::on_terminal(params.params.sim_time);
 
@@ -182,6 +186,23 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
                 "some walls left unknown"
             }
         ),
+        Ending::EndLed if agent.planning().is_some() => {
+            let planning = agent.planning();
+            let found = planning.map_or(0, |p| p.targets().iter().flatten().count());
+            let all = planning.map_or(0, |p| p.targets().len());
+            format!(
+                "success: {} toured ({found} of {all} targets found, the tour of {} {}), EndLed at cycle {time}",
+                if options.challenge == Challenge::TourMapping { "C4 mapped and" } else { "C3" },
+                planning
+                    .and_then(|p| p.tour())
+                    .map_or(0, |t| t.length),
+                if planning.and_then(|p| p.proven_tour(agent.map())).is_some() {
+                    "proven shortest"
+                } else {
+                    "not proven shortest"
+                }
+            )
+        }
         Ending::EndLed => format!("EndLed at cycle {time}"),
         Ending::RunEnded => format!(
             "mission failed: the simulator at {} ended the run at cycle {time} without EndLed \

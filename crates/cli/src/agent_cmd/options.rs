@@ -22,21 +22,21 @@ pub enum Assignment {
     #[default]
     #[value(name = "pathfinder")]
     Pathfinder,
-    /// The rmi-2122 challenges C1–C5 (`protocol.md` §3.4); this agent plays C1 and C2 so far.
+    /// The rmi-2122 challenges C1–C5 (`protocol.md` §3.4); this agent plays C1 to C4 so far.
     #[value(name = "rmi2122")]
     Rmi2122,
 }
 
 /// The message for `-c number` of the rmi-2122 assignment when this agent does not play it yet
-/// (`None` for C1 and C2, which it plays).
+/// (`None` for C1 to C4, which it plays).
 pub fn rmi2122_not_yet(number: u32) -> Option<String> {
     match number {
-        1 | 2 => None,
-        3..=5 => Some(format!(
-            "--assignment rmi2122 -c {number}: challenge C{number} is not yet played by this agent; it plays C1 (-c 1, the control loop) and C2 (-c 2, the mapping)"
+        1..=4 => None,
+        5 => Some(format!(
+            "--assignment rmi2122 -c {number}: challenge C{number} is not yet played by this agent; it plays C1 (-c 1, the control loop), C2 (-c 2, the mapping), C3 (-c 3, the tour) and C4 (-c 4, the map and the tour)"
         )),
         _ => Some(format!(
-            "--assignment rmi2122 -c {number}: the rmi-2122 challenges are 1 to 5, and this agent plays C1 (-c 1) and C2 (-c 2) so far"
+            "--assignment rmi2122 -c {number}: the rmi-2122 challenges are 1 to 5, and this agent plays C1 (-c 1) to C4 (-c 4) so far"
         )),
     }
 }
@@ -53,6 +53,12 @@ pub enum Challenge {
     /// 3: the map is unknown; no GPS.
     #[value(name = "3", help = "map unknown, no GPS")]
     NoGps,
+    /// 4: rmi-2122 only (`--assignment rmi2122 -c 4`), parsed as [`Challenge::TourMapping`].
+    #[value(
+        name = "4",
+        help = "rmi2122 only: C4, the map and the tour without GPS"
+    )]
+    Four,
     /// rmi-2122 C1 (`--assignment rmi2122 -c 1`): learn the closed loop and lap it until the
     /// end, never EndLed ([`ciberpath_agent::lap`]).
     #[value(skip)]
@@ -61,31 +67,44 @@ pub enum Challenge {
     /// start, EndLed ([`ciberpath_agent::survey`]).
     #[value(skip)]
     Mapping,
+    /// rmi-2122 C3 (`--assignment rmi2122 -c 3`): find every target with the GPS, prove the
+    /// shortest closed tour, back to the start, EndLed ([`ciberpath_agent::planning`]).
+    #[value(skip)]
+    Touring,
+    /// rmi-2122 C4 (`--assignment rmi2122 -c 4`): C2's mapping and C3's tour without the GPS,
+    /// with the compass ([`ciberpath_agent::planning`]).
+    #[value(skip)]
+    TourMapping,
 }
 
 impl Challenge {
-    /// The challenge `-c` names for `assignment`, from what clap parsed (`1|2|3`); the rmi-2122
-    /// challenges this agent does not play yet are bad input ([`rmi2122_not_yet`]).
+    /// The challenge `-c` names for `assignment`, from what clap parsed (`1|2|3|4`); `-c 4` is
+    /// rmi-2122's only (the Pathfinder challenges are 1 to 3).
     pub fn of(assignment: Assignment, parsed: Challenge) -> Result<Challenge, CliError> {
         match (assignment, parsed) {
+            (Assignment::Pathfinder, Challenge::Four) => Err(CliError::Usage(
+                "-c 4: the Pathfinder challenges are 1 to 3; -c 4 is rmi-2122's C4 (--assignment rmi2122 -c 4)".into(),
+            )),
             (Assignment::Pathfinder, parsed) => Ok(parsed),
             (Assignment::Rmi2122, Challenge::KnownMap | Challenge::Control) => {
                 Ok(Challenge::Control)
             }
             (Assignment::Rmi2122, Challenge::Gps | Challenge::Mapping) => Ok(Challenge::Mapping),
-            (Assignment::Rmi2122, Challenge::NoGps) => Err(not_yet(3)),
+            (Assignment::Rmi2122, Challenge::NoGps | Challenge::Touring) => Ok(Challenge::Touring),
+            (Assignment::Rmi2122, Challenge::Four | Challenge::TourMapping) => {
+                Ok(Challenge::TourMapping)
+            }
         }
     }
-}
-
-fn not_yet(number: u32) -> CliError {
-    CliError::Usage(rmi2122_not_yet(number).unwrap_or_default())
 }
 
 impl Challenge {
     /// Whether the GPS is fused when the Measures carry it.
     pub fn uses_gps(self) -> bool {
-        !matches!(self, Challenge::NoGps | Challenge::Control)
+        !matches!(
+            self,
+            Challenge::NoGps | Challenge::Control | Challenge::Four | Challenge::TourMapping
+        )
     }
 }
 
@@ -262,6 +281,12 @@ pub(super) fn prepare(options: &AgentOptions) -> Result<Prepared, CliError> {
     if options.challenge == Challenge::Mapping {
         config.assignment = ciberpath_agent::Assignment::Survey;
     }
+    if options.challenge == Challenge::Touring {
+        config.assignment = ciberpath_agent::Assignment::Tour;
+    }
+    if options.challenge == Challenge::TourMapping {
+        config.assignment = ciberpath_agent::Assignment::SurveyTour;
+    }
     if options.name.is_empty() {
         return Err(CliError::Usage("-r: the robot name is empty".into()));
     }
@@ -310,7 +335,7 @@ mod tests {
     }
 
     #[test]
-    fn rmi2122_c1_laps_c2_maps_and_the_other_rmi2122_challenges_are_not_yet_played() {
+    fn rmi2122_c1_laps_c2_maps_c3_and_c4_tour_and_c5_is_not_yet_played() {
         let c1 = Challenge::of(Assignment::Rmi2122, Challenge::KnownMap).expect("c1");
         assert_eq!(c1, Challenge::Control);
         let options = AgentOptions {
@@ -337,12 +362,38 @@ mod tests {
         );
         assert!(prepared.config.use_gps);
         assert_eq!(rmi2122_not_yet(2), None);
-        let err = Challenge::of(Assignment::Rmi2122, Challenge::NoGps).expect_err("not yet");
-        assert_eq!(err.exit_code(), 2);
-        assert!(err.to_string().contains("-c 3") && err.to_string().contains("not yet"));
-        for n in [4, 5] {
-            assert!(rmi2122_not_yet(n).is_some_and(|m| m.contains("not yet")));
+        // C3 (-c 3) tours with the GPS, C4 (-c 4) maps and tours without.
+        for (parsed, challenge, assignment, gps) in [
+            (
+                Challenge::NoGps,
+                Challenge::Touring,
+                ciberpath_agent::Assignment::Tour,
+                true,
+            ),
+            (
+                Challenge::Four,
+                Challenge::TourMapping,
+                ciberpath_agent::Assignment::SurveyTour,
+                false,
+            ),
+        ] {
+            let of = Challenge::of(Assignment::Rmi2122, parsed).expect("c3, c4");
+            assert_eq!(of, challenge);
+            let options = AgentOptions {
+                challenge: of,
+                ..AgentOptions::default()
+            };
+            let prepared = prepare(&options).expect("rmi-2122 c3, c4");
+            assert_eq!(prepared.config.assignment, assignment);
+            assert_eq!(prepared.config.use_gps, gps);
         }
+        let err = Challenge::of(Assignment::Pathfinder, Challenge::Four).expect_err("no -c 4");
+        assert_eq!(err.exit_code(), 2);
+        assert!(err.to_string().contains("-c 4"), "{err}");
+        for n in [3, 4] {
+            assert_eq!(rmi2122_not_yet(n), None);
+        }
+        assert!(rmi2122_not_yet(5).is_some_and(|m| m.contains("not yet")));
         assert_eq!(rmi2122_not_yet(1), None);
         assert_eq!(
             Challenge::of(Assignment::Pathfinder, Challenge::Gps).expect("pathfinder"),

@@ -72,7 +72,15 @@ impl AgentSummary {
     /// 1724 (token found at cycle 602, path proven at 1203, ReturningLed at 1290)`; for a failure
     /// the [`message`](AgentSummary::message).
     pub fn final_line(&self) -> String {
-        if !self.success || matches!(self.challenge, Challenge::Control | Challenge::Mapping) {
+        if !self.success
+            || matches!(
+                self.challenge,
+                Challenge::Control
+                    | Challenge::Mapping
+                    | Challenge::Touring
+                    | Challenge::TourMapping
+            )
+        {
             return format!("ciberpath agent: {}", self.message);
         }
         format!(

@@ -101,7 +101,7 @@ fn run_ours(
     challenge: Option<crate::args::Challenge>,
 ) -> Result<RunReport, CliError> {
     if let Some(challenge) = challenge {
-        let config = crate::run::challenge_config(challenge, &case.scenario.params)
+        let config = crate::run::challenge_config(challenge, &case.scenario)
             .ok_or_else(|| CliError::Internal("a challenge without a configuration".into()))?;
         let scoring = challenge.scoring();
         return run_scored(&case.scenario, seed, case.position, config, scoring, |_| {});

@@ -127,9 +127,9 @@ impl BenchRun {
     ) -> Result<BenchRun, CliError> {
         let mut object = object_of(report, case)?;
         if let Some(challenge) = challenge {
-            // C1 scores no file; C2 the map ([`crate::run::c2_scores`]); neither the path.
+            // C1 scores no file; C2 the map ([`crate::run::c2_scores`]); C3 the path, C4 both
+            // ([`crate::run::planning_scores`]).
             object.extend(our_challenge_fields(challenge, report, case));
-            object.insert("path_score".into(), Value::Null);
             return BenchRun::of_report(object, case, noise_seed, bound)
                 .map_err(|e| encode(case, &e));
         }
@@ -233,21 +233,33 @@ pub fn challenge_fields(
     fields
 }
 
-/// The fields [`challenge_fields`] adds, for a run of our agent in process (it plays C1, which
-/// scores no file, and C2, which scores the map; `path_score` is `null` beside these):
-/// `success` is C1's (SimTime reached without EndLed, a positive score) or C2's
-/// ([`crate::run::c2_success`]), `lap_points` the simulator's mode-1 score at C1, `map_score`
-/// and `map_score_max` the judge's at C2; what only the judge of an external run records (`targets_visited`,
-/// `all_targets_cycle`) is `null`.
+/// The fields [`challenge_fields`] adds, and `map_score` and `path_score`, for a run of our
+/// agent in process (it plays C1, which scores no file, C2, which scores the map, C3, which
+/// scores the path, and C4, which scores both): `success` is C1's (SimTime reached without
+/// EndLed, a positive score), C2's ([`crate::run::c2_success`]) or C3's and C4's
+/// ([`crate::run::planning_success`]), `lap_points` the simulator's mode-1 score at C1,
+/// `map_score`, `map_score_max` and `path_score` the judge's where the challenge scores them
+/// (else `null`); `targets_visited` and `all_targets_cycle` are the judge's at C3 and C4, `null`
+/// at C1 and C2.
 pub fn our_challenge_fields(
     challenge: Challenge,
     report: &RunReport,
     case: &Case,
 ) -> Map<String, Value> {
     let c1 = challenge == Challenge::C1;
-    let mapping = (challenge == Challenge::C2)
-        .then(|| crate::run::c2_scores(&case.scenario, case.position, report));
+    let planning = challenge.scores_path();
+    let mapping = match challenge {
+        Challenge::C2 => Some(crate::run::c2_scores(&case.scenario, case.position, report)),
+        _ if planning => Some(crate::run::planning_scores(
+            challenge,
+            &case.scenario,
+            case.position,
+            report,
+        )),
+        _ => None,
+    };
     let success = match &mapping {
+        Some(scores) if planning => crate::run::planning_success(challenge, report, scores),
         Some(scores) => crate::run::c2_success(report, scores),
         None => c1 && crate::run::c1_success(report),
     };
@@ -260,9 +272,20 @@ pub fn our_challenge_fields(
         "map_score_max".into(),
         mapping.and_then(|s| s.map_score_max).into(),
     );
+    fields.insert(
+        "path_score".into(),
+        mapping.and_then(|s| s.path_score).into(),
+    );
     fields.insert("targets".into(), case.scenario.lab.targets.len().into());
-    fields.insert("targets_visited".into(), Value::Null);
-    fields.insert("all_targets_cycle".into(), Value::Null);
+    let (visited, all_cycle) = match planning {
+        true => (
+            report.targets_visited.into(),
+            report.all_targets_cycle.into(),
+        ),
+        false => (Value::Null, Value::Null),
+    };
+    fields.insert("targets_visited".into(), visited);
+    fields.insert("all_targets_cycle".into(), all_cycle);
     fields
 }
 

@@ -296,6 +296,17 @@ impl Judge {
         }
     }
 
+    /// How many of the lab's targets the robot has entered, and the first cycle at which it had
+    /// entered them all ([`Verdict::targets_visited`], [`Verdict::all_targets_cycle`]).
+    pub fn targets_entered(&self) -> (usize, Option<u32>) {
+        (
+            self.target_cycles.iter().flatten().count(),
+            self.target_cycles
+                .iter()
+                .try_fold(0, |last, first| first.map(|c| c.max(last))),
+        )
+    }
+
     /// Cell-to-cell transitions so far.
     pub fn cells_moved(&self) -> u32 {
         self.trajectory.len().saturating_sub(1) as u32
@@ -369,6 +380,7 @@ impl Judge {
             && returning_cycle.is_some();
         let return_path_cells = self.return_path(returning_cycle);
         let cycles = end_led_cycle.unwrap_or(last_cycle);
+        let (targets_visited, all_targets_cycle) = self.targets_entered();
         Verdict {
             success,
             cycles,
@@ -386,11 +398,8 @@ impl Judge {
             distance: outcome.map_or(0.0, |o| o.distance),
             final_pose,
             efficiency: self.efficiency(cycles),
-            targets_visited: self.target_cycles.iter().flatten().count(),
-            all_targets_cycle: self
-                .target_cycles
-                .iter()
-                .try_fold(0, |last, first| first.map(|c| c.max(last))),
+            targets_visited,
+            all_targets_cycle,
             back_at_start: final_cell == self.start_cell,
         }
     }
