@@ -21,7 +21,12 @@
 //!   up on, as in [`Survey`]: a cell where the mission is asked while a side is still Unknown,
 //!   after the decision stage has looked at it):
 //!   * while a target is missing: the known-free cells not visited, and (C3) the known-free
-//!     cells with an Unknown side, through which the maze grows;
+//!     cells with an Unknown side, through which the maze grows. At C3 the Pathfinder's search
+//!     for its token chooses among them ([`next_target`]: an unknown neighbour first, closed
+//!     pockets first, away from the start, as a depth-first search; else the nearest), unless it
+//!     leads to a cell given up on: over the official C3 lab and 30 generated C3 labs it takes
+//!     1860 and a median of 1951 cycles where the least [`cost`] alone takes 2395 and 2058,
+//!     since the nearest goal often leaves a branch unfinished to come back to;
 //!   * once every target is known (C4: and the survey is over): the known-free cells beside an
 //!     Unknown wall of the optimistic tour (the shortest with unknown walls open), until it is
 //!     as long as the pessimistic one — then the tour is proven ([`Planning::proven_tour`]).
@@ -38,7 +43,7 @@ use std::collections::{BTreeSet, BinaryHeap};
 
 use crate::map::{Cell, Dir, GridMap, Wall, GRID_COLS, GRID_ROWS, MAX_COL_OFFSET, MAX_ROW_OFFSET};
 use crate::mission::{Decision, Led, LedChange, State};
-use crate::plan::{passable, UnknownAs};
+use crate::plan::{next_target, passable, UnknownAs};
 use crate::survey::{cost, turn_cost, Survey, STEP_COST};
 use crate::tour::{planning_map_text, shortest_tour, Tour};
 
@@ -196,6 +201,13 @@ impl Planning {
         };
         let grows = self.survey.is_none();
         let given_up = &self.given_up;
+        if missing && grows {
+            let search = next_target(map, robot, heading)
+                .filter(|path| path.last().is_some_and(|cell| !given_up.contains(cell)));
+            if search.is_some() {
+                return search;
+            }
+        }
         let goal = |cell: Cell| {
             cell != robot
                 && !given_up.contains(&cell)
