@@ -163,15 +163,15 @@ fn run_and_bench_play_c1_in_process() {
         );
         assert_eq!(run["map_score"], serde_json::Value::Null);
     }
-    // The challenges our agent does not play (C3–C5; C2 is `survey_c2.rs`'s) stay refused, and
-    // so does a C1 or C2 recording.
+    // The challenge our agent does not play (C5; C2 is `survey_c2.rs`'s, C3 and C4
+    // `challenge_c3.rs`'s and `challenge_c4.rs`'s) stays refused, and so does a C1 or C2
+    // recording.
     for args in [
-        &["run", "--challenge", "c3"][..],
-        &["bench", "--challenge", "c3"],
+        &["run", "--challenge", "c5"][..],
+        &["bench", "--challenge", "c5"],
         &["bench", "--challenge", "c1", "--record-dir", "r"],
         &["bench", "--challenge", "c2", "--record-dir", "r"],
-        &["agent", "--assignment", "rmi2122", "-c", "4"],
-        &["agent", "--assignment", "rmi2122", "-c", "3"],
+        &["agent", "--assignment", "rmi2122", "-c", "5"],
     ] {
         let out = ciberpath(dir.path(), args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");

@@ -1,11 +1,22 @@
 //! The planning challenge C3 (issue 13): the closed tour computed on a map as `planning.out`
 //! computes it ([`ciberpath_agent::tour`], `protocol.md` §4.4), checked on the official C3 and
 //! C4 labs' true walls against the simulator's golden `planning.out` files and scored 1 by the
-//! `planning_score.awk` replica (§4.7).
+//! `planning_score.awk` replica (§4.7); and our agent playing C3 ([`Assignment::Tour`], GPS and
+//! compass, scoring 3) on the official C3 lab, grid and config, in process and through the
+//! binary's `run --challenge c3`.
+//!
+//! Claimed and checked for every run: EndLed lit in the start cell, every target entered, 0
+//! collisions, the `.path` scoring 1, within [`C3_CYCLES`]. The rest (5 seeds, 50 generated
+//! labs × 3 seeds) is measured with `bench --challenge c3` (README).
+use ciberpath::challenge::Challenge;
+use ciberpath::judge::EndReason;
+use ciberpath::run::{challenge_config, planning_scores, planning_success, run_scored};
+use ciberpath::scenario::ScenarioFiles;
 use ciberpath_agent::known_map::from_lab;
 use ciberpath_agent::map::Cell;
 use ciberpath_agent::plan::UnknownAs;
 use ciberpath_agent::tour::shortest_tour;
+use ciberpath_agent::Assignment;
 use ciberpath_proto::{Compat, Lab, LabCell};
 use ciberpath_sim::grading::planning_score_at;
 
@@ -44,4 +55,79 @@ fn the_tour_on_the_true_walls_is_the_golden_planning_outs_and_its_path_scores_1(
             );
         }
     }
+}
+
+/// The most cycles a run on the official C3 lab takes: 1857–1866 measured on seeds 1–5.
+const C3_CYCLES: u32 = 1900;
+
+#[test]
+fn the_official_c3_lab_is_toured_with_a_path_score_of_1_on_three_seeds() {
+    let file = |name: &str| Some(ciberpath_testdata::path(&format!("labs/rmi-2122/{name}")));
+    let scenario = ScenarioFiles {
+        lab: file("C3-lab.xml"),
+        grid: file("C3-grid.xml"),
+        param: file("C3-config.xml"),
+        ..ScenarioFiles::default()
+    }
+    .load()
+    .expect("the official C3 files load");
+    let config = challenge_config(Challenge::C3, &scenario).expect("C3 is played");
+    assert_eq!(
+        (config.assignment, config.use_gps, config.targets),
+        (Assignment::Tour, true, 3)
+    );
+    for seed in 1..=3 {
+        let report = run_scored(
+            &scenario,
+            seed,
+            1,
+            config.clone(),
+            Challenge::C3.scoring(),
+            |_| {},
+        )
+        .expect("runs");
+        let scores = planning_scores(Challenge::C3, &scenario, 1, &report);
+        println!("C3 seed {seed}: {} cycles, {scores:?}", report.cycles);
+        assert_eq!(report.end_reason, EndReason::Finished, "seed {seed}");
+        assert_eq!(report.collisions, 0, "seed {seed}");
+        assert_eq!(report.targets_visited, 3, "seed {seed}");
+        assert_eq!(
+            scores.path_score,
+            Some(1.0),
+            "seed {seed}:\n{}",
+            report.path_text
+        );
+        assert!(
+            planning_success(Challenge::C3, &report, &scores),
+            "seed {seed}"
+        );
+        assert!(
+            report.cycles <= C3_CYCLES,
+            "seed {seed}: {} cycles",
+            report.cycles
+        );
+    }
+}
+
+/// The binary: `run --challenge c3 --json --path FILE` reports the tour's path score 1 and writes
+/// a `.path` that the scorer gives 1 against the golden `planning.out`.
+#[test]
+fn the_binary_plays_c3_in_process() {
+    let dir = tempfile::tempdir().expect("dir");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+        .args(["run", "--challenge", "c3", "--json", "--path", "c3.path"])
+        .env("CIBERPATH_SHARED", ciberpath_testdata::shared_dir().0)
+        .current_dir(dir.path())
+        .output()
+        .expect("run");
+    assert!(out.status.success(), "{out:?}");
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(report["challenge"], "c3");
+    assert_eq!(report["success"], true);
+    assert_eq!(report["path_score"], 1.0);
+    assert_eq!(report["targets_visited"], 3);
+    assert_eq!(report["collisions"], 0);
+    let path = std::fs::read_to_string(dir.path().join("c3.path")).expect("path");
+    let golden = ciberpath_testdata::text("golden/sim-outputs/C3-planning.out");
+    assert_eq!(planning_score_at(Compat::V2026, &golden, &path).score, 1.0);
 }
