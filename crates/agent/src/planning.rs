@@ -166,18 +166,16 @@ impl Planning {
                 path = home;
             }
         }
-        let mut leds = Vec::new();
-        if self.state == State::Done && !self.end_led {
-            self.end_led = true;
-            leds.push(LedChange {
-                led: Led::End,
-                on: true,
-            });
-        }
+        // EndLed once, as the robot is Done at the start.
+        let light = self.state == State::Done && !std::mem::replace(&mut self.end_led, true);
+        let end = LedChange {
+            led: Led::End,
+            on: true,
+        };
         Decision {
             state: self.state,
             path,
-            leds,
+            leds: if light { vec![end] } else { Vec::new() },
         }
     }
 

@@ -447,7 +447,7 @@ pub fn planning_summary(
         None => String::new(),
     };
     format!(
-        "{}: {} path score {}, {map}{} target{} entered, {} collision{}, {} cycles, {}",
+        "{}: {} path score {}, {map}{} target{} entered, {}",
         if planning_success(challenge, report, scores) {
             "done"
         } else {
@@ -457,13 +457,7 @@ pub fn planning_summary(
         score(scores.path_score),
         report.targets_visited,
         if report.targets_visited == 1 { "" } else { "s" },
-        report.collisions,
-        if report.collisions == 1 { "" } else { "s" },
-        report.cycles,
-        match report.end_led_cycle {
-            Some(cycle) => format!("EndLed lit at cycle {cycle}"),
-            None => "EndLed never lit".to_string(),
-        }
+        ending(report)
     )
 }
 
@@ -496,7 +490,7 @@ pub fn c2_success(report: &RunReport, scores: &ChallengeScores) -> bool {
 pub fn c2_summary(report: &RunReport, scores: &ChallengeScores) -> String {
     let score = |s: Option<f64>| s.map_or_else(|| human::ABSENT.to_string(), |s| s.to_string());
     format!(
-        "{}: C2 map score {} of {}, {} collision{}, {} cycles, {}",
+        "{}: C2 map score {} of {}, {}",
         if c2_success(report, scores) {
             "done"
         } else {
@@ -504,6 +498,15 @@ pub fn c2_summary(report: &RunReport, scores: &ChallengeScores) -> String {
         },
         score(scores.map_score),
         score(scores.map_score_max),
+        ending(report)
+    )
+}
+
+/// The end of the summary lines of the challenges that end with EndLed: `N collisions, N
+/// cycles, EndLed lit at cycle N` (or `EndLed never lit`).
+fn ending(report: &RunReport) -> String {
+    format!(
+        "{} collision{}, {} cycles, {}",
         report.collisions,
         if report.collisions == 1 { "" } else { "s" },
         report.cycles,

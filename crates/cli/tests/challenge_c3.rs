@@ -9,9 +9,7 @@
 //! collisions, the `.path` scoring 1, within [`C3_CYCLES`]. The rest (5 seeds, 50 generated
 //! labs × 3 seeds) is measured with `bench --challenge c3` (README).
 use ciberpath::challenge::Challenge;
-use ciberpath::judge::EndReason;
-use ciberpath::run::{challenge_config, planning_scores, planning_success, run_scored};
-use ciberpath::scenario::ScenarioFiles;
+use ciberpath::run::challenge_config;
 use ciberpath_agent::known_map::from_lab;
 use ciberpath_agent::map::Cell;
 use ciberpath_agent::plan::UnknownAs;
@@ -19,6 +17,8 @@ use ciberpath_agent::tour::shortest_tour;
 use ciberpath_agent::Assignment;
 use ciberpath_proto::{Compat, Lab, LabCell};
 use ciberpath_sim::grading::planning_score_at;
+
+mod common;
 
 /// The official lab `stem`'s true walls seen from its start (3, 11), and its targets' cells
 /// relative to the start, by id.
@@ -62,50 +62,14 @@ const C3_CYCLES: u32 = 1900;
 
 #[test]
 fn the_official_c3_lab_is_toured_with_a_path_score_of_1_on_three_seeds() {
-    let file = |name: &str| Some(ciberpath_testdata::path(&format!("labs/rmi-2122/{name}")));
-    let scenario = ScenarioFiles {
-        lab: file("C3-lab.xml"),
-        grid: file("C3-grid.xml"),
-        param: file("C3-config.xml"),
-        ..ScenarioFiles::default()
-    }
-    .load()
-    .expect("the official C3 files load");
+    let scenario = common::official_scenario("C3");
     let config = challenge_config(Challenge::C3, &scenario).expect("C3 is played");
     assert_eq!(
         (config.assignment, config.use_gps, config.targets),
         (Assignment::Tour, true, 3)
     );
     for seed in 1..=3 {
-        let report = run_scored(
-            &scenario,
-            seed,
-            1,
-            config.clone(),
-            Challenge::C3.scoring(),
-            |_| {},
-        )
-        .expect("runs");
-        let scores = planning_scores(Challenge::C3, &scenario, 1, &report);
-        println!("C3 seed {seed}: {} cycles, {scores:?}", report.cycles);
-        assert_eq!(report.end_reason, EndReason::Finished, "seed {seed}");
-        assert_eq!(report.collisions, 0, "seed {seed}");
-        assert_eq!(report.targets_visited, 3, "seed {seed}");
-        assert_eq!(
-            scores.path_score,
-            Some(1.0),
-            "seed {seed}:\n{}",
-            report.path_text
-        );
-        assert!(
-            planning_success(Challenge::C3, &report, &scores),
-            "seed {seed}"
-        );
-        assert!(
-            report.cycles <= C3_CYCLES,
-            "seed {seed}: {} cycles",
-            report.cycles
-        );
+        common::toured(Challenge::C3, &scenario, seed, 3, C3_CYCLES);
     }
 }
 

@@ -10,9 +10,7 @@
 use std::time::Duration;
 
 use ciberpath::challenge::Challenge;
-use ciberpath::judge::EndReason;
-use ciberpath::run::{challenge_config, planning_scores, planning_success, run_scored};
-use ciberpath::scenario::ScenarioFiles;
+use ciberpath::run::challenge_config;
 use ciberpath_agent::Assignment;
 use ciberpath_proto::Compat;
 use ciberpath_sim::grading::{mapping_score_at, planning_score_at, MAP_LINES};
@@ -29,14 +27,7 @@ fn official(name: &str) -> std::path::PathBuf {
 
 #[test]
 fn the_official_c4_lab_is_mapped_and_toured_perfectly_on_three_seeds() {
-    let scenario = ScenarioFiles {
-        lab: Some(official("C4-lab.xml")),
-        grid: Some(official("C4-grid.xml")),
-        param: Some(official("C4-config.xml")),
-        ..ScenarioFiles::default()
-    }
-    .load()
-    .expect("the official C4 files load");
+    let scenario = common::official_scenario("C4");
     assert!(!scenario.params.gps, "C4 runs without the GPS");
     let config = challenge_config(Challenge::C4, &scenario).expect("C4 is played");
     assert_eq!(
@@ -44,33 +35,12 @@ fn the_official_c4_lab_is_mapped_and_toured_perfectly_on_three_seeds() {
         (Assignment::SurveyTour, false, 4)
     );
     for seed in 1..=3 {
-        let scoring = Challenge::C4.scoring();
-        let report = run_scored(&scenario, seed, 1, config.clone(), scoring, |_| {}).expect("runs");
-        let scores = planning_scores(Challenge::C4, &scenario, 1, &report);
-        println!("C4 seed {seed}: {} cycles, {scores:?}", report.cycles);
-        assert_eq!(report.end_reason, EndReason::Finished, "seed {seed}");
-        assert_eq!(report.collisions, 0, "seed {seed}");
-        assert_eq!(report.targets_visited, 4, "seed {seed}");
+        let (report, scores) = common::toured(Challenge::C4, &scenario, seed, 4, C4_CYCLES);
         assert_eq!(
             (scores.map_score, scores.map_score_max),
             (Some(3130.0), Some(3130.0)),
             "seed {seed}:\n{}",
             report.map_text
-        );
-        assert_eq!(
-            scores.path_score,
-            Some(1.0),
-            "seed {seed}:\n{}",
-            report.path_text
-        );
-        assert!(
-            planning_success(Challenge::C4, &report, &scores),
-            "seed {seed}"
-        );
-        assert!(
-            report.cycles <= C4_CYCLES,
-            "seed {seed}: {} cycles",
-            report.cycles
         );
     }
 }

@@ -14,6 +14,60 @@ pub fn shared(relative: &str) -> PathBuf {
     ciberpath_testdata::path(relative)
 }
 
+/// The official rmi-2122 scenario `stem` (`C3`, …): its lab, grid and config.
+pub fn official_scenario(stem: &str) -> ciberpath::scenario::Scenario {
+    let file = |kind: &str| Some(shared(&format!("labs/rmi-2122/{stem}-{kind}.xml")));
+    ciberpath::scenario::ScenarioFiles {
+        lab: file("lab"),
+        grid: file("grid"),
+        param: file("config"),
+        ..ciberpath::scenario::ScenarioFiles::default()
+    }
+    .load()
+    .unwrap_or_else(|e| panic!("the official {stem} files load: {e}"))
+}
+
+/// Our agent at the planning challenge `challenge` on `scenario` from position 1 with noise
+/// `seed`, checked: EndLed in the start cell after all `targets` targets, 0 collisions, the path
+/// scoring 1, the challenge solved ([`ciberpath::run::planning_success`]) within `max_cycles`.
+pub fn toured(
+    challenge: ciberpath::challenge::Challenge,
+    scenario: &ciberpath::scenario::Scenario,
+    seed: u32,
+    targets: usize,
+    max_cycles: u32,
+) -> (
+    ciberpath::run::RunReport,
+    ciberpath::judge::challenge::ChallengeScores,
+) {
+    use ciberpath::run::{challenge_config, planning_scores, planning_success, run_scored};
+    let config = challenge_config(challenge, scenario).expect("a challenge our agent plays");
+    let report = run_scored(scenario, seed, 1, config, challenge.scoring(), |_| {}).expect("runs");
+    let scores = planning_scores(challenge, scenario, 1, &report);
+    let label = format!("{} seed {seed}", challenge.official_stem());
+    println!("{label}: {} cycles, {scores:?}", report.cycles);
+    assert_eq!(
+        report.end_reason,
+        ciberpath::judge::EndReason::Finished,
+        "{label}"
+    );
+    assert_eq!(report.collisions, 0, "{label}");
+    assert_eq!(report.targets_visited, targets, "{label}");
+    assert_eq!(
+        scores.path_score,
+        Some(1.0),
+        "{label}:\n{}",
+        report.path_text
+    );
+    assert!(planning_success(challenge, &report, &scores), "{label}");
+    assert!(
+        report.cycles <= max_cycles,
+        "{label}: {} cycles",
+        report.cycles
+    );
+    (report, scores)
+}
+
 /// A running `ciberpath serve`.
 pub struct ServeProcess {
     pub child: Child,
