@@ -748,8 +748,16 @@ mod tests {
             panic!("serve")
         };
         assert_eq!(args.scoring, Scoring::Mapping);
+        // `-c 4` is rmi-2122's C4: clap takes the number, and the Pathfinder refuses it.
+        let Command::Agent(args) = parse(&["agent", "-c", "4"]) else {
+            panic!("agent")
+        };
+        assert!(matches!(
+            Challenge::of(args.assignment, args.challenge),
+            Err(CliError::Usage(m)) if m.contains("-c 4")
+        ));
         for bad in [
-            &["agent", "-c", "4"][..],
+            &["agent", "-c", "5"][..],
             &["agent", "-s", "1,1"],
             &["serve", "--scoring", "8"],
         ] {

@@ -383,7 +383,7 @@ fn the_agents_files_get_the_official_scores_of_each_challenge() {
 #[test]
 fn our_agent_in_process_refuses_a_challenge() {
     let dir = tempfile::tempdir().expect("dir");
-    let out = ciberpath(dir.path(), &["bench", "--challenge", "c4"]);
+    let out = ciberpath(dir.path(), &["bench", "--challenge", "c5"]);
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
