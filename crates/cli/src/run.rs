@@ -5,18 +5,22 @@
 //! The loop is the same conversation as over UDP, without the sockets: the simulator's Measures
 //! go to [`Agent::tick`], its Actions go back to the simulator, one cycle each. The agent never
 //! sees the simulator's state; only this harness does, to grade the run.
-use ciberpath_agent::{Agent, AgentConfig, Assignment};
+use ciberpath_agent::{Agent, AgentConfig};
 use ciberpath_proto::{GridPosition, Registration, RequestedId, RobotRegistration};
 use ciberpath_sim::{ScoringMode, SimOptions, SimState, Simulator};
 use serde::Serialize;
 
-use crate::challenge::Challenge;
 use crate::error::CliError;
 use crate::human;
-use crate::judge::challenge::{challenge_scores, ChallengeScores};
 pub use crate::judge::row_col;
 use crate::judge::{cell_of, Efficiency, EndReason, Judge};
 use crate::scenario::Scenario;
+
+mod challenge;
+pub use challenge::{
+    c1_success, c1_summary, c2_scores, c2_success, c2_summary, challenge_config, planning_scores,
+    planning_success, planning_summary,
+};
 
 /// Everything `run --json` prints (see the README for the meaning of each field).
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -348,173 +352,6 @@ pub fn run_scored(
         targets_visited,
         all_targets_cycle,
     })
-}
-
-/// Whether a run of our agent at the rmi-2122 control challenge C1 solved it: SimTime reached
-/// without EndLed (which would have thrown the lap points away) and a positive score.
-pub fn c1_success(report: &RunReport) -> bool {
-    report.end_reason == EndReason::SimTime && report.end_led_cycle.is_none() && report.score > 0
-}
-
-/// The one line `run --challenge c1` prints for people: the lap points (the simulator's mode-1
-/// score), the collisions, the cycles, and whether EndLed stayed off.
-pub fn c1_summary(report: &RunReport) -> String {
-    format!(
-        "{}: C1 lap points {} (+10 per loop cell entered in order, less the collision penalties), {} collision{}, {} cycles, {}",
-        if c1_success(report) { "done" } else { "failed" },
-        report.score,
-        report.collisions,
-        if report.collisions == 1 { "" } else { "s" },
-        report.cycles,
-        match report.end_led_cycle {
-            Some(cycle) => format!("EndLed lit at cycle {cycle} (the lap points are lost)"),
-            None => "EndLed never lit".to_string(),
-        }
-    )
-}
-
-/// Our agent's configuration for an rmi-2122 challenge run of `scenario` (its parameters, and
-/// its number of beacons as the Reply's `NBeacons` would say): C1 laps ([`Assignment::Laps`]),
-/// C2 maps with the GPS ([`Assignment::Survey`]), C3 tours with the GPS ([`Assignment::Tour`]),
-/// C4 maps and tours without ([`Assignment::SurveyTour`]); `None` for a challenge it does not
-/// play yet.
-pub fn challenge_config(challenge: Challenge, scenario: &Scenario) -> Option<AgentConfig> {
-    let assignment = match challenge {
-        Challenge::C1 => Assignment::Laps,
-        Challenge::C2 => Assignment::Survey,
-        Challenge::C3 => Assignment::Tour,
-        Challenge::C4 => Assignment::SurveyTour,
-        Challenge::C5 => return None,
-    };
-    Some(AgentConfig {
-        assignment,
-        use_gps: matches!(challenge, Challenge::C2 | Challenge::C3),
-        targets: scenario.lab.beacons.len(),
-        ..AgentConfig::from_params(&scenario.params)
-    })
-}
-
-/// The judge's scores of a run of our agent at a planning challenge (C3: the `.path`; C4: the
-/// `.map` and the `.path`, both against the `planning.out` of the lab and start,
-/// [`challenge_scores`]).
-pub fn planning_scores(
-    challenge: Challenge,
-    scenario: &Scenario,
-    position: u32,
-    report: &RunReport,
-) -> ChallengeScores {
-    let start = start_position(scenario, position).map_or((0.0, 0.0), |p| (p.x, p.y));
-    challenge_scores(
-        challenge,
-        &scenario.lab,
-        start,
-        scenario.compat,
-        Some(&report.map_text),
-        Some(&report.path_text),
-    )
-}
-
-/// Whether a run of our agent at a planning challenge solved it in full: EndLed lit in the start
-/// cell, every target entered, the path scoring 1 and (C4, C5) the map its maximum.
-pub fn planning_success(
-    challenge: Challenge,
-    report: &RunReport,
-    scores: &ChallengeScores,
-) -> bool {
-    let [x, y, _] = report.final_pose;
-    let map_perfect = scores.map_score.is_some() && scores.map_score == scores.map_score_max;
-    report.end_reason == EndReason::Finished
-        && row_col(cell_of(x, y)) == report.start_cell
-        && report.all_targets_cycle.is_some()
-        && scores.path_score == Some(1.0)
-        && (challenge.map_reference().is_none() || map_perfect)
-}
-
-/// The one line `run --challenge c3|c4` prints for people: the path score (and C4's map score
-/// of the most), the targets entered, collisions, cycles, and where EndLed was lit.
-pub fn planning_summary(
-    challenge: Challenge,
-    report: &RunReport,
-    scores: &ChallengeScores,
-) -> String {
-    let score = |s: Option<f64>| s.map_or_else(|| human::ABSENT.to_string(), |s| s.to_string());
-    let map = match challenge.map_reference() {
-        Some(_) => format!(
-            "map score {} of {}, ",
-            score(scores.map_score),
-            score(scores.map_score_max)
-        ),
-        None => String::new(),
-    };
-    format!(
-        "{}: {} path score {}, {map}{} target{} entered, {}",
-        if planning_success(challenge, report, scores) {
-            "done"
-        } else {
-            "failed"
-        },
-        challenge.official_stem(),
-        score(scores.path_score),
-        report.targets_visited,
-        if report.targets_visited == 1 { "" } else { "s" },
-        ending(report)
-    )
-}
-
-/// The judge's map score of a run of our agent at the mapping challenge C2 (its `.map` against
-/// the `mapping.out` of the lab and start, [`challenge_scores`]).
-pub fn c2_scores(scenario: &Scenario, position: u32, report: &RunReport) -> ChallengeScores {
-    let start = start_position(scenario, position).map_or((0.0, 0.0), |p| (p.x, p.y));
-    challenge_scores(
-        Challenge::C2,
-        &scenario.lab,
-        start,
-        scenario.compat,
-        Some(&report.map_text),
-        None,
-    )
-}
-
-/// Whether a run of our agent at C2 solved it: EndLed lit in the start cell and the map scoring
-/// the most any map can.
-pub fn c2_success(report: &RunReport, scores: &ChallengeScores) -> bool {
-    let [x, y, _] = report.final_pose;
-    report.end_reason == EndReason::Finished
-        && row_col(cell_of(x, y)) == report.start_cell
-        && scores.map_score.is_some()
-        && scores.map_score == scores.map_score_max
-}
-
-/// The one line `run --challenge c2` prints for people: the map score of the most, collisions,
-/// cycles, and where EndLed was lit.
-pub fn c2_summary(report: &RunReport, scores: &ChallengeScores) -> String {
-    let score = |s: Option<f64>| s.map_or_else(|| human::ABSENT.to_string(), |s| s.to_string());
-    format!(
-        "{}: C2 map score {} of {}, {}",
-        if c2_success(report, scores) {
-            "done"
-        } else {
-            "failed"
-        },
-        score(scores.map_score),
-        score(scores.map_score_max),
-        ending(report)
-    )
-}
-
-/// The end of the summary lines of the challenges that end with EndLed: `N collisions, N
-/// cycles, EndLed lit at cycle N` (or `EndLed never lit`).
-fn ending(report: &RunReport) -> String {
-    format!(
-        "{} collision{}, {} cycles, {}",
-        report.collisions,
-        if report.collisions == 1 { "" } else { "s" },
-        report.cycles,
-        match report.end_led_cycle {
-            Some(cycle) => format!("EndLed lit at cycle {cycle}"),
-            None => "EndLed never lit".to_string(),
-        }
-    )
 }
 
 /// Pose error statistics: the agent's frame has its origin at the start position.
