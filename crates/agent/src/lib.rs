@@ -31,6 +31,8 @@ pub mod map;
 pub mod mission;
 pub mod perception;
 pub mod plan;
+pub mod planning;
 pub mod scene;
 pub mod survey;
+pub mod tour;
 pub use agent::{Agent, AgentConfig, Assignment, Status};

@@ -5,18 +5,22 @@
 //! The loop is the same conversation as over UDP, without the sockets: the simulator's Measures
 //! go to [`Agent::tick`], its Actions go back to the simulator, one cycle each. The agent never
 //! sees the simulator's state; only this harness does, to grade the run.
-use ciberpath_agent::{Agent, AgentConfig, Assignment};
-use ciberpath_proto::{GridPosition, Params, Registration, RequestedId, RobotRegistration};
+use ciberpath_agent::{Agent, AgentConfig};
+use ciberpath_proto::{GridPosition, Registration, RequestedId, RobotRegistration};
 use ciberpath_sim::{ScoringMode, SimOptions, SimState, Simulator};
 use serde::Serialize;
 
-use crate::challenge::Challenge;
 use crate::error::CliError;
 use crate::human;
-use crate::judge::challenge::{challenge_scores, ChallengeScores};
 pub use crate::judge::row_col;
 use crate::judge::{cell_of, Efficiency, EndReason, Judge};
 use crate::scenario::Scenario;
+
+mod challenge;
+pub use challenge::{
+    c1_success, c1_summary, c2_scores, c2_success, c2_summary, challenge_config, planning_scores,
+    planning_success, planning_summary,
+};
 
 /// Everything `run --json` prints (see the README for the meaning of each field).
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -82,6 +86,13 @@ pub struct RunReport {
     /// The path file text written by the agent.
     #[serde(skip)]
     pub path_text: String,
+    /// How many of the lab's targets the true pose entered (the judge's, for the planning
+    /// challenges).
+    #[serde(skip)]
+    pub targets_visited: usize,
+    /// The first cycle at which every target had been entered.
+    #[serde(skip)]
+    pub all_targets_cycle: Option<u32>,
 }
 
 impl RunReport {
@@ -301,6 +312,7 @@ pub fn run_scored(
         && status.progress.returning_cycle.is_some();
     let return_optimal = judge.is_optimal(success, &return_path_cells);
     let cycles = end_cycle.unwrap_or(sim.time());
+    let (targets_visited, all_targets_cycle) = judge.targets_entered();
     Ok(RunReport {
         lab: scenario.lab_source.clone(),
         seed,
@@ -337,93 +349,9 @@ pub fn run_scored(
         efficiency: judge.efficiency(cycles),
         map_text: agent.map_text(),
         path_text: agent.path_text(),
+        targets_visited,
+        all_targets_cycle,
     })
-}
-
-/// Whether a run of our agent at the rmi-2122 control challenge C1 solved it: SimTime reached
-/// without EndLed (which would have thrown the lap points away) and a positive score.
-pub fn c1_success(report: &RunReport) -> bool {
-    report.end_reason == EndReason::SimTime && report.end_led_cycle.is_none() && report.score > 0
-}
-
-/// The one line `run --challenge c1` prints for people: the lap points (the simulator's mode-1
-/// score), the collisions, the cycles, and whether EndLed stayed off.
-pub fn c1_summary(report: &RunReport) -> String {
-    format!(
-        "{}: C1 lap points {} (+10 per loop cell entered in order, less the collision penalties), {} collision{}, {} cycles, {}",
-        if c1_success(report) { "done" } else { "failed" },
-        report.score,
-        report.collisions,
-        if report.collisions == 1 { "" } else { "s" },
-        report.cycles,
-        match report.end_led_cycle {
-            Some(cycle) => format!("EndLed lit at cycle {cycle} (the lap points are lost)"),
-            None => "EndLed never lit".to_string(),
-        }
-    )
-}
-
-/// Our agent's configuration for an rmi-2122 challenge run with `params`: C1 laps
-/// ([`Assignment::Laps`]), C2 maps with the GPS ([`Assignment::Survey`]); `None` for a challenge
-/// it does not play yet.
-pub fn challenge_config(challenge: Challenge, params: &Params) -> Option<AgentConfig> {
-    let assignment = match challenge {
-        Challenge::C1 => Assignment::Laps,
-        Challenge::C2 => Assignment::Survey,
-        Challenge::C3 | Challenge::C4 | Challenge::C5 => return None,
-    };
-    Some(AgentConfig {
-        assignment,
-        use_gps: challenge == Challenge::C2,
-        ..AgentConfig::from_params(params)
-    })
-}
-
-/// The judge's map score of a run of our agent at the mapping challenge C2 (its `.map` against
-/// the `mapping.out` of the lab and start, [`challenge_scores`]).
-pub fn c2_scores(scenario: &Scenario, position: u32, report: &RunReport) -> ChallengeScores {
-    let start = start_position(scenario, position).map_or((0.0, 0.0), |p| (p.x, p.y));
-    challenge_scores(
-        Challenge::C2,
-        &scenario.lab,
-        start,
-        scenario.compat,
-        Some(&report.map_text),
-        None,
-    )
-}
-
-/// Whether a run of our agent at C2 solved it: EndLed lit in the start cell and the map scoring
-/// the most any map can.
-pub fn c2_success(report: &RunReport, scores: &ChallengeScores) -> bool {
-    let [x, y, _] = report.final_pose;
-    report.end_reason == EndReason::Finished
-        && row_col(cell_of(x, y)) == report.start_cell
-        && scores.map_score.is_some()
-        && scores.map_score == scores.map_score_max
-}
-
-/// The one line `run --challenge c2` prints for people: the map score of the most, collisions,
-/// cycles, and where EndLed was lit.
-pub fn c2_summary(report: &RunReport, scores: &ChallengeScores) -> String {
-    let score = |s: Option<f64>| s.map_or_else(|| human::ABSENT.to_string(), |s| s.to_string());
-    format!(
-        "{}: C2 map score {} of {}, {} collision{}, {} cycles, {}",
-        if c2_success(report, scores) {
-            "done"
-        } else {
-            "failed"
-        },
-        score(scores.map_score),
-        score(scores.map_score_max),
-        report.collisions,
-        if report.collisions == 1 { "" } else { "s" },
-        report.cycles,
-        match report.end_led_cycle {
-            Some(cycle) => format!("EndLed lit at cycle {cycle}"),
-            None => "EndLed never lit".to_string(),
-        }
-    )
 }
 
 /// Pose error statistics: the agent's frame has its origin at the start position.
@@ -496,6 +424,8 @@ mod tests {
             efficiency: Efficiency::default(),
             map_text: String::new(),
             path_text: String::new(),
+            targets_visited: 0,
+            all_targets_cycle: None,
         }
     }
 
