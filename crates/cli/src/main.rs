@@ -121,9 +121,9 @@ struct AgentArgs {
           value_parser = ciberpath::agent_cmd::parse_cell)]
     target: Option<LabCell>,
     /// Challenge: 1 map known (-m), 2 unknown map with GPS, 3 no GPS; with --assignment
-    /// rmi2122: 1 the C1 control loop, 2 the C2 mapping, 3 the C3 tour, 4 the C4 map and tour
-    /// (C5 not yet).
-    #[arg(short = 'c', long, value_enum, value_name = "1|2|3|4",
+    /// rmi2122: 1 the C1 control loop, 2 the C2 mapping, 3 the C3 tour, 4 the C4 map and tour,
+    /// 5 the C5 map and tour (no compass: the beacons give the heading).
+    #[arg(short = 'c', long, value_enum, value_name = "1|2|3|4|5",
           default_value_t = AgentOptions::default().challenge)]
     challenge: Challenge,
     #[command(flatten)]
@@ -413,20 +413,12 @@ fn checked_load(
     files.load()
 }
 
-/// `run --challenge`: C1–C4 in process (our agent plays no other rmi-2122 challenge yet), the
-/// summary (or JSON with `challenge`, C1's `lap_points`, C2's and C4's `map_score` and
-/// `map_score_max`, C3's and C4's `path_score`, `targets` and `targets_visited`, and the
-/// challenge's `success`) printed, then the agent's files written. Pictures and recordings are
-/// not made for a challenge run yet.
+/// `run --challenge`: C1–C5 in process, the summary (or JSON with `challenge`, C1's
+/// `lap_points`, C2's, C4's and C5's `map_score` and `map_score_max`, C3's, C4's and C5's
+/// `path_score`, `targets` and `targets_visited`, and the challenge's `success`) printed, then
+/// the agent's files written. Pictures and recordings are not made for a challenge run yet.
 fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result<(), CliError> {
     use ciberpath::args::Challenge as Rmi;
-    if challenge == Rmi::C5 {
-        return Err(CliError::Usage(format!(
-            "run --challenge {}: our agent plays C1 to C4 only so far ({} is not yet played)",
-            challenge.name(),
-            challenge.official_stem()
-        )));
-    }
     let outputs = args.pictures.outputs(args.record.clone());
     if outputs.any() {
         return Err(CliError::Usage(format!(

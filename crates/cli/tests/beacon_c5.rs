@@ -9,13 +9,23 @@
 //! scoring the maximum (no wall wrong, none missing), and the pose error against the simulator's
 //! truth, over every running cycle, within the bounds below. The figures are printed
 //! (`--nocapture`).
+//!
+//! Then C5 itself, C4's mission ([`Assignment::SurveyTour`]) localised this way: on the official
+//! C5 lab, 5 seeds, the map scoring 3130 (`planning.out`'s most), the path 1, every target,
+//! EndLed at the start, 0 collisions, in at most 1.2 × the cycles C4's run of the same seed takes
+//! on the official C4 lab (the same maze); and the binary's `run --challenge c5` and `agent
+//! --assignment rmi2122 -c 5` over UDP against `serve --sync`.
 use ciberpath::challenge::Challenge;
 use ciberpath::gen::{challenge_scenario, generate_challenge};
-use ciberpath::run::{c2_scores, c2_success, run_scored};
-use ciberpath::scenario::{Scenario, ScenarioFiles};
+use ciberpath::run::{c2_scores, c2_success, challenge_config, run_scored};
+use ciberpath::scenario::Scenario;
 use ciberpath_agent::estimate::{is_running, wrap};
 use ciberpath_agent::{AgentConfig, Assignment};
 use ciberpath_maze::{GenOptions, Heading};
+use ciberpath_proto::Compat;
+use ciberpath_sim::grading::{mapping_score_at, planning_score_at, MAP_LINES};
+
+mod common;
 
 /// The largest pose error allowed in any cycle of a run: position (lab units) and heading
 /// (degrees). Measured on the official lab, 5 seeds: 0.084 and 4.34°.
@@ -112,15 +122,7 @@ fn summary(what: &str, runs: &[Figures]) {
 
 #[test]
 fn the_official_c5_lab_is_surveyed_by_the_beacons_on_five_seeds() {
-    let dir = ciberpath_testdata::path("labs/rmi-2122");
-    let (lab, grid) = Challenge::C5.official_files(&dir);
-    let files = ScenarioFiles {
-        lab: Some(lab),
-        grid: Some(grid),
-        param: Some(dir.join("C5-config.xml")),
-        ..ScenarioFiles::default()
-    };
-    let scenario = files.load().expect("the official C5 files load");
+    let scenario = common::official_scenario("C5");
     let runs: Vec<Figures> = (1..=5)
         .map(|seed| surveyed(&scenario, seed, OFFICIAL_MAX_ERRORS))
         .collect();
@@ -154,4 +156,101 @@ fn generated_c5_labs_are_surveyed_by_the_beacons_on_three_seeds() {
         }
     }
     summary("generated C5 labs", &runs);
+}
+
+/// The most cycles a run of C5 may take, as a multiple of C4's on the same seed (the issue's
+/// target).
+const C5_OVER_C4: f64 = 1.2;
+
+#[test]
+fn the_official_c5_lab_is_mapped_and_toured_perfectly_on_five_seeds_within_1_2_c4() {
+    let c4 = common::official_scenario("C4");
+    let c5 = common::official_scenario("C5");
+    let config = challenge_config(Challenge::C5, &c5).expect("C5 is played");
+    assert_eq!(
+        (config.assignment, config.use_gps, config.targets),
+        (Assignment::SurveyTour, false, 4)
+    );
+    for seed in 1..=5 {
+        let (c4_report, _) = common::toured(Challenge::C4, &c4, seed, 4, u32::MAX);
+        let most = (f64::from(c4_report.cycles) * C5_OVER_C4) as u32;
+        let (report, scores) = common::toured(Challenge::C5, &c5, seed, 4, most);
+        assert_eq!(
+            (scores.map_score, scores.map_score_max),
+            (Some(3130.0), Some(3130.0)),
+            "seed {seed}:\n{}",
+            report.map_text
+        );
+        println!(
+            "seed {seed}: C5 {} cycles, C4 {} cycles",
+            report.cycles, c4_report.cycles
+        );
+    }
+}
+
+/// The binary: `run --challenge c5 --json` solves the official lab; over UDP against `serve
+/// --sync --exit-on-finish --scoring 3`, `agent --assignment rmi2122 -c 5 -f BASENAME` ends with
+/// EndLed (exit 0, no collision) and leaves a `.map` scoring 3130 and a `.path` scoring 1
+/// against the golden `planning.out`.
+#[test]
+fn the_binary_plays_c5_in_process_and_over_udp() {
+    let dir = tempfile::tempdir().expect("dir");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+        .args(["run", "--challenge", "c5", "--json"])
+        .env("CIBERPATH_SHARED", ciberpath_testdata::shared_dir().0)
+        .current_dir(dir.path())
+        .output()
+        .expect("run");
+    assert!(out.status.success(), "{out:?}");
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(report["challenge"], "c5");
+    assert_eq!(report["success"], true);
+    assert_eq!(report["map_score"], 3130.0);
+    assert_eq!(report["path_score"], 1.0);
+    assert_eq!(report["collisions"], 0);
+
+    let official = |name: &str| ciberpath_testdata::path(&format!("labs/rmi-2122/{name}"));
+    let server_json = dir.path().join("server.json");
+    let mut server = common::serve_lockstep(
+        &official("C5-lab.xml"),
+        &official("C5-grid.xml"),
+        &official("C5-config.xml"),
+        3,
+        &server_json,
+    );
+    let port = server.addr.port().to_string();
+    let mut agent = std::process::Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+        .args(["agent", "--assignment", "rmi2122", "-c", "5", "-p", "1"])
+        .args(["-r", "c5", "-h", "127.0.0.1", "--port", &port, "-f", "udp"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("agent runs");
+    let (status, stdout) = common::finish_child(&mut agent, std::time::Duration::from_secs(120));
+    assert!(status.success(), "{status}: {stdout}");
+    assert!(stdout.contains("success: C5 mapped and toured"), "{stdout}");
+    assert!(server
+        .wait_exit(std::time::Duration::from_secs(10))
+        .is_some());
+    let outcome: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&server_json).expect("server json"))
+            .expect("json");
+    let robot = &outcome["robots"][0];
+    assert_eq!(robot["collisions"], 0, "{outcome}");
+    assert!(robot["end_led_cycle"].is_u64(), "{outcome}");
+    // The C5 lab is the C4 lab's maze with its targets in the same cells (only the beacons'
+    // heights differ): the same `planning.out`.
+    let golden = ciberpath_testdata::text("golden/sim-outputs/C4-planning.out");
+    let reference: String = golden
+        .lines()
+        .take(MAP_LINES)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let map = std::fs::read_to_string(dir.path().join("udp.map")).expect("udp.map");
+    let path = std::fs::read_to_string(dir.path().join("udp.path")).expect("udp.path");
+    let map_score = mapping_score_at(Compat::V2026, &reference, &map).score;
+    assert_eq!(map_score, 3130.0, "{map}");
+    let path_score = planning_score_at(Compat::V2026, &golden, &path).score;
+    assert_eq!(path_score, 1.0, "{path}");
 }

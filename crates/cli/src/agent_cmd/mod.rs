@@ -192,7 +192,11 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
             let all = planning.map_or(0, |p| p.targets().len());
             format!(
                 "success: {} toured ({found} of {all} targets found, the tour of {} {}), EndLed at cycle {time}",
-                if options.challenge == Challenge::TourMapping { "C4 mapped and" } else { "C3" },
+                match options.challenge {
+                    Challenge::TourMapping => "C4 mapped and",
+                    Challenge::BeaconTourMapping => "C5 mapped and",
+                    _ => "C3",
+                },
                 planning
                     .and_then(|p| p.tour())
                     .map_or(0, |t| t.length),

@@ -22,21 +22,18 @@ pub enum Assignment {
     #[default]
     #[value(name = "pathfinder")]
     Pathfinder,
-    /// The rmi-2122 challenges C1–C5 (`protocol.md` §3.4); this agent plays C1 to C4 so far.
+    /// The rmi-2122 challenges C1–C5 (`protocol.md` §3.4).
     #[value(name = "rmi2122")]
     Rmi2122,
 }
 
-/// The message for `-c number` of the rmi-2122 assignment when this agent does not play it yet
-/// (`None` for C1 to C4, which it plays).
+/// The message for `-c number` of the rmi-2122 assignment when it names no challenge (`None`
+/// for C1 to C5, which this agent plays).
 pub fn rmi2122_not_yet(number: u32) -> Option<String> {
     match number {
-        1..=4 => None,
-        5 => Some(format!(
-            "--assignment rmi2122 -c {number}: challenge C{number} is not yet played by this agent; it plays C1 (-c 1, the control loop), C2 (-c 2, the mapping), C3 (-c 3, the tour) and C4 (-c 4, the map and the tour)"
-        )),
+        1..=5 => None,
         _ => Some(format!(
-            "--assignment rmi2122 -c {number}: the rmi-2122 challenges are 1 to 5, and this agent plays C1 (-c 1) to C4 (-c 4) so far"
+            "--assignment rmi2122 -c {number}: the rmi-2122 challenges are 1 to 5 (C1 -c 1, the control loop; C2 -c 2, the mapping; C3 -c 3, the tour; C4 -c 4 and C5 -c 5, the map and the tour)"
         )),
     }
 }
@@ -59,6 +56,12 @@ pub enum Challenge {
         help = "rmi2122 only: C4, the map and the tour without GPS"
     )]
     Four,
+    /// 5: rmi-2122 only (`--assignment rmi2122 -c 5`), parsed as [`Challenge::BeaconTourMapping`].
+    #[value(
+        name = "5",
+        help = "rmi2122 only: C5, the map and the tour without GPS nor compass, by the beacons"
+    )]
+    Five,
     /// rmi-2122 C1 (`--assignment rmi2122 -c 1`): learn the closed loop and lap it until the
     /// end, never EndLed ([`ciberpath_agent::lap`]).
     #[value(skip)]
@@ -75,15 +78,22 @@ pub enum Challenge {
     /// with the compass ([`ciberpath_agent::planning`]).
     #[value(skip)]
     TourMapping,
+    /// rmi-2122 C5 (`--assignment rmi2122 -c 5`): C4's mission without the compass, the heading
+    /// from the beacons ([`ciberpath_agent::estimate::beacons`]).
+    #[value(skip)]
+    BeaconTourMapping,
 }
 
 impl Challenge {
-    /// The challenge `-c` names for `assignment`, from what clap parsed (`1|2|3|4`); `-c 4` is
-    /// rmi-2122's only (the Pathfinder challenges are 1 to 3).
+    /// The challenge `-c` names for `assignment`, from what clap parsed (`1|2|3|4|5`); `-c 4`
+    /// and `-c 5` are rmi-2122's only (the Pathfinder challenges are 1 to 3).
     pub fn of(assignment: Assignment, parsed: Challenge) -> Result<Challenge, CliError> {
         match (assignment, parsed) {
             (Assignment::Pathfinder, Challenge::Four) => Err(CliError::Usage(
                 "-c 4: the Pathfinder challenges are 1 to 3; -c 4 is rmi-2122's C4 (--assignment rmi2122 -c 4)".into(),
+            )),
+            (Assignment::Pathfinder, Challenge::Five) => Err(CliError::Usage(
+                "-c 5: the Pathfinder challenges are 1 to 3; -c 5 is rmi-2122's C5 (--assignment rmi2122 -c 5)".into(),
             )),
             (Assignment::Pathfinder, parsed) => Ok(parsed),
             (Assignment::Rmi2122, Challenge::KnownMap | Challenge::Control) => {
@@ -94,6 +104,9 @@ impl Challenge {
             (Assignment::Rmi2122, Challenge::Four | Challenge::TourMapping) => {
                 Ok(Challenge::TourMapping)
             }
+            (Assignment::Rmi2122, Challenge::Five | Challenge::BeaconTourMapping) => {
+                Ok(Challenge::BeaconTourMapping)
+            }
         }
     }
 }
@@ -103,7 +116,12 @@ impl Challenge {
     pub fn uses_gps(self) -> bool {
         !matches!(
             self,
-            Challenge::NoGps | Challenge::Control | Challenge::Four | Challenge::TourMapping
+            Challenge::NoGps
+                | Challenge::Control
+                | Challenge::Four
+                | Challenge::TourMapping
+                | Challenge::Five
+                | Challenge::BeaconTourMapping
         )
     }
 }
@@ -284,7 +302,10 @@ pub(super) fn prepare(options: &AgentOptions) -> Result<Prepared, CliError> {
     if options.challenge == Challenge::Touring {
         config.assignment = ciberpath_agent::Assignment::Tour;
     }
-    if options.challenge == Challenge::TourMapping {
+    if matches!(
+        options.challenge,
+        Challenge::TourMapping | Challenge::BeaconTourMapping
+    ) {
         config.assignment = ciberpath_agent::Assignment::SurveyTour;
     }
     if options.name.is_empty() {
@@ -335,7 +356,7 @@ mod tests {
     }
 
     #[test]
-    fn rmi2122_c1_laps_c2_maps_c3_and_c4_tour_and_c5_is_not_yet_played() {
+    fn rmi2122_c1_laps_c2_maps_c3_tours_and_c4_and_c5_map_and_tour() {
         let c1 = Challenge::of(Assignment::Rmi2122, Challenge::KnownMap).expect("c1");
         assert_eq!(c1, Challenge::Control);
         let options = AgentOptions {
@@ -362,7 +383,7 @@ mod tests {
         );
         assert!(prepared.config.use_gps);
         assert_eq!(rmi2122_not_yet(2), None);
-        // C3 (-c 3) tours with the GPS, C4 (-c 4) maps and tours without.
+        // C3 (-c 3) tours with the GPS, C4 (-c 4) and C5 (-c 5) map and tour without.
         for (parsed, challenge, assignment, gps) in [
             (
                 Challenge::NoGps,
@@ -376,24 +397,32 @@ mod tests {
                 ciberpath_agent::Assignment::SurveyTour,
                 false,
             ),
+            (
+                Challenge::Five,
+                Challenge::BeaconTourMapping,
+                ciberpath_agent::Assignment::SurveyTour,
+                false,
+            ),
         ] {
-            let of = Challenge::of(Assignment::Rmi2122, parsed).expect("c3, c4");
+            let of = Challenge::of(Assignment::Rmi2122, parsed).expect("c3, c4, c5");
             assert_eq!(of, challenge);
             let options = AgentOptions {
                 challenge: of,
                 ..AgentOptions::default()
             };
-            let prepared = prepare(&options).expect("rmi-2122 c3, c4");
+            let prepared = prepare(&options).expect("rmi-2122 c3, c4, c5");
             assert_eq!(prepared.config.assignment, assignment);
             assert_eq!(prepared.config.use_gps, gps);
         }
-        let err = Challenge::of(Assignment::Pathfinder, Challenge::Four).expect_err("no -c 4");
-        assert_eq!(err.exit_code(), 2);
-        assert!(err.to_string().contains("-c 4"), "{err}");
-        for n in [3, 4] {
+        for (parsed, flag) in [(Challenge::Four, "-c 4"), (Challenge::Five, "-c 5")] {
+            let err = Challenge::of(Assignment::Pathfinder, parsed).expect_err(flag);
+            assert_eq!(err.exit_code(), 2);
+            assert!(err.to_string().contains(flag), "{err}");
+        }
+        for n in [3, 4, 5] {
             assert_eq!(rmi2122_not_yet(n), None);
         }
-        assert!(rmi2122_not_yet(5).is_some_and(|m| m.contains("not yet")));
+        assert!(rmi2122_not_yet(6).is_some_and(|m| m.contains("1 to 5")));
         assert_eq!(rmi2122_not_yet(1), None);
         assert_eq!(
             Challenge::of(Assignment::Pathfinder, Challenge::Gps).expect("pathfinder"),

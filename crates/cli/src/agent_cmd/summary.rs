@@ -79,6 +79,7 @@ impl AgentSummary {
                     | Challenge::Mapping
                     | Challenge::Touring
                     | Challenge::TourMapping
+                    | Challenge::BeaconTourMapping
             )
         {
             return format!("ciberpath agent: {}", self.message);

@@ -217,22 +217,13 @@ impl BenchRunArgs {
     pub fn plan(&self) -> Result<Plan, CliError> {
         let ours = self.external.agent.is_none();
         if let (Some(challenge), true) = (self.challenge, ours) {
-            if challenge != Challenge::C5 && self.record_dir.is_some() {
+            if self.record_dir.is_some() {
                 return Err(CliError::Usage(format!(
                     "--challenge {} --record-dir: our agent's {} runs are not recorded yet; leave out --record-dir (or give --agent CMD)",
                     challenge.name(),
                     challenge.official_stem()
                 )));
             }
-        }
-        if let (Some(challenge), true) = (self.challenge.filter(|&c| c == Challenge::C5), ours) {
-            return Err(CliError::Usage(format!(
-                "--challenge {}: our agent plays only the Pathfinder challenge today (and rmi-2122 C1 to C4; {} not yet); give --agent CMD to evaluate any CiberRato agent at {} (e.g. --agent './run.sh -c {} -h {{host}} -p {{pos}} -r {{name}} -f {{rundir}}/agent')",
-                challenge.name(),
-                challenge.official_stem(),
-                challenge.official_stem(),
-                &challenge.name()[1..]
-            )));
         }
         let param_bytes = self.param.as_deref().map(read_file).transpose()?;
         let base = match self.challenge {

@@ -36,15 +36,15 @@ pub fn c1_summary(report: &RunReport) -> String {
 /// Our agent's configuration for an rmi-2122 challenge run of `scenario` (its parameters, and
 /// its number of beacons as the Reply's `NBeacons` would say): C1 laps ([`Assignment::Laps`]),
 /// C2 maps with the GPS ([`Assignment::Survey`]), C3 tours with the GPS ([`Assignment::Tour`]),
-/// C4 maps and tours without ([`Assignment::SurveyTour`]); `None` for a challenge it does not
-/// play yet.
+/// C4 and C5 map and tour without ([`Assignment::SurveyTour`]; at C5, with no compass, the
+/// estimate takes the heading from the beacons, `ciberpath_agent::estimate::beacons`); `None`
+/// for a challenge it does not play (none today).
 pub fn challenge_config(challenge: Challenge, scenario: &Scenario) -> Option<AgentConfig> {
     let assignment = match challenge {
         Challenge::C1 => Assignment::Laps,
         Challenge::C2 => Assignment::Survey,
         Challenge::C3 => Assignment::Tour,
-        Challenge::C4 => Assignment::SurveyTour,
-        Challenge::C5 => return None,
+        Challenge::C4 | Challenge::C5 => Assignment::SurveyTour,
     };
     Some(AgentConfig {
         assignment,
