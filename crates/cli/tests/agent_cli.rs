@@ -215,7 +215,10 @@ fn output_files_in_missing_folders_are_refused_before_registering() {
 fn range_errors_read_like_sentences() {
     let dir = tempfile::tempdir().expect("tmp");
     for (args, needle) in [
-        (&["agent", "-c", "5"][..], "[possible values: 1, 2, 3, 4]"),
+        (
+            &["agent", "-c", "6"][..],
+            "[possible values: 1, 2, 3, 4, 5]",
+        ),
         (&["agent", "--port", "0"][..], "must be at least 1"),
     ] {
         let (code, _, stderr) = run(dir.path(), args);

@@ -381,15 +381,15 @@ fn the_agents_files_get_the_official_scores_of_each_challenge() {
 }
 
 #[test]
-fn our_agent_in_process_refuses_a_challenge() {
+fn our_agent_in_process_refuses_a_challenge_recording() {
     let dir = tempfile::tempdir().expect("dir");
-    let out = ciberpath(dir.path(), &["bench", "--challenge", "c5"]);
+    let out = ciberpath(
+        dir.path(),
+        &["bench", "--challenge", "c5", "--record-dir", "r"],
+    );
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        stderr.contains("our agent plays only the Pathfinder challenge today"),
-        "{stderr}"
-    );
+    assert!(stderr.contains("not recorded yet"), "{stderr}");
     assert!(stderr.contains("--agent CMD"), "{stderr}");
     // A C1 loop has no maze flags; a missing official folder is named.
     let loops = ciberpath(

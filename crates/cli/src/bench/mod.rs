@@ -11,7 +11,7 @@
 //!   parameters of `--param` or, without it, [`crate::scenario::pathfinder_params`] of the effective defaults
 //!   (the official noise and the Pathfinder's 5000 cycles). The lab and grid of a parameter file
 //!   are not used: every case names its own.
-//! * `--challenge c1..c5` (with `--agent`; our agent in process plays C1 only) runs the
+//! * `--challenge c1..c5` (with `--agent`, or our agent in process) runs the
 //!   rmi-2122 challenge instead: its scoring mode and parameters ([`crate::challenge`]; a
 //!   `--param` file is read over them), its official lab when no case is given, `gen
 //!   --challenge` labs for `--generate`, and per run the challenge's figures (lap points, map and
