@@ -237,7 +237,8 @@ fn pct(r: Option<f64>) -> String {
 }
 
 /// The `k` worst runs: failures first, then runs with collisions, then non-optimal returns,
-/// then, for challenge runs, the least [`challenge_merit`] and the most cycles, else the highest
+/// then, for challenge runs, the lowest score (C1 lap points; else the map score as a share of its
+/// maximum plus the path score) and the most cycles, else the highest
 /// `cycles / bound_cycles`; ties in run order.
 pub fn worst(runs: &[BenchRun], k: usize) -> Vec<&BenchRun> {
     let mut sorted: Vec<&BenchRun> = runs.iter().collect();
