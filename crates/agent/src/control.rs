@@ -145,9 +145,9 @@ impl Output {
 /// speed along the heading and a rotation (both per cycle; `physics.md` §3.3: `lin` is the mean
 /// of the outputs, `rot` their difference).
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Motion {
-    lin: f64,
-    rot: f64,
+pub(crate) struct Motion {
+    pub(crate) lin: f64,
+    pub(crate) rot: f64,
 }
 
 impl Motion {
@@ -159,7 +159,7 @@ impl Motion {
 /// `physics.md` §3.2 (out' = (in + out)/2) inverted, in = 2·out' − out, with the current outputs
 /// `(o_r, o_l)`. Within the power limit the rotation keeps priority: what does not fit is taken
 /// off the speed.
-fn inputs_for(motion: Motion, (o_r, o_l): (f64, f64), max: f64) -> (f64, f64) {
+pub(crate) fn inputs_for(motion: Motion, (o_r, o_l): (f64, f64), max: f64) -> (f64, f64) {
     let in_lin = 2.0 * motion.lin - (o_r + o_l) / 2.0;
     // Half the difference of the inputs: in_r − in_l = 2·rot' − (o_r − o_l).
     let in_rot = (2.0 * motion.rot - (o_r - o_l)) / 2.0;

@@ -26,6 +26,13 @@ use crate::control::{control, Command, ControlParams, Wheels, COMMANDS_PER_CYCLE
 use crate::estimate::Estimate;
 use crate::map::{Cell, Dir, GridMap, MapUpdate, Wall};
 use crate::plan::{commands_for, Intent};
+use crate::race::{Race, RaceParams};
+use crate::racing_line::RacingLine;
+
+/// The clearance (lab units) the racing line keeps from the wall segments: 0.6 is contact
+/// ([`crate::racing_line`]); the rest is the margin for the pose estimate's error and the
+/// follower's.
+pub const RACE_CLEARANCE: f64 = 0.75;
 
 /// How often a side the rule needs is looked at before it is taken as closed.
 pub const LOOKS_PER_SIDE: u32 = 2;
@@ -45,6 +52,10 @@ pub struct Lapper {
     commands: Vec<Command>,
     /// Looks taken at each (cell, side), in order of the first look.
     looks: Vec<(Cell, Dir, u32)>,
+    /// The racing line's follower, once the loop is closed.
+    race: Option<Race>,
+    /// No racing line could be made through the closed loop: lap on the runs and arcs.
+    race_refused: bool,
 }
 
 impl Lapper {
@@ -69,6 +80,11 @@ impl Lapper {
     /// Loop cells entered since the start (the robot's walk index).
     pub fn cells_entered(&self) -> usize {
         self.at
+    }
+
+    /// The racing line followed, once the loop is closed.
+    pub fn racing_line(&self) -> Option<&RacingLine> {
+        self.race.as_ref().map(Race::line)
     }
 
     /// The command in force, for reports.
@@ -105,6 +121,19 @@ impl Lapper {
     ) -> Wheels {
         let pose = estimate.pose;
         self.extend(map);
+        if self.closed && self.race.is_none() && !self.race_refused {
+            match RacingLine::through(&self.route, RACE_CLEARANCE) {
+                Ok(line) => {
+                    let race_params = RaceParams {
+                        max_power: params.max_power,
+                        ..RaceParams::default()
+                    };
+                    self.race = Some(Race::new(line, race_params));
+                    self.commands.clear();
+                }
+                Err(_) => self.race_refused = true,
+            }
+        }
         if let Some(next) = self.walk(self.at + 1) {
             if Cell::containing(pose.x, pose.y) == Some(next) {
                 self.at += 1;
@@ -119,6 +148,12 @@ impl Lapper {
                 &|_| true,
             );
             self.planned_to = self.at;
+            if let Some(race) = &mut self.race {
+                race.rejoin();
+            }
+        }
+        if let (Some(race), true) = (&mut self.race, self.commands.is_empty()) {
+            return race.wheels(estimate);
         }
         self.plan_ahead(pose);
         for _ in 0..COMMANDS_PER_CYCLE {

@@ -31,6 +31,8 @@ pub mod map;
 pub mod mission;
 pub mod perception;
 pub mod plan;
+pub mod race;
+pub mod racing_line;
 pub mod scene;
 pub mod survey;
 pub use agent::{Agent, AgentConfig, Assignment, Status};

@@ -1,0 +1,190 @@
+//! Driving the [`RacingLine`] at the wheel limit (rmi-2122 C1, `protocol.md` §4.2): a path
+//! follower with curvature feed-forward and heading and lateral feedback, the wheel powers from
+//! the motor model inverted ([`crate::control`], `physics.md` §3.2–3.3).
+//!
+//! Each cycle, from the estimated pose (x, y, θ) and motor outputs:
+//!
+//! 1. **Where on the line**: the nearest point near the last one (the first time, or after a
+//!    [`Race::rejoin`], the nearest inside the robot's cell), its arc length s₀ and the robot's
+//!    lateral offset e (positive left of the line).
+//! 2. **The step ahead**: the Actions sent now set the next cycle's outputs, which move the robot
+//!    along its current heading θ and then turn it by rot (§3.3). On the line, that step runs
+//!    from s₀ + v/2 to s₀ + 3v/2 (v = [`RaceParams::max_power`], the speed asked for), so the
+//!    feed-forward rotation is Δθ_ff = θ_line(s₀ + 3v/2) − θ_line(s₀ + v/2) and the heading
+//!    error is ε = θ_line(s₀ + v/2) − bend(e) − θ, with bend(e) = clamp(k_e·e) steering back to
+//!    the line.
+//! 3. **The motion**: rot = Δθ_ff + g·ε and the fastest speed with both wheels within the limit,
+//!    lin = (max − |g·ε|/2) / (1 + |κ_ff|/2), κ_ff = Δθ_ff / v; then the powers that make the
+//!    motors' next outputs that motion (rotation first, `control::inputs_for`): where the inner
+//!    wheel cannot speed up that fast (the end of a turn), the outer one slows instead.
+use crate::control::{inputs_for, Motion, Wheels};
+use crate::estimate::{wrap, Estimate};
+use crate::map::Cell;
+use crate::racing_line::RacingLine;
+
+/// The follower's gains and limits, in one place.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RaceParams {
+    /// Wheel power limit (the simulator clamps at 0.15).
+    pub max_power: f64,
+    /// g: the part of the heading error closed in one cycle.
+    pub heading_gain: f64,
+    /// k_e: heading bend (radians) per unit of lateral offset.
+    pub lateral_gain: f64,
+    /// Largest bend (radians).
+    pub lateral_max: f64,
+    /// The least step (lab units) over which the line's curvature is taken ahead, when slower.
+    pub min_step: f64,
+    /// Points searched behind the last nearest one.
+    pub search_back: usize,
+    /// Points searched ahead of it.
+    pub search_ahead: usize,
+}
+
+impl Default for RaceParams {
+    fn default() -> Self {
+        RaceParams {
+            max_power: 0.15,
+            heading_gain: 0.6,
+            lateral_gain: 1.0,
+            lateral_max: 0.4,
+            min_step: 0.05,
+            search_back: 5,
+            search_ahead: 25,
+        }
+    }
+}
+
+/// The follower: see the module documentation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Race {
+    line: RacingLine,
+    params: RaceParams,
+    /// The nearest point last cycle (`None`: find it again inside the robot's cell).
+    at: Option<usize>,
+}
+
+impl Race {
+    /// A follower of `line`, to join it at the robot's cell.
+    pub fn new(line: RacingLine, params: RaceParams) -> Race {
+        Race {
+            line,
+            params,
+            at: None,
+        }
+    }
+
+    /// The line followed.
+    pub fn line(&self) -> &RacingLine {
+        &self.line
+    }
+
+    /// Join the line again at the robot's cell (after the robot left it, e.g. to re-centre
+    /// after a collision).
+    pub fn rejoin(&mut self) {
+        self.at = None;
+    }
+
+    /// The lateral offset and heading error (radians) of `estimate` from the line, and the
+    /// point index nearest it (updating the follower's place on the line).
+    fn place(&mut self, estimate: &Estimate) -> (usize, f64, f64) {
+        let pose = estimate.pose;
+        let p = [pose.x, pose.y];
+        let m = self.line.points().len();
+        let back = self.params.search_back;
+        let (from, count) = match self.at {
+            Some(i) => (i + m - back, back + self.params.search_ahead),
+            None => match Cell::containing(p[0], p[1]).and_then(|c| self.line.nearest_in(c, p)) {
+                Some(i) => (i, 0),
+                None => (0, m - 1),
+            },
+        };
+        let (i, s, lateral) = self.line.project(p, from, count);
+        self.at = Some(i);
+        (i, s, lateral)
+    }
+
+    /// This cycle's wheel powers (module documentation).
+    pub fn wheels(&mut self, estimate: &Estimate) -> Wheels {
+        let (_, s0, lateral) = self.place(estimate);
+        let params = &self.params;
+        let max = params.max_power;
+        let (o_r, o_l) = estimate.motor_outputs;
+        let v = ((o_r + o_l) / 2.0).max(params.min_step);
+        let theta_from = self.line.heading_at(s0 + v / 2.0);
+        let kappa_ff = wrap(self.line.heading_at(s0 + 1.5 * v) - theta_from) / v;
+        let bend = (params.lateral_gain * lateral).clamp(-params.lateral_max, params.lateral_max);
+        let epsilon = wrap(theta_from - bend - estimate.pose.theta);
+        let correction = params.heading_gain * epsilon;
+        let lin = ((max - correction.abs() / 2.0) / (1.0 + kappa_ff.abs() / 2.0)).max(0.0);
+        let rot = (kappa_ff * lin + correction).clamp(-2.0 * max, 2.0 * max);
+        let (left, right) = inputs_for(Motion { lin, rot }, estimate.motor_outputs, max);
+        Wheels { left, right }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::nominal_step;
+    use crate::ir_model::Pose;
+    use crate::racing_line::tests::{route_of, OFFICIAL_C1};
+
+    /// Drives `laps` of the official loop's line on the noise-free model from the start centre
+    /// facing East at rest: the largest lateral offset and the cycles per lap after the first.
+    fn drive(clearance: f64, laps: usize) -> (f64, Vec<usize>) {
+        let line = RacingLine::through(&route_of(OFFICIAL_C1), clearance).expect("a line");
+        let mut race = Race::new(line, RaceParams::default());
+        let mut pose = Pose {
+            x: 0.0,
+            y: 0.0,
+            theta: 0.0,
+        };
+        let mut outputs = (0.0, 0.0);
+        let (mut worst, mut lap_cycles, mut last_lap_start) = (0.0f64, Vec::new(), 0);
+        let m = race.line().points().len();
+        let mut passed = 0usize;
+        let mut last_at = None;
+        for cycle in 0..laps * 700 {
+            let estimate = Estimate {
+                pose,
+                motor_outputs: outputs,
+                sigma_across: 0.0,
+                walls_fused: true,
+            };
+            let wheels = race.wheels(&estimate);
+            let (_, _, lateral) = race.place(&estimate);
+            if cycle > 30 {
+                worst = worst.max(lateral.abs());
+            }
+            let at = race.at.expect("placed");
+            if let Some(last) = last_at {
+                passed += (at + m - last) % m;
+            }
+            last_at = Some(at);
+            if passed >= m * (lap_cycles.len() + 1) {
+                lap_cycles.push(cycle - last_lap_start);
+                last_lap_start = cycle;
+                if lap_cycles.len() == laps {
+                    break;
+                }
+            }
+            (pose, outputs) = nominal_step(pose, outputs, (wheels.left, wheels.right), 0.15);
+        }
+        (worst, lap_cycles)
+    }
+
+    #[test]
+    fn the_official_line_is_lapped_near_its_ideal_time_and_close_to_it() {
+        let (worst, laps) = drive(0.75, 3);
+        assert_eq!(laps.len(), 3, "{laps:?}");
+        // (L + Θ/2) / 0.15 is the ideal; the wheels' lag at the ends of the turns costs a few
+        // percent.
+        let line = RacingLine::through(&route_of(OFFICIAL_C1), 0.75).expect("a line");
+        let ideal = (line.length() + line.turning() / 2.0) / 0.15;
+        for &lap in &laps[1..] {
+            assert!((lap as f64) < ideal * 1.1, "{lap} cycles, ideal {ideal}");
+        }
+        assert!(worst < 0.1, "{worst}");
+    }
+}

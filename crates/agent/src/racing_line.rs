@@ -1,0 +1,477 @@
+//! The racing line of the control challenge (rmi-2122 C1, `protocol.md` §4.2): a closed smooth
+//! path through the loop's cells, in order, that keeps the robot's centre at least a clearance
+//! from every wall, and is as short as that allows.
+//!
+//! **The walls.** Only the loop is known to be free: every side of a loop cell that does not lead
+//! to the cell before or after it in the loop is taken as a wall, whatever the map says (an open
+//! side to a branch, or to a loop cell further on, must not be cut through: the centre has to
+//! enter every cell in order to score it). Each wall is the segment on the cell boundary; the
+//! real walls are 0.2-thick rectangles centred on those segments (`physics.md` §1.5) and the
+//! border has no thickness, so a centre at distance d from every segment is at least d − 0.1 from
+//! every wall: a clearance of 0.6 is contact for a robot of radius 0.5 (§4).
+//!
+//! **The line.** A lap driven at the wheel limit 0.15 with wheel base 1 (`physics.md` §3.3) goes
+//! at v = 0.15 / (1 + |κ|/2) on curvature κ, so it takes (L + Θ/2) / 0.15 cycles for length L
+//! and total turning Θ = ∫|κ| ds. Θ/2 does not depend on how tight the turns are, so the fastest
+//! line is close to the shortest: the taut string through the loop's cells, wrapped around the
+//! wall ends at the clearance. It is found by relaxation, coarse to fine ([`SCHEDULE`]): the
+//! cells' centre line, sampled evenly, each point moved half-way towards the midpoint of its
+//! neighbours (which shortens and smooths the chain), then pushed out of every wall nearer than
+//! the clearance, the chain resampled evenly now and then.
+//!
+//! **Checked** ([`RacingLine::through`]): every point keeps the clearance, and the cells the
+//! line passes through are the loop's, in order, each at least once.
+//!
+//! Frame: the agent's (lab units, origin at the start cell's centre, X east, Y north).
+use crate::estimate::wrap;
+use crate::map::{Cell, Dir};
+
+/// The relaxation's coarse-to-fine schedule: (spacing of the points in lab units, iterations).
+pub const SCHEDULE: [(f64, usize); 3] = [(0.4, 600), (0.2, 300), (0.1, 200)];
+
+/// Iterations between two even resamplings of the chain.
+const RESAMPLE_EVERY: usize = 20;
+
+/// Route cells either side of a point's cell whose walls it is kept clear of.
+const NEAR_CELLS: usize = 2;
+
+/// A wall segment on a cell boundary, from `a` to `b`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Segment {
+    a: [f64; 2],
+    b: [f64; 2],
+}
+
+impl Segment {
+    /// The point of the segment nearest `p`.
+    fn nearest(&self, p: [f64; 2]) -> [f64; 2] {
+        let d = [self.b[0] - self.a[0], self.b[1] - self.a[1]];
+        let len2 = d[0] * d[0] + d[1] * d[1];
+        let t = (((p[0] - self.a[0]) * d[0] + (p[1] - self.a[1]) * d[1]) / len2).clamp(0.0, 1.0);
+        [self.a[0] + t * d[0], self.a[1] + t * d[1]]
+    }
+}
+
+/// The side `dir` of `cell` as a segment.
+fn side(cell: Cell, dir: Dir) -> Segment {
+    let (cx, cy) = cell.centre();
+    let (x0, x1, y0, y1) = (cx - 1.0, cx + 1.0, cy - 1.0, cy + 1.0);
+    let (a, b) = match dir {
+        Dir::North => ([x0, y1], [x1, y1]),
+        Dir::South => ([x0, y0], [x1, y0]),
+        Dir::East => ([x1, y0], [x1, y1]),
+        Dir::West => ([x0, y0], [x0, y1]),
+    };
+    Segment { a, b }
+}
+
+/// Why no racing line was made.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LineError {
+    /// The route is not a closed loop of 4-neighbour cells without repeats (at least 4 cells).
+    NotALoop,
+    /// The relaxed line comes nearer a wall than the clearance (at that point).
+    TooNear {
+        /// The point, agent frame.
+        point: [f64; 2],
+        /// Its distance to the nearest wall segment.
+        distance: f64,
+    },
+    /// The line does not pass through the loop's cells in order (the first route index where
+    /// it goes astray).
+    SkipsCell {
+        /// Route index of the cell the line should have entered next.
+        expected: usize,
+    },
+}
+
+impl std::fmt::Display for LineError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LineError::NotALoop => write!(f, "the route is not a closed loop of cells"),
+            LineError::TooNear { point, distance } => write!(
+                f,
+                "the racing line comes {distance:.3} from a wall at ({:.2}, {:.2})",
+                point[0], point[1]
+            ),
+            LineError::SkipsCell { expected } => {
+                write!(f, "the racing line skips route cell {expected}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for LineError {}
+
+/// A closed path of evenly spaced points: see the module documentation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RacingLine {
+    /// The points, evenly spaced, the last joined to the first.
+    points: Vec<[f64; 2]>,
+    /// The tangent heading at each point (radians, wrapped).
+    headings: Vec<f64>,
+    /// The distance between consecutive points.
+    spacing: f64,
+    /// The clearance it keeps.
+    clearance: f64,
+}
+
+/// The loop's walls: for each route cell, the segments of the cells within [`NEAR_CELLS`] of it
+/// along the route.
+struct Walls {
+    route: Vec<Cell>,
+    near: Vec<Vec<Segment>>,
+}
+
+impl Walls {
+    fn of(route: &[Cell]) -> Walls {
+        let n = route.len();
+        let own: Vec<Vec<Segment>> = (0..n)
+            .map(|k| {
+                let (before, after) = (route[(k + n - 1) % n], route[(k + 1) % n]);
+                Dir::ALL
+                    .into_iter()
+                    .filter(|&dir| {
+                        let beyond = route[k].step(dir);
+                        beyond != before && beyond != after
+                    })
+                    .map(|dir| side(route[k], dir))
+                    .collect()
+            })
+            .collect();
+        let near = (0..n)
+            .map(|k| {
+                (0..=2 * NEAR_CELLS)
+                    .flat_map(|j| own[(k + n + j - NEAR_CELLS) % n].iter().copied())
+                    .collect()
+            })
+            .collect();
+        Walls {
+            route: route.to_vec(),
+            near,
+        }
+    }
+
+    /// The route index of the cell containing `p`, if a loop cell.
+    fn owner(&self, p: [f64; 2]) -> Option<usize> {
+        let cell = Cell::containing(p[0], p[1])?;
+        self.route.iter().position(|&c| c == cell)
+    }
+
+    /// Distance from `p` to the nearest wall near route cell `k`.
+    fn distance(&self, k: usize, p: [f64; 2]) -> f64 {
+        self.near[k]
+            .iter()
+            .map(|s| {
+                let q = s.nearest(p);
+                (p[0] - q[0]).hypot(p[1] - q[1])
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// `p` pushed out of every wall near route cell `k` nearer than `clearance`.
+    fn push_out(&self, k: usize, mut p: [f64; 2], clearance: f64) -> [f64; 2] {
+        for s in &self.near[k] {
+            let q = s.nearest(p);
+            let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
+            let d = dx.hypot(dy);
+            if d < clearance && d > 1e-9 {
+                p = [q[0] + dx / d * clearance, q[1] + dy / d * clearance];
+            }
+        }
+        p
+    }
+}
+
+/// The closed polyline `points` resampled to evenly spaced points about `spacing` apart.
+fn resample(points: &[[f64; 2]], spacing: f64) -> Vec<[f64; 2]> {
+    let n = points.len();
+    let mut cumulative = Vec::with_capacity(n + 1);
+    let mut total = 0.0;
+    cumulative.push(0.0);
+    for i in 0..n {
+        let (p, q) = (points[i], points[(i + 1) % n]);
+        total += (q[0] - p[0]).hypot(q[1] - p[1]);
+        cumulative.push(total);
+    }
+    let count = ((total / spacing).round() as usize).max(3);
+    let step = total / count as f64;
+    let mut out = Vec::with_capacity(count);
+    let mut i = 0;
+    for k in 0..count {
+        let s = k as f64 * step;
+        while cumulative[i + 1] < s {
+            i += 1;
+        }
+        let (p, q) = (points[i], points[(i + 1) % n]);
+        let len = cumulative[i + 1] - cumulative[i];
+        let t = if len > 0.0 {
+            (s - cumulative[i]) / len
+        } else {
+            0.0
+        };
+        out.push([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]);
+    }
+    out
+}
+
+impl RacingLine {
+    /// The racing line through the closed `route` (start first, not repeated) keeping
+    /// `clearance` from the walls (module documentation), checked.
+    pub fn through(route: &[Cell], clearance: f64) -> Result<RacingLine, LineError> {
+        let n = route.len();
+        let is_loop = n >= 4
+            && (0..n).all(|k| route[k].manhattan(route[(k + 1) % n]) == 1)
+            && (0..n).all(|k| !route[..k].contains(&route[k]));
+        if !is_loop {
+            return Err(LineError::NotALoop);
+        }
+        let walls = Walls::of(route);
+        let centres: Vec<[f64; 2]> = route
+            .iter()
+            .map(|c| {
+                let (x, y) = c.centre();
+                [x, y]
+            })
+            .collect();
+        let mut points = centres;
+        let mut owners: Vec<usize> = Vec::new();
+        for (spacing, iterations) in SCHEDULE {
+            for it in 0..iterations {
+                if it % RESAMPLE_EVERY == 0 {
+                    points = resample(&points, spacing);
+                    owners = points
+                        .iter()
+                        .map(|&p| walls.owner(p).ok_or(LineError::NotALoop))
+                        .collect::<Result<_, _>>()?;
+                }
+                let m = points.len();
+                let relaxed: Vec<[f64; 2]> = (0..m)
+                    .map(|i| {
+                        let (a, p, b) = (points[(i + m - 1) % m], points[i], points[(i + 1) % m]);
+                        let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
+                        let moved = [(p[0] + mid[0]) / 2.0, (p[1] + mid[1]) / 2.0];
+                        walls.push_out(owners[i], moved, clearance)
+                    })
+                    .collect();
+                for (i, p) in relaxed.into_iter().enumerate() {
+                    if let Some(k) = walls.owner(p) {
+                        owners[i] = k;
+                    }
+                    points[i] = p;
+                }
+            }
+        }
+        let line = RacingLine::from_points(points, clearance);
+        line.check(&walls)?;
+        Ok(line)
+    }
+
+    /// A line from evenly spaced closed `points`, its headings from the central differences.
+    fn from_points(points: Vec<[f64; 2]>, clearance: f64) -> RacingLine {
+        let m = points.len();
+        let headings = (0..m)
+            .map(|i| {
+                let (a, b) = (points[(i + m - 1) % m], points[(i + 1) % m]);
+                (b[1] - a[1]).atan2(b[0] - a[0])
+            })
+            .collect();
+        let spacing = (0..m)
+            .map(|i| {
+                let (p, q) = (points[i], points[(i + 1) % m]);
+                (q[0] - p[0]).hypot(q[1] - p[1])
+            })
+            .sum::<f64>()
+            / m as f64;
+        RacingLine {
+            points,
+            headings,
+            spacing,
+            clearance,
+        }
+    }
+
+    /// The checks of the module documentation: the clearance (within the relaxation's last
+    /// push, 1 % of it), and one lap of cells, each the next of the route.
+    fn check(&self, walls: &Walls) -> Result<(), LineError> {
+        let n = walls.route.len();
+        let first = walls
+            .owner(self.points[0])
+            .ok_or(LineError::SkipsCell { expected: 0 })?;
+        let (mut at, mut entered) = (first, 0);
+        for &p in self.points.iter().chain(std::iter::once(&self.points[0])) {
+            let expected = (at + 1) % n;
+            let k = walls.owner(p).ok_or(LineError::SkipsCell { expected })?;
+            let distance = walls.distance(k, p);
+            if distance < self.clearance * 0.99 {
+                return Err(LineError::TooNear { point: p, distance });
+            }
+            if k == expected {
+                (at, entered) = (k, entered + 1);
+            } else if k != at {
+                return Err(LineError::SkipsCell { expected });
+            }
+        }
+        if entered != n {
+            return Err(LineError::SkipsCell { expected: at });
+        }
+        Ok(())
+    }
+
+    /// The points.
+    pub fn points(&self) -> &[[f64; 2]] {
+        &self.points
+    }
+
+    /// The distance between consecutive points.
+    pub fn spacing(&self) -> f64 {
+        self.spacing
+    }
+
+    /// The clearance the line keeps from every wall segment.
+    pub fn clearance(&self) -> f64 {
+        self.clearance
+    }
+
+    /// The length of one lap.
+    pub fn length(&self) -> f64 {
+        self.spacing * self.points.len() as f64
+    }
+
+    /// The total absolute turning of one lap, Θ = ∫|κ| ds (radians).
+    pub fn turning(&self) -> f64 {
+        let m = self.headings.len();
+        (0..m)
+            .map(|i| wrap(self.headings[(i + 1) % m] - self.headings[i]).abs())
+            .sum()
+    }
+
+    /// Point `i` (any index: taken modulo the lap).
+    pub fn point(&self, i: usize) -> [f64; 2] {
+        self.points[i % self.points.len()]
+    }
+
+    /// The tangent heading at arc length `s` from point 0 (any `s`: taken modulo the lap),
+    /// interpolated between the points.
+    pub fn heading_at(&self, s: f64) -> f64 {
+        let m = self.points.len();
+        let u = (s / self.spacing).rem_euclid(m as f64);
+        let i = (u.floor() as usize) % m;
+        let t = u - u.floor();
+        let (a, b) = (self.headings[i], self.headings[(i + 1) % m]);
+        wrap(a + t * wrap(b - a))
+    }
+
+    /// The nearest point of the line to `p` among points `from ..= from + count` (indices
+    /// modulo the lap): its index, the arc length of the foot of `p` on the segments either
+    /// side, and the signed lateral offset of `p` (positive left of the line).
+    pub fn project(&self, p: [f64; 2], from: usize, count: usize) -> (usize, f64, f64) {
+        let m = self.points.len();
+        let d2 = |q: [f64; 2]| (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
+        let mut best = from % m;
+        for k in from..=from + count {
+            if d2(self.points[k % m]) < d2(self.points[best]) {
+                best = k % m;
+            }
+        }
+        // The foot on the segment after `best`, or before it when `p` lies behind.
+        let q = self.points[best];
+        let h = self.headings[best];
+        let (s_h, c_h) = h.sin_cos();
+        let along = (p[0] - q[0]) * c_h + (p[1] - q[1]) * s_h;
+        let lateral = -(p[0] - q[0]) * s_h + (p[1] - q[1]) * c_h;
+        let s = best as f64 * self.spacing + along;
+        (best, s, lateral)
+    }
+
+    /// Point index nearest `p` among all the points inside `cell` (`None` when the line does
+    /// not pass through it).
+    pub fn nearest_in(&self, cell: Cell, p: [f64; 2]) -> Option<usize> {
+        let d2 = |q: [f64; 2]| (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
+        (0..self.points.len())
+            .filter(|&i| Cell::containing(self.points[i][0], self.points[i][1]) == Some(cell))
+            .min_by(|&i, &j| d2(self.points[i]).total_cmp(&d2(self.points[j])))
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// The official C1 loop from its start, one letter per step (`N` is row + 1).
+    pub(crate) const OFFICIAL_C1: &str = "EEENEEEESSESESWWSWNNNWSWSWWWSSWWNNENNWNE";
+
+    /// The route of a loop given as steps from the start.
+    pub(crate) fn route_of(steps: &str) -> Vec<Cell> {
+        let mut route = vec![Cell::START];
+        for step in steps.chars() {
+            let dir = match step {
+                'N' => Dir::North,
+                'E' => Dir::East,
+                'S' => Dir::South,
+                _ => Dir::West,
+            };
+            let next = route[route.len() - 1].step(dir);
+            route.push(next);
+        }
+        assert_eq!(route.pop(), Some(Cell::START), "{steps} is closed");
+        route
+    }
+
+    #[test]
+    fn the_official_loop_has_a_line_far_shorter_than_its_centre_line_and_keeps_clear() {
+        let route = route_of(OFFICIAL_C1);
+        assert_eq!(route.len(), 40);
+        for (clearance, longest) in [(0.7, 64.0), (0.8, 66.5)] {
+            let line = RacingLine::through(&route, clearance).expect("a line");
+            // The taut string's length (an independent grid search gave 62.8 at 0.7 and 65.1
+            // at 0.8), against 80 for the centre line; its turning far below the centre line's
+            // 24 quarter turns and the loop's 2π.
+            let (length, turning) = (line.length(), line.turning());
+            assert!(length < longest && length > longest - 4.0, "{length}");
+            assert!(
+                turning < 24.0 * std::f64::consts::FRAC_PI_2 * 0.75,
+                "{turning}"
+            );
+            // Every point keeps the clearance from every wall segment of the loop.
+            let walls = Walls::of(&route);
+            for &p in line.points() {
+                let d = (0..route.len())
+                    .map(|k| walls.distance(k, p))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(d >= clearance * 0.99, "{p:?} at {d}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_clearance_the_loop_cannot_keep_is_refused_and_so_is_a_broken_route() {
+        let route = route_of(OFFICIAL_C1);
+        // A corridor is 2 wide between wall centre lines: 1.0 either side of the middle.
+        assert!(matches!(
+            RacingLine::through(&route, 1.05),
+            Err(LineError::TooNear { .. } | LineError::SkipsCell { .. })
+        ));
+        assert_eq!(
+            RacingLine::through(&route[..39], 0.7),
+            Err(LineError::NotALoop)
+        );
+    }
+
+    #[test]
+    fn a_straight_stretch_is_followed_on_its_heading_and_projection_gives_the_offset() {
+        // A 2 × 3 ring: its line keeps the clearance and turns once round (2π) in all.
+        let route = route_of("EENWWS");
+        let line = RacingLine::through(&route, 0.7).expect("a line");
+        assert!((line.turning() - std::f64::consts::TAU).abs() < 0.05);
+        let i = line
+            .nearest_in(Cell::new(0, 1), [2.0, 0.0])
+            .expect("in (0, 1)");
+        let q = line.point(i);
+        let h = line.heading_at(i as f64 * line.spacing());
+        assert!(h.abs() < 0.1, "heading East in the bottom run: {h}");
+        let (j, _, lateral) = line.project([q[0], q[1] + 0.2], i.saturating_sub(5), 10);
+        assert_eq!(j, i);
+        assert!((lateral - 0.2).abs() < 0.02, "{lateral}");
+    }
+}
