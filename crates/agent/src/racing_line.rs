@@ -27,7 +27,7 @@ use crate::estimate::wrap;
 use crate::map::{Cell, Dir};
 
 /// The relaxation's coarse-to-fine schedule: (spacing of the points in lab units, iterations).
-pub const SCHEDULE: [(f64, usize); 3] = [(0.4, 600), (0.2, 300), (0.1, 200)];
+pub const SCHEDULE: [(f64, usize); 3] = [(0.5, 300), (0.25, 150), (0.1, 100)];
 
 /// Iterations between two even resamplings of the chain.
 const RESAMPLE_EVERY: usize = 20;
@@ -158,6 +158,17 @@ impl Walls {
         self.route.iter().position(|&c| c == cell)
     }
 
+    /// [`Walls::owner`], looked for first among the route cells next to `k` (points move little
+    /// in one relaxation step).
+    fn owner_near(&self, k: usize, p: [f64; 2]) -> Option<usize> {
+        let n = self.route.len();
+        let cell = Cell::containing(p[0], p[1])?;
+        [k, (k + 1) % n, (k + n - 1) % n]
+            .into_iter()
+            .find(|&j| self.route[j] == cell)
+            .or_else(|| self.owner(p))
+    }
+
     /// Distance from `p` to the nearest wall near route cell `k`.
     fn distance(&self, k: usize, p: [f64; 2]) -> f64 {
         self.near[k]
@@ -174,8 +185,9 @@ impl Walls {
         for s in &self.near[k] {
             let q = s.nearest(p);
             let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
-            let d = dx.hypot(dy);
-            if d < clearance && d > 1e-9 {
+            let d2 = dx * dx + dy * dy;
+            if d2 < clearance * clearance && d2 > 1e-18 {
+                let d = d2.sqrt();
                 p = [q[0] + dx / d * clearance, q[1] + dy / d * clearance];
             }
         }
@@ -255,7 +267,7 @@ impl RacingLine {
                     })
                     .collect();
                 for (i, p) in relaxed.into_iter().enumerate() {
-                    if let Some(k) = walls.owner(p) {
+                    if let Some(k) = walls.owner_near(owners[i], p) {
                         owners[i] = k;
                     }
                     points[i] = p;

@@ -1,8 +1,13 @@
 //! Our agent at the rmi-2122 control challenge C1 (`protocol.md` §4.2), in process on the
-//! official lab with its config (no GPS, no compass, MotorsNoise 1.5, CollisionWallPenalty 5),
-//! shortened to 1500 cycles: the loop it learns is the simulator's reference loop, it never
-//! collides nor lights EndLed, and the simulator's mode-1 score is at least what its lap rate
-//! gives (the first lap learnt within 720 cycles, then at most 16 cycles per cell).
+//! official lab with its config (no GPS, no compass, MotorsNoise 1.5, CollisionWallPenalty 5):
+//!
+//! * shortened to 1500 cycles: the loop it learns is the simulator's reference loop, it never
+//!   collides nor lights EndLed, and the simulator's mode-1 score is at least what its lap rate
+//!   gives (the first lap learnt within 720 cycles, then on the racing line at most 13.5 cycles
+//!   per cell); on the racing line the estimate stays within [`RACE_POSE_ERROR`] of the truth
+//!   and the true centre at least [`RACE_WALL_DISTANCE`] from every wall;
+//! * the whole 5000 cycles, 5 seeds: at least [`FULL_RUN_POINTS`] points each (the issue's
+//!   target is 3500), no collision.
 //!
 //! The binary's `run --challenge c1` and `bench --challenge c1` are checked on the same lab.
 use std::path::Path;
@@ -22,6 +27,16 @@ const SIM_TIME: u32 = 1500;
 const LEARNT_BY: u32 = 720;
 /// Cells of the official loop.
 const LOOP_CELLS: usize = 40;
+/// Largest cycles per cell on the racing line (measured: 13.0 over the shortened run).
+const RACE_CYCLES_PER_CELL: f64 = 13.5;
+/// Largest position error of the estimate on the racing line (measured: up to 0.081 over the
+/// runs of either length; its heading error up to 4.0°, asserted below 6°).
+const RACE_POSE_ERROR: f64 = 0.1;
+/// Least distance of the true centre to a wall on the racing line (0.5 is contact; the line
+/// keeps 0.65, [`ciberpath_agent::lap::RACE_CLEARANCE`] − 0.1; measured: 0.617).
+const RACE_WALL_DISTANCE: f64 = 0.57;
+/// Least points over the whole 5000 cycles (measured: 3720 to 3740 over seeds 1 to 5).
+const FULL_RUN_POINTS: i64 = 3700;
 
 fn official(stem: &str) -> std::path::PathBuf {
     ciberpath_testdata::path(&format!("labs/rmi-2122/{stem}"))
@@ -33,9 +48,38 @@ struct Lapped {
     closed_at: Option<u32>,
     /// The start position in lab coordinates.
     origin: (f64, f64),
+    /// The first cycle on the racing line.
+    racing_from: Option<u32>,
+    /// On the racing line: the largest position error of the estimate (lab units) and heading
+    /// error (radians).
+    race_error: (f64, f64),
+    /// On the racing line: the least distance from the true centre to a wall (lab units, 0.5 is
+    /// contact).
+    race_clearance: f64,
 }
 
-fn lap_the_official_lab(seed: u32) -> Lapped {
+/// Distance from `p` to segment `a`–`b`.
+fn segment_distance(p: (f64, f64), a: Point, b: Point) -> f64 {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let t = (((p.0 - a.x) * dx + (p.1 - a.y) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+    (p.0 - a.x - t * dx).hypot(p.1 - a.y - t * dy)
+}
+
+/// Distance from `p` to the nearest wall edge of `lab`, the border included (`physics.md` §4).
+fn wall_distance(lab: &ciberpath_proto::Lab, p: (f64, f64)) -> f64 {
+    let border = p.0.min(p.1).min(lab.width - p.0).min(lab.height - p.1);
+    lab.walls
+        .iter()
+        .flat_map(|w| {
+            let n = w.corners.len();
+            (0..n).map(move |i| segment_distance(p, w.corners[i], w.corners[(i + 1) % n]))
+        })
+        .fold(border, f64::min)
+}
+
+fn lap_the_official_lab(seed: u32, sim_time: u32) -> Lapped {
+    let lab_text = std::fs::read_to_string(official("C1-lab.xml")).expect("lab");
+    let lab = ciberpath_proto::Lab::parse(&lab_text, "C1-lab.xml").expect("parses");
     let files = ScenarioFiles {
         lab: Some(official("C1-lab.xml")),
         grid: Some(official("C1-grid.xml")),
@@ -44,22 +88,33 @@ fn lap_the_official_lab(seed: u32) -> Lapped {
     };
     let mut scenario = files.load().expect("the official C1 files");
     scenario.params = Challenge::C1.params();
-    scenario.params.sim_time = SIM_TIME;
+    scenario.params.sim_time = sim_time;
     let config = AgentConfig {
         assignment: Assignment::Laps,
         ..AgentConfig::from_params(&scenario.params)
     };
     assert!(!scenario.params.compass_sensor, "C1 has no compass");
     let (mut route, mut closed_at, mut origin) = (Vec::new(), None, (0.0, 0.0));
+    let (mut racing_from, mut race_error, mut race_clearance) = (None, (0.0f64, 0.0f64), 9.0f64);
     let report = run_scored(&scenario, seed, 1, config, Challenge::C1.scoring(), |o| {
         assert!(o.measures.compass.is_none() && o.measures.gps.is_none());
-        if let Some(lap) = o.agent.lap() {
-            if lap.closed() && closed_at.is_none() {
-                closed_at = Some(o.measures.time);
-                route = lap.route().to_vec();
-            }
-        }
         origin = o.origin;
+        let Some(lap) = o.agent.lap() else { return };
+        if lap.closed() && closed_at.is_none() {
+            closed_at = Some(o.measures.time);
+            route = lap.route().to_vec();
+        }
+        let (Some(_), Some(truth), Some(belief)) =
+            (lap.racing_line(), o.truth, o.agent.status().pose)
+        else {
+            return;
+        };
+        racing_from.get_or_insert(o.measures.time);
+        let (x, y) = (truth.0 - origin.0, truth.1 - origin.1);
+        let heading = ciberpath_agent::estimate::wrap(truth.2 - belief.theta).abs();
+        race_error.0 = race_error.0.max((x - belief.x).hypot(y - belief.y));
+        race_error.1 = race_error.1.max(heading);
+        race_clearance = race_clearance.min(wall_distance(&lab, (truth.0, truth.1)));
     })
     .expect("runs");
     Lapped {
@@ -67,6 +122,9 @@ fn lap_the_official_lab(seed: u32) -> Lapped {
         route,
         closed_at,
         origin,
+        racing_from,
+        race_error,
+        race_clearance,
     }
 }
 
@@ -75,7 +133,7 @@ fn the_official_c1_loop_is_learnt_and_lapped_without_a_collision() {
     let lab_text = std::fs::read_to_string(official("C1-lab.xml")).expect("lab");
     let lab = ciberpath_proto::Lab::parse(&lab_text, "C1-lab.xml").expect("parses");
     for seed in [1, 2] {
-        let lapped = lap_the_official_lab(seed);
+        let lapped = lap_the_official_lab(seed, SIM_TIME);
         let report = &lapped.report;
         let (x0, y0) = lapped.origin;
         let reference: Vec<Cell> = control_loop(&lab, Point { x: x0, y: y0 }, Compat::V2026)
@@ -93,13 +151,60 @@ fn the_official_c1_loop_is_learnt_and_lapped_without_a_collision() {
         assert_eq!(report.collisions, 0, "seed {seed}");
         assert_eq!(report.end_led_cycle, None, "seed {seed}: EndLed never");
         assert_eq!(report.cycles, SIM_TIME);
+        // The racing line is driven from the cycle the loop closes, the estimate near the truth
+        // and the robot clear of the walls.
+        assert_eq!(lapped.racing_from, Some(closed), "seed {seed}");
+        let (position_error, heading_error) = lapped.race_error;
+        assert!(
+            position_error < RACE_POSE_ERROR,
+            "seed {seed}: {position_error}"
+        );
+        assert!(
+            heading_error < 5f64.to_radians(),
+            "seed {seed}: {heading_error}"
+        );
+        assert!(
+            lapped.race_clearance > RACE_WALL_DISTANCE,
+            "seed {seed}: {}",
+            lapped.race_clearance
+        );
         // The start cell counts when the robot comes back to it: cells entered in order from
-        // cycle `closed`, one every 16 cycles at the least, beside the 40 of the first lap.
-        let cells = LOOP_CELLS as u32 - 1 + (SIM_TIME - closed) / 16;
+        // cycle `closed`, one every RACE_CYCLES_PER_CELL at the least, beside the 40 of the
+        // first lap.
+        let raced = f64::from(SIM_TIME - closed) / RACE_CYCLES_PER_CELL;
+        let cells = LOOP_CELLS as u32 - 1 + raced as u32;
         assert!(
             report.score >= 10 * i64::from(cells),
             "seed {seed}: {} points, {cells} cells expected",
             report.score
+        );
+    }
+}
+
+#[test]
+fn the_whole_official_c1_run_scores_above_3500_on_every_seed() {
+    for seed in 1..=5 {
+        let lapped = lap_the_official_lab(seed, 5000);
+        let report = &lapped.report;
+        eprintln!(
+            "seed {seed}: {} points, race pose error {:.3} / {:.2}°, wall distance {:.3}",
+            report.score,
+            lapped.race_error.0,
+            lapped.race_error.1.to_degrees(),
+            lapped.race_clearance
+        );
+        assert_eq!(report.collisions, 0, "seed {seed}");
+        assert_eq!(report.end_led_cycle, None, "seed {seed}");
+        assert!(
+            report.score >= FULL_RUN_POINTS,
+            "seed {seed}: {} points",
+            report.score
+        );
+        assert!(lapped.race_error.0 < RACE_POSE_ERROR, "seed {seed}");
+        assert!(
+            lapped.race_clearance > RACE_WALL_DISTANCE,
+            "seed {seed}: {}",
+            lapped.race_clearance
         );
     }
 }
