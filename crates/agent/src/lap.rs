@@ -56,6 +56,8 @@ pub struct Lapper {
     race: Option<Race>,
     /// No racing line could be made through the closed loop: lap on the runs and arcs.
     race_refused: bool,
+    /// On the racing line (joined where [`Race::join_is_safe`]; left on a collision).
+    racing: bool,
 }
 
 impl Lapper {
@@ -82,9 +84,14 @@ impl Lapper {
         self.at
     }
 
-    /// The racing line followed, once the loop is closed.
+    /// The racing line, once the loop is closed.
     pub fn racing_line(&self) -> Option<&RacingLine> {
         self.race.as_ref().map(Race::line)
+    }
+
+    /// Whether the robot is following the racing line.
+    pub fn racing(&self) -> bool {
+        self.racing
     }
 
     /// The command in force, for reports.
@@ -129,7 +136,6 @@ impl Lapper {
                         ..RaceParams::default()
                     };
                     self.race = Some(Race::new(line, race_params));
-                    self.commands.clear();
                 }
                 Err(_) => self.race_refused = true,
             }
@@ -148,12 +154,17 @@ impl Lapper {
                 &|_| true,
             );
             self.planned_to = self.at;
-            if let Some(race) = &mut self.race {
-                race.rejoin();
-            }
+            self.racing = false;
         }
-        if let (Some(race), true) = (&mut self.race, self.commands.is_empty()) {
-            return race.wheels(estimate);
+        if let Some(race) = &mut self.race {
+            if !self.racing && update.bump.is_none() && race.join_is_safe(estimate) {
+                race.rejoin();
+                self.commands.clear();
+                self.racing = true;
+            }
+            if self.racing {
+                return race.wheels(estimate);
+            }
         }
         self.plan_ahead(pose);
         for _ in 0..COMMANDS_PER_CYCLE {

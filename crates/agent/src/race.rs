@@ -17,7 +17,7 @@
 //!    lin = (max − |g·ε|/2) / (1 + |κ_ff|/2), κ_ff = Δθ_ff / v; then the powers that make the
 //!    motors' next outputs that motion (rotation first, `control::inputs_for`): where the inner
 //!    wheel cannot speed up that fast (the end of a turn), the outer one slows instead.
-use crate::control::{inputs_for, Motion, Wheels};
+use crate::control::{inputs_for, nominal_step, Motion, Wheels};
 use crate::estimate::{wrap, Estimate};
 use crate::map::Cell;
 use crate::racing_line::RacingLine;
@@ -39,6 +39,12 @@ pub struct RaceParams {
     pub search_back: usize,
     /// Points searched ahead of it.
     pub search_ahead: usize,
+    /// Cycles of the join tried ahead on the noise-free model ([`Race::join_is_safe`]).
+    pub join_horizon: usize,
+    /// Least wall distance (lab units, of the line's segments) on the join tried ahead.
+    pub join_clearance: f64,
+    /// Largest lateral offset at the end of the join tried ahead.
+    pub join_offset: f64,
 }
 
 impl Default for RaceParams {
@@ -51,6 +57,9 @@ impl Default for RaceParams {
             min_step: 0.05,
             search_back: 5,
             search_ahead: 25,
+            join_horizon: 40,
+            join_clearance: 0.7,
+            join_offset: 0.05,
         }
     }
 }
@@ -83,6 +92,32 @@ impl Race {
     /// after a collision).
     pub fn rejoin(&mut self) {
         self.at = None;
+    }
+
+    /// Whether following the line from `estimate` (joining it there) is safe: tried ahead for
+    /// [`RaceParams::join_horizon`] cycles on the noise-free model ([`nominal_step`]), the robot
+    /// keeps [`RaceParams::join_clearance`] from the loop's wall segments and ends within
+    /// [`RaceParams::join_offset`] of the line.
+    pub fn join_is_safe(&self, estimate: &Estimate) -> bool {
+        let mut trial = self.clone();
+        trial.rejoin();
+        let mut estimate = *estimate;
+        let max = self.params.max_power;
+        for _ in 0..self.params.join_horizon {
+            let wheels = trial.wheels(&estimate);
+            let (pose, outputs) = nominal_step(
+                estimate.pose,
+                estimate.motor_outputs,
+                (wheels.left, wheels.right),
+                max,
+            );
+            (estimate.pose, estimate.motor_outputs) = (pose, outputs);
+            if self.line.wall_distance([pose.x, pose.y]) < self.params.join_clearance {
+                return false;
+            }
+        }
+        let (_, _, lateral) = trial.place(&estimate);
+        lateral.abs() <= self.params.join_offset
     }
 
     /// The lateral offset and heading error (radians) of `estimate` from the line, and the
@@ -126,7 +161,6 @@ impl Race {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::nominal_step;
     use crate::ir_model::Pose;
     use crate::racing_line::tests::{route_of, OFFICIAL_C1};
 

@@ -114,10 +114,13 @@ pub struct RacingLine {
     spacing: f64,
     /// The clearance it keeps.
     clearance: f64,
+    /// The loop's walls.
+    walls: Walls,
 }
 
 /// The loop's walls: for each route cell, the segments of the cells within [`NEAR_CELLS`] of it
 /// along the route.
+#[derive(Debug, Clone, PartialEq)]
 struct Walls {
     route: Vec<Cell>,
     near: Vec<Vec<Segment>>,
@@ -274,13 +277,13 @@ impl RacingLine {
                 }
             }
         }
-        let line = RacingLine::from_points(points, clearance);
-        line.check(&walls)?;
+        let line = RacingLine::from_points(points, clearance, walls);
+        line.check()?;
         Ok(line)
     }
 
     /// A line from evenly spaced closed `points`, its headings from the central differences.
-    fn from_points(points: Vec<[f64; 2]>, clearance: f64) -> RacingLine {
+    fn from_points(points: Vec<[f64; 2]>, clearance: f64, walls: Walls) -> RacingLine {
         let m = points.len();
         let headings = (0..m)
             .map(|i| {
@@ -300,12 +303,14 @@ impl RacingLine {
             headings,
             spacing,
             clearance,
+            walls,
         }
     }
 
     /// The checks of the module documentation: the clearance (within the relaxation's last
     /// push, 1 % of it), and one lap of cells, each the next of the route.
-    fn check(&self, walls: &Walls) -> Result<(), LineError> {
+    fn check(&self) -> Result<(), LineError> {
+        let walls = &self.walls;
         let n = walls.route.len();
         let first = walls
             .owner(self.points[0])
@@ -328,6 +333,14 @@ impl RacingLine {
             return Err(LineError::SkipsCell { expected: at });
         }
         Ok(())
+    }
+
+    /// Distance from `p` to the nearest wall segment of the loop near the cell containing it
+    /// (module documentation); 0 outside the loop's cells.
+    pub fn wall_distance(&self, p: [f64; 2]) -> f64 {
+        self.walls
+            .owner(p)
+            .map_or(0.0, |k| self.walls.distance(k, p))
     }
 
     /// The points.

@@ -104,8 +104,7 @@ fn lap_the_official_lab(seed: u32, sim_time: u32) -> Lapped {
             closed_at = Some(o.measures.time);
             route = lap.route().to_vec();
         }
-        let (Some(_), Some(truth), Some(belief)) =
-            (lap.racing_line(), o.truth, o.agent.status().pose)
+        let (true, Some(truth), Some(belief)) = (lap.racing(), o.truth, o.agent.status().pose)
         else {
             return;
         };
