@@ -19,6 +19,12 @@
 //!   [`crate::plan::MAX_CORNER_RADIUS`]); while the last, stopping run is in force and the route
 //!   goes on past its end, the route from that run's cell as an [`Intent::Continue`], so the
 //!   robot does not stop. Once closed, each plan reaches one lap further.
+//! * **The racing line**: once closed, the [`RacingLine`] through the route's cells at
+//!   [`RACE_CLEARANCE`] (computed over the next cycles, [`LINE_BUDGET_PER_CYCLE`] at a time)
+//!   and its follower ([`Race`]). The robot goes on with the commands until a
+//!   join tried ahead is safe ([`Race::join_is_safe`]), then follows the line for the rest of the
+//!   run; a collision leaves it for the re-centring, and it is joined again the same way. Where
+//!   no line can be made (the checks of [`RacingLine::through`]), it laps on the runs and arcs.
 //! * Where the rule needs a wall nobody has seen, the robot stops and looks at it
 //!   ([`LOOKS_PER_SIDE`] times, then the wall is taken as closed). A collision ([`MapUpdate`]'s
 //!   bump) re-centres the robot in its cell and the route is planned again from there.
@@ -27,12 +33,16 @@ use crate::estimate::Estimate;
 use crate::map::{Cell, Dir, GridMap, MapUpdate, Wall};
 use crate::plan::{commands_for, Intent};
 use crate::race::{Race, RaceParams};
-use crate::racing_line::RacingLine;
+use crate::racing_line::{LineBuilder, RacingLine};
 
 /// The clearance (lab units) the racing line keeps from the wall segments: 0.6 is contact
 /// ([`crate::racing_line`]); the rest is the margin for the pose estimate's error and the
 /// follower's.
 pub const RACE_CLEARANCE: f64 = 0.75;
+
+/// Point moves of the racing line's relaxation per cycle ([`LineBuilder::advance`]): about a
+/// millisecond, the whole line (about 140 000 on the official loop) over some 14 cycles.
+pub const LINE_BUDGET_PER_CYCLE: usize = 10_000;
 
 /// How often a side the rule needs is looked at before it is taken as closed.
 pub const LOOKS_PER_SIDE: u32 = 2;
@@ -54,6 +64,8 @@ pub struct Lapper {
     looks: Vec<(Cell, Dir, u32)>,
     /// The racing line's follower, once the loop is closed.
     race: Option<Race>,
+    /// The racing line being computed, once the loop is closed.
+    builder: Option<LineBuilder>,
     /// No racing line could be made through the closed loop: lap on the runs and arcs.
     race_refused: bool,
     /// On the racing line (joined where [`Race::join_is_safe`]; left on a collision).
@@ -129,16 +141,7 @@ impl Lapper {
         let pose = estimate.pose;
         self.extend(map);
         if self.closed && self.race.is_none() && !self.race_refused {
-            match RacingLine::through(&self.route, RACE_CLEARANCE) {
-                Ok(line) => {
-                    let race_params = RaceParams {
-                        max_power: params.max_power,
-                        ..RaceParams::default()
-                    };
-                    self.race = Some(Race::new(line, race_params));
-                }
-                Err(_) => self.race_refused = true,
-            }
+            self.build_line(params);
         }
         if let Some(next) = self.walk(self.at + 1) {
             if Cell::containing(pose.x, pose.y) == Some(next) {
@@ -185,6 +188,36 @@ impl Lapper {
             self.commands.remove(0);
         }
         Wheels::STOP
+    }
+
+    /// One cycle's share of the racing line's computation, started at the first; the follower
+    /// once it is done, or no race if the line is refused.
+    fn build_line(&mut self, params: &ControlParams) {
+        let builder = match &mut self.builder {
+            Some(builder) => builder,
+            None => match LineBuilder::new(&self.route, RACE_CLEARANCE) {
+                Ok(builder) => self.builder.insert(builder),
+                Err(_) => {
+                    self.race_refused = true;
+                    return;
+                }
+            },
+        };
+        match builder.advance(LINE_BUDGET_PER_CYCLE) {
+            None => {}
+            Some(Ok(line)) => {
+                let race_params = RaceParams {
+                    max_power: params.max_power,
+                    ..RaceParams::default()
+                };
+                self.race = Some(Race::new(line, race_params));
+                self.builder = None;
+            }
+            Some(Err(_)) => {
+                self.race_refused = true;
+                self.builder = None;
+            }
+        }
     }
 
     /// The walk from index `from` to the last one planned ahead: to the end of the route, or,

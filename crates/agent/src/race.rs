@@ -221,4 +221,27 @@ mod tests {
         }
         assert!(worst < 0.1, "{worst}");
     }
+
+    #[test]
+    fn a_join_from_far_off_the_line_near_a_corner_is_refused_and_one_on_it_is_taken() {
+        // The failure this guards against: at rest in the cell south of the start, facing
+        // East, while the line crosses the start's south-east corner diagonally, 0.55 away.
+        let route = route_of("EENWWWSSEN");
+        let line = RacingLine::through(&route, 0.75).expect("a line");
+        let race = Race::new(line.clone(), RaceParams::default());
+        let at = |x: f64, y: f64, theta: f64, speed: f64| Estimate {
+            pose: Pose { x, y, theta },
+            motor_outputs: (speed, speed),
+            sigma_across: 0.0,
+            walls_fused: true,
+        };
+        // On the line, on its heading and at speed: safe.
+        let i = line
+            .nearest_in(Cell::new(0, 0), [0.0, 0.0])
+            .expect("in the start");
+        let (p, h) = (line.point(i), line.heading_at(i as f64 * line.spacing()));
+        assert!(race.join_is_safe(&at(p[0], p[1], h, 0.15)));
+        // At rest on the centre of the cell south of the start, facing East: refused.
+        assert!(!race.join_is_safe(&at(0.0, -2.0, 0.0, 0.0)));
+    }
 }

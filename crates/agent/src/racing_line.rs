@@ -32,8 +32,10 @@ pub const SCHEDULE: [(f64, usize); 3] = [(0.5, 300), (0.25, 150), (0.1, 100)];
 /// Iterations between two even resamplings of the chain.
 const RESAMPLE_EVERY: usize = 20;
 
-/// Route cells either side of a point's cell whose walls it is kept clear of.
-const NEAR_CELLS: usize = 2;
+/// Route cells either side of a point's cell whose walls it is kept clear of: with a clearance
+/// below 1 (half a cell), a point is that near only to its cell's sides and to the walls that
+/// end on its corners, which the sides of the cells before and after it cover.
+const NEAR_CELLS: usize = 1;
 
 /// A wall segment on a cell boundary, from `a` to `b`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -230,10 +232,24 @@ fn resample(points: &[[f64; 2]], spacing: f64) -> Vec<[f64; 2]> {
     out
 }
 
-impl RacingLine {
-    /// The racing line through the closed `route` (start first, not repeated) keeping
-    /// `clearance` from the walls (module documentation), checked.
-    pub fn through(route: &[Cell], clearance: f64) -> Result<RacingLine, LineError> {
+/// A racing line being relaxed a few steps at a time ([`LineBuilder::advance`]), so that no
+/// agent cycle pays for the whole computation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LineBuilder {
+    walls: Walls,
+    clearance: f64,
+    /// The chain (the loop's cell centres at first).
+    points: Vec<[f64; 2]>,
+    /// The route index of the cell containing each point.
+    owners: Vec<usize>,
+    /// Relaxation steps done, counted over the whole [`SCHEDULE`].
+    done: usize,
+}
+
+impl LineBuilder {
+    /// The relaxation of the line through the closed `route` (start first, not repeated) at
+    /// `clearance`, not started.
+    pub fn new(route: &[Cell], clearance: f64) -> Result<LineBuilder, LineError> {
         let n = route.len();
         let is_loop = n >= 4
             && (0..n).all(|k| route[k].manhattan(route[(k + 1) % n]) == 1)
@@ -241,45 +257,92 @@ impl RacingLine {
         if !is_loop {
             return Err(LineError::NotALoop);
         }
-        let walls = Walls::of(route);
-        let centres: Vec<[f64; 2]> = route
+        let points = route
             .iter()
             .map(|c| {
                 let (x, y) = c.centre();
                 [x, y]
             })
             .collect();
-        let mut points = centres;
-        let mut owners: Vec<usize> = Vec::new();
-        for (spacing, iterations) in SCHEDULE {
-            for it in 0..iterations {
-                if it % RESAMPLE_EVERY == 0 {
-                    points = resample(&points, spacing);
-                    owners = points
-                        .iter()
-                        .map(|&p| walls.owner(p).ok_or(LineError::NotALoop))
-                        .collect::<Result<_, _>>()?;
-                }
-                let m = points.len();
-                let relaxed: Vec<[f64; 2]> = (0..m)
-                    .map(|i| {
-                        let (a, p, b) = (points[(i + m - 1) % m], points[i], points[(i + 1) % m]);
-                        let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
-                        let moved = [(p[0] + mid[0]) / 2.0, (p[1] + mid[1]) / 2.0];
-                        walls.push_out(owners[i], moved, clearance)
-                    })
-                    .collect();
-                for (i, p) in relaxed.into_iter().enumerate() {
-                    if let Some(k) = walls.owner_near(owners[i], p) {
-                        owners[i] = k;
-                    }
-                    points[i] = p;
-                }
+        Ok(LineBuilder {
+            walls: Walls::of(route),
+            clearance,
+            points,
+            owners: (0..n).collect(),
+            done: 0,
+        })
+    }
+
+    /// Relaxation steps until about `budget` point moves are spent (at least one step): the
+    /// line, checked, once the schedule is through; `None` before.
+    pub fn advance(&mut self, budget: usize) -> Option<Result<RacingLine, LineError>> {
+        let total: usize = SCHEDULE.iter().map(|&(_, iterations)| iterations).sum();
+        let mut spent = 0;
+        while self.done < total {
+            if spent >= budget.max(1) {
+                return None;
+            }
+            if let Err(error) = self.step() {
+                return Some(Err(error));
+            }
+            spent += self.points.len();
+        }
+        let line = RacingLine::from_points(self.points.clone(), self.clearance, self.walls.clone());
+        Some(line.check().map(|()| line))
+    }
+
+    /// One relaxation step (module documentation), the chain resampled evenly at the step's
+    /// spacing every [`RESAMPLE_EVERY`] steps of a stage.
+    fn step(&mut self) -> Result<(), LineError> {
+        let mut it = self.done;
+        let mut spacing = SCHEDULE[0].0;
+        for &(stage_spacing, iterations) in &SCHEDULE {
+            spacing = stage_spacing;
+            if it < iterations {
+                break;
+            }
+            it -= iterations;
+        }
+        self.done += 1;
+        let walls = &self.walls;
+        if it % RESAMPLE_EVERY == 0 {
+            self.points = resample(&self.points, spacing);
+            self.owners = self
+                .points
+                .iter()
+                .map(|&p| walls.owner(p).ok_or(LineError::NotALoop))
+                .collect::<Result<_, _>>()?;
+        }
+        let points = &self.points;
+        let m = points.len();
+        let relaxed: Vec<[f64; 2]> = (0..m)
+            .map(|i| {
+                let (a, p, b) = (points[(i + m - 1) % m], points[i], points[(i + 1) % m]);
+                let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
+                let moved = [(p[0] + mid[0]) / 2.0, (p[1] + mid[1]) / 2.0];
+                walls.push_out(self.owners[i], moved, self.clearance)
+            })
+            .collect();
+        for (i, p) in relaxed.into_iter().enumerate() {
+            if let Some(k) = walls.owner_near(self.owners[i], p) {
+                self.owners[i] = k;
+            }
+            self.points[i] = p;
+        }
+        Ok(())
+    }
+}
+
+impl RacingLine {
+    /// The racing line through the closed `route` (start first, not repeated) keeping
+    /// `clearance` from the walls (module documentation), checked: [`LineBuilder`] all at once.
+    pub fn through(route: &[Cell], clearance: f64) -> Result<RacingLine, LineError> {
+        let mut builder = LineBuilder::new(route, clearance)?;
+        loop {
+            if let Some(line) = builder.advance(usize::MAX) {
+                return line;
             }
         }
-        let line = RacingLine::from_points(points, clearance, walls);
-        line.check()?;
-        Ok(line)
     }
 
     /// A line from evenly spaced closed `points`, its headings from the central differences.
@@ -498,5 +561,22 @@ pub(crate) mod tests {
         let (j, _, lateral) = line.project([q[0], q[1] + 0.2], i.saturating_sub(5), 10);
         assert_eq!(j, i);
         assert!((lateral - 0.2).abs() < 0.02, "{lateral}");
+    }
+
+    #[test]
+    fn built_a_few_steps_at_a_time_the_line_is_the_same_as_at_once() {
+        let route = route_of(OFFICIAL_C1);
+        let whole = RacingLine::through(&route, 0.75).expect("a line");
+        let mut builder = LineBuilder::new(&route, 0.75).expect("a loop");
+        let mut calls = 1;
+        let line = loop {
+            if let Some(line) = builder.advance(10_000) {
+                break line.expect("a line");
+            }
+            calls += 1;
+        };
+        assert_eq!(line, whole);
+        // About 140 000 point moves in all: spread over more than 10 calls.
+        assert!(calls > 10 && calls < 20, "{calls} calls");
     }
 }

@@ -27,15 +27,17 @@ const SIM_TIME: u32 = 1500;
 const LEARNT_BY: u32 = 720;
 /// Cells of the official loop.
 const LOOP_CELLS: usize = 40;
+/// The racing line is followed within this many cycles of the loop's closing (measured: 13).
+const RACING_WITHIN: u32 = 20;
 /// Largest cycles per cell on the racing line (measured: 13.0 over the shortened run).
 const RACE_CYCLES_PER_CELL: f64 = 13.5;
-/// Largest position error of the estimate on the racing line (measured: up to 0.081 over the
+/// Largest position error of the estimate on the racing line (measured: up to 0.087 over the
 /// runs of either length; its heading error up to 4.0°, asserted below 6°).
 const RACE_POSE_ERROR: f64 = 0.1;
 /// Least distance of the true centre to a wall on the racing line (0.5 is contact; the line
-/// keeps 0.65, [`ciberpath_agent::lap::RACE_CLEARANCE`] − 0.1; measured: 0.617).
+/// keeps 0.65, [`ciberpath_agent::lap::RACE_CLEARANCE`] − 0.1; measured: 0.608).
 const RACE_WALL_DISTANCE: f64 = 0.57;
-/// Least points over the whole 5000 cycles (measured: 3720 to 3740 over seeds 1 to 5).
+/// Least points over the whole 5000 cycles (measured: 3730 to 3740 over seeds 1 to 5).
 const FULL_RUN_POINTS: i64 = 3700;
 
 fn official(stem: &str) -> std::path::PathBuf {
@@ -150,9 +152,13 @@ fn the_official_c1_loop_is_learnt_and_lapped_without_a_collision() {
         assert_eq!(report.collisions, 0, "seed {seed}");
         assert_eq!(report.end_led_cycle, None, "seed {seed}: EndLed never");
         assert_eq!(report.cycles, SIM_TIME);
-        // The racing line is driven from the cycle the loop closes, the estimate near the truth
-        // and the robot clear of the walls.
-        assert_eq!(lapped.racing_from, Some(closed), "seed {seed}");
+        // The racing line is driven from a few cycles after the loop closes (its computation
+        // is spread over cycles), the estimate near the truth and the robot clear of the walls.
+        let racing_from = lapped.racing_from.expect("racing");
+        assert!(
+            (closed..=closed + RACING_WITHIN).contains(&racing_from),
+            "seed {seed}: closed at {closed}, racing from {racing_from}"
+        );
         let (position_error, heading_error) = lapped.race_error;
         assert!(
             position_error < RACE_POSE_ERROR,
