@@ -40,8 +40,8 @@ use crate::racing_line::{LineBuilder, RacingLine};
 /// follower's.
 pub const RACE_CLEARANCE: f64 = 0.75;
 
-/// Point moves of the racing line's relaxation per cycle ([`LineBuilder::advance`]): about a
-/// millisecond, the whole line (about 140 000 on the official loop) over some 14 cycles.
+/// Point moves of the racing line's relaxation per cycle ([`LineBuilder::advance`]): about
+/// 0.6 ms in a release build, the whole line (about 140 000 on the official loop) over 14 cycles.
 pub const LINE_BUDGET_PER_CYCLE: usize = 10_000;
 
 /// How often a side the rule needs is looked at before it is taken as closed.
