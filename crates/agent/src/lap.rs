@@ -438,4 +438,63 @@ mod tests {
             .count();
         assert_eq!(arcs, 3, "the three corners inside the lap are arcs");
     }
+
+    #[test]
+    fn once_closed_the_loop_is_lapped_on_its_racing_line_clear_of_the_walls() {
+        // A 2 × 3 ring, every wall known: the rule closes it at once.
+        let ring = crate::racing_line::tests::route_of("EENWWS");
+        let mut map = GridMap::new();
+        for (k, &cell) in ring.iter().enumerate() {
+            let n = ring.len();
+            for dir in Dir::ALL {
+                let beyond = cell.step(dir);
+                let open = beyond == ring[(k + 1) % n] || beyond == ring[(k + n - 1) % n];
+                map.observe(cell, dir, if open { Wall::Open } else { Wall::Closed });
+            }
+        }
+        let mut lapper = Lapper::new();
+        let (mut pose, mut outputs) = (
+            crate::ir_model::Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: 0.0,
+            },
+            (0.0, 0.0),
+        );
+        let (mut racing_from, mut nearest) = (None, f64::INFINITY);
+        let update = MapUpdate::default();
+        for cycle in 0..400 {
+            let estimate = Estimate {
+                pose,
+                motor_outputs: outputs,
+                sigma_across: 0.0,
+                walls_fused: true,
+            };
+            let wheels = lapper.drive(&map, &update, &estimate, &ControlParams::default());
+            if lapper.racing() {
+                racing_from.get_or_insert(cycle);
+                let line = lapper.racing_line().expect("a line");
+                nearest = nearest.min(line.wall_distance([pose.x, pose.y]));
+            }
+            (pose, outputs) =
+                crate::control::nominal_step(pose, outputs, (wheels.left, wheels.right), 0.15);
+        }
+        assert!(lapper.closed());
+        // The line is computed over the first cycles, then joined and kept.
+        let racing_from = racing_from.expect("on the racing line");
+        assert!(racing_from < 40, "racing from cycle {racing_from}");
+        assert!(lapper.racing());
+        assert!(nearest > 0.7, "{nearest}");
+        // Every cell entered in order, a lap within 10 % of the line's ideal time
+        // (L + Θ/2) / 0.15 from the join on.
+        let line = lapper.racing_line().expect("a line");
+        let ideal = (line.length() + line.turning() / 2.0) / 0.15;
+        let laps = (f64::from(400 - racing_from) / (ideal * 1.1)).floor() as usize;
+        assert!(laps >= 3, "{ideal}");
+        assert!(
+            lapper.cells_entered() >= laps * ring.len(),
+            "{} cells, {laps} laps of {ideal} cycles",
+            lapper.cells_entered()
+        );
+    }
 }

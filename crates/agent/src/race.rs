@@ -8,15 +8,18 @@
 //!    [`Race::rejoin`], the nearest inside the robot's cell), its arc length s₀ and the robot's
 //!    lateral offset e (positive left of the line).
 //! 2. **The step ahead**: the Actions sent now set the next cycle's outputs, which move the robot
-//!    along its current heading θ and then turn it by rot (§3.3). On the line, that step runs
-//!    from s₀ + v/2 to s₀ + 3v/2 (v = [`RaceParams::max_power`], the speed asked for), so the
-//!    feed-forward rotation is Δθ_ff = θ_line(s₀ + 3v/2) − θ_line(s₀ + v/2) and the heading
-//!    error is ε = θ_line(s₀ + v/2) − bend(e) − θ, with bend(e) = clamp(k_e·e) steering back to
-//!    the line.
-//! 3. **The motion**: rot = Δθ_ff + g·ε and the fastest speed with both wheels within the limit,
-//!    lin = (max − |g·ε|/2) / (1 + |κ_ff|/2), κ_ff = Δθ_ff / v; then the powers that make the
-//!    motors' next outputs that motion (rotation first, `control::inputs_for`): where the inner
-//!    wheel cannot speed up that fast (the end of a turn), the outer one slows instead.
+//!    along its current heading θ and then turn it by rot (§3.3). With v the current speed (the
+//!    mean of the outputs, at least [`RaceParams::min_step`]), the line's curvature over that
+//!    step is κ_ff = (θ_line(s₀ + 3v/2) − θ_line(s₀ + v/2)) / v, and the heading error is
+//!    ε = θ_line(s₀ + v/2) − bend(e) − θ (the heading of the chord the robot is on), with
+//!    bend(e) = clamp(k_e·e) steering back to the line.
+//! 3. **The motion**: the fastest speed with both wheels within the limit,
+//!    lin = (max − |g·ε|/2) / (1 + |κ_ff|/2), and rot = κ_ff·lin + g·ε; then the powers that make
+//!    the motors' next outputs that motion (rotation first, `control::inputs_for`): where the
+//!    inner wheel cannot speed up that fast (the end of a turn), the outer one slows instead.
+//!
+//! [`Race::join_is_safe`] tries the follower ahead on the noise-free model before the robot
+//! joins the line (the line keeps its clearance; a robot far off it does not).
 use crate::control::{inputs_for, nominal_step, Motion, Wheels};
 use crate::estimate::{wrap, Estimate};
 use crate::map::Cell;
