@@ -19,6 +19,12 @@
 //!   [`crate::plan::MAX_CORNER_RADIUS`]); while the last, stopping run is in force and the route
 //!   goes on past its end, the route from that run's cell as an [`Intent::Continue`], so the
 //!   robot does not stop. Once closed, each plan reaches one lap further.
+//! * **The racing line**: once closed, the [`RacingLine`] through the route's cells at
+//!   [`RACE_CLEARANCE`] (computed over the next cycles, [`LINE_BUDGET_PER_CYCLE`] at a time)
+//!   and its follower ([`Race`]). The robot goes on with the commands until a
+//!   join tried ahead is safe ([`Race::join_is_safe`]), then follows the line for the rest of the
+//!   run; a collision leaves it for the re-centring, and it is joined again the same way. Where
+//!   no line can be made (the checks of [`RacingLine::through`]), it laps on the runs and arcs.
 //! * Where the rule needs a wall nobody has seen, the robot stops and looks at it
 //!   ([`LOOKS_PER_SIDE`] times, then the wall is taken as closed). A collision ([`MapUpdate`]'s
 //!   bump) re-centres the robot in its cell and the route is planned again from there.
@@ -26,6 +32,17 @@ use crate::control::{control, Command, ControlParams, Wheels, COMMANDS_PER_CYCLE
 use crate::estimate::Estimate;
 use crate::map::{Cell, Dir, GridMap, MapUpdate, Wall};
 use crate::plan::{commands_for, Intent};
+use crate::race::{Race, RaceParams};
+use crate::racing_line::{LineBuilder, RacingLine};
+
+/// The clearance (lab units) the racing line keeps from the wall segments: 0.6 is contact
+/// ([`crate::racing_line`]); the rest is the margin for the pose estimate's error and the
+/// follower's.
+pub const RACE_CLEARANCE: f64 = 0.75;
+
+/// Point moves of the racing line's relaxation per cycle ([`LineBuilder::advance`]): about
+/// 0.6 ms in a release build, the whole line (about 140 000 on the official loop) over 14 cycles.
+pub const LINE_BUDGET_PER_CYCLE: usize = 10_000;
 
 /// How often a side the rule needs is looked at before it is taken as closed.
 pub const LOOKS_PER_SIDE: u32 = 2;
@@ -45,6 +62,14 @@ pub struct Lapper {
     commands: Vec<Command>,
     /// Looks taken at each (cell, side), in order of the first look.
     looks: Vec<(Cell, Dir, u32)>,
+    /// The racing line's follower, once the loop is closed.
+    race: Option<Race>,
+    /// The racing line being computed, once the loop is closed.
+    builder: Option<LineBuilder>,
+    /// No racing line could be made through the closed loop: lap on the runs and arcs.
+    race_refused: bool,
+    /// On the racing line (joined where [`Race::join_is_safe`]; left on a collision).
+    racing: bool,
 }
 
 impl Lapper {
@@ -69,6 +94,16 @@ impl Lapper {
     /// Loop cells entered since the start (the robot's walk index).
     pub fn cells_entered(&self) -> usize {
         self.at
+    }
+
+    /// The racing line, once the loop is closed.
+    pub fn racing_line(&self) -> Option<&RacingLine> {
+        self.race.as_ref().map(Race::line)
+    }
+
+    /// Whether the robot is following the racing line.
+    pub fn racing(&self) -> bool {
+        self.racing
     }
 
     /// The command in force, for reports.
@@ -105,6 +140,9 @@ impl Lapper {
     ) -> Wheels {
         let pose = estimate.pose;
         self.extend(map);
+        if self.closed && self.race.is_none() && !self.race_refused {
+            self.build_line(params);
+        }
         if let Some(next) = self.walk(self.at + 1) {
             if Cell::containing(pose.x, pose.y) == Some(next) {
                 self.at += 1;
@@ -119,6 +157,17 @@ impl Lapper {
                 &|_| true,
             );
             self.planned_to = self.at;
+            self.racing = false;
+        }
+        if let Some(race) = &mut self.race {
+            if !self.racing && update.bump.is_none() && race.join_is_safe(estimate) {
+                race.rejoin();
+                self.commands.clear();
+                self.racing = true;
+            }
+            if self.racing {
+                return race.wheels(estimate);
+            }
         }
         self.plan_ahead(pose);
         for _ in 0..COMMANDS_PER_CYCLE {
@@ -139,6 +188,36 @@ impl Lapper {
             self.commands.remove(0);
         }
         Wheels::STOP
+    }
+
+    /// One cycle's share of the racing line's computation, started at the first; the follower
+    /// once it is done, or no race if the line is refused.
+    fn build_line(&mut self, params: &ControlParams) {
+        let builder = match &mut self.builder {
+            Some(builder) => builder,
+            None => match LineBuilder::new(&self.route, RACE_CLEARANCE) {
+                Ok(builder) => self.builder.insert(builder),
+                Err(_) => {
+                    self.race_refused = true;
+                    return;
+                }
+            },
+        };
+        match builder.advance(LINE_BUDGET_PER_CYCLE) {
+            None => {}
+            Some(Ok(line)) => {
+                let race_params = RaceParams {
+                    max_power: params.max_power,
+                    ..RaceParams::default()
+                };
+                self.race = Some(Race::new(line, race_params));
+                self.builder = None;
+            }
+            Some(Err(_)) => {
+                self.race_refused = true;
+                self.builder = None;
+            }
+        }
     }
 
     /// The walk from index `from` to the last one planned ahead: to the end of the route, or,
@@ -358,5 +437,64 @@ mod tests {
             .filter(|c| matches!(c, Command::Arc { .. }))
             .count();
         assert_eq!(arcs, 3, "the three corners inside the lap are arcs");
+    }
+
+    #[test]
+    fn once_closed_the_loop_is_lapped_on_its_racing_line_clear_of_the_walls() {
+        // A 2 × 3 ring, every wall known: the rule closes it at once.
+        let ring = crate::racing_line::tests::route_of("EENWWS");
+        let mut map = GridMap::new();
+        for (k, &cell) in ring.iter().enumerate() {
+            let n = ring.len();
+            for dir in Dir::ALL {
+                let beyond = cell.step(dir);
+                let open = beyond == ring[(k + 1) % n] || beyond == ring[(k + n - 1) % n];
+                map.observe(cell, dir, if open { Wall::Open } else { Wall::Closed });
+            }
+        }
+        let mut lapper = Lapper::new();
+        let (mut pose, mut outputs) = (
+            crate::ir_model::Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: 0.0,
+            },
+            (0.0, 0.0),
+        );
+        let (mut racing_from, mut nearest) = (None, f64::INFINITY);
+        let update = MapUpdate::default();
+        for cycle in 0..400 {
+            let estimate = Estimate {
+                pose,
+                motor_outputs: outputs,
+                sigma_across: 0.0,
+                walls_fused: true,
+            };
+            let wheels = lapper.drive(&map, &update, &estimate, &ControlParams::default());
+            if lapper.racing() {
+                racing_from.get_or_insert(cycle);
+                let line = lapper.racing_line().expect("a line");
+                nearest = nearest.min(line.wall_distance([pose.x, pose.y]));
+            }
+            (pose, outputs) =
+                crate::control::nominal_step(pose, outputs, (wheels.left, wheels.right), 0.15);
+        }
+        assert!(lapper.closed());
+        // The line is computed over the first cycles, then joined and kept.
+        let racing_from = racing_from.expect("on the racing line");
+        assert!(racing_from < 40, "racing from cycle {racing_from}");
+        assert!(lapper.racing());
+        assert!(nearest > 0.7, "{nearest}");
+        // Every cell entered in order, a lap within 10 % of the line's ideal time
+        // (L + Θ/2) / 0.15 from the join on.
+        let line = lapper.racing_line().expect("a line");
+        let ideal = (line.length() + line.turning() / 2.0) / 0.15;
+        let laps = (f64::from(400 - racing_from) / (ideal * 1.1)).floor() as usize;
+        assert!(laps >= 3, "{ideal}");
+        assert!(
+            lapper.cells_entered() >= laps * ring.len(),
+            "{} cells, {laps} laps of {ideal} cycles",
+            lapper.cells_entered()
+        );
     }
 }

@@ -32,6 +32,8 @@ pub mod mission;
 pub mod perception;
 pub mod plan;
 pub mod planning;
+pub mod race;
+pub mod racing_line;
 pub mod scene;
 pub mod survey;
 pub mod tour;
