@@ -740,16 +740,19 @@ mod tests {
             panic!("serve")
         };
         assert_eq!(args.scoring, Scoring::Mapping);
-        // `-c 4` is rmi-2122's C4: clap takes the number, and the Pathfinder refuses it.
-        let Command::Agent(args) = parse(&["agent", "-c", "4"]) else {
-            panic!("agent")
-        };
-        assert!(matches!(
-            Challenge::of(args.assignment, args.challenge),
-            Err(CliError::Usage(m)) if m.contains("-c 4")
-        ));
+        // `-c 4` and `-c 5` are rmi-2122's C4 and C5: clap takes the number, and the
+        // Pathfinder refuses it.
+        for flag in ["4", "5"] {
+            let Command::Agent(args) = parse(&["agent", "-c", flag]) else {
+                panic!("agent")
+            };
+            assert!(matches!(
+                Challenge::of(args.assignment, args.challenge),
+                Err(CliError::Usage(m)) if m.contains(&format!("-c {flag}"))
+            ));
+        }
         for bad in [
-            &["agent", "-c", "5"][..],
+            &["agent", "-c", "6"][..],
             &["agent", "-s", "1,1"],
             &["serve", "--scoring", "8"],
         ] {
