@@ -132,36 +132,8 @@ fn the_binary_plays_c2_in_process_and_over_udp() {
     let map = std::fs::read_to_string(dir.path().join("c2.map")).expect("map");
     assert_eq!(map, golden);
 
-    let official = |name: &str| ciberpath_testdata::path(&format!("labs/rmi-2122/{name}"));
-    let server_json = dir.path().join("server.json");
-    let mut server = common::serve_lockstep(
-        &official("C2-lab.xml"),
-        &official("C2-grid.xml"),
-        &official("C2-config.xml"),
-        2,
-        &server_json,
-    );
-    let port = server.addr.port().to_string();
-    let mut agent = std::process::Command::new(env!("CARGO_BIN_EXE_ciberpath"))
-        .args(["agent", "--assignment", "rmi2122", "-c", "2", "-p", "1"])
-        .args(["-r", "c2", "-h", "127.0.0.1", "--port", &port, "-f", "udp"])
-        .current_dir(dir.path())
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .expect("agent runs");
-    let (status, stdout) = common::finish_child(&mut agent, std::time::Duration::from_secs(120));
-    assert!(status.success(), "{status}: {stdout}");
+    let stdout = common::rmi2122_over_udp(dir.path(), "C2", 2, 2);
     assert!(stdout.contains("success: C2 mapped"), "{stdout}");
-    assert!(server
-        .wait_exit(std::time::Duration::from_secs(10))
-        .is_some());
-    let outcome: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&server_json).expect("server json"))
-            .expect("json");
-    let robot = &outcome["robots"][0];
-    assert_eq!(robot["collisions"], 0, "{outcome}");
-    assert!(robot["end_led_cycle"].is_u64(), "{outcome}");
     let map = std::fs::read_to_string(dir.path().join("udp.map")).expect("udp.map");
     assert_eq!(map, golden);
 }

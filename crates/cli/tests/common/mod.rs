@@ -355,3 +355,40 @@ pub fn generated_pathfinder(
         compat: ciberpath_proto::Compat::V2022,
     }
 }
+
+/// The official rmi-2122 challenge `stem` (`C2` … `C5`) over UDP: `serve --sync` on its lab, grid
+/// and config with `--scoring scoring`, and `agent --assignment rmi2122 -c number -f udp` run in
+/// `dir` against it; checked: the agent exits 0 and says `success`, the server ends with EndLed
+/// and no collision. Returns the agent's stdout.
+pub fn rmi2122_over_udp(dir: &Path, stem: &str, number: u32, scoring: u32) -> String {
+    let official = |kind: &str| shared(&format!("labs/rmi-2122/{stem}-{kind}.xml"));
+    let server_json = dir.join("server.json");
+    let mut server = serve_lockstep(
+        &official("lab"),
+        &official("grid"),
+        &official("config"),
+        scoring,
+        &server_json,
+    );
+    let port = server.addr.port().to_string();
+    let number = number.to_string();
+    let mut agent = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+        .args(["agent", "--assignment", "rmi2122", "-c", &number, "-p", "1"])
+        .args(["-r", stem, "-h", "127.0.0.1", "--port", &port, "-f", "udp"])
+        .current_dir(dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("agent runs");
+    let (status, stdout) = finish_child(&mut agent, Duration::from_secs(120));
+    assert!(status.success(), "{status}: {stdout}");
+    assert!(stdout.contains("success: "), "{stdout}");
+    assert!(server.wait_exit(Duration::from_secs(10)).is_some());
+    let outcome: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&server_json).expect("server json"))
+            .expect("json");
+    let robot = &outcome["robots"][0];
+    assert_eq!(robot["collisions"], 0, "{outcome}");
+    assert!(robot["end_led_cycle"].is_u64(), "{outcome}");
+    stdout
+}
