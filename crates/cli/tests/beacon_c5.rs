@@ -22,8 +22,6 @@ use ciberpath::scenario::Scenario;
 use ciberpath_agent::estimate::{is_running, wrap};
 use ciberpath_agent::{AgentConfig, Assignment};
 use ciberpath_maze::{GenOptions, Heading};
-use ciberpath_proto::Compat;
-use ciberpath_sim::grading::{mapping_score_at, planning_score_at, MAP_LINES};
 
 mod common;
 
@@ -195,14 +193,7 @@ fn the_official_c5_lab_is_mapped_and_toured_perfectly_on_five_seeds_within_1_2_c
 #[test]
 fn the_binary_plays_c5_in_process_and_over_udp() {
     let dir = tempfile::tempdir().expect("dir");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ciberpath"))
-        .args(["run", "--challenge", "c5", "--json"])
-        .env("CIBERPATH_SHARED", ciberpath_testdata::shared_dir().0)
-        .current_dir(dir.path())
-        .output()
-        .expect("run");
-    assert!(out.status.success(), "{out:?}");
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let report = common::run_json(dir.path(), &["--challenge", "c5", "--json"]);
     assert_eq!(report["challenge"], "c5");
     assert_eq!(report["success"], true);
     assert_eq!(report["map_score"], 3130.0);
@@ -213,16 +204,5 @@ fn the_binary_plays_c5_in_process_and_over_udp() {
     assert!(stdout.contains("success: C5 mapped and toured"), "{stdout}");
     // The C5 lab is the C4 lab's maze with its targets in the same cells (only the beacons'
     // heights differ): the same `planning.out`.
-    let golden = ciberpath_testdata::text("golden/sim-outputs/C4-planning.out");
-    let reference: String = golden
-        .lines()
-        .take(MAP_LINES)
-        .map(|l| format!("{l}\n"))
-        .collect();
-    let map = std::fs::read_to_string(dir.path().join("udp.map")).expect("udp.map");
-    let path = std::fs::read_to_string(dir.path().join("udp.path")).expect("udp.path");
-    let map_score = mapping_score_at(Compat::V2026, &reference, &map).score;
-    assert_eq!(map_score, 3130.0, "{map}");
-    let path_score = planning_score_at(Compat::V2026, &golden, &path).score;
-    assert_eq!(path_score, 1.0, "{path}");
+    common::assert_c4_files(dir.path(), "udp");
 }

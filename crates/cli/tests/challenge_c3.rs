@@ -78,14 +78,10 @@ fn the_official_c3_lab_is_toured_with_a_path_score_of_1_on_three_seeds() {
 #[test]
 fn the_binary_plays_c3_in_process() {
     let dir = tempfile::tempdir().expect("dir");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ciberpath"))
-        .args(["run", "--challenge", "c3", "--json", "--path", "c3.path"])
-        .env("CIBERPATH_SHARED", ciberpath_testdata::shared_dir().0)
-        .current_dir(dir.path())
-        .output()
-        .expect("run");
-    assert!(out.status.success(), "{out:?}");
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let report = common::run_json(
+        dir.path(),
+        &["--challenge", "c3", "--json", "--path", "c3.path"],
+    );
     assert_eq!(report["challenge"], "c3");
     assert_eq!(report["success"], true);
     assert_eq!(report["path_score"], 1.0);

@@ -12,8 +12,6 @@ use std::time::Duration;
 use ciberpath::challenge::Challenge;
 use ciberpath::run::challenge_config;
 use ciberpath_agent::Assignment;
-use ciberpath_proto::Compat;
-use ciberpath_sim::grading::{mapping_score_at, planning_score_at, MAP_LINES};
 
 mod common;
 
@@ -104,22 +102,5 @@ fn over_udp_in_real_time_with_lost_and_late_actions_c4_is_mapped_and_toured_perf
     let [x, y] = [&robot["final_pose"][0], &robot["final_pose"][1]].map(|v| v.as_f64());
     let (x, y) = (x.expect("x"), y.expect("y"));
     assert!((x - 3.0).abs() < 1.0 && (y - 11.0).abs() < 1.0, "{outcome}");
-    let golden = ciberpath_testdata::text("golden/sim-outputs/C4-planning.out");
-    let reference: String = golden
-        .lines()
-        .take(MAP_LINES)
-        .map(|l| format!("{l}\n"))
-        .collect();
-    let map = std::fs::read_to_string(dir.path().join("udp.map")).expect("udp.map");
-    let path = std::fs::read_to_string(dir.path().join("udp.path")).expect("udp.path");
-    assert_eq!(
-        mapping_score_at(Compat::V2026, &reference, &map).score,
-        3130.0,
-        "{map}"
-    );
-    assert_eq!(
-        planning_score_at(Compat::V2026, &golden, &path).score,
-        1.0,
-        "{path}"
-    );
+    common::assert_c4_files(dir.path(), "udp");
 }

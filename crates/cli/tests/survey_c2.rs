@@ -114,16 +114,10 @@ fn generated_c2_labs_are_mapped_perfectly_on_three_seeds_without_a_collision() {
 fn the_binary_plays_c2_in_process_and_over_udp() {
     let dir = tempfile::tempdir().expect("dir");
     let golden = ciberpath_testdata::text("golden/sim-outputs/C2-mapping.out");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ciberpath"))
-        .args(["run", "--challenge", "c2", "--json", "--map", "c2.map"])
-        // The official lab is found as for any user: here through CIBERPATH_SHARED, since the
-        // run's folder is a temporary one with no shared/ beside it.
-        .env("CIBERPATH_SHARED", ciberpath_testdata::shared_dir().0)
-        .current_dir(dir.path())
-        .output()
-        .expect("run");
-    assert!(out.status.success(), "{out:?}");
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let report = common::run_json(
+        dir.path(),
+        &["--challenge", "c2", "--json", "--map", "c2.map"],
+    );
     assert_eq!(report["challenge"], "c2");
     assert_eq!(report["success"], true);
     assert_eq!(report["map_score"], 3110.0);

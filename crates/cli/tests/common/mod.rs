@@ -392,3 +392,47 @@ pub fn rmi2122_over_udp(dir: &Path, stem: &str, number: u32, scoring: u32) -> St
     assert!(robot["end_led_cycle"].is_u64(), "{outcome}");
     stdout
 }
+
+/// `ciberpath run ARGS` (e.g. `--challenge c3 --json`) in `dir`, the official files found through
+/// `CIBERPATH_SHARED` (the folder is a temporary one with no `shared/` beside it): it must exit
+/// 0, and its stdout is the JSON report.
+pub fn run_json(dir: &Path, args: &[&str]) -> serde_json::Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+        .arg("run")
+        .args(args)
+        .env("CIBERPATH_SHARED", ciberpath_testdata::shared_dir().0)
+        .current_dir(dir)
+        .output()
+        .expect("run");
+    assert!(out.status.success(), "{out:?}");
+    serde_json::from_slice(&out.stdout).expect("a JSON report")
+}
+
+/// Asserts that `dir/BASENAME.map` scores 3130 (the maximum) and `dir/BASENAME.path` scores 1
+/// against the official C4 `planning.out` (the golden one; the C5 lab is the C4 maze with its
+/// targets in the same cells, so it is C5's too).
+pub fn assert_c4_files(dir: &Path, basename: &str) {
+    use ciberpath_proto::Compat;
+    use ciberpath_sim::grading::{mapping_score_at, planning_score_at, MAP_LINES};
+    let golden = ciberpath_testdata::text("golden/sim-outputs/C4-planning.out");
+    let reference: String = golden
+        .lines()
+        .take(MAP_LINES)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let read = |ext: &str| {
+        let file = dir.join(format!("{basename}.{ext}"));
+        std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()))
+    };
+    let (map, path) = (read("map"), read("path"));
+    assert_eq!(
+        mapping_score_at(Compat::V2026, &reference, &map).score,
+        3130.0,
+        "{map}"
+    );
+    assert_eq!(
+        planning_score_at(Compat::V2026, &golden, &path).score,
+        1.0,
+        "{path}"
+    );
+}
