@@ -357,34 +357,21 @@ mod tests {
 
     #[test]
     fn rmi2122_c1_laps_c2_maps_c3_tours_and_c4_and_c5_map_and_tour() {
-        let c1 = Challenge::of(Assignment::Rmi2122, Challenge::KnownMap).expect("c1");
-        assert_eq!(c1, Challenge::Control);
-        let options = AgentOptions {
-            challenge: c1,
-            ..AgentOptions::default()
-        };
-        let prepared = prepare(&options).expect("rmi-2122 c1");
-        assert_eq!(
-            prepared.config.assignment,
-            ciberpath_agent::Assignment::Laps
-        );
-        assert!(!prepared.config.use_gps);
-        // C2 (-c 2) maps with the GPS.
-        let c2 = Challenge::of(Assignment::Rmi2122, Challenge::Gps).expect("c2");
-        assert_eq!(c2, Challenge::Mapping);
-        let options = AgentOptions {
-            challenge: c2,
-            ..AgentOptions::default()
-        };
-        let prepared = prepare(&options).expect("rmi-2122 c2");
-        assert_eq!(
-            prepared.config.assignment,
-            ciberpath_agent::Assignment::Survey
-        );
-        assert!(prepared.config.use_gps);
-        assert_eq!(rmi2122_not_yet(2), None);
-        // C3 (-c 3) tours with the GPS, C4 (-c 4) and C5 (-c 5) map and tour without.
+        // C1 (-c 1) laps and C2 (-c 2) maps, C3 (-c 3) tours, the three with the GPS but C1's;
+        // C4 (-c 4) and C5 (-c 5) map and tour without.
         for (parsed, challenge, assignment, gps) in [
+            (
+                Challenge::KnownMap,
+                Challenge::Control,
+                ciberpath_agent::Assignment::Laps,
+                false,
+            ),
+            (
+                Challenge::Gps,
+                Challenge::Mapping,
+                ciberpath_agent::Assignment::Survey,
+                true,
+            ),
             (
                 Challenge::NoGps,
                 Challenge::Touring,
@@ -404,13 +391,13 @@ mod tests {
                 false,
             ),
         ] {
-            let of = Challenge::of(Assignment::Rmi2122, parsed).expect("c3, c4, c5");
+            let of = Challenge::of(Assignment::Rmi2122, parsed).expect("c1 to c5");
             assert_eq!(of, challenge);
             let options = AgentOptions {
                 challenge: of,
                 ..AgentOptions::default()
             };
-            let prepared = prepare(&options).expect("rmi-2122 c3, c4, c5");
+            let prepared = prepare(&options).expect("rmi-2122 c1 to c5");
             assert_eq!(prepared.config.assignment, assignment);
             assert_eq!(prepared.config.use_gps, gps);
         }
@@ -419,18 +406,19 @@ mod tests {
             assert_eq!(err.exit_code(), 2);
             assert!(err.to_string().contains(flag), "{err}");
         }
-        for n in [3, 4, 5] {
+        for n in 1..=5 {
             assert_eq!(rmi2122_not_yet(n), None);
         }
         assert!(rmi2122_not_yet(6).is_some_and(|m| m.contains("1 to 5")));
-        assert_eq!(rmi2122_not_yet(1), None);
         assert_eq!(
             Challenge::of(Assignment::Pathfinder, Challenge::Gps).expect("pathfinder"),
             Challenge::Gps
         );
+        // A known map is C1's alone: C2 with -m is refused.
         let with_map = AgentOptions {
+            challenge: Challenge::Mapping,
             map: Some(PathBuf::from("lab.xml")),
-            ..options
+            ..AgentOptions::default()
         };
         assert!(matches!(prepare(&with_map), Err(CliError::Usage(m)) if m.contains("-m")));
     }
