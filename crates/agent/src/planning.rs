@@ -38,13 +38,12 @@
 //!   told — and the robot returns home.
 //! * **ReturningHome**: the least-cost known path to the start.
 //! * **Done**: at the start, EndLed on; the path is the robot's cell.
-use std::cmp::Reverse;
-use std::collections::{BTreeSet, BinaryHeap};
+use std::collections::BTreeSet;
 
-use crate::map::{Cell, Dir, GridMap, Wall, GRID_COLS, GRID_ROWS, MAX_COL_OFFSET, MAX_ROW_OFFSET};
+use crate::map::{Cell, Dir, GridMap, Wall};
 use crate::mission::{Decision, Led, LedChange, State};
-use crate::plan::{next_target, passable, UnknownAs};
-use crate::survey::{cost, turn_cost, Survey, STEP_COST};
+use crate::plan::{next_target, UnknownAs};
+use crate::survey::{cost, Costs, Survey};
 use crate::tour::{planning_map_text, shortest_tour, Tour};
 
 /// The planning mission's memory: see the module documentation.
@@ -248,61 +247,18 @@ fn proof_goals(map: &GridMap, targets: &[Option<Cell>]) -> BTreeSet<Cell> {
     goals
 }
 
-/// A search state's dense index: a node of the grid and the heading the robot arrived with.
-fn node(cell: Cell, dir: Dir) -> Option<usize> {
-    let (row, col) = (cell.row + MAX_ROW_OFFSET, cell.col + MAX_COL_OFFSET);
-    let inside = (0..GRID_ROWS).contains(&row) && (0..GRID_COLS).contains(&col);
-    inside.then(|| ((row * GRID_COLS + col) as usize) * 4 + dir.index())
-}
-
 /// The least-cost path through known passages from `from` (heading `heading`) to the nearest
-/// cell that is a `goal` by [`cost`]: Dijkstra over cell × heading, stopped at the first goal
-/// out of the queue (ties by insertion order, neighbours in N, E, S, W order). `None` when no
-/// goal can be reached; `from` itself counts only if it is a goal.
+/// cell that is a `goal` by [`cost`]: the survey's Dijkstra over cell × heading, stopped at the
+/// first goal out of the queue (ties by insertion order, neighbours in N, E, S, W order). `None`
+/// when no goal can be reached; `from` itself counts only if it is a goal.
 pub fn cheapest(
     map: &GridMap,
     from: Cell,
     heading: Dir,
     goal: impl Fn(Cell) -> bool,
 ) -> Option<Vec<Cell>> {
-    let mut best = vec![u32::MAX; (GRID_ROWS * GRID_COLS * 4) as usize];
-    let mut came_from: Vec<Option<(Cell, Dir)>> = vec![None; best.len()];
-    let mut queue = BinaryHeap::new();
-    let mut pushed: u64 = 0;
-    best[node(from, heading)?] = 0;
-    queue.push(Reverse((0, pushed, from, heading)));
-    while let Some(Reverse((spent, _, cell, facing))) = queue.pop() {
-        let here = node(cell, facing)?;
-        if spent > best[here] {
-            continue;
-        }
-        if goal(cell) {
-            let mut path = vec![cell];
-            let mut at = came_from[here];
-            while let Some((prev, dir)) = at {
-                path.push(prev);
-                at = node(prev, dir).and_then(|i| came_from[i]);
-            }
-            path.reverse();
-            return Some(path);
-        }
-        for dir in Dir::ALL {
-            let next = cell.step(dir);
-            let Some(there) =
-                node(next, dir).filter(|_| passable(map, cell, dir, UnknownAs::Closed))
-            else {
-                continue;
-            };
-            let total = spent + STEP_COST + turn_cost(facing, dir);
-            if total < best[there] {
-                best[there] = total;
-                came_from[there] = Some((cell, facing));
-                pushed += 1;
-                queue.push(Reverse((total, pushed, next, dir)));
-            }
-        }
-    }
-    None
+    let (costs, reached) = Costs::search(map, from, heading, goal);
+    reached.map(|(cell, dir)| costs.path_back(cell, dir))
 }
 
 #[cfg(test)]

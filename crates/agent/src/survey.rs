@@ -166,8 +166,9 @@ fn state_index(cell: Cell, dir: Dir) -> Option<usize> {
 }
 
 /// Least costs from the robot's cell and heading to every node through known passages
-/// (Dijkstra over cell × heading).
-struct Costs {
+/// (Dijkstra over cell × heading; the queue ordered by cost, then by insertion number, the
+/// neighbours in N, E, S, W order).
+pub(crate) struct Costs {
     from: Cell,
     cost: Vec<u32>,
     /// The state each state was reached from.
@@ -175,7 +176,19 @@ struct Costs {
 }
 
 impl Costs {
+    /// The least costs to every node.
     fn from(map: &GridMap, from: Cell, heading: Dir) -> Costs {
+        Costs::search(map, from, heading, |_| false).0
+    }
+
+    /// The search from `from` (heading `heading`), stopped at the first state out of the queue
+    /// whose cell is a `stop` (returned with it; `from` itself counts), else run to the end.
+    pub(crate) fn search(
+        map: &GridMap,
+        from: Cell,
+        heading: Dir,
+        stop: impl Fn(Cell) -> bool,
+    ) -> (Costs, Option<(Cell, Dir)>) {
         let states = (GRID_ROWS * GRID_COLS * 4) as usize;
         let mut costs = Costs {
             from,
@@ -183,7 +196,7 @@ impl Costs {
             parent: vec![None; states],
         };
         let Some(start) = state_index(from, heading) else {
-            return costs;
+            return (costs, None);
         };
         costs.cost[start] = 0;
         let mut queue = BinaryHeap::new();
@@ -195,6 +208,9 @@ impl Costs {
             };
             if cost > costs.cost[i] {
                 continue;
+            }
+            if stop(cell) {
+                return (costs, Some((cell, facing)));
             }
             for dir in Dir::ALL {
                 if !passable(map, cell, dir, UnknownAs::Closed) {
@@ -213,7 +229,19 @@ impl Costs {
                 }
             }
         }
-        costs
+        (costs, None)
+    }
+
+    /// The path of the search's parents back from state (`cell`, `dir`), in driving order.
+    pub(crate) fn path_back(&self, cell: Cell, dir: Dir) -> Vec<Cell> {
+        let mut path = vec![cell];
+        let mut at = state_index(cell, dir);
+        while let Some((prev, facing)) = at.and_then(|i| self.parent[i]) {
+            path.push(prev);
+            at = state_index(prev, facing);
+        }
+        path.reverse();
+        path
     }
 
     /// The arrival heading of the least cost to `cell` (the first in N, E, S, W order on a tie).
@@ -240,14 +268,7 @@ impl Costs {
         let Some((_, dir)) = self.best(cell).filter(|_| cell != self.from) else {
             return vec![self.from];
         };
-        let mut path = vec![cell];
-        let mut at = state_index(cell, dir);
-        while let Some((prev, facing)) = at.and_then(|i| self.parent[i]) {
-            path.push(prev);
-            at = state_index(prev, facing);
-        }
-        path.reverse();
-        path
+        self.path_back(cell, dir)
     }
 }
 
