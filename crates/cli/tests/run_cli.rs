@@ -370,6 +370,8 @@ fn json_output_keeps_its_fields_and_a_closed_pipe_is_quiet() {
         "cells_to_token",
         "distinct_cells_to_token",
         "cycles_per_cell",
+        "quarter_turns",
+        "limit_cycles",
     ];
     want.sort_unstable();
     assert_eq!(keys, want);

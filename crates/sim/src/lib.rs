@@ -71,6 +71,7 @@ mod trace;
 
 pub use error::{ActionError, Error};
 pub use geometry::physical_lab;
+pub use motor::MAX_POWER;
 pub use simulator::{
     RefusalReason, RegistrationOutcome, RobotOutcome, ScoringMode, SimOptions, SimState, Simulator,
 };

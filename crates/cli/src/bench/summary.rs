@@ -48,6 +48,13 @@ pub struct Summary {
     pub distinct_cells_to_token_median: Option<u32>,
     /// Median `cycles_per_cell` over the runs that moved.
     pub cycles_per_cell_median: Option<f64>,
+    /// Median `limit_cycles / cells_moved` over the runs that moved: the cycles per cell of the
+    /// same trajectories driven at the wheel limit ([`crate::judge`]).
+    #[serde(default)]
+    pub limit_cycles_per_cell_median: Option<f64>,
+    /// Median `quarter_turns / cells_moved` over the runs that moved.
+    #[serde(default)]
+    pub quarter_turns_per_cell_median: Option<f64>,
     /// The challenge of the runs (`--challenge`), absent for the Pathfinder.
     #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
     pub challenge: Option<ChallengeSummary>,
@@ -147,6 +154,18 @@ impl Summary {
             .filter_map(|r| r.report.get("cycles_per_cell")?.as_f64())
             .collect();
         per_cell.sort_by(f64::total_cmp);
+        let per_cell_of = |field: &str| {
+            let mut values: Vec<f64> = runs
+                .iter()
+                .filter_map(|r| {
+                    let cells = r.report.get("cells_moved")?.as_f64()?;
+                    let value = r.report.get(field)?.as_f64()?;
+                    (cells > 0.0).then_some(value / cells)
+                })
+                .collect();
+            values.sort_by(f64::total_cmp);
+            percentile(&values, 0.5)
+        };
         Summary {
             runs: n,
             success_rate: rate(runs.iter().filter(|r| r.facts.success).count()),
@@ -168,6 +187,8 @@ impl Summary {
                 0.5,
             ),
             cycles_per_cell_median: percentile(&per_cell, 0.5),
+            limit_cycles_per_cell_median: per_cell_of("limit_cycles"),
+            quarter_turns_per_cell_median: per_cell_of("quarter_turns"),
             challenge: ChallengeSummary::of(runs),
         }
     }
@@ -216,13 +237,15 @@ impl Summary {
             fixed(self.ratio_max, 2),
             fixed(self.pose_error_max, 3),
         ) + &format!(
-            "\n| cells moved median | cells to token median | distinct cells to token median | cycles per cell median |\n\
-             |---|---|---|---|\n\
-             | {} | {} | {} | {} |\n",
+            "\n| cells moved median | cells to token median | distinct cells to token median | cycles per cell median | the same at the wheel limit | quarter turns per cell median |\n\
+             |---|---|---|---|---|---|\n\
+             | {} | {} | {} | {} | {} | {} |\n",
             num(self.cells_moved_median),
             num(self.cells_to_token_median),
             num(self.distinct_cells_to_token_median),
             fixed(self.cycles_per_cell_median, 1),
+            fixed(self.limit_cycles_per_cell_median, 1),
+            fixed(self.quarter_turns_per_cell_median, 2),
         )
     }
 }
@@ -376,7 +399,7 @@ fn challenge_why(r: &BenchRun) -> String {
 pub fn csv(runs: &[BenchRun]) -> String {
     let challenge = runs.iter().any(|r| r.report.contains_key("challenge"));
     let mut out = String::from(
-        "case,case_index,noise_seed,success,cycles,bound_cycles,ratio,collisions,return_optimal,shortest_cells,pose_error_max,token_found_cycle,proven_cycle,returning_cycle,score,final_state,cells_moved,cells_to_token,distinct_cells_to_token,cycles_per_cell,distance,end_reason,agent_exit,wall_s,map_score,path_score",
+        "case,case_index,noise_seed,success,cycles,bound_cycles,ratio,collisions,return_optimal,shortest_cells,pose_error_max,token_found_cycle,proven_cycle,returning_cycle,score,final_state,cells_moved,cells_to_token,distinct_cells_to_token,cycles_per_cell,quarter_turns,limit_cycles,distance,end_reason,agent_exit,wall_s,map_score,path_score",
     );
     if challenge {
         out.push(',');
@@ -393,7 +416,7 @@ pub fn csv(runs: &[BenchRun]) -> String {
         // Writing to a String cannot fail.
         let _ = write!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             csv_field(&r.case),
             r.case_index,
             r.noise_seed,
@@ -416,6 +439,8 @@ pub fn csv(runs: &[BenchRun]) -> String {
             field("cells_to_token"),
             field("distinct_cells_to_token"),
             field("cycles_per_cell"),
+            field("quarter_turns"),
+            field("limit_cycles"),
             field("distance"),
             field("end_reason"),
             field("agent_exit"),
@@ -609,7 +634,13 @@ mod tests {
         )];
         assert_eq!(Summary::of(&plain).challenge, None);
         let json = serde_json::to_string(&Summary::of(&plain)).expect("JSON");
-        assert!(json.ends_with("\"cycles_per_cell_median\":null}"), "{json}");
+        assert!(
+            json.ends_with(
+                "\"cycles_per_cell_median\":null,\"limit_cycles_per_cell_median\":null,\
+                 \"quarter_turns_per_cell_median\":null}"
+            ),
+            "{json}"
+        );
         assert!(super::csv(&plain)
             .lines()
             .next()

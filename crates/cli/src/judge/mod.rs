@@ -14,6 +14,15 @@
 //!   `token_found_cycle`; `distinct_cells_to_token` the distinct cells occupied up to then, the
 //!   start and the token cell included; `cycles_per_cell` is `cycles / cells_moved`. Without a
 //!   token found the two `_to_token` figures are absent.
+//! * **The wheel limit** of the trajectory: `quarter_turns` is the true heading's total turning
+//!   (the sum of |Δθ| from cycle to cycle) in quarter turns, `limit_cycles` the fewest cycles in
+//!   which the same trajectory can be driven. A cycle moves the robot by lin = (o_r + o_l)/2 and
+//!   turns it by rot = o_r − o_l (`physics.md` §3.3, the wheels 1 apart), and both outputs stay
+//!   within ±[`MAX_POWER`], so |lin| + |rot|/2 ≤ MAX_POWER and a trajectory of length L with a
+//!   total turning Θ takes at least (L + Θ/2) / MAX_POWER cycles, however it is driven. The
+//!   cycles beyond that went into driving below the limit (accelerating, braking, waiting);
+//!   the rest is the trajectory itself: its length and its turns, which the route and the
+//!   corners' radii decide.
 //! * The **return path** is the token cell followed by the cells entered after the cycle at
 //!   which ReturningLed was lit (consecutive repeats removed); it is **optimal** when the run
 //!   succeeded, it ends in the start cell and it has `shortest_cells + 1` cells.
@@ -35,10 +44,12 @@
 pub mod challenge;
 
 use std::collections::BTreeSet;
+use std::f64::consts::{FRAC_PI_2, TAU};
 
 use ciberpath_proto::{Compat, Lab, LabCell, Point};
 use ciberpath_sim::challenge_outputs::{self, shortest_cell_path};
 use ciberpath_sim::grading;
+use ciberpath_sim::MAX_POWER;
 use serde::{Deserialize, Serialize};
 
 use crate::outcome::RobotResult;
@@ -174,6 +185,13 @@ pub struct Efficiency {
     pub distinct_cells_to_token: Option<u32>,
     /// `cycles / cells_moved`.
     pub cycles_per_cell: Option<f64>,
+    /// The true heading's total turning, in quarter turns (module documentation).
+    #[serde(default)]
+    pub quarter_turns: f64,
+    /// The fewest cycles in which the true trajectory can be driven with the wheels within
+    /// ±MAX_POWER: (length + turning / 2) / MAX_POWER (module documentation).
+    #[serde(default)]
+    pub limit_cycles: f64,
 }
 
 /// Everything the judge says about a run.
@@ -241,6 +259,12 @@ pub struct Judge {
     target_circles: Vec<(f64, f64, f64)>,
     /// The first cycle in each target.
     target_cycles: Vec<Option<u32>>,
+    /// The last true pose observed.
+    last_pose: Option<(f64, f64, f64)>,
+    /// The true trajectory's length so far.
+    travel: f64,
+    /// The true heading's total turning so far, in radians.
+    turning: f64,
 }
 
 impl Judge {
@@ -269,11 +293,19 @@ impl Judge {
                 .map(|t| (t.position.x, t.position.y, t.radius - 0.5))
                 .collect(),
             target_cycles: vec![None; lab.targets.len()],
+            last_pose: None,
+            travel: 0.0,
+            turning: 0.0,
         }
     }
 
     /// The true pose `(x, y, heading_rad)` at cycle `time` of a RUNNING simulator.
-    pub fn observe(&mut self, time: u32, (x, y, _): (f64, f64, f64)) {
+    pub fn observe(&mut self, time: u32, (x, y, heading): (f64, f64, f64)) {
+        if let Some((x0, y0, heading0)) = self.last_pose.replace((x, y, heading)) {
+            self.travel += (x - x0).hypot(y - y0);
+            let turn = (heading - heading0).rem_euclid(TAU);
+            self.turning += turn.min(TAU - turn);
+        }
         let cell = cell_of(x, y);
         if self.trajectory.last().map(|(_, c)| *c) != Some(cell) {
             self.trajectory.push((time, cell));
@@ -361,6 +393,8 @@ impl Judge {
             cells_to_token: self.cells_to_token,
             distinct_cells_to_token: self.distinct_cells_to_token,
             cycles_per_cell: (cells_moved > 0).then(|| f64::from(cycles) / f64::from(cells_moved)),
+            quarter_turns: self.turning / FRAC_PI_2,
+            limit_cycles: (self.travel + self.turning / 2.0) / MAX_POWER,
         }
     }
 
@@ -459,6 +493,40 @@ mod tests {
             vec![token_cell, LabCell::new(2, 10)]
         );
         assert_eq!(judge.return_path(None), Vec::<LabCell>::new());
+    }
+
+    #[test]
+    fn the_wheel_limit_counts_the_length_and_half_the_turning() {
+        let lab = lab();
+        let mut judge = Judge::new(&lab, (21.0, 7.0));
+        // 0.45 straight at full power (3 cycles), a quarter turn in place (π/2 at 0.3 a cycle:
+        // 5.2 cycles), then across the ±π seam, from 3.0 to −3.0: a turn of 2π − 6, not 6.
+        let poses = [
+            (21.0, 7.0, 0.0),
+            (21.15, 7.0, 0.0),
+            (21.3, 7.0, 0.0),
+            (21.45, 7.0, 0.0),
+            (21.45, 7.0, FRAC_PI_2),
+            (21.45, 7.0, 3.0),
+            (21.45, 7.0, -3.0),
+        ];
+        for (t, pose) in poses.into_iter().enumerate() {
+            judge.observe(t as u32, pose);
+        }
+        let e = judge.efficiency(20);
+        let turning = 3.0 + (TAU - 6.0);
+        assert!(
+            (e.quarter_turns - turning / FRAC_PI_2).abs() < 1e-9,
+            "{e:?}"
+        );
+        let limit = (0.45 + turning / 2.0) / 0.15;
+        assert!((e.limit_cycles - limit).abs() < 1e-9, "{e:?}");
+        // Not one cycle can be saved on a straight driven at full power.
+        let mut straight = Judge::new(&lab, (21.0, 7.0));
+        for t in 0..=10 {
+            straight.observe(t, (21.0 + 0.15 * f64::from(t), 7.0, 0.0));
+        }
+        assert!((straight.efficiency(10).limit_cycles - 10.0).abs() < 1e-9);
     }
 
     #[test]
