@@ -16,6 +16,8 @@ use ciberpath_proto::Compat;
 use ciberpath_sim::ScoringMode;
 use serde::Serialize;
 
+use crate::serve::LinkFaults;
+
 /// `serve --scoring N`: the original's scoring modes by number (`protocol.md` §4,
 /// `upstream-2026.md` §8 for 4–7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -168,6 +170,37 @@ pub struct StrategyArg {
     #[arg(long, value_enum, value_name = "STRATEGY",
           default_value_t = Strategy::default_of_mission())]
     pub strategy: Strategy,
+}
+
+/// `--drop-actions P --late-actions P --fault-seed S` of `run` and `bench`: the agent's link to
+/// the simulator made lossy in process, as `serve` makes it ([`crate::run::run_linked`]).
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct LinkArgs {
+    /// Lose this fraction of the agent's actions (as `serve --drop-actions`): the motors keep
+    /// their last inputs for that cycle.
+    #[arg(long, default_value_t = LinkFaults::NONE.drop_actions, value_name = "P",
+          value_parser = between(0.0f64, 1.0))]
+    pub drop_actions: f64,
+    /// Apply this fraction of the agent's actions one cycle late (as `serve --late-actions`):
+    /// before the next cycle's own, which overwrites them.
+    #[arg(long, default_value_t = LinkFaults::NONE.late_actions, value_name = "P",
+          value_parser = between(0.0f64, 1.0))]
+    pub late_actions: f64,
+    /// Seed of the fault-injection generator (separate from the physics generator); `bench`
+    /// gives the run with noise seed N the fault seed S + N − 1.
+    #[arg(long, default_value_t = LinkFaults::NONE.fault_seed, value_name = "S")]
+    pub fault_seed: u64,
+}
+
+impl LinkArgs {
+    /// The link's faults.
+    pub fn faults(&self) -> LinkFaults {
+        LinkFaults {
+            drop_actions: self.drop_actions,
+            late_actions: self.late_actions,
+            fault_seed: self.fault_seed,
+        }
+    }
 }
 
 /// `--compat 2022|2026`, flattened into a command's arguments.

@@ -209,6 +209,8 @@ struct RunArgs {
     /// With --challenge: the rmi-2122 folder of the official labs.
     #[arg(long, value_name = "DIR", requires = "challenge")]
     official_labs: Option<PathBuf>,
+    #[command(flatten)]
+    link: ciberpath::args::LinkArgs,
 }
 
 impl RunArgs {
@@ -449,16 +451,22 @@ fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result
         .ok_or_else(|| CliError::Internal("a challenge without a configuration".into()))?;
     let (report, mut rec) = if outputs.any() {
         let (report, rec) = ciberpath::run::record_challenge_run(
-            challenge, &scenario, args.seed, args.pos, config,
+            challenge,
+            &scenario,
+            args.seed,
+            args.pos,
+            config,
+            args.link.faults(),
         )?;
         (report, Some(rec))
     } else {
-        let report = ciberpath::run::run_scored(
+        let report = ciberpath::run::run_linked(
             &scenario,
             args.seed,
             args.pos,
             config,
             challenge.scoring(),
+            args.link.faults(),
             |_| {},
         )?;
         (report, None)
@@ -630,12 +638,22 @@ fn run(args: RunArgs) -> Result<(), CliError> {
     }
     let mut config = ciberpath_agent::AgentConfig::from_params(&scenario.params);
     config.mission.explore_order = args.strategy.strategy.into();
+    let link = args.link.faults();
     let (report, rec) = if outputs.any() {
         let (report, rec) =
-            ciberpath::render::record_run_with(&scenario, args.seed, args.pos, config)?;
+            ciberpath::render::record_run_with(&scenario, args.seed, args.pos, config, link)?;
         (report, Some(rec))
     } else {
-        let report = ciberpath::run::run(&scenario, args.seed, args.pos, config)?;
+        let scoring = ciberpath_sim::ScoringMode::Competitive;
+        let report = ciberpath::run::run_linked(
+            &scenario,
+            args.seed,
+            args.pos,
+            config,
+            scoring,
+            link,
+            |_| {},
+        )?;
         (report, None)
     };
     let printed = if args.json {

@@ -15,6 +15,7 @@ use crate::human;
 pub use crate::judge::row_col;
 use crate::judge::{cell_of, Efficiency, EndReason, Judge};
 use crate::scenario::Scenario;
+use crate::serve::{Fate, LinkFaults};
 
 mod challenge;
 pub use challenge::{
@@ -81,6 +82,10 @@ pub struct RunReport {
     /// Cells moved, to the token, cycles per cell ([`crate::judge`]).
     #[serde(flatten)]
     pub efficiency: Efficiency,
+    /// Over a lossy link ([`run_linked`]), the agent's actions lost and applied late (absent
+    /// over a perfect link).
+    #[serde(flatten)]
+    pub link: Option<LinkCounts>,
     /// The map file text written by the agent.
     #[serde(skip)]
     pub map_text: String,
@@ -94,6 +99,15 @@ pub struct RunReport {
     /// The first cycle at which every target had been entered.
     #[serde(skip)]
     pub all_targets_cycle: Option<u32>,
+}
+
+/// What a lossy link did to a run's actions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct LinkCounts {
+    /// Actions lost.
+    pub actions_dropped: u32,
+    /// Actions applied a cycle late.
+    pub actions_late: u32,
 }
 
 impl RunReport {
@@ -246,6 +260,24 @@ pub fn run_scored(
     position: u32,
     config: AgentConfig,
     scoring: ScoringMode,
+    observe: impl FnMut(&Observation<'_>),
+) -> Result<RunReport, CliError> {
+    let link = LinkFaults::NONE;
+    run_linked(scenario, seed, position, config, scoring, link, observe)
+}
+
+/// [`run_scored`] over a lossy link: the fate of every action the agent answers, from the first,
+/// drawn by `link`'s injector as `serve` draws it (`serve --drop-actions P --late-actions P
+/// --fault-seed S`): a lost action is never applied, a late one is applied at the start of the
+/// next step, before that step's own, which overwrites it; without an action the motors keep
+/// their last inputs (`physics.md` §2). The report counts the lost and late actions.
+pub fn run_linked(
+    scenario: &Scenario,
+    seed: u32,
+    position: u32,
+    config: AgentConfig,
+    scoring: ScoringMode,
+    link: LinkFaults,
     mut observe: impl FnMut(&Observation<'_>),
 ) -> Result<RunReport, CliError> {
     let robot = position;
@@ -264,6 +296,8 @@ pub fn run_scored(
     sim.register(&registration);
     sim.step();
     let mut agent = Agent::new(config);
+    let mut faults = link.injector();
+    let (mut late, mut dropped_count, mut late_count) = (None, 0, 0);
     let mut started = false;
     let mut errors = ErrorStats::default();
     let mut judge = Judge::new(&scenario.lab, (start.x, start.y));
@@ -297,9 +331,19 @@ pub fn run_scored(
         sim.begin_step();
         // Our own actions are well-formed; a rejection would be a bug worth seeing, and a
         // failure while running (exit 1), not bad input.
-        sim.apply_actions(robot, &actions).map_err(|e| {
-            CliError::Internal(format!("the simulator rejected the agent's actions: {e}"))
-        })?;
+        let rejected =
+            |e| CliError::Internal(format!("the simulator rejected the agent's actions: {e}"));
+        if let Some(late) = late.take() {
+            sim.apply_actions(robot, &late).map_err(rejected)?;
+        }
+        match faults.fate() {
+            Fate::OnTime => sim.apply_actions(robot, &actions).map_err(rejected)?,
+            Fate::Dropped => dropped_count += 1,
+            Fate::Late => {
+                late_count += 1;
+                late = Some(actions);
+            }
+        }
         if !started {
             sim.start();
             started = true;
@@ -359,6 +403,10 @@ pub fn run_scored(
             EndReason::SimTime
         },
         efficiency: judge.efficiency(cycles),
+        link: link.any().then_some(LinkCounts {
+            actions_dropped: dropped_count,
+            actions_late: late_count,
+        }),
         map_text: agent.map_text(),
         path_text: agent.path_text(),
         targets_visited,
@@ -434,6 +482,7 @@ mod tests {
             final_pose: [21.0, 7.0, 90.0],
             end_reason: EndReason::Finished,
             efficiency: Efficiency::default(),
+            link: None,
             map_text: String::new(),
             path_text: String::new(),
             targets_visited: 0,

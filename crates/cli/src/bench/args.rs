@@ -85,6 +85,9 @@ pub struct BenchRunArgs {
     /// `--strategy` (our agent only).
     #[command(flatten)]
     pub strategy: crate::args::StrategyArg,
+    /// `--drop-actions`, `--late-actions`, `--fault-seed`: a lossy link, in process and over UDP.
+    #[command(flatten)]
+    pub link: crate::args::LinkArgs,
     /// Noise seeds per case (1..=K).
     #[arg(long, value_name = "K", default_value_t = 3, value_parser = at_least(1u32),
           allow_negative_numbers = true)]
@@ -255,6 +258,13 @@ impl BenchRunArgs {
                 (None, Strategy::Seed) | (Some(_), _) => None,
                 (None, strategy) => Some(strategy.name().to_string()),
             },
+            link: self.link.faults().any().then(|| {
+                let link = self.link.faults();
+                format!(
+                    "--drop-actions {} --late-actions {} --fault-seed {}",
+                    link.drop_actions, link.late_actions, link.fault_seed
+                )
+            }),
         };
         if let Some(shard) = self.shard {
             cases.retain(|case| shard.holds(case.index));

@@ -53,7 +53,8 @@ use rayon::prelude::*;
 use crate::error::{read_file, write_output, CliError};
 use crate::external::{self, ExternalAgent};
 use crate::output::Requested;
-use crate::run::{run, run_scored, RunReport};
+use crate::run::{run_linked, RunReport};
+use crate::serve::LinkFaults;
 pub use args::{BenchArgs, BenchCommand, BenchRunArgs, MergeArgs, Plan};
 pub use cases::{labs_in, parse_case, Case, CaseSpec};
 use ciberpath_sim::bound::LowerBound;
@@ -81,6 +82,10 @@ pub struct RunOptions {
     pub challenge: Option<crate::args::Challenge>,
     /// `--strategy`: how our agent explores before the token.
     pub explore_order: ExploreOrder,
+    /// `--drop-actions`, `--late-actions`, `--fault-seed`: the link's faults, the run with noise
+    /// seed N drawing them from fault seed S + N − 1 ([`LinkFaults::for_noise_seed`]), in
+    /// process as over UDP.
+    pub link: LinkFaults,
 }
 
 /// The recording file of a run under `--record-dir DIR`: DIR/CASE/seed-S.json.
@@ -99,20 +104,24 @@ fn run_ours(
     record_dir: Option<&Path>,
     explore_order: ExploreOrder,
     challenge: Option<crate::args::Challenge>,
+    link: LinkFaults,
 ) -> Result<RunReport, CliError> {
+    let link = link.for_noise_seed(seed);
+    let (position, scenario) = (case.position, &case.scenario);
     if let Some(challenge) = challenge {
-        let config = crate::run::challenge_config(challenge, &case.scenario)
+        let config = crate::run::challenge_config(challenge, scenario)
             .ok_or_else(|| CliError::Internal("a challenge without a configuration".into()))?;
         let scoring = challenge.scoring();
-        return run_scored(&case.scenario, seed, case.position, config, scoring, |_| {});
+        return run_linked(scenario, seed, position, config, scoring, link, |_| {});
     }
-    let mut config = AgentConfig::from_params(&case.scenario.params);
+    let mut config = AgentConfig::from_params(&scenario.params);
     config.mission.explore_order = explore_order;
     let Some(dir) = record_dir else {
-        return run(&case.scenario, seed, case.position, config);
+        let scoring = ciberpath_sim::ScoringMode::Competitive;
+        return run_linked(scenario, seed, position, config, scoring, link, |_| {});
     };
     let (report, recording) =
-        crate::render::record_run_with(&case.scenario, seed, case.position, config)?;
+        crate::render::record_run_with(scenario, seed, position, config, link)?;
     let file = recording_file(dir, &case.name, seed);
     if let Some(folder) = file.parent() {
         external::make_folder(folder)?;
@@ -162,6 +171,7 @@ pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, 
                             options.record_dir.as_deref(),
                             options.explore_order,
                             options.challenge,
+                            options.link,
                         )
                         .and_then(|report| {
                             BenchRun::ours(&report, case, seed, bounds[c], options.challenge)
@@ -195,8 +205,10 @@ fn run_main(args: BenchRunArgs) -> Result<(), CliError> {
         );
     }
     let began = Instant::now();
+    let link = args.link.faults();
     let agent = args.external.agent()?.map(|agent| ExternalAgent {
         challenge: args.challenge,
+        link,
         ..agent
     });
     let options = RunOptions {
@@ -207,6 +219,7 @@ fn run_main(args: BenchRunArgs) -> Result<(), CliError> {
         record_dir: args.record_dir.clone(),
         challenge: args.challenge,
         explore_order: args.strategy.strategy.into(),
+        link,
     };
     if options.agent.is_some() {
         external::stop_on_ctrl_c();

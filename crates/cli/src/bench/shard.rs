@@ -114,6 +114,10 @@ pub struct BenchIdentity {
     /// an external agent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub strategy: Option<String>,
+    /// The link's faults (`--drop-actions`, `--late-actions`, `--fault-seed`) when any are
+    /// injected; absent over a perfect link (so its files read as before the flags existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link: Option<String>,
 }
 
 /// The level of a bench file that does not record one.
@@ -177,6 +181,14 @@ impl BenchIdentity {
                 "{} against {}",
                 name(&self.strategy),
                 name(&other.strategy)
+            ));
+        }
+        if self.link != other.link {
+            let name = |l: &Option<String>| l.clone().unwrap_or_else(|| "a perfect link".into());
+            what.push(format!(
+                "{} against {}",
+                name(&self.link),
+                name(&other.link)
             ));
         }
         if self.agent != other.agent {
@@ -360,6 +372,7 @@ mod tests {
             compat: "2026".into(),
             challenge: None,
             strategy: None,
+            link: None,
         }
     }
 
@@ -494,6 +507,7 @@ mod tests {
         );
         let expected = BenchIdentity {
             strategy: Some("expected".into()),
+            link: None,
             ..a.clone()
         };
         assert_eq!(

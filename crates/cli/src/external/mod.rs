@@ -37,7 +37,7 @@ use crate::bench::Case;
 use crate::error::{write_file, CliError};
 use crate::judge::{agent_file_scores, EndReason, Judge, Verdict};
 use crate::serve::report::EndCause;
-use crate::serve::{ServeConfig, Server};
+use crate::serve::{LinkFaults, ServeConfig, Server};
 use process::AgentProcess;
 pub use slots::{Slot, Slots};
 
@@ -117,6 +117,7 @@ impl ExternalArgs {
             sync_wait: self.sync_wait.map(Duration::from_millis),
             run_dir,
             challenge: None,
+            link: LinkFaults::NONE,
         }))
     }
 }
@@ -137,6 +138,9 @@ pub struct ExternalAgent {
     /// `bench --challenge`: its scoring mode and its scores of the agent's files
     /// ([`crate::judge::agent_file_scores`]); `None`: the Pathfinder's.
     pub challenge: Option<crate::challenge::Challenge>,
+    /// `bench --drop-actions`, `--late-actions`, `--fault-seed`: the faults its server injects
+    /// ([`LinkFaults::for_noise_seed`]).
+    pub link: LinkFaults,
 }
 
 /// What an external run gives, besides the bench's own fields.
@@ -301,6 +305,7 @@ impl ExternalAgent {
             seed,
             compat: case.scenario.compat,
         };
+        let link = self.link.for_noise_seed(seed);
         let slot = slots.take();
         let mut last_error = None;
         let mut bound = None;
@@ -316,6 +321,9 @@ impl ExternalAgent {
                 output_dir: files.dir.clone(),
                 record: record.clone(),
                 agent_map: record_dir.map(|_| files.map.clone()),
+                drop_actions: link.drop_actions,
+                late_actions: link.late_actions,
+                fault_seed: link.fault_seed,
                 ..ServeConfig::default()
             };
             if address.port() == 0 {

@@ -18,6 +18,7 @@ use crate::error::CliError;
 use crate::record::Recording;
 use crate::run::{row_col, RunReport};
 use crate::scenario::Scenario;
+use crate::serve::LinkFaults;
 
 pub mod plot;
 pub mod replay;
@@ -294,15 +295,17 @@ pub fn record_run(
     position: u32,
 ) -> Result<(RunReport, Recording), CliError> {
     let config = ciberpath_agent::AgentConfig::from_params(&scenario.params);
-    record_run_with(scenario, seed, position, config)
+    record_run_with(scenario, seed, position, config, LinkFaults::NONE)
 }
 
-/// [`record_run`] with the agent's configuration given.
+/// [`record_run`] with the agent's configuration given, over `link`
+/// ([`crate::run::run_linked`]).
 pub fn record_run_with(
     scenario: &Scenario,
     seed: u32,
     position: u32,
     config: ciberpath_agent::AgentConfig,
+    link: LinkFaults,
 ) -> Result<(RunReport, Recording), CliError> {
     let start = crate::run::start_position(scenario, position)?;
     let start = Lab::cell_of(Point {
@@ -311,7 +314,10 @@ pub fn record_run_with(
     });
     let token = ciberpath_agent::known_map::token_of(&scenario.lab, start);
     let mut rec = Recording::new(scenario.lab.to_xml(), row_col(start), token.map(row_col));
-    let report = crate::run::run_observed(scenario, seed, position, config, |o| rec.observe(o))?;
+    let scoring = ciberpath_sim::ScoringMode::Competitive;
+    let report = crate::run::run_linked(scenario, seed, position, config, scoring, link, |o| {
+        rec.observe(o)
+    })?;
     rec.outcome = Some(crate::record::Outcome::of(&report));
     Ok((report, rec))
 }

@@ -7,7 +7,7 @@ use ciberpath_agent::AgentConfig;
 use ciberpath_proto::{Lab, Point};
 use ciberpath_sim::challenge_outputs::control_loop;
 
-use super::{run_scored, start_position, RunReport};
+use super::{run_linked, start_position, RunReport};
 use crate::challenge::Challenge;
 use crate::error::CliError;
 use crate::human;
@@ -15,6 +15,7 @@ use crate::judge::challenge::{challenge_scores, ChallengeScores};
 use crate::judge::{cell_of, row_col, EndReason};
 use crate::record::{path_file_cells, ChallengeRun, Outcome, Recording};
 use crate::scenario::Scenario;
+use crate::serve::LinkFaults;
 
 /// The judge's scores of a run of our agent at `challenge` and whether it solved it: C1 scores
 /// no file ([`c1_success`]); C2 the map ([`c2_scores`], [`c2_success`]); C3–C5 the path and,
@@ -196,7 +197,7 @@ fn ending(report: &RunReport) -> String {
     )
 }
 
-/// Runs our agent at `challenge` like [`run_scored`] in the challenge's scoring mode, recording
+/// Runs our agent at `challenge` like [`run_linked`] (over `link`) in the challenge's scoring mode, recording
 /// every cycle ([`Recording::observe`]) and the challenge's layer: the milestones as they happen
 /// ([`ChallengeRun::observe`]), then C1's reference loop (`protocol.md` §4.2; none when the lab
 /// has no loop from the start), C3–C5's planned tour (the cells of the `.path` the run wrote) and
@@ -208,6 +209,7 @@ pub fn record_challenge_run(
     seed: u32,
     position: u32,
     config: AgentConfig,
+    link: LinkFaults,
 ) -> Result<(RunReport, Recording), CliError> {
     let start = start_position(scenario, position)?;
     let start_point = Point {
@@ -217,7 +219,8 @@ pub fn record_challenge_run(
     let start_cell = row_col(Lab::cell_of(start_point));
     let mut rec = Recording::new(scenario.lab.to_xml(), start_cell, None);
     let mut layer = ChallengeRun::new(challenge.name());
-    let report = run_scored(scenario, seed, position, config, challenge.scoring(), |o| {
+    let scoring = challenge.scoring();
+    let report = run_linked(scenario, seed, position, config, scoring, link, |o| {
         rec.observe(o);
         layer.observe(o);
     })?;

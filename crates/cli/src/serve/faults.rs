@@ -15,6 +15,52 @@ pub enum Fate {
     Late,
 }
 
+/// The faults of a link between the simulator and an agent: `--drop-actions P`,
+/// `--late-actions P` and `--fault-seed S` of `serve`, and of `run` and `bench`, which draw them
+/// in process the same way.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkFaults {
+    /// Fraction of the action datagrams lost.
+    pub drop_actions: f64,
+    /// Fraction of the action datagrams applied one cycle late.
+    pub late_actions: f64,
+    /// Seed of the fault-injection generator.
+    pub fault_seed: u64,
+}
+
+impl LinkFaults {
+    /// A perfect link (`serve`'s defaults).
+    pub const NONE: LinkFaults = LinkFaults {
+        drop_actions: 0.0,
+        late_actions: 0.0,
+        fault_seed: 1,
+    };
+
+    /// Whether any action can be lost or late.
+    pub fn any(&self) -> bool {
+        self.drop_actions > 0.0 || self.late_actions > 0.0
+    }
+
+    /// The injector, from the first action on.
+    pub fn injector(&self) -> Faults {
+        Faults::new(self.drop_actions, self.late_actions, self.fault_seed)
+    }
+
+    /// The faults of the run with noise seed `noise_seed` in a bench: fault seed
+    /// `fault_seed + noise_seed − 1`, so that with the default `--fault-seed 1` each run draws
+    /// the faults `serve --seed S --fault-seed S` draws, and runs with other noise seeds other
+    /// faults.
+    pub fn for_noise_seed(&self, noise_seed: u32) -> LinkFaults {
+        LinkFaults {
+            fault_seed: self
+                .fault_seed
+                .wrapping_add(u64::from(noise_seed))
+                .wrapping_sub(1),
+            ..*self
+        }
+    }
+}
+
 /// The injector.
 #[derive(Debug, Clone)]
 pub struct Faults {

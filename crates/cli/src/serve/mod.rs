@@ -50,7 +50,7 @@ use ciberpath_sim::{SimOptions, SimState, Simulator};
 use mio::{Events, Poll, Token, Waker};
 
 pub use complaints::{Complaint, Complaints};
-pub use faults::{Fate, Faults};
+pub use faults::{Fate, Faults, LinkFaults};
 use links::{Endpoint, RobotLink, ViewerLink, RECV_BUFFER};
 pub use logfile::{ctime_utc, LogFile};
 use report::{EndCause, StartCause};
