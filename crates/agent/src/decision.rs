@@ -3,11 +3,16 @@
 //!
 //! * **On the map update** ([`Decider::react`]): after a collision, back off to the centre of
 //!   the cell before deciding again; on the token just found, stop on its centre so that the
-//!   simulator registers the visit there.
-//! * **When the commands have run out** ([`Decider::next`]): while a side of the robot's cell is
-//!   Unknown, turn to look at it (the front sensor tells a wall from a passage best), at most
-//!   [`LOOKS_PER_SIDE`] times per side, a side that stays unknown being left to the mission;
-//!   else the mission's decision.
+//!   simulator registers the visit there; on a reading that says Closed the Open wall ahead of
+//!   the robot in its cell, stop on the cell's centre, facing that wall, before deciding again
+//!   (the map keeps the wall Open until a majority of readings says Closed, which the robot
+//!   running at full speed would not wait for: it would drive into the wall).
+//! * **When the commands have run out** ([`Decider::next`]): after such a stop, while the wall
+//!   is still Open, look at it again (hold still facing it, its readings adding up until the
+//!   majority decides; a look that reads no contradiction lets the mission go on); while a side
+//!   of the robot's cell is Unknown, turn to look at it (the front sensor tells a wall from a
+//!   passage best), at most [`LOOKS_PER_SIDE`] times per side, a side that stays unknown being
+//!   left to the mission; else the mission's decision.
 //! * **On the approach to the end of the last run** ([`Decider::ahead`]), within
 //!   [`DECIDE_AHEAD`] of its target, near its line, and once that cell's sides are all known:
 //!   the mission's decision *tried* on a copy of the mission, and taken (the copy kept) when it
@@ -26,7 +31,7 @@ use std::collections::BTreeMap;
 use ciberpath_proto::Leds;
 
 use crate::ir_model::Pose;
-use crate::map::{Cell, Dir, GridMap, MapUpdate};
+use crate::map::{Cell, Dir, GridMap, MapUpdate, Wall};
 use crate::mission::{Decision, Led, Mission, MissionOptions, State};
 use crate::perception::nearest_dir;
 use crate::plan::{Intent, ARC_START_MARGIN, MIN_CORNER_RADIUS, UNVISITED_CORNER_RADIUS};
@@ -68,6 +73,8 @@ pub struct Decider {
     planning: Option<Planning>,
     /// The cell whose decision was tried on the approach and left for the arrival.
     declined: Option<Cell>,
+    /// The Open wall ahead, in the robot's cell, that a reading said Closed.
+    doubt: Option<(Cell, Dir)>,
     /// How often the robot turned to look at each unknown side of a cell.
     looks: BTreeMap<(Cell, Dir), u32>,
     leds: Leds,
@@ -82,6 +89,7 @@ impl Decider {
             survey: None,
             planning: None,
             declined: None,
+            doubt: None,
             looks: BTreeMap::new(),
             leds: Leds::default(),
             progress: Progress {
@@ -138,10 +146,19 @@ impl Decider {
         self.progress
     }
 
-    /// The answer to the map update, at the estimated `pose`: see the module documentation. On
-    /// a collision and the token at once, the token's.
+    /// The answer to the map update, at the estimated `pose`: see the module documentation. Of
+    /// a contradicted wall, a collision and the token at once, the last one's.
     pub fn react(&mut self, update: &MapUpdate, pose: Pose) -> Option<Intent> {
         let mut intent = None;
+        if let Some((cell, dir)) = update.contradicted {
+            let here = Cell::containing(pose.x, pose.y) == Some(cell);
+            if here && nearest_dir(pose.theta) == dir {
+                self.doubt = Some((cell, dir));
+                // Not through that wall on the approach either: the decision waits for the stop.
+                self.declined = Some(cell);
+                intent = Some(Intent::Centre { cell, facing: dir });
+            }
+        }
         if let Some(bump) = update.bump {
             intent = Some(Intent::Centre {
                 cell: bump.cell,
@@ -162,6 +179,11 @@ impl Decider {
     pub fn next(&mut self, map: &GridMap, pose: Pose, time: u32) -> Option<Intent> {
         let robot = Cell::containing(pose.x, pose.y)?;
         self.declined = None;
+        if let Some((cell, side)) = self.doubt.take() {
+            if cell == robot && map.wall(cell, side) == Wall::Open {
+                return Some(Intent::Look(side));
+            }
+        }
         if let Some(&side) = map.unknown_sides(robot).first() {
             let looks = self.looks.entry((robot, side)).or_insert(0);
             if *looks < LOOKS_PER_SIDE {
@@ -277,7 +299,9 @@ impl Decider {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::map::{Bump, Wall};
+    use crate::control::{control, nominal_step, ControlParams};
+    use crate::map::{Bump, WallReading};
+    use crate::plan::commands_for;
 
     fn pose(x: f64, y: f64, theta: f64) -> Pose {
         Pose { x, y, theta }
@@ -329,7 +353,7 @@ mod tests {
         };
         let update = MapUpdate {
             bump: Some(bump),
-            token_found: None,
+            ..MapUpdate::default()
         };
         assert_eq!(
             decider.react(&update, approach),
@@ -345,6 +369,7 @@ mod tests {
         let found = MapUpdate {
             bump: Some(bump),
             token_found: Some(Cell::new(0, 3)),
+            ..MapUpdate::default()
         };
         assert_eq!(
             decider.react(&found, pose(6.0, 0.0, 3.0)),
@@ -355,6 +380,87 @@ mod tests {
             "the token's stop wins, facing the way the robot faces"
         );
         assert_eq!(decider.react(&MapUpdate::default(), approach), None);
+    }
+
+    /// The update of a cycle whose reading says Closed the wall on side `dir` of `cell`.
+    fn contradicting(cell: Cell, dir: Dir) -> MapUpdate {
+        MapUpdate {
+            contradicted: Some((cell, dir)),
+            ..MapUpdate::default()
+        }
+    }
+
+    #[test]
+    fn a_closed_reading_of_the_open_wall_ahead_stops_the_robot_and_it_looks_until_the_map_decides()
+    {
+        // Running East along the corridor through (0, 1), whose East wall the map holds Open on
+        // 5 readings; 0.38 before the cell's centre, at full speed, a reading says it is Closed.
+        let mut map = corridor(0..=3);
+        let (cell, east) = (Cell::new(0, 1), Dir::East);
+        for _ in 0..4 {
+            map.observe(cell, east, Wall::Open);
+        }
+        let mut decider = Decider::new(MissionOptions::default());
+        let running = pose(1.62, 0.0, 0.0);
+        // A side wall, a wall behind or another cell's: nothing to stop for.
+        for (other, dir) in [
+            (cell, Dir::North),
+            (cell, Dir::West),
+            (Cell::new(0, 2), east),
+        ] {
+            assert_eq!(decider.react(&contradicting(other, dir), running), None);
+        }
+        let stop = decider.react(&contradicting(cell, east), running);
+        let centre = Intent::Centre { cell, facing: east };
+        assert_eq!(stop, Some(centre.clone()));
+        // The decision on the approach waits for the stop: no run through the wall.
+        assert_eq!(decider.ahead(&map, [2.0, 0.0], 0.0, running, 9), None);
+        assert_eq!(decider.progress().decisions, 0);
+        // Braking from full speed, the motors' input of one cycle lost (the last inputs stay,
+        // physics.md §2): the robot still stops short of the wall (its face 0.9 beyond the
+        // centre, the robot's radius 0.5).
+        let commands = commands_for(&centre, &|_| true);
+        let params = ControlParams::default();
+        let (mut at, mut outputs, mut sent) = (running, (0.15, 0.15), (0.15, 0.15));
+        let mut farthest = at.x;
+        for cycle in 0..20 {
+            let out = control(&commands[0], at, outputs, &params);
+            if cycle != 1 {
+                sent = (out.left, out.right);
+            }
+            (at, outputs) = nominal_step(at, outputs, sent, params.max_power);
+            farthest = farthest.max(at.x);
+        }
+        assert!(farthest < 2.0 + 0.9 - 0.5 - 0.1, "{farthest}");
+        assert!((at.x - 2.0).abs() < params.tolerance, "{at:?}");
+        // Stopped: the robot looks at the wall again while the map still holds it Open.
+        let stopped = pose(2.0, 0.0, 0.0);
+        assert_eq!(decider.next(&map, stopped, 12), Some(Intent::Look(east)));
+        decider.react(&contradicting(cell, east), stopped);
+        assert_eq!(decider.next(&map, stopped, 13), Some(Intent::Look(east)));
+        // The Closed readings outnumber the Open ones: the mission decides again, on the wall
+        // Closed (a dead end: home).
+        for _ in 0..6 {
+            map.read(
+                WallReading {
+                    cell,
+                    dir: east,
+                    wall: Wall::Closed,
+                },
+                1,
+            );
+        }
+        assert_eq!(map.wall(cell, east), Wall::Closed);
+        decider.react(&contradicting(cell, east), stopped);
+        assert_eq!(decider.next(&map, stopped, 20), follow(&[(0, 1), (0, 0)]));
+        // A look that reads no contradiction leaves the decision to the mission at once.
+        let open = corridor(0..=3);
+        let mut decider = Decider::new(MissionOptions::default());
+        decider.react(&contradicting(cell, east), running);
+        assert_eq!(decider.next(&open, stopped, 12), Some(Intent::Look(east)));
+        assert_eq!(decider.progress().decisions, 0);
+        assert_ne!(decider.next(&open, stopped, 13), Some(Intent::Look(east)));
+        assert_eq!(decider.progress().decisions, 1);
     }
 
     #[test]

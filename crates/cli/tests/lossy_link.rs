@@ -7,12 +7,17 @@
 //! real-time test in `challenge_c4.rs` when every answer is in time.
 //!
 //! Claimed and checked, on the official C4 lab over the fault seeds 1–12: the robot Finishes
-//! (EndLed) on every one, and without a collision on every one but fault seed 4; on none does
-//! the lost-command hypothesis (`ciberpath_agent::estimate::lost`) collide more than the filter
-//! alone, which collides on fault seeds 1 (2 collisions: the real-time test's run), 2 (3) and
-//! 4 (1). Fault seed 4's collision (cycle 256, the same with the filter alone) is not the
-//! estimate's: the pose is right to 0.012 and the heading to 1°, and the robot drives on at
-//! full speed into the wall ahead. The real-time test over UDP is in `challenge_c4.rs`.
+//! (EndLed) on every one, without a collision; the filter alone, without the lost-command
+//! hypothesis (`ciberpath_agent::estimate::lost`), collides on fault seeds 1 (2 collisions: the
+//! real-time test's run) and 2 (3). Fault seed 4 collided once (cycle 256, with the filter alone
+//! too) until the decision stage stopped for a wall read Closed that the map held Open
+//! (`ciberpath_agent::decision`): the first action lost and two late ones had put the estimate
+//! 0.27 out along the first corridor, 0.34 across after the turn South (cycle 64), so that 8
+//! readings called Open a wall that is Closed (cycles 99–115); at cycle 250, the pose right to
+//! 0.012, the front sensor read it Closed on every cycle while the robot drove on at full speed,
+//! the majority still Open. It now stops on the cell's centre at the first such reading and
+//! looks until the majority turns (cycle 258). The real-time test over UDP is in
+//! `challenge_c4.rs`.
 use ciberpath::challenge::Challenge;
 use ciberpath::run::{challenge_config, simulator};
 use ciberpath::serve::{Fate, Faults};
@@ -90,10 +95,6 @@ fn over_a_lossy_link(challenge: Challenge, fault_seed: u64, weighed: bool) -> Ou
     }
 }
 
-/// The fault seeds on which the robot still collides, not through the estimate (module
-/// documentation).
-const NOT_THE_ESTIMATE: [u64; 1] = [4];
-
 #[test]
 fn c4_over_a_lossy_link_finishes_on_twelve_fault_seeds_and_the_hypothesis_never_collides_more() {
     let mut failed = Vec::new();
@@ -103,9 +104,7 @@ fn c4_over_a_lossy_link_finishes_on_twelve_fault_seeds_and_the_hypothesis_never_
         let alone = over_a_lossy_link(Challenge::C4, fault_seed, false);
         println!("C4 fault seed {fault_seed}: {weighed:?}, the filter alone {alone:?}");
         assert!(weighed.faults > 150, "{weighed:?}: the faults are drawn");
-        let clean = weighed.collisions == 0 || NOT_THE_ESTIMATE.contains(&fault_seed);
-        if !clean || weighed.state != RobotState::Finished || weighed.collisions > alone.collisions
-        {
+        if weighed.collisions > 0 || weighed.state != RobotState::Finished {
             failed.push((fault_seed, weighed));
         } else if alone.collisions > 0 && weighed.collisions == 0 {
             mended += 1;

@@ -8,8 +8,9 @@
 //! 4. the token: the first time the ground sensor sees a target there (never in the start cell,
 //!    where the robot begins and must return), that cell is the token.
 //!
-//! The answer, a [`MapUpdate`], is what the later stages react to: the collision and the token
-//! just found.
+//! The answer, a [`MapUpdate`], is what the later stages react to: the collision, the token
+//! just found, and an Open wall a reading said Closed (the map keeps it Open until a majority
+//! says otherwise, [`GridMap::read`]; the robot must not drive into it meanwhile).
 use super::{Cell, Dir, GridMap, Wall, WallReading, READINGS_TO_DECIDE};
 
 /// Readings a collision is worth for the wall pushed against: it decides an unknown wall at once
@@ -49,12 +50,20 @@ pub struct MapUpdate {
     pub bump: Option<Bump>,
     /// The token cell, when it was found this cycle.
     pub token_found: Option<Cell>,
+    /// The first wall, of this cycle's readings, that was Open on the map and read Closed (it
+    /// may still be Open: see the module documentation).
+    pub contradicted: Option<(Cell, Dir)>,
 }
 
 impl GridMap {
     /// The map update stage: see the module documentation.
     pub fn update(&mut self, sighting: &Sighting) -> MapUpdate {
+        let mut contradicted = None;
         for reading in &sighting.walls {
+            let (cell, dir) = (reading.cell, reading.dir);
+            if reading.wall == Wall::Closed && self.wall(cell, dir) == Wall::Open {
+                contradicted = contradicted.or(Some((cell, dir)));
+            }
             self.read(*reading, 1);
         }
         if let Some(bump) = sighting.bump.filter(|b| b.pushing_ahead) {
@@ -76,6 +85,7 @@ impl GridMap {
         MapUpdate {
             bump: sighting.bump,
             token_found,
+            contradicted,
         }
     }
 }
@@ -108,6 +118,37 @@ mod tests {
         assert_eq!(map.wall(Cell::START, Dir::North), Wall::Unknown);
         assert_eq!(map.update(&sighting), MapUpdate::default());
         assert_eq!(map.wall(Cell::START, Dir::North), Wall::Open);
+    }
+
+    #[test]
+    fn a_closed_reading_of_an_open_wall_is_handed_on_while_the_majority_keeps_it_open() {
+        let mut map = GridMap::new();
+        let east = |wall| Sighting {
+            walls: vec![WallReading {
+                cell: Cell::START,
+                dir: Dir::East,
+                wall,
+            }],
+            ..Sighting::default()
+        };
+        // Unknown, then Open on three readings: nothing contradicted.
+        for _ in 0..3 {
+            assert_eq!(map.update(&east(Wall::Closed)).contradicted, None);
+        }
+        let mut map = GridMap::new();
+        for _ in 0..5 {
+            assert_eq!(map.update(&east(Wall::Open)).contradicted, None);
+        }
+        assert_eq!(map.wall(Cell::START, Dir::East), Wall::Open);
+        let doubted = Some((Cell::START, Dir::East));
+        assert_eq!(map.update(&east(Wall::Closed)).contradicted, doubted);
+        assert_eq!(map.wall(Cell::START, Dir::East), Wall::Open, "1 against 3");
+        // The reading that flips the wall is a contradiction too; after it, none.
+        for _ in 0..3 {
+            assert_eq!(map.update(&east(Wall::Closed)).contradicted, doubted);
+        }
+        assert_eq!(map.wall(Cell::START, Dir::East), Wall::Closed);
+        assert_eq!(map.update(&east(Wall::Closed)).contradicted, None);
     }
 
     #[test]
