@@ -255,10 +255,10 @@ impl Agent {
             &self.angles,
             &readings,
             measures,
-            match (learn_walls, self.config.use_gps) {
-                (false, _) => Learning::Off,
-                (true, false) => Learning::Once,
-                (true, true) => Learning::StrongTwice,
+            if learn_walls {
+                Learning::StrongTwice
+            } else {
+                Learning::Off
             },
         );
         let mut update = self.map.update(&sighting);

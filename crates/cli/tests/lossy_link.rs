@@ -7,12 +7,13 @@
 //! real-time test in `challenge_c4.rs` when every answer is in time.
 //!
 //! Claimed and checked, on the official C4 lab over the fault seeds 1–12: the robot Finishes
-//! (EndLed) on every one, and without a collision on every one but fault seed 4; on none does
-//! the lost-command hypothesis (`ciberpath_agent::estimate::lost`) collide more than the filter
-//! alone, which collides on fault seeds 1 (2 collisions: the real-time test's run), 2 (3) and
-//! 4 (1). Fault seed 4's collision (cycle 256, the same with the filter alone) is not the
-//! estimate's: the pose is right to 0.012 and the heading to 1°, and the robot drives on at
-//! full speed into the wall ahead. The real-time test over UDP is in `challenge_c4.rs`.
+//! (EndLed) on every one without a collision; on none does the lost-command hypothesis
+//! (`ciberpath_agent::estimate::lost`) collide more than the filter alone, which collides on
+//! fault seed 8 (12 collisions: a start lost twice, a command dropped and the next one late, puts
+//! the estimate 0.24 ahead in a corridor whose walls are still unknown; the hypothesis weighed
+//! until a wall ahead is mapped tells it). Measured with strong readings counted twice
+//! (`ciberpath_agent::perception::Learning::StrongTwice`, without the GPS too). Without faults
+//! the same run ends within [`C4_CYCLES`]. The real-time test over UDP is in `challenge_c4.rs`.
 use ciberpath::challenge::Challenge;
 use ciberpath::run::{challenge_config, simulator};
 use ciberpath::serve::{Fate, Faults};
@@ -26,6 +27,8 @@ mod common;
 const FAULTS: f64 = 0.05;
 /// The most cycles a run may take (the official labs' time limit).
 const LIMIT: u32 = 5000;
+/// The most cycles the run without faults takes: 2465 measured (issue 13 asks ≤ 2500).
+const C4_CYCLES: u32 = 2500;
 
 /// How one run ended.
 #[derive(Debug)]
@@ -33,12 +36,15 @@ struct Outcome {
     state: RobotState,
     collisions: i64,
     faults: usize,
+    /// The cycle EndLed was lit at.
+    end: Option<u32>,
 }
 
 /// Our agent at `challenge` on its official lab from position 1, noise seed 1 (`serve`'s
-/// default), the actions going through the faults drawn from `fault_seed`; `weighed`: with the
-/// challenge's lost-command hypothesis (else the filter alone).
-fn over_a_lossy_link(challenge: Challenge, fault_seed: u64, weighed: bool) -> Outcome {
+/// default), the actions going through the faults drawn from `fault_seed` (`faults` of them lost,
+/// as many late); `weighed`: with the challenge's lost-command hypothesis (else the filter
+/// alone).
+fn over_a_link(challenge: Challenge, faults: f64, fault_seed: u64, weighed: bool) -> Outcome {
     let scenario = common::official_scenario(challenge.official_stem());
     let mut config = challenge_config(challenge, &scenario).expect("a challenge our agent plays");
     if !weighed {
@@ -53,7 +59,7 @@ fn over_a_lossy_link(challenge: Challenge, fault_seed: u64, weighed: bool) -> Ou
     }));
     sim.step();
     let mut agent = Agent::new(config);
-    let mut faults = Faults::new(FAULTS, FAULTS, fault_seed);
+    let mut faults = Faults::new(faults, faults, fault_seed);
     let mut late: Option<Actions> = None;
     let mut started = false;
     let mut count = 0;
@@ -87,33 +93,45 @@ fn over_a_lossy_link(challenge: Challenge, fault_seed: u64, weighed: bool) -> Ou
         state: robot.state,
         collisions: robot.collisions,
         faults: count,
+        end: robot.end_led_cycle,
     }
 }
 
-/// The fault seeds on which the robot still collides, not through the estimate (module
-/// documentation).
-const NOT_THE_ESTIMATE: [u64; 1] = [4];
+/// [`over_a_link`] losing [`FAULTS`] of the actions and delaying as many.
+fn over_a_lossy_link(challenge: Challenge, fault_seed: u64, weighed: bool) -> Outcome {
+    over_a_link(challenge, FAULTS, fault_seed, weighed)
+}
 
 #[test]
-fn c4_over_a_lossy_link_finishes_on_twelve_fault_seeds_and_the_hypothesis_never_collides_more() {
+fn c4_over_a_lossy_link_finishes_on_twelve_fault_seeds_without_a_collision() {
     let mut failed = Vec::new();
-    let mut mended = 0;
+    let mut mended = Vec::new();
     for fault_seed in 1..=12 {
         let weighed = over_a_lossy_link(Challenge::C4, fault_seed, true);
         let alone = over_a_lossy_link(Challenge::C4, fault_seed, false);
         println!("C4 fault seed {fault_seed}: {weighed:?}, the filter alone {alone:?}");
         assert!(weighed.faults > 150, "{weighed:?}: the faults are drawn");
-        let clean = weighed.collisions == 0 || NOT_THE_ESTIMATE.contains(&fault_seed);
-        if !clean || weighed.state != RobotState::Finished || weighed.collisions > alone.collisions
-        {
+        if weighed.collisions > 0 || weighed.state != RobotState::Finished {
             failed.push((fault_seed, weighed));
-        } else if alone.collisions > 0 && weighed.collisions == 0 {
-            mended += 1;
+        } else if alone.collisions > 0 {
+            mended.push(fault_seed);
         }
     }
     assert!(failed.is_empty(), "{failed:?}");
     assert!(
-        mended >= 2,
-        "the filter alone collides on fault seeds 1 and 2: {mended}"
+        !mended.is_empty(),
+        "the filter alone collides on fault seed 8: {mended:?}"
     );
+}
+
+#[test]
+fn c4_without_faults_finishes_within_its_target() {
+    let run = over_a_link(Challenge::C4, 0.0, 1, true);
+    println!("C4 without faults: {run:?}");
+    assert_eq!(
+        (run.state, run.collisions, run.faults),
+        (RobotState::Finished, 0, 0)
+    );
+    let end = run.end.expect("EndLed lit");
+    assert!(end <= C4_CYCLES, "{end} cycles");
 }

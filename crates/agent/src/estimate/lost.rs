@@ -14,12 +14,20 @@
 //! So when a command changes by at least [`FORK_CHANGE`] in rotation or translation, the cycle is
 //! predicted twice: the main filter with the command sent, an alternative with the previous
 //! input kept. Both take the same readings; each keeps its [score](PoseFilter::score) (the
-//! log-likelihood of its innovations). After [`RESOLVE_CYCLES`] cycles, or at the next large
-//! change, or as soon as one leads by [`DECISIVE_SCORE`], the alternative replaces the main
-//! filter when its score exceeds the main's by the prior odds against a lost command,
-//! ln((1 − p)/p) with p = [`super::FilterParams::command_loss`], and [`MODEL_DOUBT`] more;
-//! otherwise it is dropped. With every command arriving
-//! the alternative is a whole cycle's change away from the readings and is dropped.
+//! log-likelihood of its innovations; an alternative starts from the main filter's, so the
+//! difference counts the readings since the fork). Once the alternative is [`RESOLVE_CYCLES`]
+//! old, or as soon as it leads by [`DECISIVE_SCORE`], it replaces the main filter when its
+//! score exceeds the main's by the prior odds against a lost command, ln((1 − p)/p) with p =
+//! [`super::FilterParams::command_loss`], and [`MODEL_DOUBT`] more; it is dropped when it trails
+//! by [`DECISIVE_SCORE`], or after [`UNTOLD_CYCLES`]. Until then it is weighed on, through the
+//! later changes of command (each forking an alternative of its own, up to [`MAX_ALTERNATIVES`]):
+//! a loss along the heading is often not seen for tens of cycles, until a wall ahead is mapped
+//! (the official C4 lab over a lossy link, fault seed 8 of the cli's `tests/lossy_link.rs`: a start
+//! from 0.02 to 0.15 lost twice, a command dropped and the next one late, put the estimate 0.24
+//! ahead in a corridor whose walls were still unknown; the scores stayed level for 50 cycles, and
+//! with the alternative dropped after [`RESOLVE_CYCLES`] the map was then built from the wrong
+//! pose and the robot hit walls 19 times). With every command arriving an alternative is a whole
+//! cycle's change away from the readings and trails, or is never told apart and dropped.
 use super::filter::PoseFilter;
 
 /// The smallest change of command whose loss is worth a second hypothesis: in rotation
@@ -28,8 +36,15 @@ pub const FORK_CHANGE: f64 = 0.1;
 /// The prior of a lost command over a link that loses 5 % of the actions and delays 5 % (as
 /// `serve --drop-actions 0.05 --late-actions 0.05`): one command in ten.
 pub const LOSSY_LINK: f64 = 0.1;
-/// Cycles of readings after which the two hypotheses are compared.
+/// Cycles of readings before an alternative may replace the main filter (sooner only by
+/// [`DECISIVE_SCORE`]).
 pub const RESOLVE_CYCLES: u32 = 6;
+/// The most cycles an alternative the readings have not told apart from the main filter is
+/// weighed: the C4 fault seed 8 (module documentation) collided 8 times with 50, not with 100
+/// (nor 200).
+pub const UNTOLD_CYCLES: u32 = 100;
+/// The most alternatives weighed at once (the ones trailing most are dropped first).
+pub const MAX_ALTERNATIVES: usize = 4;
 /// A difference of scores that decides at once, either way: two readings at the score's cap
 /// ([`PoseFilter::score`]).
 pub const DECISIVE_SCORE: f64 = 8.0;
@@ -42,13 +57,13 @@ pub const DECISIVE_SCORE: f64 = 8.0;
 /// fault seed 4 collided twice, fault seed 2 eight times).
 pub const MODEL_DOUBT: f64 = 2.0;
 
-/// The main filter and, after a large change of command, the alternative (module
+/// The main filter and, after large changes of command, the alternatives (module
 /// documentation).
 #[derive(Debug, Clone)]
 pub struct Hypotheses {
     main: PoseFilter,
-    alternative: Option<Alternative>,
-    /// ln((1 − p)/p) + [`MODEL_DOUBT`]: how much better the alternative must explain the
+    alternatives: Vec<Alternative>,
+    /// ln((1 − p)/p) + [`MODEL_DOUBT`]: how much better an alternative must explain the
     /// readings.
     prior_odds: f64,
 }
@@ -67,7 +82,7 @@ impl Hypotheses {
         let p = command_loss.clamp(0.0, 0.5);
         Hypotheses {
             main,
-            alternative: None,
+            alternatives: Vec::new(),
             prior_odds: ((1.0 - p) / p).ln() + MODEL_DOUBT,
         }
     }
@@ -79,62 +94,79 @@ impl Hypotheses {
 
     /// Whether an alternative is being weighed.
     pub fn weighing(&self) -> bool {
-        self.alternative.is_some()
+        !self.alternatives.is_empty()
+    }
+
+    /// How far the alternative leads the main filter (module documentation).
+    fn lead(&self, alternative: &Alternative) -> f64 {
+        alternative.filter.score() - self.main.score()
     }
 
     /// One cycle of motion with the command `(u_r, u_l)` sent for it ([`PoseFilter::predict`]).
     /// `may_fork`: this is the first cycle the command may have been applied in (the first
-    /// step since the last Measures), so its loss is the alternative's.
+    /// step since the last Measures), so its loss is an alternative's.
     pub fn predict(&mut self, u_r: f64, u_l: f64, collided: bool, may_fork: bool) {
         let (prev_r, prev_l) = self.main.last_command();
         let (dr, dl) = (u_r - prev_r, u_l - prev_l);
         let large = (dr - dl).abs() >= FORK_CHANGE || ((dr + dl) / 2.0).abs() >= FORK_CHANGE;
-        if may_fork && large && self.prior_odds.is_finite() {
-            self.resolve();
+        let forked = (may_fork && large && self.prior_odds.is_finite()).then(|| {
             let mut filter = self.main.clone();
             filter.predict(prev_r, prev_l, collided);
-            filter.reset_score();
-            self.main.predict(u_r, u_l, collided);
-            self.main.reset_score();
-            self.alternative = Some(Alternative { filter, age: 0 });
-            return;
-        }
+            Alternative { filter, age: 0 }
+        });
         self.main.predict(u_r, u_l, collided);
-        if let Some(alternative) = self.alternative.as_mut() {
+        for alternative in &mut self.alternatives {
             alternative.filter.predict(u_r, u_l, collided);
+        }
+        if let Some(forked) = forked {
+            self.alternatives.push(forked);
+            // The ones trailing most go first (a stable sort: the older first among equals).
+            let main = self.main.score();
+            self.alternatives
+                .sort_by(|a, b| (b.filter.score() - main).total_cmp(&(a.filter.score() - main)));
+            self.alternatives.truncate(MAX_ALTERNATIVES);
         }
     }
 
     /// Applies one cycle's updates to every hypothesis; returns what `update` returned for the
     /// main filter.
     pub fn update<T>(&mut self, mut update: impl FnMut(&mut PoseFilter) -> T) -> T {
-        if let Some(alternative) = self.alternative.as_mut() {
+        for alternative in &mut self.alternatives {
             update(&mut alternative.filter);
         }
         update(&mut self.main)
     }
 
-    /// The end of a cycle's updates: the alternative ages, and is weighed once
-    /// [`RESOLVE_CYCLES`] old or once the scores differ by [`DECISIVE_SCORE`].
+    /// The end of a cycle's updates: the alternatives age; one [`DECISIVE_SCORE`] behind the
+    /// main filter or [`UNTOLD_CYCLES`] old is dropped, and the one leading most, once
+    /// [`RESOLVE_CYCLES`] old or [`DECISIVE_SCORE`] ahead, replaces the main filter when its
+    /// lead exceeds the prior odds (module documentation).
     pub fn end_cycle(&mut self) {
-        if let Some(alternative) = self.alternative.as_mut() {
+        let decisive = DECISIVE_SCORE.max(self.prior_odds);
+        self.drop_trailing(decisive);
+        for alternative in &mut self.alternatives {
             alternative.age += 1;
-            let lead = alternative.filter.score() - self.main.score();
-            if alternative.age >= RESOLVE_CYCLES
-                || lead.abs() >= DECISIVE_SCORE.max(self.prior_odds)
-            {
-                self.resolve();
+        }
+        let mut best: Option<(usize, f64)> = None;
+        for (i, alternative) in self.alternatives.iter().enumerate() {
+            let lead = self.lead(alternative);
+            let due = alternative.age >= RESOLVE_CYCLES || lead >= decisive;
+            if due && lead > self.prior_odds && best.is_none_or(|(_, b)| lead > b) {
+                best = Some((i, lead));
             }
+        }
+        if let Some((i, _)) = best {
+            self.main = self.alternatives.remove(i).filter;
+            self.drop_trailing(decisive);
         }
     }
 
-    /// Weighs the alternative against the main filter (module documentation) and keeps one.
-    fn resolve(&mut self) {
-        if let Some(alternative) = self.alternative.take() {
-            if alternative.filter.score() - self.main.score() > self.prior_odds {
-                self.main = alternative.filter;
-            }
-        }
+    /// Drops the alternatives `decisive` behind the main filter, or [`UNTOLD_CYCLES`] old.
+    fn drop_trailing(&mut self, decisive: f64) {
+        let main = self.main.score();
+        self.alternatives.retain(|alternative| {
+            alternative.filter.score() - main > -decisive && alternative.age < UNTOLD_CYCLES
+        });
     }
 }
 
@@ -219,7 +251,13 @@ mod tests {
         );
         hypotheses.predict(-0.15, 0.15, false, true);
         assert!(hypotheses.weighing());
+        // No reading tells the two apart: the alternative is weighed on, and dropped only after
+        // UNTOLD_CYCLES.
         for _ in 0..RESOLVE_CYCLES {
+            hypotheses.end_cycle();
+        }
+        assert!(hypotheses.weighing(), "not told apart yet");
+        for _ in RESOLVE_CYCLES..=UNTOLD_CYCLES {
             hypotheses.end_cycle();
         }
         assert!(!hypotheses.weighing());
@@ -228,5 +266,39 @@ mod tests {
         let mut alone = Hypotheses::new(PoseFilter::new(START, 0.01, 0.01, params), 0.0);
         alone.predict(-0.15, 0.15, false, true);
         assert!(!alone.weighing());
+    }
+
+    #[test]
+    fn a_lost_start_the_readings_see_only_thirty_cycles_later_is_still_found() {
+        // A start from rest at full speed whose first command is lost: the robot is 0.075 behind
+        // where the filter believes it, nothing telling for 30 cycles (a corridor whose walls are
+        // unknown), then a fix of the position each cycle (σ 0.02).
+        let params = FilterParams {
+            gps_sigma: 0.02,
+            ..lossy()
+        };
+        let mut hypotheses = Hypotheses::new(
+            PoseFilter::new(START, 0.01, 0.01, params.clone()),
+            params.command_loss,
+        );
+        let mut truth = PoseFilter::new(START, 0.01, 0.01, params);
+        for k in 0..40 {
+            truth.predict(
+                if k == 0 { 0.0 } else { 0.15 },
+                if k == 0 { 0.0 } else { 0.15 },
+                false,
+            );
+            hypotheses.predict(0.15, 0.15, false, true);
+            if k >= 30 {
+                let (x, y) = (truth.pose().x, truth.pose().y);
+                hypotheses.update(|f| f.update_position(x, y));
+            } else if k == 29 {
+                assert!(hypotheses.weighing(), "weighed until told apart");
+            }
+            hypotheses.end_cycle();
+        }
+        let error = hypotheses.main().pose().x - truth.pose().x;
+        assert!(error.abs() < 0.01, "{error}");
+        assert!(!hypotheses.weighing(), "decided");
     }
 }
