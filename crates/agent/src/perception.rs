@@ -11,9 +11,8 @@
 //!   of a run, the robot's own sides before its centre), and, near the cell's centre, for the
 //!   known sides of the robot's cell (read again as evidence). A *strong* reading, at least
 //!   [`STRONG_MARGIN`] from the bounds' midpoint at the estimate and at every pose within
-//!   [`POSE_DOUBT`] of it, counts as two readings when the GPS bounds the pose error
-//!   ([`Learning::StrongTwice`]): the far wall of a new cell then reaches the map a reading
-//!   earlier.
+//!   [`POSE_DOUBT`] of it, counts as two readings ([`Learning::StrongTwice`]): the far wall of a
+//!   new cell then reaches the map a reading earlier.
 //! * A collision is a [`Bump`]: the robot's cell and the direction it faces, and whether it was
 //!   past the centre, so that the wall it touched is the one ahead.
 //! * The cell whose centre the robot is within [`VISIT_RADIUS`] of, whatever its heading
@@ -62,12 +61,14 @@ const NEAR_CENTRE_ACROSS: f64 = 0.3;
 pub enum Learning {
     /// The map is known in advance: no wall is read.
     Off,
-    /// Every reading that decides a wall counts once: without the GPS, where a lost command can
-    /// put the estimate out by more than [`POSE_DOUBT`] (C4 over a lossy link: 0.24–0.39 before
-    /// a collision with strong readings counted twice).
+    /// Every reading that decides a wall counts once (the agent's rule without the GPS until
+    /// 2026-12-24, the README's figures "counting once").
     Once,
-    /// A strong reading counts twice ([`STRONG_MARGIN`]): with the GPS, whose pose error stays
-    /// within [`POSE_DOUBT`].
+    /// A strong reading counts twice ([`STRONG_MARGIN`]): the agent's rule, with the GPS or
+    /// without. Without it, a lost command can put the estimate out by more than [`POSE_DOUBT`]
+    /// unknown to the filter (C4 over a lossy link, fault seed 8: 0.24), but then counting once
+    /// does no better (the same wrong walls); the estimate's lost-command hypothesis is what
+    /// finds it (`crate::estimate::lost`).
     StrongTwice,
 }
 

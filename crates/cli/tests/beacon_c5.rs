@@ -26,12 +26,14 @@ use ciberpath_maze::{GenOptions, Heading};
 mod common;
 
 /// The largest pose error allowed in any cycle of a run: position (lab units) and heading
-/// (degrees). Measured on the official lab, 5 seeds: 0.084 and 4.34°.
+/// (degrees). Measured on the official lab, 5 seeds: 0.095 and 4.80° (0.084 and 4.34° counting
+/// every wall reading once).
 const OFFICIAL_MAX_ERRORS: (f64, f64) = (0.12, 6.0);
-/// The same on the generated labs of the test below, 10 labs × 3 seeds: 0.309 and 12.5°
-/// (both in one run, gen-c5-s1-000 seed 3, after a long run west with no beacon known in view;
-/// the other 29 runs stay within 0.13 and 5°).
-const GENERATED_MAX_ERRORS: (f64, f64) = (0.35, 15.0);
+/// The same on the generated labs of the test below, 10 labs × 3 seeds: 0.165 and 6.52° with
+/// strong readings counted twice (gen-c5-s1-000 seed 2 and gen-c5-s1-001 seed 2; counting
+/// every reading once, 0.309 and 12.5°, both in gen-c5-s1-000 seed 3 after a long run west with
+/// no beacon known in view).
+const GENERATED_MAX_ERRORS: (f64, f64) = (0.25, 10.0);
 
 /// What one run showed: its cycles and its pose errors, one per cycle from the robot's first
 /// move (before it, without a compass, the start heading may not be settled yet).

@@ -13,9 +13,10 @@ use ciberpath_agent::Assignment;
 
 mod common;
 
-/// The most cycles a run on the official C4 lab takes in process: 2654–2659 measured on seeds
-/// 1–5 (the survey with C2's sole-entrance rule).
-const C4_CYCLES: u32 = 2720;
+/// The most cycles a run on the official C4 lab takes in process, issue 13's target: 2465–2478
+/// measured on seeds 1–5 (the survey with C2's sole-entrance rule, strong readings counted
+/// twice; 2654–2659 counting every reading once).
+const C4_CYCLES: u32 = 2500;
 
 #[test]
 fn the_official_c4_lab_is_mapped_and_toured_perfectly_on_three_seeds() {

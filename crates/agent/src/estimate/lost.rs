@@ -26,7 +26,7 @@
 //! from 0.02 to 0.15 lost twice, a command dropped and the next one late, put the estimate 0.24
 //! ahead in a corridor whose walls were still unknown; the scores stayed level for 50 cycles, and
 //! with the alternative dropped after [`RESOLVE_CYCLES`] the map was then built from the wrong
-//! pose and the robot hit walls 19 times). With every command arriving an alternative is a whole
+//! pose and the robot collided 6 times). With every command arriving an alternative is a whole
 //! cycle's change away from the readings and trails, or is never told apart and dropped.
 use super::filter::PoseFilter;
 
