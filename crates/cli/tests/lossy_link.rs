@@ -11,7 +11,10 @@
 //! (`ciberpath_agent::estimate::lost`) collide more than the filter alone, which collides on
 //! fault seed 8 (12 collisions: a start lost twice, a command dropped and the next one late, puts
 //! the estimate 0.24 ahead in a corridor whose walls are still unknown; the hypothesis weighed
-//! until a wall ahead is mapped tells it). Measured with strong readings counted twice
+//! until a wall ahead is mapped tells it). And on the fault seeds 13–60, drawn after the
+//! hypothesis was settled, without a collision either (counting every reading once and
+//! dropping the alternative after 6 cycles, as before 2026-12-24: 11 collisions in 6 of those
+//! 48 runs). Measured with strong readings counted twice
 //! (`ciberpath_agent::perception::Learning::StrongTwice`, without the GPS too). Without faults
 //! the same run ends within [`C4_CYCLES`]. The real-time test over UDP is in `challenge_c4.rs`.
 use ciberpath::challenge::Challenge;
@@ -122,6 +125,20 @@ fn c4_over_a_lossy_link_finishes_on_twelve_fault_seeds_without_a_collision() {
         !mended.is_empty(),
         "the filter alone collides on fault seed 8: {mended:?}"
     );
+}
+
+#[test]
+fn c4_over_a_lossy_link_finishes_on_forty_eight_more_fault_seeds_without_a_collision() {
+    let failed: Vec<(u64, Outcome)> = (13..=60)
+        .map(|fault_seed| {
+            (
+                fault_seed,
+                over_a_lossy_link(Challenge::C4, fault_seed, true),
+            )
+        })
+        .filter(|(_, run)| run.collisions > 0 || run.state != RobotState::Finished)
+        .collect();
+    assert!(failed.is_empty(), "{failed:?}");
 }
 
 #[test]
