@@ -61,11 +61,11 @@ const NEAR_CENTRE_ACROSS: f64 = 0.3;
 pub enum Learning {
     /// The map is known in advance: no wall is read.
     Off,
-    /// Every reading that decides a wall counts once (the agent's rule without the GPS until
-    /// 2026-12-24, the README's figures "counting once").
+    /// Every reading that decides a wall counts once: C1's laps (the agent's rule without the
+    /// GPS everywhere until 2026-12-24, the README's figures "counting once").
     Once,
-    /// A strong reading counts twice ([`STRONG_MARGIN`]): the agent's rule, with the GPS or
-    /// without. Without it, a lost command can put the estimate out by more than [`POSE_DOUBT`]
+    /// A strong reading counts twice ([`STRONG_MARGIN`]): the agent's rule but for C1's laps,
+    /// with the GPS or without. Without it, a lost command can put the estimate out by more than [`POSE_DOUBT`]
     /// unknown to the filter (C4 over a lossy link, fault seed 8: 0.24), but then counting once
     /// does no better (the same wrong walls); the estimate's lost-command hypothesis is what
     /// finds it (`crate::estimate::lost`).
