@@ -43,8 +43,9 @@ fn the_official_c4_lab_is_mapped_and_toured_perfectly_on_three_seeds() {
 /// millisecond), losing 5 % of the actions and applying 5 % a cycle late; `agent --assignment
 /// rmi2122 -c 4` ends with EndLed at the start (exit 0), no collision, and leaves a `.map`
 /// scoring 3130 and a `.path` scoring 1 against the golden `planning.out`. With every answer in
-/// time this is the run of fault seed 1 in `lossy_link.rs`, where the filter alone, without the
-/// lost-command hypothesis, hit a wall twice.
+/// time this is the run of fault seed 1 in `lossy_link.rs` (EndLed at cycle 2492 both ways on
+/// 2026-12-24), where the filter alone, without the lost-command hypothesis, hit a wall twice
+/// while every wall reading counted once.
 #[test]
 fn over_udp_in_real_time_with_lost_and_late_actions_c4_is_mapped_and_toured_perfectly() {
     let dir = tempfile::tempdir().expect("dir");
