@@ -43,8 +43,12 @@ pub const RESOLVE_CYCLES: u32 = 6;
 /// weighed: the C4 fault seed 8 (module documentation) collided 8 times with 50, not with 100
 /// (nor 200).
 pub const UNTOLD_CYCLES: u32 = 100;
-/// The most alternatives weighed at once (the ones trailing most are dropped first).
-pub const MAX_ALTERNATIVES: usize = 4;
+/// The most alternatives weighed at once (the ones trailing most are dropped first). With 4, a
+/// run's frequent changes of command (the approach to a stop, a start, a run backed out) could
+/// push out the one alternative that was right before the readings told it: fault seed 47 of
+/// `lossy_link.rs`, its estimate left 0.2 behind along a corridor and a collision at its dead
+/// end; with 8, none of fault seeds 1–60 collides and of 61–140 one (84), as with 4.
+pub const MAX_ALTERNATIVES: usize = 8;
 /// A difference of scores that decides at once, either way: two readings at the score's cap
 /// ([`PoseFilter::score`]).
 pub const DECISIVE_SCORE: f64 = 8.0;
