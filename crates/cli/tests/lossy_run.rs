@@ -14,15 +14,7 @@ const FAULTS: &str = "0.05";
 #[test]
 fn c4_over_serve_sync_with_faults_ends_as_in_process_with_the_same_faults() {
     let dir = tempfile::tempdir().expect("temp dir");
-    let fault_seed = "2";
-    let lossy = [
-        "--drop-actions",
-        FAULTS,
-        "--late-actions",
-        FAULTS,
-        "--fault-seed",
-        fault_seed,
-    ];
+    let lossy = link("2");
     let mut args = vec!["--challenge", "c4", "--json"];
     args.extend(lossy);
     let ours = common::run_json(dir.path(), &args);
@@ -90,15 +82,7 @@ fn c4_over_serve_sync_with_faults_ends_as_in_process_with_the_same_faults() {
 #[test]
 fn a_lossy_bench_draws_each_runs_faults_from_its_noise_seed() {
     let dir = tempfile::tempdir().expect("temp dir");
-    let json = dir.path().join("bench.json");
-    let json_arg = json.display().to_string();
-    let lossy = ["--drop-actions", FAULTS, "--late-actions", FAULTS];
-    let mut args = vec!["bench", "--challenge", "c4", "--seeds", "2"];
-    args.extend(lossy);
-    args.extend(["--fault-seed", "5", "--json", &json_arg]);
-    let out = ciberpath_shared(dir.path(), &args);
-    assert_eq!(out.status.code(), Some(0), "{out:?}");
-    let bench = read_json(&json);
+    let bench = lossy_c4_bench(dir.path(), &[], "bench.json");
     let runs = bench["runs"].as_array().expect("runs");
     assert_eq!(runs.len(), 2);
     let identity = bench["bench"]["link"].as_str().unwrap_or_default();
@@ -108,8 +92,7 @@ fn a_lossy_bench_draws_each_runs_faults_from_its_noise_seed() {
         let seed = run["noise_seed"].as_u64().expect("a noise seed");
         let (noise, faults) = (seed.to_string(), (4 + seed).to_string());
         let mut args = vec!["--challenge", "c4", "--json", "--seed", &noise];
-        args.extend(lossy);
-        args.extend(["--fault-seed", &faults]);
+        args.extend(link(&faults));
         let alone = common::run_json(dir.path(), &args);
         for field in ["cycles", "collisions", "actions_dropped", "actions_late"] {
             assert_eq!(run[field], alone[field], "seed {seed}: {field}");
@@ -117,26 +100,11 @@ fn a_lossy_bench_draws_each_runs_faults_from_its_noise_seed() {
     }
     // Our agent as an external process over the same faults: the same runs (its server is
     // `serve --sync`'s, drawing the same faults for the same actions).
-    let external = dir.path().join("external.json");
-    let external_arg = external.display().to_string();
     let command = format!(
         "{} agent --assignment rmi2122 -c 4 -h {{host}} --port {{port}} -p {{pos}} -f {{rundir}}/agent",
         env!("CARGO_BIN_EXE_ciberpath")
     );
-    let mut args = vec![
-        "bench",
-        "--challenge",
-        "c4",
-        "--seeds",
-        "2",
-        "--agent",
-        &command,
-    ];
-    args.extend(lossy);
-    args.extend(["--fault-seed", "5", "--json", &external_arg]);
-    let out = ciberpath_shared(dir.path(), &args);
-    assert_eq!(out.status.code(), Some(0), "{out:?}");
-    let external = read_json(&external);
+    let external = lossy_c4_bench(dir.path(), &["--agent", &command], "external.json");
     let theirs = external["runs"].as_array().expect("runs");
     assert_eq!(theirs.len(), runs.len());
     for (ours, theirs) in runs.iter().zip(theirs) {
@@ -176,6 +144,31 @@ fn a_fraction_out_of_range_is_refused_naming_the_flag() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(stderr.contains(args[1]), "{args:?}: {stderr}");
     }
+}
+
+/// The flags of the link of these tests, from `fault_seed`.
+fn link(fault_seed: &str) -> [&str; 6] {
+    [
+        "--drop-actions",
+        FAULTS,
+        "--late-actions",
+        FAULTS,
+        "--fault-seed",
+        fault_seed,
+    ]
+}
+
+/// `bench --challenge c4 --seeds 2` in `dir` with `extra`, over the link of these tests from
+/// fault seed 5: its JSON (written to `name`), the bench having exited 0.
+fn lossy_c4_bench(dir: &Path, extra: &[&str], name: &str) -> serde_json::Value {
+    let json = dir.join(name).display().to_string();
+    let mut args = vec!["bench", "--challenge", "c4", "--seeds", "2"];
+    args.extend(link("5"));
+    args.extend(extra);
+    args.extend(["--json", &json]);
+    let out = ciberpath_shared(dir, &args);
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    read_json(Path::new(&json))
 }
 
 /// `ciberpath ARGS` in `dir`, the official files found through `CIBERPATH_SHARED`.

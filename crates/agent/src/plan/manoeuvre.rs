@@ -108,7 +108,11 @@ const LIMIT_PER_CELL: u32 = 40;
 /// the run's last cell, or the last before a cell not visited yet (at least the second cell,
 /// the path's first step).
 fn backed_run_end(path: &[Cell], visited: impl Fn(Cell) -> bool) -> usize {
-    let Some(first) = path.first().zip(path.get(1)).and_then(|(a, b)| a.dir_to(*b)) else {
+    let Some(first) = path
+        .first()
+        .zip(path.get(1))
+        .and_then(|(a, b)| a.dir_to(*b))
+    else {
         return 1;
     };
     let mut end = 1;
@@ -136,7 +140,10 @@ fn backing_out(path: &[Cell], facing: Dir, visited: impl Fn(Cell) -> bool) -> Op
         stop_at_target: true,
     }];
     if path.len() > end + 1 {
-        commands.extend(commands_for(&Intent::Follow(path[end..].to_vec()), &visited));
+        commands.extend(commands_for(
+            &Intent::Follow(path[end..].to_vec()),
+            &visited,
+        ));
     }
     Some(commands)
 }
@@ -217,7 +224,10 @@ mod tests {
         let turning = commands_for(&Intent::Follow(out.clone()), &|_| true);
         let cost = |c: &[Command]| nominal_cycles(c, pose, outputs, &params, 500);
         let (back, turn) = (cost(&chosen), cost(&turning));
-        assert!(back.zip(turn).is_some_and(|(b, t)| b + 8 < t), "{back:?} {turn:?}");
+        assert!(
+            back.zip(turn).is_some_and(|(b, t)| b + 8 < t),
+            "{back:?} {turn:?}"
+        );
         // Back, then a quarter turn where the run ends: still cheaper than the half turn first.
         let bend = path(&[(0, 1), (0, 0), (0, -1), (1, -1)]);
         let chosen = cheapest_follow(&bend, Dir::East, pose, outputs, &params, |_| true);
