@@ -161,12 +161,8 @@ impl RunReport {
 }
 
 /// The simulator of `scenario` with noise `seed` and `scoring`, sharing the scenario's distance
-/// fields: what [`run_scored`] steps (and a test that steps it itself, e.g. with faults).
-pub fn simulator(
-    scenario: &Scenario,
-    seed: u32,
-    scoring: ScoringMode,
-) -> Result<Simulator, CliError> {
+/// fields: what [`run_linked`] steps.
+fn simulator(scenario: &Scenario, seed: u32, scoring: ScoringMode) -> Result<Simulator, CliError> {
     let options = SimOptions {
         scoring,
         seed,

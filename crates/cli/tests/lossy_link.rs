@@ -1,6 +1,7 @@
-//! Our agent at C4 and C5 over a lossy link, in process and deterministic: the simulator and the
-//! agent stepped in one loop that loses 5 % of the actions and applies 5 % a cycle late, as
-//! `serve --drop-actions 0.05 --late-actions 0.05` does (a late action is applied before the
+//! Our agent at C4 and C5 over a lossy link, in process and deterministic
+//! ([`ciberpath::run::run_linked`]): the simulator and the agent stepped in one loop that loses
+//! 5 % of the actions and applies 5 % a cycle late, as `serve --drop-actions 0.05 --late-actions
+//! 0.05` does (a late action is applied before the
 //! next step's own, which overwrites it; `physics.md` §2: without an action the previous motor
 //! inputs go on being used). As in `serve`, the fate of every action is drawn, from the first,
 //! with `serve`'s generator (`--fault-seed`): fault seed 1 with noise seed 1 is the run of the
@@ -26,25 +27,22 @@
 //! now stops on the cell's centre at the first such reading and looks until the majority turns
 //! (cycle 258).
 use ciberpath::challenge::Challenge;
-use ciberpath::run::{challenge_config, simulator};
-use ciberpath::serve::{Fate, Faults};
-use ciberpath_agent::Agent;
-use ciberpath_proto::{Actions, Registration, RequestedId, RobotRegistration, RobotState};
-use ciberpath_sim::SimState;
+use ciberpath::judge::EndReason;
+use ciberpath::run::{challenge_config, run_linked};
+use ciberpath::serve::LinkFaults;
 
 mod common;
 
 /// The fraction of actions lost, and of the rest applied a cycle late.
 const FAULTS: f64 = 0.05;
-/// The most cycles a run may take (the official labs' time limit).
-const LIMIT: u32 = 5000;
 /// The most cycles the run without faults takes: 2465 measured (issue 13 asks ≤ 2500).
 const C4_CYCLES: u32 = 2500;
 
 /// How one run ended.
 #[derive(Debug)]
 struct Outcome {
-    state: RobotState,
+    /// The robot lit EndLed (it is Finished).
+    finished: bool,
     collisions: i64,
     faults: usize,
     /// The cycle EndLed was lit at.
@@ -61,50 +59,20 @@ fn over_a_link(challenge: Challenge, faults: f64, fault_seed: u64, weighed: bool
     if !weighed {
         config.filter.command_loss = 0.0;
     }
-    let mut sim = simulator(&scenario, 1, challenge.scoring()).expect("the official lab loads");
-    let ir_angles = config.ir_angles_deg.iter().enumerate();
-    sim.register(&Registration::Robot(RobotRegistration {
-        id: RequestedId::Slot(1),
-        name: Some("lossy".into()),
-        ir_angles: ir_angles.map(|(i, a)| (i as u32, *a)).collect(),
-    }));
-    sim.step();
-    let mut agent = Agent::new(config);
-    let mut faults = Faults::new(faults, faults, fault_seed);
-    let mut late: Option<Actions> = None;
-    let mut started = false;
-    let mut count = 0;
-    while let Some(measures) = sim.measures(1) {
-        let actions = agent.tick(&measures);
-        let ended = agent.finished() && measures.leds.end;
-        if ended || sim.state() == SimState::Finished || sim.time() >= LIMIT {
-            break;
-        }
-        sim.begin_step();
-        if let Some(late) = late.take() {
-            sim.apply_actions(1, &late).expect("valid actions");
-        }
-        match faults.fate() {
-            Fate::Dropped => count += 1,
-            Fate::Late => {
-                count += 1;
-                late = Some(actions);
-            }
-            Fate::OnTime => sim.apply_actions(1, &actions).expect("valid actions"),
-        }
-        if !started {
-            sim.start();
-            started = true;
-        }
-        sim.step();
-    }
-    let robot = sim.robot_outcomes().into_iter().find(|r| r.id == 1);
-    let robot = robot.expect("the robot is registered");
+    let link = LinkFaults {
+        drop_actions: faults,
+        late_actions: faults,
+        fault_seed,
+    };
+    let report = run_linked(&scenario, 1, 1, config, challenge.scoring(), link, |_| {})
+        .expect("the official lab runs");
     Outcome {
-        state: robot.state,
-        collisions: robot.collisions,
-        faults: count,
-        end: robot.end_led_cycle,
+        finished: report.end_reason == EndReason::Finished,
+        collisions: report.collisions,
+        faults: report
+            .link
+            .map_or(0, |l| (l.actions_dropped + l.actions_late) as usize),
+        end: report.end_led_cycle,
     }
 }
 
@@ -122,7 +90,7 @@ fn c4_over_a_lossy_link_finishes_on_twelve_fault_seeds_without_a_collision() {
         let alone = over_a_lossy_link(Challenge::C4, fault_seed, false);
         println!("C4 fault seed {fault_seed}: {weighed:?}, the filter alone {alone:?}");
         assert!(weighed.faults > 150, "{weighed:?}: the faults are drawn");
-        if weighed.collisions > 0 || weighed.state != RobotState::Finished {
+        if weighed.collisions > 0 || !weighed.finished {
             failed.push((fault_seed, weighed));
         } else if alone.collisions > 0 {
             mended.push(fault_seed);
@@ -144,7 +112,7 @@ fn c4_over_a_lossy_link_finishes_on_forty_eight_more_fault_seeds_without_a_colli
                 over_a_lossy_link(Challenge::C4, fault_seed, true),
             )
         })
-        .filter(|(_, run)| run.collisions > 0 || run.state != RobotState::Finished)
+        .filter(|(_, run)| run.collisions > 0 || !run.finished)
         .collect();
     assert!(failed.is_empty(), "{failed:?}");
 }
@@ -153,10 +121,7 @@ fn c4_over_a_lossy_link_finishes_on_forty_eight_more_fault_seeds_without_a_colli
 fn c4_without_faults_finishes_within_its_target() {
     let run = over_a_link(Challenge::C4, 0.0, 1, true);
     println!("C4 without faults: {run:?}");
-    assert_eq!(
-        (run.state, run.collisions, run.faults),
-        (RobotState::Finished, 0, 0)
-    );
+    assert_eq!((run.finished, run.collisions, run.faults), (true, 0, 0));
     let end = run.end.expect("EndLed lit");
     assert!(end <= C4_CYCLES, "{end} cycles");
 }
