@@ -172,22 +172,23 @@ pub struct StrategyArg {
     pub strategy: Strategy,
 }
 
-/// `--drop-actions P --late-actions P --fault-seed S` of `run` and `bench`: the agent's link to
-/// the simulator made lossy in process, as `serve` makes it ([`crate::run::run_linked`]).
+/// `--drop-actions P --late-actions P --fault-seed S`: the faults of the robots' link to the
+/// simulator, over UDP in `serve`, drawn the same way in process by `run` and `bench`
+/// ([`crate::run::run_linked`]).
 #[derive(Debug, Clone, Copy, clap::Args)]
 pub struct LinkArgs {
-    /// Lose this fraction of the agent's actions (as `serve --drop-actions`): the motors keep
-    /// their last inputs for that cycle.
+    /// Lose this fraction of the robots' action datagrams (fault injection): the motors keep their
+    /// last inputs for that cycle.
     #[arg(long, default_value_t = LinkFaults::NONE.drop_actions, value_name = "P",
           value_parser = between(0.0f64, 1.0))]
     pub drop_actions: f64,
-    /// Apply this fraction of the agent's actions one cycle late (as `serve --late-actions`):
+    /// Apply this fraction of the robots' action datagrams one cycle late (fault injection):
     /// before the next cycle's own, which overwrites them.
     #[arg(long, default_value_t = LinkFaults::NONE.late_actions, value_name = "P",
           value_parser = between(0.0f64, 1.0))]
     pub late_actions: f64,
-    /// Seed of the fault-injection generator (separate from the physics generator); `bench`
-    /// gives the run with noise seed N the fault seed S + N − 1.
+    /// Seed of the fault-injection generator (separate from the physics generator); in a
+    /// `bench`, the run with noise seed N draws from S + N − 1.
     #[arg(long, default_value_t = LinkFaults::NONE.fault_seed, value_name = "S")]
     pub fault_seed: u64,
 }

@@ -306,17 +306,8 @@ struct ServeArgs {
     /// Force the compass on (as the original's --compass).
     #[arg(long)]
     compass: bool,
-    /// Lose this fraction of the robots' action datagrams (fault injection).
-    #[arg(long, default_value_t = ServeConfig::default().drop_actions, value_name = "P",
-          value_parser = ciberpath::args::between(0.0f64, 1.0))]
-    drop_actions: f64,
-    /// Apply this fraction of the robots' action datagrams one cycle late (fault injection).
-    #[arg(long, default_value_t = ServeConfig::default().late_actions, value_name = "P",
-          value_parser = ciberpath::args::between(0.0f64, 1.0))]
-    late_actions: f64,
-    /// Seed of the fault-injection generator (separate from the physics generator).
-    #[arg(long, default_value_t = ServeConfig::default().fault_seed, value_name = "S")]
-    fault_seed: u64,
+    #[command(flatten)]
+    link: ciberpath::args::LinkArgs,
     /// Directory for mapping.out / planning.out (scoring 2, 3, 5 and 6).
     #[arg(long, default_value_os_t = ServeConfig::default().output_dir, value_name = "DIR")]
     output_dir: PathBuf,
@@ -580,9 +571,7 @@ fn serve(args: ServeArgs) -> Result<(), CliError> {
         exit_on_finish: args.exit_on_finish,
         log: args.log,
         json: args.json,
-        drop_actions: args.drop_actions,
-        late_actions: args.late_actions,
-        fault_seed: args.fault_seed,
+        link: args.link.faults(),
         output_dir: args.output_dir,
         record: args.record,
         agent_map: args.agent_map,
@@ -744,9 +733,7 @@ mod tests {
         assert_eq!(args.autostart.map(|n| n as usize), want.autostart);
         assert_eq!(args.exit_on_finish, want.exit_on_finish);
         assert_eq!((&args.log, &args.json), (&want.log, &want.json));
-        assert_eq!(args.drop_actions.to_bits(), want.drop_actions.to_bits());
-        assert_eq!(args.late_actions.to_bits(), want.late_actions.to_bits());
-        assert_eq!(args.fault_seed, want.fault_seed);
+        assert_eq!(args.link.faults(), want.link);
         assert_eq!(args.output_dir, want.output_dir);
         let sim = SimOptions::default();
         assert_eq!(args.seed, sim.seed);

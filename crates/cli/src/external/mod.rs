@@ -321,9 +321,7 @@ impl ExternalAgent {
                 output_dir: files.dir.clone(),
                 record: record.clone(),
                 agent_map: record_dir.map(|_| files.map.clone()),
-                drop_actions: link.drop_actions,
-                late_actions: link.late_actions,
-                fault_seed: link.fault_seed,
+                link,
                 ..ServeConfig::default()
             };
             if address.port() == 0 {

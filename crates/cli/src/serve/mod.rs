@@ -84,12 +84,9 @@ pub struct ServeConfig {
     pub log: Option<PathBuf>,
     /// `--json FILE`.
     pub json: Option<PathBuf>,
-    /// Fraction of action datagrams lost.
-    pub drop_actions: f64,
-    /// Fraction of action datagrams applied one cycle late.
-    pub late_actions: f64,
-    /// Seed of the fault-injection generator.
-    pub fault_seed: u64,
+    /// `--drop-actions`, `--late-actions`, `--fault-seed`: the faults injected into the robots'
+    /// action datagrams.
+    pub link: LinkFaults,
     /// Where `mapping.out` / `planning.out` are written (scoring 2 and 3).
     pub output_dir: PathBuf,
     /// With `--sync`: the longest wait for the running robots' answers (`None`: CycleTime).
@@ -113,9 +110,7 @@ impl Default for ServeConfig {
             exit_on_finish: false,
             log: None,
             json: None,
-            drop_actions: 0.0,
-            late_actions: 0.0,
-            fault_seed: 1,
+            link: LinkFaults::NONE,
             output_dir: PathBuf::from("."),
             sync_wait: None,
             quiet: false,
@@ -173,8 +168,8 @@ impl Server {
         options: SimOptions,
         config: ServeConfig,
     ) -> Result<Server, CliError> {
-        check_fraction("--drop-actions", config.drop_actions)?;
-        check_fraction("--late-actions", config.late_actions)?;
+        check_fraction("--drop-actions", config.link.drop_actions)?;
+        check_fraction("--late-actions", config.link.late_actions)?;
         check_grid(&scenario, config.autostart)?;
         check_outputs(&config)?;
         let seed = options.seed;
@@ -194,7 +189,7 @@ impl Server {
             source,
         })?;
         let stop = StopHandle::new(waker);
-        let faults = Faults::new(config.drop_actions, config.late_actions, config.fault_seed);
+        let faults = config.link.injector();
         let recording = config
             .record
             .clone()
