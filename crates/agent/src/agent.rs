@@ -21,7 +21,7 @@
 //! were missed) with the powers sent before, then fuses this cycle's readings.
 use ciberpath_proto::{Actions, Measures};
 
-use crate::control::{control, Command, ControlParams, Wheels, COMMANDS_PER_CYCLE};
+use crate::control::{backing, control, Command, ControlParams, Wheels, COMMANDS_PER_CYCLE};
 use crate::decision::{Decider, Progress};
 use crate::estimate::{is_running, Estimate, Estimator, FilterParams};
 use crate::ir_model::Pose;
@@ -398,14 +398,6 @@ impl Agent {
     }
 }
 
-/// Whether a Move to `target` along `heading` drives backwards from `pose`: the target is behind
-/// the robot by more than the stop's tolerance (a run backed out of a dead end,
-/// [`cheapest_follow`]). Near its end it counts as arrived, as a forward run does.
-fn backing(target: [f64; 2], heading: f64, pose: Pose, params: &ControlParams) -> bool {
-    let (s, c) = heading.sin_cos();
-    (target[0] - pose.x) * c + (target[1] - pose.y) * s < -params.tolerance
-}
-
 /// This cycle's IR readings by sensor id (`None` for a sensor not reported).
 fn ir_readings(measures: &Measures) -> [Option<f64>; 4] {
     let mut out = [None; 4];
@@ -431,22 +423,6 @@ mod tests {
             buttons: Buttons { start, stop: false },
             ..Measures::default()
         }
-    }
-
-    #[test]
-    fn a_run_to_a_target_behind_the_robot_is_backing_until_near_it() {
-        let params = ControlParams::default();
-        let facing_east = |x: f64| Pose {
-            x,
-            y: 0.0,
-            theta: 0.0,
-        };
-        // Facing East, the target 4 to the West: backing; 4 to the East: not.
-        assert!(backing([-4.0, 0.0], 0.0, facing_east(0.0), &params));
-        assert!(!backing([4.0, 0.0], 0.0, facing_east(0.0), &params));
-        // Within the tolerance of the target, either side: arrived, not backing.
-        assert!(!backing([-4.0, 0.0], 0.0, facing_east(-3.9), &params));
-        assert!(!backing([4.0, 0.0], 0.0, facing_east(4.1), &params));
     }
 
     #[test]

@@ -181,6 +181,14 @@ fn turn_rate(error: f64, rot_now: f64, max: f64) -> f64 {
 /// (the agent's cycle, the lap mode's and the manoeuvre model's).
 pub const COMMANDS_PER_CYCLE: usize = 4;
 
+/// Whether a Move to `target` along `heading` drives backwards from `pose`: the target is behind
+/// the robot by more than the stop's tolerance (a target behind after a collision, a run backed
+/// out of a dead end). Near it, either side, the Move is arriving, not backing.
+pub fn backing(target: [f64; 2], heading: f64, pose: Pose, params: &ControlParams) -> bool {
+    let (s, c) = heading.sin_cos();
+    (pose.x - target[0]) * c + (pose.y - target[1]) * s > params.tolerance
+}
+
 /// One cycle of the noise-free motor and kinematic model (`physics.md` §3.1–3.3): the powers
 /// clamped to `max`, the first-order outputs `(o_r, o_l)` updated, then the pose moved with the
 /// old heading. For planning by simulation and for tests.
@@ -267,9 +275,9 @@ pub fn control(
             let (dx, dy) = (pose.x - target[0], pose.y - target[1]);
             let delta = dx * c + dy * s; // along-track, negative before the target
             let lateral = -dx * s + dy * c; // positive left of the line
-                                            // Backing up to a target behind (after a collision), the bend that steers towards
-                                            // the line is the other way.
-            let backing = stop_at_target && delta > params.tolerance;
+                                            // Backing up to a target behind (after a collision, out of a dead end), the bend
+                                            // that steers towards the line is the other way.
+            let backing = stop_at_target && backing(target, heading, pose, params);
             let bend = (params.lateral_gain * lateral)
                 .clamp(-params.lateral_max, params.lateral_max)
                 * if backing { -1.0 } else { 1.0 };
@@ -415,6 +423,22 @@ mod tests {
         );
         assert!(plant.pose.y.abs() < 0.05, "{:?}", plant.pose);
         assert!((plant.pose.x - 8.0).abs() < ControlParams::default().tolerance);
+    }
+
+    #[test]
+    fn a_run_to_a_target_behind_the_robot_is_backing_until_near_it() {
+        let params = ControlParams::default();
+        let facing_east = |x: f64| Pose {
+            x,
+            y: 0.0,
+            theta: 0.0,
+        };
+        // Facing East, the target 4 to the West: backing; 4 to the East: not.
+        assert!(backing([-4.0, 0.0], 0.0, facing_east(0.0), &params));
+        assert!(!backing([4.0, 0.0], 0.0, facing_east(0.0), &params));
+        // Within the tolerance of the target, either side: arrived, not backing.
+        assert!(!backing([-4.0, 0.0], 0.0, facing_east(-3.9), &params));
+        assert!(!backing([4.0, 0.0], 0.0, facing_east(4.1), &params));
     }
 
     #[test]
