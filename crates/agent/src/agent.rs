@@ -282,6 +282,7 @@ impl Agent {
             self.lap = Some(lap);
             return self.actions(wheels);
         }
+        self.decider.report(measures.leds, sighting.on_target);
         if let Some(intent) = self.decider.react(&update, estimate.pose) {
             self.plan(&intent, &estimate);
         }

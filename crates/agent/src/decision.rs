@@ -23,6 +23,18 @@
 //!
 //! Every mission decision taken switches its LEDs and counts in the [`Progress`] figures.
 //!
+//! **The visit is seen registered before the robot leaves the token.** An Actions datagram can
+//! be lost, or applied late and overwritten by the next within the same step (`serve
+//! --drop-actions`, `--late-actions`), and the simulator marks the token visited only at the end
+//! of a step with VisitingLed on and the robot on it; a ReturningLed without the visit finishes
+//! the robot for good (`physics.md` §13). VisitingLed is on for one decision only, so the one
+//! Actions that carries it may be the one lost. The Measures echo the LEDs in force
+//! ([`Decider::report`]): after switching VisitingLed on, the robot holds still until a Measures
+//! shows it On with the ground sensor on the token (the next cycle's, when nothing is lost), or
+//! for at most [`VISIT_HOLD_CYCLES`]. ReturningLed needs no such hold: it stays on, and until an
+//! Actions that carries it is applied, none that carries the way home is either (the motors keep
+//! the inputs of the stop on the token).
+//!
 //! [`Decider::surveying`] asks the mapping mission of challenge C2 ([`Survey`]) instead of the
 //! Pathfinder [`Mission`], at the same three moments, and [`Decider::planning`] the mission of
 //! the planning challenges C3–C5 ([`Planning`]).
@@ -45,6 +57,9 @@ pub const DECIDE_AHEAD: f64 = UNVISITED_CORNER_RADIUS + ARC_START_MARGIN + 0.6;
 const ON_LINE: f64 = 0.3;
 /// Turns to look at one unknown side of a cell before it is left to the mission.
 pub const LOOKS_PER_SIDE: u32 = 2;
+/// The most cycles the robot holds still on the token for the simulator to report VisitingLed
+/// (module documentation) before it goes on without.
+pub const VISIT_HOLD_CYCLES: u32 = 10;
 
 /// The decisions' figures, for reports and tests.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,6 +78,15 @@ pub struct Progress {
     pub decisions: u32,
 }
 
+/// VisitingLed switched on on the token, the simulator yet to report it (module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct VisitHold {
+    /// A Measures has shown VisitingLed On with the ground sensor on the token.
+    reported: bool,
+    /// Cycles held so far.
+    held: u32,
+}
+
 /// The decision stage: see the module documentation.
 #[derive(Debug, Clone)]
 pub struct Decider {
@@ -77,6 +101,8 @@ pub struct Decider {
     doubt: Option<(Cell, Dir)>,
     /// How often the robot turned to look at each unknown side of a cell.
     looks: BTreeMap<(Cell, Dir), u32>,
+    /// The visit the robot holds still for.
+    visit: Option<VisitHold>,
     leds: Leds,
     progress: Progress,
 }
@@ -91,6 +117,7 @@ impl Decider {
             declined: None,
             doubt: None,
             looks: BTreeMap::new(),
+            visit: None,
             leds: Leds::default(),
             progress: Progress {
                 state: State::Exploring,
@@ -146,6 +173,14 @@ impl Decider {
         self.progress
     }
 
+    /// What this cycle's Measures say: the `leds` in force in the simulator, and whether the
+    /// ground sensor is on a target (the visit the robot holds still for, if any).
+    pub fn report(&mut self, leds: Leds, on_target: bool) {
+        if let Some(visit) = &mut self.visit {
+            visit.reported |= leds.visiting && on_target;
+        }
+    }
+
     /// The answer to the map update, at the estimated `pose`: see the module documentation. Of
     /// a contradicted wall, a collision and the token at once, the last one's.
     pub fn react(&mut self, update: &MapUpdate, pose: Pose) -> Option<Intent> {
@@ -179,6 +214,15 @@ impl Decider {
     pub fn next(&mut self, map: &GridMap, pose: Pose, time: u32) -> Option<Intent> {
         let robot = Cell::containing(pose.x, pose.y)?;
         self.declined = None;
+        if let Some(visit) = self.visit.take() {
+            if !visit.reported && visit.held < VISIT_HOLD_CYCLES {
+                self.visit = Some(VisitHold {
+                    held: visit.held + 1,
+                    ..visit
+                });
+                return Some(Intent::Follow(vec![robot]));
+            }
+        }
         if let Some((cell, side)) = self.doubt.take() {
             if cell == robot && map.wall(cell, side) == Wall::Open {
                 return Some(Intent::Look(side));
@@ -277,7 +321,15 @@ impl Decider {
         progress.state = decision.state;
         for change in &decision.leds {
             match change.led {
-                Led::Visiting => self.leds.visiting = change.on,
+                Led::Visiting => {
+                    self.leds.visiting = change.on;
+                    if change.on {
+                        self.visit = Some(VisitHold {
+                            reported: false,
+                            held: 0,
+                        });
+                    }
+                }
                 Led::Returning => {
                     self.leds.returning = change.on;
                     if change.on {
@@ -555,6 +607,51 @@ mod tests {
         assert_eq!(decider.mission().state(), State::Exploring);
     }
 
+    /// The LEDs of a Measures with only VisitingLed on.
+    const VISITING: Leds = Leds {
+        visiting: true,
+        returning: false,
+        end: false,
+    };
+
+    #[test]
+    fn the_visit_holds_the_robot_on_the_token_until_the_simulator_reports_it() {
+        let mut map = corridor(0..=2);
+        map.set_token(Cell::new(0, 2));
+        let at_token = pose(4.0, 0.0, 0.0);
+        let home = follow(&[(0, 2), (0, 1), (0, 0)]);
+        let mut decider = Decider::new(MissionOptions::default());
+        assert_eq!(decider.next(&map, at_token, 30), follow(&[(0, 2)]));
+        assert!(decider.leds().visiting);
+        // The Actions lost: the Measures say VisitingLed is off. Then on, but with the ground
+        // sensor off the token (the visit is not marked). The robot holds, nothing decided.
+        for (time, (leds, on_target)) in [(Leds::default(), true), (VISITING, false)]
+            .into_iter()
+            .enumerate()
+        {
+            decider.report(leds, on_target);
+            assert_eq!(
+                decider.next(&map, at_token, 31 + time as u32),
+                follow(&[(0, 2)])
+            );
+        }
+        assert_eq!(decider.progress().decisions, 1);
+        assert_eq!(decider.mission().state(), State::ExploringAfterToken);
+        // Reported: the mission goes on, ReturningLed on and home at once.
+        decider.report(VISITING, true);
+        assert_eq!(decider.next(&map, at_token, 33), home);
+        assert_eq!(decider.progress().decisions, 2);
+        assert!(decider.leds().returning && !decider.leds().visiting);
+        // Never reported: the robot goes on without, after VISIT_HOLD_CYCLES.
+        let mut decider = Decider::new(MissionOptions::default());
+        decider.next(&map, at_token, 30);
+        for time in 31..31 + VISIT_HOLD_CYCLES {
+            decider.report(Leds::default(), true);
+            assert_eq!(decider.next(&map, at_token, time), follow(&[(0, 2)]));
+        }
+        assert_eq!(decider.next(&map, at_token, 31 + VISIT_HOLD_CYCLES), home);
+    }
+
     #[test]
     fn the_figures_record_the_proof_the_return_and_the_end() {
         let mut map = corridor(0..=2);
@@ -564,6 +661,7 @@ mod tests {
         // VisitingLed, then the return proven at once (everything is known).
         decider.next(&map, at_token, 30);
         assert_eq!(decider.progress().proven_cycle, None);
+        decider.report(VISITING, true);
         assert_eq!(
             decider.next(&map, at_token, 31),
             follow(&[(0, 2), (0, 1), (0, 0)])

@@ -1,0 +1,43 @@
+//! The Pathfinder over a lossy link, in process (`bench --drop-actions 0.05 --late-actions 0.05`,
+//! the faults `serve` draws): on fault seeds 1 and 4, every run of 100 generated mazes succeeds.
+//!
+//! Before 2026-12-24, 7 of the 100 runs of fault seed 1 and 9 of fault seed 4 ended frozen at
+//! the token (8 of fault seed 2, 9 of fault seed 3): the one Actions that lit VisitingLed there
+//! was lost, so the simulator never marked the token visited, then refused the ReturningLed and
+//! finished the robot (`physics.md` §13; competitive score 200, the penalty of an unvisited
+//! token). The robot now holds still until the Measures report the LED
+//! (`ciberpath_agent::decision`): fault seeds 1–4 went from 362 successes of 400 to 393, none
+//! frozen. The 7 runs still failing (2 of fault seed 2, 5 of fault seed 3) are the estimate's:
+//! lost along a corridor, pressed against a wall, or colliding.
+use std::process::Command;
+
+mod common;
+
+#[test]
+fn every_generated_maze_over_a_lossy_link_succeeds() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    for fault_seed in ["1", "4"] {
+        let json = dir.path().join(format!("faults-{fault_seed}.json"));
+        let status = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
+            .args(["bench", "--generate", "100", "--seed", "1", "--seeds", "1"])
+            .args(["--drop-actions", "0.05", "--late-actions", "0.05"])
+            .args(["--fault-seed", fault_seed, "--json"])
+            .arg(&json)
+            .env("CIBERPATH_SHARED", common::shared(""))
+            .stdout(std::process::Stdio::null())
+            .status()
+            .expect("bench runs");
+        assert!(status.success(), "bench failed: {status}");
+        let text = std::fs::read_to_string(&json).expect("bench JSON");
+        let bench: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+        let runs = bench["runs"].as_array().expect("runs");
+        assert_eq!(runs.len(), 100);
+        for run in runs {
+            let case = format!("fault seed {fault_seed}, {}", run["case"]);
+            assert_eq!(run["success"], true, "{case}: {run}");
+            let faults = run["actions_dropped"].as_u64().unwrap_or(0)
+                + run["actions_late"].as_u64().unwrap_or(0);
+            assert!(faults > 0, "{case}: no fault drawn");
+        }
+    }
+}
