@@ -60,7 +60,7 @@ fn surveyed(scenario: &Scenario, seed: u32, max_errors: (f64, f64)) -> Figures {
     );
     let config = AgentConfig {
         assignment: Assignment::Survey,
-        ..AgentConfig::from_params(&scenario.params)
+        ..Challenge::C5.agent_config(AgentConfig::from_params(&scenario.params))
     };
     let mut position_errors = Vec::new();
     let mut heading_errors_deg = Vec::new();

@@ -91,10 +91,8 @@ fn lap_the_official_lab(seed: u32, sim_time: u32) -> Lapped {
     let mut scenario = files.load().expect("the official C1 files");
     scenario.params = Challenge::C1.params();
     scenario.params.sim_time = sim_time;
-    let config = AgentConfig {
-        assignment: Assignment::Laps,
-        ..AgentConfig::from_params(&scenario.params)
-    };
+    let config = Challenge::C1.agent_config(AgentConfig::from_params(&scenario.params));
+    assert_eq!(config.assignment, Assignment::Laps);
     assert!(!scenario.params.compass_sensor, "C1 has no compass");
     let (mut route, mut closed_at, mut origin) = (Vec::new(), None, (0.0, 0.0));
     let (mut racing_from, mut race_error, mut race_clearance) = (None, (0.0f64, 0.0f64), 9.0f64);

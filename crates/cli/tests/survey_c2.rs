@@ -24,11 +24,11 @@ mod common;
 /// and returns the cycles and the map score's maximum.
 fn mapped(scenario: &Scenario, seed: u32) -> (u32, f64) {
     let start = scenario.grid.positions[0];
-    let config = AgentConfig {
-        use_gps: true,
-        assignment: Assignment::Survey,
-        ..AgentConfig::from_params(&scenario.params)
-    };
+    let config = Challenge::C2.agent_config(AgentConfig::from_params(&scenario.params));
+    assert_eq!(
+        (config.use_gps, config.assignment),
+        (true, Assignment::Survey)
+    );
     let scoring = Challenge::C2.scoring();
     let report = run_scored(scenario, seed, 1, config, scoring, |_| {}).expect("runs");
     let scores = challenge_scores(
