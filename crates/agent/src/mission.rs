@@ -28,7 +28,9 @@
 //!   kept and exploration stops: nothing more is explored even if unknown walls remain.
 //! * **ReturningToToken**: the shortest known path to the token.
 //! * **ReturningHome**: along the proven path, token → start. Should the robot be off that path
-//!   (a controller's detour), the shortest known path home is taken instead.
+//!   (a controller's detour), or a wall ahead on it be Closed now (mapped Open from a pose that
+//!   was out, then bumped into), the shortest known path home from the robot's cell is taken
+//!   instead.
 //! * **Done**: at the start with EndLed on; the path is the robot's cell.
 //!
 //! # LEDs (`protocol.md` §4.1 and `physics.md` §13, competitive scoring)
@@ -77,7 +79,8 @@
 use crate::map::{Cell, Dir, GridMap};
 use crate::plan::proof::target_while_unproven;
 use crate::plan::{
-    astar, nearest_where, next_target_for_return, prove, ProofStatus, TargetOrder, UnknownAs,
+    astar, nearest_where, next_target_for_return, passable, prove, ProofStatus, TargetOrder,
+    UnknownAs,
 };
 
 /// The mission states of the design.
@@ -337,7 +340,10 @@ impl Mission {
                         continue;
                     }
                     if let Some(i) = self.home_path.iter().position(|&c| c == robot) {
-                        return self.home_path[i..].to_vec();
+                        let rest = &self.home_path[i..];
+                        if open_along(map, rest) {
+                            return rest.to_vec();
+                        }
                     }
                     self.home_path = known_path(map, robot, Cell::START);
                     return self.home_path.clone();
@@ -366,6 +372,15 @@ impl Mission {
                 && (!map.is_visited(cell) || map.has_unknown_side(cell))
         })
     }
+}
+
+/// Whether every step of `path` goes through a wall the map holds Open.
+fn open_along(map: &GridMap, path: &[Cell]) -> bool {
+    path.windows(2).all(|step| {
+        step[0]
+            .dir_to(step[1])
+            .is_some_and(|dir| passable(map, step[0], dir, UnknownAs::Closed))
+    })
 }
 
 /// The shortest known-passage path, or just `from` when there is none.
@@ -525,6 +540,56 @@ mod tests {
         assert_eq!(d.state, State::Done);
         assert_eq!(d.leds, vec![on(Led::Returning), on(Led::End)]);
         assert_eq!(mission.return_path(), &[Cell::START]);
+    }
+
+    #[test]
+    fn a_wall_found_closed_on_the_way_home_replans_it() {
+        // Two rows of three cells, every wall known: the token at (0, 2), home along row 0 (2
+        // steps) or round by row 1 (4).
+        let mut map = GridMap::new();
+        let open = [
+            (Cell::START, Dir::East),
+            (Cell::new(0, 1), Dir::East),
+            (Cell::START, Dir::North),
+            (Cell::new(1, 0), Dir::East),
+            (Cell::new(1, 1), Dir::East),
+            (Cell::new(0, 2), Dir::North),
+        ];
+        for row in 0..=1 {
+            for col in 0..=2 {
+                let cell = Cell::new(row, col);
+                map.mark_visited(cell);
+                for dir in Dir::ALL {
+                    let passage = open.contains(&(cell, dir))
+                        || open.contains(&(cell.step(dir), dir.opposite()));
+                    map.observe(cell, dir, if passage { Wall::Open } else { Wall::Closed });
+                }
+            }
+        }
+        let token = Cell::new(0, 2);
+        let mut mission = Mission::default();
+        mission.decide(&map, token, Dir::East, true);
+        let d = mission.decide(&map, token, Dir::East, true);
+        assert_eq!(d.state, State::ReturningHome);
+        assert_eq!(d.path, vec![token, Cell::new(0, 1), Cell::START]);
+        // In (0, 1), a bump into the wall West: its majority turns Closed, and the way home goes
+        // back through the token's cell and round.
+        let middle = Cell::new(0, 1);
+        for _ in 0..4 {
+            map.observe(middle, Dir::West, Wall::Closed);
+        }
+        assert!(map.resolve_by_majority(middle, Dir::West).is_some());
+        let d = mission.decide(&map, middle, Dir::West, false);
+        let round = [
+            middle,
+            token,
+            Cell::new(1, 2),
+            Cell::new(1, 1),
+            Cell::new(1, 0),
+            Cell::START,
+        ];
+        assert_eq!(d.path, round);
+        assert_eq!(mission.return_path(), &round);
     }
 
     #[test]

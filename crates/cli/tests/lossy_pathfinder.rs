@@ -6,9 +6,11 @@
 //! was lost, so the simulator never marked the token visited, then refused the ReturningLed and
 //! finished the robot (`physics.md` §13; competitive score 200, the penalty of an unvisited
 //! token). The robot now holds still until the Measures report the LED
-//! (`ciberpath_agent::decision`): fault seeds 1–4 went from 362 successes of 400 to 393, none
-//! frozen. The 7 runs still failing (2 of fault seed 2, 5 of fault seed 3) are the estimate's:
-//! lost along a corridor, pressed against a wall, or colliding.
+//! (`ciberpath_agent::decision`), and the way home is planned again once a wall of the proven
+//! path turns Closed (`ciberpath_agent::mission`; two runs of fault seeds 2 and 3 had pushed
+//! against such a wall until SimTime): fault seeds 1–4 went from 362 successes of 400 to 395,
+//! none frozen. The 5 runs still failing (1 of fault seed 2, 4 of fault seed 3) are the
+//! estimate's: the pose 0.43–2.86 out and walls mapped wrong.
 use std::process::Command;
 
 mod common;
