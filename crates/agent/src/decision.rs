@@ -1,8 +1,12 @@
 //! The decision stage: what the robot is to do next, as an [`Intent`] for the command planner
 //! ([`crate::plan::commands`]). It holds the [`Mission`] and asks it at three moments:
 //!
-//! * **On the map update** ([`Decider::react`]): after a collision, back off to the centre of
-//!   the cell before deciding again; on the token just found, stop on its centre so that the
+//! * **On the map update** ([`Decider::react`]): after a collision past the centre of the
+//!   robot's cell, back off to that centre before deciding again; after one before it, which the
+//!   estimate does not explain (the cell's centre ahead, the wall touched not the one ahead),
+//!   back away [`RETREAT`] along the heading instead, then decide again: driving on to the
+//!   centre pressed on into the obstacle, the estimate frozen (a collision cycle moves it
+//!   nothing and fuses no reading), until SimTime; on the token just found, stop on its centre so that the
 //!   simulator registers the visit there; on a reading that says Closed the Open wall ahead of
 //!   the robot in its cell, stop on the cell's centre, facing that wall, before deciding again
 //!   (the map keeps the wall Open until a majority of readings says Closed, which the robot
@@ -57,6 +61,10 @@ pub const DECIDE_AHEAD: f64 = UNVISITED_CORNER_RADIUS + ARC_START_MARGIN + 0.6;
 const ON_LINE: f64 = 0.3;
 /// Turns to look at one unknown side of a cell before it is left to the mission.
 pub const LOOKS_PER_SIDE: u32 = 2;
+/// How far (lab units) the robot backs away from a collision its estimate does not explain
+/// (module documentation). Over lossy links (the official C5 lab, 30 links): 0.2, 0.3 and 0.5
+/// gave 26, 27 and 23 successes of 30, pressing on 22.
+pub const RETREAT: f64 = 0.3;
 /// The most cycles the robot holds still on the token for the simulator to report VisitingLed
 /// (module documentation) before it goes on without.
 pub const VISIT_HOLD_CYCLES: u32 = 10;
@@ -195,9 +203,17 @@ impl Decider {
             }
         }
         if let Some(bump) = update.bump {
-            intent = Some(Intent::Centre {
-                cell: bump.cell,
-                facing: bump.ahead,
+            intent = Some(if bump.pushing_ahead {
+                Intent::Centre {
+                    cell: bump.cell,
+                    facing: bump.ahead,
+                }
+            } else {
+                let (s, c) = bump.ahead.heading_deg().to_radians().sin_cos();
+                Intent::Retreat {
+                    target: [pose.x - RETREAT * c, pose.y - RETREAT * s],
+                    facing: bump.ahead,
+                }
             });
         }
         if let Some(cell) = update.token_found {
@@ -414,6 +430,21 @@ mod tests {
                 facing: Dir::East
             })
         );
+        // Before the centre, a collision the estimate does not explain: back away along the
+        // heading, not on into it.
+        let early = MapUpdate {
+            bump: Some(Bump {
+                pushing_ahead: false,
+                ..bump
+            }),
+            ..MapUpdate::default()
+        };
+        let Some(Intent::Retreat { target, facing }) = decider.react(&early, pose(5.2, 0.1, 0.0))
+        else {
+            panic!("a retreat");
+        };
+        assert_eq!(facing, Dir::East);
+        assert!((target[0] - (5.2 - RETREAT)).abs() < 1e-12 && (target[1] - 0.1).abs() < 1e-12);
         // The waiting decision is gone: the next one is the mission's again.
         let decisions = decider.progress().decisions;
         decider.next(&map, pose(6.0, 0.0, 0.0), 11);

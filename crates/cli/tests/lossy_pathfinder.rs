@@ -9,8 +9,9 @@
 //! (`ciberpath_agent::decision`), and the way home is planned again once a wall of the proven
 //! path turns Closed (`ciberpath_agent::mission`; two runs of fault seeds 2 and 3 had pushed
 //! against such a wall until SimTime): fault seeds 1–4 went from 362 successes of 400 to 395,
-//! none frozen. The 5 runs still failing (1 of fault seed 2, 4 of fault seed 3) are the
-//! estimate's: the pose 0.43–2.86 out and walls mapped wrong.
+//! none frozen (backing away from collisions the estimate cannot explain, `Decider::react`,
+//! keeps 395 and takes the collisions from 257 to 105). The 5 runs still failing, all of fault
+//! seed 3, are the estimate's: the pose 0.31–0.93 out and walls mapped wrong.
 use std::process::Command;
 
 mod common;

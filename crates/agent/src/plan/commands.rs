@@ -12,6 +12,7 @@
 //! * [`Intent::Look`] at a side: turn in place to face it, then hold still for two cycles so the
 //!   sensors read it.
 //! * [`Intent::Centre`]: drive to the centre of a cell along a direction and stop there.
+//! * [`Intent::Retreat`]: back to a point along the direction faced and stop there.
 //!
 //! # Arcs
 //!
@@ -56,6 +57,13 @@ pub enum Intent {
     },
     /// Turn to face this side of the robot's cell and hold still to read it.
     Look(Dir),
+    /// Drive back to `target`, facing `facing`, and stop there.
+    Retreat {
+        /// The point to back to.
+        target: [f64; 2],
+        /// The direction faced.
+        facing: Dir,
+    },
     /// Follow this path, from the robot's cell on.
     Follow(Vec<Cell>),
     /// Follow this path from the run in progress: the robot runs along `arrival` towards the
@@ -82,6 +90,11 @@ pub fn commands_for(intent: &Intent, visited: &impl Fn(Cell) -> bool) -> Vec<Com
                 stop_at_target: true,
             }]
         }
+        Intent::Retreat { target, facing } => vec![Command::Move {
+            target: *target,
+            heading: dir_heading(*facing),
+            stop_at_target: true,
+        }],
         Intent::Look(side) => vec![
             Command::Rotate {
                 heading: dir_heading(*side),
