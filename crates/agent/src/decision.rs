@@ -4,10 +4,10 @@
 //! * **On the map update** ([`Decider::react`]): after a collision past the centre of the
 //!   robot's cell, back off to that centre before deciding again; after one before it, which the
 //!   estimate does not explain (the cell's centre ahead, the wall touched not the one ahead),
-//!   back away [`RETREAT`] along the heading instead, then decide again: driving on to the
-//!   centre pressed on into the obstacle, the estimate frozen (a collision cycle moves it
-//!   nothing and fuses no reading), until SimTime; on the token just found, stop on its centre so that the
-//!   simulator registers the visit there; on a reading that says Closed the Open wall ahead of
+//!   back away [`RETREAT`] along the heading instead, then decide again (driving on to the
+//!   centre pressed on into the obstacle, the estimate frozen, since a collision cycle moves it
+//!   nothing and fuses no reading, until SimTime); on the token just found, stop on its centre
+//!   so that the simulator registers the visit there; on a reading that says Closed the Open wall ahead of
 //!   the robot in its cell, stop on the cell's centre, facing that wall, before deciding again
 //!   (the map keeps the wall Open until a majority of readings says Closed, which the robot
 //!   running at full speed would not wait for: it would drive into the wall).

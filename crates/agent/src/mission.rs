@@ -28,8 +28,8 @@
 //!   kept and exploration stops: nothing more is explored even if unknown walls remain.
 //! * **ReturningToToken**: the shortest known path to the token.
 //! * **ReturningHome**: along the proven path, token → start. Should the robot be off that path
-//!   (a controller's detour), or a wall ahead on it be Closed now (mapped Open from a pose that
-//!   was out, then bumped into), the shortest known path home from the robot's cell is taken
+//!   (a controller's detour), or a wall ahead on it be Closed now (bumped into, or read Closed by
+//!   a majority since the proof), the shortest known path home from the robot's cell is taken
 //!   instead.
 //! * **Done**: at the start with EndLed on; the path is the robot's cell.
 //!
