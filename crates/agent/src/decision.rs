@@ -7,10 +7,10 @@
 //!   back away [`RETREAT`] along the heading instead, then decide again (driving on to the
 //!   centre pressed on into the obstacle, the estimate frozen, since a collision cycle moves it
 //!   nothing and fuses no reading, until SimTime); on the token just found, stop on its centre
-//!   so that the simulator registers the visit there; on a reading that says Closed the Open wall ahead of
-//!   the robot in its cell, stop on the cell's centre, facing that wall, before deciding again
-//!   (the map keeps the wall Open until a majority of readings says Closed, which the robot
-//!   running at full speed would not wait for: it would drive into the wall).
+//!   so that the simulator registers the visit there; on a reading that says Closed the Open
+//!   wall ahead of the robot in its cell, stop on the cell's centre, facing that wall, before
+//!   deciding again (the map keeps the wall Open until a majority of readings says Closed, which
+//!   the robot running at full speed would not wait for: it would drive into the wall).
 //! * **When the commands have run out** ([`Decider::next`]): after such a stop, while the wall
 //!   is still Open, look at it again (hold still facing it, its readings adding up until the
 //!   majority decides; a look that reads no contradiction lets the mission go on); while a side
@@ -21,9 +21,10 @@
 //!   [`DECIDE_AHEAD`] of its target, near its line, and once that cell's sides are all known:
 //!   the mission's decision *tried* on a copy of the mission, and taken (the copy kept) when it
 //!   switches no LED, does not change the mission's state on the strength of a cell not visited
-//!   yet (it may still hold the token, which the copy could not know), and goes straight on, or turns a quarter with
-//!   room for an arc ([`Intent::Continue`]), so that the robot does not stop. Otherwise the copy
-//!   is dropped and the decision is left for the arrival, once per cell.
+//!   yet (it may still hold the token, which the copy could not know), and goes straight on,
+//!   or turns a quarter with room for an arc ([`Intent::Continue`]), so that the robot does not
+//!   stop. Otherwise the copy is dropped and the decision is left for the arrival, once per
+//!   cell.
 //!
 //! Every mission decision taken switches its LEDs and counts in the [`Progress`] figures.
 //!
