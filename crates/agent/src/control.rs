@@ -273,10 +273,11 @@ pub fn control(
         } => {
             let (s, c) = heading.sin_cos();
             let (dx, dy) = (pose.x - target[0], pose.y - target[1]);
-            let delta = dx * c + dy * s; // along-track, negative before the target
-            let lateral = -dx * s + dy * c; // positive left of the line
-                                            // Backing up to a target behind (after a collision, out of a dead end), the bend
-                                            // that steers towards the line is the other way.
+            // Along-track, negative before the target; across, positive left of the line.
+            let delta = dx * c + dy * s;
+            let lateral = -dx * s + dy * c;
+            // Backing up to a target behind (after a collision, out of a dead end), the bend that
+            // steers towards the line is the other way.
             let backing = stop_at_target && backing(target, heading, pose, params);
             let bend = (params.lateral_gain * lateral)
                 .clamp(-params.lateral_max, params.lateral_max)

@@ -51,6 +51,7 @@ use crate::ir_model::Pose;
 use crate::map::{Cell, Dir, GridMap, MapUpdate, Wall};
 use crate::mission::{Decision, Led, Mission, MissionOptions, State};
 use crate::perception::nearest_dir;
+use crate::plan::commands::dir_heading;
 use crate::plan::{Intent, ARC_START_MARGIN, MIN_CORNER_RADIUS, UNVISITED_CORNER_RADIUS};
 use crate::planning::Planning;
 use crate::survey::Survey;
@@ -210,7 +211,7 @@ impl Decider {
                     facing: bump.ahead,
                 }
             } else {
-                let (s, c) = bump.ahead.heading_deg().to_radians().sin_cos();
+                let (s, c) = dir_heading(bump.ahead).sin_cos();
                 Intent::Retreat {
                     target: [pose.x - RETREAT * c, pose.y - RETREAT * s],
                     facing: bump.ahead,

@@ -65,10 +65,10 @@ pub enum Learning {
     /// GPS everywhere until 2026-12-24, the README's figures "counting once").
     Once,
     /// A strong reading counts twice ([`STRONG_MARGIN`]): the agent's rule but for C1's laps,
-    /// with the GPS or without. Without it, a lost command can put the estimate out by more than [`POSE_DOUBT`]
-    /// unknown to the filter (C4 over a lossy link, fault seed 8: 0.24), but then counting once
-    /// does no better (the same wrong walls); the estimate's lost-command hypothesis is what
-    /// finds it (`crate::estimate::lost`).
+    /// with the GPS or without. Without it, a lost command can put the estimate out by more
+    /// than [`POSE_DOUBT`] unknown to the filter (C4 over a lossy link, fault seed 8: 0.24), but
+    /// then counting once does no better (the same wrong walls); the estimate's lost-command
+    /// hypothesis is what finds it (`crate::estimate::lost`).
     StrongTwice,
 }
 

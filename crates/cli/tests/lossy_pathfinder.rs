@@ -26,7 +26,7 @@ fn every_generated_maze_over_a_lossy_link_succeeds() {
             .args(["--drop-actions", "0.05", "--late-actions", "0.05"])
             .args(["--fault-seed", fault_seed, "--json"])
             .arg(&json)
-            .env("CIBERPATH_SHARED", common::shared(""))
+            .env("CIBERPATH_SHARED", ciberpath_testdata::shared_dir().0)
             .stdout(std::process::Stdio::null())
             .status()
             .expect("bench runs");

@@ -125,9 +125,8 @@ impl Hypotheses {
         if let Some(forked) = forked {
             self.alternatives.push(forked);
             // The ones trailing most go first (a stable sort: the older first among equals).
-            let main = self.main.score();
             self.alternatives
-                .sort_by(|a, b| (b.filter.score() - main).total_cmp(&(a.filter.score() - main)));
+                .sort_by(|a, b| b.filter.score().total_cmp(&a.filter.score()));
             self.alternatives.truncate(MAX_ALTERNATIVES);
         }
     }

@@ -246,6 +246,7 @@ impl BenchRunArgs {
             .enumerate()
             .map(|(i, spec)| spec.load_for(i, &params, self.compat.compat, self.challenge))
             .collect::<Result<Vec<Case>, CliError>>()?;
+        let link = self.link.faults();
         let identity = BenchIdentity {
             cases: specs.len(),
             case_list: cases::case_list_digest(&specs)?,
@@ -258,8 +259,7 @@ impl BenchRunArgs {
                 (None, Strategy::Seed) | (Some(_), _) => None,
                 (None, strategy) => Some(strategy.name().to_string()),
             },
-            link: self.link.faults().any().then(|| {
-                let link = self.link.faults();
+            link: link.any().then(|| {
                 format!(
                     "--drop-actions {} --late-actions {} --fault-seed {}",
                     link.drop_actions, link.late_actions, link.fault_seed

@@ -197,12 +197,13 @@ fn ending(report: &RunReport) -> String {
     )
 }
 
-/// Runs our agent at `challenge` like [`run_linked`] (over `link`) in the challenge's scoring mode, recording
-/// every cycle ([`Recording::observe`]) and the challenge's layer: the milestones as they happen
-/// ([`ChallengeRun::observe`]), then C1's reference loop (`protocol.md` §4.2; none when the lab
-/// has no loop from the start), C3–C5's planned tour (the cells of the `.path` the run wrote) and
-/// the cycles of all targets entered and of EndLed. No token is drawn and no return path is kept
-/// (the targets are); [`conclude_recording`] adds the verdict once the run is judged.
+/// Runs our agent at `challenge` like [`run_linked`] (over `link`) in the challenge's scoring
+/// mode, recording every cycle ([`Recording::observe`]) and the challenge's layer: the
+/// milestones as they happen ([`ChallengeRun::observe`]), then C1's reference loop
+/// (`protocol.md` §4.2; none when the lab has no loop from the start), C3–C5's planned tour (the
+/// cells of the `.path` the run wrote) and the cycles of all targets entered and of EndLed. No
+/// token is drawn and no return path is kept (the targets are); [`conclude_recording`] adds the
+/// verdict once the run is judged.
 pub fn record_challenge_run(
     challenge: Challenge,
     scenario: &Scenario,
