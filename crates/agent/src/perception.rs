@@ -4,15 +4,19 @@
 //! * [`classify`] decides Open / Closed for walls with a *dynamic threshold*: for each sensor
 //!   and wall, the lowest reading the simulator could give if the wall is there (other unknown
 //!   walls absent) and the highest it could give if it is not (other unknown walls present) are
-//!   computed for the current pose estimate; only when they are far apart is the reading
-//!   compared with their midpoint. It runs while the robot is aligned with an axis, for every
-//!   unknown wall of the robot's cell and its eight neighbours that some reading decides (issue
-//!   11, "see further": the sides of the cell ahead from the approach, the wall across the end
-//!   of a run, the robot's own sides before its centre), and, near the cell's centre, for the
-//!   known sides of the robot's cell (read again as evidence). A *strong* reading, at least
-//!   [`STRONG_MARGIN`] from the bounds' midpoint at the estimate and at every pose within
-//!   [`POSE_DOUBT`] of it, counts as two readings ([`Learning::StrongTwice`]): the far wall of a
-//!   new cell then reaches the map a reading earlier.
+//!   computed for the current pose estimate; when they are far apart the reading is compared
+//!   with their midpoint. When they are nearer than that, a reading beyond one bound's 3σ band
+//!   still rules that hypothesis out (a *one-sided* reading, `decide_unknown`, for unknown walls
+//!   only), provided the bounds are [`ONE_SIDED_SEPARATION`] apart and the reading rules it out
+//!   the same way at every pose within [`ONE_SIDED_DOUBT`] of the estimate. It runs while the
+//!   robot is aligned with an axis, for every unknown wall of the robot's cell and its eight
+//!   neighbours that some reading decides (issue 11, "see further": the sides of the cell ahead
+//!   from the approach, the wall across the end of a run, the robot's own sides before its
+//!   centre), and, near the cell's centre, for the known sides of the robot's cell (read again
+//!   as evidence). A *strong* reading, at least [`STRONG_MARGIN`] from the bounds' midpoint at
+//!   the estimate and at every pose within [`POSE_DOUBT`] of it, counts as two readings
+//!   ([`Learning::StrongTwice`]): the far wall of a new cell then reaches the map a reading
+//!   earlier.
 //! * A collision is a [`Bump`]: the robot's cell and the direction it faces, and whether it was
 //!   past the centre, so that the wall it touched is the one ahead.
 //! * The cell whose centre the robot is within [`VISIT_RADIUS`] of, whatever its heading
@@ -35,12 +39,26 @@ const MIN_SEPARATION: f64 = 0.6;
 /// A reading this far from the hypotheses' midpoint (5σ of the noise; the other hypothesis is
 /// then at least 8σ away) counts as two readings of its wall ([`crate::map::READINGS_TO_DECIDE`]
 /// still applies to the tally), when it decides the wall the same way, by the same margin, at
-/// every pose within [`POSE_DOUBT`] of the estimate (`robust`): a wall the sensor sees only
+/// every pose within [`POSE_DOUBT`] of the estimate (`holds`): a wall the sensor sees only
 /// grazing, whose bound the estimate's error can move by more than the noise, counts once.
 pub const STRONG_MARGIN: f64 = 0.5;
 /// The pose error (lab units along each axis, and radians of heading, one at a time) a strong
 /// reading must hold against ([`STRONG_MARGIN`]).
 pub const POSE_DOUBT: f64 = 0.05;
+/// The least distance between the bounds for a one-sided reading of an unknown wall
+/// (`decide_unknown`): below it the wall changes the reading too little to be told from the
+/// model's own error. Measured with a doubt of 0.05 ([`ONE_SIDED_DOUBT`]; release, official
+/// noise, `bench --generate 100 --seed 1 --seeds 1` and the official PathFinder labs × 3): 0,
+/// 0.2, 0.3 and 0.4 gave medians 1665.5, 1665, 1663.5 and 1668.5, and 707, 706, 707 and 708
+/// (one-sided readings off: 1673.5 and 718).
+pub const ONE_SIDED_SEPARATION: f64 = 0.2;
+/// The position error (lab units along each axis; the heading's is [`POSE_DOUBT`]) a one-sided
+/// reading must hold against: twice a strong reading's, since the bounds of a wall that
+/// changes the reading little are the ones the pose moves most. At 0.05, C5's generated labs
+/// with loops 0.2 (`bench --challenge c5 --generate 50 --loops 0.2 --seeds 3 --heading
+/// random`) lost 3 runs of 150 (one with a wall read wrong at a pose error of 0.177); at 0.1,
+/// none.
+pub const ONE_SIDED_DOUBT: f64 = 0.1;
 /// Cells around the robot's whose unknown walls are classified and whose walls make the
 /// hypotheses' scenes: the robot's cell and its eight neighbours (a wall farther than that is
 /// beyond the reach of every sensor, or the readings' bound from beyond the region rules it out).
@@ -180,6 +198,29 @@ fn decide(z: f64, r_closed: f64, r_open: f64) -> Option<Wall> {
     } else {
         Wall::Open
     })
+}
+
+/// [`decide`] for an unknown wall, and where its bounds are nearer than [`MIN_SEPARATION`] (but
+/// at least [`ONE_SIDED_SEPARATION`] apart) a *one-sided* reading: Closed when `z` is at least
+/// half [`MIN_SEPARATION`] (3σ) above the highest reading without the wall, Open when at least
+/// that below the lowest with it. Each is as far from the hypothesis it rules out as a
+/// decision of [`decide`] with its bounds [`MIN_SEPARATION`] apart, and the two cannot both
+/// hold, the bounds being nearer.
+fn decide_unknown(z: f64, r_closed: f64, r_open: f64) -> Option<Wall> {
+    if r_closed - r_open >= MIN_SEPARATION {
+        return decide(z, r_closed, r_open);
+    }
+    if r_closed - r_open < ONE_SIDED_SEPARATION {
+        return None;
+    }
+    let margin = MIN_SEPARATION / 2.0;
+    if z - r_open >= margin {
+        Some(Wall::Closed)
+    } else if r_closed - z >= margin {
+        Some(Wall::Open)
+    } else {
+        None
+    }
 }
 
 /// The known sides of the robot's cell, read again while it is near the cell's centre (each
@@ -336,29 +377,43 @@ fn classify_unknown(
             let Some((r_closed, r_open)) = view.bounds(&sensor, *id, own) else {
                 continue;
             };
-            if let Some(wall) = decide(z, r_closed, r_open) {
-                *read = true;
-                let reading = WallReading {
-                    cell: id.0,
-                    dir: id.1,
-                    wall,
-                };
+            let Some(wall) = decide_unknown(z, r_closed, r_open) else {
+                continue;
+            };
+            // A one-sided reading must rule its hypothesis out from every pose near the
+            // estimate (ONE_SIDED_DOUBT), a strong one from those within POSE_DOUBT.
+            let one_sided = r_closed - r_open < MIN_SEPARATION;
+            let near = (ONE_SIDED_DOUBT, POSE_DOUBT);
+            if one_sided && !holds(&scenes, (*id, own), pose, phi, z, wall, near, false) {
+                continue;
+            }
+            *read = true;
+            let reading = WallReading {
+                cell: id.0,
+                dir: id.1,
+                wall,
+            };
+            out.push(reading);
+            let near = (POSE_DOUBT, POSE_DOUBT);
+            if strong_twice
+                && strong(z, r_closed, r_open)
+                && holds(&scenes, (*id, own), pose, phi, z, wall, near, true)
+            {
                 out.push(reading);
-                if strong_twice
-                    && strong(z, r_closed, r_open)
-                    && robust(&scenes, (*id, own), pose, phi, z, wall)
-                {
-                    out.push(reading);
-                }
             }
         }
     }
 }
 
 /// Whether a reading `z` is strong: [`STRONG_MARGIN`] from the midpoint of the bounds
-/// `r_closed` and `r_open`.
+/// `r_closed` and `r_open`; for a one-sided reading ([`decide_unknown`]), 8σ beyond the bound it
+/// rules out, as a strong reading of bounds [`MIN_SEPARATION`] apart is at least.
 fn strong(z: f64, r_closed: f64, r_open: f64) -> bool {
-    (z - (r_closed + r_open) / 2.0).abs() >= STRONG_MARGIN
+    if r_closed - r_open >= MIN_SEPARATION {
+        return (z - (r_closed + r_open) / 2.0).abs() >= STRONG_MARGIN;
+    }
+    let beyond = STRONG_MARGIN + MIN_SEPARATION / 2.0;
+    z - r_open >= beyond || r_closed - z >= beyond
 }
 
 /// The cycle's scenes a wall's bounds come from ([`classify_unknown`]): the known walls alone,
@@ -410,24 +465,27 @@ impl View {
 }
 
 /// Whether the reading `z` of the sensor at rim angle `phi` decides wall `id` (whose own
-/// elements are `own`) as `wall`, and is strong ([`strong`]), at each pose [`POSE_DOUBT`] from
-/// `pose` along x, y and the heading.
-fn robust(
+/// elements are `own`) as `wall` ([`decide_unknown`]), and with `need_strong` is strong
+/// ([`strong`]), at each pose `doubt` from `pose`: `doubt.0` along x and along y, `doubt.1` of
+/// heading.
+#[allow(clippy::too_many_arguments)]
+fn holds(
     scenes: &Scenes,
     (id, own): (WallId, &Scene),
     pose: Pose,
     phi: f64,
     z: f64,
     wall: Wall,
+    (d, h): (f64, f64),
+    need_strong: bool,
 ) -> bool {
-    let d = POSE_DOUBT;
     [
         (d, 0.0, 0.0),
         (-d, 0.0, 0.0),
         (0.0, d, 0.0),
         (0.0, -d, 0.0),
-        (0.0, 0.0, d),
-        (0.0, 0.0, -d),
+        (0.0, 0.0, h),
+        (0.0, 0.0, -h),
     ]
     .into_iter()
     .all(|(dx, dy, dt)| {
@@ -440,7 +498,8 @@ fn robust(
         View::of(&sensor, scenes)
             .bounds(&sensor, id, own)
             .is_some_and(|(r_closed, r_open)| {
-                decide(z, r_closed, r_open) == Some(wall) && strong(z, r_closed, r_open)
+                decide_unknown(z, r_closed, r_open) == Some(wall)
+                    && (!need_strong || strong(z, r_closed, r_open))
             })
     })
 }
@@ -640,9 +699,12 @@ mod tests {
                 assert!(x < centre - 0.45, "{col} {dir:?} learnt at {x:.2}");
             }
         }
-        // The wall across the end is read only within 0.865 of the front sensor (0.1 less when,
-        // as here, the maze may end there): two readings by the centre (x = 5.85, 6.0), Closed.
-        assert_eq!(known.undecided(Cell::new(0, 3), Dir::East), 2);
+        // The wall across the end is read within 0.865 of the front sensor (0.1 less when, as
+        // here, the maze may end there); one-sided readings decide it, Closed, at x = 5.85 (by
+        // the midpoint alone it was two readings short at the centre).
+        let end = when(Cell::new(0, 3), Dir::East).expect("the end wall learnt");
+        assert!(end < 5.9, "the end wall learnt at {end:.2}");
+        assert_eq!(known.wall(Cell::new(0, 3), Dir::East), Wall::Closed);
         assert_eq!(known.wall(Cell::new(0, 2), Dir::North), Wall::Open);
     }
 
@@ -757,6 +819,83 @@ mod tests {
         assert!(!learnt.walls.is_empty());
         let known = perceive(&GridMap::new(), pose, &ANGLES, &ir, &calm, Learning::Off);
         assert!(known.walls.is_empty());
+    }
+
+    #[test]
+    fn one_sided_readings_rule_out_one_hypothesis_where_the_bounds_are_near() {
+        // Bounds MIN_SEPARATION apart or more: the midpoint decides.
+        assert_eq!(decide_unknown(1.45, 1.8, 1.0), Some(Wall::Closed));
+        assert_eq!(decide_unknown(1.35, 1.8, 1.0), Some(Wall::Open));
+        // Nearer: 3σ beyond one bound, or nothing.
+        let (r_closed, r_open) = (1.77, 1.32);
+        assert_eq!(decide_unknown(1.65, r_closed, r_open), Some(Wall::Closed));
+        assert_eq!(decide_unknown(2.5, r_closed, r_open), Some(Wall::Closed));
+        assert_eq!(decide_unknown(1.55, r_closed, r_open), None);
+        assert_eq!(decide_unknown(1.45, r_closed, r_open), Some(Wall::Open));
+        assert_eq!(decide_unknown(0.2, r_closed, r_open), Some(Wall::Open));
+        // Strong: 8σ from the hypothesis ruled out.
+        assert!(strong(r_open + 0.85, r_closed, r_open));
+        assert!(!strong(r_open + 0.75, r_closed, r_open));
+        assert!(strong(r_closed - 0.85, r_closed, r_open));
+        // Bounds nearer than ONE_SIDED_SEPARATION: nothing, whatever the reading.
+        for z in [0.0, 1.0, 1.05, 3.0] {
+            assert_eq!(decide_unknown(z, 1.1, 1.0), None);
+        }
+        // The midpoint rule of the known sides is unchanged.
+        assert_eq!(decide(2.5, r_closed, r_open), None);
+    }
+
+    #[test]
+    fn a_one_sided_reading_must_hold_at_every_pose_near_the_estimate() {
+        // At the start's centre facing East, nothing known: the left sensor's bounds for the
+        // North wall are nearer than MIN_SEPARATION (the unknown East wall could stand in its
+        // cone), and a reading of 2.2 (the official default lab's start reads 2.1 to 2.5 there)
+        // rules out the wall's absence at the estimate; but 0.1 farther East the East wall
+        // would come nearer into the cone, the bounds too near to tell: nothing is read. With
+        // the East wall known Open the bounds are MIN_SEPARATION apart: the midpoint decides
+        // (and the reading is strong there: twice).
+        let bounds = |known: &GridMap, pose: Pose| {
+            let lower = scene_within(known, Cell::START, REGION, Unknowns::Absent, None);
+            let upper = owned_scene_within(known, Cell::START, REGION, Unknowns::Present);
+            let scenes = Scenes {
+                lower: &lower,
+                upper: &upper,
+                cell: Cell::START,
+            };
+            let left = Sensor::new(pose, ANGLES[1]);
+            let id = wall_id(Cell::START, Dir::North);
+            let own = wall_scene(
+                known,
+                id,
+                Unknowns::Absent,
+                Some((id.0, id.1, Wall::Closed)),
+            );
+            View::of(&left, &scenes)
+                .bounds(&left, id, &own)
+                .expect("the left sensor sees the North wall")
+        };
+        let north = |known: &GridMap, pose: Pose| {
+            classify(known, pose, &ANGLES, &[None, Some(2.2), None, None], true)
+                .into_iter()
+                .filter(|w| (w.cell, w.dir) == (Cell::START, Dir::North))
+                .map(|w| w.wall)
+                .collect::<Vec<_>>()
+        };
+        let mut known = GridMap::new();
+        let pose = at(0.0, 0.0, 0.0);
+        let (r_closed, r_open) = bounds(&known, pose);
+        assert!(r_closed - r_open < MIN_SEPARATION, "{r_closed} {r_open}");
+        assert_eq!(decide_unknown(2.2, r_closed, r_open), Some(Wall::Closed));
+        let (r_closed, r_open) = bounds(&known, at(ONE_SIDED_DOUBT, 0.0, 0.0));
+        assert!(
+            r_closed - r_open < ONE_SIDED_SEPARATION,
+            "{r_closed} {r_open}"
+        );
+        assert!(north(&known, pose).is_empty());
+        known.observe(Cell::START, Dir::East, Wall::Open);
+        let (r_closed, r_open) = bounds(&known, pose);
+        assert!(r_closed - r_open >= MIN_SEPARATION, "{r_closed} {r_open}");
+        assert_eq!(north(&known, pose), vec![Wall::Closed, Wall::Closed]);
     }
 
     #[test]
