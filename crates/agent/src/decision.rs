@@ -16,7 +16,12 @@
 //!   majority decides; a look that reads no contradiction lets the mission go on); while a side
 //!   of the robot's cell is Unknown, turn to look at it (the front sensor tells a wall from a
 //!   passage best), at most [`LOOKS_PER_SIDE`] times per side, a side that stays unknown being
-//!   left to the mission; else the mission's decision.
+//!   left to the mission; else the mission's decision. At the start, before the Pathfinder
+//!   mission's first decision, the robot first holds still while its readings are still
+//!   deciding the start cell's sides (a tally changed since the last cycle), for at most
+//!   [`START_SETTLE_CYCLES`]: standing still, the sides reach the map in a few cycles (the
+//!   walls ahead and behind first, then with them known those beside it), where a look costs a
+//!   quarter turn there and back.
 //! * **On the approach to the end of the last run** ([`Decider::ahead`]), within
 //!   [`DECIDE_AHEAD`] of its target, near its line, and once that cell's sides are all known:
 //!   the mission's decision *tried* on a copy of the mission, and taken (the copy kept) when it
@@ -61,6 +66,15 @@ use crate::survey::Survey;
 pub const DECIDE_AHEAD: f64 = UNVISITED_CORNER_RADIUS + ARC_START_MARGIN + 0.6;
 /// Largest offset (lab units) from the run's line at which the decision is taken ahead.
 const ON_LINE: f64 = 0.3;
+/// The most cycles the robot holds still at the start for its readings to decide the start
+/// cell's sides (module documentation). The sides beside the robot take one reading a cycle
+/// once those ahead and behind are known (cycle 1): three more. Measured (release, official
+/// noise, the official PathFinder labs × 3 and `bench --generate 100 --seed 1 --seeds 1`):
+/// no hold 707 and 1667, 3 cycles 698 and 1667 (looks per run 1.09), 5 cycles 698 and 1667
+/// (0.71); the same hold for C2–C5, whose missions choose their first move by its cost,
+/// changed the official rmi-2122 lab's route: C2 2209 cycles against 2123, C4 2589 against
+/// 2428.
+pub const START_SETTLE_CYCLES: u32 = 5;
 /// Turns to look at one unknown side of a cell before it is left to the mission.
 pub const LOOKS_PER_SIDE: u32 = 2;
 /// How far (lab units) the robot backs away from a collision its estimate does not explain
@@ -88,6 +102,15 @@ pub struct Progress {
     pub decisions: u32,
 }
 
+/// The start cell's unknown sides and their tallies ([`GridMap::undecided`]) when the robot last
+/// held still for them, and the cycles held (module documentation).
+#[derive(Debug, Clone, PartialEq, Eq)]
+struct Settle {
+    cell: Cell,
+    tallies: Vec<(Dir, i32)>,
+    held: u32,
+}
+
 /// VisitingLed switched on on the token, the simulator yet to report it (module documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct VisitHold {
@@ -113,6 +136,8 @@ pub struct Decider {
     looks: BTreeMap<(Cell, Dir), u32>,
     /// The visit the robot holds still for.
     visit: Option<VisitHold>,
+    /// The start cell's sides the robot holds still for.
+    settle: Option<Settle>,
     leds: Leds,
     progress: Progress,
 }
@@ -128,6 +153,7 @@ impl Decider {
             doubt: None,
             looks: BTreeMap::new(),
             visit: None,
+            settle: None,
             leds: Leds::default(),
             progress: Progress {
                 state: State::Exploring,
@@ -246,6 +272,9 @@ impl Decider {
                 return Some(Intent::Look(side));
             }
         }
+        if self.settles(map, robot) {
+            return Some(Intent::Follow(vec![robot]));
+        }
         if let Some(&side) = map.unknown_sides(robot).first() {
             let looks = self.looks.entry((robot, side)).or_insert(0);
             if *looks < LOOKS_PER_SIDE {
@@ -262,6 +291,36 @@ impl Decider {
             (None, None) => self.mission.decide(map, robot, heading, token_seen),
         };
         Some(self.take(decision, time))
+    }
+
+    /// Whether the robot holds still in `robot`, its start cell, for the readings to decide its
+    /// sides: see the module documentation.
+    fn settles(&mut self, map: &GridMap, robot: Cell) -> bool {
+        if self.progress.decisions > 0 || self.survey.is_some() || self.planning.is_some() {
+            return false;
+        }
+        let tallies: Vec<(Dir, i32)> = map
+            .unknown_sides(robot)
+            .into_iter()
+            .map(|dir| (dir, map.undecided(robot, dir)))
+            .collect();
+        let held = match &self.settle {
+            Some(last) if last.cell == robot => {
+                (last.tallies != tallies && last.held < START_SETTLE_CYCLES).then_some(last.held)
+            }
+            _ => tallies.iter().any(|&(_, tally)| tally != 0).then_some(0),
+        };
+        match held {
+            Some(held) if !tallies.is_empty() => {
+                self.settle = Some(Settle {
+                    cell: robot,
+                    tallies,
+                    held: held + 1,
+                });
+                true
+            }
+            _ => false,
+        }
     }
 
     /// On the last run of the commands, a stop at `target` along `heading`, at the estimated
@@ -383,6 +442,93 @@ mod tests {
         Some(Intent::Follow(
             cells.iter().map(|&(r, c)| Cell::new(r, c)).collect(),
         ))
+    }
+
+    /// One reading of `wall` on side `dir` of the start cell.
+    fn read_start(map: &mut GridMap, dir: Dir, wall: Wall) {
+        let reading = WallReading {
+            cell: Cell::START,
+            dir,
+            wall,
+        };
+        map.read(reading, 1);
+    }
+
+    #[test]
+    fn at_the_start_the_robot_holds_still_while_its_readings_decide_the_sides() {
+        let mut map = GridMap::new();
+        let mut decider = Decider::new(MissionOptions::default());
+        let here = pose(0.0, 0.0, 0.0);
+        // Nothing read yet: nothing to wait for, the robot turns to look.
+        assert_eq!(decider.next(&map, here, 0), Some(Intent::Look(Dir::North)));
+        let mut decider = Decider::new(MissionOptions::default());
+        // The walls ahead and behind being read: hold still.
+        read_start(&mut map, Dir::East, Wall::Open);
+        read_start(&mut map, Dir::West, Wall::Closed);
+        assert_eq!(decider.next(&map, here, 0), follow(&[(0, 0)]));
+        for dir in [Dir::East, Dir::East, Dir::West, Dir::West] {
+            let wall = if dir == Dir::East {
+                Wall::Open
+            } else {
+                Wall::Closed
+            };
+            read_start(&mut map, dir, wall);
+        }
+        assert_eq!(map.wall(Cell::START, Dir::East), Wall::Open);
+        assert_eq!(decider.next(&map, here, 1), follow(&[(0, 0)]));
+        // Then the sides, one reading a cycle: the third decides them.
+        for time in 2..5 {
+            read_start(&mut map, Dir::North, Wall::Closed);
+            read_start(&mut map, Dir::South, Wall::Closed);
+            if time < 4 {
+                assert_eq!(
+                    decider.next(&map, here, time),
+                    follow(&[(0, 0)]),
+                    "cycle {time}"
+                );
+            }
+        }
+        assert!(map.unknown_sides(Cell::START).is_empty());
+        // Every side known: no look, the mission's decision (East, the only way).
+        assert_eq!(decider.next(&map, here, 4), follow(&[(0, 0), (0, 1)]));
+        assert_eq!(decider.progress().looks, 0);
+    }
+
+    #[test]
+    fn the_start_hold_ends_when_the_readings_stop_deciding_or_after_its_cycles() {
+        let here = pose(0.0, 0.0, 0.0);
+        // A tally that no longer moves: the robot looks.
+        let mut map = GridMap::new();
+        read_start(&mut map, Dir::North, Wall::Closed);
+        let mut decider = Decider::new(MissionOptions::default());
+        assert_eq!(decider.next(&map, here, 0), follow(&[(0, 0)]));
+        assert_eq!(decider.next(&map, here, 1), Some(Intent::Look(Dir::North)));
+        // Readings that keep changing the tallies without deciding: at most
+        // START_SETTLE_CYCLES cycles.
+        let mut map = GridMap::new();
+        let mut decider = Decider::new(MissionOptions::default());
+        let mut held = 0;
+        for time in 0..20 {
+            let wall = if time % 2 == 0 {
+                Wall::Closed
+            } else {
+                Wall::Open
+            };
+            read_start(&mut map, Dir::North, wall);
+            match decider.next(&map, here, time) {
+                Some(Intent::Follow(cells)) if cells == vec![Cell::START] => held += 1,
+                other => {
+                    assert_eq!(other, Some(Intent::Look(Dir::North)));
+                    break;
+                }
+            }
+        }
+        assert_eq!(held, START_SETTLE_CYCLES);
+        // Not for the survey of C2, whose first move is chosen by its cost.
+        let mut map = GridMap::new();
+        read_start(&mut map, Dir::North, Wall::Closed);
+        let mut survey = Decider::surveying(MissionOptions::default());
+        assert_eq!(survey.next(&map, here, 0), Some(Intent::Look(Dir::North)));
     }
 
     #[test]
