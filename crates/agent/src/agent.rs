@@ -5,7 +5,7 @@
 //!
 //! ```text
 //! Measures → estimate   (estimate/)        Estimator::estimate → Estimate (the pose)
-//!          → perception (perception.rs)    perceive            → Sighting (wall readings)
+//!          → perception (perception/)      perceive            → Sighting (wall readings)
 //!          → map        (map/update.rs)    GridMap::update     → MapUpdate
 //!          → mission    (decision.rs)      Decider::react/next → Intent (Mission::decide inside)
 //!          → plan       (plan/commands.rs) commands_for        → Vec<Command>
