@@ -19,6 +19,16 @@ const UNCERTAIN_MARGIN: f64 = 0.05;
 /// Robot radius: sensors sit on the rim.
 pub const SENSOR_RADIUS: f64 = 0.5;
 
+/// The default IR sensors' rim angles (radians: 0°, +60°, −60°, 180°, `physics.md` §5), by id,
+/// for the tests.
+#[cfg(test)]
+pub(crate) const DEFAULT_ANGLES: [f64; 4] = [
+    0.0,
+    std::f64::consts::FRAC_PI_3,
+    -std::f64::consts::FRAC_PI_3,
+    std::f64::consts::PI,
+];
+
 /// An axis-aligned wall face (a segment).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Face {

@@ -255,12 +255,7 @@ mod tests {
     use super::*;
     use crate::map::{Dir, Wall};
 
-    const ANGLES: [f64; 4] = [
-        0.0,
-        1.0471975511965976,
-        -1.0471975511965976,
-        std::f64::consts::PI,
-    ];
+    const ANGLES: [f64; 4] = crate::ir_model::DEFAULT_ANGLES;
 
     fn measures(time: u32, compass: f64) -> Measures {
         Measures {

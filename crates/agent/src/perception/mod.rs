@@ -207,12 +207,7 @@ mod tests {
     use crate::ir_model::Scene;
     use crate::scene::scene;
 
-    const ANGLES: [f64; 4] = [
-        0.0,
-        1.0471975511965976,
-        -1.0471975511965976,
-        std::f64::consts::PI,
-    ];
+    const ANGLES: [f64; 4] = crate::ir_model::DEFAULT_ANGLES;
 
     /// Readings the simulator would give (noise-free, rounded to 0.1) for a scene.
     fn simulated(scene: &Scene, pose: Pose) -> Vec<Option<f64>> {

@@ -330,12 +330,7 @@ mod tests {
     use super::*;
     use crate::perception::classify;
 
-    const ANGLES: [f64; 4] = [
-        0.0,
-        1.0471975511965976,
-        -1.0471975511965976,
-        std::f64::consts::PI,
-    ];
+    const ANGLES: [f64; 4] = crate::ir_model::DEFAULT_ANGLES;
 
     fn at(x: f64, y: f64, theta: f64) -> Pose {
         Pose { x, y, theta }
