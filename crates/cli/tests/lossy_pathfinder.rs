@@ -10,8 +10,10 @@
 //! path turns Closed (`ciberpath_agent::mission`; two runs of fault seeds 2 and 3 had pushed
 //! against such a wall until SimTime): fault seeds 1–4 went from 362 successes of 400 to 395,
 //! none frozen (backing away from collisions the estimate cannot explain, `Decider::react`,
-//! keeps 395 and takes the collisions from 257 to 105). The 5 runs still failing, all of fault
-//! seed 3, are the estimate's: the pose 0.31–0.93 out and walls mapped wrong.
+//! keeps 395 and takes the collisions from 257 to 105). With one-sided wall readings
+//! (`ciberpath_agent::perception`, 2026-12-24) 397 of 400 succeed; the 3 still failing (fault
+//! seeds 2 and 3) are the estimate's: the pose 0.38 and 0.48 out, or lost, and a wall mapped
+//! wrong in each.
 use std::process::Command;
 
 mod common;
