@@ -28,7 +28,7 @@ use crate::ir_model::Pose;
 use crate::lap::Lapper;
 use crate::map::{to_path_text, tour, Cell, GridMap};
 use crate::mission::{Mission, MissionOptions, State};
-use crate::perception::{nearest_dir, perceive, Learning};
+use crate::perception::{is_backing, nearest_dir, perceive, Learning};
 use crate::plan::{cheapest_follow, commands_for, Intent};
 use crate::planning::Planning;
 
@@ -252,6 +252,7 @@ impl Agent {
         let sighting = perceive(
             &self.map,
             estimate.pose,
+            is_backing(estimate.motor_outputs),
             &self.angles,
             &readings,
             measures,

@@ -2,11 +2,13 @@
 //! ([`crate::plan::commands`]). It holds the [`Mission`] and asks it at three moments:
 //!
 //! * **On the map update** ([`Decider::react`]): after a collision past the centre of the
-//!   robot's cell, back off to that centre before deciding again; after one before it, which the
-//!   estimate does not explain (the cell's centre ahead, the wall touched not the one ahead),
-//!   back away [`RETREAT`] along the heading instead, then decide again (driving on to the
+//!   robot's cell (in the direction it was moving: ahead, or behind when it was backing), back
+//!   off to that centre before deciding again; after one before it, which the estimate does not
+//!   explain (the cell's centre that way, the wall touched not the one there), move away
+//!   [`RETREAT`] from the direction it was moving instead, then decide again (driving on to the
 //!   centre pressed on into the obstacle, the estimate frozen, since a collision cycle moves it
-//!   nothing and fuses no reading, until SimTime); on the token just found, stop on its centre
+//!   nothing and fuses no reading, until SimTime; a collision while backing taken for one
+//!   ahead did the same, backing on into the wall); on the token just found, stop on its centre
 //!   so that the simulator registers the visit there; on a reading that says Closed the Open
 //!   wall ahead of the robot in its cell, stop on the cell's centre, facing that wall, before
 //!   deciding again (the map keeps the wall Open until a majority of readings says Closed, which
@@ -234,13 +236,13 @@ impl Decider {
             intent = Some(if bump.pushing_ahead {
                 Intent::Centre {
                     cell: bump.cell,
-                    facing: bump.ahead,
+                    facing: bump.facing(),
                 }
             } else {
                 let (s, c) = dir_heading(bump.ahead).sin_cos();
                 Intent::Retreat {
                     target: [pose.x - RETREAT * c, pose.y - RETREAT * s],
-                    facing: bump.ahead,
+                    facing: bump.facing(),
                 }
             });
         }
@@ -565,6 +567,7 @@ mod tests {
         let bump = Bump {
             cell: Cell::new(0, 3),
             ahead: Dir::East,
+            backing: false,
             pushing_ahead: true,
         };
         let update = MapUpdate {
@@ -593,6 +596,37 @@ mod tests {
         };
         assert_eq!(facing, Dir::East);
         assert!((target[0] - (5.2 - RETREAT)).abs() < 1e-12 && (target[1] - 0.1).abs() < 1e-12);
+        // Backing West into something, facing East: away from it is forward, still facing East;
+        // past the centre that way, back to the centre, facing East.
+        let backed = Bump {
+            ahead: Dir::West,
+            backing: true,
+            ..bump
+        };
+        let behind = MapUpdate {
+            bump: Some(Bump {
+                pushing_ahead: false,
+                ..backed
+            }),
+            ..MapUpdate::default()
+        };
+        let Some(Intent::Retreat { target, facing }) = decider.react(&behind, pose(5.8, 0.1, 0.0))
+        else {
+            panic!("a retreat");
+        };
+        assert_eq!(facing, Dir::East);
+        assert!((target[0] - (5.8 + RETREAT)).abs() < 1e-12 && (target[1] - 0.1).abs() < 1e-12);
+        let past = MapUpdate {
+            bump: Some(backed),
+            ..MapUpdate::default()
+        };
+        assert_eq!(
+            decider.react(&past, pose(5.8, 0.1, 0.0)),
+            Some(Intent::Centre {
+                cell: Cell::new(0, 3),
+                facing: Dir::East
+            })
+        );
         // The waiting decision is gone: the next one is the mission's again.
         let decisions = decider.progress().decisions;
         decider.next(&map, pose(6.0, 0.0, 0.0), 11);

@@ -152,7 +152,7 @@ impl Lapper {
             self.commands = commands_for(
                 &Intent::Centre {
                     cell: bump.cell,
-                    facing: bump.ahead,
+                    facing: bump.facing(),
                 },
                 &|_| true,
             );

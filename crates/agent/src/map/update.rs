@@ -23,11 +23,25 @@ pub const BUMP_READINGS: u32 = 3 * READINGS_TO_DECIDE;
 pub struct Bump {
     /// The robot's cell.
     pub cell: Cell,
-    /// The axis direction the robot faces.
+    /// The axis direction the robot was moving in: the one it faces, or the one behind it when
+    /// it was backing.
     pub ahead: Dir,
+    /// Whether it was backing (moving against its heading), so that `ahead` is behind it.
+    pub backing: bool,
     /// Whether the robot is past its cell's centre towards `ahead`, so that the wall it touched
     /// is the one ahead.
     pub pushing_ahead: bool,
+}
+
+impl Bump {
+    /// The axis direction the robot faces.
+    pub fn facing(&self) -> Dir {
+        if self.backing {
+            self.ahead.opposite()
+        } else {
+            self.ahead
+        }
+    }
 }
 
 /// What perception saw this cycle: the map update's input.
@@ -98,6 +112,7 @@ mod tests {
         Bump {
             cell: Cell::START,
             ahead: Dir::East,
+            backing: false,
             pushing_ahead,
         }
     }

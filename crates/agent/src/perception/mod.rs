@@ -17,8 +17,9 @@
 //!   the estimate and at every pose within [`POSE_DOUBT`] of it, counts as two readings
 //!   ([`Learning::StrongTwice`]): the far wall of a new cell then reaches the map a reading
 //!   earlier.
-//! * A collision is a [`Bump`]: the robot's cell and the direction it faces, and whether it was
-//!   past the centre, so that the wall it touched is the one ahead.
+//! * A collision is a [`Bump`]: the robot's cell and the direction it was moving in (the one it
+//!   faces, or the one behind it when it was backing, [`is_backing`]), and whether it was past
+//!   the centre that way, so that the wall it touched is the one in that direction.
 //! * The cell whose centre the robot is within [`VISIT_RADIUS`] of, whatever its heading
 //!   ([`near_centre`]: an arc through the cell passes there), is where it has been, and where
 //!   the ground sensor's target is: a target is seen with the robot's centre within 0.5 of the
@@ -57,11 +58,14 @@ pub enum Learning {
     StrongTwice,
 }
 
-/// The perception stage. `angles`: the IR sensors' rim angles (radians) by id, `readings` this
-/// cycle's IR readings by id; `learning` says whether walls are read, and how.
+/// The perception stage. `backing`: whether the robot moves against its heading ([`is_backing`]
+/// of the estimated motor outputs), so that a collision is behind it; `angles`: the IR sensors'
+/// rim angles (radians) by id, `readings` this cycle's IR readings by id; `learning` says
+/// whether walls are read, and how.
 pub fn perceive(
     map: &GridMap,
     pose: Pose,
+    backing: bool,
     angles: &[f64; 4],
     readings: &[Option<f64>; 4],
     measures: &Measures,
@@ -74,7 +78,7 @@ pub fn perceive(
             Learning::StrongTwice => classify(map, pose, angles, readings, true),
         },
         bump: if measures.collision == Some(true) {
-            bump(pose)
+            bump(pose, backing)
         } else {
             None
         },
@@ -83,17 +87,33 @@ pub fn perceive(
     }
 }
 
-/// The collision at `pose` (`None` outside any cell).
-fn bump(pose: Pose) -> Option<Bump> {
+/// The collision at `pose` (`None` outside any cell), the robot `backing` or not.
+fn bump(pose: Pose, backing: bool) -> Option<Bump> {
     let cell = Cell::containing(pose.x, pose.y)?;
     let (cx, cy) = cell.centre();
-    let (s, c) = pose.theta.sin_cos();
+    let travel = if backing {
+        pose.theta + std::f64::consts::PI
+    } else {
+        pose.theta
+    };
+    let (s, c) = travel.sin_cos();
     Some(Bump {
         cell,
-        ahead: nearest_dir(pose.theta),
+        ahead: nearest_dir(travel),
+        backing,
         pushing_ahead: (pose.x - cx) * c + (pose.y - cy) * s > 0.0,
     })
 }
+
+/// Whether the motors' outputs `(o_r, o_l)` move the robot backwards: their mean below
+/// [`BACKING_SPEED`] (a turn in place, about 0, is not backing).
+pub fn is_backing((o_r, o_l): (f64, f64)) -> bool {
+    (o_r + o_l) / 2.0 < -BACKING_SPEED
+}
+
+/// The least backward speed (lab units per cycle) at which a collision is taken to be behind the
+/// robot ([`is_backing`]).
+pub const BACKING_SPEED: f64 = 0.005;
 
 /// The axis direction nearest to an angle (radians).
 pub fn nearest_dir(angle: f64) -> Dir {
@@ -416,36 +436,62 @@ mod tests {
             collision: Some(true),
             ..Measures::default()
         };
-        let sighting = |pose: Pose, measures: &Measures| {
+        let sighting = |pose: Pose, backing: bool, measures: &Measures| {
             perceive(
                 &map,
                 pose,
+                backing,
                 &ANGLES,
                 &[None; 4],
                 measures,
                 Learning::StrongTwice,
             )
         };
-        let ahead = sighting(at(2.3, 0.1, 0.1), &bumped).bump;
+        let ahead = sighting(at(2.3, 0.1, 0.1), false, &bumped).bump;
         assert_eq!(
             ahead,
             Some(Bump {
                 cell: Cell::new(0, 1),
                 ahead: Dir::East,
+                backing: false,
                 pushing_ahead: true
             })
         );
         // Facing West at the same place: short of the centre.
-        let behind = sighting(at(2.3, 0.1, 3.1), &bumped).bump;
+        let behind = sighting(at(2.3, 0.1, 3.1), false, &bumped).bump;
         assert_eq!(
-            behind.map(|b| (b.ahead, b.pushing_ahead)),
-            Some((Dir::West, false))
+            behind.map(|b| (b.ahead, b.pushing_ahead, b.facing())),
+            Some((Dir::West, false, Dir::West))
         );
+        // Facing West but backing East (gen-s12-061 at seed 1, loops 0, where the robot backed
+        // on into the wall until SimTime): past the centre the way it moves, the wall touched
+        // the one East, and the robot faces West.
+        let backed = sighting(at(2.3, 0.1, 3.1), true, &bumped).bump;
+        assert_eq!(
+            backed,
+            Some(Bump {
+                cell: Cell::new(0, 1),
+                ahead: Dir::East,
+                backing: true,
+                pushing_ahead: true
+            })
+        );
+        assert_eq!(backed.map(|b| b.facing()), Some(Dir::West));
         let calm = Measures {
             collision: Some(false),
             ..Measures::default()
         };
-        assert_eq!(sighting(at(2.3, 0.1, 0.1), &calm).bump, None);
+        assert_eq!(sighting(at(2.3, 0.1, 0.1), false, &calm).bump, None);
+    }
+
+    #[test]
+    fn backing_is_a_mean_output_below_the_backing_speed() {
+        assert!(is_backing((-0.1, -0.08)));
+        assert!(!is_backing((0.1, 0.08)));
+        // Turning in place, or nearly: not backing.
+        assert!(!is_backing((-0.15, 0.15)));
+        assert!(!is_backing((-0.15, 0.145)));
+        assert!(is_backing((-0.15, 0.135)));
     }
 
     #[test]
@@ -458,6 +504,7 @@ mod tests {
         let s = perceive(
             &map,
             at(-2.1, 4.2, 1.6),
+            false,
             &ANGLES,
             &[None; 4],
             &on_target,
@@ -471,6 +518,7 @@ mod tests {
         let s = perceive(
             &map,
             at(-1.2, 4.2, 1.6),
+            false,
             &ANGLES,
             &[None; 4],
             &off_target,
@@ -490,6 +538,7 @@ mod tests {
         let learnt = perceive(
             &GridMap::new(),
             pose,
+            false,
             &ANGLES,
             &ir,
             &calm,
@@ -500,7 +549,15 @@ mod tests {
             classify(&GridMap::new(), pose, &ANGLES, &ir, true)
         );
         assert!(!learnt.walls.is_empty());
-        let known = perceive(&GridMap::new(), pose, &ANGLES, &ir, &calm, Learning::Off);
+        let known = perceive(
+            &GridMap::new(),
+            pose,
+            false,
+            &ANGLES,
+            &ir,
+            &calm,
+            Learning::Off,
+        );
         assert!(known.walls.is_empty());
     }
 
