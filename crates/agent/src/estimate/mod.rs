@@ -22,8 +22,10 @@
 //!   3. **GPS** update with the reading minus its learnt offset, when the GPS is used;
 //!   4. **IR** updates, except on a collision cycle: each reading the believed walls around the
 //!      robot's cell explain ([`crate::scene`] with unknown walls uncertain) and that is near
-//!      enough to be informative. **Without a compass** (Measures with no `Compass`, as in the
-//!      rmi-2122 C1 and C5) the heading has no other source than these walls, so a reading the
+//!      enough to be informative; with a compass, only where they explain it at every pose
+//!      [`FUSE_DOUBT`] from the estimate too (the main filter's, for every hypothesis alike).
+//!      **Without a compass** (Measures with no `Compass`, as in the rmi-2122 C1 and C5) the
+//!      heading has no other source than these walls, so a reading the
 //!      certain walls cannot explain only because a Closed wall may be the border or an inner
 //!      wall (the maze's extent not known yet, 0.1 of thickness in doubt) is fused too: when the
 //!      two bounds of [`Unknowns::Absent`] and [`Unknowns::Present`] agree within
@@ -45,7 +47,7 @@ pub use gps::{GpsOffset, GPS_WINDOW};
 pub use lost::Hypotheses;
 
 use crate::control::Wheels;
-use crate::ir_model::{predict, IrPrediction, Pose};
+use crate::ir_model::{predict, IrPrediction, Pose, Scene};
 use crate::map::{Cell, GridMap};
 use crate::perception::nearest_dir;
 use crate::scene::{scene, Unknowns};
@@ -167,8 +169,13 @@ impl Estimator {
         }
         let bounds = measures.compass.is_none();
         let angles = &self.ir_angles_rad;
-        let walls_fused =
-            !collided && hypotheses.update(|filter| fuse_ir(filter, map, angles, ir, bounds));
+        let trusted = if bounds {
+            [true; 4]
+        } else {
+            trusted_sensors(hypotheses.main(), map, angles)
+        };
+        let walls_fused = !collided
+            && hypotheses.update(|filter| fuse_ir(filter, map, angles, ir, bounds, &trusted));
         hypotheses.end_cycle();
         let filter = hypotheses.main();
         self.beacons.learn(measures.ground, filter.pose());
@@ -201,13 +208,15 @@ fn start(measures: &Measures, params: FilterParams) -> PoseFilter {
 
 /// The IR updates (step 4). `false` when the pose is outside any cell (nothing fused). `bounds`:
 /// also fuse the readings only a wall's thickness keeps from being explained (no compass, module
-/// documentation).
+/// documentation); `trusted`: by sensor, whether the known walls explain it near the main
+/// filter's pose ([`trusted_sensors`]), the same for every hypothesis.
 fn fuse_ir(
     filter: &mut PoseFilter,
     map: &GridMap,
     ir_angles_rad: &[f64; 4],
     ir: &[Option<f64>; 4],
     bounds: bool,
+    trusted: &[bool; 4],
 ) -> bool {
     let Some(cell) = Cell::containing(filter.pose().x, filter.pose().y) else {
         return false;
@@ -219,13 +228,13 @@ fn fuse_ir(
             scene(map, cell, Unknowns::Present, None),
         )
     });
-    for (phi, reading) in ir_angles_rad.iter().zip(ir) {
+    for ((phi, reading), trusted) in ir_angles_rad.iter().zip(ir).zip(trusted) {
         let Some(z) = *reading else { continue };
         if !(0.0..50.0).contains(&z) {
             continue;
         }
         if let Some(prediction) = predict(&believed, filter.pose(), *phi) {
-            if prediction.d < IR_USEFUL_DISTANCE {
+            if prediction.d < IR_USEFUL_DISTANCE && *trusted {
                 filter.update_ir(z, &prediction);
             }
         } else if let Some((farthest, nearest)) = &bounding {
@@ -246,6 +255,55 @@ fn fuse_ir(
         }
     }
     true
+}
+
+/// How far from the estimate (lab units along x and y, radians of heading) the believed walls
+/// must still explain a reading for the filter to fuse it (`explained_near`).
+pub const FUSE_DOUBT: (f64, f64) = (0.05, 0.05);
+
+/// By sensor, whether the known walls explain its reading at every pose [`FUSE_DOUBT`] from the
+/// main filter's ([`explained_near`]). Only with a compass: without one the walls are all the
+/// heading has, and the official C5 lab over 30 lossy links (`bench --challenge c5 --seeds 30
+/// --drop-actions 0.05 --late-actions 0.05`) succeeded 20 times with the rule, 26 without.
+/// Decided once for every hypothesis ([`lost`]): their scores count the readings they fuse, so
+/// a hypothesis that left one out where another fused it would gain by it (the generated C4 lab
+/// gen-c4-s1-039 at seed 1, with the test made by each hypothesis at its own pose: an
+/// alternative 0.2 off left out readings the main filter fused, took over, and put the estimate
+/// out by 0.17).
+fn trusted_sensors(main: &PoseFilter, map: &GridMap, ir_angles_rad: &[f64; 4]) -> [bool; 4] {
+    let pose = main.pose();
+    let Some(cell) = Cell::containing(pose.x, pose.y) else {
+        return [false; 4];
+    };
+    let believed = scene(map, cell, Unknowns::Uncertain, None);
+    ir_angles_rad.map(|phi| explained_near(&believed, pose, phi))
+}
+
+/// Whether the known walls of `scene` explain the sensor at rim angle `phi` at every pose
+/// [`FUSE_DOUBT`] from `pose`, as at `pose`: no unknown wall nearer than them there either.
+/// Where an unknown wall's end sits just outside the cone, or just beside a known wall's end
+/// (a corner of the maze, the walls meeting there), a pose a few hundredths off reads the
+/// unknown one; fused against the known one, a reading of it moved the estimate 0.09 at once
+/// (gen-s12-061 at seed 1, loops 0, then a wall read wrong at 0.14 of pose error).
+fn explained_near(scene: &Scene, pose: Pose, phi: f64) -> bool {
+    let (d, h) = FUSE_DOUBT;
+    [
+        (d, 0.0, 0.0),
+        (-d, 0.0, 0.0),
+        (0.0, d, 0.0),
+        (0.0, -d, 0.0),
+        (0.0, 0.0, h),
+        (0.0, 0.0, -h),
+    ]
+    .into_iter()
+    .all(|(dx, dy, dt)| {
+        let moved = Pose {
+            x: pose.x + dx,
+            y: pose.y + dy,
+            theta: pose.theta + dt,
+        };
+        predict(scene, moved, phi).is_some()
+    })
 }
 
 #[cfg(test)]
@@ -352,6 +410,47 @@ mod tests {
         map.observe(Cell::new(1, 1), Dir::South, Wall::Open);
         let x = fused(&map);
         assert!(x > 0.005 && x < 0.03, "{x}");
+    }
+
+    #[test]
+    fn a_reading_an_unknown_wall_may_explain_from_a_pose_near_the_estimate_is_not_trusted() {
+        // gen-s12-061 at seed 1 (loops 0), in the agent's frame: the robot backs South from the
+        // start's West neighbour into the cell below it, (−1, −1), facing North. The start's
+        // South side is Closed (known: its cells are in the maze); the East side of (−1, −1),
+        // which meets that wall's West end, is still Unknown (it is a wall).
+        let mut map = GridMap::new();
+        map.observe(Cell::START, Dir::West, Wall::Open);
+        map.observe(Cell::new(0, -1), Dir::South, Wall::Open);
+        map.observe(Cell::START, Dir::South, Wall::Closed);
+        let cell = Cell::new(-1, -1);
+        let believed = scene(&map, cell, Unknowns::Uncertain, None);
+        let right = ANGLES[2];
+        // At the estimate the right sensor's cone just misses the unknown wall's end: the known
+        // wall's end explains it (0.54 away) ...
+        let estimate = Pose {
+            x: -1.981,
+            y: -1.227,
+            theta: 1.554,
+        };
+        let prediction = predict(&believed, estimate, right).map(|p| p.d);
+        assert!(
+            prediction.is_some_and(|d| (d - 0.544).abs() < 0.01),
+            "{prediction:?}"
+        );
+        // ... but 0.05 off it does not (the true pose was 0.03 West: the unknown wall, 0.44
+        // away, read 2.3 where the known one predicts 1.84, and fused it moved the estimate
+        // 0.09 East).
+        assert!(!explained_near(&believed, estimate, right));
+        // That known wall straight ahead, from the start's centre, is explained from every pose
+        // near the estimate.
+        let believed = scene(&map, Cell::START, Unknowns::Uncertain, None);
+        let facing_south = Pose {
+            x: 0.0,
+            y: 0.0,
+            theta: -std::f64::consts::FRAC_PI_2,
+        };
+        assert!(predict(&believed, facing_south, ANGLES[0]).is_some());
+        assert!(explained_near(&believed, facing_south, ANGLES[0]));
     }
 
     #[test]
