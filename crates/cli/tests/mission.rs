@@ -90,6 +90,29 @@ fn generated_mazes_sample() {
     }
 }
 
+/// `ciberpath bench --generate 100 --seed 12 --loops 0 --seeds 2`'s maze 61 at noise seed 1,
+/// as the bench runs it (its parameters, the 2026 level). It used to fail: backing out of the
+/// start's West neighbour, a reading of an unknown wall's end fused against a known wall's
+/// moved the estimate 0.09 at once, the wall beside the robot was then read Open (it is Closed),
+/// and the robot backed into it and pressed on until SimTime, every collision taken for one
+/// ahead (`estimate/mod.rs`'s `trusted_sensors`, `perception`'s `is_backing`).
+#[test]
+fn a_maze_where_the_robot_once_backed_into_a_wall_until_simtime() {
+    let mazes = ciberpath::gen::generate(&ciberpath::gen::GenOptions {
+        seed: 12,
+        count: 62,
+        loops: 0.0,
+        ..ciberpath::gen::GenOptions::default()
+    })
+    .expect("generates");
+    let maze = &mazes[61];
+    assert_eq!(maze.name, "gen-s12-061");
+    let params = ciberpath::scenario::pathfinder_params(ciberpath_proto::Params::default());
+    let scenario = ciberpath::gen::scenario(maze, params).expect("loads");
+    let r = run(&scenario, 1, 1, AgentConfig::default()).expect("runs");
+    assert_mission(&maze.name, &r);
+}
+
 #[test]
 fn seeded_runs_are_identical() {
     let scenario = generated(3);
