@@ -182,7 +182,9 @@ fn sensor_origin(pose: Pose, phi: f64) -> ([f64; 2], [f64; 2]) {
     )
 }
 
-/// Nearest hit among `faces` and `corners`.
+/// Nearest hit among `faces` and `corners`, every ray against every face: the reference
+/// [`predict`] is tested against.
+#[cfg(test)]
 fn nearest(pose: Pose, phi: f64, faces: &[Face], corners: &[[f64; 2]]) -> Option<IrPrediction> {
     let (p, dp) = sensor_origin(pose, phi);
     let psi = pose.theta + phi;
@@ -194,13 +196,22 @@ fn nearest(pose: Pose, phi: f64, faces: &[Face], corners: &[[f64; 2]]) -> Option
             }
         }
     };
+    let axis = psi.sin_cos();
+    // Every ray hit lies ahead of the sensor along its axis (the rays are within ±30° of it): a
+    // face wholly behind is hit by none (as in `Sensor::face`).
+    let ahead = |x: f64, y: f64| (x - p[0]) * axis.1 + (y - p[1]) * axis.0 > 0.0;
     for alpha in [psi, psi + FRAC_PI_6, psi - FRAC_PI_6] {
         let direction = alpha.sin_cos();
         for face in faces {
-            consider(ray_hit(p, dp, direction, face));
+            let ((ax, ay), (bx, by)) = match *face {
+                Face::Vertical { x, y0, y1 } => ((x, y0), (x, y1)),
+                Face::Horizontal { y, x0, x1 } => ((x0, y), (x1, y)),
+            };
+            if ahead(ax, ay) || ahead(bx, by) {
+                consider(ray_hit(p, dp, direction, face));
+            }
         }
     }
-    let axis = psi.sin_cos();
     for q in corners {
         consider(corner_hit(p, dp, axis, *q));
     }
@@ -265,6 +276,44 @@ impl Sensor {
         let corners = scene.corners.iter().filter_map(|q| self.corner(*q));
         faces.chain(corners).reduce(f64::min)
     }
+
+    /// [`Sensor::nearest`] and which element it is, ties broken as every ray against every face
+    /// in turn, then the corners, would break them (the first hit of the least distance: rays
+    /// ψ, ψ + π/6, ψ − π/6, each against the faces in order).
+    fn nearest_element(&self, scene: &Scene) -> Option<(f64, Element)> {
+        // (d, ray, face) of the faces' least, lexicographically.
+        let mut best: Option<(f64, usize, usize)> = None;
+        for (i, face) in scene.faces.iter().enumerate() {
+            let Some(d) = self.face(face) else { continue };
+            if best.is_some_and(|(b, _, _)| d > b) {
+                continue;
+            }
+            let ray = (self.rays.iter())
+                .position(|ray| {
+                    ray_hit(self.origin, self.dp_dtheta, *ray, face).is_some_and(|h| h.d == d)
+                })
+                .unwrap_or(0);
+            if best.is_none_or(|(b, r, _)| d < b || ray < r) {
+                best = Some((d, ray, i));
+            }
+        }
+        let mut nearest = best.map(|(d, _, i)| (d, Element::Face(i)));
+        for (i, q) in scene.corners.iter().enumerate() {
+            if let Some(d) = self.corner(*q) {
+                if nearest.is_none_or(|(b, _)| d < b) {
+                    nearest = Some((d, Element::Corner(i)));
+                }
+            }
+        }
+        nearest
+    }
+
+    /// Whether no uncertain face or corner of `scene` is seen nearer than `d`.
+    fn no_uncertain_within(&self, scene: &Scene, d: f64) -> bool {
+        let faces = scene.uncertain_faces.iter().filter_map(|f| self.face(f));
+        let corners = (scene.uncertain_corners.iter()).filter_map(|q| self.corner(*q));
+        faces.chain(corners).all(|doubt| doubt >= d)
+    }
 }
 
 /// The ideal reading of a distance: 1/d, 100 when d ≤ 0.01 (`physics.md` §5).
@@ -277,14 +326,62 @@ pub fn reading_of(d: f64) -> f64 {
 }
 
 /// The predicted distance of the sensor at rim angle `phi` (radians), if the scene determines it.
+///
+/// The nearest exact element is found on distances alone (`Sensor`), the uncertain ones
+/// checked against it, and the gradient computed for that element only.
 pub fn predict(scene: &Scene, pose: Pose, phi: f64) -> Option<IrPrediction> {
-    let certain = nearest(pose, phi, &scene.faces, &scene.corners)?;
-    if let Some(doubt) = nearest(pose, phi, &scene.uncertain_faces, &scene.uncertain_corners) {
-        if doubt.d < certain.d + UNCERTAIN_MARGIN {
-            return None;
-        }
+    let sensor = Sensor::new(pose, phi);
+    let (d, element) = sensor.nearest_element(scene)?;
+    if !sensor.no_uncertain_within(scene, d + UNCERTAIN_MARGIN) {
+        return None;
     }
-    Some(certain)
+    match element {
+        Element::Face(i) => (sensor.rays.iter())
+            .filter_map(|ray| ray_hit(sensor.origin, sensor.dp_dtheta, *ray, &scene.faces[i]))
+            .find(|hit| hit.d == d),
+        Element::Corner(i) => corner_hit(
+            sensor.origin,
+            sensor.dp_dtheta,
+            sensor.axis,
+            scene.corners[i],
+        ),
+    }
+}
+
+/// Whether the scene determines the sensor at rim angle `phi` (radians) at `pose`, as
+/// [`predict`] tells it (its exact elements seen, none of its uncertain ones nearer), on the
+/// distances alone: what [`predict`] would answer `Some` to, without the gradients.
+pub fn explains(scene: &Scene, pose: Pose, phi: f64) -> bool {
+    let sensor = Sensor::new(pose, phi);
+    sensor
+        .nearest(scene)
+        .is_some_and(|certain| sensor.no_uncertain_within(scene, certain + UNCERTAIN_MARGIN))
+}
+
+/// [`explains`] at every pose of `near` (poses near `pose`), the same answer computed faster: at
+/// each, the exact element nearest at `pose`, when the sensor still sees it there, bounds the
+/// nearest exact distance from above, and when no uncertain element is within that bound plus
+/// the margin the answer is yes without the rest of the scene.
+pub fn explains_near(scene: &Scene, pose: Pose, phi: f64, near: &[Pose]) -> bool {
+    let element = Sensor::new(pose, phi)
+        .nearest_element(scene)
+        .map(|(_, element)| element);
+    near.iter().all(|&moved| {
+        let sensor = Sensor::new(moved, phi);
+        let bound = element.and_then(|element| match element {
+            Element::Face(i) => sensor.face(&scene.faces[i]),
+            Element::Corner(i) => sensor.corner(scene.corners[i]),
+        });
+        bound.is_some_and(|d| sensor.no_uncertain_within(scene, d + UNCERTAIN_MARGIN))
+            || explains(scene, moved, phi)
+    })
+}
+
+/// An exact element of a [`Scene`], by index.
+#[derive(Debug, Clone, Copy)]
+enum Element {
+    Face(usize),
+    Corner(usize),
 }
 
 /// The ideal reading (1/d, 100 when d ≤ 0.01) the simulator would produce for this scene, or
@@ -297,6 +394,71 @@ pub fn ideal_reading(scene: &Scene, pose: Pose, phi: f64) -> Option<f64> {
 mod tests {
     use super::*;
     use std::f64::consts::FRAC_PI_2;
+
+    /// [`predict`] as it was before it found the nearest element on distances alone: every ray
+    /// against every face with its gradient, then the uncertain elements the same way.
+    fn reference_predict(scene: &Scene, pose: Pose, phi: f64) -> Option<IrPrediction> {
+        let certain = nearest(pose, phi, &scene.faces, &scene.corners)?;
+        if let Some(doubt) = nearest(pose, phi, &scene.uncertain_faces, &scene.uncertain_corners) {
+            if doubt.d < certain.d + UNCERTAIN_MARGIN {
+                return None;
+            }
+        }
+        Some(certain)
+    }
+
+    #[test]
+    fn predict_is_the_reference_exactly_ties_included() {
+        use crate::map::{Cell, Dir, GridMap, Wall};
+        use crate::scene::{scene, Unknowns};
+        // The start cell: walls North and South (a corridor, so that the ±30° rays of a sensor
+        // on the centre line tie on them), Open East and West; the cells beyond partly known.
+        let mut map = GridMap::new();
+        map.observe(Cell::START, Dir::North, Wall::Closed);
+        map.observe(Cell::START, Dir::South, Wall::Closed);
+        map.observe(Cell::START, Dir::East, Wall::Open);
+        map.observe(Cell::START, Dir::West, Wall::Open);
+        map.observe(Cell::new(0, 1), Dir::North, Wall::Closed);
+        map.observe(Cell::new(0, 1), Dir::East, Wall::Closed);
+        map.observe(Cell::new(0, -1), Dir::South, Wall::Open);
+        let believed = scene(&map, Cell::START, Unknowns::Uncertain, None);
+        let mut compared = 0;
+        for ix in -4..=4 {
+            for iy in -4..=4 {
+                for it in 0..24 {
+                    let pose = Pose {
+                        x: f64::from(ix) * 0.15,
+                        y: f64::from(iy) * 0.15,
+                        theta: f64::from(it) * std::f64::consts::PI / 12.0,
+                    };
+                    for phi in DEFAULT_ANGLES {
+                        let fast = predict(&believed, pose, phi);
+                        let reference = reference_predict(&believed, pose, phi);
+                        let bits = |p: Option<IrPrediction>| {
+                            p.map(|p| (p.d.to_bits(), p.grad.map(f64::to_bits)))
+                        };
+                        assert_eq!(bits(fast), bits(reference), "{pose:?} {phi}");
+                        compared += usize::from(fast.is_some());
+                        assert_eq!(explains(&believed, pose, phi), fast.is_some());
+                        let near = [(0.05, 0.0, 0.0), (0.0, -0.05, 0.0), (0.0, 0.0, 0.05)].map(
+                            |(dx, dy, dt)| Pose {
+                                x: pose.x + dx,
+                                y: pose.y + dy,
+                                theta: pose.theta + dt,
+                            },
+                        );
+                        assert_eq!(
+                            explains_near(&believed, pose, phi, &near),
+                            near.iter()
+                                .all(|&m| reference_predict(&believed, m, phi).is_some()),
+                            "{pose:?} {phi}"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(compared > 1000, "{compared} predictions compared");
+    }
 
     /// The start cell of a corridor running east–west: walls north and south, 0.9 from the centre.
     fn corridor() -> Scene {

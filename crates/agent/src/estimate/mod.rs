@@ -47,7 +47,7 @@ pub use gps::{GpsOffset, GPS_WINDOW};
 pub use lost::Hypotheses;
 
 use crate::control::Wheels;
-use crate::ir_model::{predict, IrPrediction, Pose, Scene};
+use crate::ir_model::{explains_near, predict, IrPrediction, Pose, Scene};
 use crate::map::{Cell, GridMap};
 use crate::perception::nearest_dir;
 use crate::scene::{scene, Unknowns};
@@ -169,13 +169,14 @@ impl Estimator {
         }
         let bounds = measures.compass.is_none();
         let angles = &self.ir_angles_rad;
+        let mut scenes = CellScenes::new(map, bounds);
         let trusted = if bounds {
             [true; 4]
         } else {
-            trusted_sensors(hypotheses.main(), map, angles)
+            trusted_sensors(hypotheses.main(), &mut scenes, angles)
         };
         let walls_fused = !collided
-            && hypotheses.update(|filter| fuse_ir(filter, map, angles, ir, bounds, &trusted));
+            && hypotheses.update(|filter| fuse_ir(filter, &mut scenes, angles, ir, &trusted));
         hypotheses.end_cycle();
         let filter = hypotheses.main();
         self.beacons.learn(measures.ground, filter.pose());
@@ -206,38 +207,80 @@ fn start(measures: &Measures, params: FilterParams) -> PoseFilter {
     )
 }
 
-/// The IR updates (step 4). `false` when the pose is outside any cell (nothing fused). `bounds`:
-/// also fuse the readings only a wall's thickness keeps from being explained (no compass, module
-/// documentation); `trusted`: by sensor, whether the known walls explain it near the main
-/// filter's pose ([`trusted_sensors`]), the same for every hypothesis.
+/// The scenes of one cycle's IR updates, built once per cell whichever hypotheses are in it
+/// ([`lost`]): the believed walls around the cell, and without a compass the two bounds.
+struct CellScenes<'a> {
+    map: &'a GridMap,
+    bounds: bool,
+    built: Vec<(Cell, Scenes)>,
+}
+
+/// A cell's scenes ([`CellScenes`]).
+struct Scenes {
+    believed: Scene,
+    /// With [`Unknowns::Absent`] and [`Unknowns::Present`], without a compass.
+    bounding: Option<(Scene, Scene)>,
+}
+
+impl<'a> CellScenes<'a> {
+    /// None built yet; `bounds`: build the bounding scenes too (no compass).
+    fn new(map: &'a GridMap, bounds: bool) -> CellScenes<'a> {
+        CellScenes {
+            map,
+            bounds,
+            built: Vec::new(),
+        }
+    }
+
+    /// The scenes of `cell`, built on first need.
+    fn of(&mut self, cell: Cell) -> &Scenes {
+        let index = match self.built.iter().position(|(c, _)| *c == cell) {
+            Some(index) => index,
+            None => {
+                let map = self.map;
+                let scenes = Scenes {
+                    believed: scene(map, cell, Unknowns::Uncertain, None),
+                    bounding: self.bounds.then(|| {
+                        (
+                            scene(map, cell, Unknowns::Absent, None),
+                            scene(map, cell, Unknowns::Present, None),
+                        )
+                    }),
+                };
+                self.built.push((cell, scenes));
+                self.built.len() - 1
+            }
+        };
+        &self.built[index].1
+    }
+}
+
+/// The IR updates (step 4). `false` when the pose is outside any cell (nothing fused).
+/// `scenes`: the cycle's, with the bounding ones when the readings only a wall's thickness keeps
+/// from being explained are fused too (no compass, module documentation); `trusted`: by sensor,
+/// whether the known walls explain it near the main filter's pose ([`trusted_sensors`]), the
+/// same for every hypothesis.
 fn fuse_ir(
     filter: &mut PoseFilter,
-    map: &GridMap,
+    scenes: &mut CellScenes,
     ir_angles_rad: &[f64; 4],
     ir: &[Option<f64>; 4],
-    bounds: bool,
     trusted: &[bool; 4],
 ) -> bool {
     let Some(cell) = Cell::containing(filter.pose().x, filter.pose().y) else {
         return false;
     };
-    let believed = scene(map, cell, Unknowns::Uncertain, None);
-    let bounding = bounds.then(|| {
-        (
-            scene(map, cell, Unknowns::Absent, None),
-            scene(map, cell, Unknowns::Present, None),
-        )
-    });
+    let Scenes { believed, bounding } = scenes.of(cell);
     for ((phi, reading), trusted) in ir_angles_rad.iter().zip(ir).zip(trusted) {
         let Some(z) = *reading else { continue };
         if !(0.0..50.0).contains(&z) {
             continue;
         }
-        if let Some(prediction) = predict(&believed, filter.pose(), *phi) {
+        if let Some(prediction) = predict(believed, filter.pose(), *phi) {
             if prediction.d < IR_USEFUL_DISTANCE && *trusted {
                 filter.update_ir(z, &prediction);
             }
-        } else if let Some((farthest, nearest)) = &bounding {
+        } else if let Some((farthest, nearest)) = bounding {
             let pose = filter.pose();
             let (Some(far), Some(near)) =
                 (predict(farthest, pose, *phi), predict(nearest, pose, *phi))
@@ -270,13 +313,17 @@ pub const FUSE_DOUBT: (f64, f64) = (0.05, 0.05);
 /// gen-c4-s1-039 at seed 1, with the test made by each hypothesis at its own pose: an
 /// alternative 0.2 off left out readings the main filter fused, took over, and put the estimate
 /// out by 0.17).
-fn trusted_sensors(main: &PoseFilter, map: &GridMap, ir_angles_rad: &[f64; 4]) -> [bool; 4] {
+fn trusted_sensors(
+    main: &PoseFilter,
+    scenes: &mut CellScenes,
+    ir_angles_rad: &[f64; 4],
+) -> [bool; 4] {
     let pose = main.pose();
     let Some(cell) = Cell::containing(pose.x, pose.y) else {
         return [false; 4];
     };
-    let believed = scene(map, cell, Unknowns::Uncertain, None);
-    ir_angles_rad.map(|phi| explained_near(&believed, pose, phi))
+    let believed = &scenes.of(cell).believed;
+    ir_angles_rad.map(|phi| explained_near(believed, pose, phi))
 }
 
 /// Whether the known walls of `scene` explain the sensor at rim angle `phi` at every pose
@@ -287,7 +334,7 @@ fn trusted_sensors(main: &PoseFilter, map: &GridMap, ir_angles_rad: &[f64; 4]) -
 /// (gen-s12-061 at seed 1, loops 0, then a wall read wrong at 0.14 of pose error).
 fn explained_near(scene: &Scene, pose: Pose, phi: f64) -> bool {
     let (d, h) = FUSE_DOUBT;
-    [
+    let near = [
         (d, 0.0, 0.0),
         (-d, 0.0, 0.0),
         (0.0, d, 0.0),
@@ -295,15 +342,12 @@ fn explained_near(scene: &Scene, pose: Pose, phi: f64) -> bool {
         (0.0, 0.0, h),
         (0.0, 0.0, -h),
     ]
-    .into_iter()
-    .all(|(dx, dy, dt)| {
-        let moved = Pose {
-            x: pose.x + dx,
-            y: pose.y + dy,
-            theta: pose.theta + dt,
-        };
-        predict(scene, moved, phi).is_some()
-    })
+    .map(|(dx, dy, dt)| Pose {
+        x: pose.x + dx,
+        y: pose.y + dy,
+        theta: pose.theta + dt,
+    });
+    explains_near(scene, pose, phi, &near)
 }
 
 #[cfg(test)]
