@@ -35,9 +35,7 @@ use crate::planning::Planning;
 /// Everything tunable about the agent, in one place.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AgentConfig {
-    /// The Kalman filter. The Pathfinder's ([`AgentConfig::default`], [`AgentConfig::from_params`])
-    /// weighs a lost command, with the prior [`PATHFINDER_COMMAND_LOSS`]; the rmi-2122
-    /// challenges set their own ([`crate::estimate::lost`]).
+    /// The Kalman filter.
     pub filter: FilterParams,
     /// The motion controller.
     pub control: ControlParams,
@@ -59,20 +57,6 @@ pub struct AgentConfig {
     /// How many targets the lab has (the Reply's `NBeacons`), for the planning challenges.
     pub targets: usize,
 }
-
-/// The prior of a lost command the Pathfinder's filter weighs ([`FilterParams::command_loss`],
-/// [`crate::estimate::lost`]): far below C4's
-/// [`LOSSY_LINK`](crate::estimate::lost::LOSSY_LINK), so that an alternative takes over only on
-/// readings that leave little doubt (a lead of ln(999) + 2 ≈ 8.9). Measured (release, official
-/// noise) over a link that loses 5 % of the actions and delays 5 % (`bench --generate 100 --seed
-/// 1 --seeds 1 --drop-actions 0.05 --late-actions 0.05 --fault-seed S`, S = 1–4): 400 runs of
-/// 400 succeed and 1 collides, against 399 and 15 with the filter alone (0.01: 400 and 3; 0.1:
-/// 400 and 2). Without faults (`bench --generate 100 --seed S --loops L --seeds 2`, S = 12, 14,
-/// 16, L = 0 and 0.3, and `--seed 7 --seeds 3`: 1500 runs) the pose error stays as it was, 2
-/// runs above 0.15 against 1 and the largest 0.169 either way, where with 0.1 15 runs went above
-/// 0.15 and one to 0.215 (0.01: 5, 0.189): an alternative the readings had not told apart
-/// taking over.
-pub const PATHFINDER_COMMAND_LOSS: f64 = 0.001;
 
 /// What the agent plays.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -97,10 +81,7 @@ pub enum Assignment {
 impl Default for AgentConfig {
     fn default() -> Self {
         AgentConfig {
-            filter: FilterParams {
-                command_loss: PATHFINDER_COMMAND_LOSS,
-                ..FilterParams::default()
-            },
+            filter: FilterParams::default(),
             control: ControlParams::default(),
             mission: MissionOptions::default(),
             ir_angles_deg: [0.0, 60.0, -60.0, 180.0],
@@ -117,12 +98,8 @@ impl AgentConfig {
     /// The default configuration with the filter of a simulator that runs with `params`
     /// ([`FilterParams::from_params`]): what `run`, `bench` and `agent` (from the Reply) use.
     pub fn from_params(params: &ciberpath_proto::Params) -> AgentConfig {
-        let filter = AgentConfig::default().filter;
         AgentConfig {
-            filter: FilterParams {
-                command_loss: filter.command_loss,
-                ..FilterParams::from_params(params)
-            },
+            filter: FilterParams::from_params(params),
             ..AgentConfig::default()
         }
     }

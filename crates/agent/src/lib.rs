@@ -37,4 +37,4 @@ pub mod racing_line;
 pub mod scene;
 pub mod survey;
 pub mod tour;
-pub use agent::{Agent, AgentConfig, Assignment, Status, PATHFINDER_COMMAND_LOSS};
+pub use agent::{Agent, AgentConfig, Assignment, Status};

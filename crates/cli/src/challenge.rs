@@ -125,15 +125,12 @@ impl Challenge {
             Challenge::C3 => touring_control(base.control.clone()),
             _ => base.control.clone(),
         };
-        // C4 weighs a lost command (`ciberpath_agent::estimate::lost`), as the Pathfinder does;
-        // C5, without a compass, not yet (README "C5 over a lossy link"), nor C1 (no compass)
-        // or C2 and C3 (the GPS).
+        // C4 weighs a lost command (`ciberpath_agent::estimate::lost`); C5, without a compass,
+        // not yet (README "C5 over a lossy link").
         let mut filter = base.filter.clone();
-        filter.command_loss = if self == Challenge::C4 {
-            ciberpath_agent::estimate::lost::LOSSY_LINK
-        } else {
-            0.0
-        };
+        if self == Challenge::C4 {
+            filter.command_loss = ciberpath_agent::estimate::lost::LOSSY_LINK;
+        }
         AgentConfig {
             assignment,
             use_gps: matches!(self, Challenge::C2 | Challenge::C3),

@@ -8,7 +8,7 @@
 //!    HOST:PORT from a socket bound on an ephemeral port (127.0.0.1 for a loopback host, else
 //!    0.0.0.0). It is sent once (a second one would be refused as a duplicate id); with no Reply
 //!    within [`AgentOptions::reply_timeout`] the command fails naming HOST:PORT. `Refused` fails
-//!    too. The Reply's parameters give the filter its noises ([`AgentConfig::from_params`]).
+//!    too. The Reply's parameters give the filter its noises ([`FilterParams::from_params`]).
 //! 2. **The loop** (§1.3, §1.5, §1.6): every later datagram must come from the Reply's source
 //!    address (the per-robot port, §1.1); everything goes back there. Each Measures is given to
 //!    [`Agent::tick`] — the same pure call as the in-process [`crate::run`] loop — and the
@@ -57,7 +57,8 @@
 //! played yet (exit code 2). The Reply's `NBeacons` tells C3 and C4 how many targets there are.
 use std::time::Duration;
 
-use ciberpath_agent::{Agent, AgentConfig};
+use ciberpath_agent::estimate::FilterParams;
+use ciberpath_agent::Agent;
 
 use crate::error::{announce_written, CliError};
 use files::{write_outputs, Texts, Writer};
@@ -104,7 +105,7 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
     // The filter's noises are the simulator's, from the Reply's parameters, and so is the number
     // of targets a planning challenge looks for; the challenge's settings go over them, as
     // `run --challenge` puts them over the parameters file's.
-    config.filter = AgentConfig::from_params(&params.params).filter;
+    config.filter = FilterParams::from_params(&params.params);
     if let Some(challenge) = options.challenge.rmi2122() {
         config = challenge.agent_config(config);
     }
