@@ -11,9 +11,11 @@
 //! against such a wall until SimTime): fault seeds 1–4 went from 362 successes of 400 to 395,
 //! none frozen (backing away from collisions the estimate cannot explain, `Decider::react`,
 //! keeps 395 and takes the collisions from 257 to 105). With one-sided wall readings
-//! (`ciberpath_agent::perception`, 2026-12-24) 397 of 400 succeed; the 3 still failing (fault
-//! seeds 2 and 3) are the estimate's: the pose 0.38 and 0.48 out, or lost, and a wall mapped
-//! wrong in each.
+//! (`ciberpath_agent::perception`, 2026-12-24) 397 of 400 succeeded, the 3 failing (fault seeds
+//! 2 and 3) the estimate's: the pose 0.38 and 0.48 out, or lost, and a wall mapped wrong in each.
+//! With the IR fusion's pose test and the collisions while backing seen behind the robot
+//! (`ciberpath_agent::estimate`, `ciberpath_agent::perception`, 2026-12-24) 399 of 400 succeed;
+//! the one failing (fault seed 2, gen-s1-046) is out of time on the way home, the pose 0.46 out.
 use std::process::Command;
 
 mod common;
