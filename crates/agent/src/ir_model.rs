@@ -65,6 +65,25 @@ pub struct Scene {
     pub uncertain_corners: Vec<[f64; 2]>,
 }
 
+/// The six poses `doubt` from `pose`, one coordinate at a time: `doubt.0` along x, then along
+/// y (each way), `doubt.1` of heading (each way). Where a reading must be read the same way for
+/// it to count, whatever the estimate's error within that doubt.
+pub fn poses_around(pose: Pose, (d, h): (f64, f64)) -> [Pose; 6] {
+    [
+        (d, 0.0, 0.0),
+        (-d, 0.0, 0.0),
+        (0.0, d, 0.0),
+        (0.0, -d, 0.0),
+        (0.0, 0.0, h),
+        (0.0, 0.0, -h),
+    ]
+    .map(|(dx, dy, dt)| Pose {
+        x: pose.x + dx,
+        y: pose.y + dy,
+        theta: pose.theta + dt,
+    })
+}
+
 /// A pose in the agent's frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {

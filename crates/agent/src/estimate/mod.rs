@@ -47,7 +47,7 @@ pub use gps::{GpsOffset, GPS_WINDOW};
 pub use lost::Hypotheses;
 
 use crate::control::Wheels;
-use crate::ir_model::{explains_near, predict, IrPrediction, Pose, Scene};
+use crate::ir_model::{explains_near, poses_around, predict, IrPrediction, Pose, Scene};
 use crate::map::{Cell, GridMap};
 use crate::perception::nearest_dir;
 use crate::scene::{scene, Unknowns};
@@ -333,21 +333,7 @@ fn trusted_sensors(
 /// unknown one; fused against the known one, a reading of it moved the estimate 0.09 at once
 /// (gen-s12-061 at seed 1, loops 0, then a wall read wrong at 0.14 of pose error).
 fn explained_near(scene: &Scene, pose: Pose, phi: f64) -> bool {
-    let (d, h) = FUSE_DOUBT;
-    let near = [
-        (d, 0.0, 0.0),
-        (-d, 0.0, 0.0),
-        (0.0, d, 0.0),
-        (0.0, -d, 0.0),
-        (0.0, 0.0, h),
-        (0.0, 0.0, -h),
-    ]
-    .map(|(dx, dy, dt)| Pose {
-        x: pose.x + dx,
-        y: pose.y + dy,
-        theta: pose.theta + dt,
-    });
-    explains_near(scene, pose, phi, &near)
+    explains_near(scene, pose, phi, &poses_around(pose, FUSE_DOUBT))
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 //! [`MIN_SEPARATION`] apart, a one-sided reading when they are nearer (but
 //! [`ONE_SIDED_SEPARATION`] apart), and the strong readings that count twice, each checked at
 //! the poses around the estimate it must hold at ([`POSE_DOUBT`], [`ONE_SIDED_DOUBT`]).
-use crate::ir_model::{reading_of, Pose, Scene, Sensor};
+use crate::ir_model::{poses_around, reading_of, Pose, Scene, Sensor};
 use crate::map::{Cell, Dir, GridMap, Wall, WallReading};
 use crate::scene::{
     owned_scene_within, region_walls, scene_within, wall_id, wall_scene, OwnedScene, Unknowns,
@@ -288,24 +288,10 @@ fn holds(
     phi: f64,
     z: f64,
     wall: Wall,
-    (d, h): (f64, f64),
+    doubt: (f64, f64),
     need_strong: bool,
 ) -> bool {
-    [
-        (d, 0.0, 0.0),
-        (-d, 0.0, 0.0),
-        (0.0, d, 0.0),
-        (0.0, -d, 0.0),
-        (0.0, 0.0, h),
-        (0.0, 0.0, -h),
-    ]
-    .into_iter()
-    .all(|(dx, dy, dt)| {
-        let moved = Pose {
-            x: pose.x + dx,
-            y: pose.y + dy,
-            theta: pose.theta + dt,
-        };
+    poses_around(pose, doubt).into_iter().all(|moved| {
         let sensor = Sensor::new(moved, phi);
         View::of(&sensor, scenes)
             .bounds(&sensor, id, own)
