@@ -535,30 +535,12 @@ mod tests {
             simulated(&scene(&truth, Cell::START, Unknowns::Absent, None), pose);
         let ir = [ir[0], ir[1], ir[2], ir[3]];
         let calm = Measures::default();
-        let learnt = perceive(
-            &GridMap::new(),
-            pose,
-            false,
-            &ANGLES,
-            &ir,
-            &calm,
-            Learning::StrongTwice,
-        );
-        assert_eq!(
-            learnt.walls,
-            classify(&GridMap::new(), pose, &ANGLES, &ir, true)
-        );
-        assert!(!learnt.walls.is_empty());
-        let known = perceive(
-            &GridMap::new(),
-            pose,
-            false,
-            &ANGLES,
-            &ir,
-            &calm,
-            Learning::Off,
-        );
-        assert!(known.walls.is_empty());
+        let perceived =
+            |learning| perceive(&GridMap::new(), pose, false, &ANGLES, &ir, &calm, learning).walls;
+        let learnt = perceived(Learning::StrongTwice);
+        assert_eq!(learnt, classify(&GridMap::new(), pose, &ANGLES, &ir, true));
+        assert!(!learnt.is_empty());
+        assert!(perceived(Learning::Off).is_empty());
     }
 
     #[test]
