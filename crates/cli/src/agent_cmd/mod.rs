@@ -51,10 +51,11 @@
 //! challenge 1 only; anything else is a usage error (exit code 2). With `--assignment rmi2122`,
 //! `-c` numbers the rmi-2122 challenges: 1 = C1, the control loop (learnt and lapped until the
 //! simulator ends the run, which is then the success; EndLed is never lit); 2 = C2, the mapping
-//! (the whole maze mapped with the GPS, back to the start, EndLed: the success); 3 = C3, the tour
-//! (every target found with the GPS, the shortest closed tour proven, back to the start, EndLed:
-//! the success); 4 = C4, C2's map and C3's tour without the GPS (the compass only); 5 is not
-//! played yet (exit code 2). The Reply's `NBeacons` tells C3 and C4 how many targets there are.
+//! (the whole maze mapped with the GPS, EndLed where the last wall is learnt: the success); 3 =
+//! C3, the tour (every target found with the GPS, the shortest closed tour proven, back to the
+//! start, EndLed: the success); 4 = C4, C2's map and C3's tour without the GPS (the compass
+//! only); 5 = C5, C4's mission without the compass either, the heading from the beacons. The
+//! Reply's `NBeacons` tells C3–C5 how many targets there are.
 use std::time::Duration;
 
 use ciberpath_agent::estimate::FilterParams;
