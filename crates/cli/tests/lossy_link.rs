@@ -7,15 +7,20 @@
 //! with `serve`'s generator (`--fault-seed`): fault seed 1 with noise seed 1 is the run of the
 //! real-time test in `challenge_c4.rs` when every answer is in time.
 //!
-//! Claimed and checked, on the official C4 lab over the fault seeds 1–12: the robot Finishes
+//! Claimed and checked, on the official C4 lab over the fault seeds 1–20: the robot Finishes
 //! (EndLed) on every one without a collision; on none does the lost-command hypothesis
 //! (`ciberpath_agent::estimate::lost`) collide more than the filter alone, which collides on
-//! fault seed 8 (12 collisions: a start lost twice, a command dropped and the next one late, puts
-//! the estimate 0.24 ahead in a corridor whose walls are still unknown; the hypothesis weighed
-//! until a wall ahead is mapped tells it). And on the fault seeds 13–60, drawn after the
-//! hypothesis was settled, without a collision either (counting every reading once and
-//! dropping the alternative after 6 cycles, as before 2026-12-24: 11 collisions in 6 of those
-//! 48 runs). Measured with strong readings counted twice
+//! fault seeds 18 and 20 (2 and 3 collisions). Until the IR fusion's pose test of 2026-12-24
+//! (`ciberpath_agent::estimate`) the filter alone collided on fault seed 8 (12 collisions: a
+//! start lost twice, a command dropped and the next one late, put the estimate 0.24 ahead in a
+//! corridor whose walls were still unknown; the hypothesis weighed until a wall ahead is mapped
+//! tells it); over fault seeds 1–140 it now collides on 18, 20, 69 and 109, the weighed filter
+//! on none of those. And on the fault seeds 21–60 (13–60 drawn after the hypothesis was
+//! settled), without a collision either (counting every reading once and dropping the
+//! alternative after 6 cycles, as before 2026-12-24: 11 collisions in 6 of the 48 runs of
+//! 13–60). The pose test applies while no alternative is weighed: applied throughout, it left
+//! the readings of a wall just mapped unfused on fault seed 45, and the alternative that had
+//! kept the lost brake went untold (3 collisions). Measured with strong readings counted twice
 //! (`ciberpath_agent::perception::Learning::StrongTwice`, without the GPS too). Without faults
 //! the same run ends within [`C4_CYCLES`]. The real-time test over UDP is in `challenge_c4.rs`.
 //! Fault seed 4 collided once (cycle 256, with the filter alone too) until the decision stage
@@ -82,10 +87,10 @@ fn over_a_lossy_link(challenge: Challenge, fault_seed: u64, weighed: bool) -> Ou
 }
 
 #[test]
-fn c4_over_a_lossy_link_finishes_on_twelve_fault_seeds_without_a_collision() {
+fn c4_over_a_lossy_link_finishes_on_twenty_fault_seeds_without_a_collision() {
     let mut failed = Vec::new();
     let mut mended = Vec::new();
-    for fault_seed in 1..=12 {
+    for fault_seed in 1..=20 {
         let weighed = over_a_lossy_link(Challenge::C4, fault_seed, true);
         let alone = over_a_lossy_link(Challenge::C4, fault_seed, false);
         println!("C4 fault seed {fault_seed}: {weighed:?}, the filter alone {alone:?}");
@@ -99,13 +104,13 @@ fn c4_over_a_lossy_link_finishes_on_twelve_fault_seeds_without_a_collision() {
     assert!(failed.is_empty(), "{failed:?}");
     assert!(
         !mended.is_empty(),
-        "the filter alone collides on fault seed 8: {mended:?}"
+        "the filter alone collides on fault seeds 18 and 20: {mended:?}"
     );
 }
 
 #[test]
-fn c4_over_a_lossy_link_finishes_on_forty_eight_more_fault_seeds_without_a_collision() {
-    let failed: Vec<(u64, Outcome)> = (13..=60)
+fn c4_over_a_lossy_link_finishes_on_forty_more_fault_seeds_without_a_collision() {
+    let failed: Vec<(u64, Outcome)> = (21..=60)
         .map(|fault_seed| {
             (
                 fault_seed,

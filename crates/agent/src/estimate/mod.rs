@@ -22,8 +22,8 @@
 //!   3. **GPS** update with the reading minus its learnt offset, when the GPS is used;
 //!   4. **IR** updates, except on a collision cycle: each reading the believed walls around the
 //!      robot's cell explain ([`crate::scene`] with unknown walls uncertain) and that is near
-//!      enough to be informative; with a compass, only where they explain it at every pose
-//!      [`FUSE_DOUBT`] from the estimate too (the main filter's, for every hypothesis alike).
+//!      enough to be informative; with a compass and no lost-command alternative weighed, only
+//!      where they explain it at every pose [`FUSE_DOUBT`] from the estimate too.
 //!      **Without a compass** (Measures with no `Compass`, as in the rmi-2122 C1 and C5) the
 //!      heading has no other source than these walls, so a reading the
 //!      certain walls cannot explain only because a Closed wall may be the border or an inner
@@ -170,7 +170,7 @@ impl Estimator {
         let bounds = measures.compass.is_none();
         let angles = &self.ir_angles_rad;
         let mut scenes = CellScenes::new(map, bounds);
-        let trusted = if bounds {
+        let trusted = if bounds || hypotheses.weighing() {
             [true; 4]
         } else {
             trusted_sensors(hypotheses.main(), &mut scenes, angles)
@@ -308,11 +308,14 @@ pub const FUSE_DOUBT: (f64, f64) = (0.05, 0.05);
 /// main filter's ([`explained_near`]). Only with a compass: without one the walls are all the
 /// heading has, and the official C5 lab over 30 lossy links (`bench --challenge c5 --seeds 30
 /// --drop-actions 0.05 --late-actions 0.05`) succeeded 20 times with the rule, 26 without.
-/// Decided once for every hypothesis ([`lost`]): their scores count the readings they fuse, so
-/// a hypothesis that left one out where another fused it would gain by it (the generated C4 lab
-/// gen-c4-s1-039 at seed 1, with the test made by each hypothesis at its own pose: an
-/// alternative 0.2 off left out readings the main filter fused, took over, and put the estimate
-/// out by 0.17).
+/// Only while no lost-command alternative is weighed ([`lost`]): their scores count the
+/// readings they fuse, so a hypothesis that left one out where another fused it would gain by
+/// it (the generated C4 lab gen-c4-s1-039 at seed 1, with the test made by each hypothesis at
+/// its own pose: an alternative 0.2 off left out readings the main filter fused, took over, and
+/// put the estimate out by 0.17), and with the test made at the main filter's pose for all of
+/// them, the readings of a wall just mapped went unfused by all, so that the alternative that
+/// had kept a lost brake command went untold (the official C4 lab over a lossy link, fault seed
+/// 45: 3 collisions).
 fn trusted_sensors(
     main: &PoseFilter,
     scenes: &mut CellScenes,
