@@ -215,22 +215,13 @@ fn nearest(pose: Pose, phi: f64, faces: &[Face], corners: &[[f64; 2]]) -> Option
             }
         }
     };
-    let axis = psi.sin_cos();
-    // Every ray hit lies ahead of the sensor along its axis (the rays are within ±30° of it): a
-    // face wholly behind is hit by none (as in `Sensor::face`).
-    let ahead = |x: f64, y: f64| (x - p[0]) * axis.1 + (y - p[1]) * axis.0 > 0.0;
     for alpha in [psi, psi + FRAC_PI_6, psi - FRAC_PI_6] {
         let direction = alpha.sin_cos();
         for face in faces {
-            let ((ax, ay), (bx, by)) = match *face {
-                Face::Vertical { x, y0, y1 } => ((x, y0), (x, y1)),
-                Face::Horizontal { y, x0, x1 } => ((x0, y), (x1, y)),
-            };
-            if ahead(ax, ay) || ahead(bx, by) {
-                consider(ray_hit(p, dp, direction, face));
-            }
+            consider(ray_hit(p, dp, direction, face));
         }
     }
+    let axis = psi.sin_cos();
     for q in corners {
         consider(corner_hit(p, dp, axis, *q));
     }
@@ -316,7 +307,7 @@ impl Sensor {
                 best = Some((d, ray, i));
             }
         }
-        let mut nearest = best.map(|(d, _, i)| (d, Element::Face(i)));
+        let mut nearest = best.map(|(d, ray, face)| (d, Element::Face { face, ray }));
         for (i, q) in scene.corners.iter().enumerate() {
             if let Some(d) = self.corner(*q) {
                 if nearest.is_none_or(|(b, _)| d < b) {
@@ -355,9 +346,12 @@ pub fn predict(scene: &Scene, pose: Pose, phi: f64) -> Option<IrPrediction> {
         return None;
     }
     match element {
-        Element::Face(i) => (sensor.rays.iter())
-            .filter_map(|ray| ray_hit(sensor.origin, sensor.dp_dtheta, *ray, &scene.faces[i]))
-            .find(|hit| hit.d == d),
+        Element::Face { face, ray } => ray_hit(
+            sensor.origin,
+            sensor.dp_dtheta,
+            sensor.rays[ray],
+            &scene.faces[face],
+        ),
         Element::Corner(i) => corner_hit(
             sensor.origin,
             sensor.dp_dtheta,
@@ -388,7 +382,7 @@ pub fn explains_near(scene: &Scene, pose: Pose, phi: f64, near: &[Pose]) -> bool
     near.iter().all(|&moved| {
         let sensor = Sensor::new(moved, phi);
         let bound = element.and_then(|element| match element {
-            Element::Face(i) => sensor.face(&scene.faces[i]),
+            Element::Face { face, .. } => sensor.face(&scene.faces[face]),
             Element::Corner(i) => sensor.corner(scene.corners[i]),
         });
         bound.is_some_and(|d| sensor.no_uncertain_within(scene, d + UNCERTAIN_MARGIN))
@@ -396,10 +390,11 @@ pub fn explains_near(scene: &Scene, pose: Pose, phi: f64, near: &[Pose]) -> bool
     })
 }
 
-/// An exact element of a [`Scene`], by index.
+/// An exact element of a [`Scene`], by index: a face with the ray (of [`Sensor`]'s three) that
+/// hits it nearest, or a corner.
 #[derive(Debug, Clone, Copy)]
 enum Element {
-    Face(usize),
+    Face { face: usize, ray: usize },
     Corner(usize),
 }
 
@@ -459,13 +454,7 @@ mod tests {
                         assert_eq!(bits(fast), bits(reference), "{pose:?} {phi}");
                         compared += usize::from(fast.is_some());
                         assert_eq!(explains(&believed, pose, phi), fast.is_some());
-                        let near = [(0.05, 0.0, 0.0), (0.0, -0.05, 0.0), (0.0, 0.0, 0.05)].map(
-                            |(dx, dy, dt)| Pose {
-                                x: pose.x + dx,
-                                y: pose.y + dy,
-                                theta: pose.theta + dt,
-                            },
-                        );
+                        let near = poses_around(pose, (0.05, 0.05));
                         assert_eq!(
                             explains_near(&believed, pose, phi, &near),
                             near.iter()

@@ -501,29 +501,24 @@ mod tests {
             ground: Some(0),
             ..Measures::default()
         };
-        let s = perceive(
-            &map,
-            at(-2.1, 4.2, 1.6),
-            false,
-            &ANGLES,
-            &[None; 4],
-            &on_target,
-            Learning::StrongTwice,
-        );
+        let sighting = |pose: Pose, measures: &Measures| {
+            perceive(
+                &map,
+                pose,
+                false,
+                &ANGLES,
+                &[None; 4],
+                measures,
+                Learning::StrongTwice,
+            )
+        };
+        let s = sighting(at(-2.1, 4.2, 1.6), &on_target);
         assert_eq!((s.centred, s.on_target), (Some(Cell::new(2, -1)), true));
         let off_target = Measures {
             ground: Some(-1),
             ..Measures::default()
         };
-        let s = perceive(
-            &map,
-            at(-1.2, 4.2, 1.6),
-            false,
-            &ANGLES,
-            &[None; 4],
-            &off_target,
-            Learning::StrongTwice,
-        );
+        let s = sighting(at(-1.2, 4.2, 1.6), &off_target);
         assert_eq!((s.centred, s.on_target), (None, false), "off centre");
     }
 
