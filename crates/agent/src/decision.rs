@@ -582,40 +582,31 @@ mod tests {
             })
         );
         // Before the centre, a collision the estimate does not explain: back away along the
-        // heading, not on into it.
-        let early = MapUpdate {
+        // heading, not on into it; backing West into something, facing East: away from it is
+        // forward, still facing East.
+        let short_of_centre = |bump: Bump| MapUpdate {
             bump: Some(Bump {
                 pushing_ahead: false,
                 ..bump
             }),
             ..MapUpdate::default()
         };
-        let Some(Intent::Retreat { target, facing }) = decider.react(&early, pose(5.2, 0.1, 0.0))
-        else {
-            panic!("a retreat");
-        };
-        assert_eq!(facing, Dir::East);
-        assert!((target[0] - (5.2 - RETREAT)).abs() < 1e-12 && (target[1] - 0.1).abs() < 1e-12);
-        // Backing West into something, facing East: away from it is forward, still facing East;
-        // past the centre that way, back to the centre, facing East.
         let backed = Bump {
             ahead: Dir::West,
             backing: true,
             ..bump
         };
-        let behind = MapUpdate {
-            bump: Some(Bump {
-                pushing_ahead: false,
-                ..backed
-            }),
-            ..MapUpdate::default()
-        };
-        let Some(Intent::Retreat { target, facing }) = decider.react(&behind, pose(5.8, 0.1, 0.0))
-        else {
-            panic!("a retreat");
-        };
-        assert_eq!(facing, Dir::East);
-        assert!((target[0] - (5.8 + RETREAT)).abs() < 1e-12 && (target[1] - 0.1).abs() < 1e-12);
+        for (bumped, x, away) in [(bump, 5.2, 5.2 - RETREAT), (backed, 5.8, 5.8 + RETREAT)] {
+            let update = short_of_centre(bumped);
+            let Some(Intent::Retreat { target, facing }) =
+                decider.react(&update, pose(x, 0.1, 0.0))
+            else {
+                panic!("a retreat from {bumped:?}");
+            };
+            assert_eq!(facing, Dir::East);
+            assert!((target[0] - away).abs() < 1e-12 && (target[1] - 0.1).abs() < 1e-12);
+        }
+        // Past the centre the way it was backing: back to the centre, facing East.
         let past = MapUpdate {
             bump: Some(backed),
             ..MapUpdate::default()
