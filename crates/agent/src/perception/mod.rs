@@ -27,7 +27,7 @@
 use ciberpath_proto::Measures;
 
 use crate::estimate::wrap;
-use crate::ir_model::{ideal_reading, poses_around, Pose};
+use crate::ir_model::{predict, reading_of, Pose, Scene};
 use crate::map::{Bump, Cell, Dir, GridMap, Sighting, Wall, WallReading};
 use crate::scene::{scene_within, Unknowns};
 
@@ -175,13 +175,13 @@ pub fn classify(
 
 /// The known sides of the robot's cell, read again while it is near the cell's centre (each
 /// reading is evidence of its own, [`GridMap::read`]): the hypotheses built with the side
-/// overridden, the cells one around for the rest, each bound doubted by how far it moves at the
-/// poses [`POSE_DOUBT`] around the estimate (`decide_doubted`). A side beside or ahead of the
-/// robot is near its sensor, where the reading with the wall there changes steeply with the
-/// pose: the bare midpoint at the estimate read the maze's border Open from an estimate 0.085
-/// too near it, and a wall 0.2 ahead Open from one 0.13 too near, which the robot then drove
-/// into (generated mazes with loops 0.6: 3 runs of 1000 with a collision or a wrong wall, none
-/// with the doubt).
+/// overridden, the cells one around for the rest, each bound doubted by how far [`POSE_DOUBT`]
+/// of pose along one axis, or of heading, moves it (its gradient's largest component times the
+/// doubt; `decide_doubted`). A side beside or ahead of the robot is near its sensor, where the
+/// reading with the wall there changes steeply with the pose: the bare midpoint at the estimate
+/// read the maze's border Open from an estimate 0.085 too near it, and a wall 0.2 ahead Open
+/// from one 0.13 too near, which the robot then drove into (generated mazes with loops 0.6: 3
+/// runs of 1000 with a collision or a wrong wall, none with the doubt).
 fn reread_sides(
     map: &GridMap,
     pose: Pose,
@@ -215,20 +215,22 @@ fn reread_sides(
             Unknowns::Present,
             Some((cell, dir, Wall::Open)),
         );
-        // Nothing within the absent scene: whatever lies beyond is at least two cells away.
-        let r_open = |at: Pose| ideal_reading(&absent, at, *phi).unwrap_or(FAR_READING);
-        let Some(r_closed) = ideal_reading(&present, pose, *phi) else {
+        // Each bound with how far POSE_DOUBT of pose moves it, along one axis or the heading
+        // (the reading's gradient: decide_doubted).
+        let bound = |scene: &Scene| {
+            predict(scene, pose, *phi).map(|hit| {
+                let spread = hit
+                    .reading_grad()
+                    .iter()
+                    .fold(0.0_f64, |m, g| m.max(g.abs()));
+                (reading_of(hit.d), POSE_DOUBT * spread)
+            })
+        };
+        let Some(closed) = bound(&present) else {
             continue;
         };
-        // How far the pose's doubt moves each bound (decide_doubted).
-        let (r_open_here, mut spread_closed, mut spread_open) = (r_open(pose), 0.0_f64, 0.0_f64);
-        for at in poses_around(pose, (POSE_DOUBT, POSE_DOUBT)) {
-            if let Some(r) = ideal_reading(&present, at, *phi) {
-                spread_closed = spread_closed.max((r - r_closed).abs());
-            }
-            spread_open = spread_open.max((r_open(at) - r_open_here).abs());
-        }
-        let (closed, open) = ((r_closed, spread_closed), (r_open_here, spread_open));
+        // Nothing within the absent scene: whatever lies beyond is at least two cells away.
+        let open = bound(&absent).unwrap_or((FAR_READING, 0.0));
         if let Some(wall) = decide_doubted(z, closed, open) {
             out.push(WallReading { cell, dir, wall });
         }
@@ -239,7 +241,7 @@ fn reread_sides(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ir_model::Scene;
+    use crate::ir_model::ideal_reading;
     use crate::scene::scene;
 
     const ANGLES: [f64; 4] = crate::ir_model::DEFAULT_ANGLES;
