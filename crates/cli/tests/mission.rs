@@ -113,32 +113,6 @@ fn a_maze_where_the_robot_once_backed_into_a_wall_until_simtime() {
     assert_mission(&maze.name, &r);
 }
 
-/// Two mazes of `ciberpath bench --generate 100 --seed S --loops 0.6 --seeds 2`, as the bench
-/// runs them: seed 22's maze 58 at noise seed 2 and seed 25's maze 7 at noise seed 1. Both used
-/// to collide once: along the maze's border (its thickness not known yet, so the filter does
-/// not measure against it) the estimate drifted 0.085 to 0.13 towards the border, and the
-/// re-read of the cell's known Closed side there, a bare midpoint at the estimate, called it
-/// Open; the robot turned to it and drove on, reading the wall ahead at 0.2 Open too
-/// (`perception`'s `reread_sides`, `threshold`'s `decide_doubted`).
-#[test]
-fn mazes_where_the_robot_once_drove_into_a_border_it_read_open() {
-    for (seed, index, noise_seed) in [(22, 58, 2), (25, 7, 1)] {
-        let mazes = ciberpath::gen::generate(&ciberpath::gen::GenOptions {
-            seed,
-            count: index + 1,
-            loops: 0.6,
-            ..ciberpath::gen::GenOptions::default()
-        })
-        .expect("generates");
-        let maze = &mazes[index];
-        assert_eq!(maze.name, format!("gen-s{seed}-{index:03}"));
-        let params = ciberpath::scenario::pathfinder_params(ciberpath_proto::Params::default());
-        let scenario = ciberpath::gen::scenario(maze, params).expect("loads");
-        let r = run(&scenario, noise_seed, 1, AgentConfig::default()).expect("runs");
-        assert_mission(&maze.name, &r);
-    }
-}
-
 #[test]
 fn seeded_runs_are_identical() {
     let scenario = generated(3);

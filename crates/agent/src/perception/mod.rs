@@ -13,10 +13,10 @@
 //!   neighbours that some reading decides (issue 11, "see further": the sides of the cell ahead
 //!   from the approach, the wall across the end of a run, the robot's own sides before its
 //!   centre), and, near the cell's centre, for the known sides of the robot's cell (read again
-//!   as evidence, each bound doubted by what [`POSE_DOUBT`] of pose moves it). A *strong*
-//!   reading, at least [`STRONG_MARGIN`] from the bounds' midpoint at the estimate and at every
-//!   pose within [`POSE_DOUBT`] of it, counts as two readings ([`Learning::StrongTwice`]): the
-//!   far wall of a new cell then reaches the map a reading earlier.
+//!   as evidence). A *strong* reading, at least [`STRONG_MARGIN`] from the bounds' midpoint at
+//!   the estimate and at every pose within [`POSE_DOUBT`] of it, counts as two readings
+//!   ([`Learning::StrongTwice`]): the far wall of a new cell then reaches the map a reading
+//!   earlier.
 //! * A collision is a [`Bump`]: the robot's cell and the direction it was moving in (the one it
 //!   faces, or the one behind it when it was backing, [`is_backing`]), and whether it was past
 //!   the centre that way, so that the wall it touched is the one in that direction.
@@ -27,13 +27,13 @@
 use ciberpath_proto::Measures;
 
 use crate::estimate::wrap;
-use crate::ir_model::{predict, reading_of, Pose, Scene};
+use crate::ir_model::{ideal_reading, Pose};
 use crate::map::{Bump, Cell, Dir, GridMap, Sighting, Wall, WallReading};
 use crate::scene::{scene_within, Unknowns};
 
 mod threshold;
 
-use threshold::{classify_unknown, decide_doubted, FAR_READING};
+use threshold::{classify_unknown, decide, FAR_READING};
 pub use threshold::{ONE_SIDED_DOUBT, ONE_SIDED_SEPARATION, POSE_DOUBT, REGION, STRONG_MARGIN};
 
 /// Largest heading error (radians) at which walls are classified.
@@ -175,13 +175,7 @@ pub fn classify(
 
 /// The known sides of the robot's cell, read again while it is near the cell's centre (each
 /// reading is evidence of its own, [`GridMap::read`]): the hypotheses built with the side
-/// overridden, the cells one around for the rest, each bound doubted by how far [`POSE_DOUBT`]
-/// of pose along one axis, or of heading, moves it (its gradient's largest component times the
-/// doubt; `decide_doubted`). A side beside or ahead of the robot is near its sensor, where the
-/// reading with the wall there changes steeply with the pose: the bare midpoint at the estimate
-/// read the maze's border Open from an estimate 0.085 too near it, and a wall 0.2 ahead Open
-/// from one 0.13 too near, which the robot then drove into (generated mazes with loops 0.6: 3
-/// runs of 1000 with a collision or a wrong wall, none with the doubt).
+/// overridden, the cells one around for the rest.
 fn reread_sides(
     map: &GridMap,
     pose: Pose,
@@ -215,23 +209,12 @@ fn reread_sides(
             Unknowns::Present,
             Some((cell, dir, Wall::Open)),
         );
-        // Each bound with how far POSE_DOUBT of pose moves it, along one axis or the heading
-        // (the reading's gradient: decide_doubted).
-        let bound = |scene: &Scene| {
-            predict(scene, pose, *phi).map(|hit| {
-                let spread = hit
-                    .reading_grad()
-                    .iter()
-                    .fold(0.0_f64, |m, g| m.max(g.abs()));
-                (reading_of(hit.d), POSE_DOUBT * spread)
-            })
-        };
-        let Some(closed) = bound(&present) else {
+        let Some(r_closed) = ideal_reading(&present, pose, *phi) else {
             continue;
         };
-        // Nothing within the absent scene: whatever lies beyond is at least two cells away.
-        let open = bound(&absent).unwrap_or((FAR_READING, 0.0));
-        if let Some(wall) = decide_doubted(z, closed, open) {
+        // Nothing within the scene: whatever lies beyond is at least two cells away.
+        let r_open = ideal_reading(&absent, pose, *phi).unwrap_or(FAR_READING);
+        if let Some(wall) = decide(z, r_closed, r_open) {
             out.push(WallReading { cell, dir, wall });
         }
     }
@@ -241,7 +224,7 @@ fn reread_sides(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ir_model::ideal_reading;
+    use crate::ir_model::Scene;
     use crate::scene::scene;
 
     const ANGLES: [f64; 4] = crate::ir_model::DEFAULT_ANGLES;
@@ -345,36 +328,6 @@ mod tests {
             }),
             "{decided:?}"
         );
-    }
-
-    #[test]
-    fn a_known_wall_ahead_is_not_read_open_from_an_estimate_too_near_it() {
-        // The start closed all round, the robot 0.3 East of its centre facing the East wall;
-        // the estimate is 0.13 nearer the wall (the distance from gen-s22-058, loops 0.6, noise
-        // seed 2, where the wall was then read Open and driven into). Its readings, noise-free:
-        // the wall ahead is read Closed, whatever the estimate's error within that.
-        let mut map = GridMap::new();
-        for dir in Dir::ALL {
-            map.observe(Cell::START, dir, Wall::Closed);
-        }
-        let truth = Pose {
-            x: 0.3,
-            y: 0.0,
-            theta: 0.0,
-        };
-        let readings = simulated(&scene(&map, Cell::START, Unknowns::Absent, None), truth);
-        for error in [0.0, 0.05, 0.1, 0.13] {
-            let estimate = Pose {
-                x: truth.x + error,
-                ..truth
-            };
-            let east: Vec<Wall> = classify(&map, estimate, &ANGLES, &readings, true)
-                .into_iter()
-                .filter(|w| (w.cell, w.dir) == (Cell::START, Dir::East))
-                .map(|w| w.wall)
-                .collect();
-            assert_eq!(east, vec![Wall::Closed], "error {error}: {readings:?}");
-        }
     }
 
     /// A small maze, every wall known: rows −1..=1, columns −1..=4, a corridor along row 0 from

@@ -83,48 +83,6 @@ fn decide_unknown(z: f64, r_closed: f64, r_open: f64) -> Option<Wall> {
     }
 }
 
-/// [`decide_unknown`] for a reading whose hypotheses are themselves uncertain: `spread_closed`
-/// and `spread_open` are how far the pose's doubt can move the readings `r_closed` and `r_open`
-/// (on the 1/d scale), beside the noise's σ (a sixth of [`MIN_SEPARATION`]). A hypothesis is
-/// ruled out by a reading 3 of its σ away (`√(σ² + spread²)`; with no spread, half
-/// [`MIN_SEPARATION`] as in the one-sided rule); the reading decides the wall when it rules out
-/// exactly one, and by the threshold that is as many of each one's σ from both when it rules
-/// out both (the midpoint, with no spread). The bounds must be [`ONE_SIDED_SEPARATION`] apart.
-/// With no spread it decides as [`decide_unknown`] does.
-///
-/// Near a wall the reading with the wall there changes steeply with the pose (1/d, d small),
-/// so a midpoint at the estimate alone can call a wall right beside the robot absent when the
-/// estimate is a little too near it: a reading of 1.3 against 1.8 with the wall and 1.0
-/// without, the estimate 0.085 too near the wall (the +60° sensor beside the maze's border),
-/// or 4.8 against 12.4 and 0.6 straight ahead, 0.13 too near (`perception::reread_sides`).
-pub(super) fn decide_doubted(
-    z: f64,
-    (r_closed, spread_closed): (f64, f64),
-    (r_open, spread_open): (f64, f64),
-) -> Option<Wall> {
-    if r_closed - r_open < ONE_SIDED_SEPARATION {
-        return None;
-    }
-    let sigma = MIN_SEPARATION / 6.0;
-    let margin = |spread: f64| MIN_SEPARATION / 2.0 * (1.0 + (spread / sigma).powi(2)).sqrt();
-    let (m_closed, m_open) = (margin(spread_closed), margin(spread_open));
-    let closed_ruled_out = r_closed - z >= m_closed;
-    let open_ruled_out = z - r_open >= m_open;
-    match (closed_ruled_out, open_ruled_out) {
-        (true, false) => Some(Wall::Open),
-        (false, true) => Some(Wall::Closed),
-        (true, true) => {
-            let threshold = (r_closed * m_open + r_open * m_closed) / (m_open + m_closed);
-            Some(if z > threshold {
-                Wall::Closed
-            } else {
-                Wall::Open
-            })
-        }
-        (false, false) => None,
-    }
-}
-
 /// The nearest exact element of `scene` seen by `sensor` and the nearest one of another wall:
 /// `((d, owner), d_other)`, infinite distances when there is none.
 fn nearest_two(sensor: &Sensor, owned: &OwnedScene) -> ((f64, Option<WallId>), f64) {
@@ -384,52 +342,8 @@ mod tests {
         for z in [0.0, 1.0, 1.05, 3.0] {
             assert_eq!(decide_unknown(z, 1.1, 1.0), None);
         }
-        // The midpoint rule alone needs the bounds MIN_SEPARATION apart.
+        // The midpoint rule of the known sides is unchanged.
         assert_eq!(decide(2.5, r_closed, r_open), None);
-    }
-
-    #[test]
-    fn with_no_spread_a_doubted_reading_decides_as_an_unknown_walls() {
-        for r_open in [0.2, 0.6, 1.0, 1.32] {
-            for r_closed in [1.1, 1.5, 1.77, 1.8, 2.5, 12.45] {
-                for tenth in 0..=130 {
-                    let z = f64::from(tenth) / 10.0;
-                    assert_eq!(
-                        decide_doubted(z, (r_closed, 0.0), (r_open, 0.0)),
-                        decide_unknown(z, r_closed, r_open),
-                        "z {z}, bounds {r_closed} {r_open}"
-                    );
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn a_reading_beside_a_wall_is_doubted_by_what_the_pose_moves_it() {
-        // Recorded (gen-s25-007, loops 0.6, noise seed 1): the +60° sensor beside the maze's
-        // border read 1.3 where the estimate, 0.085 too near the wall, predicted 1.8 with it
-        // and 1.0 without. The midpoint (1.4) called it Open; 0.05 of pose moves the
-        // reading with the wall by about 0.17: then neither hypothesis is ruled out.
-        assert_eq!(decide_unknown(1.3, 1.8, 1.0), Some(Wall::Open));
-        assert_eq!(decide_doubted(1.3, (1.8, 0.17), (1.0, 0.05)), None);
-        // A reading far below the wall's, by 3 of its σ, still rules it out; one at it decides.
-        assert_eq!(
-            decide_doubted(1.1, (1.8, 0.17), (1.0, 0.05)),
-            Some(Wall::Open)
-        );
-        assert_eq!(
-            decide_doubted(1.8, (1.8, 0.17), (1.0, 0.05)),
-            Some(Wall::Closed)
-        );
-        // Recorded (gen-s22-058, loops 0.6, noise seed 2): straight ahead 4.8 where the
-        // estimate, 0.13 too near, predicted 12.45 with the wall and 0.6 without: the midpoint
-        // (6.5) called it Open and the robot drove on into the wall. The pose's doubt moves
-        // the reading with the wall by several units there, not the one without: Closed.
-        assert_eq!(decide_unknown(4.8, 12.45, 0.6), Some(Wall::Open));
-        assert_eq!(
-            decide_doubted(4.8, (12.45, 6.0), (0.6, 0.01)),
-            Some(Wall::Closed)
-        );
     }
 
     #[test]
