@@ -256,6 +256,12 @@ impl Sensor {
 
     /// The distance at which the sensor sees `face` (the nearest of its three rays' hits).
     pub(crate) fn face(&self, face: &Face) -> Option<f64> {
+        self.face_ray(face).map(|(d, _)| d)
+    }
+
+    /// [`Sensor::face`] and the first of the three rays (ψ, ψ + π/6, ψ − π/6) that hits at
+    /// that distance.
+    fn face_ray(&self, face: &Face) -> Option<(f64, usize)> {
         // Every ray hit lies ahead of the sensor along its axis (the rays are within ±30° of
         // it): a face wholly behind cannot be hit.
         let ((ax, ay), (bx, by)) = match *face {
@@ -268,11 +274,15 @@ impl Sensor {
         if !ahead(ax, ay) && !ahead(bx, by) {
             return None;
         }
-        self.rays
-            .iter()
-            .filter_map(|ray| ray_hit(self.origin, self.dp_dtheta, *ray, face))
-            .map(|hit| hit.d)
-            .reduce(f64::min)
+        let mut nearest: Option<(f64, usize)> = None;
+        for (i, ray) in self.rays.iter().enumerate() {
+            if let Some(hit) = ray_hit(self.origin, self.dp_dtheta, *ray, face) {
+                if nearest.is_none_or(|(d, _)| hit.d < d) {
+                    nearest = Some((hit.d, i));
+                }
+            }
+        }
+        nearest
     }
 
     /// The distance at which the sensor sees corner `q` (inside its cone).
@@ -294,15 +304,12 @@ impl Sensor {
         // (d, ray, face) of the faces' least, lexicographically.
         let mut best: Option<(f64, usize, usize)> = None;
         for (i, face) in scene.faces.iter().enumerate() {
-            let Some(d) = self.face(face) else { continue };
+            let Some((d, ray)) = self.face_ray(face) else {
+                continue;
+            };
             if best.is_some_and(|(b, _, _)| d > b) {
                 continue;
             }
-            let ray = (self.rays.iter())
-                .position(|ray| {
-                    ray_hit(self.origin, self.dp_dtheta, *ray, face).is_some_and(|h| h.d == d)
-                })
-                .unwrap_or(0);
             if best.is_none_or(|(b, r, _)| d < b || ray < r) {
                 best = Some((d, ray, i));
             }
