@@ -67,6 +67,9 @@ fn on_a_terminal_the_agent_shows_its_progress_then_a_final_line() {
         "ciberpath agent: cycle ",
         // serve's default SimTime is the original's 1800.
         " of 1800, exploring, looking for the token, ",
+        // The first cycle of each state is drawn, however fast the run: on the built-in maze the
+        // token is found at cycle 1400 and the way home proven three cycles later, at the token.
+        ", token found, exploring to prove the shortest way home, ",
         ", returning home along the proven path, ",
         " cells known (",
     ] {

@@ -112,7 +112,7 @@ pub fn run(options: &AgentOptions) -> Result<AgentSummary, CliError> {
     }
     config.targets = params.n_beacons as usize;
     let mut agent = Agent::new(config);
-    let progress = Progress::on_terminal(params.params.sim_time);
+    let mut progress = Progress::on_terminal(params.params.sim_time);
 
     let mut received = 0u64;
     let mut skipped = 0u64;

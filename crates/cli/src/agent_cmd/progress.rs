@@ -1,6 +1,8 @@
 //! The agent's progress for a person watching a terminal: one line on stderr, updated in place,
 //! with the cycle, the mission state in words and how much of the maze is known; cleared before
-//! the final line. When stderr is not a terminal (a log file, a pipe, a test) nothing is drawn.
+//! the final line. The line is redrawn at most 20 times a second, but the first cycle of each new
+//! mission state is always drawn, so a short run still shows every state it went through. When
+//! stderr is not a terminal (a log file, a pipe, a test) nothing is drawn.
 use std::io::IsTerminal;
 
 use ciberpath_agent::map::GridMap;
@@ -12,6 +14,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 pub(super) struct Progress {
     bar: Option<ProgressBar>,
     sim_time: u32,
+    /// The state last shown, to draw a change at once.
+    shown: Option<State>,
 }
 
 impl Progress {
@@ -24,14 +28,22 @@ impl Progress {
             }
             bar
         });
-        Progress { bar, sim_time }
+        Progress {
+            bar,
+            sim_time,
+            shown: None,
+        }
     }
 
     /// Shows the state after the Measures of cycle `time`.
-    pub(super) fn update(&self, time: u32, state: State, map: &GridMap) {
+    pub(super) fn update(&mut self, time: u32, state: State, map: &GridMap) {
         if let Some(bar) = &self.bar {
             bar.set_message(progress_text(time, self.sim_time, state, map));
-            bar.tick();
+            if self.shown.replace(state) == Some(state) {
+                bar.tick();
+            } else {
+                bar.force_draw();
+            }
         }
     }
 
