@@ -18,7 +18,9 @@
 //!   majority decides; a look that reads no contradiction lets the mission go on); while a side
 //!   of the robot's cell is Unknown, turn to look at it (the front sensor tells a wall from a
 //!   passage best), at most [`LOOKS_PER_SIDE`] times per side, a side that stays unknown being
-//!   left to the mission; else the mission's decision. At the start, before the Pathfinder
+//!   left to the mission; else the mission's decision (when it doubts a wall of the robot's cell,
+//!   [`Decision::doubt`], the robot stops on the centre facing that wall, where the side is read
+//!   again each cycle, and asks again). At the start, before the Pathfinder
 //!   mission's first decision, the robot first holds still while its readings are still
 //!   deciding the start cell's sides (a tally changed since the last cycle), for at most
 //!   [`START_SETTLE_CYCLES`]: standing still, the sides reach the map in a few cycles (the
@@ -292,7 +294,12 @@ impl Decider {
             (None, Some(planning)) => planning.decide(map, robot, heading),
             (None, None) => self.mission.decide(map, robot, heading, token_seen),
         };
-        Some(self.take(decision, time))
+        let doubt = decision.doubt.filter(|&(cell, _)| cell == robot);
+        let intent = self.take(decision, time);
+        Some(match doubt {
+            Some((cell, side)) => Intent::Centre { cell, facing: side },
+            None => intent,
+        })
     }
 
     /// Whether the robot holds still in `robot`, its start cell, for the readings to decide its
@@ -854,6 +861,44 @@ mod tests {
             assert_eq!(decider.next(&map, at_token, time), follow(&[(0, 2)]));
         }
         assert_eq!(decider.next(&map, at_token, 31 + VISIT_HOLD_CYCLES), home);
+    }
+
+    #[test]
+    fn a_wall_the_mission_doubts_is_faced_from_the_centre_of_its_cell() {
+        // The token's West wall mapped Closed: no way home on the map.
+        let mut map = corridor(0..=2);
+        let token = Cell::new(0, 2);
+        map.set_token(token);
+        let walled = WallReading {
+            cell: token,
+            dir: Dir::West,
+            wall: Wall::Closed,
+        };
+        map.read(walled, 3);
+        let mut decider = Decider::new(MissionOptions::default());
+        let near_token = pose(4.3, 0.2, 1.5);
+        assert_eq!(decider.next(&map, near_token, 30), follow(&[(0, 2)]));
+        decider.report(VISITING, true);
+        let look = Some(Intent::Centre {
+            cell: token,
+            facing: Dir::West,
+        });
+        assert_eq!(decider.next(&map, near_token, 31), look);
+        assert_eq!(decider.mission().state(), State::ReturningHome);
+        assert!(decider.leds().returning);
+        // Still Closed: again; read Open by a majority: home.
+        assert_eq!(decider.next(&map, pose(4.0, 0.0, 3.1), 40), look);
+        map.read(
+            WallReading {
+                wall: Wall::Open,
+                ..walled
+            },
+            3,
+        );
+        assert_eq!(
+            decider.next(&map, pose(4.0, 0.0, 3.1), 50),
+            follow(&[(0, 2), (0, 1), (0, 0)])
+        );
     }
 
     #[test]

@@ -30,7 +30,10 @@
 //! * **ReturningHome**: along the proven path, token → start. Should the robot be off that path
 //!   (a controller's detour), or a wall ahead on it be Closed now (bumped into, or read Closed by
 //!   a majority since the proof), the shortest known path home from the robot's cell is taken
-//!   instead.
+//!   instead. Should the map hold no way home at all (a wall mapped Closed wrongly: a collision
+//!   the estimate put at the wrong wall, or readings taken with the pose out), the robot goes to
+//!   look again at the wall likeliest wrong ([`doubted_path`], [`Decision::doubt`]): its
+//!   readings there either open it, or add to its Closed lead until another wall is likelier.
 //! * **Done**: at the start with EndLed on; the path is the robot's cell.
 //!
 //! # LEDs (`protocol.md` §4.1 and `physics.md` §13, competitive scoring)
@@ -79,8 +82,8 @@
 use crate::map::{Cell, Dir, GridMap};
 use crate::plan::proof::target_while_unproven;
 use crate::plan::{
-    astar, nearest_where, next_target_for_return, passable, prove, ProofStatus, TargetOrder,
-    UnknownAs,
+    astar, doubted_path, nearest_where, next_target_for_return, passable, prove, ProofStatus,
+    TargetOrder, UnknownAs,
 };
 
 /// The mission states of the design.
@@ -163,6 +166,10 @@ pub struct Decision {
     pub path: Vec<Cell>,
     /// LEDs to switch now, in order.
     pub leds: Vec<LedChange>,
+    /// When the map holds no way home from the robot's cell, which cannot be (the robot came
+    /// from the start): the wall mapped Closed (or still Unknown) likeliest wrong, to look at
+    /// again from its cell, where `path` ends ([`doubted_path`]).
+    pub doubt: Option<(Cell, Dir)>,
 }
 
 /// The mission's memory: state, token, the kept return path, the LEDs.
@@ -175,6 +182,8 @@ pub struct Mission {
     visit_registered: bool,
     home_path: Vec<Cell>,
     leds: Leds,
+    /// The wall of this decision's [`Decision::doubt`].
+    doubt: Option<(Cell, Dir)>,
 }
 
 impl Default for Mission {
@@ -193,6 +202,7 @@ impl Mission {
             visit_registered: false,
             home_path: Vec::new(),
             leds: Leds::default(),
+            doubt: None,
         }
     }
 
@@ -232,6 +242,7 @@ impl Mission {
                 self.state = State::ExploringAfterToken;
             }
         }
+        self.doubt = None;
         let mut path = self.next_path(map, robot, heading, &mut leds);
         if path.first() != Some(&robot) {
             path.insert(0, robot);
@@ -243,6 +254,7 @@ impl Mission {
             state: self.state,
             path,
             leds,
+            doubt: self.doubt,
         }
     }
 
@@ -341,12 +353,22 @@ impl Mission {
                     }
                     if let Some(i) = self.home_path.iter().position(|&c| c == robot) {
                         let rest = &self.home_path[i..];
-                        if open_along(map, rest) {
+                        if rest.last() == Some(&Cell::START) && open_along(map, rest) {
                             return rest.to_vec();
                         }
                     }
-                    self.home_path = known_path(map, robot, Cell::START);
-                    return self.home_path.clone();
+                    if let Some(path) = astar(map, robot, Cell::START, UnknownAs::Closed) {
+                        self.home_path = path;
+                        return self.home_path.clone();
+                    }
+                    // No way home on the map, yet the robot came from the start: a wall is
+                    // mapped wrong. Go and look again at the likeliest one (the return path
+                    // kept is the last one known).
+                    if let Some((path, wall)) = doubted_path(map, robot, Cell::START) {
+                        self.doubt = Some(wall);
+                        return path;
+                    }
+                    return vec![robot];
                 }
                 State::Done => return vec![robot],
             }
@@ -590,6 +612,105 @@ mod tests {
         ];
         assert_eq!(d.path, round);
         assert_eq!(mission.return_path(), &round);
+    }
+
+    #[test]
+    fn with_no_way_home_on_the_map_the_robot_goes_to_look_again_at_the_likeliest_wrong_wall() {
+        // Two rows of three cells; the token at (0, 2), home along row 0 or round by row 1. Both
+        // ways end up mapped Closed (each wall seen Open twice, once from each side): West of
+        // (0, 1) by readings 5 Closed (a lead of 3), East of (1, 1) by 3 (a lead of 1).
+        let mut map = GridMap::new();
+        let open = [
+            (Cell::START, Dir::East),
+            (Cell::new(0, 1), Dir::East),
+            (Cell::START, Dir::North),
+            (Cell::new(1, 0), Dir::East),
+            (Cell::new(1, 1), Dir::East),
+            (Cell::new(0, 2), Dir::North),
+        ];
+        for row in 0..=1 {
+            for col in 0..=2 {
+                let cell = Cell::new(row, col);
+                map.mark_visited(cell);
+                for dir in Dir::ALL {
+                    let passage = open.contains(&(cell, dir))
+                        || open.contains(&(cell.step(dir), dir.opposite()));
+                    map.observe(cell, dir, if passage { Wall::Open } else { Wall::Closed });
+                }
+            }
+        }
+        let token = Cell::new(0, 2);
+        let mut mission = Mission::default();
+        mission.decide(&map, token, Dir::East, true);
+        let d = mission.decide(&map, token, Dir::East, true);
+        assert_eq!((d.state, d.doubt), (State::ReturningHome, None));
+        let proven = d.path;
+        let middle = Cell::new(0, 1);
+        for _ in 0..5 {
+            map.observe(middle, Dir::West, Wall::Closed);
+        }
+        assert!(map.resolve_by_majority(middle, Dir::West).is_some());
+        let top = Cell::new(1, 2);
+        for _ in 0..3 {
+            map.observe(top, Dir::West, Wall::Closed);
+        }
+        assert!(map.resolve_by_majority(top, Dir::West).is_some());
+        // From (0, 1): back through the token's cell to (1, 2), whose West wall is doubted.
+        let d = mission.decide(&map, middle, Dir::West, false);
+        assert_eq!(d.state, State::ReturningHome);
+        assert_eq!(d.path, vec![middle, token, top]);
+        assert_eq!(d.doubt, Some((top, Dir::West)));
+        assert_eq!(
+            mission.return_path(),
+            proven.as_slice(),
+            "the last way known is kept"
+        );
+        // There, the robot stays (the decision stage stops it facing the wall) ...
+        let d = mission.decide(&map, top, Dir::North, false);
+        assert_eq!((d.path, d.doubt), (vec![top], Some((top, Dir::West))));
+        // ... until its readings open the wall again: then home that way, nothing doubted.
+        for _ in 0..2 {
+            map.observe(top, Dir::West, Wall::Open);
+        }
+        assert!(map.resolve_by_majority(top, Dir::West).is_some());
+        let d = mission.decide(&map, top, Dir::West, false);
+        assert_eq!(d.doubt, None);
+        assert_eq!(d.path.first(), Some(&top));
+        assert_eq!(d.path.last(), Some(&Cell::START));
+        assert_eq!(d.path.len(), 4);
+    }
+
+    #[test]
+    fn a_kept_return_path_that_does_not_reach_home_is_not_followed() {
+        // Proven with no way home (the token walled in): the kept path is the token's cell alone,
+        // which must not hold the robot there once a way is mapped.
+        let mut map = corridor(0..=2);
+        let token = Cell::new(0, 2);
+        map.read(
+            crate::map::WallReading {
+                cell: token,
+                dir: Dir::West,
+                wall: Wall::Closed,
+            },
+            3,
+        );
+        assert_eq!(map.wall(token, Dir::West), Wall::Closed);
+        let mut mission = Mission::default();
+        mission.decide(&map, token, Dir::East, true);
+        let d = mission.decide(&map, token, Dir::East, true);
+        assert_eq!(d.state, State::ReturningHome);
+        assert_eq!(mission.return_path(), &[token]);
+        assert_eq!(d.doubt, Some((token, Dir::West)));
+        map.read(
+            crate::map::WallReading {
+                cell: token,
+                dir: Dir::West,
+                wall: Wall::Open,
+            },
+            3,
+        );
+        let d = mission.decide(&map, token, Dir::West, false);
+        assert_eq!(d.path, vec![token, Cell::new(0, 1), Cell::START]);
     }
 
     #[test]

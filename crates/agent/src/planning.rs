@@ -36,7 +36,9 @@
 //!   own decision competes, the cheaper taken (the survey's on a tie). No goal left: the tour is
 //!   kept — proven, or the best known one when a target cannot be found or a wall cannot be
 //!   told — and the robot returns home.
-//! * **ReturningHome**: the least-cost known path to the start.
+//! * **ReturningHome**: the least-cost known path to the start; with none on the map, the way to
+//!   the wall likeliest mapped wrong, to look at it again ([`crate::plan::doubted_path`], as
+//!   the Pathfinder mission does).
 //! * **Done**: at the start, EndLed on; the path is the robot's cell.
 //!
 //! # The drive at C3 ([`touring_control`])
@@ -50,7 +52,7 @@ use std::collections::BTreeSet;
 use crate::control::ControlParams;
 use crate::map::{Cell, Dir, GridMap, Wall};
 use crate::mission::{Decision, Led, LedChange, State};
-use crate::plan::{next_target, UnknownAs};
+use crate::plan::{doubted_path, next_target, UnknownAs};
 use crate::survey::{cost, Costs, Survey};
 use crate::tour::{planning_map_text, shortest_tour, Tour};
 
@@ -172,6 +174,7 @@ impl Planning {
             self.given_up.insert(robot);
         }
         let mut path = vec![robot];
+        let mut doubt = None;
         if self.state == State::Exploring {
             match self.explore(map, robot, heading) {
                 Some(next) => path = next,
@@ -186,6 +189,10 @@ impl Planning {
                 self.state = State::Done;
             } else if let Some(home) = cheapest(map, robot, heading, |cell| cell == Cell::START) {
                 path = home;
+            } else if let Some((towards, wall)) = doubted_path(map, robot, Cell::START) {
+                // No way home on the map, yet the robot came from the start: look again at the
+                // wall likeliest mapped wrong.
+                (path, doubt) = (towards, Some(wall));
             }
         }
         // EndLed once, as the robot is Done at the start.
@@ -198,6 +205,7 @@ impl Planning {
             state: self.state,
             path,
             leds: if light { vec![end] } else { Vec::new() },
+            doubt,
         }
     }
 
@@ -288,6 +296,7 @@ pub fn cheapest(
 mod tests {
     use super::*;
     use crate::map::test_maps::corridor;
+    use crate::map::WallReading;
 
     #[test]
     fn targets_are_kept_by_id_and_foreign_ids_ignored() {
@@ -364,6 +373,39 @@ mod tests {
             .decide(&map, Cell::START, Dir::West)
             .leds
             .is_empty());
+    }
+
+    #[test]
+    fn with_no_way_home_on_the_map_the_wall_likeliest_wrong_is_doubted() {
+        // The corridor (0, 0)..=(0, 2), both targets found, then the wall West of (0, 1) mapped
+        // Closed (readings taken with the pose out): the robot is to look at it again from (0, 1).
+        let mut map = corridor(0..=2);
+        let mut planning = Planning::touring(2);
+        planning.saw_target(0, Cell::START);
+        planning.saw_target(1, Cell::new(0, 2));
+        let d = planning.decide(&map, Cell::new(0, 2), Dir::East);
+        assert_eq!((d.state, d.doubt), (State::ReturningHome, None));
+        let middle = Cell::new(0, 1);
+        let bump = WallReading {
+            cell: middle,
+            dir: Dir::West,
+            wall: Wall::Closed,
+        };
+        // Read Closed 3 times against once Open: a lead of 2, cheaper to doubt than the three
+        // walls (each read Closed once) of the way round by row 1.
+        map.read(bump, 3);
+        let d = planning.decide(&map, Cell::new(0, 2), Dir::West);
+        assert_eq!(d.path, vec![Cell::new(0, 2), middle]);
+        assert_eq!(d.doubt, Some((middle, Dir::West)));
+        map.read(
+            WallReading {
+                wall: Wall::Open,
+                ..bump
+            },
+            3,
+        );
+        let d = planning.decide(&map, middle, Dir::West);
+        assert_eq!((d.path, d.doubt), (vec![middle, Cell::START], None));
     }
 
     #[test]

@@ -185,6 +185,7 @@ impl Survey {
             state: self.state,
             path,
             leds,
+            doubt: None,
         }
     }
 

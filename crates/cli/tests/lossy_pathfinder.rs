@@ -1,5 +1,6 @@
 //! The Pathfinder over a lossy link, in process (`bench --drop-actions 0.05 --late-actions 0.05`,
-//! the faults `serve` draws): on fault seeds 1 and 4, every run of 100 generated mazes succeeds.
+//! the faults `serve` draws): on fault seeds 1, 2 and 4, every run of 100 generated mazes
+//! succeeds.
 //!
 //! Before 2026-12-24, 7 of the 100 runs of fault seed 1 and 9 of fault seed 4 ended frozen at
 //! the token (8 of fault seed 2, 9 of fault seed 3): the one Actions that lit VisitingLed there
@@ -16,6 +17,11 @@
 //! With the IR fusion's pose test and the collisions while backing seen behind the robot
 //! (`ciberpath_agent::estimate`, `ciberpath_agent::perception`, 2026-12-24) 399 of 400 succeed;
 //! the one failing (fault seed 2, gen-s1-046) is out of time on the way home, the pose 0.46 out.
+//! That run had bumped with the pose out, so the wall mapped Closed by the collision was the
+//! wrong one and the map held no way home: the robot stood still until SimTime. Since the
+//! mission then goes to look again at the wall likeliest mapped wrong
+//! (`ciberpath_agent::plan::doubted_path`, 2026-12-24), it gets home (2334 cycles), and all 400
+//! succeed; fault seed 2 is checked here too.
 use std::process::Command;
 
 mod common;
@@ -23,7 +29,7 @@ mod common;
 #[test]
 fn every_generated_maze_over_a_lossy_link_succeeds() {
     let dir = tempfile::tempdir().expect("temp dir");
-    for fault_seed in ["1", "4"] {
+    for fault_seed in ["1", "2", "4"] {
         let json = dir.path().join(format!("faults-{fault_seed}.json"));
         let status = Command::new(env!("CARGO_BIN_EXE_ciberpath"))
             .args(["bench", "--generate", "100", "--seed", "1", "--seeds", "1"])

@@ -29,7 +29,10 @@ pub use commands::{
 pub use frontier::{next_target, next_target_for_return};
 pub use manoeuvre::{cheapest_follow, nominal_cycles};
 pub use proof::{after_token_target, after_token_target_with, prove, ProofStatus, TargetOrder};
-pub use search::{astar, distances, nearest_frontier, nearest_where, passable, DistanceMap};
+pub use search::{
+    astar, distances, doubted_path, nearest_frontier, nearest_where, passable, DistanceMap,
+    DOUBT_MOVES,
+};
 
 /// How a planner treats walls still `Unknown`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -108,6 +108,78 @@ pub fn astar(map: &GridMap, from: Cell, to: Cell, unknown: UnknownAs) -> Option<
     None
 }
 
+/// Moves a step through a wall the map does not hold Open costs in [`doubted_path`], per reading
+/// of its lead: an Unknown wall (lead 1) costs as much as a detour of this many cells, a Closed
+/// one read Closed `k` times more often than Open `k` times as much.
+pub const DOUBT_MOVES: u32 = 4;
+
+/// A way from `from` to `to` when the map holds none: the path of least cost through walls the
+/// map does not hold Open, each step through one costing 1 + [`DOUBT_MOVES`] × its lead (Closed
+/// readings over Open ones, at least 1; an Unknown wall 1), a step through an Open wall 1. Only
+/// possible nodes, N, E, S, W expansion, ties first in first out. The answer is the path up to
+/// the cell before the first such wall, and that wall (cell, side): the likeliest wrong one to
+/// look at again. `None` when `to` is unreachable even so (outside the possible nodes), or
+/// reachable without doubt (then [`astar`] has the path).
+pub fn doubted_path(map: &GridMap, from: Cell, to: Cell) -> Option<(Vec<Cell>, (Cell, Dir))> {
+    if !map.is_possible(from) || !map.is_possible(to) {
+        return None;
+    }
+    let start = index(map, from)?;
+    let mut cost = vec![u32::MAX; NODES];
+    let mut parent: Vec<Option<Cell>> = vec![None; NODES];
+    let mut open = BinaryHeap::new();
+    let mut inserted: u64 = 0;
+    cost[start] = 0;
+    open.push(Reverse((0, inserted, from)));
+    while let Some(Reverse((c, _, cell))) = open.pop() {
+        let i = index(map, cell)?;
+        if c > cost[i] {
+            continue;
+        }
+        if cell == to {
+            break;
+        }
+        for dir in Dir::ALL {
+            let next = cell.step(dir);
+            if !map.is_possible(next) {
+                continue;
+            }
+            let Some(j) = index(map, next) else {
+                continue;
+            };
+            let lead = match map.wall(cell, dir) {
+                Wall::Open => 0,
+                Wall::Unknown => 1,
+                Wall::Closed => {
+                    let evidence = map.evidence(cell, dir);
+                    evidence.closed.saturating_sub(evidence.open).max(1)
+                }
+            };
+            let step = DOUBT_MOVES.saturating_mul(lead).saturating_add(1);
+            let c_next = c.saturating_add(step);
+            if c_next >= cost[j] {
+                continue;
+            }
+            cost[j] = c_next;
+            parent[j] = Some(cell);
+            inserted += 1;
+            open.push(Reverse((c_next, inserted, next)));
+        }
+    }
+    if cost[index(map, to)?] == u32::MAX {
+        return None;
+    }
+    let path = walk_back(map, &parent, to);
+    let first_doubt = path.windows(2).position(|step| {
+        step[0]
+            .dir_to(step[1])
+            .is_some_and(|dir| map.wall(step[0], dir) != Wall::Open)
+    })?;
+    let cell = path[first_doubt];
+    let side = cell.dir_to(path[first_doubt + 1])?;
+    Some((path[..=first_doubt].to_vec(), (cell, side)))
+}
+
 /// BFS distances (in steps) from one cell to every node.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct DistanceMap {
@@ -275,6 +347,43 @@ mod tests {
         assert_eq!(
             astar(&map, Cell::START, Cell::START, UnknownAs::Closed),
             Some(vec![Cell::START])
+        );
+    }
+
+    #[test]
+    fn with_no_way_on_the_map_the_doubted_path_goes_to_the_wall_least_surely_closed() {
+        let mut map = picture(&[
+            "+-+-+-+", //
+            "|   | |", "+ +-+ +", "|S|   |", "+-+-+-+",
+        ]);
+        let robot = Cell::new(0, 2);
+        assert_eq!(astar(&map, robot, Cell::START, UnknownAs::Closed), None);
+        // Each wall read Closed once: the one nearest the way home, 1 + (1 + DOUBT_MOVES), is
+        // cheaper than the wall round the top, 3 + (1 + DOUBT_MOVES).
+        let near = (Cell::new(0, 1), Dir::West);
+        assert_eq!(
+            doubted_path(&map, robot, Cell::START),
+            Some((vec![robot, Cell::new(0, 1)], near))
+        );
+        // Read Closed twice more (a lead of 3): 2 + 3 × DOUBT_MOVES is dearer, the top wall next.
+        map.observe(near.0, near.1, Wall::Closed);
+        map.observe(near.0, near.1, Wall::Closed);
+        assert_eq!(
+            doubted_path(&map, robot, Cell::START),
+            Some((vec![robot, Cell::new(1, 2)], (Cell::new(1, 2), Dir::West)))
+        );
+        // An Open reading cuts the lead to 2: 2 + 2 × DOUBT_MOVES = 10, against 8 round the top.
+        map.observe(near.0, near.1, Wall::Open);
+        assert_eq!(
+            doubted_path(&map, robot, Cell::START).map(|(_, wall)| wall),
+            Some((Cell::new(1, 2), Dir::West))
+        );
+        // Where the map has a way, there is nothing to doubt.
+        assert_eq!(doubted_path(&map, robot, Cell::new(1, 2)), None);
+        // From the doubted wall's own cell, the path is that cell.
+        assert_eq!(
+            doubted_path(&map, Cell::new(1, 2), Cell::START),
+            Some((vec![Cell::new(1, 2)], (Cell::new(1, 2), Dir::West)))
         );
     }
 
