@@ -552,13 +552,17 @@ mod tests {
         assert_eq!(decider.next(&map, here, 6), Some(Intent::Look(Dir::West)));
         assert_eq!(decider.progress().looks, 2);
         assert_eq!(decider.progress().decisions, 0);
-        // Nothing known to be open: the mission, exploring, has nowhere to go but home, and the
-        // robot is there.
+        // Nothing known to be open: the mission, exploring, has nowhere to go, yet the token is
+        // somewhere: it doubts a wall of the start cell (each read once, the North one first),
+        // which the robot faces from the centre.
         let last = decider.next(&map, here, 7);
-        assert_eq!(last, follow(&[(0, 0)]));
-        assert_eq!(decider.progress().state, State::Done);
-        assert_eq!(decider.progress().end_cycle, Some(7));
-        assert!(decider.leds().end);
+        let doubt = Intent::Centre {
+            cell: Cell::START,
+            facing: Dir::North,
+        };
+        assert_eq!(last, Some(doubt));
+        assert_eq!(decider.progress().state, State::Exploring);
+        assert_eq!(decider.progress().decisions, 1);
         assert_eq!(decider.next(&map, pose(0.0, f64::NAN, 0.0), 8), None);
     }
 
@@ -702,7 +706,8 @@ mod tests {
         decider.react(&contradicting(cell, east), stopped);
         assert_eq!(decider.next(&map, stopped, 13), Some(Intent::Look(east)));
         // The Closed readings outnumber the Open ones: the mission decides again, on the wall
-        // Closed (a dead end: home).
+        // Closed. The start is entered, (0, 1) too: no cell is left to enter but behind a wall,
+        // so the mission doubts one (each of the corridor's read once, the North one first).
         for _ in 0..6 {
             map.read(
                 WallReading {
@@ -714,8 +719,14 @@ mod tests {
             );
         }
         assert_eq!(map.wall(cell, east), Wall::Closed);
+        map.mark_visited(Cell::START);
+        map.mark_visited(cell);
         decider.react(&contradicting(cell, east), stopped);
-        assert_eq!(decider.next(&map, stopped, 20), follow(&[(0, 1), (0, 0)]));
+        let doubt = Intent::Centre {
+            cell,
+            facing: Dir::North,
+        };
+        assert_eq!(decider.next(&map, stopped, 20), Some(doubt));
         // A look that reads no contradiction leaves the decision to the mission at once.
         let open = corridor(0..=3);
         let mut decider = Decider::new(MissionOptions::default());

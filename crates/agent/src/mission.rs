@@ -20,8 +20,10 @@
 //!   order of the first step). Unvisited cells count even when all their walls are known, since
 //!   the token may be there. [`ExploreOrder::LeastExpectedMoves`] chooses instead by
 //!   [`next_target_for_return`] (closed pockets first, then shortcuts home the proof would
-//!   need, then away from the start). Nothing left and
-//!   no token: return home and finish.
+//!   need, then away from the start). Nothing left and no token, which cannot be (the token is
+//!   reachable): a wall is mapped wrong, and the robot goes to look again at the one likeliest
+//!   wrong on the way to a cell not entered ([`Doubts`], [`Decision::doubt`]); with nothing left
+//!   to doubt either, it returns home and finishes.
 //! * **ExploringAfterToken**: while [`prove`] does not hold, go to the after-token target
 //!   ([`after_token_target_with`](crate::plan::after_token_target_with): lowest f, then the
 //!   [`MissionOptions::target_order`] tie-break). As soon as the proof holds, the proven path is
@@ -82,8 +84,8 @@
 use crate::map::{Cell, Dir, GridMap};
 use crate::plan::proof::target_while_unproven;
 use crate::plan::{
-    astar, doubted_path, nearest_where, next_target_for_return, passable, prove, ProofStatus,
-    TargetOrder, UnknownAs,
+    astar, doubted_path, nearest_where, next_target_for_return, passable, prove, Doubts,
+    ProofStatus, TargetOrder, UnknownAs,
 };
 
 /// The mission states of the design.
@@ -184,6 +186,8 @@ pub struct Mission {
     leds: Leds,
     /// The wall of this decision's [`Decision::doubt`].
     doubt: Option<(Cell, Dir)>,
+    /// The walls doubted before the token.
+    doubts: Doubts,
 }
 
 impl Default for Mission {
@@ -203,6 +207,7 @@ impl Mission {
             home_path: Vec::new(),
             leds: Leds::default(),
             doubt: None,
+            doubts: Doubts::new(),
         }
     }
 
@@ -286,7 +291,14 @@ impl Mission {
                     if let Some(path) = self.explore(map, robot, heading) {
                         return path;
                     }
-                    // Explored everything reachable without finding the token: go home.
+                    // Explored everything reachable without finding the token, which cannot be
+                    // (the token is reachable): a wall is mapped wrong. Look again at the one
+                    // likeliest wrong on the way to a cell not entered.
+                    if let Some((path, wall)) = self.doubts.towards_unentered(map, robot) {
+                        self.doubt = Some(wall);
+                        return path;
+                    }
+                    // Nothing left to doubt either: go home.
                     self.home_path = known_path(map, robot, Cell::START);
                     self.state = State::ReturningHome;
                 }
@@ -714,11 +726,24 @@ mod tests {
     }
 
     #[test]
-    fn no_token_anywhere_ends_at_home() {
-        let map = corridor(0..=2);
+    fn no_token_where_the_map_lets_the_robot_doubts_a_wall_and_with_every_cell_entered_ends_home() {
+        // The corridor (0, 0)..=(0, 2) explored, every wall read once: the token must be behind
+        // a wall mapped wrong. All read once, the doubt goes to the nearest by the N, E, S, W
+        // order: North of the robot's cell.
+        let mut map = corridor(0..=2);
         let mut mission = Mission::default();
-        let d = mission.decide(&map, Cell::new(0, 2), Dir::East, false);
+        let end = Cell::new(0, 2);
+        let d = mission.decide(&map, end, Dir::East, false);
+        assert_eq!(d.state, State::Exploring);
+        assert_eq!((d.path, d.doubt), (vec![end], Some((end, Dir::North))));
+        // Every possible cell entered (and none the token): nothing to doubt; home.
+        let cells: Vec<Cell> = map.cells().collect();
+        for cell in cells {
+            map.mark_visited(cell);
+        }
+        let d = mission.decide(&map, end, Dir::East, false);
         assert_eq!(d.state, State::ReturningHome);
+        assert_eq!(d.doubt, None);
         assert_eq!(d.path.last(), Some(&Cell::START));
         let d = mission.decide(&map, Cell::START, Dir::West, false);
         assert_eq!(d.state, State::Done);

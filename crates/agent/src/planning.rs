@@ -33,9 +33,11 @@
 //!
 //!   The robot goes to the goal of least [`cost`] (cell steps and turns, as [`Survey`] weighs
 //!   them; Dijkstra over cell × heading, ties by the queue's insertion order). At C4 the survey's
-//!   own decision competes, the cheaper taken (the survey's on a tie). No goal left: the tour is
-//!   kept — proven, or the best known one when a target cannot be found or a wall cannot be
-//!   told — and the robot returns home.
+//!   own decision competes, the cheaper taken (the survey's on a tie). No goal left with a
+//!   target missing, which cannot be: a wall is mapped wrong, and the robot goes to look again
+//!   at the one likeliest wrong between it and a cell not entered ([`Doubts`]). No goal left
+//!   otherwise, or nothing left to doubt: the tour is kept — proven, or the best known one when
+//!   a target cannot be found or a wall cannot be told — and the robot returns home.
 //! * **ReturningHome**: the least-cost known path to the start; with none on the map, the way to
 //!   the wall likeliest mapped wrong, to look at it again ([`crate::plan::doubted_path`], as
 //!   the Pathfinder mission does).
@@ -52,7 +54,7 @@ use std::collections::BTreeSet;
 use crate::control::ControlParams;
 use crate::map::{Cell, Dir, GridMap, Wall};
 use crate::mission::{Decision, Led, LedChange, State};
-use crate::plan::{doubted_path, next_target, UnknownAs};
+use crate::plan::{doubted_path, next_target, Doubts, UnknownAs};
 use crate::survey::{cost, Costs, Survey};
 use crate::tour::{planning_map_text, shortest_tour, Tour};
 
@@ -84,6 +86,8 @@ pub struct Planning {
     given_up: BTreeSet<Cell>,
     /// The tour kept for the return (proven, or the best known).
     tour: Option<Tour>,
+    /// The walls doubted while a target is missing.
+    doubts: Doubts,
 }
 
 impl Planning {
@@ -96,6 +100,7 @@ impl Planning {
             end_led: false,
             given_up: BTreeSet::new(),
             tour: None,
+            doubts: Doubts::new(),
         }
     }
 
@@ -176,9 +181,17 @@ impl Planning {
         let mut path = vec![robot];
         let mut doubt = None;
         if self.state == State::Exploring {
-            match self.explore(map, robot, heading) {
-                Some(next) => path = next,
-                None => {
+            let explored = self.explore(map, robot, heading);
+            // Nothing left to explore with a target missing, which cannot be (every target is
+            // reachable): look again at the wall likeliest mapped wrong.
+            let doubted = match explored {
+                None if self.missing() => self.doubts.towards_unentered(map, robot),
+                _ => None,
+            };
+            match (explored, doubted) {
+                (Some(next), _) => path = next,
+                (None, Some((towards, wall))) => (path, doubt) = (towards, Some(wall)),
+                (None, None) => {
                     self.tour = self.proven_tour(map).or_else(|| self.known_tour(map));
                     self.state = State::ReturningHome;
                 }
@@ -406,6 +419,40 @@ mod tests {
         );
         let d = planning.decide(&map, middle, Dir::West);
         assert_eq!((d.path, d.doubt), (vec![middle, Cell::START], None));
+    }
+
+    #[test]
+    fn with_a_target_missing_and_nothing_left_to_explore_a_wall_is_doubted_before_home() {
+        // The corridor (0, 0)..=(0, 2) entered everywhere, target 1 not seen: it is behind a wall
+        // mapped wrong. Each read Closed once, the nearest by N, E, S, W: North of the robot.
+        let mut map = corridor(0..=2);
+        for col in 0..=2 {
+            map.mark_visited(Cell::new(0, col));
+        }
+        let mut planning = Planning::touring(2);
+        planning.saw_target(0, Cell::START);
+        let end = Cell::new(0, 2);
+        let d = planning.decide(&map, end, Dir::East);
+        assert_eq!(d.state, State::Exploring);
+        assert_eq!((d.path, d.doubt), (vec![end], Some((end, Dir::North))));
+        // Every wall of the corridor read Closed surely: nothing to doubt, home with the best
+        // tour known.
+        for col in 0..=2 {
+            let cell = Cell::new(0, col);
+            for dir in Dir::ALL {
+                if map.wall(cell, dir) == Wall::Closed {
+                    let reading = WallReading {
+                        cell,
+                        dir,
+                        wall: Wall::Closed,
+                    };
+                    map.read(reading, crate::plan::DOUBT_MAX_LEAD + 1);
+                }
+            }
+        }
+        let d = planning.decide(&map, end, Dir::East);
+        assert_eq!((d.state, d.doubt), (State::ReturningHome, None));
+        assert_eq!(d.path.last(), Some(&Cell::START));
     }
 
     #[test]

@@ -121,7 +121,23 @@ pub const DOUBT_MOVES: u32 = 4;
 /// look at again. `None` when `to` is unreachable even so (outside the possible nodes), or
 /// reachable without doubt (then [`astar`] has the path).
 pub fn doubted_path(map: &GridMap, from: Cell, to: Cell) -> Option<(Vec<Cell>, (Cell, Dir))> {
-    if !map.is_possible(from) || !map.is_possible(to) {
+    if !map.is_possible(to) {
+        return None;
+    }
+    doubted_path_where(map, from, |cell| cell == to, |_, _| false)
+}
+
+/// [`doubted_path`] to the nearest (by that cost) cell that is a `goal`: for a goal the map
+/// holds out of reach that cannot be (a target not found yet, [`crate::plan::Doubts`]). The
+/// walls not Open that `skip` names (side `dir` of `cell`) are not doubted. `None` also when
+/// the nearest goal is reachable without doubt, or `from` is one.
+pub fn doubted_path_where(
+    map: &GridMap,
+    from: Cell,
+    goal: impl Fn(Cell) -> bool,
+    skip: impl Fn(Cell, Dir) -> bool,
+) -> Option<(Vec<Cell>, (Cell, Dir))> {
+    if !map.is_possible(from) {
         return None;
     }
     let start = index(map, from)?;
@@ -131,12 +147,14 @@ pub fn doubted_path(map: &GridMap, from: Cell, to: Cell) -> Option<(Vec<Cell>, (
     let mut inserted: u64 = 0;
     cost[start] = 0;
     open.push(Reverse((0, inserted, from)));
+    let mut reached = None;
     while let Some(Reverse((c, _, cell))) = open.pop() {
         let i = index(map, cell)?;
         if c > cost[i] {
             continue;
         }
-        if cell == to {
+        if goal(cell) {
+            reached = Some(cell);
             break;
         }
         for dir in Dir::ALL {
@@ -147,15 +165,13 @@ pub fn doubted_path(map: &GridMap, from: Cell, to: Cell) -> Option<(Vec<Cell>, (
             let Some(j) = index(map, next) else {
                 continue;
             };
-            let lead = match map.wall(cell, dir) {
-                Wall::Open => 0,
-                Wall::Unknown => 1,
-                Wall::Closed => {
-                    let evidence = map.evidence(cell, dir);
-                    evidence.closed.saturating_sub(evidence.open).max(1)
-                }
-            };
-            let step = DOUBT_MOVES.saturating_mul(lead).saturating_add(1);
+            let wall = map.wall(cell, dir);
+            if wall != Wall::Open && skip(cell, dir) {
+                continue;
+            }
+            let step = DOUBT_MOVES
+                .saturating_mul(lead(map, cell, dir))
+                .saturating_add(1);
             let c_next = c.saturating_add(step);
             if c_next >= cost[j] {
                 continue;
@@ -166,10 +182,7 @@ pub fn doubted_path(map: &GridMap, from: Cell, to: Cell) -> Option<(Vec<Cell>, (
             open.push(Reverse((c_next, inserted, next)));
         }
     }
-    if cost[index(map, to)?] == u32::MAX {
-        return None;
-    }
-    let path = walk_back(map, &parent, to);
+    let path = walk_back(map, &parent, reached?);
     let first_doubt = path.windows(2).position(|step| {
         step[0]
             .dir_to(step[1])
@@ -178,6 +191,19 @@ pub fn doubted_path(map: &GridMap, from: Cell, to: Cell) -> Option<(Vec<Cell>, (
     let cell = path[first_doubt];
     let side = cell.dir_to(path[first_doubt + 1])?;
     Some((path[..=first_doubt].to_vec(), (cell, side)))
+}
+
+/// How surely the wall on side `dir` of `cell` is not Open, in readings: 0 when Open, 1 when
+/// Unknown, its Closed readings over its Open ones (at least 1) when Closed.
+pub fn lead(map: &GridMap, cell: Cell, dir: Dir) -> u32 {
+    match map.wall(cell, dir) {
+        Wall::Open => 0,
+        Wall::Unknown => 1,
+        Wall::Closed => {
+            let evidence = map.evidence(cell, dir);
+            evidence.closed.saturating_sub(evidence.open).max(1)
+        }
+    }
 }
 
 /// BFS distances (in steps) from one cell to every node.
