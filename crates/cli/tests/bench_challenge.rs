@@ -381,16 +381,50 @@ fn the_agents_files_get_the_official_scores_of_each_challenge() {
 }
 
 #[test]
-fn our_agent_in_process_refuses_a_challenge_recording() {
+fn our_agents_challenge_runs_are_recorded_as_run_records_them() {
     let dir = tempfile::tempdir().expect("dir");
     let out = ciberpath(
         dir.path(),
-        &["bench", "--challenge", "c5", "--record-dir", "r"],
+        &[
+            "bench",
+            "--challenge",
+            "c3",
+            "--seeds",
+            "1",
+            "--record-dir",
+            "r",
+            "--worst",
+            "1",
+        ],
     );
-    assert_eq!(out.status.code(), Some(2));
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("not recorded yet"), "{stderr}");
-    assert!(stderr.contains("--agent CMD"), "{stderr}");
+    assert!(out.status.success(), "{out:?}");
+    let recorded = std::fs::read(dir.path().join("r/C3/seed-1.json")).expect("the recording");
+    // The same bytes as `run --challenge c3 --seed 1 --record`.
+    let out = ciberpath(
+        dir.path(),
+        &[
+            "run",
+            "--challenge",
+            "c3",
+            "--seed",
+            "1",
+            "--record",
+            "run.json",
+        ],
+    );
+    assert!(out.status.success(), "{out:?}");
+    let run = std::fs::read(dir.path().join("run.json")).expect("run's recording");
+    assert!(recorded == run, "bench and run record the same run alike");
+    let value: serde_json::Value = serde_json::from_slice(&recorded).expect("JSON");
+    assert_eq!(value["challenge"]["challenge"], "c3");
+    let verdict = value["challenge"]["verdict"].as_str().expect("a verdict");
+    assert!(
+        verdict.starts_with("C3 success: path 1, 3 of 3 targets"),
+        "{verdict}"
+    );
+    for drawn in ["r/C3/seed-1.svg", "r/C3/seed-1.html"] {
+        assert!(dir.path().join(drawn).is_file(), "{drawn} drawn");
+    }
     // A C1 loop has no maze flags; a missing official folder is named.
     let loops = ciberpath(
         dir.path(),

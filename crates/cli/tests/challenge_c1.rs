@@ -272,22 +272,16 @@ fn run_and_bench_play_c1_in_process() {
         assert_eq!(run["map_score"], serde_json::Value::Null);
     }
     // Our agent plays every challenge (C2 is `survey_c2.rs`'s, C3 and C4 `challenge_c3.rs`'s
-    // and `challenge_c4.rs`'s, C5 `beacon_c5.rs`'s), but a recording of its challenge runs
-    // stays refused, and so does a challenge number the assignment does not have.
-    for args in [
-        &["bench", "--challenge", "c1", "--record-dir", "r"][..],
-        &["bench", "--challenge", "c2", "--record-dir", "r"],
-        &["bench", "--challenge", "c5", "--record-dir", "r"],
-        &["agent", "--assignment", "rmi2122", "-c", "6"],
-    ] {
-        let out = ciberpath(dir.path(), args);
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(
-            stderr.contains("not recorded yet") || stderr.contains("challenges are 1 to 5"),
-            "{args:?}: {stderr}"
-        );
-    }
+    // and `challenge_c4.rs`'s, C5 `beacon_c5.rs`'s, their recordings `bench_challenge.rs`'s);
+    // a challenge number the assignment does not have is refused.
+    let args = ["agent", "--assignment", "rmi2122", "-c", "6"];
+    let out = ciberpath(dir.path(), &args);
+    assert_eq!(out.status.code(), Some(2), "{args:?}");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("challenges are 1 to 5"),
+        "{args:?}: {stderr}"
+    );
 }
 
 mod common;

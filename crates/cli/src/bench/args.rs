@@ -218,16 +218,6 @@ impl BenchRunArgs {
 
     /// Loads and checks every case, keeps this shard's, and records the bench's identity.
     pub fn plan(&self) -> Result<Plan, CliError> {
-        let ours = self.external.agent.is_none();
-        if let (Some(challenge), true) = (self.challenge, ours) {
-            if self.record_dir.is_some() {
-                return Err(CliError::Usage(format!(
-                    "--challenge {} --record-dir: our agent's {} runs are not recorded yet; leave out --record-dir (or give --agent CMD)",
-                    challenge.name(),
-                    challenge.official_stem()
-                )));
-            }
-        }
         let param_bytes = self.param.as_deref().map(read_file).transpose()?;
         let base = match self.challenge {
             Some(challenge) => challenge.params(),

@@ -95,9 +95,9 @@ pub fn recording_file(dir: &Path, case: &str, seed: u32) -> PathBuf {
         .with_extension("json")
 }
 
-/// Our agent in process on one run, recorded under `record_dir` when given.
-/// At `challenge` ([`crate::run::challenge_config`], the challenge's scoring mode) it is never recorded
-/// (the plan refuses `--record-dir` then).
+/// Our agent in process on one run, recorded under `record_dir` when given. At `challenge`
+/// ([`crate::run::challenge_config`], the challenge's scoring mode) the recording carries the
+/// challenge's layer and verdict, as `run --challenge --record` writes it.
 fn run_ours(
     case: &Case,
     seed: u32,
@@ -111,8 +111,23 @@ fn run_ours(
     if let Some(challenge) = challenge {
         let config = crate::run::challenge_config(challenge, scenario)
             .ok_or_else(|| CliError::Internal("a challenge without a configuration".into()))?;
-        let scoring = challenge.scoring();
-        return run_linked(scenario, seed, position, config, scoring, link, |_| {});
+        let Some(dir) = record_dir else {
+            let scoring = challenge.scoring();
+            return run_linked(scenario, seed, position, config, scoring, link, |_| {});
+        };
+        let (report, mut recording) =
+            crate::run::record_challenge_run(challenge, scenario, seed, position, config, link)?;
+        let (scores, success) = crate::run::judge_our_run(challenge, scenario, position, &report);
+        crate::run::conclude_recording(
+            &mut recording,
+            challenge,
+            scenario,
+            &report,
+            scores.as_ref(),
+            success,
+        );
+        write_recording(dir, &case.name, seed, &recording)?;
+        return Ok(report);
     }
     let mut config = AgentConfig::from_params(&scenario.params);
     config.mission.explore_order = explore_order;
@@ -122,7 +137,18 @@ fn run_ours(
     };
     let (report, recording) =
         crate::render::record_run_with(scenario, seed, position, config, link)?;
-    let file = recording_file(dir, &case.name, seed);
+    write_recording(dir, &case.name, seed, &recording)?;
+    Ok(report)
+}
+
+/// Writes `recording` as DIR/CASE/seed-S.json ([`recording_file`]).
+fn write_recording(
+    dir: &Path,
+    case: &str,
+    seed: u32,
+    recording: &crate::record::Recording,
+) -> Result<(), CliError> {
+    let file = recording_file(dir, case, seed);
     if let Some(folder) = file.parent() {
         external::make_folder(folder)?;
     }
@@ -130,8 +156,7 @@ fn run_ours(
         record: Some(file),
         ..Default::default()
     };
-    outputs.write(&recording)?;
-    Ok(report)
+    outputs.write(recording)
 }
 
 /// Runs every case with every noise seed; the runs come back in (`case_index`, `noise_seed`)
