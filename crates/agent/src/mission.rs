@@ -427,7 +427,18 @@ mod tests {
     use super::*;
     use crate::map::Wall;
 
-    use crate::map::test_maps::corridor;
+    use crate::map::test_maps::{corridor, two_rows};
+
+    /// The passages of [`two_rows`] in two tests: row 0 and row 1 each a corridor, joined at
+    /// both ends.
+    const TWO_ROWS_OPEN: [(Cell, Dir); 6] = [
+        (Cell::START, Dir::East),
+        (Cell::new(0, 1), Dir::East),
+        (Cell::START, Dir::North),
+        (Cell::new(1, 0), Dir::East),
+        (Cell::new(1, 1), Dir::East),
+        (Cell::new(0, 2), Dir::North),
+    ];
 
     fn on(led: Led) -> LedChange {
         LedChange { led, on: true }
@@ -580,26 +591,7 @@ mod tests {
     fn a_wall_found_closed_on_the_way_home_replans_it() {
         // Two rows of three cells, every wall known: the token at (0, 2), home along row 0 (2
         // steps) or round by row 1 (4).
-        let mut map = GridMap::new();
-        let open = [
-            (Cell::START, Dir::East),
-            (Cell::new(0, 1), Dir::East),
-            (Cell::START, Dir::North),
-            (Cell::new(1, 0), Dir::East),
-            (Cell::new(1, 1), Dir::East),
-            (Cell::new(0, 2), Dir::North),
-        ];
-        for row in 0..=1 {
-            for col in 0..=2 {
-                let cell = Cell::new(row, col);
-                map.mark_visited(cell);
-                for dir in Dir::ALL {
-                    let passage = open.contains(&(cell, dir))
-                        || open.contains(&(cell.step(dir), dir.opposite()));
-                    map.observe(cell, dir, if passage { Wall::Open } else { Wall::Closed });
-                }
-            }
-        }
+        let mut map = two_rows(&TWO_ROWS_OPEN);
         let token = Cell::new(0, 2);
         let mut mission = Mission::default();
         mission.decide(&map, token, Dir::East, true);
@@ -631,26 +623,7 @@ mod tests {
         // Two rows of three cells; the token at (0, 2), home along row 0 or round by row 1. Both
         // ways end up mapped Closed (each wall seen Open twice, once from each side): West of
         // (0, 1) by readings 5 Closed (a lead of 3), East of (1, 1) by 3 (a lead of 1).
-        let mut map = GridMap::new();
-        let open = [
-            (Cell::START, Dir::East),
-            (Cell::new(0, 1), Dir::East),
-            (Cell::START, Dir::North),
-            (Cell::new(1, 0), Dir::East),
-            (Cell::new(1, 1), Dir::East),
-            (Cell::new(0, 2), Dir::North),
-        ];
-        for row in 0..=1 {
-            for col in 0..=2 {
-                let cell = Cell::new(row, col);
-                map.mark_visited(cell);
-                for dir in Dir::ALL {
-                    let passage = open.contains(&(cell, dir))
-                        || open.contains(&(cell.step(dir), dir.opposite()));
-                    map.observe(cell, dir, if passage { Wall::Open } else { Wall::Closed });
-                }
-            }
-        }
+        let mut map = two_rows(&TWO_ROWS_OPEN);
         let token = Cell::new(0, 2);
         let mut mission = Mission::default();
         mission.decide(&map, token, Dir::East, true);

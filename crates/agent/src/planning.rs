@@ -308,7 +308,7 @@ pub fn cheapest(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::map::test_maps::corridor;
+    use crate::map::test_maps::{corridor, read_closed_again};
     use crate::map::WallReading;
 
     #[test]
@@ -426,9 +426,6 @@ mod tests {
         // The corridor (0, 0)..=(0, 2) entered everywhere, target 1 not seen: it is behind a wall
         // mapped wrong. Each read Closed once, the nearest by N, E, S, W: North of the robot.
         let mut map = corridor(0..=2);
-        for col in 0..=2 {
-            map.mark_visited(Cell::new(0, col));
-        }
         let mut planning = Planning::touring(2);
         planning.saw_target(0, Cell::START);
         let end = Cell::new(0, 2);
@@ -437,19 +434,8 @@ mod tests {
         assert_eq!((d.path, d.doubt), (vec![end], Some((end, Dir::North))));
         // Every wall of the corridor read Closed surely: nothing to doubt, home with the best
         // tour known.
-        for col in 0..=2 {
-            let cell = Cell::new(0, col);
-            for dir in Dir::ALL {
-                if map.wall(cell, dir) == Wall::Closed {
-                    let reading = WallReading {
-                        cell,
-                        dir,
-                        wall: Wall::Closed,
-                    };
-                    map.read(reading, crate::plan::DOUBT_MAX_LEAD + 1);
-                }
-            }
-        }
+        let cells = (0..=2).map(|col| Cell::new(0, col));
+        read_closed_again(&mut map, cells, crate::plan::DOUBT_MAX_LEAD + 1);
         let d = planning.decide(&map, end, Dir::East);
         assert_eq!((d.state, d.doubt), (State::ReturningHome, None));
         assert_eq!(d.path.last(), Some(&Cell::START));

@@ -211,6 +211,44 @@ pub(crate) mod test_maps {
         }
         map
     }
+
+    /// Two rows of three cells, (0, 0)..=(1, 2), all entered and every side known: Open through
+    /// the passages `open` (either side named), Closed elsewhere.
+    pub(crate) fn two_rows(open: &[(Cell, Dir)]) -> GridMap {
+        let mut map = GridMap::new();
+        for row in 0..=1 {
+            for col in 0..=2 {
+                let cell = Cell::new(row, col);
+                map.mark_visited(cell);
+                for dir in Dir::ALL {
+                    let passage = open.contains(&(cell, dir))
+                        || open.contains(&(cell.step(dir), dir.opposite()));
+                    map.observe(cell, dir, if passage { Wall::Open } else { Wall::Closed });
+                }
+            }
+        }
+        map
+    }
+
+    /// Every Closed side of `cells` read Closed `readings` times more.
+    pub(crate) fn read_closed_again(
+        map: &mut GridMap,
+        cells: impl IntoIterator<Item = Cell>,
+        readings: u32,
+    ) {
+        for cell in cells {
+            for dir in Dir::ALL {
+                if map.wall(cell, dir) == Wall::Closed {
+                    let reading = super::WallReading {
+                        cell,
+                        dir,
+                        wall: Wall::Closed,
+                    };
+                    map.read(reading, readings);
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -86,17 +86,14 @@ impl Doubts {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::map::test_maps::corridor;
+    use crate::map::test_maps::{corridor, read_closed_again};
     use crate::map::WallReading;
 
     #[test]
     fn a_doubted_wall_is_kept_looked_at_then_given_up_on_and_sure_walls_are_not_doubted() {
-        // The corridor (0, 0)..=(0, 2), every cell entered, every wall read Closed once but the
-        // passages: each of its walls to the cells beyond is doubtable.
+        // The corridor (0, 0)..=(0, 2), every cell entered (corridor's), every wall read Closed
+        // once but the passages: each of its walls to the cells beyond is doubtable.
         let mut map = corridor(0..=2);
-        for col in 0..=2 {
-            map.mark_visited(Cell::new(0, col));
-        }
         let end = Cell::new(0, 2);
         let mut doubts = Doubts::new();
         // From the far end: its own North wall first (cheapest, N before E, S, W).
@@ -137,20 +134,11 @@ mod tests {
         }
         assert_eq!(Doubts::new().towards_unentered(&map, Cell::START), None);
         let mut map = corridor(0..=2);
-        for col in 0..=2 {
-            let cell = Cell::new(0, col);
-            map.mark_visited(cell);
-            for dir in Dir::ALL {
-                if map.wall(cell, dir) == Wall::Closed {
-                    let reading = WallReading {
-                        cell,
-                        dir,
-                        wall: Wall::Closed,
-                    };
-                    map.read(reading, DOUBT_MAX_LEAD + 1);
-                }
-            }
-        }
+        read_closed_again(
+            &mut map,
+            (0..=2).map(|col| Cell::new(0, col)),
+            DOUBT_MAX_LEAD + 1,
+        );
         assert_eq!(Doubts::new().towards_unentered(&map, Cell::START), None);
     }
 }
