@@ -168,9 +168,10 @@ pub struct Decision {
     pub path: Vec<Cell>,
     /// LEDs to switch now, in order.
     pub leds: Vec<LedChange>,
-    /// When the map holds no way home from the robot's cell, which cannot be (the robot came
-    /// from the start): the wall mapped Closed (or still Unknown) likeliest wrong, to look at
-    /// again from its cell, where `path` ends ([`doubted_path`]).
+    /// When the map holds what cannot be, no way home from the robot's cell (the robot came from
+    /// the start; [`doubted_path`]) or no cell left to find a missing target in ([`Doubts`]):
+    /// the wall mapped Closed (or still Unknown) likeliest wrong, to look at again from its
+    /// cell, where `path` ends.
     pub doubt: Option<(Cell, Dir)>,
 }
 

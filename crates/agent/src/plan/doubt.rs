@@ -20,8 +20,8 @@ use crate::map::{Cell, Dir, GridMap, Wall};
 /// The largest lead of Closed readings over Open ones at which a wall is doubted while a target
 /// is missing: walls read Closed more surely are taken as they are. On the official PathFinder
 /// lab PC_Scenario1 from its positions 1-3, walled off from the token, the agent ends at home
-/// after 213, 410 and 1006 cycles (213, 264 and 614 without the doubt); with a lead of 5, 230,
-/// 422 and 839, of 8, 439, 858 and 1157.
+/// after 213, 410 and 1000 cycles at noise seed 1 (213, 264 and 614 without the doubt); with a
+/// lead of 5, 231, 631 and 1172, of 8, 526, 877 and 1372.
 pub const DOUBT_MAX_LEAD: u32 = 3;
 
 /// Decisions a wall doubted while a target is missing is looked at (the robot facing it from
