@@ -185,8 +185,6 @@ pub struct Mission {
     visit_registered: bool,
     home_path: Vec<Cell>,
     leds: Leds,
-    /// The wall of this decision's [`Decision::doubt`].
-    doubt: Option<(Cell, Dir)>,
     /// The walls doubted before the token.
     doubts: Doubts,
 }
@@ -207,7 +205,6 @@ impl Mission {
             visit_registered: false,
             home_path: Vec::new(),
             leds: Leds::default(),
-            doubt: None,
             doubts: Doubts::new(),
         }
     }
@@ -248,8 +245,8 @@ impl Mission {
                 self.state = State::ExploringAfterToken;
             }
         }
-        self.doubt = None;
-        let mut path = self.next_path(map, robot, heading, &mut leds);
+        let mut doubt = None;
+        let mut path = self.next_path(map, robot, heading, &mut leds, &mut doubt);
         if path.first() != Some(&robot) {
             path.insert(0, robot);
         }
@@ -260,7 +257,7 @@ impl Mission {
             state: self.state,
             path,
             leds,
-            doubt: self.doubt,
+            doubt,
         }
     }
 
@@ -276,13 +273,15 @@ impl Mission {
         }
     }
 
-    /// Runs the state machine until a state yields a path.
+    /// Runs the state machine until a state yields a path; `leds` gets the LED changes, `doubt`
+    /// the wall of [`Decision::doubt`].
     fn next_path(
         &mut self,
         map: &GridMap,
         robot: Cell,
         heading: Dir,
         leds: &mut Vec<LedChange>,
+        doubt: &mut Option<(Cell, Dir)>,
     ) -> Vec<Cell> {
         // Each state either answers or moves strictly forward (Exploring → … → Done), so this
         // ends within five rounds.
@@ -296,7 +295,7 @@ impl Mission {
                     // (the token is reachable): a wall is mapped wrong. Look again at the one
                     // likeliest wrong on the way to a cell not entered.
                     if let Some((path, wall)) = self.doubts.towards_unentered(map, robot) {
-                        self.doubt = Some(wall);
+                        *doubt = Some(wall);
                         return path;
                     }
                     // Nothing left to doubt either: go home.
@@ -378,7 +377,7 @@ impl Mission {
                     // mapped wrong. Go and look again at the likeliest one (the return path
                     // kept is the last one known).
                     if let Some((path, wall)) = doubted_path(map, robot, Cell::START) {
-                        self.doubt = Some(wall);
+                        *doubt = Some(wall);
                         return path;
                     }
                     return vec![robot];
