@@ -383,37 +383,18 @@ fn the_agents_files_get_the_official_scores_of_each_challenge() {
 #[test]
 fn our_agents_challenge_runs_are_recorded_as_run_records_them() {
     let dir = tempfile::tempdir().expect("dir");
-    let out = ciberpath(
-        dir.path(),
-        &[
-            "bench",
-            "--challenge",
-            "c3",
-            "--seeds",
-            "1",
-            "--record-dir",
-            "r",
-            "--worst",
-            "1",
-        ],
-    );
-    assert!(out.status.success(), "{out:?}");
-    let recorded = std::fs::read(dir.path().join("r/C3/seed-1.json")).expect("the recording");
+    let labs = shared("labs/rmi-2122");
+    // Runs `command` on the official C3 lab, seed 1, and reads back the recording at `file`.
+    let recording = |command: &[&str], file: &str| {
+        let args = [command, &["--challenge", "c3", "--official-labs", &labs]].concat();
+        let out = ciberpath(dir.path(), &args);
+        assert!(out.status.success(), "{args:?}: {out:?}");
+        std::fs::read(dir.path().join(file)).expect("the recording")
+    };
+    let bench = ["bench", "--seeds", "1", "--record-dir", "r", "--worst", "1"];
+    let recorded = recording(&bench, "r/C3/seed-1.json");
     // The same bytes as `run --challenge c3 --seed 1 --record`.
-    let out = ciberpath(
-        dir.path(),
-        &[
-            "run",
-            "--challenge",
-            "c3",
-            "--seed",
-            "1",
-            "--record",
-            "run.json",
-        ],
-    );
-    assert!(out.status.success(), "{out:?}");
-    let run = std::fs::read(dir.path().join("run.json")).expect("run's recording");
+    let run = recording(&["run", "--seed", "1", "--record", "run.json"], "run.json");
     assert!(recorded == run, "bench and run record the same run alike");
     let value: serde_json::Value = serde_json::from_slice(&recorded).expect("JSON");
     assert_eq!(value["challenge"]["challenge"], "c3");
