@@ -201,9 +201,9 @@ struct RunArgs {
     /// Play this rmi-2122 challenge (c1 to c5) instead of the Pathfinder: its scoring
     /// mode and parameters (a --param file is read over them), its official lab when no --lab is
     /// given (in --official-labs DIR, else the shared rmi-2122 folder); at c1 the agent learns
-    /// the loop and laps it, at c2 it maps the maze (GPS on) and lights EndLed at the start, at
-    /// c3 it finds the targets (GPS on) and proves the shortest closed tour, at c4 it does both
-    /// without the GPS.
+    /// the loop and laps it, at c2 it maps the maze (GPS on) and lights EndLed where the map is
+    /// complete, at c3 it finds the targets (GPS on) and proves the shortest closed tour, at c4 it
+    /// does both without the GPS, at c5 without the compass either (the beacon sensor instead).
     #[arg(long, value_enum, value_name = "c1..c5")]
     challenge: Option<ciberpath::args::Challenge>,
     /// With --challenge: the rmi-2122 folder of the official labs.

@@ -67,8 +67,8 @@ pub enum Challenge {
     /// end, never EndLed ([`ciberpath_agent::lap`]).
     #[value(skip)]
     Control,
-    /// rmi-2122 C2 (`--assignment rmi2122 -c 2`): map the whole maze with the GPS, back to the
-    /// start, EndLed ([`ciberpath_agent::survey`]).
+    /// rmi-2122 C2 (`--assignment rmi2122 -c 2`): map the whole maze with the GPS, EndLed
+    /// where the map is complete ([`ciberpath_agent::survey`]).
     #[value(skip)]
     Mapping,
     /// rmi-2122 C3 (`--assignment rmi2122 -c 3`): find every target with the GPS, prove the
