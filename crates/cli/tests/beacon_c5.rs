@@ -190,6 +190,34 @@ fn the_official_c5_lab_is_mapped_and_toured_perfectly_on_five_seeds_within_1_2_c
     }
 }
 
+/// Generated C5 labs where the estimate once drifted across a corridor with the readings that
+/// showed it rejected, and a wall was mapped wrong (`PoseFilter::update_ir_or_doubt_position`):
+/// the labs of `bench --challenge c5 --generate 50 --seed S` (gen-c5-s13-042 and
+/// gen-c5-s15-041, noise seed 1). Before, map 3000 of 3150 with the estimate 0.65 out, and map
+/// 2955 with 2 collisions and 0.94 out; each is now mapped and toured perfectly.
+#[test]
+fn generated_c5_labs_where_a_drifted_estimate_once_mapped_a_wall_wrong() {
+    for (set, index) in [(13, 42), (15, 41)] {
+        let options = GenOptions {
+            seed: set,
+            count: index + 1,
+            heading: Challenge::C5.default_heading(),
+            ..GenOptions::default()
+        };
+        let labs = generate_challenge(Challenge::C5, &options).expect("generates");
+        let lab = &labs[index];
+        assert_eq!(lab.name, format!("gen-c5-s{set}-{index:03}"));
+        let scenario =
+            challenge_scenario(lab, Challenge::C5.params(), Default::default()).expect("loads");
+        let (report, scores) = common::toured(Challenge::C5, &scenario, 1, 4, u32::MAX);
+        assert_eq!(
+            scores.map_score, scores.map_score_max,
+            "{}:\n{}",
+            lab.name, report.map_text
+        );
+    }
+}
+
 /// The binary: `run --challenge c5 --json` solves the official lab; over UDP against `serve
 /// --sync --exit-on-finish --scoring 3`, `agent --assignment rmi2122 -c 5 -f BASENAME` ends with
 /// EndLed (exit 0, no collision) and leaves a `.map` scoring 3130 and a `.path` scoring 1

@@ -103,6 +103,9 @@ pub struct PoseFilter {
     params: FilterParams,
     compass_rejections: u32,
     beacon_rejections: u32,
+    /// By IR sensor, its readings in a row of a known wall that failed the gate showing an
+    /// obstacle nearer than the believed walls put it ([`PoseFilter::update_ir_or_doubt_position`]).
+    near_rejections: [u32; 4],
     /// The log-likelihood of the scalar readings since [`PoseFilter::reset_score`], each
     /// innovation's squared Mahalanobis distance capped at [`SCORE_CAP`] (a score to compare
     /// hypotheses that saw the same readings, [`super::lost`]).
@@ -118,6 +121,14 @@ const COMPASS_REJECTIONS_TO_DOUBT: u32 = 3;
 /// Consecutive beacon bearings rejected after which the heading's variance is inflated
 /// ([`PoseFilter::update_beacon`]).
 pub const BEACON_REJECTIONS_TO_DOUBT: u32 = 3;
+/// Consecutive IR readings of one sensor rejected with an obstacle nearer than the known walls
+/// after which the position's variance is widened along the reading
+/// ([`PoseFilter::update_ir_or_doubt_position`]).
+pub const NEAR_REJECTIONS_TO_DOUBT: u32 = 3;
+/// The largest position error (lab units) [`PoseFilter::update_ir_or_doubt_position`] admits:
+/// a reading that would need more is taken for something else than a drift (a wall mapped
+/// wrong, a reflection off a wall's end the model does not hold).
+pub const NEAR_SHIFT_MAX: f64 = 0.5;
 
 /// Indices into the state.
 const X: usize = 0;
@@ -217,6 +228,7 @@ impl PoseFilter {
             params,
             compass_rejections: 0,
             beacon_rejections: 0,
+            near_rejections: [0; 4],
             score: 0.0,
         }
     }
@@ -373,8 +385,65 @@ impl PoseFilter {
     pub fn update_ir(&mut self, reading: f64, prediction: &IrPrediction) -> bool {
         let g = prediction.reading_grad();
         let h = RowVector5::new(g[0], g[1], g[2], 0.0, 0.0);
-        let r = self.params.ir_sigma.powi(2) + 0.01 / 12.0 + self.params.ir_model_sigma.powi(2);
+        let r = self.ir_variance();
         self.update_scalar(reading - prediction.reading(), h, r)
+    }
+
+    /// [`PoseFilter::update_ir`] for a filter whose heading has no other source than the walls
+    /// (no compass): `sensor` is the reading's IR sensor. When [`NEAR_REJECTIONS_TO_DOUBT`] of
+    /// its readings in a row fail the gate, each showing an obstacle *nearer* than the known
+    /// walls put the nearest one, the estimate has drifted towards the open side. Only the pose
+    /// can explain that reading: an unknown wall that could be nearer leaves the reading
+    /// unpredicted, and a wall wrongly held Closed would read *farther*. The position's
+    /// variance then grows along the reading's gradient by the shift that reading asks (on the
+    /// distance scale, where a reading this far off is still linear), and the reading is fused
+    /// as a distance. A shift over [`NEAR_SHIFT_MAX`] is not admitted. Without it the filter
+    /// stays sure of a drifted pose while the robot closes on a wall: on gen-c5-s13-042 at
+    /// noise seed 1, 4° of heading out after a turn put the estimate 0.3 off across a corridor
+    /// in 20 cycles, the −60° sensor read 3.2 to 5.8 against 2.2 predicted and was rejected
+    /// every cycle, and a wall was mapped wrong.
+    pub fn update_ir_or_doubt_position(
+        &mut self,
+        reading: f64,
+        prediction: &IrPrediction,
+        sensor: usize,
+    ) -> bool {
+        if self.update_ir(reading, prediction) {
+            self.near_rejections[sensor] = 0;
+            return true;
+        }
+        if reading <= prediction.reading() {
+            self.near_rejections[sensor] = 0;
+            return false;
+        }
+        self.near_rejections[sensor] += 1;
+        if self.near_rejections[sensor] < NEAR_REJECTIONS_TO_DOUBT {
+            return false;
+        }
+        self.near_rejections[sensor] = 0;
+        let measured = 1.0 / reading;
+        let g = prediction.grad;
+        let norm2 = g[0] * g[0] + g[1] * g[1];
+        let shift = (prediction.d - measured) / norm2.sqrt();
+        if !shift.is_finite() || shift >= NEAR_SHIFT_MAX {
+            return false;
+        }
+        // Variance shift² along the unit vector of the gradient's position part.
+        let scale = shift * shift / norm2;
+        self.p[(X, X)] += scale * g[0] * g[0];
+        self.p[(X, Y)] += scale * g[0] * g[1];
+        self.p[(Y, X)] += scale * g[0] * g[1];
+        self.p[(Y, Y)] += scale * g[1] * g[1];
+        let h = RowVector5::new(g[0], g[1], g[2], 0.0, 0.0);
+        // The reading's σ on the 1/d scale, taken to the distance scale at the reading.
+        let r = self.ir_variance() * measured.powi(4);
+        self.update_scalar(measured - prediction.d, h, r)
+    }
+
+    /// The variance of an IR reading on the 1/d scale: the noise, the 0.1 rounding's q²/12 and
+    /// the model's own doubt.
+    fn ir_variance(&self) -> f64 {
+        self.params.ir_sigma.powi(2) + 0.01 / 12.0 + self.params.ir_model_sigma.powi(2)
     }
 
     /// [`PoseFilter::update_ir`] with the model in doubt by `doubt` more (σ on the 1/d scale):
@@ -387,10 +456,7 @@ impl PoseFilter {
     ) -> bool {
         let g = prediction.reading_grad();
         let h = RowVector5::new(g[0], g[1], g[2], 0.0, 0.0);
-        let r = self.params.ir_sigma.powi(2)
-            + 0.01 / 12.0
-            + self.params.ir_model_sigma.powi(2)
-            + doubt * doubt;
+        let r = self.ir_variance() + doubt * doubt;
         self.update_scalar(reading - prediction.reading(), h, r)
     }
 
@@ -621,6 +687,106 @@ mod tests {
             "{:?}",
             filter.pose()
         );
+    }
+
+    /// A filter sure of the corridor's centre line, facing East, beside a wall along
+    /// y = `wall`, and the left sensor's (+60°) reading from the robot `off` across (lab
+    /// units), rounded to 0.1 as the simulator sends it.
+    fn beside_a_wall(wall: f64, off: f64) -> (PoseFilter, crate::ir_model::Scene, f64) {
+        use crate::ir_model::{predict, Face, Scene};
+        let scene = Scene {
+            faces: vec![Face::Horizontal {
+                y: wall,
+                x0: -4.0,
+                x1: 4.0,
+            }],
+            ..Scene::default()
+        };
+        let truth = Pose {
+            x: 0.0,
+            y: off,
+            theta: 0.0,
+        };
+        let reading = predict(&scene, truth, LEFT)
+            .expect("sees the wall")
+            .reading();
+        let filter = PoseFilter::new(
+            Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: 0.0,
+            },
+            0.01,
+            0.001,
+            FilterParams::default(),
+        );
+        (filter, scene, (reading * 10.0).round() / 10.0)
+    }
+
+    const LEFT: f64 = std::f64::consts::FRAC_PI_3;
+
+    /// Feeds `reading` `n` times; what each update returned.
+    fn feed(
+        filter: &mut PoseFilter,
+        scene: &crate::ir_model::Scene,
+        reading: f64,
+        n: usize,
+    ) -> Vec<bool> {
+        (0..n)
+            .map(|_| {
+                let prediction =
+                    crate::ir_model::predict(scene, filter.pose(), LEFT).expect("sees the wall");
+                filter.update_ir_or_doubt_position(reading, &prediction, 1)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn readings_that_keep_showing_a_wall_nearer_than_believed_move_the_position_in_the_end() {
+        // 0.3 nearer the wall: 4.2 read against 2.1 predicted, far outside the gate.
+        let (mut filter, scene, reading) = beside_a_wall(0.9, 0.3);
+        let accepted = feed(
+            &mut filter,
+            &scene,
+            reading,
+            NEAR_REJECTIONS_TO_DOUBT as usize,
+        );
+        let last = accepted.len() - 1;
+        assert!(accepted[..last].iter().all(|a| !a), "{accepted:?}");
+        assert!(accepted[last], "the last of the run is fused: {accepted:?}");
+        let pose = filter.pose();
+        assert!((pose.y - 0.3).abs() < 0.05, "{pose:?}");
+        assert!(pose.x.abs() < 0.05 && pose.theta.abs() < 0.01, "{pose:?}");
+    }
+
+    #[test]
+    fn readings_of_a_wall_farther_than_believed_never_move_the_position() {
+        // 0.3 away from the wall: the wall may be wrong (held Closed where it is open), so a
+        // run of farther readings proves nothing about the pose.
+        let (mut filter, scene, reading) = beside_a_wall(0.9, -0.3);
+        let accepted = feed(&mut filter, &scene, reading, 10);
+        assert!(accepted.iter().all(|a| !a), "{accepted:?}");
+        assert_eq!(filter.pose().y, 0.0);
+    }
+
+    #[test]
+    fn a_reading_that_needs_a_larger_shift_than_admitted_never_moves_the_position() {
+        // A wall 1.5 across, the robot 0.6 nearer it than believed.
+        let (mut filter, scene, reading) = beside_a_wall(1.5, 0.6);
+        let accepted = feed(&mut filter, &scene, reading, 10);
+        assert!(accepted.iter().all(|a| !a), "{accepted:?}");
+        assert_eq!(filter.pose().y, 0.0);
+    }
+
+    #[test]
+    fn a_run_of_near_readings_broken_by_a_fused_one_starts_again() {
+        let (mut filter, scene, near) = beside_a_wall(0.9, 0.3);
+        let (_, _, centred) = beside_a_wall(0.9, 0.0);
+        let mut accepted = feed(&mut filter, &scene, near, 2);
+        accepted.extend(feed(&mut filter, &scene, centred, 1));
+        accepted.extend(feed(&mut filter, &scene, near, 2));
+        assert_eq!(accepted, [false, false, true, false, false]);
+        assert!(filter.pose().y.abs() < 0.02, "{:?}", filter.pose());
     }
 
     #[test]

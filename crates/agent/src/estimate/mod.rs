@@ -41,6 +41,13 @@
 //!      `--loops 0.3`) the runs failing went from 5 to 3 and those colliding from 7 to 2 (9 runs
 //!      failing or colliding to 3; with × √(1 + 2n), 7; with × √(1 + n/2), 6). With a compass
 //!      nothing changes.
+//!      Also without a compass, a sensor whose readings of the known walls keep failing the
+//!      gate, each showing a wall nearer than the estimate puts it, moves the position
+//!      ([`PoseFilter::update_ir_or_doubt_position`]): over the same 1400 runs, none failing
+//!      (3 before) and 1 colliding (2); the official C5 lab over 300 lossy links
+//!      (`--drop-actions 0.05 --late-actions 0.05`) 256 successes against 231. With a compass
+//!      a reading that fails the gate is only left out (it moved an estimate that was right
+//!      towards a wall the map lacked, over a lossy link).
 //!
 //! Frame: lab units, origin at the start cell's centre, X east, Y north, Θ counter-clockwise from
 //! east in radians.
@@ -300,7 +307,11 @@ fn fuse_ir(
         }
         if let Some(prediction) = predict(believed, filter.pose(), *phi) {
             if prediction.d < IR_USEFUL_DISTANCE && *trusted {
-                filter.update_ir(z, &prediction);
+                if bounding.is_some() {
+                    filter.update_ir_or_doubt_position(z, &prediction, i);
+                } else {
+                    filter.update_ir(z, &prediction);
+                }
             }
         } else if let Some((farthest, nearest)) = bounding {
             let pose = filter.pose();
