@@ -190,14 +190,16 @@ fn the_official_c5_lab_is_mapped_and_toured_perfectly_on_five_seeds_within_1_2_c
     }
 }
 
-/// Generated C5 labs where the estimate once drifted across a corridor with the readings that
-/// showed it rejected, and a wall was mapped wrong (`PoseFilter::update_ir_or_doubt_position`):
-/// the labs of `bench --challenge c5 --generate 50 --seed S` (gen-c5-s13-042 and
-/// gen-c5-s15-041, noise seed 1). Before, map 3000 of 3150 with the estimate 0.65 out, and map
-/// 2955 with 2 collisions and 0.94 out; each is now mapped and toured perfectly.
+/// Generated C5 labs where the estimate once went wrong and a wall with it
+/// (`PoseFilter::update_ir_or_doubt_position`), the labs of `bench --challenge c5 --generate 50
+/// --seed S`: on gen-c5-s13-042 and gen-c5-s15-041 at noise seed 1 it drifted across a
+/// corridor with the readings that showed it rejected (before: map 3000 of 3150, the estimate
+/// 0.65 out; map 2955, 2 collisions, 0.94 out); on gen-c5-s23-042 at noise seed 2 a reading
+/// of a wall the map held Closed where it is open moved it 0.32 at once (map 1467, path 0, 92
+/// collisions). Each is now mapped and toured perfectly.
 #[test]
-fn generated_c5_labs_where_a_drifted_estimate_once_mapped_a_wall_wrong() {
-    for (set, index) in [(13, 42), (15, 41)] {
+fn generated_c5_labs_where_the_estimate_once_went_wrong_and_a_wall_with_it() {
+    for (set, index, seed) in [(13, 42, 1), (15, 41, 1), (23, 42, 2)] {
         let options = GenOptions {
             seed: set,
             count: index + 1,
@@ -209,7 +211,7 @@ fn generated_c5_labs_where_a_drifted_estimate_once_mapped_a_wall_wrong() {
         assert_eq!(lab.name, format!("gen-c5-s{set}-{index:03}"));
         let scenario =
             challenge_scenario(lab, Challenge::C5.params(), Default::default()).expect("loads");
-        let (report, scores) = common::toured(Challenge::C5, &scenario, 1, 4, u32::MAX);
+        let (report, scores) = common::toured(Challenge::C5, &scenario, seed, 4, u32::MAX);
         assert_eq!(
             scores.map_score, scores.map_score_max,
             "{}:\n{}",

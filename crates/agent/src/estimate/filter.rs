@@ -129,6 +129,9 @@ pub const NEAR_REJECTIONS_TO_DOUBT: u32 = 3;
 /// a reading that would need more is taken for something else than a drift (a wall mapped
 /// wrong, a reflection off a wall's end the model does not hold).
 pub const NEAR_SHIFT_MAX: f64 = 0.5;
+/// The largest position shift (lab units) a reading *farther* than the known walls may ask of
+/// a filter without a compass to be fused ([`PoseFilter::update_ir_or_doubt_position`]).
+pub const FAR_SHIFT_MAX: f64 = 0.25;
 
 /// Indices into the state.
 const X: usize = 0;
@@ -402,12 +405,28 @@ impl PoseFilter {
     /// noise seed 1, 4° of heading out after a turn put the estimate 0.3 off across a corridor
     /// in 20 cycles, the −60° sensor read 3.2 to 5.8 against 2.2 predicted and was rejected
     /// every cycle, and a wall was mapped wrong.
+    ///
+    /// The other way round, a reading *farther* than the known walls put the nearest one by
+    /// more than [`FAR_SHIFT_MAX`] of position is not fused, however wide the variance: a wall
+    /// held Closed may be missing there, or the cone pass by its end. After a drive with few
+    /// walls in reach the gate is wide, and such readings, fused on the 1/d scale, moved the
+    /// estimate the wrong way: on gen-c5-s23-042 at noise seed 2 a side sensor read 0.5 against
+    /// 2.15 predicted (the wall beside the robot open, the map holding it Closed), the estimate
+    /// moved 0.32 across and 5° in one cycle, and the run failed with 92 collisions.
     pub fn update_ir_or_doubt_position(
         &mut self,
         reading: f64,
         prediction: &IrPrediction,
         sensor: usize,
     ) -> bool {
+        if reading < prediction.reading() {
+            let g = prediction.grad;
+            let shift = (1.0 / reading - prediction.d) / (g[0] * g[0] + g[1] * g[1]).sqrt();
+            if !shift.is_finite() || shift >= FAR_SHIFT_MAX {
+                self.near_rejections[sensor] = 0;
+                return false;
+            }
+        }
         if self.update_ir(reading, prediction) {
             self.near_rejections[sensor] = 0;
             return true;
@@ -776,6 +795,33 @@ mod tests {
         let accepted = feed(&mut filter, &scene, reading, 10);
         assert!(accepted.iter().all(|a| !a), "{accepted:?}");
         assert_eq!(filter.pose().y, 0.0);
+    }
+
+    #[test]
+    fn a_reading_far_farther_than_the_wall_is_not_fused_however_wide_the_variance() {
+        // The estimate 0.3 unsure across: the gate alone would take both readings below.
+        let wide = || {
+            PoseFilter::new(
+                Pose {
+                    x: 0.0,
+                    y: 0.0,
+                    theta: 0.0,
+                },
+                0.3,
+                0.001,
+                FilterParams::default(),
+            )
+        };
+        // 0.3 farther from the wall than believed: the wall may be missing there.
+        let (_, scene, far) = beside_a_wall(0.9, -0.3);
+        let mut filter = wide();
+        assert_eq!(feed(&mut filter, &scene, far, 1), [false]);
+        assert_eq!(filter.pose().y, 0.0);
+        // 0.1 farther: fused.
+        let (_, _, near_enough) = beside_a_wall(0.9, -0.1);
+        let mut filter = wide();
+        assert_eq!(feed(&mut filter, &scene, near_enough, 1), [true]);
+        assert!(filter.pose().y < -0.05, "{:?}", filter.pose());
     }
 
     #[test]

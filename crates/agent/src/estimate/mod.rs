@@ -42,12 +42,13 @@
 //!      failing or colliding to 3; with × √(1 + 2n), 7; with × √(1 + n/2), 6). With a compass
 //!      nothing changes.
 //!      Also without a compass, a sensor whose readings of the known walls keep failing the
-//!      gate, each showing a wall nearer than the estimate puts it, moves the position
-//!      ([`PoseFilter::update_ir_or_doubt_position`]): over the same 1400 runs, none failing
-//!      (3 before) and 1 colliding (2); the official C5 lab over 300 lossy links
-//!      (`--drop-actions 0.05 --late-actions 0.05`) 256 successes against 231. With a compass
-//!      a reading that fails the gate is only left out (it moved an estimate that was right
-//!      towards a wall the map lacked, over a lossy link).
+//!      gate, each showing a wall nearer than the estimate puts it, moves the position, and a
+//!      reading far farther than them is left out however wide the gate
+//!      ([`PoseFilter::update_ir_or_doubt_position`]): over 3300 generated C5 runs not tuned on
+//!      (the 1400 and seeds 22–40), failing 9 → 3 and colliding 10 → 1; the official C5 lab
+//!      over 300 lossy links (`--drop-actions 0.05 --late-actions 0.05`) 259 successes against
+//!      231. With a compass a reading that fails the gate is only left out (the nearer rule
+//!      moved an estimate that was right towards a wall the map lacked, over a lossy link).
 //!
 //! Frame: lab units, origin at the start cell's centre, X east, Y north, Θ counter-clockwise from
 //! east in radians.
