@@ -708,6 +708,20 @@ mod tests {
         );
     }
 
+    /// A filter at the origin facing East, with these σ of position and heading.
+    fn at_origin(sigma_xy: f64, sigma_theta: f64) -> PoseFilter {
+        PoseFilter::new(
+            Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: 0.0,
+            },
+            sigma_xy,
+            sigma_theta,
+            FilterParams::default(),
+        )
+    }
+
     /// A filter sure of the corridor's centre line, facing East, beside a wall along
     /// y = `wall`, and the left sensor's (+60°) reading from the robot `off` across (lab
     /// units), rounded to 0.1 as the simulator sends it.
@@ -729,16 +743,7 @@ mod tests {
         let reading = predict(&scene, truth, LEFT)
             .expect("sees the wall")
             .reading();
-        let filter = PoseFilter::new(
-            Pose {
-                x: 0.0,
-                y: 0.0,
-                theta: 0.0,
-            },
-            0.01,
-            0.001,
-            FilterParams::default(),
-        );
+        let filter = at_origin(0.01, 0.001);
         (filter, scene, (reading * 10.0).round() / 10.0)
     }
 
@@ -800,18 +805,7 @@ mod tests {
     #[test]
     fn a_reading_far_farther_than_the_wall_is_not_fused_however_wide_the_variance() {
         // The estimate 0.3 unsure across: the gate alone would take both readings below.
-        let wide = || {
-            PoseFilter::new(
-                Pose {
-                    x: 0.0,
-                    y: 0.0,
-                    theta: 0.0,
-                },
-                0.3,
-                0.001,
-                FilterParams::default(),
-            )
-        };
+        let wide = || at_origin(0.3, 0.001);
         // 0.3 farther from the wall than believed: the wall may be missing there.
         let (_, scene, far) = beside_a_wall(0.9, -0.3);
         let mut filter = wide();
@@ -837,16 +831,7 @@ mod tests {
 
     #[test]
     fn a_compass_that_keeps_disagreeing_is_believed_in_the_end() {
-        let mut filter = PoseFilter::new(
-            Pose {
-                x: 0.0,
-                y: 0.0,
-                theta: 0.0,
-            },
-            0.01,
-            0.001,
-            FilterParams::default(),
-        );
+        let mut filter = at_origin(0.01, 0.001);
         let accepted: Vec<bool> = (0..6).map(|_| filter.update_compass(20.0)).collect();
         assert!(!accepted[0], "one reading far off is an outlier");
         assert!(accepted.iter().any(|a| *a));
