@@ -440,8 +440,8 @@ fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result
     };
     let config = ciberpath::run::challenge_config(challenge, &scenario)
         .ok_or_else(|| CliError::Internal("a challenge without a configuration".into()))?;
-    let (report, mut rec) = if outputs.any() {
-        let (report, rec) = ciberpath::run::record_challenge_run(
+    let (report, rec, scores, success) = if outputs.any() {
+        let (report, rec, scores, success) = ciberpath::run::record_challenge_run(
             challenge,
             &scenario,
             args.seed,
@@ -449,7 +449,7 @@ fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result
             config,
             args.link.faults(),
         )?;
-        (report, Some(rec))
+        (report, Some(rec), scores, success)
     } else {
         let report = ciberpath::run::run_linked(
             &scenario,
@@ -460,19 +460,10 @@ fn run_challenge(args: RunArgs, challenge: ciberpath::args::Challenge) -> Result
             args.link.faults(),
             |_| {},
         )?;
-        (report, None)
+        let (scores, success) =
+            ciberpath::run::judge_our_run(challenge, &scenario, args.pos, &report);
+        (report, None, scores, success)
     };
-    let (scores, success) = ciberpath::run::judge_our_run(challenge, &scenario, args.pos, &report);
-    if let Some(rec) = &mut rec {
-        ciberpath::run::conclude_recording(
-            rec,
-            challenge,
-            &scenario,
-            &report,
-            scores.as_ref(),
-            success,
-        );
-    }
     // C2 scores the map, C3–C5 the path (and the map), C1 no file.
     let (mapping, planning) = match (challenge, scores) {
         (Rmi::C2, scores) => (scores, None),

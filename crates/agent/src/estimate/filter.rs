@@ -140,6 +140,16 @@ const THETA: usize = 2;
 const O_R: usize = 3;
 const O_L: usize = 4;
 
+/// The shift of the position (lab units, along the position part of the distance's gradient)
+/// that would make `prediction`'s distance the one `reading` shows, positive towards the wall
+/// (a reading nearer than predicted), and that part's squared norm. Not finite for a reading of
+/// 0 or a gradient with no position part.
+fn shift_asked(reading: f64, prediction: &IrPrediction) -> (f64, f64) {
+    let g = prediction.grad;
+    let norm2 = g[0] * g[0] + g[1] * g[1];
+    ((prediction.d - 1.0 / reading) / norm2.sqrt(), norm2)
+}
+
 /// Wraps an angle into (−π, π].
 pub fn wrap(a: f64) -> f64 {
     let mut a = a.rem_euclid(std::f64::consts::TAU);
@@ -419,13 +429,10 @@ impl PoseFilter {
         prediction: &IrPrediction,
         sensor: usize,
     ) -> bool {
-        if reading < prediction.reading() {
-            let g = prediction.grad;
-            let shift = (1.0 / reading - prediction.d) / (g[0] * g[0] + g[1] * g[1]).sqrt();
-            if !shift.is_finite() || shift >= FAR_SHIFT_MAX {
-                self.near_rejections[sensor] = 0;
-                return false;
-            }
+        let (shift, norm2) = shift_asked(reading, prediction);
+        if reading < prediction.reading() && (!shift.is_finite() || -shift >= FAR_SHIFT_MAX) {
+            self.near_rejections[sensor] = 0;
+            return false;
         }
         if self.update_ir(reading, prediction) {
             self.near_rejections[sensor] = 0;
@@ -440,14 +447,11 @@ impl PoseFilter {
             return false;
         }
         self.near_rejections[sensor] = 0;
-        let measured = 1.0 / reading;
-        let g = prediction.grad;
-        let norm2 = g[0] * g[0] + g[1] * g[1];
-        let shift = (prediction.d - measured) / norm2.sqrt();
         if !shift.is_finite() || shift >= NEAR_SHIFT_MAX {
             return false;
         }
         // Variance shift² along the unit vector of the gradient's position part.
+        let g = prediction.grad;
         let scale = shift * shift / norm2;
         self.p[(X, X)] += scale * g[0] * g[0];
         self.p[(X, Y)] += scale * g[0] * g[1];
@@ -455,6 +459,7 @@ impl PoseFilter {
         self.p[(Y, Y)] += scale * g[1] * g[1];
         let h = RowVector5::new(g[0], g[1], g[2], 0.0, 0.0);
         // The reading's σ on the 1/d scale, taken to the distance scale at the reading.
+        let measured = 1.0 / reading;
         let r = self.ir_variance() * measured.powi(4);
         self.update_scalar(measured - prediction.d, h, r)
     }

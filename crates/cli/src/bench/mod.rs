@@ -115,17 +115,8 @@ fn run_ours(
             let scoring = challenge.scoring();
             return run_linked(scenario, seed, position, config, scoring, link, |_| {});
         };
-        let (report, mut recording) =
+        let (report, recording, _, _) =
             crate::run::record_challenge_run(challenge, scenario, seed, position, config, link)?;
-        let (scores, success) = crate::run::judge_our_run(challenge, scenario, position, &report);
-        crate::run::conclude_recording(
-            &mut recording,
-            challenge,
-            scenario,
-            &report,
-            scores.as_ref(),
-            success,
-        );
         write_recording(dir, &case.name, seed, &recording)?;
         return Ok(report);
     }

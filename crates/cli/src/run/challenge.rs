@@ -1,8 +1,8 @@
 //! Our agent's runs at the rmi-2122 challenges (`protocol.md` §3.4, §4.2–4.7): its
 //! configuration for each challenge it plays, and the judge's scores, success and one-line
 //! summary of a run of it (C1's lap points, C2's map, C3's path, C4's map and path); and the
-//! recording of such a run for the pictures ([`record_challenge_run`], [`conclude_recording`]):
-//! the frames as for the Pathfinder, plus the challenge's layer ([`ChallengeRun`]).
+//! recording of such a run for the pictures ([`record_challenge_run`]): the frames as for the
+//! Pathfinder, plus the challenge's layer ([`ChallengeRun`]).
 use ciberpath_agent::AgentConfig;
 use ciberpath_proto::{Lab, Point};
 use ciberpath_sim::challenge_outputs::control_loop;
@@ -202,8 +202,9 @@ fn ending(report: &RunReport) -> String {
 /// milestones as they happen ([`ChallengeRun::observe`]), then C1's reference loop
 /// (`protocol.md` §4.2; none when the lab has no loop from the start), C3–C5's planned tour (the
 /// cells of the `.path` the run wrote) and the cycles of all targets entered and of EndLed. No
-/// token is drawn and no return path is kept (the targets are); [`conclude_recording`] adds the
-/// verdict once the run is judged.
+/// token is drawn and no return path is kept (the targets are). The run is then judged
+/// ([`judge_our_run`]: its scores and success come back with it) and the recording completed
+/// with the outcome and verdict (`conclude_recording`).
 pub fn record_challenge_run(
     challenge: Challenge,
     scenario: &Scenario,
@@ -211,7 +212,7 @@ pub fn record_challenge_run(
     position: u32,
     config: AgentConfig,
     link: LinkFaults,
-) -> Result<(RunReport, Recording), CliError> {
+) -> Result<(RunReport, Recording, Option<ChallengeScores>, bool), CliError> {
     let start = start_position(scenario, position)?;
     let start_point = Point {
         x: start.x,
@@ -237,13 +238,22 @@ pub fn record_challenge_run(
     layer.end_led_cycle = report.end_led_cycle;
     rec.return_path.clear();
     rec.challenge = Some(layer);
-    Ok((report, rec))
+    let (scores, success) = judge_our_run(challenge, scenario, position, &report);
+    conclude_recording(
+        &mut rec,
+        challenge,
+        scenario,
+        &report,
+        scores.as_ref(),
+        success,
+    );
+    Ok((report, rec, scores, success))
 }
 
 /// Completes a recording of [`record_challenge_run`] once the run is judged: its outcome (the
 /// challenge's `success`, the run's cycles, no token milestones) and the verdict the pictures'
 /// titles give ([`picture_verdict`]).
-pub fn conclude_recording(
+fn conclude_recording(
     rec: &mut Recording,
     challenge: Challenge,
     scenario: &Scenario,
