@@ -112,8 +112,8 @@ impl Challenge {
     /// the GPS ([`Assignment::Tour`]) and brakes later for its stops ([`touring_control`]), C4
     /// and C5 map and tour without ([`Assignment::SurveyTour`]; at C5, with no compass, the
     /// estimate takes the heading from the beacons, `ciberpath_agent::estimate::beacons`). The
-    /// one mapping both `run`/`bench --challenge` and `agent --assignment rmi2122` use. C4's
-    /// estimate weighs a lost command (`ciberpath_agent::estimate::lost`).
+    /// one mapping both `run`/`bench --challenge` and `agent --assignment rmi2122` use. C4's and
+    /// C5's estimates weigh a lost command (`ciberpath_agent::estimate::lost`).
     pub fn agent_config(self, base: AgentConfig) -> AgentConfig {
         let assignment = match self {
             Challenge::C1 => Assignment::Laps,
@@ -125,11 +125,17 @@ impl Challenge {
             Challenge::C3 => touring_control(base.control.clone()),
             _ => base.control.clone(),
         };
-        // C4 weighs a lost command (`ciberpath_agent::estimate::lost`); C5, without a compass,
-        // not yet (README "C5 over a lossy link").
+        // C4 and C5 weigh a lost command (`ciberpath_agent::estimate::lost`); C5, without a
+        // compass, at a far lower prior and with each reading's weight in the comparison capped
+        // lower (README "C5 over a lossy link").
         let mut filter = base.filter.clone();
-        if self == Challenge::C4 {
-            filter.command_loss = ciberpath_agent::estimate::lost::LOSSY_LINK;
+        match self {
+            Challenge::C4 => filter.command_loss = ciberpath_agent::estimate::lost::LOSSY_LINK,
+            Challenge::C5 => {
+                filter.command_loss = ciberpath_agent::estimate::lost::BLIND_LOSSY_LINK;
+                filter.score_cap = ciberpath_agent::estimate::BLIND_SCORE_CAP;
+            }
+            _ => {}
         }
         AgentConfig {
             assignment,

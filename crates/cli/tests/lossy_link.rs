@@ -31,9 +31,17 @@
 //! Closed on every cycle while the robot drove on at full speed, the majority still Open. It
 //! now stops on the cell's centre at the first such reading and looks until the majority turns
 //! (cycle 258).
+//!
+//! C5, without a compass, weighs a lost command too since 2026-12-24 (at a prior of one in a
+//! thousand, each reading's weight in the comparison capped lower,
+//! `ciberpath_agent::estimate::lost::BLIND_LOSSY_LINK`). Claimed and checked over the fault
+//! seeds 1–20: 19 successes (every target, the map and the path perfect, EndLed at the start),
+//! 4 runs with collisions; the filter alone, 11 and 10. The one failing (fault seed 18) mapped
+//! two walls Closed wrongly after a collision, sealing off the cells of three targets, and went
+//! home.
 use ciberpath::challenge::Challenge;
 use ciberpath::judge::EndReason;
-use ciberpath::run::{challenge_config, run_linked};
+use ciberpath::run::{challenge_config, record_challenge_run};
 use ciberpath::serve::LinkFaults;
 
 mod common;
@@ -48,6 +56,8 @@ const C4_CYCLES: u32 = 2500;
 struct Outcome {
     /// The robot lit EndLed (it is Finished).
     finished: bool,
+    /// The challenge's verdict (C4, C5: every target, the map and the path perfect, home).
+    success: bool,
     collisions: i64,
     faults: usize,
     /// The cycle EndLed was lit at.
@@ -69,10 +79,11 @@ fn over_a_link(challenge: Challenge, faults: f64, fault_seed: u64, weighed: bool
         late_actions: faults,
         fault_seed,
     };
-    let report = run_linked(&scenario, 1, 1, config, challenge.scoring(), link, |_| {})
+    let (report, _, _, success) = record_challenge_run(challenge, &scenario, 1, 1, config, link)
         .expect("the official lab runs");
     Outcome {
         finished: report.end_reason == EndReason::Finished,
+        success,
         collisions: report.collisions,
         faults: report
             .link
@@ -120,6 +131,34 @@ fn c4_over_a_lossy_link_finishes_on_forty_more_fault_seeds_without_a_collision()
         .filter(|(_, run)| run.collisions > 0 || !run.finished)
         .collect();
     assert!(failed.is_empty(), "{failed:?}");
+}
+
+#[test]
+fn c5_over_a_lossy_link_succeeds_on_nineteen_of_twenty_fault_seeds() {
+    let mut weighed_ok = 0;
+    let mut alone_ok = 0;
+    let mut weighed_colliding = 0;
+    let mut alone_colliding = 0;
+    for fault_seed in 1..=20 {
+        let weighed = over_a_lossy_link(Challenge::C5, fault_seed, true);
+        let alone = over_a_lossy_link(Challenge::C5, fault_seed, false);
+        println!("C5 fault seed {fault_seed}: {weighed:?}, the filter alone {alone:?}");
+        assert!(weighed.faults > 100, "{weighed:?}: the faults are drawn");
+        weighed_ok += usize::from(weighed.success);
+        alone_ok += usize::from(alone.success);
+        weighed_colliding += usize::from(weighed.collisions > 0);
+        alone_colliding += usize::from(alone.collisions > 0);
+    }
+    println!(
+        "C5 over fault seeds 1-20: weighed {weighed_ok} successes, {weighed_colliding} colliding; \
+         the filter alone {alone_ok}, {alone_colliding}"
+    );
+    assert!(weighed_ok >= 19, "{weighed_ok} of 20");
+    assert!(weighed_colliding <= 4, "{weighed_colliding} runs collide");
+    assert!(
+        alone_ok < weighed_ok && alone_colliding > weighed_colliding,
+        "the filter alone: {alone_ok} successes, {alone_colliding} colliding"
+    );
 }
 
 #[test]

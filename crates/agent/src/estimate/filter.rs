@@ -62,6 +62,9 @@ pub struct FilterParams {
     /// so that the motors kept the previous input for the cycle ([`super::lost`]); 0 (the
     /// default) weighs no such hypothesis.
     pub command_loss: f64,
+    /// The most one reading's squared Mahalanobis distance counts in [`PoseFilter::score`]
+    /// ([`SCORE_CAP`] by default; [`BLIND_SCORE_CAP`] without a compass).
+    pub score_cap: f64,
 }
 
 impl FilterParams {
@@ -80,6 +83,7 @@ impl FilterParams {
             ir_model_sigma: 0.03,
             gate: 9.0,
             command_loss: 0.0,
+            score_cap: SCORE_CAP,
         }
     }
 }
@@ -107,14 +111,29 @@ pub struct PoseFilter {
     /// obstacle nearer than the believed walls put it ([`PoseFilter::update_ir_or_doubt_position`]).
     near_rejections: [u32; 4],
     /// The log-likelihood of the scalar readings since [`PoseFilter::reset_score`], each
-    /// innovation's squared Mahalanobis distance capped at [`SCORE_CAP`] (a score to compare
-    /// hypotheses that saw the same readings, [`super::lost`]).
+    /// innovation's squared Mahalanobis distance capped at [`FilterParams::score_cap`] (a score
+    /// to compare hypotheses that saw the same readings, [`super::lost`]).
     score: f64,
+    /// By IR sensor, what its reading of the current cycle took from [`PoseFilter::score`]
+    /// (`None`: the filter had no prediction of it to score), so that hypotheses are compared
+    /// on the readings they all predict ([`PoseFilter::forget_ir_term`]).
+    ir_terms: [Option<f64>; 4],
 }
 
-/// The most one reading's squared Mahalanobis distance counts in [`PoseFilter::score`]: one
-/// outlier does not decide between two hypotheses alone.
+/// The most one reading's squared Mahalanobis distance counts in [`PoseFilter::score`] by
+/// default ([`FilterParams::score_cap`]): one outlier does not decide between two hypotheses
+/// alone.
 pub const SCORE_CAP: f64 = 16.0;
+/// [`FilterParams::score_cap`] without a compass (C5). There the heading has only the walls and
+/// the beacons, and one sensor's readings often fail the gate cycle after cycle while the
+/// position is moved to explain them ([`PoseFilter::update_ir_or_doubt_position`]): at
+/// [`SCORE_CAP`] an alternative that happened to explain two such readings of one sensor led by
+/// 16, and on gen-c5-s10-032 at noise seed 1 one 23° and 0.4 off took over that way. Measured
+/// with C5's weighing ([`super::lost::BLIND_LOSSY_LINK`]) over 3450 C5 runs without faults
+/// (the 150 generated labs of seed 1 and 3300 not tuned on): at 16, 22 runs more failing than
+/// with the filter alone; at 4, the same runs succeed as with the filter alone, 6 of the
+/// 3450 changed by a few cycles.
+pub const BLIND_SCORE_CAP: f64 = 4.0;
 
 /// Consecutive compass rejections after which the heading's variance is inflated.
 const COMPASS_REJECTIONS_TO_DOUBT: u32 = 3;
@@ -243,6 +262,7 @@ impl PoseFilter {
             beacon_rejections: 0,
             near_rejections: [0; 4],
             score: 0.0,
+            ir_terms: [None; 4],
         }
     }
 
@@ -251,7 +271,7 @@ impl PoseFilter {
         self.last_command
     }
 
-    /// −½ Σ min(d², [`SCORE_CAP`]) over the scalar readings since the last
+    /// −½ Σ min(d², [`FilterParams::score_cap`]) over the scalar readings since the last
     /// [`PoseFilter::reset_score`], d the Mahalanobis distance of each innovation.
     pub fn score(&self) -> f64 {
         self.score
@@ -260,6 +280,39 @@ impl PoseFilter {
     /// Starts [`PoseFilter::score`] again from 0.
     pub fn reset_score(&mut self) {
         self.score = 0.0;
+    }
+
+    /// Runs `update`, the update by the IR sensor `sensor`'s reading of this cycle, and keeps
+    /// what it took from [`PoseFilter::score`] as that sensor's term until
+    /// [`PoseFilter::forget_ir_term`] or [`PoseFilter::keep_ir_terms`].
+    pub fn with_ir_term<T>(
+        &mut self,
+        sensor: usize,
+        update: impl FnOnce(&mut PoseFilter) -> T,
+    ) -> T {
+        let before = self.score;
+        let result = update(self);
+        self.ir_terms[sensor] = Some(self.score - before);
+        result
+    }
+
+    /// Whether IR sensor `sensor`'s reading of this cycle was scored ([`PoseFilter::with_ir_term`]).
+    pub fn has_ir_term(&self, sensor: usize) -> bool {
+        self.ir_terms[sensor].is_some()
+    }
+
+    /// Takes IR sensor `sensor`'s reading of this cycle back out of [`PoseFilter::score`]: a
+    /// hypothesis that predicted a reading another did not must not be judged by it (the other
+    /// would gain by having left it out).
+    pub fn forget_ir_term(&mut self, sensor: usize) {
+        if let Some(term) = self.ir_terms[sensor].take() {
+            self.score -= term;
+        }
+    }
+
+    /// Keeps this cycle's IR terms in [`PoseFilter::score`] and clears them.
+    pub fn keep_ir_terms(&mut self) {
+        self.ir_terms = [None; 4];
     }
 
     /// The estimated pose (Θ wrapped).
@@ -321,8 +374,7 @@ impl PoseFilter {
     /// A scalar update z ≈ h(x) with row Jacobian `h_row` and variance `r`; `innovation` is
     /// z − h(x) (already wrapped for angles). Returns whether it passed the gate.
     fn update_scalar(&mut self, innovation: f64, h_row: RowVector5<f64>, r: f64) -> bool {
-        let s = (h_row * self.p * h_row.transpose())[(0, 0)] + r;
-        self.score -= 0.5 * (innovation * innovation / s).min(SCORE_CAP);
+        let s = self.count(innovation, h_row, r);
         if innovation * innovation / s > self.params.gate {
             return false;
         }
@@ -332,6 +384,23 @@ impl PoseFilter {
         // Joseph form keeps P symmetric and positive.
         self.p = i_kh * self.p * i_kh.transpose() + k * k.transpose() * r;
         true
+    }
+
+    /// Counts a scalar reading in [`PoseFilter::score`] (its squared Mahalanobis distance capped
+    /// at [`FilterParams::score_cap`]); returns its innovation variance.
+    fn count(&mut self, innovation: f64, h_row: RowVector5<f64>, r: f64) -> f64 {
+        let s = (h_row * self.p * h_row.transpose())[(0, 0)] + r;
+        self.score -= 0.5 * (innovation * innovation / s).min(self.params.score_cap);
+        s
+    }
+
+    /// [`PoseFilter::update_scalar`] for a reading already counted in [`PoseFilter::score`] (a
+    /// second try after a variance was widened for it): one reading, one term.
+    fn update_scalar_counted(&mut self, innovation: f64, h_row: RowVector5<f64>, r: f64) -> bool {
+        let score = self.score;
+        let passed = self.update_scalar(innovation, h_row, r);
+        self.score = score;
+        passed
     }
 
     /// Compass update with a reading in whole degrees.
@@ -377,7 +446,7 @@ impl PoseFilter {
         if *rejections >= limit {
             self.p[(THETA, THETA)] += innovation * innovation;
             *rejections = 0;
-            return self.update_scalar(innovation, h, r);
+            return self.update_scalar_counted(innovation, h, r);
         }
         false
     }
@@ -431,6 +500,11 @@ impl PoseFilter {
     ) -> bool {
         let (shift, norm2) = shift_asked(reading, prediction);
         if reading < prediction.reading() && (!shift.is_finite() || -shift >= FAR_SHIFT_MAX) {
+            // Left out, but scored as a rejected reading: a hypothesis must not gain by the
+            // readings it leaves out ([`super::lost`]).
+            let g = prediction.reading_grad();
+            let h = RowVector5::new(g[0], g[1], g[2], 0.0, 0.0);
+            self.count(reading - prediction.reading(), h, self.ir_variance());
             self.near_rejections[sensor] = 0;
             return false;
         }
@@ -461,7 +535,7 @@ impl PoseFilter {
         // The reading's σ on the 1/d scale, taken to the distance scale at the reading.
         let measured = 1.0 / reading;
         let r = self.ir_variance() * measured.powi(4);
-        self.update_scalar(measured - prediction.d, h, r)
+        self.update_scalar_counted(measured - prediction.d, h, r)
     }
 
     /// The variance of an IR reading on the 1/d scale: the noise, the 0.1 rounding's q²/12 and
@@ -547,6 +621,7 @@ mod tests {
                 ir_model_sigma: 0.03,
                 gate: 9.0,
                 command_loss: 0.0,
+                score_cap: SCORE_CAP,
             }
         );
         params.compass_noise = 5.0;
@@ -821,6 +896,38 @@ mod tests {
         let mut filter = wide();
         assert_eq!(feed(&mut filter, &scene, near_enough, 1), [true]);
         assert!(filter.pose().y < -0.05, "{:?}", filter.pose());
+    }
+
+    #[test]
+    fn every_reading_counts_once_in_the_score_fused_or_left_out() {
+        // A reading far farther than the wall is left out, but counts as the plain IR update
+        // would have counted it: a hypothesis must not gain by the readings it leaves out
+        // (super::lost).
+        let (_, scene, far) = beside_a_wall(0.9, -0.3);
+        let mut filter = at_origin(0.3, 0.001);
+        let mut plain = filter.clone();
+        let prediction = crate::ir_model::predict(&scene, filter.pose(), LEFT).expect("sees it");
+        assert!(plain.update_ir(far, &prediction), "the gate alone takes it");
+        assert_eq!(feed(&mut filter, &scene, far, 1), [false]);
+        assert_eq!(filter.pose().y, 0.0);
+        assert!(filter.score() < 0.0);
+        assert_eq!(filter.score(), plain.score());
+        // A run of near readings, each far outside the gate (the cap each): the last, fused
+        // once its doubt is admitted, counts once, as the rejected ones did.
+        let (mut filter, scene, near) = beside_a_wall(0.9, 0.3);
+        let accepted = feed(&mut filter, &scene, near, NEAR_REJECTIONS_TO_DOUBT as usize);
+        assert!(
+            *accepted.last().expect("a run") && !accepted[0],
+            "{accepted:?}"
+        );
+        let cap = filter.params.score_cap;
+        let run = f64::from(NEAR_REJECTIONS_TO_DOUBT);
+        assert_eq!(filter.score(), -0.5 * cap * run);
+        // The cap is the parameter's: without a compass, lower.
+        let (mut blind, _, _) = beside_a_wall(0.9, 0.3);
+        blind.params.score_cap = BLIND_SCORE_CAP;
+        feed(&mut blind, &scene, near, NEAR_REJECTIONS_TO_DOUBT as usize);
+        assert_eq!(blind.score(), -0.5 * BLIND_SCORE_CAP * run);
     }
 
     #[test]

@@ -28,6 +28,17 @@
 //! with the alternative dropped after [`RESOLVE_CYCLES`] the map was then built from the wrong
 //! pose and the robot collided 6 times). With every command arriving an alternative is a whole
 //! cycle's change away from the readings and trails, or is never told apart and dropped.
+//!
+//! The hypotheses are compared on the same readings: every reading a filter has a prediction of
+//! counts once in its score, fused or not (one left out as far farther than the walls, or fused
+//! only after its doubt was admitted, [`PoseFilter::update_ir_or_doubt_position`]), and an IR
+//! reading that some hypothesis has no prediction of counts for none of them
+//! ([`PoseFilter::with_ir_term`]). Otherwise the hypothesis that predicts least gains: a pose
+//! far off sees fewer of the known walls.
+//!
+//! Without a compass (C5) the heading has only the walls and the beacons: the prior is far lower
+//! ([`BLIND_LOSSY_LINK`]) and so is each reading's weight in the score
+//! ([`super::BLIND_SCORE_CAP`]).
 use super::filter::PoseFilter;
 
 /// The smallest change of command whose loss is worth a second hypothesis: in rotation
@@ -36,6 +47,13 @@ pub const FORK_CHANGE: f64 = 0.1;
 /// The prior of a lost command over a link that loses 5 % of the actions and delays 5 % (as
 /// `serve --drop-actions 0.05 --late-actions 0.05`): one command in ten.
 pub const LOSSY_LINK: f64 = 0.1;
+/// The prior of a lost command without a compass (C5): one in a thousand, whatever the link.
+/// The heading has only the walls and the beacons, and an alternative must lead by
+/// ln 999 + [`MODEL_DOUBT`] ≈ 8.9. Measured 2026-12-24 on the official C5 lab over 300 lossy
+/// links (`bench --challenge c5 --seeds 300 --drop-actions 0.05 --late-actions 0.05`): 290
+/// successes, 24 runs with collisions (the filter alone: 259 and 78); at 0.01, 293 and 17, but
+/// 38 of 3450 runs without faults changed (26 slower) against 6.
+pub const BLIND_LOSSY_LINK: f64 = 0.001;
 /// Cycles of readings before an alternative may replace the main filter (sooner only by
 /// [`DECISIVE_SCORE`]).
 pub const RESOLVE_CYCLES: u32 = 6;
@@ -145,6 +163,7 @@ impl Hypotheses {
     /// [`RESOLVE_CYCLES`] old or [`DECISIVE_SCORE`] ahead, replaces the main filter when its
     /// lead exceeds the prior odds (module documentation).
     pub fn end_cycle(&mut self) {
+        self.compare_common_readings();
         let decisive = DECISIVE_SCORE.max(self.prior_odds);
         self.drop_trailing(decisive);
         for alternative in &mut self.alternatives {
@@ -161,6 +180,32 @@ impl Hypotheses {
         if let Some((i, _)) = best {
             self.main = self.alternatives.remove(i).filter;
             self.drop_trailing(decisive);
+        }
+    }
+
+    /// Leaves in every hypothesis's score only the IR readings of this cycle that all of them
+    /// predicted ([`PoseFilter::with_ir_term`]). A reading one hypothesis has no prediction of
+    /// (its pose in another cell, an unknown wall in the cone, the wall out of reach) would
+    /// otherwise count against the others alone: on gen-c5-s10-032 at noise seed 1, with C4's
+    /// weighing at C5, an alternative 23° and 0.4 off took over after 9 cycles by a lead of 9.8
+    /// that was mostly readings it did not score.
+    fn compare_common_readings(&mut self) {
+        for sensor in 0..4 {
+            let all = self.main.has_ir_term(sensor)
+                && self
+                    .alternatives
+                    .iter()
+                    .all(|alternative| alternative.filter.has_ir_term(sensor));
+            if !all {
+                self.main.forget_ir_term(sensor);
+                for alternative in &mut self.alternatives {
+                    alternative.filter.forget_ir_term(sensor);
+                }
+            }
+        }
+        self.main.keep_ir_terms();
+        for alternative in &mut self.alternatives {
+            alternative.filter.keep_ir_terms();
         }
     }
 
@@ -236,6 +281,48 @@ mod tests {
         // out for cycles.
         let worst = turn(&[3], 12, false);
         assert!(worst > 10.0, "{worst:.1}°");
+    }
+
+    #[test]
+    fn a_reading_only_one_hypothesis_predicts_does_not_decide_between_them() {
+        use crate::ir_model::IrPrediction;
+        // A wall 1 ahead of the left sensor, as the turned filter predicts it; the alternative
+        // (the start of the turn lost, still facing East) predicts nothing there.
+        let wall = IrPrediction {
+            d: 1.0,
+            grad: [0.0, 1.0, 0.0],
+        };
+        let run = |compass: bool| {
+            let params = lossy();
+            let mut hypotheses = Hypotheses::new(
+                PoseFilter::new(START, 0.01, 0.01, params.clone()),
+                params.command_loss,
+            );
+            hypotheses.predict(0.15, -0.15, false, true);
+            assert!(hypotheses.weighing());
+            for _ in 0..=RESOLVE_CYCLES {
+                hypotheses.predict(0.0, 0.0, false, false);
+                hypotheses.update(|filter| {
+                    if filter.pose().theta > 0.1 {
+                        // Far from the prediction: rejected, the cap.
+                        filter.with_ir_term(1, |filter| filter.update_ir(5.0, &wall));
+                    }
+                    if compass {
+                        filter.update_compass(0.0);
+                    }
+                });
+                hypotheses.end_cycle();
+            }
+            hypotheses.main().pose().theta
+        };
+        // Counted against the filter that predicted it alone, the alternative would lead by
+        // the cap each cycle and take over; compared on the readings both predict, nothing
+        // tells them apart.
+        let turned = run(false);
+        assert!(turned > 0.2, "{turned}");
+        // A reading both predict decides: the compass at the start's heading.
+        let kept = run(true);
+        assert!(kept.abs() < 0.05, "{kept}");
     }
 
     #[test]

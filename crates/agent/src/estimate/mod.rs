@@ -60,7 +60,10 @@ pub mod lost;
 use ciberpath_proto::Measures;
 
 pub use beacons::Beacons;
-pub use filter::{bearing_model, motion_jacobian, motion_model, wrap, FilterParams, PoseFilter};
+pub use filter::{
+    bearing_model, motion_jacobian, motion_model, wrap, FilterParams, PoseFilter, BLIND_SCORE_CAP,
+    SCORE_CAP,
+};
 pub use gps::{GpsOffset, GPS_WINDOW};
 pub use lost::Hypotheses;
 
@@ -308,11 +311,13 @@ fn fuse_ir(
         }
         if let Some(prediction) = predict(believed, filter.pose(), *phi) {
             if prediction.d < IR_USEFUL_DISTANCE && *trusted {
-                if bounding.is_some() {
-                    filter.update_ir_or_doubt_position(z, &prediction, i);
-                } else {
-                    filter.update_ir(z, &prediction);
-                }
+                filter.with_ir_term(i, |filter| {
+                    if bounding.is_some() {
+                        filter.update_ir_or_doubt_position(z, &prediction, i)
+                    } else {
+                        filter.update_ir(z, &prediction)
+                    }
+                });
             }
         } else if let Some((farthest, nearest)) = bounding {
             let pose = filter.pose();
@@ -330,7 +335,7 @@ fn fuse_ir(
                 // together tell no more than a few would (module documentation).
                 let runs = f64::from(doubtful_runs[i]);
                 let doubt = (1.0 + runs).sqrt() * (near.reading() - far.reading()).abs() / 2.0;
-                filter.update_ir_doubtful(z, &mid, doubt);
+                filter.with_ir_term(i, |filter| filter.update_ir_doubtful(z, &mid, doubt));
                 doubtful[i] = true;
             }
         }
