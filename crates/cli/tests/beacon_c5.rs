@@ -14,7 +14,8 @@
 //! C5 lab, 5 seeds, the map scoring 3130 (`planning.out`'s most), the path 1, every target,
 //! EndLed at the start, 0 collisions, in at most 1.2 × the cycles C4's run of the same seed takes
 //! on the official C4 lab (the same maze); and the binary's `run --challenge c5` and `agent
-//! --assignment rmi2122 -c 5` over UDP against `serve --sync`.
+//! --assignment rmi2122 -c 5` over UDP against `serve --sync`, and in real time with lost and late
+//! actions.
 use ciberpath::challenge::Challenge;
 use ciberpath::gen::{challenge_scenario, generate_challenge};
 use ciberpath::run::{c2_scores, c2_success, challenge_config, run_scored};
@@ -240,5 +241,25 @@ fn the_binary_plays_c5_in_process_and_over_udp() {
     assert!(stdout.contains("success: C5 mapped and toured"), "{stdout}");
     // The C5 lab is the C4 lab's maze with its targets in the same cells (only the beacons'
     // heights differ): the same `planning.out`.
+    common::assert_c4_files(dir.path(), "udp");
+}
+
+/// Over UDP against `serve` in real time (CycleTime 20 ms) with 5 % of the actions lost and 5 %
+/// late, as C4's test does (`challenge_c4.rs`): since C5 weighs a lost command too
+/// (`ciberpath_agent::estimate::lost::BLIND_LOSSY_LINK`), `agent --assignment rmi2122 -c 5`
+/// maps and tours the official lab perfectly, EndLed at the start, no collision (the in-process
+/// twin of this run, `lossy_link.rs`'s fault seed 1: 2448 cycles, none colliding; the filter
+/// alone 2453).
+#[test]
+fn over_udp_in_real_time_with_lost_and_late_actions_c5_is_mapped_and_toured_perfectly() {
+    let dir = tempfile::tempdir().expect("dir");
+    let pacing = common::Pacing::RealTime {
+        cycle_ms: 20,
+        faults: 0.05,
+    };
+    let (stdout, robot) = common::rmi2122_over_udp(dir.path(), "C5", 5, 3, pacing);
+    println!("C5 over UDP: {stdout}{robot}");
+    assert!(stdout.contains("success: C5 mapped and toured"), "{stdout}");
+    common::assert_finished_at_start(&robot);
     common::assert_c4_files(dir.path(), "udp");
 }
