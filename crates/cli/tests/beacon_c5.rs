@@ -252,14 +252,5 @@ fn the_binary_plays_c5_in_process_and_over_udp() {
 /// alone 2453).
 #[test]
 fn over_udp_in_real_time_with_lost_and_late_actions_c5_is_mapped_and_toured_perfectly() {
-    let dir = tempfile::tempdir().expect("dir");
-    let pacing = common::Pacing::RealTime {
-        cycle_ms: 20,
-        faults: 0.05,
-    };
-    let (stdout, robot) = common::rmi2122_over_udp(dir.path(), "C5", 5, 3, pacing);
-    println!("C5 over UDP: {stdout}{robot}");
-    assert!(stdout.contains("success: C5 mapped and toured"), "{stdout}");
-    common::assert_finished_at_start(&robot);
-    common::assert_c4_files(dir.path(), "udp");
+    common::assert_toured_perfectly_over_a_lossy_real_time_link("C5", 5);
 }

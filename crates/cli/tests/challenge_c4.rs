@@ -48,14 +48,5 @@ fn the_official_c4_lab_is_mapped_and_toured_perfectly_on_three_seeds() {
 /// while every wall reading counted once.
 #[test]
 fn over_udp_in_real_time_with_lost_and_late_actions_c4_is_mapped_and_toured_perfectly() {
-    let dir = tempfile::tempdir().expect("dir");
-    let pacing = common::Pacing::RealTime {
-        cycle_ms: 20,
-        faults: 0.05,
-    };
-    let (stdout, robot) = common::rmi2122_over_udp(dir.path(), "C4", 4, 3, pacing);
-    println!("C4 over UDP: {stdout}{robot}");
-    assert!(stdout.contains("success: C4 mapped and toured"), "{stdout}");
-    common::assert_finished_at_start(&robot);
-    common::assert_c4_files(dir.path(), "udp");
+    common::assert_toured_perfectly_over_a_lossy_real_time_link("C4", 4);
 }

@@ -447,6 +447,25 @@ pub fn rmi2122_over_udp(
     (stdout, robot)
 }
 
+/// The official C4 or C5 lab (`stem`, challenge `number`) over UDP against `serve` in real time
+/// (CycleTime 20 ms) with 5 % of the actions lost and 5 % late ([`rmi2122_over_udp`]), checked
+/// mapped and toured perfectly: the agent's success, EndLed in the start cell, the `.map`
+/// scoring 3130 and the `.path` 1 against the golden `planning.out` ([`assert_c4_files`]; the C5
+/// lab is the C4 maze with the same targets).
+pub fn assert_toured_perfectly_over_a_lossy_real_time_link(stem: &str, number: u32) {
+    let dir = tempfile::tempdir().expect("dir");
+    let pacing = Pacing::RealTime {
+        cycle_ms: 20,
+        faults: 0.05,
+    };
+    let (stdout, robot) = rmi2122_over_udp(dir.path(), stem, number, 3, pacing);
+    println!("{stem} over UDP: {stdout}{robot}");
+    let success = format!("success: {stem} mapped and toured");
+    assert!(stdout.contains(&success), "{stdout}");
+    assert_finished_at_start(&robot);
+    assert_c4_files(dir.path(), "udp");
+}
+
 /// Asserts that the server's `robot` outcome ([`rmi2122_over_udp`]) is Finished within a cell of
 /// the rmi-2122 start (3, 11).
 pub fn assert_finished_at_start(robot: &serde_json::Value) {
