@@ -128,11 +128,12 @@ pub const SCORE_CAP: f64 = 16.0;
 /// the beacons, and one sensor's readings often fail the gate cycle after cycle while the
 /// position is moved to explain them ([`PoseFilter::update_ir_or_doubt_position`]): at
 /// [`SCORE_CAP`] an alternative that happened to explain two such readings of one sensor led by
-/// 16, and on gen-c5-s10-032 at noise seed 1 one 23° and 0.4 off took over that way. Measured
-/// with C5's weighing ([`super::lost::BLIND_LOSSY_LINK`]) over 3450 C5 runs without faults
-/// (the 150 generated labs of seed 1 and 3300 not tuned on): at 16, 22 runs more failing than
-/// with the filter alone; at 4, the same runs succeed as with the filter alone, 6 of the
-/// 3450 changed by a few cycles.
+/// 16, and on gen-c5-s10-032 at noise seed 1 one 23° and 0.4 off took over that way, even
+/// compared on the common readings ([`super::lost`]). Measured with C5's weighing
+/// ([`super::lost::BLIND_LOSSY_LINK`]) over 3455 C5 runs without faults (the official lab × 5,
+/// the 150 generated labs of seed 1 and 3300 not tuned on): at 4, the same runs succeed as with
+/// the filter alone and 6 change at all; at 16, without the common readings, 17 more of the
+/// 3300 failed.
 pub const BLIND_SCORE_CAP: f64 = 4.0;
 
 /// Consecutive compass rejections after which the heading's variance is inflated.

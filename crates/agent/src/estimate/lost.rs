@@ -52,7 +52,7 @@ pub const LOSSY_LINK: f64 = 0.1;
 /// ln 999 + [`MODEL_DOUBT`] ≈ 8.9. Measured 2026-12-24 on the official C5 lab over 300 lossy
 /// links (`bench --challenge c5 --seeds 300 --drop-actions 0.05 --late-actions 0.05`): 290
 /// successes, 24 runs with collisions (the filter alone: 259 and 78); at 0.01, 293 and 17, but
-/// 38 of 3450 runs without faults changed (26 slower) against 6.
+/// 38 of 3455 C5 runs without faults changed (26 slower) against 6.
 pub const BLIND_LOSSY_LINK: f64 = 0.001;
 /// Cycles of readings before an alternative may replace the main filter (sooner only by
 /// [`DECISIVE_SCORE`]).
