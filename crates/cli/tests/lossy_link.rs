@@ -41,7 +41,7 @@
 //! home.
 use ciberpath::challenge::Challenge;
 use ciberpath::judge::EndReason;
-use ciberpath::run::{challenge_config, record_challenge_run};
+use ciberpath::run::{challenge_config, judge_our_run, run_linked};
 use ciberpath::serve::LinkFaults;
 
 mod common;
@@ -79,8 +79,9 @@ fn over_a_link(challenge: Challenge, faults: f64, fault_seed: u64, weighed: bool
         late_actions: faults,
         fault_seed,
     };
-    let (report, _, _, success) = record_challenge_run(challenge, &scenario, 1, 1, config, link)
+    let report = run_linked(&scenario, 1, 1, config, challenge.scoring(), link, |_| {})
         .expect("the official lab runs");
+    let (_, success) = judge_our_run(challenge, &scenario, 1, &report);
     Outcome {
         finished: report.end_reason == EndReason::Finished,
         success,

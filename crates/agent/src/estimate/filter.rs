@@ -170,6 +170,13 @@ fn shift_asked(reading: f64, prediction: &IrPrediction) -> (f64, f64) {
     ((prediction.d - 1.0 / reading) / norm2.sqrt(), norm2)
 }
 
+/// The measurement row of an IR reading on the 1/d scale: `prediction`'s gradient of the
+/// reading in x, y and Θ.
+fn ir_row(prediction: &IrPrediction) -> RowVector5<f64> {
+    let g = prediction.reading_grad();
+    RowVector5::new(g[0], g[1], g[2], 0.0, 0.0)
+}
+
 /// Wraps an angle into (−π, π].
 pub fn wrap(a: f64) -> f64 {
     let mut a = a.rem_euclid(std::f64::consts::TAU);
@@ -466,10 +473,8 @@ impl PoseFilter {
 
     /// IR update: `reading` as sent, `prediction` the expected distance at the current estimate.
     pub fn update_ir(&mut self, reading: f64, prediction: &IrPrediction) -> bool {
-        let g = prediction.reading_grad();
-        let h = RowVector5::new(g[0], g[1], g[2], 0.0, 0.0);
         let r = self.ir_variance();
-        self.update_scalar(reading - prediction.reading(), h, r)
+        self.update_scalar(reading - prediction.reading(), ir_row(prediction), r)
     }
 
     /// [`PoseFilter::update_ir`] for a filter whose heading has no other source than the walls
@@ -503,9 +508,8 @@ impl PoseFilter {
         if reading < prediction.reading() && (!shift.is_finite() || -shift >= FAR_SHIFT_MAX) {
             // Left out, but scored as a rejected reading: a hypothesis must not gain by the
             // readings it leaves out ([`super::lost`]).
-            let g = prediction.reading_grad();
-            let h = RowVector5::new(g[0], g[1], g[2], 0.0, 0.0);
-            self.count(reading - prediction.reading(), h, self.ir_variance());
+            let r = self.ir_variance();
+            self.count(reading - prediction.reading(), ir_row(prediction), r);
             self.near_rejections[sensor] = 0;
             return false;
         }
@@ -553,10 +557,8 @@ impl PoseFilter {
         prediction: &IrPrediction,
         doubt: f64,
     ) -> bool {
-        let g = prediction.reading_grad();
-        let h = RowVector5::new(g[0], g[1], g[2], 0.0, 0.0);
         let r = self.ir_variance() + doubt * doubt;
-        self.update_scalar(reading - prediction.reading(), h, r)
+        self.update_scalar(reading - prediction.reading(), ir_row(prediction), r)
     }
 
     /// Beacon update with a reading in whole degrees (relative to the heading, positive to the

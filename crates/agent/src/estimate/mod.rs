@@ -62,7 +62,6 @@ use ciberpath_proto::Measures;
 pub use beacons::Beacons;
 pub use filter::{
     bearing_model, motion_jacobian, motion_model, wrap, FilterParams, PoseFilter, BLIND_SCORE_CAP,
-    SCORE_CAP,
 };
 pub use gps::{GpsOffset, GPS_WINDOW};
 pub use lost::Hypotheses;
