@@ -21,6 +21,7 @@ mod challenge;
 pub use challenge::{
     c1_success, c1_summary, c2_scores, c2_success, c2_summary, challenge_config, judge_our_run,
     picture_verdict, planning_scores, planning_success, planning_summary, record_challenge_run,
+    Judged,
 };
 
 /// Everything `run --json` prints (see the README for the meaning of each field).

@@ -53,7 +53,7 @@ use rayon::prelude::*;
 use crate::error::{read_file, write_output, CliError};
 use crate::external::{self, ExternalAgent};
 use crate::output::Requested;
-use crate::run::{run_linked, RunReport};
+use crate::run::{judge_our_run, run_linked, Judged, RunReport};
 use crate::serve::LinkFaults;
 pub use args::{BenchArgs, BenchCommand, BenchRunArgs, MergeArgs, Plan};
 pub use cases::{labs_in, parse_case, Case, CaseSpec};
@@ -105,7 +105,7 @@ fn run_ours(
     explore_order: ExploreOrder,
     challenge: Option<crate::args::Challenge>,
     link: LinkFaults,
-) -> Result<RunReport, CliError> {
+) -> Result<(RunReport, Option<Judged>), CliError> {
     let link = link.for_noise_seed(seed);
     let (position, scenario) = (case.position, &case.scenario);
     if let Some(challenge) = challenge {
@@ -113,23 +113,26 @@ fn run_ours(
             .ok_or_else(|| CliError::Internal("a challenge without a configuration".into()))?;
         let Some(dir) = record_dir else {
             let scoring = challenge.scoring();
-            return run_linked(scenario, seed, position, config, scoring, link, |_| {});
+            let report = run_linked(scenario, seed, position, config, scoring, link, |_| {})?;
+            let judged = judge_our_run(challenge, scenario, position, &report);
+            return Ok((report, Some(judged)));
         };
-        let (report, recording, _, _) =
+        let (report, recording, scores, success) =
             crate::run::record_challenge_run(challenge, scenario, seed, position, config, link)?;
         write_recording(dir, &case.name, seed, &recording)?;
-        return Ok(report);
+        return Ok((report, Some((scores, success))));
     }
     let mut config = AgentConfig::from_params(&scenario.params);
     config.mission.explore_order = explore_order;
     let Some(dir) = record_dir else {
         let scoring = ciberpath_sim::ScoringMode::Competitive;
-        return run_linked(scenario, seed, position, config, scoring, link, |_| {});
+        let report = run_linked(scenario, seed, position, config, scoring, link, |_| {})?;
+        return Ok((report, None));
     };
     let (report, recording) =
         crate::render::record_run_with(scenario, seed, position, config, link)?;
     write_recording(dir, &case.name, seed, &recording)?;
-    Ok(report)
+    Ok((report, None))
 }
 
 /// Writes `recording` as DIR/CASE/seed-S.json ([`recording_file`]).
@@ -189,8 +192,9 @@ pub fn run_cases(cases: &[Case], options: &RunOptions) -> Result<Vec<BenchRun>, 
                             options.challenge,
                             options.link,
                         )
-                        .and_then(|report| {
-                            BenchRun::ours(&report, case, seed, bounds[c], options.challenge)
+                        .and_then(|(report, judged)| {
+                            let challenge = options.challenge.zip(judged);
+                            BenchRun::ours(&report, case, seed, bounds[c], challenge)
                         }),
                     };
                     progress.done(result.as_ref().is_ok_and(|r| r.facts.success));

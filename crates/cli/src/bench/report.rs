@@ -11,7 +11,7 @@ use crate::error::CliError;
 use crate::external::ExternalRun;
 use crate::judge::challenge::{challenge_scores, challenge_success, ChallengeScores};
 use crate::judge::{file_scores, wrong_walls};
-use crate::run::RunReport;
+use crate::run::{Judged, RunReport};
 use ciberpath_sim::bound::LowerBound;
 
 /// The `run --json` fields only our agent in process can fill (its belief and its mission):
@@ -116,20 +116,21 @@ impl BenchRun {
         BenchRun::ours(report, case, noise_seed, bound, None)
     }
 
-    /// A run of our agent from its report, at `challenge` with the challenge's figures
-    /// ([`our_challenge_fields`]).
+    /// A run of our agent from its report, at a challenge with the challenge's figures
+    /// ([`our_challenge_fields`]) from the judge's verdict on it
+    /// ([`crate::run::judge_our_run`]).
     pub fn ours(
         report: &RunReport,
         case: &Case,
         noise_seed: u32,
         bound: Option<LowerBound>,
-        challenge: Option<Challenge>,
+        challenge: Option<(Challenge, Judged)>,
     ) -> Result<BenchRun, CliError> {
         let mut object = object_of(report, case)?;
-        if let Some(challenge) = challenge {
+        if let Some((challenge, judged)) = challenge {
             // C1 scores no file; C2 the map ([`crate::run::c2_scores`]); C3 the path, C4 both
             // ([`crate::run::planning_scores`]).
-            object.extend(our_challenge_fields(challenge, report, case));
+            object.extend(our_challenge_fields(challenge, report, case, judged));
             return BenchRun::of_report(object, case, noise_seed, bound)
                 .map_err(|e| encode(case, &e));
         }
@@ -235,8 +236,8 @@ pub fn challenge_fields(
 
 /// The fields [`challenge_fields`] adds, and `map_score` and `path_score`, for a run of our
 /// agent in process (it plays C1, which scores no file, C2, which scores the map, C3, which
-/// scores the path, and C4 and C5, which score both): `success` is the judge's
-/// ([`crate::run::judge_our_run`]), `lap_points` the simulator's mode-1 score at C1,
+/// scores the path, and C4 and C5, which score both): `success` is the judge's (`judged`, from
+/// [`crate::run::judge_our_run`]), `lap_points` the simulator's mode-1 score at C1,
 /// `map_score`, `map_score_max` and `path_score` the judge's where the challenge scores them
 /// (else `null`); `targets_visited` and `all_targets_cycle` are the judge's at C3 and C4, `null`
 /// at C1 and C2.
@@ -244,11 +245,10 @@ pub fn our_challenge_fields(
     challenge: Challenge,
     report: &RunReport,
     case: &Case,
+    (mapping, success): Judged,
 ) -> Map<String, Value> {
     let c1 = challenge == Challenge::C1;
     let planning = challenge.scores_path();
-    let (mapping, success) =
-        crate::run::judge_our_run(challenge, &case.scenario, case.position, report);
     let mut fields = Map::new();
     fields.insert("challenge".into(), challenge.name().into());
     fields.insert("success".into(), success.into());

@@ -17,6 +17,10 @@ use crate::record::{path_file_cells, ChallengeRun, Outcome, Recording};
 use crate::scenario::Scenario;
 use crate::serve::LinkFaults;
 
+/// The judge's verdict on a run of our agent at a challenge ([`judge_our_run`]): the scores of
+/// its files (`None` at C1, which scores none) and whether it solved the challenge.
+pub type Judged = (Option<ChallengeScores>, bool);
+
 /// The judge's scores of a run of our agent at `challenge` and whether it solved it: C1 scores
 /// no file ([`c1_success`]); C2 the map ([`c2_scores`], [`c2_success`]); C3–C5 the path and,
 /// C4 and C5, the map ([`planning_scores`], [`planning_success`]). The one judgement `run
@@ -26,7 +30,7 @@ pub fn judge_our_run(
     scenario: &Scenario,
     position: u32,
     report: &RunReport,
-) -> (Option<ChallengeScores>, bool) {
+) -> Judged {
     match challenge {
         Challenge::C1 => (None, c1_success(report)),
         Challenge::C2 => {
