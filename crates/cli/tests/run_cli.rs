@@ -372,6 +372,8 @@ fn json_output_keeps_its_fields_and_a_closed_pipe_is_quiet() {
         "cycles_per_cell",
         "quarter_turns",
         "limit_cycles",
+        "stops",
+        "spin_cycles",
     ];
     want.sort_unstable();
     assert_eq!(keys, want);

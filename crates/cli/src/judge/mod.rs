@@ -23,6 +23,11 @@
 //!   cycles beyond that went into driving below the limit (accelerating, braking, waiting);
 //!   the rest is the trajectory itself: its length and its turns, which the route and the
 //!   corners' radii decide.
+//! * **Stops** and **turning in place**: a cycle is *still* when the true centre moves less
+//!   than [`STILL_STEP`] (a cycle at top speed moves 0.15). `stops` counts how many times the
+//!   robot became still after it had moved (a stop to decide, to turn in place, to reverse,
+//!   to wait on the token); `spin_cycles` the still cycles in which the heading turned by more
+//!   than [`SPIN_TURN`] (the cycles spent turning in place, the start's included).
 //! * The **return path** is the token cell followed by the cells entered after the cycle at
 //!   which ReturningLed was lit (consecutive repeats removed); it is **optimal** when the run
 //!   succeeded, it ends in the start cell and it has `shortest_cells + 1` cells.
@@ -174,6 +179,11 @@ pub fn agent_file_scores(
     }
 }
 
+/// A cycle in which the true centre moves less than this is still (module documentation).
+pub const STILL_STEP: f64 = 0.02;
+/// A still cycle in which the true heading turns by more than this (radians) turns in place.
+pub const SPIN_TURN: f64 = 0.02;
+
 /// The efficiency figures of a run (issue 11), the same for every agent.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Efficiency {
@@ -192,6 +202,12 @@ pub struct Efficiency {
     /// ±MAX_POWER: (length + turning / 2) / MAX_POWER (module documentation).
     #[serde(default)]
     pub limit_cycles: f64,
+    /// How many times the robot became still after it had moved (module documentation).
+    #[serde(default)]
+    pub stops: u32,
+    /// Still cycles in which the heading turned: the cycles spent turning in place.
+    #[serde(default)]
+    pub spin_cycles: u32,
 }
 
 /// Everything the judge says about a run.
@@ -265,6 +281,11 @@ pub struct Judge {
     travel: f64,
     /// The true heading's total turning so far, in radians.
     turning: f64,
+    /// Whether the robot has moved (a cycle not still) and whether the last cycle was still.
+    moved: bool,
+    still: bool,
+    stops: u32,
+    spin_cycles: u32,
 }
 
 impl Judge {
@@ -296,15 +317,30 @@ impl Judge {
             last_pose: None,
             travel: 0.0,
             turning: 0.0,
+            moved: false,
+            still: false,
+            stops: 0,
+            spin_cycles: 0,
         }
     }
 
     /// The true pose `(x, y, heading_rad)` at cycle `time` of a RUNNING simulator.
     pub fn observe(&mut self, time: u32, (x, y, heading): (f64, f64, f64)) {
         if let Some((x0, y0, heading0)) = self.last_pose.replace((x, y, heading)) {
-            self.travel += (x - x0).hypot(y - y0);
+            let step = (x - x0).hypot(y - y0);
             let turn = (heading - heading0).rem_euclid(TAU);
-            self.turning += turn.min(TAU - turn);
+            let turn = turn.min(TAU - turn);
+            self.travel += step;
+            self.turning += turn;
+            let still = step < STILL_STEP;
+            if still && self.moved && !self.still {
+                self.stops += 1;
+            }
+            if still && turn > SPIN_TURN {
+                self.spin_cycles += 1;
+            }
+            self.moved |= !still;
+            self.still = still;
         }
         let cell = cell_of(x, y);
         if self.trajectory.last().map(|(_, c)| *c) != Some(cell) {
@@ -395,6 +431,8 @@ impl Judge {
             cycles_per_cell: (cells_moved > 0).then(|| f64::from(cycles) / f64::from(cells_moved)),
             quarter_turns: self.turning / FRAC_PI_2,
             limit_cycles: (self.travel + self.turning / 2.0) / MAX_POWER,
+            stops: self.stops,
+            spin_cycles: self.spin_cycles,
         }
     }
 
@@ -527,6 +565,43 @@ mod tests {
             straight.observe(t, (21.0 + 0.15 * f64::from(t), 7.0, 0.0));
         }
         assert!((straight.efficiency(10).limit_cycles - 10.0).abs() < 1e-9);
+        assert_eq!(
+            (
+                straight.efficiency(10).stops,
+                straight.efficiency(10).spin_cycles
+            ),
+            (0, 0)
+        );
+    }
+
+    #[test]
+    fn a_stop_is_counted_once_when_the_robot_becomes_still_after_moving() {
+        let lab = lab();
+        let mut judge = Judge::new(&lab, (21.0, 7.0));
+        // Still at the start while turning in place (2 spin cycles, no stop: it has not moved),
+        // a straight, braking to a standstill (one stop), a quarter turn in place over 3 still
+        // cycles with a wobble of 0.01 rad (not a spin), then on and a second stop with no turn.
+        let poses = [
+            (21.0, 7.0, 0.0),
+            (21.0, 7.0, 0.1),
+            (21.0, 7.0, 0.2),
+            (21.15, 7.0, 0.2),
+            (21.3, 7.0, 0.2),
+            (21.31, 7.0, 0.2),
+            (21.31, 7.0, 0.9),
+            (21.31, 7.0, 1.6),
+            (21.31, 7.0, 1.61),
+            (21.31, 7.15, 1.61),
+            (21.31, 7.3, 1.61),
+            (21.31, 7.31, 1.61),
+            (21.31, 7.31, 1.61),
+        ];
+        for (t, pose) in poses.into_iter().enumerate() {
+            judge.observe(t as u32, pose);
+        }
+        let e = judge.efficiency(12);
+        assert_eq!(e.stops, 2, "{e:?}");
+        assert_eq!(e.spin_cycles, 4, "{e:?}");
     }
 
     #[test]
