@@ -32,8 +32,13 @@
 //!   switches no LED, does not change the mission's state on the strength of a cell not visited
 //!   yet (it may still hold the token, which the copy could not know), and goes straight on,
 //!   or turns a quarter with room for an arc ([`Intent::Continue`]), so that the robot does not
-//!   stop. Otherwise the copy is dropped and the decision is left for the arrival, once per
-//!   cell.
+//!   stop. A decision that goes back the way the robot came, from a cell it need not enter (no
+//!   token or target left to find, or the cell visited already: its ground is not wanted), is
+//!   taken from where the robot is: along the run back when the way back goes on past the
+//!   previous cell, else back to that cell's centre ([`Intent::Retreat`], the copy dropped),
+//!   to decide there; the mapping survey done ([`Survey`]: every wall known) lights EndLed at
+//!   once, where the robot is. Otherwise the copy is dropped and the decision is left for the
+//!   arrival, once per cell.
 //!
 //! Every mission decision taken switches its LEDs and counts in the [`Progress`] figures.
 //!
@@ -369,12 +374,49 @@ impl Decider {
             (None, Some(planning)) => planning.decide(map, end, dir),
             (None, None) => trial.decide(map, end, dir, token_seen),
         };
+        // The mapping survey done on the approach: EndLed where the robot is (scoring mode 2
+        // finishes it wherever it is), with a stop.
+        if survey.is_some() && decision.state == State::Done {
+            (self.mission, self.survey, self.planning) = (trial, survey, planning);
+            // Its path is the one cell: hold still.
+            return Some(self.take(decision, time));
+        }
         let blind = !map.is_visited(end) && decision.state != state;
         if !decision.leds.is_empty() || blind {
             return None;
         }
         let next = decision.path.get(1).and_then(|&cell| end.dir_to(cell));
         let quarter = next.is_some_and(|next| next == dir.left() || next == dir.right());
+        // Back the way it came, from a cell it need not enter: back from where the robot is,
+        // on the run's line. The way back goes on past the previous cell: along it; it turns
+        // there: back to that cell's centre, and decide there.
+        let behind = dir.opposite();
+        let mut along = end;
+        let back_run = decision
+            .path
+            .iter()
+            .skip(1)
+            .take_while(|&&cell| {
+                along = along.step(behind);
+                cell == along
+            })
+            .count();
+        let prev = end.step(behind);
+        let here = Cell::containing(pose.x, pose.y);
+        if back_run > 0 && (here == Some(end) || here == Some(prev)) && !self.must_enter(map, end) {
+            if back_run == 1 || decision.path.len() == 2 {
+                let (x, y) = prev.centre();
+                return Some(Intent::Retreat {
+                    target: [x, y],
+                    facing: dir,
+                });
+            }
+            (self.mission, self.survey, self.planning) = (trial, survey, planning);
+            let Intent::Follow(path) = self.take(decision, time) else {
+                return None;
+            };
+            return Some(Intent::Follow(path[1..].to_vec()));
+        }
         if next == Some(dir) {
             (self.mission, self.survey, self.planning) = (trial, survey, planning);
             Some(self.take(decision, time))
@@ -391,6 +433,18 @@ impl Decider {
         } else {
             None
         }
+    }
+
+    /// Whether the robot must enter `cell` for what its ground sensor reads there: a cell not
+    /// visited yet while the Pathfinder's token, or a planning challenge's target, is still to
+    /// be found (the mapping survey reads no ground).
+    fn must_enter(&self, map: &GridMap, cell: Cell) -> bool {
+        let searching = match (&self.survey, &self.planning) {
+            (Some(_), _) => false,
+            (None, Some(planning)) => planning.missing(),
+            (None, None) => map.token().is_none(),
+        };
+        searching && !map.is_visited(cell)
     }
 
     /// Takes a mission decision: its LEDs, the figures, and its path to follow.
@@ -827,6 +881,77 @@ mod tests {
             None
         );
         assert_eq!(decider.mission().state(), State::Exploring);
+    }
+
+    /// Row 0 over columns 0..=2, every side known: Closed but between the three and North of
+    /// `north_of`, into the unvisited (1, `north_of`); the dead end (0, 2) not visited.
+    fn dead_end_beyond(north_of: i32) -> GridMap {
+        let mut map = GridMap::new();
+        for col in 0..=2 {
+            let cell = Cell::new(0, col);
+            if col < 2 {
+                map.mark_visited(cell);
+            }
+            let north = if col == north_of {
+                Wall::Open
+            } else {
+                Wall::Closed
+            };
+            map.observe(cell, Dir::North, north);
+            map.observe(cell, Dir::South, Wall::Closed);
+            map.observe(
+                cell,
+                Dir::East,
+                if col < 2 { Wall::Open } else { Wall::Closed },
+            );
+        }
+        map.observe(Cell::START, Dir::West, Wall::Closed);
+        map
+    }
+
+    #[test]
+    fn the_way_back_from_a_dead_end_that_need_not_be_entered_starts_on_the_approach() {
+        // The survey (no ground to read): at 0.8 before the dead end's centre, its sides all
+        // known, the way back to (1, 0) runs West past (0, 1): taken from there, along the run.
+        let map = dead_end_beyond(0);
+        let mut decider = Decider::surveying(MissionOptions::default());
+        let approach = pose(3.2, 0.0, 0.0);
+        assert_eq!(
+            decider.ahead(&map, [4.0, 0.0], 0.0, approach, 9),
+            follow(&[(0, 1), (0, 0), (1, 0)])
+        );
+        assert_eq!(decider.progress().decisions, 1);
+        // The way back turns at (0, 1), to (1, 1): back to its centre, and decide there.
+        let map = dead_end_beyond(1);
+        let mut decider = Decider::surveying(MissionOptions::default());
+        assert_eq!(
+            decider.ahead(&map, [4.0, 0.0], 0.0, approach, 9),
+            Some(Intent::Retreat {
+                target: [2.0, 0.0],
+                facing: Dir::East
+            })
+        );
+        assert_eq!(decider.progress().decisions, 0);
+        assert_eq!(
+            decider.next(&map, pose(2.0, 0.0, 0.0), 15),
+            follow(&[(0, 1), (1, 1)])
+        );
+        // The Pathfinder before the token: the dead end may hold it, so it is entered.
+        let mut decider = Decider::new(MissionOptions::default());
+        assert_eq!(decider.ahead(&map, [4.0, 0.0], 0.0, approach, 9), None);
+        assert_eq!(decider.progress().decisions, 0);
+    }
+
+    #[test]
+    fn the_survey_done_on_the_approach_lights_end_led_where_the_robot_is() {
+        // Every side of every cell the start reaches known: nothing left to map.
+        let map = corridor(0..=2);
+        let mut decider = Decider::surveying(MissionOptions::default());
+        assert_eq!(
+            decider.ahead(&map, [4.0, 0.0], 0.0, pose(3.2, 0.0, 0.0), 9),
+            follow(&[(0, 2)])
+        );
+        assert!(decider.leds().end);
     }
 
     /// The LEDs of a Measures with only VisitingLed on.
