@@ -533,10 +533,18 @@ mod tests {
         assert_eq!(judge.return_path(None), Vec::<LabCell>::new());
     }
 
+    /// A judge of `lab()` from (21, 7) that has observed `poses`, one a cycle from cycle 0.
+    fn judged(poses: &[(f64, f64, f64)]) -> Judge {
+        let mut judge = Judge::new(&lab(), (21.0, 7.0));
+        for (t, &pose) in poses.iter().enumerate() {
+            judge.observe(t as u32, pose);
+        }
+        judge
+    }
+
     #[test]
     fn the_wheel_limit_counts_the_length_and_half_the_turning() {
         let lab = lab();
-        let mut judge = Judge::new(&lab, (21.0, 7.0));
         // 0.45 straight at full power (3 cycles), a quarter turn in place (π/2 at 0.3 a cycle:
         // 5.2 cycles), then across the ±π seam, from 3.0 to −3.0: a turn of 2π − 6, not 6.
         let poses = [
@@ -548,10 +556,7 @@ mod tests {
             (21.45, 7.0, 3.0),
             (21.45, 7.0, -3.0),
         ];
-        for (t, pose) in poses.into_iter().enumerate() {
-            judge.observe(t as u32, pose);
-        }
-        let e = judge.efficiency(20);
+        let e = judged(&poses).efficiency(20);
         let turning = 3.0 + (TAU - 6.0);
         assert!(
             (e.quarter_turns - turning / FRAC_PI_2).abs() < 1e-9,
@@ -576,8 +581,6 @@ mod tests {
 
     #[test]
     fn a_stop_is_counted_once_when_the_robot_becomes_still_after_moving() {
-        let lab = lab();
-        let mut judge = Judge::new(&lab, (21.0, 7.0));
         // Still at the start while turning in place (2 spin cycles, no stop: it has not moved),
         // a straight, braking to a standstill (one stop), a quarter turn in place over 3 still
         // cycles with a wobble of 0.01 rad (not a spin), then on and a second stop with no turn.
@@ -596,10 +599,7 @@ mod tests {
             (21.31, 7.31, 1.61),
             (21.31, 7.31, 1.61),
         ];
-        for (t, pose) in poses.into_iter().enumerate() {
-            judge.observe(t as u32, pose);
-        }
-        let e = judge.efficiency(12);
+        let e = judged(&poses).efficiency(12);
         assert_eq!(e.stops, 2, "{e:?}");
         assert_eq!(e.spin_cycles, 4, "{e:?}");
     }
