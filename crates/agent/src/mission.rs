@@ -84,8 +84,8 @@
 use crate::map::{Cell, Dir, GridMap};
 use crate::plan::proof::target_while_unproven;
 use crate::plan::{
-    astar, doubted_path, nearest_where, next_target_for_return, passable, prove, Doubts,
-    ProofStatus, TargetOrder, UnknownAs,
+    astar, doubted_path, nearest_where, next_target_for_return, passable, prove, straightest,
+    Doubts, ProofStatus, TargetOrder, UnknownAs,
 };
 
 /// The mission states of the design.
@@ -343,7 +343,7 @@ impl Mission {
                 State::ReturningToToken => {
                     let token = self.token.unwrap_or(robot);
                     if robot != token {
-                        if let Some(path) = astar(map, robot, token, UnknownAs::Closed) {
+                        if let Some(path) = straightest(map, robot, token, UnknownAs::Closed) {
                             return path;
                         }
                         // The token cannot be reached any more: go home from here.

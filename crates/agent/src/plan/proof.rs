@@ -45,7 +45,7 @@
 //! always a candidate (when, as in the discrete world, the robot's own cell has no unknown side),
 //! the chosen one has `f = L_open`, and visiting it reveals at least one unknown wall:
 //! exploration after the token terminates.
-use super::search::{astar, distances};
+use super::search::{astar, distances, straightest};
 use super::UnknownAs;
 use crate::map::{Cell, GridMap};
 
@@ -86,7 +86,9 @@ pub fn prove(map: &GridMap, token: Cell, start: Cell) -> ProofStatus {
         return ProofStatus::NoPath;
     };
     match astar(map, token, start, UnknownAs::Closed) {
-        Some(path) if path.len() == optimistic.len() => ProofStatus::Proven { path },
+        Some(path) if path.len() == optimistic.len() => ProofStatus::Proven {
+            path: straightest(map, token, start, UnknownAs::Closed).unwrap_or(path),
+        },
         pessimistic => ProofStatus::Unproven {
             optimistic,
             pessimistic_len: pessimistic.map(|p| p.len() - 1),

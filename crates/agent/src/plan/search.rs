@@ -108,6 +108,69 @@ pub fn astar(map: &GridMap, from: Cell, to: Cell, unknown: UnknownAs) -> Option<
     None
 }
 
+/// Among the shortest paths from `from` to `to` (both included) through the passages `unknown`
+/// allows, one with the fewest turns: a Dijkstra over (cell, direction of the step into it),
+/// ordered by steps, then turns (a half turn counts two), then first in first out, neighbours in
+/// N, E, S, W order. The same length as [`astar`]'s path; `None` when that is `None`. The
+/// robot drives a straight run of cells without stopping and each turn costs it cycles
+/// whatever the corner (README, "Evaluating at scale": 5.2 cycles a quarter turn at the wheel
+/// limit), so of two equally short ways home the straighter is the faster.
+pub fn straightest(map: &GridMap, from: Cell, to: Cell, unknown: UnknownAs) -> Option<Vec<Cell>> {
+    if !map.is_possible(from) || !map.is_possible(to) {
+        return None;
+    }
+    // A state is a cell and the direction it was entered in (index 4: the start, not entered).
+    let state =
+        |cell: Cell, dir: Option<Dir>| index(map, cell).map(|i| i * 5 + dir.map_or(4, Dir::index));
+    let start = state(from, None)?;
+    let mut best = vec![(u32::MAX, u32::MAX); NODES * 5];
+    let mut parent: Vec<Option<(Cell, Option<Dir>)>> = vec![None; NODES * 5];
+    let mut open = BinaryHeap::new();
+    let mut inserted: u64 = 0;
+    best[start] = (0, 0);
+    open.push(Reverse((0, 0, inserted, from, None::<Dir>)));
+    while let Some(Reverse((steps, turns, _, cell, entered))) = open.pop() {
+        let here = state(cell, entered)?;
+        if (steps, turns) > best[here] {
+            continue;
+        }
+        if cell == to {
+            let mut path = vec![cell];
+            let mut at = parent[here];
+            while let Some((prev, dir)) = at {
+                path.push(prev);
+                at = state(prev, dir).and_then(|i| parent[i]);
+            }
+            path.reverse();
+            return Some(path);
+        }
+        for dir in Dir::ALL {
+            if !passable(map, cell, dir, unknown) {
+                continue;
+            }
+            let turn = match entered {
+                Some(d) if d == dir => 0,
+                Some(d) if d == dir.opposite() => 2,
+                Some(_) => 1,
+                None => 0,
+            };
+            let next = cell.step(dir);
+            let Some(j) = state(next, Some(dir)) else {
+                continue;
+            };
+            let cost = (steps + 1, turns + turn);
+            if cost >= best[j] {
+                continue;
+            }
+            best[j] = cost;
+            parent[j] = Some((cell, entered));
+            inserted += 1;
+            open.push(Reverse((cost.0, cost.1, inserted, next, Some(dir))));
+        }
+    }
+    None
+}
+
 /// Moves a step through a wall the map does not hold Open costs in [`doubted_path`], per reading
 /// of its lead: an Unknown wall (lead 1) costs as much as a detour of this many cells, a Closed
 /// one read Closed `k` times more often than Open `k` times as much.
@@ -357,6 +420,55 @@ mod tests {
             }
         }
         map
+    }
+
+    /// Quarter turns along `path` (a half turn counts two).
+    fn turns(path: &[Cell]) -> usize {
+        let dirs: Vec<Dir> = path.windows(2).filter_map(|w| w[0].dir_to(w[1])).collect();
+        dirs.windows(2)
+            .map(|w| match w {
+                [a, b] if a == b => 0,
+                [a, b] if *b == a.opposite() => 2,
+                _ => 1,
+            })
+            .sum()
+    }
+
+    #[test]
+    fn the_straightest_of_the_shortest_paths_has_the_fewest_turns() {
+        // A 3 × 3 room with a wall at the top left: from S to the far corner every shortest path
+        // takes 4 steps. A* (deeper first, then N, E, S, W) goes up, finds the wall, and takes
+        // the staircase (3 turns); the straightest goes along the bottom, then up (1 turn).
+        let room = picture(&[
+            "+-+-+-+", "| |   |", "+ + + +", "|     |", "+ + + +", "|S    |", "+-+-+-+",
+        ]);
+        let far = Cell::new(2, 2);
+        let shortest = astar(&room, Cell::START, far, UnknownAs::Closed).expect("a path");
+        let straight = straightest(&room, Cell::START, far, UnknownAs::Closed).expect("a path");
+        assert_eq!(turns(&shortest), 3, "{shortest:?}");
+        assert_eq!(straight.len(), shortest.len());
+        assert_eq!(straight.len(), 5);
+        assert_eq!(turns(&straight), 1, "{straight:?}");
+        assert!(straight.windows(2).all(|w| w[0].dir_to(w[1]).is_some()));
+        assert_eq!((straight[0], straight[4]), (Cell::START, far));
+        // Never longer to save a turn: the one way round a wall, 5 steps and 3 turns, is taken
+        // although the goal is beside the start.
+        let walled = picture(&["+-+-+-+", "|     |", "+ +-+ +", "|S|   |", "+-+-+-+"]);
+        let goal = Cell::new(0, 1);
+        let path = straightest(&walled, Cell::START, goal, UnknownAs::Closed).expect("a path");
+        let shortest = astar(&walled, Cell::START, goal, UnknownAs::Closed).expect("a path");
+        assert_eq!((path.len(), turns(&path)), (6, 3));
+        assert_eq!(path, shortest);
+        // Unknown walls open only when asked, and no path without a passage.
+        let unknown = picture(&["+-+-+", "|S? |", "+-+-+"]);
+        assert_eq!(
+            straightest(&unknown, Cell::START, Cell::new(0, 1), UnknownAs::Closed),
+            None
+        );
+        assert_eq!(
+            straightest(&unknown, Cell::START, Cell::new(0, 1), UnknownAs::Open),
+            Some(vec![Cell::START, Cell::new(0, 1)])
+        );
     }
 
     #[test]
