@@ -326,7 +326,7 @@ impl Mission {
                                 self.options.target_order,
                             );
                             if let Some(path) =
-                                target.and_then(|t| astar(map, robot, t, UnknownAs::Closed))
+                                target.and_then(|t| straightest(map, robot, t, UnknownAs::Closed))
                             {
                                 return path;
                             }
@@ -400,12 +400,22 @@ impl Mission {
         if let Some(dir) = first {
             return Some(vec![robot, robot.step(dir)]);
         }
-        nearest_where(map, robot, |cell| {
+        let path = nearest_where(map, robot, |cell| {
             cell != robot
                 && map.is_possible(cell)
                 && (!map.is_visited(cell) || map.has_unknown_side(cell))
-        })
+        })?;
+        straightest_to_end(map, path)
     }
+}
+
+/// The straightest ([`straightest`]) of the known-passage paths as short as `path` (itself a
+/// shortest one) to its last cell; `path` itself should there be none.
+pub(crate) fn straightest_to_end(map: &GridMap, path: Vec<Cell>) -> Option<Vec<Cell>> {
+    let (Some(&from), Some(&to)) = (path.first(), path.last()) else {
+        return Some(path);
+    };
+    Some(straightest(map, from, to, UnknownAs::Closed).unwrap_or(path))
 }
 
 /// Whether every step of `path` goes through a wall the map holds Open.
