@@ -404,7 +404,7 @@ impl Decider {
         let prev = end.step(behind);
         let here = Cell::containing(pose.x, pose.y);
         if back_run > 0 && (here == Some(end) || here == Some(prev)) && !self.must_enter(map, end) {
-            if back_run == 1 || decision.path.len() == 2 {
+            if back_run == 1 {
                 let (x, y) = prev.centre();
                 return Some(Intent::Retreat {
                     target: [x, y],

@@ -84,8 +84,8 @@
 use crate::map::{Cell, Dir, GridMap};
 use crate::plan::proof::target_while_unproven;
 use crate::plan::{
-    astar, doubted_path, nearest_where, next_target_for_return, passable, prove, straightest,
-    Doubts, ProofStatus, TargetOrder, UnknownAs,
+    astar, doubted_path, nearest_where, next_target_for_return, passable, prove, straighten,
+    straightest, Doubts, ProofStatus, TargetOrder, UnknownAs,
 };
 
 /// The mission states of the design.
@@ -405,17 +405,8 @@ impl Mission {
                 && map.is_possible(cell)
                 && (!map.is_visited(cell) || map.has_unknown_side(cell))
         })?;
-        straightest_to_end(map, path)
+        Some(straighten(map, path))
     }
-}
-
-/// The straightest ([`straightest`]) of the known-passage paths as short as `path` (itself a
-/// shortest one) to its last cell; `path` itself should there be none.
-pub(crate) fn straightest_to_end(map: &GridMap, path: Vec<Cell>) -> Option<Vec<Cell>> {
-    let (Some(&from), Some(&to)) = (path.first(), path.last()) else {
-        return Some(path);
-    };
-    Some(straightest(map, from, to, UnknownAs::Closed).unwrap_or(path))
 }
 
 /// Whether every step of `path` goes through a wall the map holds Open.

@@ -78,7 +78,7 @@
 //! in 257) to 2458 in 209. The price, with every cell equally likely, is paid in the mazes with loops,
 //! where a shortcut often runs back into explored cells: 63.98 moves to the token against the
 //! seed's 63.68 (trees still tie exactly).
-use super::search::{distances, straightest};
+use super::search::{distances, straighten};
 use super::UnknownAs;
 use crate::map::{Cell, Dir, GridMap, Wall, GRID_COLS, GRID_ROWS, MAX_COL_OFFSET, MAX_ROW_OFFSET};
 
@@ -138,8 +138,7 @@ fn step_or_nearest<K: Ord>(
         .iter()
         .copied()
         .find(|&c| c != robot && is_target(map, c))?;
-    let path = bfs.path_to(map, nearest)?;
-    Some(straightest(map, robot, nearest, UnknownAs::Closed).unwrap_or(path))
+    Some(straighten(map, bfs.path_to(map, nearest)?))
 }
 
 /// Whether `cell` is worth going to: possible, and unvisited or with an Unknown side.

@@ -35,7 +35,7 @@ pub use manoeuvre::{cheapest_follow, nominal_cycles};
 pub use proof::{after_token_target, after_token_target_with, prove, ProofStatus, TargetOrder};
 pub use search::{
     astar, distances, doubted_path, doubted_path_where, lead, nearest_frontier, nearest_where,
-    passable, straightest, DistanceMap, DOUBT_MOVES,
+    passable, straighten, straightest, DistanceMap, DOUBT_MOVES,
 };
 
 /// How a planner treats walls still `Unknown`.

@@ -85,10 +85,9 @@ pub fn prove(map: &GridMap, token: Cell, start: Cell) -> ProofStatus {
     let Some(optimistic) = astar(map, token, start, UnknownAs::Open) else {
         return ProofStatus::NoPath;
     };
-    match astar(map, token, start, UnknownAs::Closed) {
-        Some(path) if path.len() == optimistic.len() => ProofStatus::Proven {
-            path: straightest(map, token, start, UnknownAs::Closed).unwrap_or(path),
-        },
+    // The straightest known way home is as short as any ([`straightest`]).
+    match straightest(map, token, start, UnknownAs::Closed) {
+        Some(path) if path.len() == optimistic.len() => ProofStatus::Proven { path },
         pessimistic => ProofStatus::Unproven {
             optimistic,
             pessimistic_len: pessimistic.map(|p| p.len() - 1),

@@ -171,6 +171,15 @@ pub fn straightest(map: &GridMap, from: Cell, to: Cell, unknown: UnknownAs) -> O
     None
 }
 
+/// The [`straightest`] known-passage path as short as `path` (a shortest one, through known
+/// passages) between its ends; `path` itself should there be none.
+pub fn straighten(map: &GridMap, path: Vec<Cell>) -> Vec<Cell> {
+    match (path.first(), path.last()) {
+        (Some(&from), Some(&to)) => straightest(map, from, to, UnknownAs::Closed).unwrap_or(path),
+        _ => path,
+    }
+}
+
 /// Moves a step through a wall the map does not hold Open costs in [`doubted_path`], per reading
 /// of its lead: an Unknown wall (lead 1) costs as much as a detour of this many cells, a Closed
 /// one read Closed `k` times more often than Open `k` times as much.
