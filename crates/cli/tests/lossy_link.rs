@@ -36,9 +36,10 @@
 //! thousand, each reading's weight in the comparison capped lower,
 //! `ciberpath_agent::estimate::lost::BLIND_LOSSY_LINK`). Claimed and checked over the fault
 //! seeds 1–20: 19 successes (every target, the map and the path perfect, EndLed at the start),
-//! 4 runs with collisions; the filter alone, 11 and 10. The one failing (fault seed 18) mapped
-//! two walls Closed wrongly after a collision, sealing off the cells of three targets, and went
-//! home.
+//! 2 runs with collisions (4 before the early way back of 2026-12-24, `Decider::ahead`); the
+//! filter alone, 15 and 10 (11 and 10 before). The one failing is fault seed 18 (11 collisions);
+//! before the early way back it mapped two walls Closed wrongly after a collision, sealing off
+//! the cells of three targets, and went home.
 use ciberpath::challenge::Challenge;
 use ciberpath::judge::EndReason;
 use ciberpath::run::{challenge_config, judge_our_run, run_linked};
