@@ -14,7 +14,8 @@
 //!
 //! The last three run in a loop within the cycle ([`Agent::tick`]'s `drive`): when a command is
 //! done the next one runs, and when none is left the decision stage is asked again, so that a
-//! cycle's powers always come from the command in force.
+//! cycle's powers always come from the command in force. A path through visited cells is raced
+//! on its racing line instead, once that is computed ([`crate::transit`]).
 //!
 //! Timing (`physics.md` §2): the Actions sent after Measures t are applied in cycle t+1, so at
 //! each tick the filter first predicts one cycle (or as many as the Time advanced, when Measures
@@ -31,6 +32,7 @@ use crate::mission::{Mission, MissionOptions, State};
 use crate::perception::{is_backing, nearest_dir, perceive, Learning};
 use crate::plan::{cheapest_follow, commands_for, Intent};
 use crate::planning::Planning;
+use crate::transit::{nothing_to_read, Step, Transit};
 
 /// Everything tunable about the agent, in one place.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,6 +58,8 @@ pub struct AgentConfig {
     pub assignment: Assignment,
     /// How many targets the lab has (the Reply's `NBeacons`), for the planning challenges.
     pub targets: usize,
+    /// Race the paths through visited cells on their racing lines ([`crate::transit`]).
+    pub race_transits: bool,
 }
 
 /// What the agent plays.
@@ -90,6 +94,7 @@ impl Default for AgentConfig {
             caution_from: 0.04,
             assignment: Assignment::Pathfinder,
             targets: 0,
+            race_transits: true,
         }
     }
 }
@@ -131,6 +136,8 @@ pub struct Agent {
     decider: Decider,
     /// The commands in force, the first one running.
     commands: Vec<Command>,
+    /// The path in force raced on its racing line, when it is one to race.
+    transit: Option<Transit>,
     /// The last powers sent, clamped.
     sent: Wheels,
     /// Cycle of the last Measures.
@@ -161,6 +168,7 @@ impl Agent {
                 Assignment::Pathfinder | Assignment::Laps => Decider::new(config.mission),
             },
             commands: Vec::new(),
+            transit: None,
             sent: Wheels::STOP,
             time: 0,
             pose: None,
@@ -297,6 +305,13 @@ impl Agent {
     fn drive(&mut self, estimate: &Estimate) -> Wheels {
         let pose = estimate.pose;
         let params = self.cautious_control(estimate.sigma_across);
+        if let Some(transit) = &mut self.transit {
+            match transit.step(estimate, &params, &mut self.commands) {
+                Step::Race(wheels) => return wheels,
+                Step::Commands => {}
+                Step::Over => self.transit = None,
+            }
+        }
         for _ in 0..COMMANDS_PER_CYCLE {
             if self.commands.is_empty() {
                 if let Some(intent) = self.decider.next(&self.map, pose, self.time) {
@@ -350,6 +365,18 @@ impl Agent {
     fn plan(&mut self, intent: &Intent, estimate: &Estimate) {
         let map = &self.map;
         let visited = |cell| map.is_visited(cell);
+        let returning = matches!(
+            self.decider.progress().state,
+            State::ReturningToToken | State::ReturningHome
+        );
+        self.transit = match intent {
+            Intent::Follow(path)
+                if self.config.race_transits && (returning || nothing_to_read(map, path)) =>
+            {
+                Transit::for_path(path, |cell| !returning && !map.is_visited(cell))
+            }
+            _ => None,
+        };
         self.commands = match intent {
             Intent::Follow(path) => cheapest_follow(
                 path,

@@ -37,4 +37,5 @@ pub mod racing_line;
 pub mod scene;
 pub mod survey;
 pub mod tour;
+pub mod transit;
 pub use agent::{Agent, AgentConfig, Assignment, Status};

@@ -74,6 +74,8 @@ pub struct Race {
     params: RaceParams,
     /// The nearest point last cycle (`None`: find it again inside the robot's cell).
     at: Option<usize>,
+    /// The arc length of the robot's foot on the line last cycle.
+    s: f64,
 }
 
 impl Race {
@@ -83,6 +85,7 @@ impl Race {
             line,
             params,
             at: None,
+            s: 0.0,
         }
     }
 
@@ -131,7 +134,8 @@ impl Race {
         let m = self.line.points().len();
         let back = self.params.search_back;
         let (from, count) = match self.at {
-            Some(i) => (i + m - back, back + self.params.search_ahead),
+            Some(i) if self.line.is_closed() => (i + m - back, back + self.params.search_ahead),
+            Some(i) => (i.saturating_sub(back), back + self.params.search_ahead),
             None => match Cell::containing(p[0], p[1]).and_then(|c| self.line.nearest_in(c, p)) {
                 Some(i) => (i, 0),
                 None => (0, m - 1),
@@ -139,7 +143,13 @@ impl Race {
         };
         let (i, s, lateral) = self.line.project(p, from, count);
         self.at = Some(i);
+        self.s = s;
         (i, s, lateral)
+    }
+
+    /// What is left of an open line from where the robot was last placed on it (arc length).
+    pub fn remaining(&self) -> f64 {
+        self.line.length() - self.s
     }
 
     /// This cycle's wheel powers (module documentation).

@@ -22,6 +22,10 @@
 //! **Checked** ([`RacingLine::through`]): every point keeps the clearance, and the cells the
 //! line passes through are the loop's, in order, each at least once.
 //!
+//! **Open lines** ([`RacingLine::open_through`]): the same through a path of cells driven once
+//! (a known way home, a transit through visited cells), from the first cell's centre to the
+//! last's, both ends fixed; the first and last cells' other sides are walls too.
+//!
 //! Frame: the agent's (lab units, origin at the start cell's centre, X east, Y north).
 use crate::estimate::wrap;
 use crate::map::{Cell, Dir};
@@ -70,7 +74,8 @@ fn side(cell: Cell, dir: Dir) -> Segment {
 /// Why no racing line was made.
 #[derive(Debug, Clone, PartialEq)]
 pub enum LineError {
-    /// The route is not a closed loop of 4-neighbour cells without repeats (at least 4 cells).
+    /// The route is not a closed loop of 4-neighbour cells without repeats (at least 4 cells),
+    /// or for an open line not a path of such cells (at least 2).
     NotALoop,
     /// The relaxed line comes nearer a wall than the clearance (at that point).
     TooNear {
@@ -105,10 +110,10 @@ impl std::fmt::Display for LineError {
 
 impl std::error::Error for LineError {}
 
-/// A closed path of evenly spaced points: see the module documentation.
+/// A closed (or open) path of evenly spaced points: see the module documentation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RacingLine {
-    /// The points, evenly spaced, the last joined to the first.
+    /// The points, evenly spaced, the last joined to the first when closed.
     points: Vec<[f64; 2]>,
     /// The tangent heading at each point (radians, wrapped).
     headings: Vec<f64>,
@@ -126,34 +131,46 @@ pub struct RacingLine {
 struct Walls {
     route: Vec<Cell>,
     near: Vec<Vec<Segment>>,
+    /// A loop (the last cell joined to the first) or an open path.
+    closed: bool,
 }
 
 impl Walls {
-    fn of(route: &[Cell]) -> Walls {
+    fn of(route: &[Cell], closed: bool) -> Walls {
         let n = route.len();
+        let at = |k: usize, delta: isize| -> Option<usize> {
+            let j = k as isize + delta;
+            match closed {
+                true => Some(j.rem_euclid(n as isize) as usize),
+                false => usize::try_from(j).ok().filter(|&j| j < n),
+            }
+        };
         let own: Vec<Vec<Segment>> = (0..n)
             .map(|k| {
-                let (before, after) = (route[(k + n - 1) % n], route[(k + 1) % n]);
+                let (before, after) = (at(k, -1).map(|j| route[j]), at(k, 1).map(|j| route[j]));
                 Dir::ALL
                     .into_iter()
                     .filter(|&dir| {
-                        let beyond = route[k].step(dir);
+                        let beyond = Some(route[k].step(dir));
                         beyond != before && beyond != after
                     })
                     .map(|dir| side(route[k], dir))
                     .collect()
             })
             .collect();
+        let reach = NEAR_CELLS as isize;
         let near = (0..n)
             .map(|k| {
-                (0..=2 * NEAR_CELLS)
-                    .flat_map(|j| own[(k + n + j - NEAR_CELLS) % n].iter().copied())
+                (-reach..=reach)
+                    .filter_map(|delta| at(k, delta))
+                    .flat_map(|j| own[j].iter().copied())
                     .collect()
             })
             .collect();
         Walls {
             route: route.to_vec(),
             near,
+            closed,
         }
     }
 
@@ -170,7 +187,7 @@ impl Walls {
         let cell = Cell::containing(p[0], p[1])?;
         [k, (k + 1) % n, (k + n - 1) % n]
             .into_iter()
-            .find(|&j| self.route[j] == cell)
+            .find(|&j| self.route[j] == cell && (self.closed || j.abs_diff(k) <= 1))
             .or_else(|| self.owner(p))
     }
 
@@ -200,24 +217,26 @@ impl Walls {
     }
 }
 
-/// The closed polyline `points` resampled to evenly spaced points about `spacing` apart.
-fn resample(points: &[[f64; 2]], spacing: f64) -> Vec<[f64; 2]> {
+/// The polyline `points` (closed: the last joined to the first) resampled to evenly spaced
+/// points about `spacing` apart; an open one keeps both its ends.
+fn resample(points: &[[f64; 2]], spacing: f64, closed: bool) -> Vec<[f64; 2]> {
     let n = points.len();
+    let segments = if closed { n } else { n - 1 };
     let mut cumulative = Vec::with_capacity(n + 1);
     let mut total = 0.0;
     cumulative.push(0.0);
-    for i in 0..n {
+    for i in 0..segments {
         let (p, q) = (points[i], points[(i + 1) % n]);
         total += (q[0] - p[0]).hypot(q[1] - p[1]);
         cumulative.push(total);
     }
     let count = ((total / spacing).round() as usize).max(3);
     let step = total / count as f64;
-    let mut out = Vec::with_capacity(count);
+    let mut out = Vec::with_capacity(count + 1);
     let mut i = 0;
     for k in 0..count {
         let s = k as f64 * step;
-        while cumulative[i + 1] < s {
+        while i + 1 < segments && cumulative[i + 1] < s {
             i += 1;
         }
         let (p, q) = (points[i], points[(i + 1) % n]);
@@ -228,6 +247,9 @@ fn resample(points: &[[f64; 2]], spacing: f64) -> Vec<[f64; 2]> {
             0.0
         };
         out.push([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]);
+    }
+    if !closed {
+        out.push(points[n - 1]);
     }
     out
 }
@@ -251,10 +273,27 @@ impl LineBuilder {
     /// `clearance`, not started.
     pub fn new(route: &[Cell], clearance: f64) -> Result<LineBuilder, LineError> {
         let n = route.len();
-        let is_loop = n >= 4
-            && (0..n).all(|k| route[k].manhattan(route[(k + 1) % n]) == 1)
+        let is_loop = n >= 4 && route[0].manhattan(route[n - 1]) == 1;
+        LineBuilder::of(route, clearance, true, is_loop)
+    }
+
+    /// The relaxation of the open line along `route` (at least 2 cells, from the first cell's
+    /// centre to the last's) at `clearance`, not started.
+    pub fn new_open(route: &[Cell], clearance: f64) -> Result<LineBuilder, LineError> {
+        LineBuilder::of(route, clearance, false, route.len() >= 2)
+    }
+
+    fn of(
+        route: &[Cell],
+        clearance: f64,
+        closed: bool,
+        long_enough: bool,
+    ) -> Result<LineBuilder, LineError> {
+        let n = route.len();
+        let is_path = long_enough
+            && route.windows(2).all(|w| w[0].manhattan(w[1]) == 1)
             && (0..n).all(|k| !route[..k].contains(&route[k]));
-        if !is_loop {
+        if !is_path {
             return Err(LineError::NotALoop);
         }
         let points = route
@@ -265,7 +304,7 @@ impl LineBuilder {
             })
             .collect();
         Ok(LineBuilder {
-            walls: Walls::of(route),
+            walls: Walls::of(route, closed),
             clearance,
             points,
             owners: (0..n).collect(),
@@ -305,8 +344,9 @@ impl LineBuilder {
         }
         self.done += 1;
         let walls = &self.walls;
+        let closed = walls.closed;
         if it % RESAMPLE_EVERY == 0 {
-            self.points = resample(&self.points, spacing);
+            self.points = resample(&self.points, spacing, closed);
             self.owners = self
                 .points
                 .iter()
@@ -317,6 +357,9 @@ impl LineBuilder {
         let m = points.len();
         let relaxed: Vec<[f64; 2]> = (0..m)
             .map(|i| {
+                if !closed && (i == 0 || i == m - 1) {
+                    return points[i];
+                }
                 let (a, p, b) = (points[(i + m - 1) % m], points[i], points[(i + 1) % m]);
                 let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
                 let moved = [(p[0] + mid[0]) / 2.0, (p[1] + mid[1]) / 2.0];
@@ -337,30 +380,57 @@ impl RacingLine {
     /// The racing line through the closed `route` (start first, not repeated) keeping
     /// `clearance` from the walls (module documentation), checked: [`LineBuilder`] all at once.
     pub fn through(route: &[Cell], clearance: f64) -> Result<RacingLine, LineError> {
-        let mut builder = LineBuilder::new(route, clearance)?;
+        LineBuilder::new(route, clearance)?.finish()
+    }
+
+    /// The open racing line along the path `route` (at least 2 cells, without repeats) from the
+    /// first cell's centre to the last's, keeping `clearance` from the walls (module
+    /// documentation), checked: [`LineBuilder::new_open`] all at once.
+    pub fn open_through(route: &[Cell], clearance: f64) -> Result<RacingLine, LineError> {
+        LineBuilder::new_open(route, clearance)?.finish()
+    }
+
+    /// Whether the line is a loop (else it runs from its first point to its last).
+    pub fn is_closed(&self) -> bool {
+        self.walls.closed
+    }
+}
+
+impl LineBuilder {
+    /// The whole relaxation at once.
+    fn finish(mut self) -> Result<RacingLine, LineError> {
+        let builder = &mut self;
         loop {
             if let Some(line) = builder.advance(usize::MAX) {
                 return line;
             }
         }
     }
+}
 
-    /// A line from evenly spaced closed `points`, its headings from the central differences.
+impl RacingLine {
+    /// A line from evenly spaced `points`, its headings from the central differences (one-sided
+    /// at the ends of an open line).
     fn from_points(points: Vec<[f64; 2]>, clearance: f64, walls: Walls) -> RacingLine {
         let m = points.len();
+        let closed = walls.closed;
         let headings = (0..m)
             .map(|i| {
-                let (a, b) = (points[(i + m - 1) % m], points[(i + 1) % m]);
+                let (a, b) = match closed {
+                    true => (points[(i + m - 1) % m], points[(i + 1) % m]),
+                    false => (points[i.saturating_sub(1)], points[(i + 1).min(m - 1)]),
+                };
                 (b[1] - a[1]).atan2(b[0] - a[0])
             })
             .collect();
-        let spacing = (0..m)
+        let segments = if closed { m } else { m - 1 };
+        let spacing = (0..segments)
             .map(|i| {
                 let (p, q) = (points[i], points[(i + 1) % m]);
                 (q[0] - p[0]).hypot(q[1] - p[1])
             })
             .sum::<f64>()
-            / m as f64;
+            / segments as f64;
         RacingLine {
             points,
             headings,
@@ -371,15 +441,20 @@ impl RacingLine {
     }
 
     /// The checks of the module documentation: the clearance (within the relaxation's last
-    /// push, 1 % of it), and one lap of cells, each the next of the route.
+    /// push, 1 % of it), and one lap of cells, each the next of the route (an open line: from
+    /// the first cell to the last, each the next).
     fn check(&self) -> Result<(), LineError> {
         let walls = &self.walls;
         let n = walls.route.len();
         let first = walls
             .owner(self.points[0])
             .ok_or(LineError::SkipsCell { expected: 0 })?;
-        let (mut at, mut entered) = (first, 0);
-        for &p in self.points.iter().chain(std::iter::once(&self.points[0])) {
+        if !walls.closed && first != 0 {
+            return Err(LineError::SkipsCell { expected: 0 });
+        }
+        let (mut at, mut entered) = (first, usize::from(!walls.closed));
+        let wrap_around = walls.closed.then_some(&self.points[0]);
+        for &p in self.points.iter().chain(wrap_around) {
             let expected = (at + 1) % n;
             let k = walls.owner(p).ok_or(LineError::SkipsCell { expected })?;
             let distance = walls.distance(k, p);
@@ -421,41 +496,65 @@ impl RacingLine {
         self.clearance
     }
 
-    /// The length of one lap.
+    /// The length of one lap (of an open line: from its first point to its last).
     pub fn length(&self) -> f64 {
-        self.spacing * self.points.len() as f64
+        let segments = self.points.len() - usize::from(!self.walls.closed);
+        self.spacing * segments as f64
     }
 
-    /// The total absolute turning of one lap, Θ = ∫|κ| ds (radians).
+    /// The total absolute turning of one lap (of an open line: along it), Θ = ∫|κ| ds
+    /// (radians).
     pub fn turning(&self) -> f64 {
         let m = self.headings.len();
-        (0..m)
+        let segments = m - usize::from(!self.walls.closed);
+        (0..segments)
             .map(|i| wrap(self.headings[(i + 1) % m] - self.headings[i]).abs())
             .sum()
     }
 
-    /// Point `i` (any index: taken modulo the lap).
-    pub fn point(&self, i: usize) -> [f64; 2] {
-        self.points[i % self.points.len()]
+    /// The index of point `i`: taken modulo the lap, or for an open line the last point
+    /// beyond it.
+    fn index(&self, i: usize) -> usize {
+        let m = self.points.len();
+        match self.walls.closed {
+            true => i % m,
+            false => i.min(m - 1),
+        }
     }
 
-    /// The tangent heading at arc length `s` from point 0 (any `s`: taken modulo the lap),
-    /// interpolated between the points.
+    /// Point `i` (any index: taken modulo the lap; an open line's last point beyond its end).
+    pub fn point(&self, i: usize) -> [f64; 2] {
+        self.points[self.index(i)]
+    }
+
+    /// The tangent heading at arc length `s` from point 0 (any `s`: taken modulo the lap; on
+    /// an open line, its end headings beyond its ends), interpolated between the points.
     pub fn heading_at(&self, s: f64) -> f64 {
         let m = self.points.len();
-        let u = (s / self.spacing).rem_euclid(m as f64);
-        let i = (u.floor() as usize) % m;
+        let u = match self.walls.closed {
+            true => (s / self.spacing).rem_euclid(m as f64),
+            false => (s / self.spacing).clamp(0.0, (m - 1) as f64),
+        };
+        let i = self.index(u.floor() as usize);
         let t = u - u.floor();
-        let (a, b) = (self.headings[i], self.headings[(i + 1) % m]);
+        let (a, b) = (self.headings[i], self.headings[self.index(i + 1)]);
         wrap(a + t * wrap(b - a))
     }
 
     /// The nearest point of the line to `p` among points `from ..= from + count` (indices
-    /// modulo the lap): its index, the arc length of the foot of `p` on the segments either
-    /// side, and the signed lateral offset of `p` (positive left of the line).
+    /// modulo the lap; on an open line, those within it): its index, the arc length of the foot
+    /// of `p` on the segments either side, and the signed lateral offset of `p` (positive left
+    /// of the line).
     pub fn project(&self, p: [f64; 2], from: usize, count: usize) -> (usize, f64, f64) {
         let m = self.points.len();
         let d2 = |q: [f64; 2]| (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
+        let (from, count) = match self.walls.closed {
+            true => (from, count),
+            false => {
+                let from = from.min(m - 1);
+                (from, count.min(m - 1 - from))
+            }
+        };
         let mut best = from % m;
         for k in from..=from + count {
             if d2(self.points[k % m]) < d2(self.points[best]) {
@@ -522,7 +621,7 @@ pub(crate) mod tests {
                 "{turning}"
             );
             // Every point keeps the clearance from every wall segment of the loop.
-            let walls = Walls::of(&route);
+            let walls = Walls::of(&route, true);
             for &p in line.points() {
                 let d = (0..route.len())
                     .map(|k| walls.distance(k, p))
@@ -561,6 +660,96 @@ pub(crate) mod tests {
         let (j, _, lateral) = line.project([q[0], q[1] + 0.2], i.saturating_sub(5), 10);
         assert_eq!(j, i);
         assert!((lateral - 0.2).abs() < 0.02, "{lateral}");
+    }
+
+    /// The path of cells given as steps from the start, open.
+    fn path_of(steps: &str) -> Vec<Cell> {
+        let mut route = vec![Cell::START];
+        for step in steps.chars() {
+            let dir = match step {
+                'N' => Dir::North,
+                'E' => Dir::East,
+                'S' => Dir::South,
+                _ => Dir::West,
+            };
+            let next = route[route.len() - 1].step(dir);
+            route.push(next);
+        }
+        route
+    }
+
+    #[test]
+    fn an_open_line_runs_from_the_first_centre_to_the_last_cutting_the_corners_clear_of_the_walls()
+    {
+        // An L of 3 steps East and 3 North: the centre line is 12 long with one quarter turn.
+        // The taut string keeps 0.75 below the row's north sides (y ≤ 0.25 up to x = 5), so it
+        // runs straight from (0, 0) to about (5, 0.25), round the inner corner (5, 1) at 0.75
+        // (an arc of about 1.1), and straight on to (6, 6): about 11.1 long, turning a quarter
+        // less the two slopes of 0.05.
+        let route = path_of("EEENNN");
+        let line = RacingLine::open_through(&route, 0.75).expect("a line");
+        assert!(!line.is_closed());
+        let points = line.points();
+        assert_eq!(points[0], [0.0, 0.0]);
+        assert_eq!(points[points.len() - 1], [6.0, 6.0]);
+        let (length, turning) = (line.length(), line.turning());
+        assert!(length > 10.9 && length < 11.3, "{length}");
+        assert!(
+            (turning - (std::f64::consts::FRAC_PI_2 - 0.1)).abs() < 0.03,
+            "{turning}"
+        );
+        // Every point keeps the clearance from every wall segment of the path, the first and
+        // last cells' other sides included.
+        let walls = Walls::of(&route, false);
+        assert_eq!(
+            walls.near[0].len(),
+            3 + 2,
+            "the first cell's 3 sides, the next's 2"
+        );
+        for &p in points {
+            let d = (0..route.len())
+                .map(|k| walls.distance(k, p))
+                .fold(f64::INFINITY, f64::min);
+            assert!(d >= 0.75 * 0.99, "{p:?} at {d}");
+        }
+        // Headings at the ends, and beyond them: the end ones.
+        assert!(line.heading_at(-1.0) < 0.8 && line.heading_at(-1.0) > 0.0);
+        let end = line.heading_at(line.length() + 5.0);
+        assert!(
+            end > 0.8 && end < std::f64::consts::FRAC_PI_2 + 0.01,
+            "{end}"
+        );
+        // A projection near the end stays within the line.
+        let (i, s, _) = line.project([6.0, 6.5], points.len() - 5, 25);
+        assert_eq!(i, points.len() - 1);
+        assert!(s > line.length(), "{s}");
+    }
+
+    #[test]
+    fn an_open_staircase_is_cut_diagonally_and_broken_paths_are_refused() {
+        // East, North by turns: 8 quarter turns on the centre line (12.6 rad), 18 long; the
+        // string runs along the diagonal (from (0, 0) to (10, 8): 12.8), weaving a little
+        // round the inner corners.
+        let route = path_of("ENENENENE");
+        let line = RacingLine::open_through(&route, 0.75).expect("a line");
+        assert!(line.length() < 14.0, "{}", line.length());
+        assert!(line.turning() < 2.5, "{}", line.turning());
+        assert_eq!(
+            RacingLine::open_through(&route[..1], 0.75),
+            Err(LineError::NotALoop)
+        );
+        let mut gap = route.clone();
+        gap.remove(3);
+        assert_eq!(
+            RacingLine::open_through(&gap, 0.75),
+            Err(LineError::NotALoop)
+        );
+        let mut twice = route.clone();
+        twice.push(route[route.len() - 2]);
+        assert_eq!(
+            RacingLine::open_through(&twice, 0.75),
+            Err(LineError::NotALoop)
+        );
     }
 
     #[test]
