@@ -248,8 +248,8 @@ fn the_binary_plays_c5_in_process_and_over_udp() {
 /// late, as C4's test does (`challenge_c4.rs`): since C5 weighs a lost command too
 /// (`ciberpath_agent::estimate::lost::BLIND_LOSSY_LINK`), `agent --assignment rmi2122 -c 5`
 /// maps and tours the official lab perfectly, EndLed at the start, no collision (the in-process
-/// twin of this run, `lossy_link.rs`'s fault seed 1: 2446 cycles, none colliding; the filter
-/// alone 2441).
+/// twin of this run, `lossy_link.rs`'s fault seed 1: 2421 cycles, none colliding; the filter
+/// alone 2415; 2446 and 2441 before the way home was raced on its racing line, 2026-12-25).
 #[test]
 fn over_udp_in_real_time_with_lost_and_late_actions_c5_is_mapped_and_toured_perfectly() {
     common::assert_toured_perfectly_over_a_lossy_real_time_link("C5", 5);
