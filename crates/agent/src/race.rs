@@ -147,6 +147,11 @@ impl Race {
         (i, s, lateral)
     }
 
+    /// The line's heading where the robot was last placed on it (radians).
+    pub fn line_heading(&self) -> f64 {
+        self.line.heading_at(self.s)
+    }
+
     /// What is left of an open line from where the robot was last placed on it (arc length).
     pub fn remaining(&self) -> f64 {
         self.line.length() - self.s

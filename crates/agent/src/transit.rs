@@ -16,7 +16,9 @@
 //! * **While the line is relaxed** (a few cycles, [`LINE_BUDGET_PER_CYCLE`] point moves each),
 //!   the robot drives the path's commands as before. It joins the line once it is done, if the
 //!   join tried ahead on the noise-free model is safe ([`Race::join_is_safe`]), not while it
-//!   turns in place, and only with more than [`JOIN_LEFT`] of the line still ahead.
+//!   turns in place or faces away from the line ([`JOIN_HEADING`]: backing out of a dead end,
+//!   the runs lose no half turn), and only with more than [`JOIN_LEFT`] of the line still
+//!   ahead.
 //! * **The end**: with [`HANDOVER`] of the line left, a stopping Move to the last cell's centre
 //!   along the line's last heading takes over, so the robot stops there as every path ends, and
 //!   the decision stage may decide on that run ahead as on any other.
@@ -30,7 +32,7 @@
 //! --late-actions 0.05` (fault seeds 1 and 2) had 5 colliding and one failing where the runs
 //! and arcs had 1 and none (0.8: 3 and one; 0.85: 1 and none).
 use crate::control::{Command, ControlParams, Wheels};
-use crate::estimate::Estimate;
+use crate::estimate::{wrap, Estimate};
 use crate::lap::LINE_BUDGET_PER_CYCLE;
 use crate::map::{Cell, Dir, GridMap, Wall};
 use crate::race::{Race, RaceParams};
@@ -47,6 +49,11 @@ pub const HANDOVER: f64 = 1.0;
 
 /// Least length of line still ahead for the robot to join it.
 pub const JOIN_LEFT: f64 = 2.0;
+
+/// Largest difference (radians) between the robot's heading and the line's where it joins: a
+/// robot facing away from the line (turning to it, or backing out of a dead end, which the runs
+/// do as fast as forwards) keeps the commands until it faces the way the line goes.
+pub const JOIN_HEADING: f64 = std::f64::consts::FRAC_PI_4;
 
 /// Whether driving `path` can teach the map nothing: every side of its cells known, and of the
 /// cells beyond their Open sides.
@@ -132,11 +139,12 @@ impl Transit {
             let turning = matches!(commands.first(), Some(Command::Rotate { .. }));
             ready.wheels(estimate);
             let left = ready.remaining();
+            let across = wrap(ready.line_heading() - estimate.pose.theta).abs() > JOIN_HEADING;
             ready.rejoin();
             if left <= JOIN_LEFT || commands.is_empty() {
                 return Step::Over;
             }
-            if turning || !ready.join_is_safe(estimate) {
+            if turning || across || !ready.join_is_safe(estimate) {
                 self.ready = Some(ready);
                 return Step::Commands;
             }
@@ -263,6 +271,64 @@ mod tests {
             // 0.6 from a wall segment is contact (0.5 radius, walls 0.2 thick).
             assert!(nearest > TRANSIT_CLEARANCE - 0.02, "{steps}: {nearest}");
         }
+    }
+
+    #[test]
+    fn a_robot_facing_away_from_the_line_keeps_its_commands_until_it_faces_the_line() {
+        let path = path_of("EEN");
+        let mut transit = Transit::for_path(&path, |_| false).expect("a transit");
+        let params = ControlParams::default();
+        let mut commands = commands_for(&Intent::Follow(path.clone()), &|_| true);
+        let at = |theta: f64| Estimate {
+            pose: Pose {
+                x: 0.0,
+                y: 0.0,
+                theta,
+            },
+            motor_outputs: (0.0, 0.0),
+            sigma_across: 0.0,
+            walls_fused: true,
+        };
+        // Facing West on the first centre (as when backing out East): the commands drive, the
+        // line once relaxed waits.
+        for _ in 0..20 {
+            let step = transit.step(&at(std::f64::consts::PI), &params, &mut commands);
+            assert_eq!(step, Step::Commands);
+        }
+        assert!(!commands.is_empty(), "the commands in force are kept");
+        // Facing East, the way the line goes: joined.
+        assert!(matches!(
+            transit.step(&at(0.0), &params, &mut commands),
+            Step::Race(_)
+        ));
+        assert!(commands.is_empty(), "the race replaces the commands");
+    }
+
+    #[test]
+    fn a_path_has_nothing_to_read_once_its_cells_and_those_beyond_their_open_sides_are_known() {
+        // A corridor East from the start, two cells, and a branch North from (0, 1).
+        let mut map = GridMap::new();
+        let open = [
+            (Cell::START, Dir::East),
+            (Cell::new(0, 1), Dir::East),
+            (Cell::new(0, 1), Dir::North),
+        ];
+        let cells = [Cell::START, Cell::new(0, 1), Cell::new(0, 2)];
+        let observe_all = |map: &mut GridMap, cell: Cell| {
+            for dir in Dir::ALL {
+                let passage = open.iter().any(|&(c, d)| {
+                    (c, d) == (cell, dir) || (c.step(d), d.opposite()) == (cell, dir)
+                });
+                map.observe(cell, dir, if passage { Wall::Open } else { Wall::Closed });
+            }
+        };
+        for cell in cells {
+            observe_all(&mut map, cell);
+        }
+        // The branch's cell still has unknown sides: the runs would read them on the way.
+        assert!(!nothing_to_read(&map, &cells));
+        observe_all(&mut map, Cell::new(1, 1));
+        assert!(nothing_to_read(&map, &cells));
     }
 
     #[test]
