@@ -206,11 +206,7 @@ impl Lapper {
         match builder.advance(LINE_BUDGET_PER_CYCLE) {
             None => {}
             Some(Ok(line)) => {
-                let race_params = RaceParams {
-                    max_power: params.max_power,
-                    ..RaceParams::default()
-                };
-                self.race = Some(Race::new(line, race_params));
+                self.race = Some(Race::new(line, RaceParams::at_power(params.max_power)));
                 self.builder = None;
             }
             Some(Err(_)) => {

@@ -50,6 +50,17 @@ pub struct RaceParams {
     pub join_offset: f64,
 }
 
+impl RaceParams {
+    /// The default gains with the wheel power limit `max_power` (the controller's, which slows
+    /// down where the estimate is doubtful).
+    pub fn at_power(max_power: f64) -> RaceParams {
+        RaceParams {
+            max_power,
+            ..RaceParams::default()
+        }
+    }
+}
+
 impl Default for RaceParams {
     fn default() -> Self {
         RaceParams {

@@ -590,17 +590,7 @@ pub(crate) mod tests {
 
     /// The route of a loop given as steps from the start.
     pub(crate) fn route_of(steps: &str) -> Vec<Cell> {
-        let mut route = vec![Cell::START];
-        for step in steps.chars() {
-            let dir = match step {
-                'N' => Dir::North,
-                'E' => Dir::East,
-                'S' => Dir::South,
-                _ => Dir::West,
-            };
-            let next = route[route.len() - 1].step(dir);
-            route.push(next);
-        }
+        let mut route = path_of(steps);
         assert_eq!(route.pop(), Some(Cell::START), "{steps} is closed");
         route
     }
@@ -662,8 +652,8 @@ pub(crate) mod tests {
         assert!((lateral - 0.2).abs() < 0.02, "{lateral}");
     }
 
-    /// The path of cells given as steps from the start, open.
-    fn path_of(steps: &str) -> Vec<Cell> {
+    /// The path of cells given as steps from the start (`N` is row + 1), the start first.
+    pub(crate) fn path_of(steps: &str) -> Vec<Cell> {
         let mut route = vec![Cell::START];
         for step in steps.chars() {
             let dir = match step {

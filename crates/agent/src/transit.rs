@@ -126,11 +126,7 @@ impl Transit {
                 None => return Step::Commands,
                 Some(Err(_)) => return Step::Over,
                 Some(Ok(line)) => {
-                    let race_params = RaceParams {
-                        max_power: params.max_power,
-                        ..RaceParams::default()
-                    };
-                    self.ready = Some(Race::new(line, race_params));
+                    self.ready = Some(Race::new(line, RaceParams::at_power(params.max_power)));
                     self.builder = None;
                 }
             }
@@ -175,23 +171,8 @@ mod tests {
     use crate::control::{control, nominal_step};
     use crate::ir_model::Pose;
     use crate::plan::{commands_for, Intent};
+    use crate::racing_line::tests::path_of;
     use crate::racing_line::RacingLine;
-
-    /// The path of cells given as steps from the start.
-    fn path_of(steps: &str) -> Vec<Cell> {
-        let mut path = vec![Cell::START];
-        for step in steps.chars() {
-            let dir = match step {
-                'N' => Dir::North,
-                'E' => Dir::East,
-                'S' => Dir::South,
-                _ => Dir::West,
-            };
-            let next = path[path.len() - 1].step(dir);
-            path.push(next);
-        }
-        path
-    }
 
     /// Drives `path` from rest on the start's centre facing East on the noise-free model, as
     /// the agent's drive does (the transit first when `race`, else the commands): the cycles
