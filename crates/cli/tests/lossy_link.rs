@@ -10,7 +10,7 @@
 //! Claimed and checked, on the official C4 lab over the fault seeds 1–20: the robot Finishes
 //! (EndLed) on every one without a collision; on none does the lost-command hypothesis
 //! (`ciberpath_agent::estimate::lost`) collide more than the filter alone, which collides on
-//! fault seeds 18 and 20 (6 and 3 collisions; 2 and 3 before the way home was raced on its
+//! fault seeds 18 and 20 (2 and 4 collisions; 2 and 3 before the way home was raced on its
 //! racing line, 2026-12-25, `ciberpath_agent::transit`). Until the IR fusion's pose test of 2026-12-24
 //! (`ciberpath_agent::estimate`) the filter alone collided on fault seed 8 (12 collisions: a
 //! start lost twice, a command dropped and the next one late, put the estimate 0.24 ahead in a
@@ -38,7 +38,7 @@
 //! `ciberpath_agent::estimate::lost::BLIND_LOSSY_LINK`). Claimed and checked over the fault
 //! seeds 1–20: 19 successes (every target, the map and the path perfect, EndLed at the start),
 //! 2 runs with collisions (4 before the early way back of 2026-12-24, `Decider::ahead`); the
-//! filter alone, 15 and 10 (11 and 10 before). The one failing is fault seed 18 (9 collisions; 11 before the way home was raced);
+//! filter alone, 15 and 10 (11 and 10 before). The one failing is fault seed 18 (7 collisions; 11 before the way home was raced);
 //! before the early way back it mapped two walls Closed wrongly after a collision, sealing off
 //! the cells of three targets, and went home.
 use ciberpath::challenge::Challenge;
