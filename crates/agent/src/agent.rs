@@ -32,7 +32,7 @@ use crate::mission::{Mission, MissionOptions, State};
 use crate::perception::{is_backing, nearest_dir, perceive, Learning};
 use crate::plan::{cheapest_follow, commands_for, Intent};
 use crate::planning::Planning;
-use crate::transit::{nothing_to_read, Step, Transit};
+use crate::transit::{nothing_to_read, transit_clearance, Step, Transit};
 
 /// Everything tunable about the agent, in one place.
 #[derive(Debug, Clone, PartialEq)]
@@ -373,7 +373,11 @@ impl Agent {
             Intent::Follow(path)
                 if self.config.race_transits && (returning || nothing_to_read(map, path)) =>
             {
-                Transit::for_path(path, |cell| !returning && !map.is_visited(cell))
+                Transit::for_path_at(
+                    path,
+                    |cell| !returning && !map.is_visited(cell),
+                    transit_clearance(self.config.use_gps),
+                )
             }
             _ => None,
         };

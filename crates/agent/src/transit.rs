@@ -30,18 +30,30 @@
 //! a lossy link (5 % of the Actions lost, 5 % late) the estimate is now and then 0.3 off, and at
 //! 0.75 the Pathfinder's 200 runs of `bench --generate 100 --seeds 1 --drop-actions 0.05
 //! --late-actions 0.05` (fault seeds 1 and 2) had 5 colliding and one failing where the runs
-//! and arcs had 1 and none (0.8: 3 and one; 0.85: 1 and none).
+//! and arcs had 1 and none (0.8: 3 and one; 0.85: 1 and none). With the GPS fused (C3, whose
+//! GPS has no noise) the pose is exact and the line keeps C1's 0.75 ([`transit_clearance`]): the
+//! official C3 lab 7 cycles faster (1754–1767), the 150 generated 5 a run on average.
 use crate::control::{Command, ControlParams, Wheels};
 use crate::estimate::{wrap, Estimate};
-use crate::lap::LINE_BUDGET_PER_CYCLE;
+use crate::lap::{LINE_BUDGET_PER_CYCLE, RACE_CLEARANCE};
 use crate::map::{Cell, Dir, GridMap, Wall};
 use crate::race::{Race, RaceParams};
 use crate::racing_line::LineBuilder;
 
 /// The clearance (lab units) the line keeps from the path's wall segments: 0.6 is contact
-/// ([`crate::racing_line`]), the runs keep 0.9. C1's 0.75 ([`crate::lap::RACE_CLEARANCE`])
-/// leaves too little for the estimate over a lossy link (module documentation).
+/// ([`crate::racing_line`]), the runs keep 0.9. C1's 0.75 ([`RACE_CLEARANCE`]) leaves too little
+/// for the estimate over a lossy link (module documentation).
 pub const TRANSIT_CLEARANCE: f64 = 0.85;
+
+/// The clearance of the line: [`TRANSIT_CLEARANCE`], or with the GPS fused C1's
+/// [`RACE_CLEARANCE`] (module documentation).
+pub fn transit_clearance(use_gps: bool) -> f64 {
+    if use_gps {
+        RACE_CLEARANCE
+    } else {
+        TRANSIT_CLEARANCE
+    }
+}
 
 /// What is left of the line (lab units) when the stopping Move to the last centre takes over:
 /// the Move brakes from about 0.4 before the centre (`control.rs`), at full speed.
@@ -95,6 +107,15 @@ impl Transit {
     /// The transit of `path` (from the robot's cell), when it is one to race (module
     /// documentation).
     pub fn for_path(path: &[Cell], to_read: impl Fn(Cell) -> bool) -> Option<Transit> {
+        Transit::for_path_at(path, to_read, TRANSIT_CLEARANCE)
+    }
+
+    /// [`Transit::for_path`] with the line kept `clearance` from the walls.
+    pub fn for_path_at(
+        path: &[Cell],
+        to_read: impl Fn(Cell) -> bool,
+        clearance: f64,
+    ) -> Option<Transit> {
         let (&last, inner) = path.split_last()?;
         let turns = path.windows(3).any(|w| {
             let (a, b, c) = (w[0], w[1], w[2]);
@@ -103,7 +124,7 @@ impl Transit {
         if path.len() < 3 || !turns || inner.iter().any(|&c| to_read(c)) {
             return None;
         }
-        let builder = LineBuilder::new_open(path, TRANSIT_CLEARANCE).ok()?;
+        let builder = LineBuilder::new_open(path, clearance).ok()?;
         let (x, y) = last.centre();
         Some(Transit {
             builder: Some(builder),
