@@ -14,8 +14,9 @@
 //!
 //! The last three run in a loop within the cycle ([`Agent::tick`]'s `drive`): when a command is
 //! done the next one runs, and when none is left the decision stage is asked again, so that a
-//! cycle's powers always come from the command in force. A path through visited cells is raced
-//! on its racing line instead, once that is computed ([`crate::transit`]).
+//! cycle's powers always come from the command in force. A path on the way back, or through
+//! cells with nothing to read, is raced on its racing line instead, once that is computed
+//! ([`crate::transit`]).
 //!
 //! Timing (`physics.md` §2): the Actions sent after Measures t are applied in cycle t+1, so at
 //! each tick the filter first predicts one cycle (or as many as the Time advanced, when Measures
@@ -58,7 +59,8 @@ pub struct AgentConfig {
     pub assignment: Assignment,
     /// How many targets the lab has (the Reply's `NBeacons`), for the planning challenges.
     pub targets: usize,
-    /// Race the paths through visited cells on their racing lines ([`crate::transit`]).
+    /// Race the paths on the way back, and those with nothing to read, on their racing lines
+    /// ([`crate::transit`]).
     pub race_transits: bool,
 }
 
@@ -373,7 +375,7 @@ impl Agent {
             Intent::Follow(path)
                 if self.config.race_transits && (returning || nothing_to_read(map, path)) =>
             {
-                Transit::for_path_at(
+                Transit::for_path(
                     path,
                     |cell| !returning && !map.is_visited(cell),
                     transit_clearance(self.config.use_gps),

@@ -460,12 +460,7 @@ mod tests {
         let (mut racing_from, mut nearest) = (None, f64::INFINITY);
         let update = MapUpdate::default();
         for cycle in 0..400 {
-            let estimate = Estimate {
-                pose,
-                motor_outputs: outputs,
-                sigma_across: 0.0,
-                walls_fused: true,
-            };
+            let estimate = Estimate::exact(pose, outputs);
             let wheels = lapper.drive(&map, &update, &estimate, &ControlParams::default());
             if lapper.racing() {
                 racing_from.get_or_insert(cycle);

@@ -137,9 +137,10 @@ impl Race {
         lateral.abs() <= self.params.join_offset
     }
 
-    /// The lateral offset and heading error (radians) of `estimate` from the line, and the
-    /// point index nearest it (updating the follower's place on the line).
-    fn place(&mut self, estimate: &Estimate) -> (usize, f64, f64) {
+    /// Where `estimate` is on the line: the point index nearest it, the arc length of its foot
+    /// and its lateral offset (positive left of the line), the follower's place updated
+    /// ([`Race::remaining`] and [`Race::line_heading`] read it).
+    pub fn place(&mut self, estimate: &Estimate) -> (usize, f64, f64) {
         let pose = estimate.pose;
         let p = [pose.x, pose.y];
         let m = self.line.points().len();
@@ -209,12 +210,7 @@ mod tests {
         let mut passed = 0usize;
         let mut last_at = None;
         for cycle in 0..laps * 700 {
-            let estimate = Estimate {
-                pose,
-                motor_outputs: outputs,
-                sigma_across: 0.0,
-                walls_fused: true,
-            };
+            let estimate = Estimate::exact(pose, outputs);
             let wheels = race.wheels(&estimate);
             let (_, _, lateral) = race.place(&estimate);
             if cycle > 30 {
@@ -258,11 +254,8 @@ mod tests {
         let route = route_of("EENWWWSSEN");
         let line = RacingLine::through(&route, 0.75).expect("a line");
         let race = Race::new(line.clone(), RaceParams::default());
-        let at = |x: f64, y: f64, theta: f64, speed: f64| Estimate {
-            pose: Pose { x, y, theta },
-            motor_outputs: (speed, speed),
-            sigma_across: 0.0,
-            walls_fused: true,
+        let at = |x: f64, y: f64, theta: f64, speed: f64| {
+            Estimate::exact(Pose { x, y, theta }, (speed, speed))
         };
         // On the line, on its heading and at speed: safe.
         let i = line

@@ -23,7 +23,7 @@
 //! line passes through are the loop's, in order, each at least once.
 //!
 //! **Open lines** ([`RacingLine::open_through`]): the same through a path of cells driven once
-//! (a known way home, a transit through visited cells), from the first cell's centre to the
+//! (a known way home, a transit with nothing to read), from the first cell's centre to the
 //! last's, both ends fixed; the first and last cells' other sides are walls too.
 //!
 //! Frame: the agent's (lab units, origin at the start cell's centre, X east, Y north).
@@ -272,24 +272,23 @@ impl LineBuilder {
     /// The relaxation of the line through the closed `route` (start first, not repeated) at
     /// `clearance`, not started.
     pub fn new(route: &[Cell], clearance: f64) -> Result<LineBuilder, LineError> {
-        let n = route.len();
-        let is_loop = n >= 4 && route[0].manhattan(route[n - 1]) == 1;
-        LineBuilder::of(route, clearance, true, is_loop)
+        LineBuilder::of(route, clearance, true)
     }
 
     /// The relaxation of the open line along `route` (at least 2 cells, from the first cell's
     /// centre to the last's) at `clearance`, not started.
     pub fn new_open(route: &[Cell], clearance: f64) -> Result<LineBuilder, LineError> {
-        LineBuilder::of(route, clearance, false, route.len() >= 2)
+        LineBuilder::of(route, clearance, false)
     }
 
-    fn of(
-        route: &[Cell],
-        clearance: f64,
-        closed: bool,
-        long_enough: bool,
-    ) -> Result<LineBuilder, LineError> {
+    /// A loop (`closed`: at least 4 cells, the last beside the first) or an open path (at least
+    /// 2), 4-neighbour cells without repeats.
+    fn of(route: &[Cell], clearance: f64, closed: bool) -> Result<LineBuilder, LineError> {
         let n = route.len();
+        let long_enough = match closed {
+            true => n >= 4 && route[0].manhattan(route[n - 1]) == 1,
+            false => n >= 2,
+        };
         let is_path = long_enough
             && route.windows(2).all(|w| w[0].manhattan(w[1]) == 1)
             && (0..n).all(|k| !route[..k].contains(&route[k]));
@@ -328,6 +327,15 @@ impl LineBuilder {
         }
         let line = RacingLine::from_points(self.points.clone(), self.clearance, self.walls.clone());
         Some(line.check().map(|()| line))
+    }
+
+    /// The whole relaxation at once.
+    fn finish(mut self) -> Result<RacingLine, LineError> {
+        loop {
+            if let Some(line) = self.advance(usize::MAX) {
+                return line;
+            }
+        }
     }
 
     /// One relaxation step (module documentation), the chain resampled evenly at the step's
@@ -394,21 +402,7 @@ impl RacingLine {
     pub fn is_closed(&self) -> bool {
         self.walls.closed
     }
-}
 
-impl LineBuilder {
-    /// The whole relaxation at once.
-    fn finish(mut self) -> Result<RacingLine, LineError> {
-        let builder = &mut self;
-        loop {
-            if let Some(line) = builder.advance(usize::MAX) {
-                return line;
-            }
-        }
-    }
-}
-
-impl RacingLine {
     /// A line from evenly spaced `points`, its headings from the central differences (one-sided
     /// at the ends of an open line).
     fn from_points(points: Vec<[f64; 2]>, clearance: f64, walls: Walls) -> RacingLine {

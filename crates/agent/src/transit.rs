@@ -105,13 +105,8 @@ pub enum Step {
 
 impl Transit {
     /// The transit of `path` (from the robot's cell), when it is one to race (module
-    /// documentation).
-    pub fn for_path(path: &[Cell], to_read: impl Fn(Cell) -> bool) -> Option<Transit> {
-        Transit::for_path_at(path, to_read, TRANSIT_CLEARANCE)
-    }
-
-    /// [`Transit::for_path`] with the line kept `clearance` from the walls.
-    pub fn for_path_at(
+    /// documentation), its line kept `clearance` from the walls ([`transit_clearance`]).
+    pub fn for_path(
         path: &[Cell],
         to_read: impl Fn(Cell) -> bool,
         clearance: f64,
@@ -154,7 +149,7 @@ impl Transit {
         }
         if let Some(mut ready) = self.ready.take() {
             let turning = matches!(commands.first(), Some(Command::Rotate { .. }));
-            ready.wheels(estimate);
+            ready.place(estimate);
             let left = ready.remaining();
             let across = wrap(ready.line_heading() - estimate.pose.theta).abs() > JOIN_HEADING;
             ready.rejoin();
@@ -204,7 +199,7 @@ mod tests {
         let visited = |_| true;
         let mut commands = commands_for(&Intent::Follow(path.to_vec()), &visited);
         let mut transit = if race {
-            Some(Transit::for_path(path, |_| false).expect("a transit"))
+            Some(Transit::for_path(path, |_| false, TRANSIT_CLEARANCE).expect("a transit"))
         } else {
             None
         };
@@ -218,12 +213,7 @@ mod tests {
         let mut outputs = (0.0, 0.0);
         let mut nearest = f64::INFINITY;
         for cycle in 1..400 {
-            let estimate = Estimate {
-                pose,
-                motor_outputs: outputs,
-                sigma_across: 0.0,
-                walls_fused: true,
-            };
+            let estimate = Estimate::exact(pose, outputs);
             let mut wheels = None;
             if let Some(t) = &mut transit {
                 match t.step(&estimate, &params, &mut commands) {
@@ -278,18 +268,19 @@ mod tests {
     #[test]
     fn a_robot_facing_away_from_the_line_keeps_its_commands_until_it_faces_the_line() {
         let path = path_of("EEN");
-        let mut transit = Transit::for_path(&path, |_| false).expect("a transit");
+        let mut transit =
+            Transit::for_path(&path, |_| false, TRANSIT_CLEARANCE).expect("a transit");
         let params = ControlParams::default();
         let mut commands = commands_for(&Intent::Follow(path.clone()), &|_| true);
-        let at = |theta: f64| Estimate {
-            pose: Pose {
-                x: 0.0,
-                y: 0.0,
-                theta,
-            },
-            motor_outputs: (0.0, 0.0),
-            sigma_across: 0.0,
-            walls_fused: true,
+        let at = |theta: f64| {
+            Estimate::exact(
+                Pose {
+                    x: 0.0,
+                    y: 0.0,
+                    theta,
+                },
+                (0.0, 0.0),
+            )
         };
         // Facing West on the first centre (as when backing out East): the commands drive, the
         // line once relaxed waits.
@@ -336,13 +327,13 @@ mod tests {
     #[test]
     fn straight_paths_and_paths_through_cells_to_read_are_not_raced() {
         let nothing = |_| false;
-        assert!(Transit::for_path(&path_of("EEEE"), nothing).is_none());
-        assert!(Transit::for_path(&path_of("N"), nothing).is_none());
-        assert!(Transit::for_path(&path_of("EEN"), nothing).is_some());
+        assert!(Transit::for_path(&path_of("EEEE"), nothing, TRANSIT_CLEARANCE).is_none());
+        assert!(Transit::for_path(&path_of("N"), nothing, TRANSIT_CLEARANCE).is_none());
+        assert!(Transit::for_path(&path_of("EEN"), nothing, TRANSIT_CLEARANCE).is_some());
         let path = path_of("EEN");
         let last = path[path.len() - 1];
         // The last cell may have its ground to read (it is reached at its centre); no other.
-        assert!(Transit::for_path(&path, |c| c == last).is_some());
-        assert!(Transit::for_path(&path, |c| c == path[1]).is_none());
+        assert!(Transit::for_path(&path, |c| c == last, TRANSIT_CLEARANCE).is_some());
+        assert!(Transit::for_path(&path, |c| c == path[1], TRANSIT_CLEARANCE).is_none());
     }
 }

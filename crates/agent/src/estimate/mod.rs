@@ -101,6 +101,20 @@ pub struct Estimate {
     pub walls_fused: bool,
 }
 
+#[cfg(test)]
+impl Estimate {
+    /// The estimate of a test on the noise-free model: `pose` and `motor_outputs` exact, the
+    /// walls fused.
+    pub(crate) fn exact(pose: Pose, motor_outputs: (f64, f64)) -> Estimate {
+        Estimate {
+            pose,
+            motor_outputs,
+            sigma_across: 0.0,
+            walls_fused: true,
+        }
+    }
+}
+
 /// The estimate stage: see the module documentation.
 #[derive(Debug, Clone)]
 pub struct Estimator {
