@@ -372,6 +372,7 @@ fn json_output_keeps_its_fields_and_a_closed_pipe_is_quiet() {
         "cycles_per_cell",
         "quarter_turns",
         "limit_cycles",
+        "arc_cycles",
         "stops",
         "spin_cycles",
     ];

@@ -52,6 +52,10 @@ pub struct Summary {
     /// same trajectories driven at the wheel limit ([`crate::judge`]).
     #[serde(default)]
     pub limit_cycles_per_cell_median: Option<f64>,
+    /// Median `arc_cycles / cells_moved` over the runs that moved: the cycles per cell of the
+    /// same cell routes on their centre line's arcs without a stop ([`crate::judge`]).
+    #[serde(default)]
+    pub arc_cycles_per_cell_median: Option<f64>,
     /// Median `quarter_turns / cells_moved` over the runs that moved.
     #[serde(default)]
     pub quarter_turns_per_cell_median: Option<f64>,
@@ -194,6 +198,7 @@ impl Summary {
             ),
             cycles_per_cell_median: percentile(&per_cell, 0.5),
             limit_cycles_per_cell_median: per_cell_of("limit_cycles"),
+            arc_cycles_per_cell_median: per_cell_of("arc_cycles"),
             quarter_turns_per_cell_median: per_cell_of("quarter_turns"),
             stops_median: percentile(&counts(runs, "stops"), 0.5),
             spin_cycles_median: percentile(&counts(runs, "spin_cycles"), 0.5),
@@ -245,14 +250,15 @@ impl Summary {
             fixed(self.ratio_max, 2),
             fixed(self.pose_error_max, 3),
         ) + &format!(
-            "\n| cells moved median | cells to token median | distinct cells to token median | cycles per cell median | the same at the wheel limit | quarter turns per cell median | stops median | cycles turning in place median |\n\
-             |---|---|---|---|---|---|---|---|\n\
-             | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            "\n| cells moved median | cells to token median | distinct cells to token median | cycles per cell median | the same at the wheel limit | the route on arcs | quarter turns per cell median | stops median | cycles turning in place median |\n\
+             |---|---|---|---|---|---|---|---|---|\n\
+             | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             num(self.cells_moved_median),
             num(self.cells_to_token_median),
             num(self.distinct_cells_to_token_median),
             fixed(self.cycles_per_cell_median, 1),
             fixed(self.limit_cycles_per_cell_median, 1),
+            fixed(self.arc_cycles_per_cell_median, 1),
             fixed(self.quarter_turns_per_cell_median, 2),
             num(self.stops_median),
             num(self.spin_cycles_median),
@@ -409,7 +415,7 @@ fn challenge_why(r: &BenchRun) -> String {
 pub fn csv(runs: &[BenchRun]) -> String {
     let challenge = runs.iter().any(|r| r.report.contains_key("challenge"));
     let mut out = String::from(
-        "case,case_index,noise_seed,success,cycles,bound_cycles,ratio,collisions,return_optimal,shortest_cells,pose_error_max,token_found_cycle,proven_cycle,returning_cycle,score,final_state,cells_moved,cells_to_token,distinct_cells_to_token,cycles_per_cell,quarter_turns,limit_cycles,stops,spin_cycles,distance,end_reason,agent_exit,wall_s,map_score,path_score",
+        "case,case_index,noise_seed,success,cycles,bound_cycles,ratio,collisions,return_optimal,shortest_cells,pose_error_max,token_found_cycle,proven_cycle,returning_cycle,score,final_state,cells_moved,cells_to_token,distinct_cells_to_token,cycles_per_cell,quarter_turns,limit_cycles,arc_cycles,stops,spin_cycles,distance,end_reason,agent_exit,wall_s,map_score,path_score",
     );
     if challenge {
         out.push(',');
@@ -426,7 +432,7 @@ pub fn csv(runs: &[BenchRun]) -> String {
         // Writing to a String cannot fail.
         let _ = write!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             csv_field(&r.case),
             r.case_index,
             r.noise_seed,
@@ -451,6 +457,7 @@ pub fn csv(runs: &[BenchRun]) -> String {
             field("cycles_per_cell"),
             field("quarter_turns"),
             field("limit_cycles"),
+            field("arc_cycles"),
             field("stops"),
             field("spin_cycles"),
             field("distance"),
@@ -649,7 +656,7 @@ mod tests {
         assert!(
             json.ends_with(
                 "\"cycles_per_cell_median\":null,\"limit_cycles_per_cell_median\":null,\
-                 \"quarter_turns_per_cell_median\":null,\"stops_median\":null,\
+                 \"arc_cycles_per_cell_median\":null,\"quarter_turns_per_cell_median\":null,\"stops_median\":null,\
                  \"spin_cycles_median\":null}"
             ),
             "{json}"

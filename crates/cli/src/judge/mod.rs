@@ -23,6 +23,17 @@
 //!   cycles beyond that went into driving below the limit (accelerating, braking, waiting);
 //!   the rest is the trajectory itself: its length and its turns, which the route and the
 //!   corners' radii decide.
+//! * **The route on arcs**: `arc_cycles` is what the run's cell route (the trajectory's cells,
+//!   in order) would take driven on the cells' centre line at the wheel limit without a stop:
+//!   2 units a cell move, every 90° change of direction a quarter arc of radius 1 (a cell move's
+//!   half on each side of the corner: π/2 of path and π/2 of turning instead of 2 of path), a
+//!   reversal (backing out) with no turning: (2·moves + (3π/4 − 2)·turns) / [`MAX_POWER`], a
+//!   straight cell 13.3 cycles and a corner 2.4 more. It is the part of the cycles the route
+//!   alone decides, so `cycles − arc_cycles` is what the driving cost beyond it (stops, turns
+//!   in place, tighter corners, braking). A reference, not a bound: a line wider than the
+//!   centre line's arcs (the racing line's, `ciberpath-agent`'s `racing_line`) can be faster,
+//!   and a jump to a diagonal neighbour (a corner cut through a wall's post-free corner) counts
+//!   as two moves and a turn.
 //! * **Stops** and **turning in place**: a cycle is *still* when the true centre moves less
 //!   than [`STILL_STEP`] (a cycle at top speed moves 0.15). `stops` counts how many times the
 //!   robot became still after it had moved (a stop to decide, to turn in place, to reverse,
@@ -179,6 +190,39 @@ pub fn agent_file_scores(
     }
 }
 
+/// A corner's cost on the route on arcs beyond the 2 units of straight it replaces, in lab units
+/// of path at the wheel limit: a quarter arc of radius 1 (π/2) and its turning (π/2, of which
+/// half counts, module documentation) instead of 1 unit on each side of the corner.
+const ARC_CORNER: f64 = 3.0 * std::f64::consts::FRAC_PI_4 - 2.0;
+
+/// [`Efficiency::arc_cycles`] of the cell route `cells` (consecutive cells distinct).
+pub fn arc_cycles(cells: impl IntoIterator<Item = LabCell>) -> f64 {
+    let (mut moves, mut corners) = (0u32, 0u32);
+    let mut previous: Option<LabCell> = None;
+    let mut heading: Option<(i32, i32)> = None;
+    for cell in cells {
+        if let Some(from) = previous {
+            let step = (cell.row() - from.row(), cell.col() - from.col());
+            let length = step.0.unsigned_abs() + step.1.unsigned_abs();
+            moves += length;
+            if length == 1 {
+                // A change of axis is a corner; the same axis (on or back) is none.
+                if heading.is_some_and(|h| (h.0 == 0) != (step.0 == 0)) {
+                    corners += 1;
+                }
+                heading = Some(step);
+            } else {
+                // Not a neighbour (a corner cut diagonally): its moves, one corner between
+                // them, and no heading to compare the next move with.
+                corners += length.saturating_sub(1);
+                heading = None;
+            }
+        }
+        previous = Some(cell);
+    }
+    (2.0 * f64::from(moves) + ARC_CORNER * f64::from(corners)) / MAX_POWER
+}
+
 /// A cycle in which the true centre moves less than this is still (module documentation).
 pub const STILL_STEP: f64 = 0.02;
 /// A still cycle in which the true heading turns by more than this (radians) turns in place.
@@ -202,6 +246,10 @@ pub struct Efficiency {
     /// ±MAX_POWER: (length + turning / 2) / MAX_POWER (module documentation).
     #[serde(default)]
     pub limit_cycles: f64,
+    /// The cell route driven on its cells' centre line at the wheel limit, every corner a
+    /// quarter arc of radius 1, with no stop (module documentation).
+    #[serde(default)]
+    pub arc_cycles: f64,
     /// How many times the robot became still after it had moved (module documentation).
     #[serde(default)]
     pub stops: u32,
@@ -431,6 +479,7 @@ impl Judge {
             cycles_per_cell: (cells_moved > 0).then(|| f64::from(cycles) / f64::from(cells_moved)),
             quarter_turns: self.turning / FRAC_PI_2,
             limit_cycles: (self.travel + self.turning / 2.0) / MAX_POWER,
+            arc_cycles: arc_cycles(self.trajectory.iter().map(|(_, c)| *c)),
             stops: self.stops,
             spin_cycles: self.spin_cycles,
         }
@@ -540,6 +589,40 @@ mod tests {
             judge.observe(t as u32, pose);
         }
         judge
+    }
+
+    #[test]
+    fn the_route_on_arcs_counts_two_units_a_cell_and_a_quarter_arc_a_corner() {
+        fn cells(route: &[[i32; 2]]) -> Vec<LabCell> {
+            route.iter().map(|&[r, c]| LabCell::new(r, c)).collect()
+        }
+        let cycles = |moves: f64, corners: f64| {
+            (2.0 * moves + (3.0 * FRAC_PI_2 / 2.0 - 2.0) * corners) / 0.15
+        };
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
+        // A straight cell at top speed: 2 / 0.15.
+        assert!(close(arc_cycles(cells(&[[0, 0], [0, 1]])), 40.0 / 3.0));
+        // East, north (a corner), east (a corner), back west (backing out: none).
+        let route = [[0, 0], [0, 1], [1, 1], [1, 2], [1, 1]];
+        assert!(close(arc_cycles(cells(&route)), cycles(4.0, 2.0)));
+        // A corner costs 2.37 cycles more than the straight it replaces.
+        let corner = cycles(2.0, 1.0) - cycles(2.0, 0.0);
+        assert!((corner - 2.3746).abs() < 1e-4, "{corner}");
+        // A diagonal jump is two moves with a corner between, and leaves no heading.
+        let cut = [[0, 0], [0, 1], [1, 2], [1, 3]];
+        assert!(close(arc_cycles(cells(&cut)), cycles(4.0, 1.0)));
+        // Nothing moved, nothing to drive.
+        assert!(close(arc_cycles(cells(&[[2, 3]])), 0.0));
+        // The judge takes it from the true cells it observed.
+        let start = centre([3, 10]);
+        let mut judge = Judge::new(&lab(), (start.0, start.1));
+        for (t, cell) in [[3, 10], [3, 10], [3, 9], [2, 9], [2, 9]]
+            .iter()
+            .enumerate()
+        {
+            judge.observe(t as u32, centre(*cell));
+        }
+        assert!(close(judge.efficiency(5).arc_cycles, cycles(2.0, 1.0)));
     }
 
     #[test]
