@@ -52,6 +52,27 @@ pub enum Face {
     },
 }
 
+impl Face {
+    /// The squared distance from `p` to the face: no ray from `p` hits it nearer.
+    fn distance_squared(&self, p: [f64; 2]) -> f64 {
+        let gap = |v: f64, lo: f64, hi: f64| (lo - v).max(v - hi).max(0.0);
+        let (along, across) = match *self {
+            Face::Vertical { x, y0, y1 } => (gap(p[1], y0, y1), x - p[0]),
+            Face::Horizontal { y, x0, x1 } => (gap(p[0], x0, x1), y - p[1]),
+        };
+        along * along + across * across
+    }
+
+    /// Whether every ray from `p` meets the face farther than `d` (by its distance, with a
+    /// relative margin for the rays' rounding): it cannot be the nearest of distance `d`.
+    fn beyond(&self, p: [f64; 2], d: f64) -> bool {
+        self.distance_squared(p) > d * d * (1.0 + DISTANCE_MARGIN)
+    }
+}
+
+/// The relative margin of [`Face::beyond`] (on squared distances).
+const DISTANCE_MARGIN: f64 = 1e-9;
+
 /// The believed geometry near the robot.
 #[derive(Debug, Clone, Default)]
 pub struct Scene {
@@ -241,16 +262,21 @@ pub(crate) struct Sensor {
     axis: (f64, f64),
 }
 
+/// The relative margin (of the distance) by which a face's ends must lie beyond an edge of the
+/// cone for [`Sensor::face_ray`] to skip the face's rays.
+const CONE_MARGIN: f64 = 1e-9;
+
 impl Sensor {
     /// The sensor at rim angle `phi` (radians) of a robot at `pose`.
     pub(crate) fn new(pose: Pose, phi: f64) -> Sensor {
         let (origin, dp_dtheta) = sensor_origin(pose, phi);
         let psi = pose.theta + phi;
+        let rays = [psi, psi + FRAC_PI_6, psi - FRAC_PI_6].map(f64::sin_cos);
         Sensor {
             origin,
             dp_dtheta,
-            rays: [psi, psi + FRAC_PI_6, psi - FRAC_PI_6].map(f64::sin_cos),
-            axis: psi.sin_cos(),
+            rays,
+            axis: rays[0],
         }
     }
 
@@ -274,6 +300,20 @@ impl Sensor {
         if !ahead(ax, ay) && !ahead(bx, by) {
             return None;
         }
+        // Nor a face wholly beyond either edge of the cone (the rays ψ ± π/6): a segment with
+        // both ends clearly to the left of the left ray's line misses every ray, the other two
+        // lying clockwise of it and ahead, and the same on the right. The margin keeps the
+        // faces whose ends lie on an edge to the rays themselves.
+        let beyond = |(s, c): (f64, f64), side: f64| {
+            let cross = |x: f64, y: f64| {
+                let (dx, dy) = (x - self.origin[0], y - self.origin[1]);
+                side * (c * dy - s * dx) > CONE_MARGIN * (dx.abs() + dy.abs())
+            };
+            cross(ax, ay) && cross(bx, by)
+        };
+        if beyond(self.rays[1], 1.0) || beyond(self.rays[2], -1.0) {
+            return None;
+        }
         let mut nearest: Option<(f64, usize)> = None;
         for (i, ray) in self.rays.iter().enumerate() {
             if let Some(hit) = ray_hit(self.origin, self.dp_dtheta, *ray, face) {
@@ -292,9 +332,17 @@ impl Sensor {
 
     /// The nearest of a scene's exact faces and corners.
     pub(crate) fn nearest(&self, scene: &Scene) -> Option<f64> {
-        let faces = scene.faces.iter().filter_map(|f| self.face(f));
+        let mut nearest: Option<f64> = None;
+        for face in &scene.faces {
+            if nearest.is_some_and(|d| face.beyond(self.origin, d)) {
+                continue;
+            }
+            if let Some(d) = self.face(face) {
+                nearest = Some(nearest.map_or(d, |n| n.min(d)));
+            }
+        }
         let corners = scene.corners.iter().filter_map(|q| self.corner(*q));
-        faces.chain(corners).reduce(f64::min)
+        nearest.into_iter().chain(corners).reduce(f64::min)
     }
 
     /// [`Sensor::nearest`] and which element it is, ties broken as every ray against every face
@@ -304,6 +352,9 @@ impl Sensor {
         // (d, ray, face) of the faces' least, lexicographically.
         let mut best: Option<(f64, usize, usize)> = None;
         for (i, face) in scene.faces.iter().enumerate() {
+            if best.is_some_and(|(b, _, _)| face.beyond(self.origin, b)) {
+                continue;
+            }
             let Some((d, ray)) = self.face_ray(face) else {
                 continue;
             };
@@ -327,7 +378,9 @@ impl Sensor {
 
     /// Whether no uncertain face or corner of `scene` is seen nearer than `d`.
     fn no_uncertain_within(&self, scene: &Scene, d: f64) -> bool {
-        let faces = scene.uncertain_faces.iter().filter_map(|f| self.face(f));
+        let faces = (scene.uncertain_faces.iter())
+            .filter(|f| !f.beyond(self.origin, d))
+            .filter_map(|f| self.face(f));
         let corners = (scene.uncertain_corners.iter()).filter_map(|q| self.corner(*q));
         faces.chain(corners).all(|doubt| doubt >= d)
     }
@@ -605,5 +658,102 @@ mod tests {
             y1: 1.0,
         });
         assert!(predict(&scene, pose, 0.0).is_some());
+    }
+}
+
+/// The sensor's answers with none of its shortcuts (the cone's edges, the faces' distances)
+/// equal the answers taken element by element.
+#[cfg(test)]
+mod shortcut_properties {
+    use super::*;
+    use proptest::prelude::*;
+    use std::f64::consts::PI;
+
+    /// Every ray against every face, no face skipped.
+    fn face_plain(sensor: &Sensor, face: &Face) -> Option<(f64, usize)> {
+        let mut nearest: Option<(f64, usize)> = None;
+        for (i, ray) in sensor.rays.iter().enumerate() {
+            if let Some(hit) = ray_hit(sensor.origin, sensor.dp_dtheta, *ray, face) {
+                if nearest.is_none_or(|(d, _)| hit.d < d) {
+                    nearest = Some((hit.d, i));
+                }
+            }
+        }
+        nearest
+    }
+
+    fn face() -> impl Strategy<Value = Face> {
+        // Wall faces on the lab's lines and ends (multiples of 0.1 within a few cells), the
+        // coordinates the scenes use, and any others.
+        let coordinate = prop_oneof![(-40i32..40).prop_map(|k| f64::from(k) / 10.0), -4.0..4.0];
+        (
+            any::<bool>(),
+            coordinate.clone(),
+            coordinate.clone(),
+            0.0..3.0,
+        )
+            .prop_map(|(vertical, at, from, length)| {
+                if vertical {
+                    Face::Vertical {
+                        x: at,
+                        y0: from,
+                        y1: from + length,
+                    }
+                } else {
+                    Face::Horizontal {
+                        y: at,
+                        x0: from,
+                        x1: from + length,
+                    }
+                }
+            })
+    }
+
+    proptest! {
+        #[test]
+        fn the_shortcuts_answer_as_every_ray_against_every_face(
+            faces in prop::collection::vec(face(), 1..14),
+            uncertain in prop::collection::vec(face(), 0..6),
+            x in -1.0..1.0f64,
+            y in -1.0..1.0f64,
+            theta in -3.2..3.2f64,
+            phi in prop_oneof![Just(0.0), Just(FRAC_PI_6 * 2.0), Just(-FRAC_PI_6 * 2.0), Just(PI), -PI..PI],
+            margin in 0.0..0.5f64,
+        ) {
+            let sensor = Sensor::new(Pose { x, y, theta }, phi);
+            let plain: Vec<Option<(f64, usize)>> =
+                faces.iter().map(|f| face_plain(&sensor, f)).collect();
+            for (f, expected) in faces.iter().zip(&plain) {
+                prop_assert_eq!(sensor.face_ray(f), *expected);
+            }
+            let scene = Scene {
+                faces: faces.clone(),
+                corners: Vec::new(),
+                uncertain_faces: uncertain.clone(),
+                uncertain_corners: Vec::new(),
+            };
+            let least = plain.iter().flatten().map(|(d, _)| *d).reduce(f64::min);
+            prop_assert_eq!(sensor.nearest(&scene), least);
+            // The first face (then ray) of the least distance.
+            let first = plain
+                .iter()
+                .enumerate()
+                .filter_map(|(i, hit)| hit.map(|(d, ray)| (d, ray, i)))
+                .fold(None, |best: Option<(f64, usize, usize)>, (d, ray, i)| match best {
+                    Some((b, r, _)) if d > b || (d == b && ray >= r) => best,
+                    _ => Some((d, ray, i)),
+                });
+            let element = sensor.nearest_element(&scene).map(|(d, element)| match element {
+                Element::Face { face, ray } => (d, ray, face),
+                Element::Corner(_) => unreachable!("no corners"),
+            });
+            prop_assert_eq!(element, first);
+            let d = least.unwrap_or(1.0) + margin;
+            let clear = uncertain
+                .iter()
+                .filter_map(|f| face_plain(&sensor, f))
+                .all(|(doubt, _)| doubt >= d);
+            prop_assert_eq!(sensor.no_uncertain_within(&scene, d), clear);
+        }
     }
 }
