@@ -314,6 +314,12 @@ impl Sensor {
         if beyond(self.rays[1], 1.0) || beyond(self.rays[2], -1.0) {
             return None;
         }
+        self.rays_hit(face)
+    }
+
+    /// The nearest of the three rays' hits on `face` and the first ray that hits at that
+    /// distance, every ray tried.
+    fn rays_hit(&self, face: &Face) -> Option<(f64, usize)> {
         let mut nearest: Option<(f64, usize)> = None;
         for (i, ray) in self.rays.iter().enumerate() {
             if let Some(hit) = ray_hit(self.origin, self.dp_dtheta, *ray, face) {
@@ -671,15 +677,7 @@ mod shortcut_properties {
 
     /// Every ray against every face, no face skipped.
     fn face_plain(sensor: &Sensor, face: &Face) -> Option<(f64, usize)> {
-        let mut nearest: Option<(f64, usize)> = None;
-        for (i, ray) in sensor.rays.iter().enumerate() {
-            if let Some(hit) = ray_hit(sensor.origin, sensor.dp_dtheta, *ray, face) {
-                if nearest.is_none_or(|(d, _)| hit.d < d) {
-                    nearest = Some((hit.d, i));
-                }
-            }
-        }
-        nearest
+        sensor.rays_hit(face)
     }
 
     fn face() -> impl Strategy<Value = Face> {
