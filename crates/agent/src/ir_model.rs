@@ -304,14 +304,14 @@ impl Sensor {
         // both ends clearly to the left of the left ray's line misses every ray, the other two
         // lying clockwise of it and ahead, and the same on the right. The margin keeps the
         // faces whose ends lie on an edge to the rays themselves.
-        let beyond = |(s, c): (f64, f64), side: f64| {
+        let past_edge = |(s, c): (f64, f64), side: f64| {
             let cross = |x: f64, y: f64| {
                 let (dx, dy) = (x - self.origin[0], y - self.origin[1]);
                 side * (c * dy - s * dx) > CONE_MARGIN * (dx.abs() + dy.abs())
             };
             cross(ax, ay) && cross(bx, by)
         };
-        if beyond(self.rays[1], 1.0) || beyond(self.rays[2], -1.0) {
+        if past_edge(self.rays[1], 1.0) || past_edge(self.rays[2], -1.0) {
             return None;
         }
         self.rays_hit(face)
@@ -675,11 +675,6 @@ mod shortcut_properties {
     use proptest::prelude::*;
     use std::f64::consts::PI;
 
-    /// Every ray against every face, no face skipped.
-    fn face_plain(sensor: &Sensor, face: &Face) -> Option<(f64, usize)> {
-        sensor.rays_hit(face)
-    }
-
     fn face() -> impl Strategy<Value = Face> {
         // Wall faces on the lab's lines and ends (multiples of 0.1 within a few cells), the
         // coordinates the scenes use, and any others.
@@ -719,8 +714,9 @@ mod shortcut_properties {
             margin in 0.0..0.5f64,
         ) {
             let sensor = Sensor::new(Pose { x, y, theta }, phi);
+            // Every ray against every face, no face skipped.
             let plain: Vec<Option<(f64, usize)>> =
-                faces.iter().map(|f| face_plain(&sensor, f)).collect();
+                faces.iter().map(|f| sensor.rays_hit(f)).collect();
             for (f, expected) in faces.iter().zip(&plain) {
                 prop_assert_eq!(sensor.face_ray(f), *expected);
             }
@@ -749,7 +745,7 @@ mod shortcut_properties {
             let d = least.unwrap_or(1.0) + margin;
             let clear = uncertain
                 .iter()
-                .filter_map(|f| face_plain(&sensor, f))
+                .filter_map(|f| sensor.rays_hit(f))
                 .all(|(doubt, _)| doubt >= d);
             prop_assert_eq!(sensor.no_uncertain_within(&scene, d), clear);
         }

@@ -28,7 +28,7 @@
 //!   2 units a cell move, every 90° change of direction a quarter arc of radius 1 (a cell move's
 //!   half on each side of the corner: π/2 of path and π/2 of turning instead of 2 of path), a
 //!   reversal (backing out) with no turning: (2·moves + (3π/4 − 2)·turns) / [`MAX_POWER`], a
-//!   straight cell 13.3 cycles and a corner 2.4 more. It is the part of the cycles the route
+//!   straight cell 13.3 cycles and a corner 2.37 more. It is the part of the cycles the route
 //!   alone decides, so `cycles − arc_cycles` is what the driving cost beyond it (stops, turns
 //!   in place, tighter corners, braking). A reference, not a bound: a line wider than the
 //!   centre line's arcs (the racing line's, `ciberpath-agent`'s `racing_line`) can be faster,
